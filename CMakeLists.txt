@@ -1,0 +1,103 @@
+cmake_minimum_required(VERSION 3.22)
+project(softdob VERSION 0.1.0 LANGUAGES CXX)
+
+# softdob: data-driven disturbance observers for soft robots (see README.md).
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BUILD_TESTING "Build the GoogleTest suite" ON)
+option(BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
+option(SOFTDOB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(SOFTDOB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)
+find_package(gflags REQUIRED)
+find_package(glog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+set(SOFTDOB_WARNINGS -Wall -Wextra)
+
+# softdob_add_library(NAME SOURCES... DEPS ...): one library per top-level folder,
+# with the alias softdob::NAME and include paths rooted at the repository.
+function(softdob_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(softdob_${name} ${ARG_SOURCES})
+  add_library(softdob::${name} ALIAS softdob_${name})
+  set_target_properties(softdob_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(softdob_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/softdob>)
+  target_compile_options(softdob_${name} PRIVATE ${SOFTDOB_WARNINGS})
+  target_link_libraries(softdob_${name} PUBLIC ${ARG_DEPS})
+  install(TARGETS softdob_${name} EXPORT softdobTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  file(GLOB _headers RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/${name}/*.h)
+  foreach(h ${_headers})
+    get_filename_component(_dir ${h} DIRECTORY)
+    install(FILES ${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/softdob/${_dir})
+  endforeach()
+endfunction()
+
+# softdob_add_tool(NAME SOURCE DEPS...): a gflags command-line job.
+function(softdob_add_tool name source)
+  add_executable(${name} ${source})
+  target_compile_options(${name} PRIVATE ${SOFTDOB_WARNINGS})
+  target_link_libraries(${name} PRIVATE ${ARGN} gflags glog::glog)
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endfunction()
+
+foreach(module problems learning identification estimation)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+
+if(BUILD_TESTING)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  # softdob_add_test(NAME SOURCES... DEPS ...): one GoogleTest binary, registered with ctest.
+  function(softdob_add_test name)
+    cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+    add_executable(${name} ${ARG_SOURCES})
+    target_compile_options(${name} PRIVATE ${SOFTDOB_WARNINGS})
+    target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE SOFTDOB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "SOFTDOB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endfunction()
+  add_subdirectory(tests)
+endif()
+
+if(BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(benchmarks)
+endif()
+
+# Exported package: find_package(softdob) then link softdob::estimation.
+install(EXPORT softdobTargets NAMESPACE softdob:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/softdob)
+configure_package_config_file(cmake/softdobConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/softdobConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/softdob)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/softdobConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/softdobConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/softdobConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/softdob)
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/softdob)

@@ -1,0 +1,129 @@
+#include "learning/cholesky.h"
+
+#include <glog/logging.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <sstream>
+
+#include "learning/errors.h"
+
+namespace softdob::learning {
+
+bool JitterOptions::IsValid(std::string* error) const {
+  if (!(initial_relative > 0.0) || !std::isfinite(initial_relative)) {
+    *error = "jitter initial_relative must be positive and finite";
+    return false;
+  }
+  if (!(growth > 1.0) || !std::isfinite(growth)) {
+    *error = "jitter growth must be > 1";
+    return false;
+  }
+  if (max_tries < 0) {
+    *error = "jitter max_tries must be >= 0";
+    return false;
+  }
+  return true;
+}
+
+double CholeskyWithJitter(const JitterOptions& options, Eigen::MatrixXd* A) {
+  CHECK_EQ(A->rows(), A->cols());
+  const Eigen::Index n = A->rows();
+  if (n == 0) return 0.0;
+  const Eigen::VectorXd diagonal = A->diagonal();
+  const double mean_diag = diagonal.mean();
+  if (!std::isfinite(mean_diag) || !A->triangularView<Eigen::Lower>().toDenseMatrix().allFinite()) {
+    throw NumericalError("kernel matrix (" + std::to_string(n) + " x " + std::to_string(n) +
+                         ") holds a non-finite value");
+  }
+  double jitter = 0.0;
+  for (int attempt = 0; attempt <= options.max_tries; ++attempt) {
+    if (attempt > 0) {
+      // Restore the lower triangle from the untouched upper one, then add the jitter.
+      A->triangularView<Eigen::StrictlyLower>() = A->transpose();
+      jitter = options.initial_relative * std::abs(mean_diag) * std::pow(options.growth, attempt - 1);
+      A->diagonal() = diagonal.array() + jitter;
+    }
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(*A);
+    if (llt.info() == Eigen::Success && A->diagonal().allFinite()) {
+      if (attempt > 0) VLOG(1) << "Cholesky needed jitter " << jitter << " (n = " << n << ")";
+      return jitter;
+    }
+  }
+  std::ostringstream msg;
+  msg << "kernel matrix (" << n << " x " << n << ", mean diagonal " << mean_diag
+      << ") is not positive definite even with jitter " << jitter << " after "
+      << options.max_tries << " jitter tries; check for a near-zero noise variance, "
+      << "duplicate inputs or extreme length scales";
+  throw NumericalError(msg.str());
+}
+
+namespace {
+
+constexpr Eigen::Index kBaseBlock = 64;
+
+// Lower triangle of A <- its inverse (A lower triangular, nonsingular).
+void InvertLowerInPlace(Eigen::Ref<Eigen::MatrixXd> A) {
+  const Eigen::Index n = A.rows();
+  if (n <= kBaseBlock) {
+    Eigen::MatrixXd inv = Eigen::MatrixXd::Identity(n, n);
+    A.triangularView<Eigen::Lower>().solveInPlace(inv);
+    A.triangularView<Eigen::Lower>() = inv;
+    return;
+  }
+  const Eigen::Index h = n / 2;
+  auto A11 = A.topLeftCorner(h, h);
+  auto A21 = A.bottomLeftCorner(n - h, h);
+  auto A22 = A.bottomRightCorner(n - h, n - h);
+  InvertLowerInPlace(A11);
+  InvertLowerInPlace(A22);
+  // [A11 0; A21 A22]^-1 = [B11 0; -B22 A21 B11  B22], B = inverses of the diagonal blocks.
+  Eigen::MatrixXd T = -(A22.triangularView<Eigen::Lower>() * A21);
+  A21.noalias() = T * A11.triangularView<Eigen::Lower>();
+}
+
+// Lower triangle of A <- lower triangle of A^T A (A lower triangular), LAPACK's lauum.
+void LowerTransposeTimesSelfInPlace(Eigen::Ref<Eigen::MatrixXd> A) {
+  const Eigen::Index n = A.rows();
+  if (n <= kBaseBlock) {
+    const Eigen::MatrixXd Lo = A.triangularView<Eigen::Lower>();
+    Eigen::MatrixXd P = Lo.transpose() * Lo;
+    A.triangularView<Eigen::Lower>() = P;
+    return;
+  }
+  const Eigen::Index h = n / 2;
+  auto A11 = A.topLeftCorner(h, h);
+  auto A21 = A.bottomLeftCorner(n - h, h);
+  auto A22 = A.bottomRightCorner(n - h, n - h);
+  // [A11 0; A21 A22]^T [A11 0; A21 A22] = [A11^T A11 + A21^T A21, .; A22^T A21, A22^T A22].
+  LowerTransposeTimesSelfInPlace(A11);
+  A11.selfadjointView<Eigen::Lower>().rankUpdate(A21.transpose());
+  Eigen::MatrixXd T = A22.triangularView<Eigen::Lower>().transpose() * A21;
+  A21 = T;
+  LowerTransposeTimesSelfInPlace(A22);
+}
+
+}  // namespace
+
+void InvertFromCholeskyInPlace(Eigen::Ref<Eigen::MatrixXd> L) {
+  CHECK_EQ(L.rows(), L.cols());
+  // A^-1 = L^-T L^-1.
+  InvertLowerInPlace(L);
+  LowerTransposeTimesSelfInPlace(L);
+}
+
+bool CholeskyAppend(int n, const Eigen::VectorXd& b, double a, Eigen::MatrixXd* L) {
+  CHECK_GE(L->rows(), n + 1);
+  CHECK_GE(L->cols(), n + 1);
+  CHECK_EQ(b.size(), n);
+  // l = L^-1 b (forward substitution), lambda^2 = a - l^T l.
+  Eigen::VectorXd l = b;
+  if (n > 0) L->topLeftCorner(n, n).triangularView<Eigen::Lower>().solveInPlace(l);
+  const double schur = a - l.squaredNorm();
+  if (!(schur > 1e-14 * std::abs(a)) || !std::isfinite(schur)) return false;
+  L->row(n).head(n) = l.transpose();
+  (*L)(n, n) = std::sqrt(schur);
+  return true;
+}
+
+}  // namespace softdob::learning

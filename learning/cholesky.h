@@ -1,0 +1,44 @@
+#ifndef SOFTDOB_LEARNING_CHOLESKY_H_
+#define SOFTDOB_LEARNING_CHOLESKY_H_
+
+#include <Eigen/Core>
+#include <string>
+
+namespace softdob::learning {
+
+// Jitter escalation for kernel matrices that are positive definite in exact arithmetic but
+// not in floating point (duplicate inputs with tiny noise, long length scales). Try 0 first,
+// then jitter_k = initial_relative * mean(diag A) * growth^k, k = 0..max_tries-1.
+struct JitterOptions {
+  double initial_relative = 1e-10;
+  double growth = 10.0;
+  int max_tries = 5;  // so the largest jitter is 1e-6 of the mean diagonal by default
+
+  bool IsValid(std::string* error) const;
+};
+
+// Factorises A + jitter I = L L^T in place: on return the lower triangle of *A holds L;
+// the strict upper triangle is left as it was (the original A), the caller must not read it
+// as part of L. Reads only the lower triangle and the diagonal; *A must be square and
+// symmetric. Returns the jitter added (0 when none was needed).
+// Throws NumericalError when A is not positive definite even with the largest jitter, or
+// when A holds a non-finite value; the message gives the size, mean diagonal and jitter.
+double CholeskyWithJitter(const JitterOptions& options, Eigen::MatrixXd* A);
+
+// Given the lower Cholesky factor L (n x n, lower triangle of *L read) of A = L L^T, writes
+// A^-1 into the lower triangle of *L (in place, no explicit inversion of A: L^-1 by a
+// recursive triangular inversion, then L^-T L^-1, about n^3 flops in total instead of the
+// 7/3 n^3 of llt.solve(I)). The strict upper triangle of *L is not read and not written.
+void InvertFromCholeskyInPlace(Eigen::Ref<Eigen::MatrixXd> L);
+
+// Bordered Cholesky append, O(n^2): given L (lower, top-left n x n block of *L, capacity
+// rows/cols >= n + 1), the new column b = A(0..n-1, n) and the new diagonal a = A(n, n),
+// writes row n of the factor of the (n+1) x (n+1) matrix:
+//   l = L^-1 b,  L(n, 0..n-1) = l^T,  L(n, n) = sqrt(a - l^T l).
+// Returns false (and writes nothing) when a - l^T l <= tiny * a, i.e. the enlarged matrix is
+// numerically singular; the caller then refactorises with jitter.
+bool CholeskyAppend(int n, const Eigen::VectorXd& b, double a, Eigen::MatrixXd* L);
+
+}  // namespace softdob::learning
+
+#endif  // SOFTDOB_LEARNING_CHOLESKY_H_

@@ -1,0 +1,216 @@
+#ifndef SOFTDOB_PROBLEMS_DYNAMICS_IMPL_H_
+#define SOFTDOB_PROBLEMS_DYNAMICS_IMPL_H_
+
+// Template definitions for dynamics.h. Include only from the .cc files that instantiate
+// them. See dynamics.h for the method.
+
+#include <glog/logging.h>
+
+#include <vector>
+
+#include "problems/dynamics.h"
+#include "problems/kinematics_impl.h"
+
+namespace softdob {
+namespace internal {
+
+// Position p (S_0) and own-coordinate Jacobian J (first dofs columns) of the point at
+// fraction s of segment i, given the chain kinematics.
+template <typename T, typename P>
+void CalcNodePoint(const ModelTpl<P>& model, const VectorX<T>& q, const KinematicsTpl<T>& kin,
+                   int i, double s, Vector3<T>* p, Matrix3<T>* J) {
+  const int a0 = model.offset(i);
+  const int c = model.dofs(i);
+  const auto& seg = model.segments[i];
+  const T dL = c == 3 ? q[a0 + 2] : T(0);
+  SegmentPose<T> pose;
+  CalcSegmentPose<T>(q[a0], q[a0 + 1], T(seg.rest_length) + dL, T(seg.radius), T(s), true,
+                     &pose);
+  *p = kin.o[i] + kin.R[i] * pose.t;
+  J->setZero();
+  for (int k = 0; k < c; ++k) J->col(k) = kin.R[i] * pose.dt[k];
+}
+
+// Mass moments of one segment about the S_0 origin and its own-coordinate integrals.
+template <typename T>
+struct SegmentMass {
+  T m = T(0);                               // mass
+  Vector3<T> h = Vector3<T>::Zero();        // sum m p (first moment)
+  Matrix3<T> Pi = Matrix3<T>::Zero();       // sum m (|p|^2 I - p p^T)
+  Matrix3<T> Jsum = Matrix3<T>::Zero();     // sum m J      (3 x dofs)
+  Matrix3<T> pxJ = Matrix3<T>::Zero();      // sum m p x J  (3 x dofs)
+  Matrix3<T> own = Matrix3<T>::Zero();      // sum m J^T J  (dofs x dofs)
+
+  void AddComposite(const SegmentMass& o) {
+    m += o.m;
+    h += o.h;
+    Pi += o.Pi;
+  }
+};
+
+template <typename T, typename P>
+void CalcSegmentMasses(const ModelTpl<P>& model, const VectorX<T>& q,
+                       const KinematicsTpl<T>& kin, bool own_terms,
+                       std::vector<SegmentMass<T>>* segs) {
+  const int n = model.num_segments();
+  CHECK(!model.quad_nodes.empty()) << "model has no quadrature rule: call ChooseQuadrature";
+  segs->assign(n, SegmentMass<T>());
+  for (int i = 0; i < n; ++i) {
+    SegmentMass<T>& sm = (*segs)[i];
+    const int c = model.dofs(i);
+    for (size_t k = 0; k < model.quad_nodes.size(); ++k) {
+      const T mw = T(model.segments[i].mass) * model.quad_weights[k];
+      Vector3<T> p;
+      Matrix3<T> J;
+      CalcNodePoint(model, q, kin, i, model.quad_nodes[k], &p, &J);
+      sm.m += mw;
+      sm.h += mw * p;
+      sm.Pi += mw * (p.squaredNorm() * Matrix3<T>::Identity() - p * p.transpose());
+      if (!own_terms) continue;
+      for (int b = 0; b < c; ++b) {
+        sm.Jsum.col(b) += mw * J.col(b);
+        sm.pxJ.col(b) += mw * p.cross(J.col(b));
+        for (int a = 0; a < c; ++a) sm.own(a, b) += mw * J.col(a).dot(J.col(b));
+      }
+    }
+  }
+}
+
+// Composite moments of all segments strictly beyond segment i, i = 0..n-1.
+template <typename T>
+std::vector<SegmentMass<T>> CompositeBeyond(const std::vector<SegmentMass<T>>& segs) {
+  const int n = static_cast<int>(segs.size());
+  std::vector<SegmentMass<T>> c(n);
+  for (int i = n - 2; i >= 0; --i) {
+    c[i] = c[i + 1];
+    c[i].AddComposite(segs[i + 1]);
+  }
+  return c;
+}
+
+template <typename T, typename P>
+void CalcMassMatrixFromKinematics(const ModelTpl<P>& model, const VectorX<T>& q,
+                                  const KinematicsTpl<T>& kin, MatrixX<T>* B) {
+  const int n = model.num_segments();
+  const int nq = model.nq();
+  std::vector<SegmentMass<T>> segs;
+  CalcSegmentMasses(model, q, kin, true, &segs);
+  const std::vector<SegmentMass<T>> comp = CompositeBeyond(segs);
+  B->setZero(nq, nq);
+  for (int k = 0; k < n; ++k) {
+    const int ok = model.offset(k);
+    const int ck = model.dofs(k);
+    const SegmentMass<T>& mc = comp[k];
+    for (int b = 0; b < ck; ++b) {
+      const int col = ok + b;
+      const Vector3<T> v = kin.twist.template block<3, 1>(0, col);
+      const Vector3<T> w = kin.twist.template block<3, 1>(3, col);
+      // Mc xi_b: the rigidly moved mass beyond segment k.
+      const Vector3<T> f_top = mc.m * v + w.cross(mc.h);
+      const Vector3<T> f_bot = mc.h.cross(v) + mc.Pi * w;
+      for (int a = 0; a < ck; ++a) {
+        const int row = ok + a;
+        (*B)(row, col) = kin.twist.template block<3, 1>(0, row).dot(f_top) +
+                         kin.twist.template block<3, 1>(3, row).dot(f_bot) + segs[k].own(a, b);
+      }
+      // Earlier coordinates see segment k's own points too.
+      const Vector3<T> g_top = f_top + segs[k].Jsum.col(b);
+      const Vector3<T> g_bot = f_bot + segs[k].pxJ.col(b);
+      for (int row = 0; row < ok; ++row) {
+        const T val = kin.twist.template block<3, 1>(0, row).dot(g_top) +
+                      kin.twist.template block<3, 1>(3, row).dot(g_bot);
+        (*B)(row, col) = val;
+        (*B)(col, row) = val;
+      }
+    }
+  }
+}
+
+template <typename T, typename P>
+void CalcGravityFromKinematics(const ModelTpl<P>& model, const VectorX<T>& q,
+                               const KinematicsTpl<T>& kin, VectorX<T>* G) {
+  const int n = model.num_segments();
+  std::vector<SegmentMass<T>> segs;
+  CalcSegmentMasses(model, q, kin, true, &segs);
+  const std::vector<SegmentMass<T>> comp = CompositeBeyond(segs);
+  const Vector3<T> g = model.gravity.template cast<T>();
+  G->setZero(model.nq());
+  for (int j = 0; j < n; ++j) {
+    const int oj = model.offset(j);
+    for (int k = 0; k < model.dofs(j); ++k) {
+      const int a = oj + k;
+      const Vector3<T> v = kin.twist.template block<3, 1>(0, a);
+      const Vector3<T> w = kin.twist.template block<3, 1>(3, a);
+      // G_a = -g . sum m dp/dq_a
+      (*G)[a] = -g.dot(comp[j].m * v + w.cross(comp[j].h) + segs[j].Jsum.col(k));
+    }
+  }
+}
+
+}  // namespace internal
+
+template <typename T, typename P>
+void CalcMassMatrix(const ModelTpl<P>& model, const VectorX<T>& q, MatrixX<T>* B) {
+  KinematicsTpl<T> kin;
+  CalcKinematics(model, q, &kin);
+  internal::CalcMassMatrixFromKinematics(model, q, kin, B);
+}
+
+template <typename T, typename P>
+void CalcGravityForces(const ModelTpl<P>& model, const VectorX<T>& q, VectorX<T>* G) {
+  KinematicsTpl<T> kin;
+  CalcKinematics(model, q, &kin);
+  internal::CalcGravityFromKinematics(model, q, kin, G);
+}
+
+template <typename T, typename P>
+void CalcActuationMatrix(const ModelTpl<P>& model, const VectorX<T>& q, MatrixX<T>* A) {
+  const int n = model.num_segments();
+  CHECK_EQ(q.size(), model.nq()) << "CalcActuationMatrix: expected " << model.nq()
+                                 << ", got " << q.size();
+  A->setZero(model.nq(), model.nu());
+  if (model.input_model == InputModel::kPairedTorques) {
+    for (int i = 0; i < n; ++i) {
+      const int a0 = model.offset(i);
+      const auto& seg = model.segments[i];
+      const T dL = model.dofs(i) == 3 ? q[a0 + 2] : T(0);
+      SegmentPose<T> local;
+      CalcSegmentPose<T>(q[a0], q[a0 + 1], T(seg.rest_length) + dL, T(seg.radius), T(1), true,
+                         &local);
+      // A_i = J_i^T (DESIGN.md sec. 6)
+      A->template block<2, 2>(a0, 2 * i) = CalcBendingRateMap(local).transpose();
+    }
+    return;
+  }
+  CHECK_EQ(static_cast<int>(model.chamber_gain.size()), model.nu())
+      << "chamber_gain: expected " << model.nu() << ", got " << model.chamber_gain.size();
+  static constexpr double kCos[4] = {1.0, 0.0, -1.0, 0.0};
+  static constexpr double kSin[4] = {0.0, 1.0, 0.0, -1.0};
+  for (int i = 0; i < n; ++i) {
+    const int a0 = model.offset(i);
+    for (int k = 0; k < 4; ++k) {
+      const int col = 4 * i + k;
+      // tau = (slope gain_k / d) [cos phi_k, sin phi_k] p_k (pressure work on PCC fibres)
+      const T g = T(model.chamber_moment_slope) * T(model.chamber_gain[col]) /
+                  T(model.segments[i].radius);
+      (*A)(a0, col) = g * kCos[k];
+      (*A)(a0 + 1, col) = g * kSin[k];
+    }
+  }
+}
+
+template <typename T, typename P>
+T CalcPotentialEnergy(const ModelTpl<P>& model, const VectorX<T>& q) {
+  KinematicsTpl<T> kin;
+  CalcKinematics(model, q, &kin);
+  std::vector<internal::SegmentMass<T>> segs;
+  internal::CalcSegmentMasses(model, q, kin, false, &segs);
+  T v = T(0.5) * q.dot(model.stiffness.template cast<T>() * q);
+  const Vector3<T> g = model.gravity.template cast<T>();
+  for (const auto& s : segs) v -= g.dot(s.h);
+  return v;
+}
+
+}  // namespace softdob
+
+#endif  // SOFTDOB_PROBLEMS_DYNAMICS_IMPL_H_
