@@ -108,10 +108,12 @@ void CalcMassMatrixFromKinematics(const ModelTpl<P>& model, const VectorX<T>& q,
       // Mc xi_b: the rigidly moved mass beyond segment k.
       const Vector3<T> f_top = mc.m * v + w.cross(mc.h);
       const Vector3<T> f_bot = mc.h.cross(v) + mc.Pi * w;
-      for (int a = 0; a < ck; ++a) {
+      for (int a = 0; a <= b; ++a) {  // upper triangle, mirrored: B exactly symmetric
         const int row = ok + a;
-        (*B)(row, col) = kin.twist.template block<3, 1>(0, row).dot(f_top) +
-                         kin.twist.template block<3, 1>(3, row).dot(f_bot) + segs[k].own(a, b);
+        const T val = kin.twist.template block<3, 1>(0, row).dot(f_top) +
+                      kin.twist.template block<3, 1>(3, row).dot(f_bot) + segs[k].own(a, b);
+        (*B)(row, col) = val;
+        (*B)(col, row) = val;
       }
       // Earlier coordinates see segment k's own points too.
       const Vector3<T> g_top = f_top + segs[k].Jsum.col(b);

@@ -2,6 +2,7 @@
 #define SOFTDOB_PROBLEMS_EIGEN_TYPES_H_
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace softdob {
 

@@ -11,6 +11,7 @@
 // built from the segment's analytic dR/dq, dt/dq (pcc_segment.h). Points on segment j
 // itself move with the segment's own derivative at their fraction s.
 
+#include <type_traits>
 #include <vector>
 
 #include "problems/eigen_types.h"
@@ -38,9 +39,11 @@ void CalcKinematics(const ModelTpl<P>& model, const VectorX<T>& q, KinematicsTpl
 // Columns of segments beyond i are zero. Any output pointer may be null.
 template <typename T, typename P>
 Vector3<T> CalcBodyPoint(const ModelTpl<P>& model, const VectorX<T>& q,
-                         const KinematicsTpl<T>& kin, int segment, const T& s,
-                         Matrix3X<T>* Jv = nullptr, Matrix3X<T>* Jw = nullptr,
-                         Matrix3<T>* R = nullptr);
+                         const KinematicsTpl<T>& kin, int segment,
+                         const std::type_identity_t<T>& s,
+                         std::type_identity_t<Matrix3X<T>>* Jv = nullptr,
+                         std::type_identity_t<Matrix3X<T>>* Jw = nullptr,
+                         std::type_identity_t<Matrix3<T>>* R = nullptr);
 
 // Relative angular-velocity map of segment i: J (2 x 2) with (w_x, w_y) of S_{i+1}
 // relative to S_i, about S_i's x, y axes, = J (dx_i', dy_i'). A_i = J^T for paired

@@ -47,8 +47,11 @@ void CalcKinematics(const ModelTpl<P>& model, const VectorX<T>& q, KinematicsTpl
 
 template <typename T, typename P>
 Vector3<T> CalcBodyPoint(const ModelTpl<P>& model, const VectorX<T>& q,
-                         const KinematicsTpl<T>& kin, int segment, const T& s,
-                         Matrix3X<T>* Jv, Matrix3X<T>* Jw, Matrix3<T>* R) {
+                         const KinematicsTpl<T>& kin, int segment,
+                         const std::type_identity_t<T>& s,
+                         std::type_identity_t<Matrix3X<T>>* Jv,
+                         std::type_identity_t<Matrix3X<T>>* Jw,
+                         std::type_identity_t<Matrix3<T>>* R) {
   CHECK_GE(segment, 0);
   CHECK_LT(segment, model.num_segments()) << "segment index out of range";
   const int a0 = model.offset(segment);
