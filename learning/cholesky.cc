@@ -32,7 +32,9 @@ double CholeskyWithJitter(const JitterOptions& options, Eigen::MatrixXd* A) {
   if (n == 0) return 0.0;
   const Eigen::VectorXd diagonal = A->diagonal();
   const double mean_diag = diagonal.mean();
-  if (!std::isfinite(mean_diag) || !A->triangularView<Eigen::Lower>().toDenseMatrix().allFinite()) {
+  bool finite = std::isfinite(mean_diag);
+  for (Eigen::Index j = 0; j < n && finite; ++j) finite = A->col(j).tail(n - j).allFinite();
+  if (!finite) {
     throw NumericalError("kernel matrix (" + std::to_string(n) + " x " + std::to_string(n) +
                          ") holds a non-finite value");
   }

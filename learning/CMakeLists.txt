@@ -1,0 +1,11 @@
+# softdob::learning: generic GP regression (no dependency on other softdob modules).
+softdob_add_library(learning
+  SOURCES
+    cholesky.cc
+    data_checks.cc
+    exact_gp.cc
+    gp_fit.cc
+    kernels.cc
+    marginal_likelihood.cc
+    mean_function.cc
+  DEPS Eigen3::Eigen Ceres::ceres glog::glog Threads::Threads)

@@ -1,0 +1,6 @@
+softdob_add_test(learning_test
+  SOURCES
+    kernels_test.cc
+    marginal_likelihood_test.cc
+    exact_gp_test.cc
+  DEPS softdob::learning)

@@ -1,0 +1,114 @@
+#include "learning/kernels.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <random>
+
+#include "learning/cholesky.h"
+#include "learning/errors.h"
+#include "tests/learning/test_util.h"
+
+namespace softdob::learning {
+namespace {
+
+using testing::CompareMatrices;
+
+Hyperparameters MakeH(double sf2, std::vector<double> l, double sn2) {
+  Hyperparameters h;
+  h.log_signal_variance = std::log(sf2);
+  h.log_length_scales = Eigen::Map<Eigen::VectorXd>(l.data(), l.size()).array().log();
+  h.log_noise_variance = std::log(sn2);
+  return h;
+}
+
+TEST(KernelTest, ClosedFormValues) {
+  const Hyperparameters h = MakeH(2.0, {0.5, 2.0}, 0.1);
+  const double a[2] = {0.3, -1.0};
+  const double b[2] = {0.1, 0.5};
+  // r^2 = (0.2 / 0.5)^2 + (1.5 / 2)^2 = 0.16 + 0.5625.
+  const double r2 = 0.16 + 0.5625;
+  EXPECT_NEAR(Kernel(KernelType::kSquaredExponential, h).Eval(a, b), 2.0 * std::exp(-0.5 * r2), 1e-15);
+  const double s = std::sqrt(5.0 * r2);
+  EXPECT_NEAR(Kernel(KernelType::kMatern52, h).Eval(a, b), 2.0 * (1 + s + s * s / 3) * std::exp(-s),
+              1e-15);
+  // At r = 0 both equal sigma_f^2 (no NaN from the Matern square root).
+  EXPECT_EQ(Kernel(KernelType::kMatern52, h).Eval(a, a), 2.0);
+  EXPECT_EQ(Kernel(KernelType::kSquaredExponential, h).Eval(a, a), 2.0);
+}
+
+TEST(KernelTest, PackUnpackRoundTrip) {
+  const Hyperparameters h = MakeH(2.0, {0.5, 2.0, 3.0}, 0.1);
+  const Eigen::VectorXd theta = h.Pack();
+  ASSERT_EQ(theta.size(), 5);
+  EXPECT_EQ(theta[0], h.log_signal_variance);
+  EXPECT_EQ(theta[4], h.log_noise_variance);
+  const Hyperparameters back = Hyperparameters::Unpack(theta);
+  EXPECT_TRUE(CompareMatrices(back.log_length_scales, h.log_length_scales, 0.0));
+}
+
+TEST(KernelTest, GramIsSymmetricAndMatchesCross) {
+  Eigen::MatrixXd Xt = Eigen::MatrixXd::Random(3, 20);
+  const Kernel k(KernelType::kMatern52, MakeH(1.5, {0.7, 1.1, 0.4}, 0.1));
+  Eigen::MatrixXd G, C;
+  k.CalcGram(Xt, &G);
+  k.CalcCross(Xt, Xt, &C);
+  EXPECT_TRUE(CompareMatrices(G, G.transpose(), 0.0));
+  EXPECT_TRUE(CompareMatrices(G, C, 1e-15));
+}
+
+TEST(CholeskyTest, InverseFromFactorMatchesSolve) {
+  // n = 300 exercises the recursive blocks (base block 64) with odd splits.
+  const int n = 301;
+  Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, n);
+  Eigen::MatrixXd A = B * B.transpose() + n * Eigen::MatrixXd::Identity(n, n);
+  Eigen::MatrixXd L = A;
+  ASSERT_EQ(CholeskyWithJitter(JitterOptions(), &L), 0.0);
+  InvertFromCholeskyInPlace(L);
+  const Eigen::MatrixXd expected = A.llt().solve(Eigen::MatrixXd::Identity(n, n));
+  const Eigen::MatrixXd got = L.selfadjointView<Eigen::Lower>();
+  EXPECT_TRUE(CompareMatrices(got, expected, 1e-13));
+}
+
+TEST(CholeskyTest, AppendMatchesBatch) {
+  const int n = 40;
+  Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, n);
+  const Eigen::MatrixXd A = B * B.transpose() + Eigen::MatrixXd::Identity(n, n);
+  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(n, n);
+  for (int k = 0; k < n; ++k) {
+    ASSERT_TRUE(CholeskyAppend(k, A.col(k).head(k), A(k, k), &L));
+  }
+  const Eigen::MatrixXd expected = A.llt().matrixL();
+  const Eigen::MatrixXd got = L.triangularView<Eigen::Lower>();
+  EXPECT_TRUE(CompareMatrices(got, expected, 1e-12));
+  // A singular border (a duplicate row) is refused, not turned into NaN.
+  Eigen::MatrixXd S = Eigen::MatrixXd::Ones(2, 2);
+  Eigen::MatrixXd LS = Eigen::MatrixXd::Zero(2, 2);
+  ASSERT_TRUE(CholeskyAppend(0, Eigen::VectorXd(0), 1.0, &LS));
+  EXPECT_FALSE(CholeskyAppend(1, S.col(1).head(1), 1.0, &LS));
+}
+
+TEST(CholeskyTest, JitterEscalatesThenFailsClearly) {
+  // Rank-one PSD matrix: not positive definite, fixed by a tiny jitter.
+  Eigen::MatrixXd A = Eigen::MatrixXd::Ones(50, 50);
+  const double jitter = CholeskyWithJitter(JitterOptions(), &A);
+  EXPECT_GT(jitter, 0.0);
+  EXPECT_LE(jitter, 1e-6);
+  // Indefinite: no jitter up to 1e-6 of the mean diagonal helps, a clear error follows.
+  Eigen::MatrixXd I = Eigen::MatrixXd::Identity(3, 3);
+  I(2, 2) = -1.0;
+  try {
+    CholeskyWithJitter(JitterOptions(), &I);
+    FAIL() << "expected NumericalError";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("not positive definite"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("5 jitter tries"), std::string::npos) << e.what();
+  }
+  Eigen::MatrixXd N = Eigen::MatrixXd::Identity(3, 3);
+  N(1, 0) = N(0, 1) = std::nan("");
+  EXPECT_THROW(CholeskyWithJitter(JitterOptions(), &N), NumericalError);
+}
+
+}  // namespace
+}  // namespace softdob::learning
