@@ -29,6 +29,8 @@ find_package(glog REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+# SUNDIALS CVODE: the stiff (BDF) integrator of the simulator; no chosen dependency has one.
+find_package(SUNDIALS 6 REQUIRED)
 
 set(SOFTDOB_WARNINGS -Wall -Wextra)
 

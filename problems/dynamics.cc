@@ -14,30 +14,30 @@ using Jet1 = ceres::Jet<double, 1>;
 
 // q + eps qd as Jets: the derivative part of anything computed from it is d/dt along
 // the motion with qdd = 0.
-VectorX<Jet1> SeedAlong(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
-  VectorX<Jet1> qj(q.size());
+void SeedAlong(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, VectorX<Jet1>* qj) {
+  qj->resize(q.size());
   for (Eigen::Index i = 0; i < q.size(); ++i) {
-    qj[i].a = q[i];
-    qj[i].v[0] = qd[i];
+    (*qj)[i].a = q[i];
+    (*qj)[i].v[0] = qd[i];
   }
-  return qj;
 }
 
-void CalcCoriolisFromJetKinematics(const Model& model, const VectorX<Jet1>& qj,
-                                   const Eigen::VectorXd& qd, const KinematicsTpl<Jet1>& kin,
-                                   Eigen::VectorXd* cqd) {
+// One Jet pass along qd gives, per quadrature point, the position and own Jacobian (value
+// parts: the mass moments for B and G) and the bias acceleration dJv/dt qd (derivative
+// part of the point velocity, for C qd).
+void CalcPointTerms(const Model& model, const VectorX<Jet1>& qj, const Eigen::VectorXd& qd,
+                    const KinematicsTpl<Jet1>& kin, DynamicsWorkspace* ws, Eigen::VectorXd* cqd) {
   const int n = model.num_segments();
   const int nq = model.nq();
+  ws->segs.assign(n, internal::SegmentMass<double>());
+  ws->force.assign(n, Vector6<double>::Zero());
+  ws->own_bias.assign(n, Vector3<double>::Zero());
   // Spatial velocity (v, w) in S_0 of the base frame S_i of each segment.
   Vector3<Jet1> v_frame = Vector3<Jet1>::Zero();
   Vector3<Jet1> w_frame = Vector3<Jet1>::Zero();
-  std::vector<Vector6<double>> force(n);       // sum m [a; p x a] of each segment
-  std::vector<Vector3<double>> own(n);         // sum m J_b . a, per own coordinate
   for (int i = 0; i < n; ++i) {
     const int a0 = model.offset(i);
     const int c = model.dofs(i);
-    force[i].setZero();
-    own[i].setZero();
     for (size_t k = 0; k < model.quad_nodes.size(); ++k) {
       const double mw = model.segments[i].mass * model.quad_weights[k];
       Vector3<Jet1> p;
@@ -45,36 +45,36 @@ void CalcCoriolisFromJetKinematics(const Model& model, const VectorX<Jet1>& qj,
       internal::CalcNodePoint(model, qj, kin, i, model.quad_nodes[k], &p, &J);
       Vector3<Jet1> vel = v_frame + w_frame.cross(p);
       for (int b = 0; b < c; ++b) vel += J.col(b) * qd[a0 + b];
-      // Bias acceleration (qdd = 0): the time derivative of Jv(q) qd.
-      Vector3<double> acc;
-      Vector3<double> pv;
+      Vector3<double> acc, pv;
+      Matrix3<double> jv;
       for (int r = 0; r < 3; ++r) {
-        acc[r] = vel[r].v[0];
+        acc[r] = vel[r].v[0];  // bias acceleration (qdd = 0): d/dt (Jv(q) qd)
         pv[r] = p[r].a;
+        for (int b = 0; b < 3; ++b) jv(r, b) = J(r, b).a;
       }
-      force[i].head<3>() += mw * acc;
-      force[i].tail<3>() += mw * pv.cross(acc);
-      for (int b = 0; b < c; ++b) {
-        Vector3<double> jb;
-        for (int r = 0; r < 3; ++r) jb[r] = J(r, b).a;
-        own[i][b] += mw * jb.dot(acc);
-      }
+      internal::AccumulatePointMass(mw, pv, jv, c, true, &ws->segs[i]);
+      ws->force[i].head<3>() += mw * acc;
+      ws->force[i].tail<3>() += mw * pv.cross(acc);
+      for (int b = 0; b < c; ++b) ws->own_bias[i][b] += mw * jv.col(b).dot(acc);
     }
     for (int b = 0; b < c; ++b) {
       v_frame += kin.twist.block<3, 1>(0, a0 + b) * qd[a0 + b];
       w_frame += kin.twist.block<3, 1>(3, a0 + b) * qd[a0 + b];
     }
   }
+  ws->kin.twist.resize(6, nq);
+  for (int a = 0; a < nq; ++a) {
+    for (int r = 0; r < 6; ++r) ws->kin.twist(r, a) = kin.twist(r, a).a;
+  }
+  // C qd_a = xi_a . (sum of bias forces beyond a's segment) + own-segment part.
   cqd->setZero(nq);
   Vector6<double> beyond = Vector6<double>::Zero();
   for (int j = n - 1; j >= 0; --j) {
     const int a0 = model.offset(j);
     for (int k = 0; k < model.dofs(j); ++k) {
-      double val = own[j][k];
-      for (int r = 0; r < 6; ++r) val += kin.twist(r, a0 + k).a * beyond[r];
-      (*cqd)[a0 + k] = val;
+      (*cqd)[a0 + k] = ws->own_bias[j][k] + ws->kin.twist.col(a0 + k).dot(beyond);
     }
-    beyond += force[j];
+    beyond += ws->force[j];
   }
 }
 
@@ -94,35 +94,57 @@ template void CalcActuationMatrix<Jet1, double>(const Model&, const VectorX<Jet1
                                                 MatrixX<Jet1>*);
 template Jet1 CalcPotentialEnergy<Jet1, double>(const Model&, const VectorX<Jet1>&);
 
+DynamicsWorkspace::DynamicsWorkspace() = default;
+DynamicsWorkspace::~DynamicsWorkspace() = default;
+
+void CalcGravityForces(const Model& model, const Eigen::VectorXd& q, DynamicsWorkspace* ws,
+                       Eigen::VectorXd* G) {
+  CalcKinematics(model, q, &ws->kin);
+  internal::CalcSegmentMasses(model, q, ws->kin, true, &ws->segs);
+  internal::CompositeBeyond(ws->segs, &ws->comp);
+  internal::AssembleGravity(model, ws->kin.twist, ws->segs, ws->comp, G);
+}
+
+void CalcActuationMatrix(const Model& model, const Eigen::VectorXd& q, DynamicsWorkspace* ws,
+                         Eigen::MatrixXd* A) {
+  (void)ws;  // A needs only segment-local poses, computed on the stack.
+  CalcActuationMatrix(model, q, A);
+}
+
 void CalcDynamicsTerms(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                        DynamicsTerms* terms) {
+  DynamicsWorkspace ws;
+  CalcDynamicsTerms(model, q, qd, &ws, terms);
+}
+
+void CalcDynamicsTerms(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                       DynamicsWorkspace* ws, DynamicsTerms* terms) {
   CHECK_EQ(qd.size(), model.nq()) << "qd: expected " << model.nq() << ", got " << qd.size();
-  Kinematics kin;
-  CalcKinematics(model, q, &kin);
-  internal::CalcMassMatrixFromKinematics(model, q, kin, &terms->B);
-  internal::CalcGravityFromKinematics(model, q, kin, &terms->G);
+  SeedAlong(q, qd, &ws->qj);
+  CalcKinematics(model, ws->qj, &ws->kinj);
+  CalcPointTerms(model, ws->qj, qd, ws->kinj, ws, &terms->Cqd);
+  internal::CompositeBeyond(ws->segs, &ws->comp);
+  internal::AssembleMassMatrix(model, ws->kin.twist, ws->segs, ws->comp, &terms->B);
+  internal::AssembleGravity(model, ws->kin.twist, ws->segs, ws->comp, &terms->G);
   CalcActuationMatrix(model, q, &terms->A);
-  const VectorX<Jet1> qj = SeedAlong(q, qd);
-  KinematicsTpl<Jet1> kinj;
-  CalcKinematics(model, qj, &kinj);
-  CalcCoriolisFromJetKinematics(model, qj, qd, kinj, &terms->Cqd);
 }
 
 Eigen::VectorXd CalcCoriolisForces(const Model& model, const Eigen::VectorXd& q,
                                    const Eigen::VectorXd& qd) {
   CHECK_EQ(qd.size(), model.nq()) << "qd: expected " << model.nq() << ", got " << qd.size();
-  const VectorX<Jet1> qj = SeedAlong(q, qd);
-  KinematicsTpl<Jet1> kinj;
-  CalcKinematics(model, qj, &kinj);
+  DynamicsWorkspace ws;
+  SeedAlong(q, qd, &ws.qj);
+  CalcKinematics(model, ws.qj, &ws.kinj);
   Eigen::VectorXd cqd;
-  CalcCoriolisFromJetKinematics(model, qj, qd, kinj, &cqd);
+  CalcPointTerms(model, ws.qj, qd, ws.kinj, &ws, &cqd);
   return cqd;
 }
 
 Eigen::MatrixXd CalcCoriolisMatrix(const Model& model, const Eigen::VectorXd& q,
                                    const Eigen::VectorXd& qd) {
   const int nq = model.nq();
-  const VectorX<Jet1> qj = SeedAlong(q, qd);
+  VectorX<Jet1> qj;
+  SeedAlong(q, qd, &qj);
   KinematicsTpl<Jet1> kin;
   CalcKinematics(model, qj, &kin);
   Eigen::MatrixXd C = Eigen::MatrixXd::Zero(nq, nq);

@@ -17,8 +17,12 @@
 // Templates are defined in dynamics_impl.h and instantiated in dynamics.cc for double
 // (and for ceres::Jet<double, 1>).
 
+#include <ceres/jet.h>
+
 #include "problems/kinematics.h"
 #include "problems/robot_model.h"
+
+#include <vector>
 
 namespace softdob {
 
@@ -38,6 +42,32 @@ void CalcActuationMatrix(const ModelTpl<P>& model, const VectorX<T>& q, MatrixX<
 template <typename T, typename P>
 T CalcPotentialEnergy(const ModelTpl<P>& model, const VectorX<T>& q);
 
+namespace internal {
+template <typename T>
+struct SegmentMass;
+}  // namespace internal
+
+// Reusable scratch memory: with it, the calls below allocate nothing after the first call
+// for a given model size (for online observers and the simulator's inner loop).
+struct DynamicsWorkspace {
+  DynamicsWorkspace();
+  ~DynamicsWorkspace();
+  Kinematics kin;
+  std::vector<internal::SegmentMass<double>> segs;
+  std::vector<internal::SegmentMass<double>> comp;
+  // For the Jet pass of CalcDynamicsTerms.
+  VectorX<ceres::Jet<double, 1>> qj;
+  KinematicsTpl<ceres::Jet<double, 1>> kinj;
+  std::vector<Vector6<double>> force;
+  std::vector<Vector3<double>> own_bias;
+};
+
+// G(q) and A(q) with a workspace (allocation-free after the first call).
+void CalcGravityForces(const Model& model, const Eigen::VectorXd& q, DynamicsWorkspace* ws,
+                       Eigen::VectorXd* G);
+void CalcActuationMatrix(const Model& model, const Eigen::VectorXd& q, DynamicsWorkspace* ws,
+                         Eigen::MatrixXd* A);
+
 // Everything the simulator needs at (q, qd), from one shared kinematics pass.
 struct DynamicsTerms {
   Eigen::MatrixXd B;    // nq x nq
@@ -47,6 +77,8 @@ struct DynamicsTerms {
 };
 void CalcDynamicsTerms(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                        DynamicsTerms* terms);
+void CalcDynamicsTerms(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                       DynamicsWorkspace* ws, DynamicsTerms* terms);
 
 // C(q, qd) qd alone [N].
 Eigen::VectorXd CalcCoriolisForces(const Model& model, const Eigen::VectorXd& q,

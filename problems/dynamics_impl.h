@@ -48,6 +48,24 @@ struct SegmentMass {
   }
 };
 
+// Adds the point mass mw at p, with own-coordinate Jacobian J (first c columns), to sm.
+template <typename T>
+void AccumulatePointMass(const T& mw, const Vector3<T>& p, const Matrix3<T>& J, int c,
+                         bool own_terms, SegmentMass<T>* sm) {
+  sm->m += mw;
+  sm->h += mw * p;
+  sm->Pi += mw * (p.squaredNorm() * Matrix3<T>::Identity() - p * p.transpose());
+  if (!own_terms) return;
+  for (int b = 0; b < c; ++b) {
+    sm->Jsum.col(b) += mw * J.col(b);
+    sm->pxJ.col(b) += mw * p.cross(J.col(b));
+    for (int a = 0; a <= b; ++a) {
+      sm->own(a, b) += mw * J.col(a).dot(J.col(b));
+      sm->own(b, a) = sm->own(a, b);
+    }
+  }
+}
+
 template <typename T, typename P>
 void CalcSegmentMasses(const ModelTpl<P>& model, const VectorX<T>& q,
                        const KinematicsTpl<T>& kin, bool own_terms,
@@ -56,46 +74,34 @@ void CalcSegmentMasses(const ModelTpl<P>& model, const VectorX<T>& q,
   CHECK(!model.quad_nodes.empty()) << "model has no quadrature rule: call ChooseQuadrature";
   segs->assign(n, SegmentMass<T>());
   for (int i = 0; i < n; ++i) {
-    SegmentMass<T>& sm = (*segs)[i];
-    const int c = model.dofs(i);
     for (size_t k = 0; k < model.quad_nodes.size(); ++k) {
-      const T mw = T(model.segments[i].mass) * model.quad_weights[k];
       Vector3<T> p;
       Matrix3<T> J;
       CalcNodePoint(model, q, kin, i, model.quad_nodes[k], &p, &J);
-      sm.m += mw;
-      sm.h += mw * p;
-      sm.Pi += mw * (p.squaredNorm() * Matrix3<T>::Identity() - p * p.transpose());
-      if (!own_terms) continue;
-      for (int b = 0; b < c; ++b) {
-        sm.Jsum.col(b) += mw * J.col(b);
-        sm.pxJ.col(b) += mw * p.cross(J.col(b));
-        for (int a = 0; a < c; ++a) sm.own(a, b) += mw * J.col(a).dot(J.col(b));
-      }
+      AccumulatePointMass(T(model.segments[i].mass) * model.quad_weights[k], p, J,
+                          model.dofs(i), own_terms, &(*segs)[i]);
     }
   }
 }
 
 // Composite moments of all segments strictly beyond segment i, i = 0..n-1.
 template <typename T>
-std::vector<SegmentMass<T>> CompositeBeyond(const std::vector<SegmentMass<T>>& segs) {
+void CompositeBeyond(const std::vector<SegmentMass<T>>& segs, std::vector<SegmentMass<T>>* c) {
   const int n = static_cast<int>(segs.size());
-  std::vector<SegmentMass<T>> c(n);
+  c->assign(n, SegmentMass<T>());
   for (int i = n - 2; i >= 0; --i) {
-    c[i] = c[i + 1];
-    c[i].AddComposite(segs[i + 1]);
+    (*c)[i] = (*c)[i + 1];
+    (*c)[i].AddComposite(segs[i + 1]);
   }
-  return c;
 }
 
+// B from the twists (6 x nq) and the segments' mass moments (see dynamics.h).
 template <typename T, typename P>
-void CalcMassMatrixFromKinematics(const ModelTpl<P>& model, const VectorX<T>& q,
-                                  const KinematicsTpl<T>& kin, MatrixX<T>* B) {
+void AssembleMassMatrix(const ModelTpl<P>& model, const Matrix6X<T>& twist,
+                        const std::vector<SegmentMass<T>>& segs,
+                        const std::vector<SegmentMass<T>>& comp, MatrixX<T>* B) {
   const int n = model.num_segments();
   const int nq = model.nq();
-  std::vector<SegmentMass<T>> segs;
-  CalcSegmentMasses(model, q, kin, true, &segs);
-  const std::vector<SegmentMass<T>> comp = CompositeBeyond(segs);
   B->setZero(nq, nq);
   for (int k = 0; k < n; ++k) {
     const int ok = model.offset(k);
@@ -103,15 +109,15 @@ void CalcMassMatrixFromKinematics(const ModelTpl<P>& model, const VectorX<T>& q,
     const SegmentMass<T>& mc = comp[k];
     for (int b = 0; b < ck; ++b) {
       const int col = ok + b;
-      const Vector3<T> v = kin.twist.template block<3, 1>(0, col);
-      const Vector3<T> w = kin.twist.template block<3, 1>(3, col);
+      const Vector3<T> v = twist.template block<3, 1>(0, col);
+      const Vector3<T> w = twist.template block<3, 1>(3, col);
       // Mc xi_b: the rigidly moved mass beyond segment k.
       const Vector3<T> f_top = mc.m * v + w.cross(mc.h);
       const Vector3<T> f_bot = mc.h.cross(v) + mc.Pi * w;
       for (int a = 0; a <= b; ++a) {  // upper triangle, mirrored: B exactly symmetric
         const int row = ok + a;
-        const T val = kin.twist.template block<3, 1>(0, row).dot(f_top) +
-                      kin.twist.template block<3, 1>(3, row).dot(f_bot) + segs[k].own(a, b);
+        const T val = twist.template block<3, 1>(0, row).dot(f_top) +
+                      twist.template block<3, 1>(3, row).dot(f_bot) + segs[k].own(a, b);
         (*B)(row, col) = val;
         (*B)(col, row) = val;
       }
@@ -119,8 +125,8 @@ void CalcMassMatrixFromKinematics(const ModelTpl<P>& model, const VectorX<T>& q,
       const Vector3<T> g_top = f_top + segs[k].Jsum.col(b);
       const Vector3<T> g_bot = f_bot + segs[k].pxJ.col(b);
       for (int row = 0; row < ok; ++row) {
-        const T val = kin.twist.template block<3, 1>(0, row).dot(g_top) +
-                      kin.twist.template block<3, 1>(3, row).dot(g_bot);
+        const T val = twist.template block<3, 1>(0, row).dot(g_top) +
+                      twist.template block<3, 1>(3, row).dot(g_bot);
         (*B)(row, col) = val;
         (*B)(col, row) = val;
       }
@@ -128,22 +134,19 @@ void CalcMassMatrixFromKinematics(const ModelTpl<P>& model, const VectorX<T>& q,
   }
 }
 
+// G from the twists and the mass moments: G_a = -g . sum m dp/dq_a.
 template <typename T, typename P>
-void CalcGravityFromKinematics(const ModelTpl<P>& model, const VectorX<T>& q,
-                               const KinematicsTpl<T>& kin, VectorX<T>* G) {
-  const int n = model.num_segments();
-  std::vector<SegmentMass<T>> segs;
-  CalcSegmentMasses(model, q, kin, true, &segs);
-  const std::vector<SegmentMass<T>> comp = CompositeBeyond(segs);
+void AssembleGravity(const ModelTpl<P>& model, const Matrix6X<T>& twist,
+                     const std::vector<SegmentMass<T>>& segs,
+                     const std::vector<SegmentMass<T>>& comp, VectorX<T>* G) {
   const Vector3<T> g = model.gravity.template cast<T>();
   G->setZero(model.nq());
-  for (int j = 0; j < n; ++j) {
+  for (int j = 0; j < model.num_segments(); ++j) {
     const int oj = model.offset(j);
     for (int k = 0; k < model.dofs(j); ++k) {
       const int a = oj + k;
-      const Vector3<T> v = kin.twist.template block<3, 1>(0, a);
-      const Vector3<T> w = kin.twist.template block<3, 1>(3, a);
-      // G_a = -g . sum m dp/dq_a
+      const Vector3<T> v = twist.template block<3, 1>(0, a);
+      const Vector3<T> w = twist.template block<3, 1>(3, a);
       (*G)[a] = -g.dot(comp[j].m * v + w.cross(comp[j].h) + segs[j].Jsum.col(k));
     }
   }
@@ -155,14 +158,20 @@ template <typename T, typename P>
 void CalcMassMatrix(const ModelTpl<P>& model, const VectorX<T>& q, MatrixX<T>* B) {
   KinematicsTpl<T> kin;
   CalcKinematics(model, q, &kin);
-  internal::CalcMassMatrixFromKinematics(model, q, kin, B);
+  std::vector<internal::SegmentMass<T>> segs, comp;
+  internal::CalcSegmentMasses(model, q, kin, true, &segs);
+  internal::CompositeBeyond(segs, &comp);
+  internal::AssembleMassMatrix(model, kin.twist, segs, comp, B);
 }
 
 template <typename T, typename P>
 void CalcGravityForces(const ModelTpl<P>& model, const VectorX<T>& q, VectorX<T>* G) {
   KinematicsTpl<T> kin;
   CalcKinematics(model, q, &kin);
-  internal::CalcGravityFromKinematics(model, q, kin, G);
+  std::vector<internal::SegmentMass<T>> segs, comp;
+  internal::CalcSegmentMasses(model, q, kin, true, &segs);
+  internal::CompositeBeyond(segs, &comp);
+  internal::AssembleGravity(model, kin.twist, segs, comp, G);
 }
 
 template <typename T, typename P>

@@ -6,6 +6,7 @@ PACKAGES=(
   g++ cmake make
   libeigen3-dev libceres-dev libnlopt-cxx-dev libgflags-dev libgoogle-glog-dev
   libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev nlohmann-json3-dev gnuplot-nox
+  libsundials-dev
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -187,3 +187,30 @@ TEST(Actuation, ChambersMapPressureByPressureWork) {
 
 }  // namespace
 }  // namespace softdob
+
+namespace softdob {
+namespace {
+
+TEST(DynamicsTerms, OnePassAgreesWithTheSeparateFunctions) {
+  const Model model = testing::MakeTestModel(4, true);
+  std::mt19937_64 rng(12);
+  const Eigen::VectorXd q = testing::RandomConfiguration(model, &rng);
+  const Eigen::VectorXd qd = Eigen::VectorXd::Random(model.nq());
+  DynamicsWorkspace ws;
+  DynamicsTerms terms;
+  for (int repeat = 0; repeat < 2; ++repeat) {  // the second call reuses the workspace
+    CalcDynamicsTerms(model, q, qd, &ws, &terms);
+    Eigen::MatrixXd B, A;
+    Eigen::VectorXd G;
+    CalcMassMatrix(model, q, &B);
+    CalcGravityForces(model, q, &G);
+    CalcActuationMatrix(model, q, &A);
+    EXPECT_TRUE(testing::MatricesNear(terms.B, B, 1e-14 * B.norm()));
+    EXPECT_TRUE(testing::MatricesNear(terms.G, G, 1e-14 * (1 + G.norm())));
+    EXPECT_TRUE(testing::MatricesNear(terms.A, A, 0.0));
+    EXPECT_TRUE(testing::MatricesNear(terms.Cqd, CalcCoriolisForces(model, q, qd), 1e-14));
+  }
+}
+
+}  // namespace
+}  // namespace softdob
