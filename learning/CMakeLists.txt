@@ -8,4 +8,5 @@ softdob_add_library(learning
     kernels.cc
     marginal_likelihood.cc
     mean_function.cc
+    sparse_gp.cc
   DEPS Eigen3::Eigen Ceres::ceres glog::glog Threads::Threads)

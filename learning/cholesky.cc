@@ -128,4 +128,24 @@ bool CholeskyAppend(int n, const Eigen::VectorXd& b, double a, Eigen::MatrixXd* 
   return true;
 }
 
+void CholeskyRankOneUpdate(Eigen::VectorXd x, Eigen::MatrixXd* L) {
+  const Eigen::Index m = x.size();
+  CHECK_GE(L->rows(), m);
+  for (Eigen::Index k = 0; k < m; ++k) {
+    // r = sqrt(L_kk^2 + x_k^2), c = r / L_kk, s = x_k / L_kk.
+    const double lkk = (*L)(k, k);
+    const double r = std::hypot(lkk, x[k]);
+    const double c = r / lkk;
+    const double s = x[k] / lkk;
+    (*L)(k, k) = r;
+    const Eigen::Index t = m - k - 1;
+    if (t > 0) {
+      auto col = L->col(k).segment(k + 1, t);
+      auto xt = x.segment(k + 1, t);
+      col = (col + s * xt) / c;
+      xt = c * xt - s * col;
+    }
+  }
+}
+
 }  // namespace softdob::learning

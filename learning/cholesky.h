@@ -39,6 +39,11 @@ void InvertFromCholeskyInPlace(Eigen::Ref<Eigen::MatrixXd> L);
 // numerically singular; the caller then refactorises with jitter.
 bool CholeskyAppend(int n, const Eigen::VectorXd& b, double a, Eigen::MatrixXd* L);
 
+// Rank-one update of a Cholesky factor: given lower L (top-left m x m of *L, m = x.size())
+// with A = L L^T, overwrites it with the factor of A + x x^T, O(m^2), by Givens-like
+// column sweeps (always succeeds: A + x x^T is positive definite when A is).
+void CholeskyRankOneUpdate(Eigen::VectorXd x, Eigen::MatrixXd* L);
+
 }  // namespace softdob::learning
 
 #endif  // SOFTDOB_LEARNING_CHOLESKY_H_

@@ -40,30 +40,74 @@ Kernel::Kernel(KernelType type, const Hyperparameters& h)
   CHECK_GE(h.input_dim(), 1);
 }
 
+void Kernel::CalcCorrelations(const Eigen::ArrayXd& r2, Eigen::ArrayXd* g) const {
+  if (type_ == KernelType::kSquaredExponential) {
+    *g = (-0.5 * r2).exp();
+  } else {
+    const Eigen::ArrayXd s = (5.0 * r2).sqrt();
+    *g = (1.0 + s + s.square() / 3.0) * (-s).exp();
+  }
+}
+
 void Kernel::CalcGram(const Eigen::MatrixXd& Xt, Eigen::MatrixXd* K) const {
   CHECK_EQ(Xt.rows(), input_dim()) << "expected " << input_dim() << " input rows, got " << Xt.rows();
   const Eigen::Index n = Xt.cols();
   K->resize(n, n);
+  // Column-wise over the lower triangle, vectorised over i (one input dimension at a time,
+  // contiguous in X = Xt^T), then mirrored to the upper triangle.
+  const Eigen::MatrixXd X = Xt.transpose();
+  Eigen::ArrayXd r2(n), g(n);
   for (Eigen::Index j = 0; j < n; ++j) {
-    const double* xj = Xt.col(j).data();
-    (*K)(j, j) = signal_variance_;
-    for (Eigen::Index i = j + 1; i < n; ++i) {
-      const double v = Eval(Xt.col(i).data(), xj);
-      (*K)(i, j) = v;
-      (*K)(j, i) = v;
+    const Eigen::Index m = n - j;
+    r2.head(m).setZero();
+    for (int d = 0; d < input_dim(); ++d) {
+      r2.head(m) += inv_sq_length_[d] * (X.col(d).tail(m).array() - X(j, d)).square();
     }
+    CalcCorrelations(r2.head(m), &g);
+    K->col(j).tail(m) = signal_variance_ * g.head(m);
   }
+  K->triangularView<Eigen::StrictlyUpper>() = K->transpose();
 }
 
 void Kernel::CalcCross(const Eigen::MatrixXd& At, const Eigen::MatrixXd& Bt,
                        Eigen::MatrixXd* K) const {
   CHECK_EQ(At.rows(), input_dim()) << "expected " << input_dim() << " input rows, got " << At.rows();
   CHECK_EQ(Bt.rows(), input_dim()) << "expected " << input_dim() << " input rows, got " << Bt.rows();
-  K->resize(At.cols(), Bt.cols());
+  const Eigen::Index n = At.cols();
+  K->resize(n, Bt.cols());
+  const Eigen::MatrixXd A = At.transpose();
+  Eigen::ArrayXd r2(n), g(n);
   for (Eigen::Index j = 0; j < Bt.cols(); ++j) {
-    for (Eigen::Index i = 0; i < At.cols(); ++i) {
-      (*K)(i, j) = Eval(At.col(i).data(), Bt.col(j).data());
+    r2.setZero();
+    for (int d = 0; d < input_dim(); ++d) {
+      r2 += inv_sq_length_[d] * (A.col(d).array() - Bt(d, j)).square();
     }
+    CalcCorrelations(r2, &g);
+    K->col(j) = signal_variance_ * g;
+  }
+}
+
+void Kernel::CalcSquaredDifferences(const Eigen::MatrixXd& P, int m, const double* x,
+                                    Eigen::MatrixXd* D2) {
+  CHECK_LE(m, P.rows());
+  D2->resize(m, P.cols());
+  for (Eigen::Index d = 0; d < P.cols(); ++d) {
+    D2->col(d) = (P.col(d).head(m).array() - x[d]).square().matrix();
+  }
+}
+
+void Kernel::CalcFromSquaredDifferences(const Eigen::MatrixXd& D2, int m, Eigen::ArrayXd* r2,
+                                        Eigen::VectorXd* k) const {
+  CHECK_EQ(D2.cols(), input_dim());
+  CHECK_LE(m, D2.rows());
+  r2->resize(m);
+  r2->matrix().noalias() = D2.topRows(m) * inv_sq_length_;
+  k->resize(m);
+  if (type_ == KernelType::kSquaredExponential) {
+    k->array() = signal_variance_ * (-0.5 * *r2).exp();
+  } else {
+    *r2 = (5.0 * *r2).sqrt();  // s
+    k->array() = signal_variance_ * (1.0 + *r2 + r2->square() / 3.0) * (-*r2).exp();
   }
 }
 

@@ -81,10 +81,19 @@ class Kernel {
     return signal_variance_ * Correlation(ScaledSquaredDistance(a, b));
   }
 
+  // g = g(r) elementwise from r^2 (vectorised).
+  void CalcCorrelations(const Eigen::ArrayXd& r2, Eigen::ArrayXd* g) const;
   // K = k(Xt, Xt), n x n, both triangles filled, no noise. CHECKs Xt.rows() == p.
   void CalcGram(const Eigen::MatrixXd& Xt, Eigen::MatrixXd* K) const;
   // K = k(At, Bt), n x m. CHECKs sizes.
   void CalcCross(const Eigen::MatrixXd& At, const Eigen::MatrixXd& Bt, Eigen::MatrixXd* K) const;
+  // D2(i, d) = (P(i, d) - x_d)^2 for the first m rows of P (m x p, one dimension
+  // contiguous): the part of a kernel vector that outputs with the same inputs share.
+  static void CalcSquaredDifferences(const Eigen::MatrixXd& P, int m, const double* x,
+                                     Eigen::MatrixXd* D2);
+  // k_i = sigma_f^2 g(r_i), r_i^2 = sum_d D2(i, d) / l_d^2, i < m (k resized to m).
+  void CalcFromSquaredDifferences(const Eigen::MatrixXd& D2, int m, Eigen::ArrayXd* r2,
+                                  Eigen::VectorXd* k) const;
   // k = k(Xt(:, 0..n-1), x), size n (resized). Only the first n columns of Xt are read.
   void CalcCrossVector(const Eigen::MatrixXd& Xt, int n, const double* x, Eigen::VectorXd* k) const;
 

@@ -34,52 +34,44 @@ double CalcGlsAndAlpha(int n, const Eigen::MatrixXd& L, const Eigen::MatrixXd& W
 
 namespace {
 
-// The gradient loop over the lower triangle of K^-1 (Kinv) and alpha. Kernel-specific
-// branches are hoisted out of the pair loop through the template parameter.
+// The gradient loop over the strict lower triangle of K^-1 (Kinv) and alpha, one column j
+// at a time, vectorised over i > j. Kernel-specific code is hoisted out through the
+// template parameter.
 template <KernelType kType>
-void AccumulateGradient(const Kernel& kernel, double noise_variance, const Eigen::MatrixXd& Xt,
+void AccumulateGradient(const Kernel& kernel, double noise_variance, const Eigen::MatrixXd& X,
                         const Eigen::MatrixXd& Kinv, const Eigen::VectorXd& alpha,
                         Eigen::VectorXd* gradient) {
   const int p = kernel.input_dim();
-  const Eigen::Index n = Xt.cols();
+  const Eigen::Index n = X.rows();
   const double sf2 = kernel.signal_variance();
   const Eigen::VectorXd& il2 = kernel.inverse_squared_length_scales();
-  double g_sf2 = 0.0;
-  double trace_w = 0.0;
+  // Diagonal: W_jj = alpha_j^2 - Kinv_jj, k(x_j, x_j) = sf2, no length-scale term.
+  const double trace_w = (alpha.array().square() - Kinv.diagonal().array()).sum();
+  double g_sf2 = 0.5 * sf2 * trace_w;
   Eigen::VectorXd g_l = Eigen::VectorXd::Zero(p);
-  std::vector<double> diff2(p);
-  for (Eigen::Index j = 0; j < n; ++j) {
-    const double* xj = Xt.col(j).data();
-    const double* kinv_j = Kinv.col(j).data();
-    const double aj = alpha[j];
-    // Diagonal: W_jj = alpha_j^2 - Kinv_jj, k(x_j, x_j) = sf2, no length-scale term.
-    const double wjj = aj * aj - kinv_j[j];
-    trace_w += wjj;
-    g_sf2 += 0.5 * wjj * sf2;
-    for (Eigen::Index i = j + 1; i < n; ++i) {
-      const double* xi = Xt.col(i).data();
-      double r2 = 0.0;
-      for (int d = 0; d < p; ++d) {
-        const double diff = xi[d] - xj[d];
-        diff2[d] = diff * diff * il2[d];
-        r2 += diff2[d];
-      }
-      // Symmetric pair (i, j) and (j, i): the 1/2 of the trace cancels the 2.
-      const double w = alpha[i] * aj - kinv_j[i];
-      double corr, weight;
-      if constexpr (kType == KernelType::kSquaredExponential) {
-        corr = std::exp(-0.5 * r2);
-        weight = corr;
-      } else {
-        const double s = std::sqrt(5.0 * r2);
-        const double e = std::exp(-s);
-        corr = (1.0 + s + s * s / 3.0) * e;
-        weight = (5.0 / 3.0) * (1.0 + s) * e;
-      }
-      g_sf2 += w * sf2 * corr;
-      const double c = w * sf2 * weight;
-      for (int d = 0; d < p; ++d) g_l[d] += c * diff2[d];
+  Eigen::MatrixXd D2(n, p);
+  Eigen::ArrayXd r2(n), w(n), corr(n), c(n);
+  for (Eigen::Index j = 0; j + 1 < n; ++j) {
+    const Eigen::Index m = n - 1 - j;
+    // D2(i, d) = (x_id - x_jd)^2 / l_d^2, r2 = sum_d D2(i, d), for i = j+1..n-1.
+    for (int d = 0; d < p; ++d) {
+      D2.col(d).head(m) = il2[d] * (X.col(d).tail(m).array() - X(j, d)).square();
     }
+    r2.head(m) = D2.topRows(m).rowwise().sum();
+    // W_ij = alpha_i alpha_j - Kinv_ij; the pair (i, j), (j, i) cancels the trace's 1/2.
+    w.head(m) = alpha.tail(m).array() * alpha[j] - Kinv.col(j).tail(m).array();
+    if constexpr (kType == KernelType::kSquaredExponential) {
+      corr.head(m) = (-0.5 * r2.head(m)).exp();
+      c.head(m) = w.head(m) * corr.head(m);
+      g_sf2 += sf2 * c.head(m).sum();
+    } else {
+      const Eigen::ArrayXd s = (5.0 * r2.head(m)).sqrt();
+      const Eigen::ArrayXd e = (-s).exp();
+      g_sf2 += sf2 * (w.head(m) * (1.0 + s + s.square() / 3.0) * e).sum();
+      c.head(m) = w.head(m) * (5.0 / 3.0) * (1.0 + s) * e;
+    }
+    // d/d log l_d += sum_i sf2 W_ij G_ij D2(i, d).
+    g_l.noalias() += sf2 * D2.topRows(m).transpose() * c.head(m).matrix();
   }
   gradient->resize(p + 2);
   (*gradient)[0] = g_sf2;
@@ -124,11 +116,12 @@ double CalcLogMarginalLikelihood(KernelType kernel_type, MeanType mean, const Ji
     // K^-1 from the factor (lower triangle), then 1/2 tr((alpha alpha^T - K^-1) dK).
     ws->Kinv = ws->L;
     InvertFromCholeskyInPlace(ws->Kinv);
+    ws->X = Xt.transpose();
     if (kernel_type == KernelType::kSquaredExponential) {
-      AccumulateGradient<KernelType::kSquaredExponential>(kernel, sn2, Xt, ws->Kinv, ws->alpha,
+      AccumulateGradient<KernelType::kSquaredExponential>(kernel, sn2, ws->X, ws->Kinv, ws->alpha,
                                                           gradient);
     } else {
-      AccumulateGradient<KernelType::kMatern52>(kernel, sn2, Xt, ws->Kinv, ws->alpha, gradient);
+      AccumulateGradient<KernelType::kMatern52>(kernel, sn2, ws->X, ws->Kinv, ws->alpha, gradient);
     }
   }
   return lml;

@@ -10,7 +10,9 @@ namespace softdob::learning {
 struct PredictWorkspace {
   Eigen::VectorXd k;  // kernel vector k(X or Z, x)
   Eigen::VectorXd h;  // mean basis h(x)
-  Eigen::VectorXd a;  // whitened kernel vector (sparse)
+  Eigen::VectorXd a;  // C k (sparse variance)
+  Eigen::MatrixXd D2;  // squared differences to the training or inducing inputs (shared)
+  Eigen::ArrayXd r2;   // scaled squared distances
 };
 
 }  // namespace softdob::learning

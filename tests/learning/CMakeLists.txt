@@ -3,4 +3,5 @@ softdob_add_test(learning_test
     kernels_test.cc
     marginal_likelihood_test.cc
     exact_gp_test.cc
+    sparse_gp_test.cc
   DEPS softdob::learning)
