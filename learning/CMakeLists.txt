@@ -4,9 +4,11 @@ softdob_add_library(learning
     cholesky.cc
     data_checks.cc
     exact_gp.cc
+    gp_io.cc
     gp_fit.cc
     kernels.cc
     marginal_likelihood.cc
     mean_function.cc
+    multi_output_gp.cc
     sparse_gp.cc
-  DEPS Eigen3::Eigen Ceres::ceres glog::glog Threads::Threads)
+  DEPS Eigen3::Eigen Ceres::ceres glog::glog yaml-cpp Threads::Threads)

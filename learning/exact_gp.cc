@@ -39,6 +39,7 @@ void ExactGp::EnsureCapacity(int n) {
   const int capacity = std::max({n, 2 * static_cast<int>(L_.rows()), 16});
   L_.conservativeResize(capacity, capacity);
   Xt_.conservativeResize(p_, capacity);
+  X_.conservativeResize(capacity, p_);
   y_.conservativeResize(capacity);
   W_.conservativeResize(capacity, q_);
   v_.conservativeResize(capacity);
@@ -54,6 +55,7 @@ void ExactGp::Compute(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
   const int n = static_cast<int>(X.rows());
   EnsureCapacity(n);
   Xt_.leftCols(n) = X.transpose();
+  X_.topRows(n) = X;
   y_.head(n) = y;
   n_ = n;
   Recompute(h);
@@ -103,6 +105,7 @@ void ExactGp::Append(const Eigen::Ref<const Eigen::VectorXd>& x, double y) {
   const int n = n_;
   EnsureCapacity(n + 1);
   Xt_.col(n) = x;
+  X_.row(n) = x.transpose();
   y_[n] = y;
   // New column b = k(X, x), new diagonal a = k(x, x) + sigma_n^2 + jitter (the jitter in use,
   // so that the factor is that of the same matrix a batch refit would build).
@@ -131,14 +134,20 @@ void ExactGp::Append(const Eigen::Ref<const Eigen::VectorXd>& x, double y) {
 
 void ExactGp::Predict(const double* x, double* mean, double* variance, PredictWorkspace* ws) const {
   CHECK(conditioned()) << "Predict before Compute";
+  Kernel::CalcSquaredDifferences(X_, n_, x, &ws->D2);
+  ws->h.resize(q_);
+  if (q_ > 0) CalcBasis(options_.mean, p_, x, ws->h.data());
+  PredictFromShared(ws->D2, ws->h.data(), mean, variance, ws);
+}
+
+void ExactGp::PredictFromShared(const Eigen::MatrixXd& D2, const double* hx, double* mean,
+                                double* variance, PredictWorkspace* ws) const {
+  CHECK(conditioned()) << "Predict before Compute";
+  DCHECK_EQ(D2.rows(), n_);
   // k = k(X, x); mean = h(x)^T beta + k^T alpha.
-  kernel_.CalcCrossVector(Xt_, n_, x, &ws->k);
+  kernel_.CalcFromSquaredDifferences(D2, n_, &ws->r2, &ws->k);
   double m = ws->k.dot(alpha_);
-  if (q_ > 0) {
-    ws->h.resize(q_);
-    CalcBasis(options_.mean, p_, x, ws->h.data());
-    m += ws->h.dot(beta_);
-  }
+  for (int i = 0; i < q_; ++i) m += hx[i] * beta_[i];
   *mean = m;
   if (variance != nullptr) {
     // variance = k(x, x) - |L^-1 k|^2, clamped at 0 against round-off.
@@ -157,6 +166,7 @@ ExactGp::State ExactGp::GetState() const {
   s.alpha = alpha_;
   s.beta = beta_;
   s.jitter = jitter_;
+  s.log_marginal_likelihood = log_marginal_likelihood_;
   return s;
 }
 
@@ -190,6 +200,7 @@ ExactGp ExactGp::FromState(const State& s) {
   gp.h_ = s.hyperparameters;
   gp.kernel_ = Kernel(s.options.kernel, gp.h_);
   gp.Xt_.leftCols(n) = s.Xt;
+  gp.X_.topRows(n) = s.Xt.transpose();
   gp.y_.head(n) = s.y;
   gp.L_.topLeftCorner(n, n) = s.L;
   gp.jitter_ = s.jitter;
@@ -207,6 +218,7 @@ ExactGp ExactGp::FromState(const State& s) {
   gp.UpdateMean();
   gp.alpha_ = s.alpha;
   gp.beta_ = s.beta;
+  gp.log_marginal_likelihood_ = s.log_marginal_likelihood;
   return gp;
 }
 

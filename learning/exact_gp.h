@@ -36,6 +36,7 @@ class ExactGp {
     Eigen::VectorXd alpha;  // n
     Eigen::VectorXd beta;   // q
     double jitter = 0.0;
+    double log_marginal_likelihood = 0.0;
   };
 
   // CHECKs input_dim >= 1 and options.jitter.IsValid.
@@ -60,6 +61,14 @@ class ExactGp {
   // MultiOutputGp::Predict for the checked entry point). variance may be null (mean only,
   // O(N p)). CHECKs that the model is conditioned.
   void Predict(const double* x, double* mean, double* variance, PredictWorkspace* ws) const;
+
+  // The same prediction from parts that outputs sharing the training inputs compute once:
+  // D2 = squared differences of x to the stored inputs (Kernel::CalcSquaredDifferences on
+  // input_columns(), num_samples() rows) and hx = h(x) (q values; unused for the zero mean).
+  void PredictFromShared(const Eigen::MatrixXd& D2, const double* hx, double* mean,
+                         double* variance, PredictWorkspace* ws) const;
+  // Stored inputs, one dimension contiguous: capacity x p, first num_samples() rows used.
+  const Eigen::MatrixXd& input_columns() const { return X_; }
 
   // -1/2 r^T K^-1 r - 1/2 log|K| - N/2 log 2 pi at the current hyperparameters.
   double log_marginal_likelihood() const { return log_marginal_likelihood_; }
@@ -92,6 +101,7 @@ class ExactGp {
   Kernel kernel_;
   int n_ = 0;
   Eigen::MatrixXd Xt_;     // p x capacity
+  Eigen::MatrixXd X_;      // capacity x p (the same inputs, for vectorised kernel vectors)
   Eigen::VectorXd y_;      // capacity
   Eigen::MatrixXd L_;      // capacity x capacity, lower triangle of the top-left n x n
   Eigen::MatrixXd W_;      // capacity x q, L^-1 H

@@ -13,6 +13,7 @@
 
 #include "learning/errors.h"
 #include "learning/marginal_likelihood.h"
+#include "learning/sparse_gp.h"
 
 namespace softdob::learning {
 
@@ -236,7 +237,7 @@ ThetaBox DefaultThetaBox(const Eigen::MatrixXd& Xt, const Eigen::VectorXd& y) {
 
 FitSummary FitExactHyperparameters(KernelType kernel, MeanType mean, const JitterOptions& jitter,
                                    const Eigen::MatrixXd& Xt, const Eigen::VectorXd& y,
-                                   const FitOptions& options) {
+                                   const FitOptions& options, const Eigen::VectorXd& theta0) {
   CHECK_EQ(Xt.cols(), y.size());
   auto make_objective = [&]() -> LmlObjective {
     auto ws = std::make_shared<LmlWorkspace>();
@@ -244,8 +245,26 @@ FitSummary FitExactHyperparameters(KernelType kernel, MeanType mean, const Jitte
       return CalcLogMarginalLikelihood(kernel, mean, jitter, Xt, y, theta, gradient, ws.get());
     };
   };
-  return MaximizeLogMarginalLikelihood(make_objective, DefaultTheta(Xt, y), DefaultThetaBox(Xt, y),
-                                       options);
+  return MaximizeLogMarginalLikelihood(make_objective,
+                                       theta0.size() > 0 ? theta0 : DefaultTheta(Xt, y),
+                                       DefaultThetaBox(Xt, y), options);
+}
+
+FitSummary FitSparseHyperparameters(KernelType kernel, MeanType mean, const JitterOptions& jitter,
+                                    const Eigen::MatrixXd& Xt, const Eigen::VectorXd& y,
+                                    const Eigen::MatrixXd& Zt, const FitOptions& options,
+                                    const Eigen::VectorXd& theta0) {
+  CHECK_EQ(Xt.cols(), y.size());
+  CHECK_EQ(Xt.rows(), Zt.rows());
+  auto make_objective = [&]() -> LmlObjective {
+    auto ws = std::make_shared<VfeWorkspace>();
+    return [&, ws](const Eigen::VectorXd& theta, Eigen::VectorXd* gradient) {
+      return CalcVfeBound(kernel, mean, jitter, Xt, y, Zt, theta, gradient, ws.get());
+    };
+  };
+  return MaximizeLogMarginalLikelihood(make_objective,
+                                       theta0.size() > 0 ? theta0 : DefaultTheta(Xt, y),
+                                       DefaultThetaBox(Xt, y), options);
 }
 
 }  // namespace softdob::learning

@@ -84,11 +84,21 @@ Eigen::VectorXd DefaultTheta(const Eigen::MatrixXd& Xt, const Eigen::VectorXd& y
 ThetaBox DefaultThetaBox(const Eigen::MatrixXd& Xt, const Eigen::VectorXd& y);
 
 // Fits the hyperparameters of one exact output (CalcLogMarginalLikelihood, analytic
-// gradient) from DefaultTheta within DefaultThetaBox. Xt: p x n, y: n. Never throws for
+// gradient) from theta0 (DefaultTheta when empty; a warm start for refits) within
+// DefaultThetaBox. Xt: p x n, y: n. Never throws for
 // numerical failures (see FitSummary); CHECKs sizes.
 FitSummary FitExactHyperparameters(KernelType kernel, MeanType mean, const JitterOptions& jitter,
                                    const Eigen::MatrixXd& Xt, const Eigen::VectorXd& y,
-                                   const FitOptions& options);
+                                   const FitOptions& options,
+                                   const Eigen::VectorXd& theta0 = Eigen::VectorXd());
+
+// Fits the hyperparameters of one sparse output by the VFE bound (CalcVfeBound, analytic
+// gradient) for fixed inducing inputs Zt (p x M), from theta0 (DefaultTheta when empty)
+// within DefaultThetaBox.
+FitSummary FitSparseHyperparameters(KernelType kernel, MeanType mean, const JitterOptions& jitter,
+                                    const Eigen::MatrixXd& Xt, const Eigen::VectorXd& y,
+                                    const Eigen::MatrixXd& Zt, const FitOptions& options,
+                                    const Eigen::VectorXd& theta0 = Eigen::VectorXd());
 
 }  // namespace softdob::learning
 

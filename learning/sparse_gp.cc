@@ -209,6 +209,7 @@ void SparseGp::Compute(const Eigen::MatrixXd& Z, const Eigen::MatrixXd& X, const
                     std::to_string(h.input_dim()));
   }
   Zt_ = Z.transpose();
+  Z_ = Z;
   n_ = static_cast<int>(X.rows());
   Xt_ = X.transpose();
   y_ = y;
@@ -334,14 +335,20 @@ void SparseGp::Append(const Eigen::Ref<const Eigen::VectorXd>& x, double y) {
 
 void SparseGp::Predict(const double* x, double* mean, double* variance, PredictWorkspace* ws) const {
   CHECK(conditioned()) << "Predict before Compute";
+  Kernel::CalcSquaredDifferences(Z_, num_inducing(), x, &ws->D2);
+  ws->h.resize(q_);
+  if (q_ > 0) CalcBasis(options_.mean, p_, x, ws->h.data());
+  PredictFromShared(ws->D2, ws->h.data(), mean, variance, ws);
+}
+
+void SparseGp::PredictFromShared(const Eigen::MatrixXd& D2, const double* hx, double* mean,
+                                 double* variance, PredictWorkspace* ws) const {
+  CHECK(conditioned()) << "Predict before Compute";
   const int m = num_inducing();
-  kernel_.CalcCrossVector(Zt_, m, x, &ws->k);
+  DCHECK_EQ(D2.rows(), m);
+  kernel_.CalcFromSquaredDifferences(D2, m, &ws->r2, &ws->k);
   double mu = ws->k.dot(w_);
-  if (q_ > 0) {
-    ws->h.resize(q_);
-    CalcBasis(options_.mean, p_, x, ws->h.data());
-    mu += ws->h.dot(beta_);
-  }
+  for (int i = 0; i < q_; ++i) mu += hx[i] * beta_[i];
   *mean = mu;
   if (variance != nullptr) {
     // variance = k(x, x) - k^T C k.
@@ -399,6 +406,7 @@ SparseGp SparseGp::FromState(const State& s) {
   gp.kernel_ = Kernel(s.options.kernel, gp.h_);
   gp.n_ = n;
   gp.Zt_ = s.Zt;
+  gp.Z_ = s.Zt.transpose();
   gp.Xt_ = s.Xt;
   gp.y_ = s.y;
   gp.Lm_ = s.Lm;

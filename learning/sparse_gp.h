@@ -98,6 +98,12 @@ class SparseGp {
   // Mean and latent variance (variance may be null: O(M p) for the mean alone).
   void Predict(const double* x, double* mean, double* variance, PredictWorkspace* ws) const;
 
+  // The same from parts shared by outputs with the same inducing inputs: D2 = squared
+  // differences of x to inducing_columns() (M rows), hx = h(x).
+  void PredictFromShared(const Eigen::MatrixXd& D2, const double* hx, double* mean,
+                         double* variance, PredictWorkspace* ws) const;
+  const Eigen::MatrixXd& inducing_columns() const { return Z_; }  // M x p
+
   double log_marginal_likelihood() const { return log_marginal_likelihood_; }
   bool conditioned() const { return n_ > 0; }
   int num_samples() const { return n_; }
@@ -125,7 +131,8 @@ class SparseGp {
   Hyperparameters h_;
   Kernel kernel_;
   int n_ = 0;
-  Eigen::MatrixXd Zt_;
+  Eigen::MatrixXd Zt_;  // p x M
+  Eigen::MatrixXd Z_;   // M x p
   Eigen::MatrixXd Xt_;  // p x capacity
   Eigen::VectorXd y_;   // capacity
   Eigen::MatrixXd Lm_, LB_, C_, AH_, HtH_;

@@ -1,0 +1,37 @@
+#ifndef SOFTDOB_LEARNING_GP_IO_H_
+#define SOFTDOB_LEARNING_GP_IO_H_
+
+#include <string>
+
+#include "learning/multi_output_gp.h"
+
+namespace softdob::learning {
+
+// Model file (YAML, format "softdob-gp", version 1):
+//   format, version, kind (exact | sparse), input_dim, output_dim, num_samples,
+//   kernel (se | matern52), mean (zero | constant | linear), num_inducing, inducing_seed,
+//   jitter {initial_relative, growth, max_tries}, fit {restarts, seed, ...},
+//   outputs: one map per output with the hyperparameters in decimal
+//     (log_signal_variance, log_length_scales [p], log_noise_variance; 17 significant
+//     digits, which round-trip doubles exactly), jitter, log_marginal_likelihood, and the
+//     arrays of the conditioned state (ExactGp::State / SparseGp::State) as
+//     {rows, cols, data}, data a YAML !!binary (base64) of the IEEE-754 float64 values in
+//     column-major order, little-endian (byte_order: little).
+// Storing the factorised state (not only the data) is what makes the loaded model's
+// predictions identical bit for bit to the saved one's, also after online appends.
+// An exact model stores its N x N Cholesky factor (8 N^2 bytes before base64): use the
+// sparse model for large N.
+
+// Writes the model through a temporary file and a rename. Throws DataError when the file
+// cannot be written. CHECKs gp.conditioned().
+void SaveGp(const MultiOutputGp& gp, const std::string& path);
+
+// Reads a model. Throws DataError naming the file (and the field) when it is missing,
+// unreadable, of another format/version, inconsistent, or when expected_input_dim /
+// expected_output_dim (>= 0) differ from the file's ("saved for input dimension 3,
+// expected 6").
+MultiOutputGp LoadGp(const std::string& path, int expected_input_dim = -1, int expected_output_dim = -1);
+
+}  // namespace softdob::learning
+
+#endif  // SOFTDOB_LEARNING_GP_IO_H_
