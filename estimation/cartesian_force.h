@@ -1,0 +1,69 @@
+#ifndef SOFTDOB_ESTIMATION_CARTESIAN_FORCE_H_
+#define SOFTDOB_ESTIMATION_CARTESIAN_FORCE_H_
+
+// Cartesian contact forces from configuration-space estimates (DESIGN.md sec. 2):
+//     f = pinv(Jc^T) tau_hat,
+// Jc (3 x nq) the translational Jacobian of an assumed contact point (segment, s) in S_0,
+// i.e. the least-squares solution of Jc^T f = tau_hat (which holds exactly when the load
+// is one point force at that point). Jc^T is rank deficient in general (straight
+// segments cannot stretch without an elongation coordinate; points near the base move
+// little), and an undamped inverse there gives huge, "totally faulty" forces. Two
+// regularised pseudo-inverses, through Eigen's JacobiSVD Jc = U S V^T:
+//   kTruncated: f = U S^+ V^T tau, singular values below rel_tol * s_max dropped;
+//   kDamped:    f = U diag(s / (s^2 + lambda^2)) V^T tau (damped least squares).
+// The residual ||Jc^T f - tau_hat|| says how much of tau_hat a single force at that point
+// cannot explain (another contact point, or a torque).
+
+#include <Eigen/Core>
+#include <Eigen/SVD>
+#include <string>
+#include <vector>
+
+#include "problems/kinematics.h"
+#include "problems/robot_model.h"
+
+namespace softdob {
+
+struct CartesianMapOptions {
+  enum class Method { kTruncated, kDamped };
+  Method method = Method::kTruncated;
+  double rel_tol = 1e-3;  // kTruncated: relative singular value cut-off
+  double damping = 1e-3;  // kDamped: lambda (dimensionless, like Jc [m/m])
+  bool IsValid(std::string* error) const;
+};
+
+struct CartesianForce {
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();  // [N], S_0
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  // contact point [m], S_0
+  Eigen::Vector3d singular_values = Eigen::Vector3d::Zero();  // of Jc, descending
+  int rank = 0;                 // singular values kept (kTruncated) / above rel_tol
+  double residual_norm = 0.0;   // ||Jc^T f - tau_hat|| [N]
+};
+
+// Reusable mapper (allocation-free after the first call for a given model).
+class CartesianForceMapper {
+ public:
+  // Throws InputError on invalid options.
+  CartesianForceMapper(const Model& model, const CartesianMapOptions& options = {});
+  // The force at body point (segment 0..n-1, s in [0, 1]) explaining tau_hat (nq) at q (nq).
+  // CHECKs ranges and sizes.
+  CartesianForce Map(const Eigen::VectorXd& q, const Eigen::VectorXd& tau_hat, int segment,
+                     double s);
+  // One force per segment tip (s = 1), each mapped independently (one contact assumed).
+  void MapTips(const Eigen::VectorXd& q, const Eigen::VectorXd& tau_hat,
+               std::vector<CartesianForce>* forces);
+
+ private:
+  CartesianForce MapWithKinematics(const Eigen::VectorXd& q, const Eigen::VectorXd& tau_hat,
+                                   int segment, double s);
+  Model model_;
+  CartesianMapOptions options_;
+  Kinematics kin_;
+  Eigen::Matrix3Xd jv_;
+  Eigen::JacobiSVD<Eigen::Matrix3Xd> svd_;
+  Eigen::VectorXd vt_tau_, residual_;
+};
+
+}  // namespace softdob
+
+#endif  // SOFTDOB_ESTIMATION_CARTESIAN_FORCE_H_
