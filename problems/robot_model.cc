@@ -44,7 +44,9 @@ std::string ValidateModel(const Model& model) {
     return "";
   };
   if (std::string e = check_matrix(model.stiffness, "stiffness", false); !e.empty()) return e;
-  if (std::string e = check_matrix(model.damping, "damping", true); !e.empty()) return e;
+  // D may be singular for simulation (D = 0 conserves energy); observers need D > 0 and
+  // check it themselves.
+  if (std::string e = check_matrix(model.damping, "damping", false); !e.empty()) return e;
   if (!model.gravity.allFinite()) return "gravity: non-finite entry";
   if (model.input_model == InputModel::kChambers) {
     if (!(model.chamber_moment_slope > 0))

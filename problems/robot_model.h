@@ -48,7 +48,7 @@ struct ModelTpl {
   std::string name;
   std::vector<SegmentTpl<T>> segments;
   MatrixX<T> stiffness;  // K, nq x nq [N/m]
-  MatrixX<T> damping;    // D, nq x nq [N s/m], symmetric positive definite
+  MatrixX<T> damping;    // D, nq x nq [N s/m], symmetric positive semi-definite
   Vector3<T> gravity = Vector3<T>(T(0), T(0), T(9.81));  // [m/s^2] in S_0 (hanging arm)
   InputModel input_model = InputModel::kPairedTorques;
   T chamber_moment_slope = T(0);  // [N m / Pa], kChambers only

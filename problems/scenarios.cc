@@ -50,6 +50,7 @@ Scenario MakeSimulation1(const Eigen::VectorXd& tau_ext, double t_contact, doubl
   sc.input = [u](double) { return u; };
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(tau_ext.size());
   sc.tau_ext = [tau_ext, zero, t_contact](double t) { return t >= t_contact ? tau_ext : zero; };
+  sc.breakpoints = {t_contact};
   sc.options.duration = duration;
   return sc;
 }
@@ -66,6 +67,7 @@ Scenario MakeSimulation2(const Eigen::Vector3d& force, double t_contact, double 
   sc.point_loads.push_back({1, 0.5, [force, t_contact](double t) {
                               return t >= t_contact ? force : Eigen::Vector3d::Zero().eval();
                             }});
+  sc.breakpoints = {t_contact};
   sc.options.duration = duration;
   return sc;
 }

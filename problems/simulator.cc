@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <memory>
 #include <random>
 
@@ -110,6 +111,9 @@ constexpr double kE[7] = {71.0 / 57600,      0, -71.0 / 16695, 71.0 / 1920,
 class Integrator45 {
  public:
   Integrator45(Dynamics* f, const SimulationOptions& o) : f_(f), o_(o), k_(7) {}
+
+  // Forgets the FSAL derivative (it is stale after a discontinuity).
+  void Restart() { have_k1_ = false; }
 
   // Advances y from t to t_end; returns false (with a reason) on failure.
   bool Advance(double* t, double t_end, Eigen::VectorXd* y, int64_t* steps, int64_t* rejected,
@@ -236,10 +240,27 @@ class CvodeIntegrator {
   CvodeIntegrator(const CvodeIntegrator&) = delete;
   CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
 
+  // Restarts the method at (t, y): after a discontinuity in u or the loads the BDF history
+  // would otherwise drive the error test to failure.
+  void Restart(double t, const Eigen::VectorXd& y) {
+    Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(y_), n_) = y;
+    CHECK_EQ(CVodeReInit(mem_, t, y_), CV_SUCCESS);
+  }
+
   bool Advance(double* t, double t_end, Eigen::VectorXd* y, int64_t* steps, int64_t* rejected,
                std::string* error) {
     CVodeSetStopTime(mem_, t_end);
-    const int flag = CVode(mem_, t_end, y_, t, CV_NORMAL);
+    const double t_start = *t;
+    int flag = CVode(mem_, t_end, y_, t, CV_NORMAL);
+    if (flag == CV_ERR_FAILURE || flag == CV_CONV_FAILURE) {
+      // An unannounced discontinuity: restart once from where we stopped.
+      LOG(WARNING) << "CVODE: " << CVodeGetReturnFlagName(flag) << " at t = " << *t
+                   << " (a discontinuity not listed in Scenario::breakpoints?); restarting";
+      CHECK_EQ(CVodeReInit(mem_, *t, y_), CV_SUCCESS);
+      CVodeSetStopTime(mem_, t_end);
+      flag = CVode(mem_, t_end, y_, t, CV_NORMAL);
+    }
+    (void)t_start;
     *y = Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(y_), n_);
     long int nst = 0, netf = 0;
     CVodeGetNumSteps(mem_, &nst);
@@ -346,22 +367,36 @@ SimulationLog Simulate(const Scenario& sc) {
   Integrator45 dopri(&dyn, o);
   std::unique_ptr<CvodeIntegrator> cvode;
   if (o.integrator == Integrator::kCvodeBdf) cvode = std::make_unique<CvodeIntegrator>(&dyn, o, y);
+  std::vector<double> breaks = sc.breakpoints;
+  std::sort(breaks.begin(), breaks.end());
+  size_t next_break = 0;
   double t = 0.0;
   int k = 0;
   for (; k < samples; ++k) {
     const double tk = k * o.sample_period;
     if (k > 0) {
-      bool ok = false;
-      switch (o.integrator) {
-        case Integrator::kRk4:
-          ok = AdvanceRk4(&dyn, o.rk4_step, &t, tk, &y, &log.steps, &log.error);
-          break;
-        case Integrator::kDormandPrince45:
-          ok = dopri.Advance(&t, tk, &y, &log.steps, &log.rejected_steps, &log.error);
-          break;
-        case Integrator::kCvodeBdf:
-          ok = cvode->Advance(&t, tk, &y, &log.steps, &log.rejected_steps, &log.error);
-          break;
+      bool ok = true;
+      // Stop at each breakpoint inside (t, tk] and restart the integrator there.
+      while (ok && t < tk) {  // t is set to exactly t_stop after each leg
+        double t_stop = tk;
+        while (next_break < breaks.size() && breaks[next_break] <= t) ++next_break;
+        const bool at_break = next_break < breaks.size() && breaks[next_break] <= tk;
+        if (at_break) t_stop = breaks[next_break];
+        switch (o.integrator) {
+          case Integrator::kRk4:
+            ok = AdvanceRk4(&dyn, o.rk4_step, &t, t_stop, &y, &log.steps, &log.error);
+            break;
+          case Integrator::kDormandPrince45:
+            ok = dopri.Advance(&t, t_stop, &y, &log.steps, &log.rejected_steps, &log.error);
+            if (at_break) dopri.Restart();
+            break;
+          case Integrator::kCvodeBdf:
+            ok = cvode->Advance(&t, t_stop, &y, &log.steps, &log.rejected_steps, &log.error);
+            if (ok && at_break) cvode->Restart(t, y);
+            break;
+        }
+        if (ok) t = t_stop;  // the integrators stop within round-off of t_stop
+        if (at_break) ++next_break;
       }
       if (!ok || y.head(2 * nq).cwiseAbs().maxCoeff() > 1e6) {
         log.ok = false;

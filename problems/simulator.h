@@ -57,6 +57,8 @@ struct Scenario {
   std::function<Eigen::VectorXd(double t)> tau_ext;  // configuration-space load, nq; may be empty
   std::vector<PointLoad> point_loads;
   std::vector<PenaltyContact> contacts;
+  // Times [s] where u or a load jumps: the integrator stops and restarts there.
+  std::vector<double> breakpoints;
   SimulationOptions options;
 };
 

@@ -1,0 +1,96 @@
+#include "problems/inverse_map.h"
+
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+#include <cmath>
+
+#include "problems/pcc_segment.h"
+
+namespace softdob {
+namespace {
+
+struct FrameResidual {
+  Eigen::Matrix3d R_meas;
+  Eigen::Vector3d t_meas;
+  double rest_length, radius;
+  bool elongation;
+
+  template <typename T>
+  bool operator()(const T* const c, T* r) const {
+    SegmentPose<T> pose;
+    const T length = T(rest_length) + (elongation ? c[2] : T(0));
+    CalcSegmentPose<T>(c[0], c[1], length, T(radius), T(1), false, &pose);
+    for (int i = 0; i < 3; ++i) r[i] = (pose.t[i] - t_meas[i]) / rest_length;
+    const double w = std::sqrt(0.5);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) r[3 + 3 * i + j] = w * (pose.R(i, j) - R_meas(i, j));
+    return true;
+  }
+};
+
+}  // namespace
+
+SegmentCoordinates InvertSegmentFrame(const Segment& seg, const Eigen::Matrix3d& R,
+                                      const Eigen::Vector3d& t, bool refine) {
+  SegmentCoordinates out;
+  // Use both the third row and (minus) the third column: they carry the same bending in
+  // the exact model, and averaging halves the effect of noise.
+  const double sx = 0.5 * (R(2, 0) - R(0, 2));
+  const double sy = 0.5 * (R(2, 1) - R(1, 2));
+  const double theta = std::atan2(std::hypot(sx, sy), R(2, 2));
+  const double phi = std::atan2(sy, sx);
+  const double a = theta * std::cos(phi), b = theta * std::sin(phi);
+  out.q[0] = seg.radius * a;
+  out.q[1] = seg.radius * b;
+  if (seg.elongation) {
+    double alpha, beta, da, db;
+    CalcBendingFunctions(a * a + b * b, &alpha, &beta, &da, &db);
+    const Eigen::Vector3d m(-beta * a, -beta * b, alpha);
+    out.q[2] = t.dot(m) / m.squaredNorm() - seg.rest_length;
+  }
+  FrameResidual f{R, t, seg.rest_length, seg.radius, seg.elongation};
+  double c[3] = {out.q[0], out.q[1], out.q[2]};
+  double r[12];
+  if (refine) {
+    ceres::Problem problem;
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<FrameResidual, 12, 3>(
+                                 new FrameResidual(f)),
+                             nullptr, c);
+    if (!seg.elongation) problem.SetManifold(c, new ceres::SubsetManifold(3, {2}));
+    ceres::Solver::Options options;
+    options.max_num_iterations = 50;
+    options.function_tolerance = 1e-18;
+    options.parameter_tolerance = 1e-16;
+    options.gradient_tolerance = 1e-18;
+    ceres::Solver::Summary summary;
+    ceres::Solve(options, &problem, &summary);
+    out.q = Eigen::Vector3d(c[0], c[1], c[2]);
+  }
+  f(c, r);
+  out.residual = 0;
+  for (double v : r) out.residual += 0.5 * v * v;
+  return out;
+}
+
+Eigen::VectorXd InvertFrames(const Model& model, const std::vector<Eigen::Matrix3d>& R,
+                             const std::vector<Eigen::Vector3d>& o,
+                             std::vector<double>* residuals) {
+  const int n = model.num_segments();
+  CHECK_EQ(static_cast<int>(R.size()), n + 1) << "frames: expected " << n + 1 << ", got " << R.size();
+  CHECK_EQ(static_cast<int>(o.size()), n + 1) << "origins: expected " << n + 1 << ", got " << o.size();
+  Eigen::VectorXd q(model.nq());
+  if (residuals) residuals->assign(n, 0.0);
+  for (int i = 0; i < n; ++i) {
+    // Relative pose of S_{i+1} in S_i; re-orthonormalise the base orientation first.
+    const Eigen::Matrix3d Ri = Eigen::Quaterniond(R[i]).normalized().toRotationMatrix();
+    const Eigen::Matrix3d R_rel = Ri.transpose() * R[i + 1];
+    const Eigen::Vector3d t_rel = Ri.transpose() * (o[i + 1] - o[i]);
+    const SegmentCoordinates c = InvertSegmentFrame(model.segments[i], R_rel, t_rel);
+    q.segment(model.offset(i), model.dofs(i)) = c.q.head(model.dofs(i));
+    if (residuals) (*residuals)[i] = c.residual;
+  }
+  return q;
+}
+
+}  // namespace softdob
