@@ -27,7 +27,10 @@ namespace softdob {
 struct CartesianMapOptions {
   enum class Method { kTruncated, kDamped };
   Method method = Method::kTruncated;
-  double rel_tol = 1e-3;  // kTruncated: relative singular value cut-off
+  // kTruncated: relative singular-value cut-off. 1e-2: in the paper's Simulation 2 the
+  // contact point's weakest direction has s3/s1 in (0.01, 0.05) at rest (kept), while
+  // near the straight pose s3/s1 -> 0 and a cut-off of 1e-3 lets f spike to ~100 N.
+  double rel_tol = 1e-2;
   double damping = 1e-3;  // kDamped: lambda (dimensionless, like Jc [m/m])
   bool IsValid(std::string* error) const;
 };
