@@ -5,3 +5,4 @@ softdob_add_library(problems
        SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
        SUNDIALS::sunmatrixdense_shared)
 softdob_add_tool(softdob_simulate tools/softdob_simulate.cc softdob::problems)
+softdob_add_tool(softdob_inspect tools/softdob_inspect.cc softdob::problems)

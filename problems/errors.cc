@@ -8,9 +8,11 @@ namespace {
 std::string Format(const std::string& file, int line, const std::string& field,
                    const std::string& message) {
   std::ostringstream out;
-  out << (file.empty() ? "<input>" : file);
-  if (line > 0) out << ":" << line;
-  out << ": ";
+  if (!file.empty()) {
+    out << file;
+    if (line > 0) out << ":" << line;
+    out << ": ";
+  }
   if (!field.empty()) out << field << ": ";
   out << message;
   return out.str();

@@ -3,6 +3,7 @@
 #include <glog/logging.h>
 #include <yaml-cpp/yaml.h>
 
+#include <charconv>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -176,18 +177,25 @@ class Parser {
   std::string file_;
 };
 
+// Shortest text that reads back to the same double (0.1, not 0.10000000000000001).
+std::string Num(double v) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, res.ptr);
+}
+
 void EmitMatrix(YAML::Emitter& out, const Eigen::MatrixXd& m) {
   out << YAML::BeginMap;
   const bool diagonal = m.isDiagonal(0.0);
   if (diagonal) {
     out << YAML::Key << "diagonal" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-    for (int i = 0; i < m.rows(); ++i) out << m(i, i);
+    for (int i = 0; i < m.rows(); ++i) out << Num(m(i, i));
     out << YAML::EndSeq;
   } else {
     out << YAML::Key << "matrix" << YAML::Value << YAML::BeginSeq;
     for (int r = 0; r < m.rows(); ++r) {
       out << YAML::Flow << YAML::BeginSeq;
-      for (int c = 0; c < m.cols(); ++c) out << m(r, c);
+      for (int c = 0; c < m.cols(); ++c) out << Num(m(r, c));
       out << YAML::EndSeq;
     }
     out << YAML::EndSeq;
@@ -221,15 +229,15 @@ Model ReadModelFile(const std::string& path) {
 
 std::string FormatModel(const Model& m) {
   YAML::Emitter out;
-  out.SetDoublePrecision(17);
   out << YAML::BeginMap;
   out << YAML::Key << "name" << YAML::Value << m.name;
   out << YAML::Key << "units" << YAML::Value << "SI (m, kg, s, N, Pa)";
   out << YAML::Key << "segments" << YAML::Value << YAML::BeginSeq;
   for (const Segment& s : m.segments) {
     out << YAML::Flow << YAML::BeginMap << YAML::Key << "rest_length" << YAML::Value
-        << s.rest_length << YAML::Key << "radius" << YAML::Value << s.radius << YAML::Key
-        << "mass" << YAML::Value << s.mass << YAML::Key << "elongation" << YAML::Value
+        << Num(s.rest_length) << YAML::Key << "radius" << YAML::Value << Num(s.radius)
+        << YAML::Key << "mass" << YAML::Value << Num(s.mass) << YAML::Key << "elongation"
+        << YAML::Value
         << s.elongation << YAML::EndMap;
   }
   out << YAML::EndSeq;
@@ -237,13 +245,15 @@ std::string FormatModel(const Model& m) {
   EmitMatrix(out, m.stiffness);
   out << YAML::Key << "damping" << YAML::Value;
   EmitMatrix(out, m.damping);
-  out << YAML::Key << "gravity" << YAML::Value << YAML::Flow << YAML::BeginSeq << m.gravity[0]
-      << m.gravity[1] << m.gravity[2] << YAML::EndSeq;
+  out << YAML::Key << "gravity" << YAML::Value << YAML::Flow << YAML::BeginSeq
+      << Num(m.gravity[0]) << Num(m.gravity[1]) << Num(m.gravity[2]) << YAML::EndSeq;
   out << YAML::Key << "actuation" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "model" << YAML::Value << InputModelName(m.input_model);
   if (m.input_model == InputModel::kChambers) {
-    out << YAML::Key << "moment_slope" << YAML::Value << m.chamber_moment_slope;
-    out << YAML::Key << "gains" << YAML::Value << YAML::Flow << m.chamber_gain;
+    out << YAML::Key << "moment_slope" << YAML::Value << Num(m.chamber_moment_slope);
+    out << YAML::Key << "gains" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (double g : m.chamber_gain) out << Num(g);
+    out << YAML::EndSeq;
   }
   out << YAML::EndMap;
   out << YAML::Key << "quadrature_points" << YAML::Value

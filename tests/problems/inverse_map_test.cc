@@ -1,0 +1,75 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "problems/inverse_map.h"
+#include "problems/kinematics.h"
+#include "tests/problems/test_models.h"
+
+namespace softdob {
+namespace {
+
+TEST(InverseMap, RoundTripsExactFrames) {
+  for (bool elongation : {false, true}) {
+    const Model model = testing::MakeTestModel(4, elongation);
+    std::mt19937_64 rng(21);
+    for (int trial = 0; trial < 10; ++trial) {
+      const Eigen::VectorXd q = testing::RandomConfiguration(model, &rng, 2.8);
+      Kinematics kin;
+      CalcKinematics(model, q, &kin);
+      std::vector<double> residuals;
+      const Eigen::VectorXd back = InvertFrames(model, kin.R, kin.o, &residuals);
+      // Closed form then Gauss-Newton on an exactly reachable frame: round-off only.
+      EXPECT_TRUE(testing::MatricesNear(back, q, 1e-12)) << "elongation " << elongation;
+      for (double r : residuals) EXPECT_LT(r, 1e-24);
+    }
+  }
+}
+
+TEST(InverseMap, StraightAndTinyBendingAreExact) {
+  const Model model = testing::MakeTestModel(2, true);
+  for (double eps : {0.0, 1e-12}) {
+    const Eigen::VectorXd q = Eigen::VectorXd::Constant(model.nq(), eps);
+    Kinematics kin;
+    CalcKinematics(model, q, &kin);
+    EXPECT_TRUE(testing::MatricesNear(InvertFrames(model, kin.R, kin.o), q, 1e-15));
+  }
+}
+
+TEST(InverseMap, DegradesGracefullyWithNoise) {
+  // Motion-capture noise of sigma_p on positions and sigma_r on orientations: the error in
+  // q grows linearly with the noise (a factor 10 more noise, about 10x the error), and at
+  // mocap levels (0.2 mm, 0.2 deg) stays at the sub-millimetre level.
+  const Model model = testing::MakeTestModel(3, true);
+  std::mt19937_64 rng(22);
+  std::normal_distribution<double> normal;
+  double rms[2] = {0, 0};
+  const double scales[2] = {1.0, 10.0};
+  for (int level = 0; level < 2; ++level) {
+    double sum = 0;
+    int count = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+      const Eigen::VectorXd q = testing::RandomConfiguration(model, &rng, 2.0);
+      Kinematics kin;
+      CalcKinematics(model, q, &kin);
+      std::vector<Eigen::Matrix3d> R = kin.R;
+      std::vector<Eigen::Vector3d> o = kin.o;
+      for (size_t i = 1; i < R.size(); ++i) {
+        const double sp = 2e-4 * scales[level], sr = 0.2 * M_PI / 180 * scales[level];
+        o[i] += sp * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+        const Eigen::Vector3d w = sr * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+        R[i] = R[i] * Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+      }
+      const Eigen::VectorXd back = InvertFrames(model, R, o);
+      sum += (back - q).squaredNorm();
+      count += q.size();
+    }
+    rms[level] = std::sqrt(sum / count);
+  }
+  EXPECT_LT(rms[0], 1e-3);  // [m]
+  EXPECT_GT(rms[1] / rms[0], 5.0);
+  EXPECT_LT(rms[1] / rms[0], 20.0);
+}
+
+}  // namespace
+}  // namespace softdob
