@@ -12,3 +12,9 @@ softdob_add_library(learning
     multi_output_gp.cc
     sparse_gp.cc
   DEPS Eigen3::Eigen Ceres::ceres glog::glog yaml-cpp Threads::Threads)
+
+# The generic fit job; it uses softdob::problems for CSV reading only.
+if(TARGET softdob_problems)
+  softdob_add_tool(softdob_learn tools/softdob_learn.cc softdob::learning softdob::problems
+    nlohmann_json::nlohmann_json)
+endif()

@@ -7,6 +7,8 @@
 #include <random>
 
 #include "learning/exact_gp.h"
+#include "learning/multi_output_gp.h"
+#include "learning/sparse_gp.h"
 #include "learning/marginal_likelihood.h"
 
 namespace softdob::learning {
@@ -73,6 +75,113 @@ void BM_LmlValue(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_LmlValue)->Arg(1000)->Arg(4000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+Hyperparameters TypicalHyperparameters(int p) { return Hyperparameters::Unpack(TypicalTheta(p)); }
+
+// One online append (bordered Cholesky, O(N^2)) to an exact GP holding N = 1000 samples,
+// ARD SE, constant mean, d = 6. The model is rebuilt (untimed) whenever 64 appends have
+// been made, so N stays within [1000, 1064).
+void BM_ExactAppend(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  Eigen::MatrixXd X, Y;
+  MakeData(n + 64, kDim, 1, 2, &X, &Y);
+  ExactGp::Options options;
+  ExactGp gp(options, kDim);
+  int k = 64;
+  for (auto _ : state) {
+    if (k == 64) {
+      state.PauseTiming();
+      gp.Compute(X.topRows(n), Y.col(0).head(n), TypicalHyperparameters(kDim));
+      k = 0;
+      state.ResumeTiming();
+    }
+    gp.Append(X.row(n + k).transpose(), Y(n + k, 0));
+    ++k;
+  }
+}
+BENCHMARK(BM_ExactAppend)->Arg(1000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+// Six-output model appends (what Algorithm 1 does at each steady state).
+void BM_MultiOutputAppend(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  Eigen::MatrixXd X, Y;
+  MakeData(n + 64, kDim, 6, 3, &X, &Y);
+  MultiOutputGp gp(GpOptions{});
+  const std::vector<Hyperparameters> h(6, TypicalHyperparameters(kDim));
+  int k = 64;
+  for (auto _ : state) {
+    if (k == 64) {
+      state.PauseTiming();
+      gp.Compute(X.topRows(n), Y.topRows(n), h);
+      k = 0;
+      state.ResumeTiming();
+    }
+    gp.Append(X.row(n + k).transpose(), Y.row(n + k).transpose());
+    ++k;
+  }
+}
+BENCHMARK(BM_MultiOutputAppend)->Arg(1000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+// Prediction, mean and variance for 6 outputs, sparse VFE with M inducing inputs out of
+// N = 4000 samples (cost independent of N).
+void BM_SparsePredict6Outputs(benchmark::State& state) {
+  const int m = static_cast<int>(state.range(0));
+  const int n = 4000;
+  Eigen::MatrixXd X, Y, Q, QY;
+  MakeData(n, kDim, 6, 4, &X, &Y);
+  MakeData(256, kDim, 6, 5, &Q, &QY);
+  GpOptions options;
+  options.num_inducing = m;
+  MultiOutputGp gp(options);
+  gp.Compute(X, Y, std::vector<Hyperparameters>(6, TypicalHyperparameters(kDim)));
+  PredictWorkspace ws;
+  Eigen::VectorXd mean(6), var(6);
+  int i = 0;
+  for (auto _ : state) {
+    gp.Predict(Q.row(i).transpose(), &mean, &var, &ws);
+    benchmark::DoNotOptimize(var.data());
+    i = (i + 1) % Q.rows();
+  }
+}
+BENCHMARK(BM_SparsePredict6Outputs)->Arg(256)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+// For contrast: exact prediction (mean and variance, O(N^2)) for 6 outputs at N = 4000.
+void BM_ExactPredict6Outputs(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  Eigen::MatrixXd X, Y, Q, QY;
+  MakeData(n, kDim, 6, 4, &X, &Y);
+  MakeData(256, kDim, 6, 5, &Q, &QY);
+  MultiOutputGp gp(GpOptions{});
+  gp.Compute(X, Y, std::vector<Hyperparameters>(6, TypicalHyperparameters(kDim)));
+  PredictWorkspace ws;
+  Eigen::VectorXd mean(6), var(6);
+  int i = 0;
+  for (auto _ : state) {
+    gp.Predict(Q.row(i).transpose(), &mean, &var, &ws);
+    benchmark::DoNotOptimize(var.data());
+    i = (i + 1) % Q.rows();
+  }
+}
+BENCHMARK(BM_ExactPredict6Outputs)->Arg(4000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+// The VFE bound and its gradient (one step of the sparse fit), N = 4000, M = 256.
+void BM_VfeBoundAndGradient(benchmark::State& state) {
+  const int m = static_cast<int>(state.range(0));
+  const int n = 4000;
+  Eigen::MatrixXd X, Y;
+  MakeData(n, kDim, 1, 1, &X, &Y);
+  const Eigen::MatrixXd Zt = SelectInducingPoints(X, m, 1).transpose();
+  const Eigen::MatrixXd Xt = X.transpose();
+  const Eigen::VectorXd y = Y.col(0);
+  const Eigen::VectorXd theta = TypicalTheta(kDim);
+  VfeWorkspace ws;
+  Eigen::VectorXd g;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(CalcVfeBound(KernelType::kSquaredExponential, MeanType::kConstant,
+                                          JitterOptions(), Xt, y, Zt, theta, &g, &ws));
+  }
+}
+BENCHMARK(BM_VfeBoundAndGradient)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace softdob::learning
