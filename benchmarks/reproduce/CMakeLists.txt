@@ -1,0 +1,9 @@
+# softdob_reproduce: the paper's claims, one registered group per .cc (claims.h).
+# Later issues add their claims_*.cc files here.
+add_executable(softdob_reproduce
+  reproduce_main.cc
+  claims.cc
+  claims_observers.cc)
+target_compile_options(softdob_reproduce PRIVATE ${SOFTDOB_WARNINGS})
+target_link_libraries(softdob_reproduce PRIVATE softdob::estimation gflags glog::glog
+                      nlohmann_json::nlohmann_json Threads::Threads)
