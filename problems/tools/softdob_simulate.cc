@@ -77,8 +77,6 @@ int Run() {
   j["wall_seconds"] = log.wall_seconds;
   if (log.t.size() > 0) {
     const Eigen::Index last = log.t.size() - 1;
-    j["q_final"] = std::vector<double>(log.q_true.row(last).data(),
-                                       log.q_true.row(last).data() + nq);
     j["q_final"] = [&] {
       std::vector<double> v(nq);
       for (int a = 0; a < nq; ++a) v[a] = log.q_true(last, a);

@@ -150,3 +150,29 @@ TEST(Contacts, PenaltyPlanePushesBackAlongItsNormal) {
 
 }  // namespace
 }  // namespace softdob
+
+#include "problems/signals.h"
+
+namespace softdob {
+namespace {
+
+TEST(Signals, StepsRampsAndSequences) {
+  const Eigen::VectorXd a = Eigen::VectorXd::Constant(2, 1.0), b = Eigen::VectorXd::Constant(2, 3.0);
+  const Signal step = StepSignal(1.0, a, b);
+  EXPECT_EQ(step(0.999)[0], 1.0);
+  EXPECT_EQ(step(1.0)[0], 3.0);
+  const Signal ramp = RampSignal(1.0, 2.0, a, b);
+  EXPECT_EQ(ramp(0.0)[1], 1.0);
+  EXPECT_DOUBLE_EQ(ramp(1.25)[1], 1.5);
+  EXPECT_EQ(ramp(5.0)[1], 3.0);
+  const Signal seq = SequenceSignal({1.0, 2.0, 4.0}, {a, b, a}, 0.5);
+  EXPECT_EQ(seq(0.5)[0], 1.0);
+  EXPECT_EQ(seq(1.2)[0], 1.0);  // the first hold has no ramp
+  EXPECT_DOUBLE_EQ(seq(2.25)[0], 2.0);
+  EXPECT_EQ(seq(3.0)[0], 3.0);
+  EXPECT_DOUBLE_EQ(seq(4.25)[0], 2.0);
+  EXPECT_EQ(seq(9.0)[0], 1.0);
+}
+
+}  // namespace
+}  // namespace softdob
