@@ -23,13 +23,21 @@ struct JitterOptions {
 // symmetric. Returns the jitter added (0 when none was needed).
 // Throws NumericalError when A is not positive definite even with the largest jitter, or
 // when A holds a non-finite value; the message gives the size, mean diagonal and jitter.
-double CholeskyWithJitter(const JitterOptions& options, Eigen::MatrixXd* A);
+// threads >= 2 runs the recursive blocked factorisation on two threads; the block
+// partition does not depend on threads, so the result is bit for bit the same.
+double CholeskyWithJitter(const JitterOptions& options, Eigen::MatrixXd* A, int threads = 1);
 
 // Given the lower Cholesky factor L (n x n, lower triangle of *L read) of A = L L^T, writes
 // A^-1 into the lower triangle of *L (in place, no explicit inversion of A: L^-1 by a
 // recursive triangular inversion, then L^-T L^-1, about n^3 flops in total instead of the
 // 7/3 n^3 of llt.solve(I)). The strict upper triangle of *L is not read and not written.
-void InvertFromCholeskyInPlace(Eigen::Ref<Eigen::MatrixXd> L);
+// threads as for CholeskyWithJitter (same result for any value).
+void InvertFromCholeskyInPlace(Eigen::Ref<Eigen::MatrixXd> L, int threads = 1);
+
+// Recursive blocked lower Cholesky in place (lower triangle read and written), the two
+// halves of every block update on two threads when threads >= 2. Returns false when A is
+// not numerically positive definite (the lower triangle is then partly overwritten).
+bool CholeskyInPlace(Eigen::Ref<Eigen::MatrixXd> A, int threads = 1);
 
 // Bordered Cholesky append, O(n^2): given L (lower, top-left n x n block of *L, capacity
 // rows/cols >= n + 1), the new column b = A(0..n-1, n) and the new diagonal a = A(n, n),

@@ -108,6 +108,7 @@ void RunStart(const LmlObjective& objective, const ThetaBox& box, const FitOptio
   solver_options.gradient_tolerance = options.gradient_tolerance;
   solver_options.parameter_tolerance = options.parameter_tolerance;
   solver_options.logging_type = ceres::SILENT;
+  solver_options.use_approximate_eigenvalue_bfgs_scaling = true;
   ceres::GradientProblem problem(
       new NegativeLmlFunction(objective, box, options.bound_penalty, &out->evaluations));
   ceres::GradientProblemSolver::Summary summary;
@@ -239,15 +240,22 @@ FitSummary FitExactHyperparameters(KernelType kernel, MeanType mean, const Jitte
                                    const Eigen::MatrixXd& Xt, const Eigen::VectorXd& y,
                                    const FitOptions& options, const Eigen::VectorXd& theta0) {
   CHECK_EQ(Xt.cols(), y.size());
+  // Small problems: restarts in parallel. Large ones: restarts in turn, each evaluation's
+  // factorisations on all threads (better balanced when restarts % threads != 0).
+  const bool parallel_linear_algebra = options.num_threads > 1 && Xt.cols() >= 600;
+  FitOptions fit_options = options;
+  if (parallel_linear_algebra) fit_options.num_threads = 1;
+  const int linear_algebra_threads = parallel_linear_algebra ? options.num_threads : 1;
   auto make_objective = [&]() -> LmlObjective {
     auto ws = std::make_shared<LmlWorkspace>();
+    ws->threads = linear_algebra_threads;
     return [&, ws](const Eigen::VectorXd& theta, Eigen::VectorXd* gradient) {
       return CalcLogMarginalLikelihood(kernel, mean, jitter, Xt, y, theta, gradient, ws.get());
     };
   };
   return MaximizeLogMarginalLikelihood(make_objective,
                                        theta0.size() > 0 ? theta0 : DefaultTheta(Xt, y),
-                                       DefaultThetaBox(Xt, y), options);
+                                       DefaultThetaBox(Xt, y), fit_options);
 }
 
 FitSummary FitSparseHyperparameters(KernelType kernel, MeanType mean, const JitterOptions& jitter,

@@ -25,7 +25,8 @@ struct FitOptions {
   double gradient_tolerance = 1e-5;  // ceres: max-norm of the gradient (as scikit's pgtol)
   double parameter_tolerance = 1e-10;
   double bound_penalty = 1.0;   // weight of the quadratic penalty outside the theta box
-  int num_threads = 1;          // starts run in parallel; results do not depend on it
+  int num_threads = 1;          // starts (N < 600) or factorisations (N >= 600) in
+                                // parallel; results do not depend on it
   bool log_progress = false;    // one glog INFO line per start
 
   bool IsValid(std::string* error) const;

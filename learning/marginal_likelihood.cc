@@ -96,7 +96,7 @@ double CalcLogMarginalLikelihood(KernelType kernel_type, MeanType mean, const Ji
   // K = k(X, X) + sigma_n^2 I, then K + jitter I = L L^T.
   kernel.CalcGram(Xt, &ws->L);
   ws->L.diagonal().array() += sn2;
-  ws->jitter = CholeskyWithJitter(jitter, &ws->L);
+  ws->jitter = CholeskyWithJitter(jitter, &ws->L, ws->threads);
 
   // W = L^-1 H, v = L^-1 y, then beta, alpha (GLS mean).
   CalcBasisMatrix(mean, Xt, n, &ws->H);
@@ -115,7 +115,7 @@ double CalcLogMarginalLikelihood(KernelType kernel_type, MeanType mean, const Ji
   if (gradient != nullptr) {
     // K^-1 from the factor (lower triangle), then 1/2 tr((alpha alpha^T - K^-1) dK).
     ws->Kinv = ws->L;
-    InvertFromCholeskyInPlace(ws->Kinv);
+    InvertFromCholeskyInPlace(ws->Kinv, ws->threads);
     ws->X = Xt.transpose();
     if (kernel_type == KernelType::kSquaredExponential) {
       AccumulateGradient<KernelType::kSquaredExponential>(kernel, sn2, ws->X, ws->Kinv, ws->alpha,

@@ -21,6 +21,7 @@ struct LmlWorkspace {
   Eigen::VectorXd beta;  // q, GLS mean coefficients
   Eigen::VectorXd alpha; // n, K^-1 (y - H beta)
   double jitter = 0.0;
+  int threads = 1;       // for the factorisations (same result for any value)
 };
 
 // Given L (lower, top-left n x n of L), W = L^-1 H (n x q) and v = L^-1 y (n):

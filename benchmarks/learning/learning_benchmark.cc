@@ -41,15 +41,18 @@ Eigen::VectorXd TypicalTheta(int p) {
 }
 
 // One evaluation of the log marginal likelihood and its analytic gradient (what the fit
-// calls at every L-BFGS step), ARD SE, constant mean, d = 6.
+// calls at every L-BFGS step), ARD SE, constant mean, d = 6. Arguments: N, threads of the
+// factorisations (1 or 2; same result).
 void BM_LmlAndGradient(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
   Eigen::MatrixXd X, Y;
   MakeData(n, kDim, 1, 1, &X, &Y);
   const Eigen::MatrixXd Xt = X.transpose();
   const Eigen::VectorXd y = Y.col(0);
   const Eigen::VectorXd theta = TypicalTheta(kDim);
   LmlWorkspace ws;
+  ws.threads = threads;
   Eigen::VectorXd g;
   for (auto _ : state) {
     benchmark::DoNotOptimize(CalcLogMarginalLikelihood(KernelType::kSquaredExponential,
@@ -57,7 +60,11 @@ void BM_LmlAndGradient(benchmark::State& state) {
                                                        theta, &g, &ws));
   }
 }
-BENCHMARK(BM_LmlAndGradient)->Arg(500)->Arg(1000)->Arg(2000)->Arg(4000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LmlAndGradient)
+    ->ArgsProduct({{500, 1000, 2000, 4000}, {1, 2}})
+    ->ArgNames({"N", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // Value only (Cholesky and GLS mean), for reference.
 void BM_LmlValue(benchmark::State& state) {

@@ -71,6 +71,31 @@ TEST(CholeskyTest, InverseFromFactorMatchesSolve) {
   EXPECT_TRUE(CompareMatrices(got, expected, 1e-13));
 }
 
+// The recursive factorisation and inversion against Eigen's, and bit for bit the same on
+// one or two threads (fixed block partition), at a size with several recursion levels.
+TEST(CholeskyTest, RecursiveFactorisationMatchesEigenOnAnyThreadCount) {
+  const int n = 717;
+  Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, n);
+  const Eigen::MatrixXd A = B * B.transpose() / n + Eigen::MatrixXd::Identity(n, n);
+  Eigen::MatrixXd L1 = A, L2 = A;
+  ASSERT_TRUE(CholeskyInPlace(L1, 1));
+  ASSERT_TRUE(CholeskyInPlace(L2, 2));
+  const Eigen::MatrixXd expected = A.llt().matrixL();
+  const Eigen::MatrixXd got1 = L1.triangularView<Eigen::Lower>();
+  const Eigen::MatrixXd got2 = L2.triangularView<Eigen::Lower>();
+  EXPECT_TRUE(CompareMatrices(got1, expected, 1e-12));
+  EXPECT_TRUE(CompareMatrices(got1, got2, 0.0));
+  InvertFromCholeskyInPlace(L1, 1);
+  InvertFromCholeskyInPlace(L2, 2);
+  const Eigen::MatrixXd inv1 = L1.selfadjointView<Eigen::Lower>();
+  const Eigen::MatrixXd inv2 = L2.selfadjointView<Eigen::Lower>();
+  EXPECT_TRUE(CompareMatrices(inv1, inv2, 0.0));
+  EXPECT_TRUE(CompareMatrices(inv1 * A, Eigen::MatrixXd::Identity(n, n), 1e-11));
+  // Not positive definite: reported, not NaN.
+  Eigen::MatrixXd N = -Eigen::MatrixXd::Identity(300, 300);
+  EXPECT_FALSE(CholeskyInPlace(N, 2));
+}
+
 TEST(CholeskyTest, AppendMatchesBatch) {
   const int n = 40;
   Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, n);
