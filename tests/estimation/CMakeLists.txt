@@ -2,3 +2,6 @@ softdob_add_test(estimation_observer_test SOURCES observer_test.cc DEPS softdob:
 softdob_add_test(estimation_allocation_test SOURCES allocation_test.cc DEPS softdob::estimation)
 softdob_add_test(estimation_cartesian_force_test SOURCES cartesian_force_test.cc DEPS softdob::estimation)
 softdob_add_test(estimation_theorem2_test SOURCES theorem2_test.cc DEPS softdob::estimation)
+softdob_add_test(estimation_cli_test SOURCES estimate_cli_test.cc DEPS softdob::estimation nlohmann_json::nlohmann_json)
+target_compile_definitions(estimation_cli_test PRIVATE SOFTDOB_ESTIMATE_BIN="$<TARGET_FILE:softdob_estimate>")
+add_dependencies(estimation_cli_test softdob_estimate)
