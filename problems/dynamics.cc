@@ -87,6 +87,10 @@ template void CalcGravityForces<double, double>(const Model&, const VectorX<doub
 template void CalcActuationMatrix<double, double>(const Model&, const VectorX<double>&,
                                                   MatrixX<double>*);
 template double CalcPotentialEnergy<double, double>(const Model&, const VectorX<double>&);
+template void CalcElasticForces<double, double>(const Model&, const VectorX<double>&,
+                                                VectorX<double>*);
+template void CalcElasticForces<Jet1, double>(const Model&, const VectorX<Jet1>&,
+                                              VectorX<Jet1>*);
 template void CalcMassMatrix<Jet1, double>(const Model&, const VectorX<Jet1>&, MatrixX<Jet1>*);
 template void CalcGravityForces<Jet1, double>(const Model&, const VectorX<Jet1>&,
                                               VectorX<Jet1>*);
@@ -181,8 +185,9 @@ Eigen::VectorXd CalcForwardDynamics(const Model& model, const Eigen::VectorXd& q
       << "tau_ext: expected " << model.nq() << ", got " << tau_ext.size();
   DynamicsTerms t;
   CalcDynamicsTerms(model, q, qd, &t);
-  const Eigen::VectorXd rhs =
-      t.A * u + tau_ext - t.Cqd - model.stiffness * q - model.damping * qd - t.G;
+  Eigen::VectorXd elastic;
+  CalcElasticForces(model, q, &elastic);
+  const Eigen::VectorXd rhs = t.A * u + tau_ext - t.Cqd - elastic - model.damping * qd - t.G;
   return t.B.llt().solve(rhs);
 }
 

@@ -38,7 +38,11 @@ void CalcGravityForces(const ModelTpl<P>& model, const VectorX<T>& q, VectorX<T>
 template <typename T, typename P>
 void CalcActuationMatrix(const ModelTpl<P>& model, const VectorX<T>& q, MatrixX<T>* A);
 
-// Potential energy V(q) = gravity + elastic (1/2 q^T K q) [J].
+// Elastic forces K q plus the segments' stiffening terms (robot_model.h) [N].
+template <typename T, typename P>
+void CalcElasticForces(const ModelTpl<P>& model, const VectorX<T>& q, VectorX<T>* f);
+
+// Potential energy V(q) = gravity + elastic (1/2 q^T K q + stiffening) [J].
 template <typename T, typename P>
 T CalcPotentialEnergy(const ModelTpl<P>& model, const VectorX<T>& q);
 

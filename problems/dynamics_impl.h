@@ -206,7 +206,26 @@ void CalcActuationMatrix(const ModelTpl<P>& model, const VectorX<T>& q, MatrixX<
                   T(model.segments[i].radius);
       (*A)(a0, col) = g * kCos[k];
       (*A)(a0 + 1, col) = g * kSin[k];
+      if (model.dofs(i) == 3) (*A)(a0 + 2, col) = g;
     }
+  }
+}
+
+template <typename T, typename P>
+void CalcElasticForces(const ModelTpl<P>& model, const VectorX<T>& q, VectorX<T>* f) {
+  CHECK_EQ(q.size(), model.nq()) << "CalcElasticForces: expected " << model.nq() << ", got "
+                                 << q.size();
+  *f = model.stiffness.template cast<T>() * q;
+  for (int i = 0; i < model.num_segments(); ++i) {
+    const auto& seg = model.segments[i];
+    if (seg.stiffening == P(0)) continue;
+    const int a = model.offset(i);
+    const T d = T(seg.radius);
+    const T theta2 = (q[a] * q[a] + q[a + 1] * q[a + 1]) / (d * d);
+    // K_aa c theta^2 (dx, dy)
+    const T k = T(model.stiffness(a, a)) * T(seg.stiffening) * theta2;
+    (*f)[a] += k * q[a];
+    (*f)[a + 1] += k * q[a + 1];
   }
 }
 
@@ -217,6 +236,15 @@ T CalcPotentialEnergy(const ModelTpl<P>& model, const VectorX<T>& q) {
   std::vector<internal::SegmentMass<T>> segs;
   internal::CalcSegmentMasses(model, q, kin, false, &segs);
   T v = T(0.5) * q.dot(model.stiffness.template cast<T>() * q);
+  for (int i = 0; i < model.num_segments(); ++i) {
+    const auto& seg = model.segments[i];
+    if (seg.stiffening == P(0)) continue;
+    const int a = model.offset(i);
+    const T d = T(seg.radius);
+    const T theta2 = (q[a] * q[a] + q[a + 1] * q[a + 1]) / (d * d);
+    // 1/4 K_aa c d^2 theta^4
+    v += T(0.25) * T(model.stiffness(a, a)) * T(seg.stiffening) * d * d * theta2 * theta2;
+  }
   const Vector3<T> g = model.gravity.template cast<T>();
   for (const auto& s : segs) v -= g.dot(s.h);
   return v;

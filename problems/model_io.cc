@@ -118,12 +118,14 @@ class Parser {
       const std::string f = "segments[" + std::to_string(i) + "]";
       const YAML::Node s = segs[i];
       if (!s.IsMap()) Fail(s, f, "expected a map with rest_length, radius, mass");
-      WarnUnknown(s, {"rest_length", "radius", "mass", "elongation"}, f + ".");
+      WarnUnknown(s, {"rest_length", "radius", "mass", "elongation", "stiffening"}, f + ".");
       Segment seg;
       seg.rest_length = Number(Required(s, "rest_length", f + ".rest_length"), f + ".rest_length");
       seg.radius = Number(Required(s, "radius", f + ".radius"), f + ".radius");
       seg.mass = Number(Required(s, "mass", f + ".mass"), f + ".mass");
       seg.elongation = s["elongation"] ? Bool(s["elongation"], f + ".elongation") : false;
+      seg.stiffening = s["stiffening"] ? Number(s["stiffening"], f + ".stiffening") : 0.0;
+      if (seg.stiffening < 0) Fail(s["stiffening"], f + ".stiffening", "must be non-negative");
       if (seg.rest_length <= 0) Fail(s["rest_length"], f + ".rest_length", "must be positive");
       if (seg.radius <= 0) Fail(s["radius"], f + ".radius", "must be positive");
       if (seg.mass <= 0) Fail(s["mass"], f + ".mass", "must be positive");
@@ -237,8 +239,9 @@ std::string FormatModel(const Model& m) {
     out << YAML::Flow << YAML::BeginMap << YAML::Key << "rest_length" << YAML::Value
         << Num(s.rest_length) << YAML::Key << "radius" << YAML::Value << Num(s.radius)
         << YAML::Key << "mass" << YAML::Value << Num(s.mass) << YAML::Key << "elongation"
-        << YAML::Value
-        << s.elongation << YAML::EndMap;
+        << YAML::Value << s.elongation;
+    if (s.stiffening != 0) out << YAML::Key << "stiffening" << YAML::Value << Num(s.stiffening);
+    out << YAML::EndMap;
   }
   out << YAML::EndSeq;
   out << YAML::Key << "stiffness" << YAML::Value;

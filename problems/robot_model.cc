@@ -24,6 +24,8 @@ std::string ValidateModel(const Model& model) {
       return where + "radius: must be positive and finite, got " + std::to_string(s.radius);
     if (!(s.mass > 0) || !std::isfinite(s.mass))
       return where + "mass: must be positive and finite, got " + std::to_string(s.mass);
+    if (!(s.stiffening >= 0) || !std::isfinite(s.stiffening))
+      return where + "stiffening: must be non-negative, got " + std::to_string(s.stiffening);
   }
   const int nq = model.nq();
   auto check_matrix = [&](const Eigen::MatrixXd& m, const char* name, bool need_pd) -> std::string {

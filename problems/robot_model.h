@@ -27,9 +27,10 @@ enum class InputModel {
   kPairedTorques,
   // Four fluidic chambers per segment (the paper's arm), u in Pa. Chamber k sits at angle
   // phi_k = k * 90 deg from the local x axis at the segment's radius; inflating it
-  // lengthens that side. Pressure work p dV on PCC fibre lengths (linear in dx, dy) gives
-  // the constant map tau = (slope * gain_k / d) [cos phi_k, sin phi_k, 0] p_k, where slope
-  // is the bending moment per pressure (the paper: 180.682 N mm / bar).
+  // lengthens that side. Pressure work p dV on PCC fibre lengths (linear in dx, dy, dL:
+  // l_k = L0 + dL + cos(phi_k) dx + sin(phi_k) dy) gives the constant map
+  // tau = (slope * gain_k / d) [cos phi_k, sin phi_k, 1] p_k (the 1 on dL, with elongation),
+  // where slope is the bending moment per pressure (the paper: 180.682 N mm / bar).
   kChambers,
 };
 
@@ -41,6 +42,10 @@ struct SegmentTpl {
   T radius = T(0.1);       // d [m], the radius at which dx, dy are measured
   T mass = T(0.1);         // [kg], uniform along the segment
   bool elongation = false;  // third coordinate dL
+  // Stiffening at large bending, c >= 0: the bending force on (dx, dy) is
+  // K_aa (1 + c theta^2) (dx, dy) with theta^2 = (dx^2 + dy^2) / d^2 (K_aa the diagonal of
+  // K at dx), from the potential 1/2 q^T K q + 1/4 K_aa c d^2 theta^4. Nominal models: 0.
+  T stiffening = T(0);
 };
 
 template <typename T>
@@ -75,7 +80,8 @@ struct ModelTpl {
     ModelTpl<U> m;
     m.name = name;
     for (const auto& s : segments) {
-      m.segments.push_back({U(s.rest_length), U(s.radius), U(s.mass), s.elongation});
+      m.segments.push_back({U(s.rest_length), U(s.radius), U(s.mass), s.elongation,
+                            U(s.stiffening)});
     }
     m.stiffness = stiffness.template cast<U>();
     m.damping = damping.template cast<U>();

@@ -77,7 +77,8 @@ class Dynamics {
     CalcDynamicsTerms(m_, q, qd, &ws_, &terms_);
     const Eigen::VectorXd drive = terms_.A * u + tau;
     // B qdd = A u + tau_ext - C qd - K q - D qd - G
-    const Eigen::VectorXd rhs = drive - terms_.Cqd - m_.stiffness * q - m_.damping * qd - terms_.G;
+    CalcElasticForces(m_, q, &elastic_);
+    const Eigen::VectorXd rhs = drive - terms_.Cqd - elastic_ - m_.damping * qd - terms_.G;
     dy->resize(size());
     dy->head(nq_) = qd;
     dy->segment(nq_, nq_) = terms_.B.llt().solve(rhs);
@@ -91,6 +92,7 @@ class Dynamics {
   const int nq_, nu_;
   DynamicsWorkspace ws_;
   DynamicsTerms terms_;
+  Eigen::VectorXd elastic_;
   std::vector<BodyForce> forces_;
 };
 

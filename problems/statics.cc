@@ -8,7 +8,7 @@
 namespace softdob {
 namespace {
 
-// r(q) = K q + G(q) - A(q) u - tau_ext
+// r(q) = K q (+ stiffening) + G(q) - A(q) u - tau_ext
 struct StaticResidual {
   const Model* model;
   Eigen::VectorXd u, tau;
@@ -17,11 +17,12 @@ struct StaticResidual {
   bool operator()(T const* const* params, T* residual) const {
     const int nq = model->nq();
     const VectorX<T> q = Eigen::Map<const VectorX<T>>(params[0], nq);
-    VectorX<T> G;
+    VectorX<T> G, elastic;
     MatrixX<T> A;
     CalcGravityForces(*model, q, &G);
     CalcActuationMatrix(*model, q, &A);
-    const VectorX<T> r = model->stiffness.cast<T>() * q + G - A * u.cast<T>() - tau.cast<T>();
+    CalcElasticForces(*model, q, &elastic);
+    const VectorX<T> r = elastic + G - A * u.cast<T>() - tau.cast<T>();
     for (int i = 0; i < nq; ++i) residual[i] = r[i];
     return true;
   }

@@ -182,7 +182,7 @@ TEST(Actuation, ChambersMapPressureByPressureWork) {
   EXPECT_NEAR(A(0, 0), g, 1e-18);   // chamber 1 (+x side) drives +dx
   EXPECT_NEAR(A(1, 1), g, 1e-18);   // chamber 2 (+y side) drives +dy
   EXPECT_NEAR(A(0, 2), -g, 1e-18);  // chamber 3 opposes chamber 1
-  EXPECT_NEAR(A(2, 0), 0.0, 1e-18); // no elongation force from bending chambers
+  EXPECT_NEAR(A(2, 0), g, 1e-18);   // every chamber also pushes the segment longer
 }
 
 }  // namespace
@@ -210,6 +210,37 @@ TEST(DynamicsTerms, OnePassAgreesWithTheSeparateFunctions) {
     EXPECT_TRUE(testing::MatricesNear(terms.A, A, 0.0));
     EXPECT_TRUE(testing::MatricesNear(terms.Cqd, CalcCoriolisForces(model, q, qd), 1e-14));
   }
+}
+
+}  // namespace
+}  // namespace softdob
+
+namespace softdob {
+namespace {
+
+TEST(Elastic, StiffeningForceIsTheGradientOfItsPotential) {
+  Model m = testing::MakeTestModel(3, true);
+  m.gravity.setZero();
+  for (auto& s : m.segments) s.stiffening = 0.3;
+  std::mt19937_64 rng(31);
+  const Eigen::VectorXd q = testing::RandomConfiguration(m, &rng);
+  Eigen::VectorXd f;
+  CalcElasticForces(m, q, &f);
+  const double h = 1e-6;
+  Eigen::VectorXd fd(m.nq());
+  for (int a = 0; a < m.nq(); ++a) {
+    Eigen::VectorXd qp = q, qm = q;
+    qp[a] += h;
+    qm[a] -= h;
+    fd[a] = (CalcPotentialEnergy(m, qp) - CalcPotentialEnergy(m, qm)) / (2 * h);
+  }
+  EXPECT_TRUE(testing::MatricesNear(f, fd, 1e-7));
+  // Stiffer than linear at large bending, equal to K q near straight.
+  EXPECT_GT(f.norm(), (m.stiffness * q).norm());
+  Eigen::VectorXd f0;
+  const Eigen::VectorXd tiny = 1e-9 * q;
+  CalcElasticForces(m, tiny, &f0);
+  EXPECT_TRUE(testing::MatricesNear(f0, m.stiffness * tiny, 1e-20));
 }
 
 }  // namespace
