@@ -97,8 +97,25 @@ double Uniform01(std::mt19937_64* rng) {
   return static_cast<double>((*rng)() >> 11) * 0x1.0p-53;
 }
 
+// Progress for long fits: one glog line every 10 L-BFGS iterations of a start.
+class ProgressCallback : public ceres::IterationCallback {
+ public:
+  explicit ProgressCallback(int start) : start_(start) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (s.iteration > 0 && s.iteration % 10 == 0) {
+      LOG(INFO) << "start " << start_ + 1 << ", iteration " << s.iteration << ": objective "
+                << s.cost << ", gradient max norm " << s.gradient_max_norm << ", "
+                << s.cumulative_time_in_seconds << " s";
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  int start_;
+};
+
 void RunStart(const LmlObjective& objective, const ThetaBox& box, const FitOptions& options,
-              RestartSummary* out) {
+              int start, RestartSummary* out) {
   const auto t0 = std::chrono::steady_clock::now();
   Eigen::VectorXd theta = out->initial_theta;
   ceres::GradientProblemSolver::Options solver_options;
@@ -109,6 +126,8 @@ void RunStart(const LmlObjective& objective, const ThetaBox& box, const FitOptio
   solver_options.parameter_tolerance = options.parameter_tolerance;
   solver_options.logging_type = ceres::SILENT;
   solver_options.use_approximate_eigenvalue_bfgs_scaling = true;
+  ProgressCallback progress(start);
+  if (options.log_progress) solver_options.callbacks.push_back(&progress);
   ceres::GradientProblem problem(
       new NegativeLmlFunction(objective, box, options.bound_penalty, &out->evaluations));
   ceres::GradientProblemSolver::Summary summary;
@@ -158,7 +177,7 @@ FitSummary MaximizeLogMarginalLikelihood(const std::function<LmlObjective()>& ma
   auto worker = [&]() {
     const LmlObjective objective = make_objective();
     for (int k = next++; k < options.restarts; k = next++) {
-      RunStart(objective, box, options, &summary.restarts[k]);
+      RunStart(objective, box, options, k, &summary.restarts[k]);
       if (options.log_progress) {
         const RestartSummary& r = summary.restarts[k];
         LOG(INFO) << "start " << k + 1 << "/" << options.restarts << ": log marginal likelihood "

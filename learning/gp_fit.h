@@ -21,7 +21,7 @@ struct FitOptions {
   uint64_t seed = 1;       // starts 1.. are theta0 + U(-restart_spread, restart_spread)
   double restart_spread = 2.0;  // half-width of the start perturbation, in log units
   int max_iterations = 200;     // L-BFGS iterations per start
-  double function_tolerance = 1e-9;  // ceres: |d cost| / |cost|
+  double function_tolerance = 2.2e-9;  // ceres: |d cost| / |cost| (scipy L-BFGS-B's default)
   double gradient_tolerance = 1e-5;  // ceres: max-norm of the gradient (as scikit's pgtol)
   double parameter_tolerance = 1e-10;
   double bound_penalty = 1.0;   // weight of the quadratic penalty outside the theta box
