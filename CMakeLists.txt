@@ -53,7 +53,7 @@ function(softdob_add_library name)
   file(GLOB _headers RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/${name}/*.h)
   foreach(h ${_headers})
     get_filename_component(_dir ${h} DIRECTORY)
-    install(FILES ${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/softdob/${_dir})
+    install(FILES ${PROJECT_SOURCE_DIR}/${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/softdob/${_dir})
   endforeach()
 endfunction()
 
