@@ -7,8 +7,22 @@ softdob_add_library(estimation
     estimate_metrics.cc
     filter.cc
     gain.cc
+    gain_schedule.cc
+    gains_io.cc
     quasi_static_plant.cc
     segment_blocks.cc
   DEPS softdob::problems softdob::learning Ceres::ceres Eigen3::Eigen glog::glog)
 
 softdob_add_tool(softdob_estimate tools/softdob_estimate.cc softdob::estimation)
+
+# Gain-schedule tuning with NLopt (issue 7): a separate, uninstalled library so that the
+# installed softdob::estimation does not depend on NLopt (Debian: libnlopt-cxx-dev).
+find_package(NLopt CONFIG REQUIRED PATHS /usr/lib/x86_64-linux-gnu/cmake/nlopt_cxx
+             NO_DEFAULT_PATH)
+add_library(softdob_estimation_tuning tuning.cc)
+add_library(softdob::estimation_tuning ALIAS softdob_estimation_tuning)
+target_compile_options(softdob_estimation_tuning PRIVATE ${SOFTDOB_WARNINGS})
+target_link_libraries(softdob_estimation_tuning PUBLIC softdob::estimation
+                      PRIVATE NLopt::nlopt_cxx nlohmann_json::nlohmann_json Threads::Threads)
+softdob_add_tool(softdob_tune tools/softdob_tune.cc softdob::estimation_tuning
+                 nlohmann_json::nlohmann_json)

@@ -22,6 +22,7 @@
 #include "estimation/cartesian_force.h"
 #include "estimation/disturbance_observer.h"
 #include "estimation/estimate_metrics.h"
+#include "estimation/gains_io.h"
 #include "problems/csv_table.h"
 #include "problems/errors.h"
 #include "problems/gnuplot.h"
@@ -36,6 +37,9 @@ DEFINE_string(log, "",
 DEFINE_string(observer, "constant",
               "constant: eq. (11), gamma = gamma0; variable: eq. (12), third-order filter of q "
               "with pole p and gamma = gamma0 / (2 (1 + ||weight * eta3||^2)).");
+DEFINE_string(gains, "",
+              "Gains file (YAML, estimation/gains_io.h; softdob_tune writes it): the gain-schedule "
+              "observer of eq. (3) with those gains. Overrides --observer, --gamma0, --p, --weight.");
 DEFINE_double(gamma0, 10.0, "gamma0 [1/s], > 0 (paper: 10).");
 DEFINE_double(p, 10.0, "Pole p of the eq. (12) filter [1/s], > 0 (paper: 10).");
 DEFINE_double(weight, 10.0, "Desensitisation weight w of eq. (12) [s^2/m], >= 0 (paper: 10).");
@@ -209,9 +213,14 @@ int Run() {
   const Eigen::MatrixXd q = table.Columns("q");
   const Eigen::MatrixXd u = nu > 0 ? table.Columns("u") : Eigen::MatrixXd::Zero(rows, 0);
 
-  std::unique_ptr<DisturbanceObserver> obs =
-      FLAGS_observer == "constant" ? MakeConstantGainObserver(model, FLAGS_gamma0, options)
-                                   : MakeVariableGainObserver(model, vparams, options);
+  std::unique_ptr<DisturbanceObserver> obs;
+  if (!FLAGS_gains.empty()) {
+    obs = MakeScheduleObserver(model, ReadGainsFile(FLAGS_gains), options);
+  } else if (FLAGS_observer == "constant") {
+    obs = MakeConstantGainObserver(model, FLAGS_gamma0, options);
+  } else {
+    obs = MakeVariableGainObserver(model, vparams, options);
+  }
   CartesianForceMapper mapper(model, map_options);
   const int nseg = model.num_segments();
   const int f_blocks = point.given ? 1 : nseg;
@@ -275,7 +284,8 @@ int Run() {
   nlohmann::json j;
   j["model"] = FLAGS_model;
   j["log"] = FLAGS_log;
-  j["observer"] = FLAGS_observer;
+  j["observer"] = FLAGS_gains.empty() ? FLAGS_observer : "gains";
+  if (!FLAGS_gains.empty()) j["gains_file"] = FLAGS_gains;
   j["observer_description"] = obs->gain()->Describe();
   j["gamma0_per_s"] = FLAGS_gamma0;
   if (FLAGS_observer == "variable") {
