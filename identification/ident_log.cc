@@ -1,0 +1,101 @@
+#include "identification/ident_log.h"
+
+#include <glog/logging.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "problems/csv_table.h"
+#include "problems/errors.h"
+
+namespace softdob {
+
+IdentLog ReadIdentLog(const std::string& path, int nq, int nu, int min_samples) {
+  CHECK_GT(nq, 0);
+  CHECK_GE(nu, 0);
+  const CsvTable table = ReadCsv(path, 1);
+  if (table.ColumnIndex("t") < 0) {
+    throw InputError(path, 1, "t", "missing time column 't' (layout: t, q0.., u0..)");
+  }
+  CheckStrictlyIncreasing(table, "t");
+  const int kq = table.CountColumns("q");
+  const int ku = table.CountColumns("u");
+  if (kq != nq) {
+    std::ostringstream s;
+    s << "q columns: expected " << nq << " (q0..q" << nq - 1 << ", from the model), got "
+      << kq;
+    throw InputError(path, 1, "q", s.str());
+  }
+  if (ku != nu) {
+    std::ostringstream s;
+    s << "u columns: expected " << nu << " (u0..u" << nu - 1 << ", from the model), got "
+      << ku;
+    throw InputError(path, 1, "u", s.str());
+  }
+  if (table.rows() < min_samples) {
+    std::ostringstream s;
+    s << "log too short: expected at least " << min_samples << " samples, got "
+      << table.rows();
+    throw InputError(path, 0, "", s.str());
+  }
+  IdentLog log;
+  log.name = path;
+  log.t = table.Column("t");
+  log.q = table.Columns("q");
+  log.u = table.Columns("u");
+  return log;
+}
+
+void CheckIdentLog(const IdentLog& log) {
+  CHECK_EQ(log.q.rows(), log.t.size()) << log.name << ": q rows";
+  CHECK_EQ(log.u.rows(), log.t.size()) << log.name << ": u rows";
+}
+
+std::string RestDetectorOptions::Validate() const {
+  if (!(q_threshold > 0)) return "rest q_threshold must be > 0 [m]";
+  if (!(dwell >= 0)) return "rest dwell must be >= 0 [s]";
+  if (!(u_tolerance >= 0)) return "rest u_tolerance must be >= 0";
+  return "";
+}
+
+std::vector<RestPhase> DetectRestPhases(const IdentLog& log, int log_index,
+                                        const RestDetectorOptions& options) {
+  CheckIdentLog(log);
+  CHECK_EQ(options.Validate(), "");
+  std::vector<RestPhase> phases;
+  const int n = log.samples();
+  auto same_u = [&](int a, int b) {
+    for (int j = 0; j < log.u.cols(); ++j) {
+      if (std::abs(log.u(a, j) - log.u(b, j)) >
+          options.u_tolerance * (1.0 + std::abs(log.u(b, j)))) {
+        return false;
+      }
+    }
+    return true;
+  };
+  int run_begin = 0;
+  while (run_begin < n) {
+    int run_end = run_begin + 1;
+    while (run_end < n && same_u(run_end, run_end - 1)) ++run_end;
+    // Walk back from the run's last sample while q stays within the threshold.
+    const int last = run_end - 1;
+    int k = last;
+    while (k - 1 >= run_begin &&
+           (log.q.row(k - 1) - log.q.row(last)).cwiseAbs().maxCoeff() <= options.q_threshold) {
+      --k;
+    }
+    if (log.t[last] - log.t[k] >= options.dwell && last > k) {
+      RestPhase p;
+      p.log = log_index;
+      p.begin = k;
+      p.end = run_end;
+      p.q = log.q.middleRows(k, run_end - k).colwise().mean().transpose();
+      p.u = log.u.row(last).transpose();
+      phases.push_back(p);
+    }
+    run_begin = run_end;
+  }
+  return phases;
+}
+
+}  // namespace softdob

@@ -1,0 +1,500 @@
+#include "identification/identify.h"
+
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "identification/residuals.h"
+#include "problems/errors.h"
+
+namespace softdob {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double Seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+struct Uncertainty {
+  Eigen::MatrixXd cov;            // np x np, of theta, scaled by sigma2 (NaN rows if unknown)
+  std::vector<bool> identifiable;  // np
+  double min_relative_singular_value = 0;
+};
+
+// Information of the interest blocks with the nuisance blocks eliminated (Schur
+// complement of J^T J), its spectrum for identifiability, and ceres::Covariance for the
+// covariance when every parameter is identifiable.
+Uncertainty Analyze(ceres::Problem* problem, const std::vector<double*>& interest,
+                    const std::vector<int>& sizes, const std::vector<double*>& nuisance,
+                    const std::vector<std::string>& names, double sigma2, double rank_tol,
+                    std::vector<std::string>* warnings) {
+  int np = 0;
+  for (int s : sizes) np += s;
+  CHECK_EQ(static_cast<int>(names.size()), np);
+  Uncertainty out;
+  out.identifiable.assign(np, true);
+  out.cov = Eigen::MatrixXd::Constant(np, np, kNaN);
+
+  ceres::Problem::EvaluateOptions eo;
+  eo.parameter_blocks = interest;
+  eo.parameter_blocks.insert(eo.parameter_blocks.end(), nuisance.begin(), nuisance.end());
+  ceres::CRSMatrix crs;
+  problem->Evaluate(eo, nullptr, nullptr, nullptr, &crs);
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(crs.values.size());
+  for (int r = 0; r < crs.num_rows; ++r) {
+    for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) {
+      trip.emplace_back(r, crs.cols[k], crs.values[k]);
+    }
+  }
+  Eigen::SparseMatrix<double> j(crs.num_rows, crs.num_cols);
+  j.setFromTriplets(trip.begin(), trip.end());
+  const Eigen::SparseMatrix<double> h = Eigen::SparseMatrix<double>(j.transpose() * j);
+  const int ns = crs.num_cols - np;
+  Eigen::MatrixXd s = Eigen::MatrixXd(h.topLeftCorner(np, np));
+  if (ns > 0) {
+    const Eigen::SparseMatrix<double> hss = h.bottomRightCorner(ns, ns);
+    const Eigen::MatrixXd hsp = Eigen::MatrixXd(h.bottomLeftCorner(ns, np));
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(hss);
+    CHECK(ldlt.info() == Eigen::Success) << "nuisance information not factorisable";
+    // S = H_pp - H_ps H_ss^-1 H_sp
+    s -= hsp.transpose() * ldlt.solve(hsp);
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (s + s.transpose()));
+  const Eigen::VectorXd lambda = eig.eigenvalues().cwiseMax(0.0);
+  const double lmax = lambda.maxCoeff();
+  out.min_relative_singular_value = lmax > 0 ? std::sqrt(lambda.minCoeff() / lmax) : 0.0;
+  bool all_ok = lmax > 0;
+  for (int e = 0; e < np; ++e) {
+    if (lmax > 0 && lambda[e] > rank_tol * rank_tol * lmax) continue;
+    all_ok = false;
+    std::ostringstream w;
+    w << "not identifiable from these logs (rank-deficient Jacobian, relative singular value "
+      << (lmax > 0 ? std::sqrt(lambda[e] / lmax) : 0.0) << "): ";
+    bool first = true;
+    for (int i = 0; i < np; ++i) {
+      if (std::abs(eig.eigenvectors()(i, e)) > 0.1) {
+        out.identifiable[i] = false;
+        w << (first ? "" : ", ") << names[i];
+        first = false;
+      }
+    }
+    w << "; its value is the initial one or arbitrary: excite it, or fix or share it";
+    warnings->push_back(w.str());
+  }
+  if (all_ok) {
+    ceres::Covariance::Options co;
+    co.algorithm_type = ns > 0 ? ceres::SPARSE_QR : ceres::DENSE_SVD;
+    co.min_reciprocal_condition_number = rank_tol * rank_tol;
+    co.apply_loss_function = true;
+    ceres::Covariance covariance(co);
+    std::vector<std::pair<const double*, const double*>> pairs;
+    for (size_t a = 0; a < interest.size(); ++a) {
+      for (size_t b = a; b < interest.size(); ++b) pairs.emplace_back(interest[a], interest[b]);
+    }
+    if (covariance.Compute(pairs, problem)) {
+      int oa = 0;
+      for (size_t a = 0; a < interest.size(); ++a) {
+        int ob = 0;
+        for (size_t b = 0; b < interest.size(); ++b) {
+          Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> blk(sizes[a],
+                                                                                     sizes[b]);
+          covariance.GetCovarianceBlock(interest[a], interest[b], blk.data());
+          out.cov.block(oa, ob, sizes[a], sizes[b]) = blk;
+          ob += sizes[b];
+        }
+        oa += sizes[a];
+      }
+    } else {
+      warnings->push_back(
+          "ceres::Covariance failed (rank-deficient or ill-conditioned): covariance from the "
+          "Schur-complement information instead");
+      out.cov = s.inverse();
+    }
+  } else {
+    // Pseudo-inverse on the identifiable subspace; NaN for the flagged parameters.
+    Eigen::MatrixXd pinv = Eigen::MatrixXd::Zero(np, np);
+    for (int e = 0; e < np; ++e) {
+      if (lambda[e] > rank_tol * rank_tol * lmax) {
+        pinv += eig.eigenvectors().col(e) * eig.eigenvectors().col(e).transpose() / lambda[e];
+      }
+    }
+    out.cov = pinv;
+    for (int i = 0; i < np; ++i) {
+      if (!out.identifiable[i]) {
+        out.cov.row(i).setConstant(kNaN);
+        out.cov.col(i).setConstant(kNaN);
+      }
+    }
+  }
+  out.cov *= sigma2;
+  return out;
+}
+
+ceres::LossFunction* MakeLoss(const IdentificationOptions& o) {
+  if (o.loss == "huber") return new ceres::HuberLoss(o.loss_scale);
+  if (o.loss == "cauchy") return new ceres::CauchyLoss(o.loss_scale);
+  return nullptr;
+}
+
+// Residuals of all blocks without loss, in the problem's residual-block order.
+Eigen::VectorXd EvalResiduals(ceres::Problem* problem,
+                              const std::vector<ceres::ResidualBlockId>& blocks) {
+  ceres::Problem::EvaluateOptions eo;
+  eo.residual_blocks = blocks;
+  eo.apply_loss_function = false;
+  std::vector<double> r;
+  problem->Evaluate(eo, nullptr, &r, nullptr, nullptr);
+  return Eigen::Map<Eigen::VectorXd>(r.data(), r.size());
+}
+
+void AppendCorrelation(const Eigen::MatrixXd& cov, IdentificationResult* result) {
+  const int n0 = static_cast<int>(result->correlation.rows());
+  const int n = static_cast<int>(cov.rows());
+  Eigen::MatrixXd c = Eigen::MatrixXd::Constant(n0 + n, n0 + n, kNaN);
+  c.topLeftCorner(n0, n0) = result->correlation;
+  for (int a = 0; a < n; ++a) {
+    for (int b = 0; b < n; ++b) {
+      c(n0 + a, n0 + b) = cov(a, b) / std::sqrt(cov(a, a) * cov(b, b));
+    }
+  }
+  result->correlation = c;
+}
+
+void FillSolverReport(const ceres::Solver::Summary& s, StageReport* st) {
+  st->iterations = static_cast<int>(s.iterations.size()) - 1;
+  st->termination = s.message;
+  st->converged = s.termination_type == ceres::CONVERGENCE;
+}
+
+}  // namespace
+
+std::string IdentificationOptions::Validate() const {
+  const std::string r = rest.Validate();
+  if (!r.empty()) return r;
+  if (loss != "none" && loss != "huber" && loss != "cauchy") {
+    return "loss must be none, huber or cauchy, got '" + loss + "'";
+  }
+  if (!(loss_scale > 0)) return "loss_scale must be > 0 [N]";
+  if (shooting_interval < 1) return "shooting_interval must be >= 1 sample";
+  if (substeps < 1) return "substeps must be >= 1";
+  if (!(continuity_weight > 0)) return "continuity_weight must be > 0";
+  if (!(rank_tolerance > 0 && rank_tolerance < 1)) return "rank_tolerance must be in (0, 1)";
+  if (max_iterations < 1) return "max_iterations must be >= 1";
+  if (num_threads < 1) return "num_threads must be >= 1";
+  return "";
+}
+
+IdentificationResult IdentifyStatics(const Model& initial, const std::vector<IdentLog>& logs,
+                                     const IdentificationOptions& options) {
+  const std::string invalid = options.Validate();
+  CHECK(invalid.empty()) << invalid;
+  CHECK(!logs.empty()) << "IdentifyStatics: no logs";
+  const auto t0 = std::chrono::steady_clock::now();
+  IdentificationResult result;
+  const int nq = initial.nq();
+  for (size_t l = 0; l < logs.size(); ++l) {
+    CheckIdentLog(logs[l]);
+    CHECK_EQ(logs[l].q.cols(), nq) << logs[l].name;
+    CHECK_EQ(logs[l].u.cols(), initial.nu()) << logs[l].name;
+    const auto phases = DetectRestPhases(logs[l], static_cast<int>(l), options.rest);
+    if (phases.empty()) {
+      result.warnings.push_back(logs[l].name + ": no rest phase detected");
+    }
+    result.rest_phases.insert(result.rest_phases.end(), phases.begin(), phases.end());
+  }
+  if (result.rest_phases.empty()) {
+    std::ostringstream s;
+    s << "no rest phase detected in " << logs.size()
+      << " log(s): a rest phase needs the input held constant and every q within "
+      << options.rest.q_threshold << " m for at least " << options.rest.dwell
+      << " s; hold the inputs longer than the settling time or raise the threshold";
+    throw InputError(logs[0].name, 0, "", s.str());
+  }
+  std::string note;
+  const ParameterMap map =
+      MakeParameterMap(initial, options.stiffness, options.actuation, &note);
+  if (!note.empty()) result.warnings.push_back(note);
+  const int np = map.num_k() + map.num_a();
+  const int m = nq * static_cast<int>(result.rest_phases.size());
+  if (m <= np) {
+    std::ostringstream s;
+    s << "too few rest phases: " << result.rest_phases.size() << " phase(s) give " << m
+      << " residuals for " << np << " parameters; hold more distinct inputs";
+    throw InputError(logs[0].name, 0, "", s.str());
+  }
+  // Unexcited coordinates (a data-level hint; the rank test below decides).
+  for (int i = 0; i < nq; ++i) {
+    double qmax = 0;
+    for (const auto& p : result.rest_phases) qmax = std::max(qmax, std::abs(p.q[i]));
+    if (qmax <= options.rest.q_threshold) {
+      std::ostringstream w;
+      w << "coordinate q" << i << " is not excited in any rest phase (max |q" << i
+        << "| = " << qmax << " m)";
+      result.warnings.push_back(w.str());
+    }
+  }
+
+  Eigen::VectorXd theta_k = InitialLogStiffness(initial, map);
+  Eigen::VectorXd theta_a = Eigen::VectorXd::Zero(map.num_a());
+  const Eigen::VectorXd theta_k0 = theta_k;
+  ceres::Problem problem;
+  std::vector<ceres::ResidualBlockId> blocks;
+  std::vector<double> weights;
+  for (const auto& p : result.rest_phases) {
+    const double w = std::sqrt(static_cast<double>(p.samples()));
+    ceres::CostFunction* f = StaticRestResidual::Create(initial, map, p.q, p.u, w);
+    std::vector<double*> params = {theta_k.data()};
+    if (map.num_a() > 0) params.push_back(theta_a.data());
+    blocks.push_back(problem.AddResidualBlock(f, MakeLoss(options), params));
+    weights.push_back(w);
+  }
+  auto unweighted_rms = [&]() {
+    Eigen::VectorXd r = EvalResiduals(&problem, blocks);
+    for (size_t b = 0; b < blocks.size(); ++b) r.segment(b * nq, nq) /= weights[b];
+    return std::sqrt(r.squaredNorm() / r.size());
+  };
+  StageReport stage;
+  stage.name = "statics";
+  stage.residuals = m;
+  stage.rms_before = unweighted_rms();
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = options.max_iterations;
+  so.function_tolerance = options.function_tolerance;
+  so.gradient_tolerance = 1e-16;
+  so.parameter_tolerance = 1e-14;
+  so.num_threads = options.num_threads;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  FillSolverReport(summary, &stage);
+  stage.rms_after = unweighted_rms();
+  const double sigma2 = EvalResiduals(&problem, blocks).squaredNorm() / (m - np);
+
+  std::vector<std::string> names = map.k_names;
+  names.insert(names.end(), map.a_names.begin(), map.a_names.end());
+  std::vector<double*> interest = {theta_k.data()};
+  std::vector<int> sizes = {map.num_k()};
+  if (map.num_a() > 0) {
+    interest.push_back(theta_a.data());
+    sizes.push_back(map.num_a());
+  }
+  const Uncertainty unc = Analyze(&problem, interest, sizes, {}, names, sigma2,
+                                  options.rank_tolerance, &result.warnings);
+  stage.min_relative_singular_value = unc.min_relative_singular_value;
+  result.model = ApplyStatics(initial, map, theta_k, theta_a);
+  for (int i = 0; i < np; ++i) {
+    ParameterEstimate e;
+    e.name = names[i];
+    e.identifiable = unc.identifiable[i];
+    if (i < map.num_k()) {
+      e.unit = "N/m";
+      e.initial = std::exp(theta_k0[i]);
+      e.value = std::exp(theta_k[i]);
+    } else {
+      const int a = i - map.num_k();
+      if (map.num_a() == 1) {
+        e.unit = "N m/Pa";
+        e.initial = initial.chamber_moment_slope;
+        e.value = result.model.chamber_moment_slope;
+      } else {
+        e.unit = "1";
+        e.initial = initial.chamber_gain.empty() ? 1.0 : initial.chamber_gain[a];
+        e.value = e.initial * std::exp(theta_a[a]);
+      }
+    }
+    // Delta method: se(v) = v se(ln v)
+    e.std_error = e.identifiable ? e.value * std::sqrt(unc.cov(i, i)) : kNaN;
+    result.parameters.push_back(e);
+  }
+  result.correlation.resize(0, 0);
+  AppendCorrelation(unc.cov, &result);
+  stage.seconds = Seconds(t0);
+  result.stages.push_back(stage);
+  result.seconds = stage.seconds;
+  return result;
+}
+
+void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOptions& options,
+                     IdentificationResult* result) {
+  const std::string invalid = options.Validate();
+  CHECK(invalid.empty()) << invalid;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Model& model = result->model;
+  const int nq = model.nq();
+  const int mlen = options.shooting_interval;
+  Eigen::VectorXd theta_d(nq);
+  for (int i = 0; i < nq; ++i) {
+    theta_d[i] = std::log(model.damping(i, i) > 0 ? model.damping(i, i) : 1.0);
+  }
+  const Eigen::VectorXd theta_d0 = theta_d;
+  // Node states: one nq block per shooting node, stable addresses.
+  std::vector<std::unique_ptr<Eigen::VectorXd>> nodes;
+  std::vector<double*> nuisance;
+  ceres::Problem::Options po;
+  ceres::Problem problem(po);
+  std::vector<ceres::ResidualBlockId> blocks;
+  std::vector<int> meas_rows;  // measurement rows of each block (then nq continuity rows)
+  int logs_used = 0;
+  int n_meas = 0;
+  for (const auto& log : logs) {
+    CheckIdentLog(log);
+    CHECK_EQ(log.q.cols(), nq);
+    const int n = log.samples();
+    if (n < 2) {
+      result->warnings.push_back(log.name + ": shorter than 2 samples, skipped by the damping "
+                                            "stage");
+      continue;
+    }
+    ++logs_used;
+    const int first_node = static_cast<int>(nodes.size());
+    for (int k0 = 0; k0 < n; k0 += mlen) {
+      nodes.push_back(std::make_unique<Eigen::VectorXd>(log.q.row(k0).transpose()));
+    }
+    int j = first_node;
+    for (int k0 = 0; k0 < n; k0 += mlen, ++j) {
+      const bool has_next = k0 + mlen < n;
+      const int len = std::min(mlen, n - k0);
+      const Eigen::VectorXd t = has_next ? Eigen::VectorXd(log.t.segment(k0, len + 1))
+                                         : Eigen::VectorXd(log.t.segment(k0, len));
+      Eigen::VectorXd tt(len + 1);
+      tt.head(t.size()) = t;
+      if (!has_next) tt[len] = tt[len - 1];  // unused: no step after the last sample
+      ceres::CostFunction* f = ShootingResidual::Create(
+          model, tt, log.q.middleRows(k0, len), log.u.middleRows(k0, len), options.substeps,
+          has_next, options.continuity_weight);
+      std::vector<double*> params = {nodes[j]->data(), theta_d.data()};
+      if (has_next) params.push_back(nodes[j + 1]->data());
+      blocks.push_back(problem.AddResidualBlock(f, nullptr, params));
+      meas_rows.push_back(len * nq);
+      n_meas += len * nq;
+    }
+  }
+  for (auto& n : nodes) nuisance.push_back(n->data());
+  StageReport stage;
+  stage.name = "damping";
+  stage.residuals = n_meas;
+  if (logs_used == 0) {
+    result->warnings.push_back("damping not identified: no usable log");
+    return;
+  }
+  auto output_rms = [&]() {
+    const Eigen::VectorXd r = EvalResiduals(&problem, blocks);
+    double ss = 0;
+    int row = 0;
+    for (size_t b = 0; b < blocks.size(); ++b) {
+      ss += r.segment(row, meas_rows[b]).squaredNorm();
+      row += problem.GetCostFunctionForResidualBlock(blocks[b])->num_residuals();
+    }
+    return std::sqrt(ss / n_meas);
+  };
+  stage.rms_before = output_rms();
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  so.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+  so.max_num_iterations = options.max_iterations;
+  so.function_tolerance = options.function_tolerance;
+  so.gradient_tolerance = 1e-16;
+  so.parameter_tolerance = 1e-14;
+  so.num_threads = options.num_threads;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  FillSolverReport(summary, &stage);
+  stage.rms_after = output_rms();
+  // Free parameters: the damping plus one initial state per log (continuity pins the rest).
+  const int free = nq + nq * logs_used;
+  const double sigma2 =
+      EvalResiduals(&problem, blocks).squaredNorm() / std::max(1, n_meas - free);
+  const ParameterMap map = MakeParameterMap(model, StiffnessParametrisation::kPerCoordinate,
+                                            ActuationParametrisation::kFixed, nullptr);
+  const Uncertainty unc = Analyze(&problem, {theta_d.data()}, {nq}, nuisance, map.d_names,
+                                  sigma2, options.rank_tolerance, &result->warnings);
+  stage.min_relative_singular_value = unc.min_relative_singular_value;
+  for (int i = 0; i < nq; ++i) {
+    ParameterEstimate e;
+    e.name = map.d_names[i];
+    e.unit = "N s/m";
+    e.initial = std::exp(theta_d0[i]);
+    e.value = std::exp(theta_d[i]);
+    e.identifiable = unc.identifiable[i];
+    e.std_error = e.identifiable ? e.value * std::sqrt(unc.cov(i, i)) : kNaN;
+    result->parameters.push_back(e);
+  }
+  AppendCorrelation(unc.cov, result);
+  result->model = ApplyDamping(model, theta_d);
+  stage.seconds = Seconds(t0);
+  result->stages.push_back(stage);
+  result->seconds += stage.seconds;
+}
+
+IdentificationResult Identify(const Model& initial, const std::vector<IdentLog>& logs,
+                              const IdentificationOptions& options) {
+  IdentificationResult result = IdentifyStatics(initial, logs, options);
+  if (options.transients) IdentifyDamping(logs, options, &result);
+  return result;
+}
+
+std::string FormatSummaryJson(const IdentificationResult& result,
+                              const IdentificationOptions& options) {
+  using nlohmann::json;
+  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  json j;
+  j["options"] = {{"stiffness", StiffnessParametrisationName(options.stiffness)},
+                  {"actuation", ActuationParametrisationName(options.actuation)},
+                  {"loss", options.loss},
+                  {"loss_scale_N", options.loss_scale},
+                  {"rest_threshold_m", options.rest.q_threshold},
+                  {"rest_dwell_s", options.rest.dwell},
+                  {"transients", options.transients},
+                  {"shooting_interval_samples", options.shooting_interval},
+                  {"substeps", options.substeps}};
+  j["parameters"] = json::array();
+  for (const auto& p : result.parameters) {
+    j["parameters"].push_back({{"name", p.name},
+                               {"unit", p.unit},
+                               {"initial", p.initial},
+                               {"value", p.value},
+                               {"std_error", num(p.std_error)},
+                               {"identifiable", p.identifiable}});
+  }
+  json corr = json::array();
+  for (int a = 0; a < result.correlation.rows(); ++a) {
+    json row = json::array();
+    for (int b = 0; b < result.correlation.cols(); ++b) row.push_back(num(result.correlation(a, b)));
+    corr.push_back(row);
+  }
+  j["correlation"] = corr;
+  j["stages"] = json::array();
+  for (const auto& s : result.stages) {
+    j["stages"].push_back({{"name", s.name},
+                           {"residuals", s.residuals},
+                           {"rms_before", s.rms_before},
+                           {"rms_after", s.rms_after},
+                           {"rms_unit", s.name == "statics" ? "N" : "m"},
+                           {"iterations", s.iterations},
+                           {"seconds", s.seconds},
+                           {"converged", s.converged},
+                           {"termination", s.termination},
+                           {"min_relative_singular_value", s.min_relative_singular_value}});
+  }
+  j["rest_phases"] = json::array();
+  for (const auto& p : result.rest_phases) {
+    j["rest_phases"].push_back({{"log", p.log}, {"begin", p.begin}, {"end", p.end}});
+  }
+  j["seconds"] = result.seconds;
+  j["warnings"] = result.warnings;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace softdob

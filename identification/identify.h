@@ -1,0 +1,101 @@
+#ifndef SOFTDOB_IDENTIFICATION_IDENTIFY_H_
+#define SOFTDOB_IDENTIFICATION_IDENTIFY_H_
+// Model identification from contact-free logs (issue 6).
+//
+// 1. Statics (IdentifyStatics): at the rest phases of the logs (ident_log.h), eq. (1) with
+//    qd = qdd = 0 and no contact, K q + G(q) - A(q) u = 0, is solved in least squares for
+//    the stiffness diagonal and the actuation scale(s) (parametrisation.h), all
+//    log-parametrised (positive). Optional robust loss.
+// 2. Transients (IdentifyDamping): output error by multiple shooting on the quasi-static
+//    model (2), D qd = -K q - G(q) + A(q) u, with K and actuation from step 1 held fixed,
+//    gives the damping diagonal. Nuisance parameters: one state per shooting node.
+// 3. Uncertainty: ceres::Covariance of the log-parameters, scaled by the residual variance
+//    s^2 = sum r^2 / (m - p) (the residuals are not whitened), mapped to the parameters by
+//    the delta method (se(v) = v se(theta)). Identifiability: the eigenvalues of the
+//    information matrix of the parameters (nuisance states eliminated by a Schur
+//    complement); an eigenvalue below rank_tolerance^2 times the largest marks the
+//    parameters in its eigenvector as not identifiable: they get a warning, identifiable =
+//    false and a NaN standard error, never a silent value.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "identification/ident_log.h"
+#include "identification/parametrisation.h"
+#include "problems/robot_model.h"
+
+namespace softdob {
+
+struct IdentificationOptions {
+  StiffnessParametrisation stiffness = StiffnessParametrisation::kPerCoordinate;
+  ActuationParametrisation actuation = ActuationParametrisation::kFixed;
+  RestDetectorOptions rest;
+  std::string loss = "none";  // "none", "huber" or "cauchy" (statics residuals)
+  double loss_scale = 1e-2;   // [N], robust loss scale
+  bool transients = true;     // also identify the damping
+  int shooting_interval = 10;  // samples per shooting interval, >= 1
+  int substeps = 2;            // RK4 steps per sample interval, >= 1
+  double continuity_weight = 1e3;  // continuity residual weight (dimensionless)
+  double rank_tolerance = 1e-7;    // relative singular-value threshold (see above)
+  int max_iterations = 200;
+  double function_tolerance = 1e-14;
+  int num_threads = 1;
+  // Returns "" when valid, else what is wrong.
+  std::string Validate() const;
+};
+
+struct ParameterEstimate {
+  std::string name;
+  std::string unit;
+  double initial = 0;
+  double value = 0;
+  double std_error = 0;  // NaN when not identifiable or the covariance failed
+  bool identifiable = true;
+};
+
+struct StageReport {
+  std::string name;          // "statics" or "damping"
+  int residuals = 0;
+  double rms_before = 0;     // RMS of the residuals (statics: [N], unweighted; damping: [m])
+  double rms_after = 0;
+  int iterations = 0;
+  double seconds = 0;
+  std::string termination;   // Ceres' message
+  bool converged = false;
+  double min_relative_singular_value = 0;  // sqrt(lambda_min / lambda_max) of the information
+};
+
+struct IdentificationResult {
+  Model model;  // the identified model (initial model with the identified values)
+  std::vector<ParameterEstimate> parameters;  // statics first, then damping
+  Eigen::MatrixXd correlation;  // parameters.size()^2, within a stage; NaN where unknown
+  std::vector<StageReport> stages;
+  std::vector<RestPhase> rest_phases;
+  std::vector<std::string> warnings;
+  double seconds = 0;
+};
+
+// Step 1. Throws InputError (file = the first log's name) when no rest phase is detected,
+// or fewer rest residuals than parameters. CHECKs options.Validate() and log sizes.
+IdentificationResult IdentifyStatics(const Model& initial, const std::vector<IdentLog>& logs,
+                                     const IdentificationOptions& options);
+
+// Step 2 on `model` (its K and actuation fixed): appends the damping parameters and
+// stage to *result and writes D into result->model. Logs shorter than 2 samples are
+// skipped with a warning.
+void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOptions& options,
+                     IdentificationResult* result);
+
+// Steps 1 and (when options.transients) 2.
+IdentificationResult Identify(const Model& initial, const std::vector<IdentLog>& logs,
+                              const IdentificationOptions& options);
+
+// summary.json text: parameters (value, std_error, initial, unit, identifiable),
+// correlation, stages (RMS before/after, iterations, time), rest phases, warnings.
+std::string FormatSummaryJson(const IdentificationResult& result,
+                              const IdentificationOptions& options);
+
+}  // namespace softdob
+
+#endif  // SOFTDOB_IDENTIFICATION_IDENTIFY_H_

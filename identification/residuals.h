@@ -1,0 +1,124 @@
+#ifndef SOFTDOB_IDENTIFICATION_RESIDUALS_H_
+#define SOFTDOB_IDENTIFICATION_RESIDUALS_H_
+// Cost functors of the identification problems (templated, static Create(), measured data
+// as double members; the snavely_reprojection_error.h pattern).
+#include <ceres/ceres.h>
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "identification/parametrisation.h"
+#include "problems/robot_model.h"
+
+namespace softdob {
+
+// Statics at one rest phase (eq. (1) with qd = qdd = 0, no contact):
+//     r = w (K(theta_k) q + f_stiff(q; theta_k) + G(q) - A(q; theta_a) u)      [N]
+// with q the phase's mean posture, K_ii = exp(theta_k[k_index[i]]), the initial model's
+// off-diagonal K, the stiffening term of CalcElasticForces, and column j of A scaled by
+// exp(theta_a[a_index[j]]). G(q) and A(q) at the initial parameters are precomputed (they
+// depend on masses and geometry only, which are not identified). w = sqrt(samples in the
+// phase), so that averaged noise has the same variance in every phase.
+// Parameter blocks: theta_k (num_k), then theta_a (num_a) when num_a > 0. Residuals: nq.
+class StaticRestResidual {
+ public:
+  static constexpr int kStride = 4;
+  // q: nq, u: nu. CHECKs sizes.
+  StaticRestResidual(const Model& model, const ParameterMap& map, const Eigen::VectorXd& q,
+                     const Eigen::VectorXd& u, double weight);
+
+  template <typename T>
+  bool operator()(T const* const* p, T* r) const {
+    const int nq = static_cast<int>(q_.size());
+    const T* theta_k = p[0];
+    const T* theta_a = num_a_ > 0 ? p[1] : nullptr;
+    std::vector<T> k(nq);
+    for (int i = 0; i < nq; ++i) k[i] = exp(theta_k[k_index_[i]]);
+    for (int i = 0; i < nq; ++i) {
+      // K q (fixed off-diagonal part, identified diagonal) + G
+      T f = T(k_offdiag_q_[i] + g_[i]) + k[i] * q_[i];
+      // - A u, column j scaled by exp(theta_a)
+      for (int j = 0; j < static_cast<int>(a_index_.size()); ++j) {
+        if (a_index_[j] < 0) {
+          f -= T(au_(i, j));
+        } else {
+          f -= T(au_(i, j)) * exp(theta_a[a_index_[j]]);
+        }
+      }
+      r[i] = f;
+    }
+    // Stiffening: K_aa c theta^2 (dx, dy), theta^2 = (dx^2 + dy^2) / d^2
+    for (const auto& s : stiffening_) {
+      const double theta2 = (q_[s.a] * q_[s.a] + q_[s.a + 1] * q_[s.a + 1]) / (s.d * s.d);
+      r[s.a] += k[s.a] * (s.c * theta2 * q_[s.a]);
+      r[s.a + 1] += k[s.a] * (s.c * theta2 * q_[s.a + 1]);
+    }
+    for (int i = 0; i < nq; ++i) r[i] *= T(weight_);
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Model& model, const ParameterMap& map,
+                                     const Eigen::VectorXd& q, const Eigen::VectorXd& u,
+                                     double weight);
+
+ private:
+  struct Stiffening {
+    int a;
+    double c;
+    double d;
+  };
+  Eigen::VectorXd q_;
+  Eigen::VectorXd g_;            // G(q)
+  Eigen::VectorXd k_offdiag_q_;  // (K - diag K) q
+  Eigen::MatrixXd au_;           // nq x nu: column j = A(q)[:, j] u_j
+  std::vector<int> k_index_;
+  std::vector<int> a_index_;
+  int num_a_ = 0;
+  std::vector<Stiffening> stiffening_;
+  double weight_ = 1.0;
+};
+
+// Output error by multiple shooting on the quasi-static model (2) without contact:
+//     D qd = -K q - f_stiff(q) - G(q) + A(q) u,   D = diag(exp(theta_d)),
+// integrated with classical RK4 (`substeps` steps per sample interval, u held over each
+// interval: zero-order hold of the logged input) from the node state s_j at sample k0 over
+// `length` sample intervals. K, the actuation, masses are the model's (fixed).
+// Residuals (nq each):  x(t_{k0+m}) - q_{k0+m}, m = 0..length-1   [m]
+//                       and, when there is a next node, continuity
+//                       w_c (x(t_{k0+length}) - s_{j+1})          [m]
+// Parameter blocks: s_j (nq), theta_d (nq), then s_{j+1} (nq) when has_next.
+class ShootingResidual {
+ public:
+  static constexpr int kStride = 8;
+  // t: length + 1 sample times, q: length measured postures (rows), u: length inputs.
+  ShootingResidual(const Model& model, const Eigen::VectorXd& t, const Eigen::MatrixXd& q,
+                   const Eigen::MatrixXd& u, int substeps, bool has_next,
+                   double continuity_weight);
+
+  // Defined in shooting.cc, instantiated for double and the Jet of Create().
+  template <typename T>
+  bool operator()(T const* const* p, T* r) const;
+
+  static ceres::CostFunction* Create(const Model& model, const Eigen::VectorXd& t,
+                                     const Eigen::MatrixXd& q, const Eigen::MatrixXd& u,
+                                     int substeps, bool has_next, double continuity_weight);
+  int num_residuals() const;
+
+ private:
+  template <typename T>
+  void Rate(const Eigen::Matrix<T, Eigen::Dynamic, 1>& x, const Eigen::VectorXd& u,
+            const Eigen::Matrix<T, Eigen::Dynamic, 1>& inv_d,
+            Eigen::Matrix<T, Eigen::Dynamic, 1>* xd) const;
+  Model model_;
+  Eigen::VectorXd t_;
+  Eigen::MatrixXd q_;
+  Eigen::MatrixXd u_;
+  int substeps_;
+  bool has_next_;
+  double continuity_weight_;
+};
+
+}  // namespace softdob
+
+#endif  // SOFTDOB_IDENTIFICATION_RESIDUALS_H_

@@ -1,0 +1,136 @@
+// softdob_identify: identifies stiffness, actuation and damping of a model from
+// contact-free logs (identification/identify.h).
+//
+//   softdob_identify --model=INIT.yaml --logs=a.csv,b.csv --out=DIR
+//
+// Writes DIR/model.yaml (the identified model, same format as INIT.yaml) and
+// DIR/summary.json. Exit codes: 0 success, 2 bad input (message on stderr).
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+#include <yaml-cpp/yaml.h>
+
+#include <iostream>
+#include <sstream>
+
+#include "identification/identify.h"
+#include "problems/csv_table.h"
+#include "problems/errors.h"
+#include "problems/model_io.h"
+
+DEFINE_string(model, "", "Initial model file (YAML, SI units; problems/model_io.h). Required. "
+                         "An optional section 'identification: {stiffness: per_segment, "
+                         "actuation: per_chamber}' chooses the parametrisation.");
+DEFINE_string(logs, "",
+              "Comma-separated CSV logs: columns t [s], q0.. [m], u0.. [N m or Pa]; extra "
+              "columns ignored. Required.");
+DEFINE_string(out, "", "Output folder (created; must be writable). Required.");
+DEFINE_string(stiffness, "",
+              "per_coordinate or per_segment (overrides the model file; default "
+              "per_coordinate).");
+DEFINE_string(actuation, "",
+              "fixed, global (one scale on the moment slope [N m/Pa]) or per_chamber "
+              "(overrides the model file; default fixed; chambers models only).");
+DEFINE_double(rest_threshold, 1e-4, "Rest detector: max change of q over a rest phase [m], > 0.");
+DEFINE_double(rest_dwell, 1.0, "Rest detector: minimum rest duration [s], >= 0.");
+DEFINE_string(loss, "none", "Robust loss on the statics residuals: none, huber or cauchy.");
+DEFINE_double(loss_scale, 1e-2, "Robust loss scale [N], > 0.");
+DEFINE_bool(transients, true, "Also identify the damping by multiple shooting on model (2).");
+DEFINE_int32(shooting_interval, 10, "Samples per shooting interval, >= 1.");
+DEFINE_int32(substeps, 2, "RK4 steps per sample interval, >= 1.");
+DEFINE_double(rank_tolerance, 1e-7,
+              "Relative singular value under which a parameter is reported not identifiable.");
+DEFINE_int32(threads, 1, "Ceres threads.");
+
+namespace softdob {
+namespace {
+
+std::vector<std::string> Split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+int Run() {
+  if (FLAGS_model.empty()) throw InputError("", 0, "--model", "required");
+  if (FLAGS_logs.empty()) throw InputError("", 0, "--logs", "required");
+  if (FLAGS_out.empty()) throw InputError("", 0, "--out", "required");
+  const Model initial = ReadModelFile(FLAGS_model);
+  IdentificationOptions options;
+  std::string stiffness = "per_coordinate";
+  std::string actuation = "fixed";
+  const YAML::Node root = YAML::LoadFile(FLAGS_model);
+  if (root["identification"]) {
+    const YAML::Node id = root["identification"];
+    if (id["stiffness"]) stiffness = id["stiffness"].as<std::string>();
+    if (id["actuation"]) actuation = id["actuation"].as<std::string>();
+  }
+  if (!FLAGS_stiffness.empty()) stiffness = FLAGS_stiffness;
+  if (!FLAGS_actuation.empty()) actuation = FLAGS_actuation;
+  if (!ParseStiffnessParametrisation(stiffness, &options.stiffness)) {
+    throw InputError(FLAGS_model, 0, "identification.stiffness",
+                     "expected per_coordinate or per_segment, got '" + stiffness + "'");
+  }
+  if (!ParseActuationParametrisation(actuation, &options.actuation)) {
+    throw InputError(FLAGS_model, 0, "identification.actuation",
+                     "expected fixed, global or per_chamber, got '" + actuation + "'");
+  }
+  options.rest.q_threshold = FLAGS_rest_threshold;
+  options.rest.dwell = FLAGS_rest_dwell;
+  options.loss = FLAGS_loss;
+  options.loss_scale = FLAGS_loss_scale;
+  options.transients = FLAGS_transients;
+  options.shooting_interval = FLAGS_shooting_interval;
+  options.substeps = FLAGS_substeps;
+  options.rank_tolerance = FLAGS_rank_tolerance;
+  options.num_threads = FLAGS_threads;
+  const std::string invalid = options.Validate();
+  if (!invalid.empty()) throw InputError("", 0, "options", invalid);
+  EnsureWritableDir(FLAGS_out);
+  std::vector<IdentLog> logs;
+  for (const auto& path : Split(FLAGS_logs)) {
+    logs.push_back(ReadIdentLog(path, initial.nq(), initial.nu()));
+  }
+  if (logs.empty()) throw InputError("", 0, "--logs", "no log file given");
+  const IdentificationResult result = Identify(initial, logs, options);
+  WriteModelFile(FLAGS_out + "/model.yaml", result.model);
+  WriteFileAtomic(FLAGS_out + "/summary.json", FormatSummaryJson(result, options));
+  for (const auto& w : result.warnings) std::cerr << "warning: " << w << "\n";
+  for (const auto& p : result.parameters) {
+    std::cout << p.name << " = " << p.value << " +- " << p.std_error << " " << p.unit
+              << (p.identifiable ? "" : "  (NOT IDENTIFIABLE)") << "\n";
+  }
+  for (const auto& s : result.stages) {
+    std::cout << s.name << ": rms " << s.rms_before << " -> " << s.rms_after << ", "
+              << s.iterations << " iterations, " << s.seconds << " s\n";
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace softdob
+
+int main(int argc, char** argv) {
+  google::InitGoogleLogging(argv[0]);
+  gflags::SetUsageMessage(
+      "identifies stiffness K [N/m], actuation (moment slope [N m/Pa] or chamber gains "
+      "[1]) and damping D [N s/m] from contact-free logs.\n"
+      "  softdob_identify --model=INIT.yaml --logs=a.csv,b.csv --out=DIR\n"
+      "Logs: CSV with t [s], q0.. [m], u0.. [N m (paired torques) or Pa (chambers)]; the "
+      "inputs must hold still long enough for the arm to come to rest (statics), and the "
+      "transitions give the damping. Writes DIR/model.yaml and DIR/summary.json. Exit 2 on "
+      "bad input.");
+  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  try {
+    return softdob::Run();
+  } catch (const softdob::InputError& e) {
+    std::cerr << "softdob_identify: " << e.what() << "\n";
+    return 2;
+  } catch (const YAML::Exception& e) {
+    std::cerr << "softdob_identify: " << FLAGS_model << ": " << e.what() << "\n";
+    return 2;
+  }
+}
