@@ -57,6 +57,10 @@ class ExactGp {
   // Throws DataError (size, non-finite), NumericalError (from the fallback refactorisation).
   void Append(const Eigen::Ref<const Eigen::VectorXd>& x, double y);
 
+  // Grows the storage to hold at least `capacity` samples now (one O(capacity^2) copy), so the
+  // next appends up to that count never pause for a capacity doubling.
+  void Reserve(int capacity) { EnsureCapacity(capacity); }
+
   // Predictive mean and latent variance at x (p values, not checked for finiteness: see
   // MultiOutputGp::Predict for the checked entry point). variance may be null (mean only,
   // O(N p)). CHECKs that the model is conditioned.

@@ -198,6 +198,10 @@ void MultiOutputGp::Append(const Eigen::Ref<const Eigen::VectorXd>& x,
   }
 }
 
+void MultiOutputGp::Reserve(int capacity) {
+  for (ExactGp& gp : exact_) gp.Reserve(capacity);
+}
+
 MultiOutputFitSummary MultiOutputGp::Refit() {
   CHECK(conditioned()) << "Refit before Fit or Compute";
   Eigen::MatrixXd X = is_sparse() ? sparse_[0].Inputs() : exact_[0].Inputs();

@@ -69,6 +69,11 @@ class MultiOutputGp {
   // Precondition: Fit or Compute was called (CHECK).
   void Append(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& y);
 
+  // Exact model: reserves storage for `capacity` samples per output (ExactGp::Reserve), so
+  // that online appends up to that count never include a capacity doubling (an O(N^2) copy).
+  // No effect on a sparse model (its per-sample storage is O(p)).
+  void Reserve(int capacity);
+
   // Refits the hyperparameters on all stored samples, start 0 warm at the current values
   // (sparse: inducing inputs re-chosen from all samples), then reconditions.
   MultiOutputFitSummary Refit();

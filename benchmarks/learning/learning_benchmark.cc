@@ -87,7 +87,7 @@ Hyperparameters TypicalHyperparameters(int p) { return Hyperparameters::Unpack(T
 
 // One online append (bordered Cholesky, O(N^2)) to an exact GP holding N = 1000 samples,
 // ARD SE, constant mean, d = 6. The model is rebuilt (untimed) whenever 64 appends have
-// been made, so N stays within [1000, 1064).
+// been made, so N stays within [1000, 1064); storage reserved as above.
 void BM_ExactAppend(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   Eigen::MatrixXd X, Y;
@@ -99,6 +99,7 @@ void BM_ExactAppend(benchmark::State& state) {
     if (k == 64) {
       state.PauseTiming();
       gp.Compute(X.topRows(n), Y.col(0).head(n), TypicalHyperparameters(kDim));
+      gp.Reserve(n + 64);
       k = 0;
       state.ResumeTiming();
     }
@@ -108,7 +109,8 @@ void BM_ExactAppend(benchmark::State& state) {
 }
 BENCHMARK(BM_ExactAppend)->Arg(1000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
-// Six-output model appends (what Algorithm 1 does at each steady state).
+// Six-output model appends (what Algorithm 1 does at each steady state), storage reserved
+// (MultiOutputGp::Reserve) so that no capacity doubling falls inside the timing.
 void BM_MultiOutputAppend(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   Eigen::MatrixXd X, Y;
@@ -120,6 +122,7 @@ void BM_MultiOutputAppend(benchmark::State& state) {
     if (k == 64) {
       state.PauseTiming();
       gp.Compute(X.topRows(n), Y.topRows(n), h);
+      gp.Reserve(n + 64);
       k = 0;
       state.ResumeTiming();
     }

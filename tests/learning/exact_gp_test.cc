@@ -54,6 +54,8 @@ TEST(ExactGpTest, AppendEqualsBatchRefit) {
     for (int i = 10; i < 150; ++i) online.Append(X.row(i).transpose(), y[i]);
     EXPECT_EQ(online.num_samples(), 150);
     EXPECT_EQ(online.capacity(), 256);
+    online.Reserve(300);
+    EXPECT_GE(online.capacity(), 300);
     ExactGp batch(options, 3);
     batch.Compute(X, y, h);
     EXPECT_NEAR(online.log_marginal_likelihood(), batch.log_marginal_likelihood(), 1e-9);
