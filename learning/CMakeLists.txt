@@ -13,18 +13,6 @@ softdob_add_library(learning
     sparse_gp.cc
   DEPS Eigen3::Eigen Ceres::ceres glog::glog yaml-cpp Threads::Threads)
 
-# Opt-in: compile this library's kernels for the build machine's vector units (AVX2/FMA/
-# AVX-512: about 1.5-2x on the factorisations). Off by default because Eigen templates are
-# then instantiated with different instruction sets in different libraries (an ODR
-# violation that is harmless only on a CPU that has the instructions). Eigen's heap
-# alignment is pinned to 16 bytes, the default of every other target, so that matrices
-# allocated here and freed elsewhere (or the reverse) use the same allocator layout.
-option(SOFTDOB_LEARNING_NATIVE "Build softdob_learning with -march=native" OFF)
-if(SOFTDOB_LEARNING_NATIVE)
-  target_compile_options(softdob_learning PRIVATE -march=native)
-  target_compile_definitions(softdob_learning PRIVATE EIGEN_MAX_ALIGN_BYTES=16
-                                                      EIGEN_MAX_STATIC_ALIGN_BYTES=16)
-endif()
 
 # The generic fit job; it uses softdob::problems for CSV reading only.
 if(TARGET softdob_problems)
