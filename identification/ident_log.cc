@@ -55,6 +55,9 @@ std::string RestDetectorOptions::Validate() const {
   if (!(q_threshold > 0)) return "rest q_threshold must be > 0 [m]";
   if (!(dwell >= 0)) return "rest dwell must be >= 0 [s]";
   if (!(u_tolerance >= 0)) return "rest u_tolerance must be >= 0";
+  if (!(discard_fraction >= 0 && discard_fraction < 1)) {
+    return "rest discard_fraction must be in [0, 1)";
+  }
   return "";
 }
 
@@ -87,9 +90,9 @@ std::vector<RestPhase> DetectRestPhases(const IdentLog& log, int log_index,
     if (log.t[last] - log.t[k] >= options.dwell && last > k) {
       RestPhase p;
       p.log = log_index;
-      p.begin = k;
+      p.begin = k + static_cast<int>(options.discard_fraction * (run_end - k));
       p.end = run_end;
-      p.q = log.q.middleRows(k, run_end - k).colwise().mean().transpose();
+      p.q = log.q.middleRows(p.begin, run_end - p.begin).colwise().mean().transpose();
       p.u = log.u.row(last).transpose();
       phases.push_back(p);
     }

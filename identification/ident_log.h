@@ -34,6 +34,10 @@ struct RestDetectorOptions {
   // Minimum duration of a rest phase [s].
   double dwell = 1.0;
   double u_tolerance = 1e-9;
+  // Fraction of each detected phase dropped at its start, in [0, 1): the tail of the
+  // settling transient that is already within q_threshold would bias the mean posture
+  // (by up to ~ q_threshold * settling time / phase duration).
+  double discard_fraction = 0.5;
   // Returns "" when valid, else what is wrong.
   std::string Validate() const;
 };
@@ -51,7 +55,7 @@ struct RestPhase {
 
 // Rest phases of one log, in time order: within each run of constant input, the longest
 // tail over which q stays within q_threshold of the run's last sample, kept when it lasts at
-// least `dwell`. A run that ends while q still moves gives no phase.
+// least `dwell`, then its first discard_fraction dropped. A run that ends while q still moves gives no phase.
 std::vector<RestPhase> DetectRestPhases(const IdentLog& log, int log_index,
                                         const RestDetectorOptions& options);
 

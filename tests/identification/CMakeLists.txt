@@ -1,0 +1,6 @@
+softdob_add_test(identification_test SOURCES identification_test.cc DEPS softdob::identification)
+softdob_add_test(identification_cli_test SOURCES identify_cli_test.cc
+  DEPS softdob::identification nlohmann_json::nlohmann_json)
+target_compile_definitions(identification_cli_test PRIVATE
+  SOFTDOB_IDENTIFY_BIN="$<TARGET_FILE:softdob_identify>")
+add_dependencies(identification_cli_test softdob_identify)

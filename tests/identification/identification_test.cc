@@ -1,0 +1,358 @@
+// Identification tests: gradient checks of every cost functor, exact recovery from
+// noise-free simulated logs, recovery within 3 standard errors from noisy logs and a seeded
+// Monte Carlo of the standard errors, unexcited coordinates reported, bad logs rejected.
+#include <ceres/ceres.h>
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+
+#include "identification/identify.h"
+#include "identification/residuals.h"
+#include "problems/errors.h"
+#include "problems/scenarios.h"
+#include "problems/signals.h"
+#include "problems/simulator.h"
+#include "problems/twin.h"
+
+namespace softdob {
+namespace {
+
+// The paper's simulated robot with distinct stiffness and damping per coordinate.
+Model TruthModel(double mass) {
+  Model m = MakePaperSimulationModel();
+  for (auto& s : m.segments) s.mass = mass;
+  Eigen::VectorXd k(6), d(6);
+  k << 3.0, 4.0, 5.0, 3.5, 4.5, 2.5;
+  d << 0.8, 1.0, 1.2, 0.9, 1.1, 1.3;
+  m.stiffness = k.asDiagonal();
+  m.damping = d.asDiagonal();
+  return m;
+}
+
+// Steps of the paired torques, each held `hold` seconds (steps on sample times).
+// With only_x, only the first torque of each segment is used.
+SimulationLog SimulateSteps(const Model& model, double hold, bool only_x) {
+  std::vector<Eigen::VectorXd> values;
+  const double a[6][6] = {{0.05, -0.05, 0.03, 0.02, -0.04, 0.05},
+                          {-0.03, 0.04, 0.05, -0.05, 0.02, 0.03},
+                          {0.02, 0.05, -0.04, 0.03, 0.05, -0.02},
+                          {0.04, -0.02, 0.02, 0.05, -0.03, -0.05},
+                          {-0.05, -0.03, -0.02, -0.04, 0.04, 0.02},
+                          {0.01, 0.02, 0.04, -0.02, -0.05, 0.04}};
+  std::vector<double> times;
+  for (int s = 0; s < 6; ++s) {
+    Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(a[s], 6);
+    if (only_x) {
+      for (int j = 1; j < 6; j += 2) u[j] = 0.0;
+    }
+    values.push_back(u);
+    times.push_back(s * hold);
+  }
+  Scenario sc;
+  sc.name = "ident_steps";
+  sc.model = model;
+  sc.input = SequenceSignal(times, values);
+  sc.breakpoints = times;
+  sc.options.duration = 6 * hold;
+  sc.options.sample_period = 0.01;
+  SimulationLog log = Simulate(sc);
+  CHECK(log.ok) << log.error;
+  return log;
+}
+
+IdentLog ToIdentLog(const SimulationLog& s, double noise, uint64_t seed) {
+  IdentLog log;
+  log.name = "sim";
+  log.t = s.t;
+  log.q = s.q_true;
+  log.u = s.u;
+  if (noise > 0) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> n(0.0, noise);
+    for (int i = 0; i < log.q.rows(); ++i) {
+      for (int j = 0; j < log.q.cols(); ++j) log.q(i, j) += n(rng);
+    }
+  }
+  return log;
+}
+
+const SimulationLog& HeavyLog() {  // real masses: gravity matters in the statics
+  static const SimulationLog log = SimulateSteps(TruthModel(0.1), 8.0, false);
+  return log;
+}
+const SimulationLog& QuasiStaticLog() {  // tiny masses: model (2) holds to ~1e-7
+  static const SimulationLog log = SimulateSteps(TruthModel(1e-6), 4.0, false);
+  return log;
+}
+
+Model InitialGuess(const Model& truth) {
+  Model m = truth;
+  m.stiffness = 3.0 * Eigen::MatrixXd::Identity(6, 6);
+  m.damping = 2.0 * Eigen::MatrixXd::Identity(6, 6);
+  return m;
+}
+
+IdentificationOptions ExactOptions() {
+  IdentificationOptions o;
+  o.rest.q_threshold = 1e-9;
+  o.rest.dwell = 0.5;
+  return o;
+}
+
+double RelErr(double a, double b) { return std::abs(a - b) / std::abs(b); }
+
+// ---------------------------------------------------------------- gradient checks
+void ExpectGradientsOk(ceres::CostFunction* f, const std::vector<Eigen::VectorXd>& x) {
+  std::vector<const double*> ptrs;
+  for (const auto& v : x) ptrs.push_back(v.data());
+  ceres::NumericDiffOptions nd;
+  ceres::GradientChecker checker(f, nullptr, nd);
+  ceres::GradientChecker::ProbeResults results;
+  EXPECT_TRUE(checker.Probe(ptrs.data(), 1e-7, &results)) << results.error_log;
+  EXPECT_GT(results.jacobians[0].norm(), 0.0);
+  delete f;
+}
+
+TEST(GradientCheck, StaticRestResidualPairedTorques) {
+  const Model m = TruthModel(0.1);
+  std::string note;
+  for (auto p : {StiffnessParametrisation::kPerCoordinate,
+                 StiffnessParametrisation::kPerSegment}) {
+    const ParameterMap map = MakeParameterMap(m, p, ActuationParametrisation::kFixed, &note);
+    Eigen::VectorXd q(6), u(6);
+    q << 0.02, -0.01, 0.03, 0.015, -0.02, 0.01;
+    u << 0.05, -0.05, 0.03, 0.02, -0.04, 0.05;
+    Eigen::VectorXd theta = InitialLogStiffness(m, map).array() + 0.1;
+    ExpectGradientsOk(StaticRestResidual::Create(m, map, q, u, 3.0), {theta});
+  }
+}
+
+TEST(GradientCheck, StaticRestResidualChambersWithStiffening) {
+  Model m = MakePaperArmModel();
+  for (auto& s : m.segments) s.stiffening = 2.0;
+  std::string note;
+  for (auto a : {ActuationParametrisation::kGlobalSlope, ActuationParametrisation::kPerChamber}) {
+    const ParameterMap map =
+        MakeParameterMap(m, StiffnessParametrisation::kPerSegment, a, &note);
+    Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(9, -0.004, 0.005);
+    Eigen::VectorXd u = Eigen::VectorXd::LinSpaced(12, 0.0, 1e5);
+    Eigen::VectorXd theta_k = InitialLogStiffness(m, map);
+    Eigen::VectorXd theta_a = Eigen::VectorXd::LinSpaced(map.num_a(), -0.1, 0.1);
+    ExpectGradientsOk(StaticRestResidual::Create(m, map, q, u, 1.0), {theta_k, theta_a});
+  }
+}
+
+TEST(GradientCheck, ShootingResidual) {
+  for (bool arm : {false, true}) {
+    const Model m = arm ? MakePaperArmModel() : TruthModel(0.1);
+    const int nq = m.nq();
+    const int len = 4;
+    Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(len + 1, 0.0, 0.01 * len);
+    Eigen::MatrixXd q = Eigen::MatrixXd::Constant(len, nq, 0.01);
+    Eigen::MatrixXd u = Eigen::MatrixXd::Constant(len, m.nu(), arm ? 5e4 : 0.03);
+    Eigen::VectorXd s0 = Eigen::VectorXd::LinSpaced(nq, -0.01, 0.02);
+    Eigen::VectorXd theta_d = m.damping.diagonal().array().log();
+    Eigen::VectorXd s1 = s0 * 0.9;
+    ExpectGradientsOk(ShootingResidual::Create(m, t, q, u, 2, true, 10.0), {s0, theta_d, s1});
+    ExpectGradientsOk(ShootingResidual::Create(m, t, q, u, 1, false, 10.0), {s0, theta_d});
+  }
+}
+
+// The statics functor at the true parameters is K q + G - A u of problems/ (sqrt-weighted).
+TEST(StaticRestResidual, MatchesProblemsDynamics) {
+  const Model m = TruthModel(0.1);
+  const ParameterMap map = MakeParameterMap(m, StiffnessParametrisation::kPerCoordinate,
+                                            ActuationParametrisation::kFixed, nullptr);
+  Eigen::VectorXd q(6), u(6);
+  q << 0.02, -0.01, 0.03, 0.015, -0.02, 0.01;
+  u << 0.05, -0.05, 0.03, 0.02, -0.04, 0.05;
+  Eigen::VectorXd f, g;
+  Eigen::MatrixXd a;
+  CalcElasticForces<double, double>(m, q, &f);
+  CalcGravityForces<double, double>(m, q, &g);
+  CalcActuationMatrix<double, double>(m, q, &a);
+  const Eigen::VectorXd expected = 2.0 * (f + g - a * u);
+  std::unique_ptr<ceres::CostFunction> cf(StaticRestResidual::Create(m, map, q, u, 2.0));
+  Eigen::VectorXd theta = InitialLogStiffness(m, map);
+  const double* p[] = {theta.data()};
+  Eigen::VectorXd r(6);
+  ASSERT_TRUE(cf->Evaluate(p, r.data(), nullptr));
+  EXPECT_LT((r - expected).norm(), 1e-14 * (1 + expected.norm()));
+}
+
+// ---------------------------------------------------------------- exact recovery
+TEST(Recovery, ExactStiffnessFromNoiseFreeLog) {
+  const Model truth = TruthModel(0.1);
+  IdentificationOptions o = ExactOptions();
+  o.transients = false;
+  const IdentificationResult r =
+      IdentifyStatics(InitialGuess(truth), {ToIdentLog(HeavyLog(), 0, 0)}, o);
+  EXPECT_EQ(r.rest_phases.size(), 6u);
+  ASSERT_EQ(r.parameters.size(), 6u);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_LT(RelErr(r.model.stiffness(i, i), truth.stiffness(i, i)), 1e-6) << i;
+    EXPECT_TRUE(r.parameters[i].identifiable);
+  }
+  EXPECT_LT(r.stages[0].rms_after, 1e-3 * r.stages[0].rms_before);
+  EXPECT_TRUE(r.warnings.empty()) << r.warnings[0];
+}
+
+TEST(Recovery, ExactStiffnessAndDampingQuasiStatic) {
+  const Model truth = TruthModel(1e-6);
+  const IdentificationResult r =
+      Identify(InitialGuess(truth), {ToIdentLog(QuasiStaticLog(), 0, 0)}, ExactOptions());
+  ASSERT_EQ(r.parameters.size(), 12u);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_LT(RelErr(r.model.stiffness(i, i), truth.stiffness(i, i)), 1e-6) << i;
+    EXPECT_LT(RelErr(r.model.damping(i, i), truth.damping(i, i)), 1e-6) << i;
+    EXPECT_NEAR(r.parameters[6 + i].value, truth.damping(i, i), 1e-6 * truth.damping(i, i));
+  }
+  ASSERT_EQ(r.stages.size(), 2u);
+  EXPECT_LT(r.stages[1].rms_after, 1e-3 * r.stages[1].rms_before);
+  std::cout << "damping stage: " << r.stages[1].iterations << " iterations, "
+            << r.stages[1].seconds << " s\n";
+}
+
+// ---------------------------------------------------------------- noisy logs
+TEST(Recovery, NoisyStiffnessWithinThreeSigmaAndMonteCarlo) {
+  const Model truth = TruthModel(0.1);
+  IdentificationOptions o;
+  o.transients = false;
+  o.rest.q_threshold = 1e-3;
+  const double noise = 1e-4;
+  const int runs = 30;
+  std::vector<Eigen::VectorXd> est, se;
+  int within1 = 0, beyond3 = 0, total = 0;
+  for (int run = 0; run < runs; ++run) {
+    const IdentificationResult r =
+        IdentifyStatics(InitialGuess(truth), {ToIdentLog(HeavyLog(), noise, 100 + run)}, o);
+    ASSERT_EQ(r.rest_phases.size(), 6u);
+    Eigen::VectorXd e(6), s(6);
+    for (int i = 0; i < 6; ++i) {
+      e[i] = r.parameters[i].value;
+      s[i] = r.parameters[i].std_error;
+      ASSERT_TRUE(std::isfinite(s[i]));
+      const double z = std::abs(e[i] - truth.stiffness(i, i)) / s[i];
+      within1 += z < 1.0;
+      beyond3 += z > 3.0;
+      ++total;
+      if (run == 0) EXPECT_LT(z, 3.0) << "parameter " << i;
+    }
+    est.push_back(e);
+    se.push_back(s);
+  }
+  const double frac1 = static_cast<double>(within1) / total;
+  std::cout << "Monte Carlo (" << runs << " runs): fraction within 1 sigma " << frac1
+            << ", beyond 3 sigma " << beyond3 << "/" << total << "\n";
+  EXPECT_GT(frac1, 0.55);
+  EXPECT_LT(frac1, 0.82);
+  EXPECT_LE(beyond3, 3);
+  for (int i = 0; i < 6; ++i) {
+    double mean = 0, mean_se = 0;
+    for (int run = 0; run < runs; ++run) {
+      mean += est[run][i] / runs;
+      mean_se += se[run][i] / runs;
+    }
+    double var = 0;
+    for (int run = 0; run < runs; ++run) var += std::pow(est[run][i] - mean, 2) / (runs - 1);
+    const double ratio = std::sqrt(var) / mean_se;
+    std::cout << "  k" << i << ": spread/sigma = " << ratio << "\n";
+    EXPECT_GT(ratio, 0.6) << i;
+    EXPECT_LT(ratio, 1.6) << i;
+  }
+}
+
+TEST(Recovery, NoisyDampingWithinThreeSigma) {
+  const Model truth = TruthModel(1e-6);
+  IdentificationOptions o;
+  o.rest.q_threshold = 1e-3;
+  const IdentificationResult r =
+      Identify(InitialGuess(truth), {ToIdentLog(QuasiStaticLog(), 1e-4, 7)}, o);
+  ASSERT_EQ(r.parameters.size(), 12u);
+  for (int i = 0; i < 6; ++i) {
+    const auto& p = r.parameters[6 + i];
+    ASSERT_TRUE(std::isfinite(p.std_error));
+    EXPECT_LT(std::abs(p.value - truth.damping(i, i)), 3.0 * p.std_error) << p.name;
+    EXPECT_LT(p.std_error, 0.05 * p.value) << p.name;
+  }
+}
+
+// ---------------------------------------------------------------- identifiability
+TEST(Identifiability, UnexcitedCoordinateIsReported) {
+  const Model truth = TruthModel(0.1);
+  static const SimulationLog sim = SimulateSteps(truth, 8.0, true);
+  std::vector<int> unexcited;
+  for (int i = 0; i < 6; ++i) {
+    if (sim.q_true.col(i).cwiseAbs().maxCoeff() < 1e-12) unexcited.push_back(i);
+  }
+  ASSERT_EQ(unexcited.size(), 3u);  // one bending direction of every segment
+  IdentificationOptions o = ExactOptions();
+  o.shooting_interval = 20;
+  const IdentificationResult r = Identify(InitialGuess(truth), {ToIdentLog(sim, 0, 0)}, o);
+  ASSERT_EQ(r.parameters.size(), 12u);
+  for (int i = 0; i < 6; ++i) {
+    const bool un = std::find(unexcited.begin(), unexcited.end(), i) != unexcited.end();
+    EXPECT_EQ(r.parameters[i].identifiable, !un) << r.parameters[i].name;
+    EXPECT_EQ(std::isnan(r.parameters[i].std_error), un) << r.parameters[i].name;
+    EXPECT_EQ(r.parameters[6 + i].identifiable, !un) << r.parameters[6 + i].name;
+    if (!un) {
+      EXPECT_LT(RelErr(r.model.stiffness(i, i), truth.stiffness(i, i)), 1e-6);
+    }
+  }
+  bool warned = false;
+  for (const auto& w : r.warnings) {
+    if (w.find("not identifiable") != std::string::npos &&
+        w.find("stiffness.q" + std::to_string(unexcited[0])) != std::string::npos) {
+      warned = true;
+    }
+  }
+  EXPECT_TRUE(warned);
+}
+
+// ---------------------------------------------------------------- bad logs
+TEST(BadLogs, NoRestPhaseThrows) {
+  IdentLog log = ToIdentLog(HeavyLog(), 0, 0);
+  log.t.conservativeResize(50);
+  log.q.conservativeResize(50, Eigen::NoChange);
+  log.u.conservativeResize(50, Eigen::NoChange);
+  IdentificationOptions o = ExactOptions();
+  try {
+    IdentifyStatics(InitialGuess(TruthModel(0.1)), {log}, o);
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no rest phase"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BadLogs, ColumnsAndLength) {
+  const std::string path = ::testing::TempDir() + "/ident_bad.csv";
+  {
+    std::ofstream f(path);
+    f << "t,q0,q1,u0\n0,0,0,0\n0.01,0,0,0\n";
+  }
+  try {
+    ReadIdentLog(path, 2, 2, 1);
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("expected 2"), std::string::npos) << e.what();
+  }
+  try {
+    ReadIdentLog(path, 3, 1, 1);
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("q columns: expected 3"), std::string::npos);
+  }
+  try {
+    ReadIdentLog(path, 2, 1, 10);
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("too short"), std::string::npos);
+  }
+  EXPECT_EQ(ReadIdentLog(path, 2, 1, 1).samples(), 2);
+}
+
+}  // namespace
+}  // namespace softdob

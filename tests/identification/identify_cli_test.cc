@@ -1,0 +1,74 @@
+// softdob_identify end to end: model.yaml readable by ReadModelFile, summary.json with every
+// parameter, exit 2 on bad input.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "problems/csv_table.h"
+#include "problems/model_io.h"
+#include "problems/scenarios.h"
+#include "problems/signals.h"
+#include "problems/simulator.h"
+
+namespace softdob {
+namespace {
+
+int RunTool(const std::string& args) {
+  const std::string cmd = std::string(SOFTDOB_IDENTIFY_BIN) + " " + args + " >" +
+                          ::testing::TempDir() + "/ident_cli.out 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WEXITSTATUS(rc);
+}
+
+TEST(IdentifyCli, WritesModelAndSummary) {
+  Model truth = MakePaperSimulationModel();
+  truth.stiffness.diagonal() << 3.0, 4.0, 5.0, 3.5, 4.5, 2.5;
+  Scenario sc;
+  sc.model = truth;
+  std::vector<double> times = {0.0, 6.0, 12.0, 18.0};
+  std::vector<Eigen::VectorXd> values;
+  for (int s = 0; s < 4; ++s) {
+    values.push_back(Eigen::VectorXd::LinSpaced(6, 0.01 * (s + 1), -0.04 + 0.02 * s));
+  }
+  sc.input = SequenceSignal(times, values);
+  sc.breakpoints = times;
+  sc.options.duration = 24.0;
+  const SimulationLog log = Simulate(sc);
+  ASSERT_TRUE(log.ok);
+  const std::string dir = ::testing::TempDir() + "/ident_cli";
+  const std::string csv = ::testing::TempDir() + "/ident_cli_log.csv";
+  WriteCsv(csv, LogColumns(6, 6), LogTable(log));
+  const std::string model = std::string(SOFTDOB_SOURCE_DIR) + "/data/models/paper_simulation.yaml";
+  ASSERT_EQ(RunTool("--model=" + model + " --logs=" + csv + " --out=" + dir +
+                    " --rest_threshold=1e-8 --transients=false"),
+            0);
+  const Model id = ReadModelFile(dir + "/model.yaml");
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(id.stiffness(i, i), truth.stiffness(i, i), 1e-5 * truth.stiffness(i, i));
+  }
+  std::ifstream f(dir + "/summary.json");
+  const nlohmann::json j = nlohmann::json::parse(f);
+  ASSERT_EQ(j["parameters"].size(), 6u);
+  EXPECT_TRUE(j["parameters"][0].contains("std_error"));
+  EXPECT_LT(j["stages"][0]["rms_after"].get<double>(), j["stages"][0]["rms_before"].get<double>());
+  EXPECT_TRUE(j.contains("warnings"));
+}
+
+TEST(IdentifyCli, BadInputExitsWithTwo) {
+  const std::string model = std::string(SOFTDOB_SOURCE_DIR) + "/data/models/paper_simulation.yaml";
+  const std::string dir = ::testing::TempDir() + "/ident_cli_bad";
+  EXPECT_EQ(RunTool("--model=" + model + " --logs=/nonexistent.csv --out=" + dir), 2);
+  const std::string csv = ::testing::TempDir() + "/ident_cli_bad.csv";
+  {
+    std::ofstream o(csv);
+    o << "t,q0,q1,u0,u1\n0,0,0,0,0\n";
+  }
+  EXPECT_EQ(RunTool("--model=" + model + " --logs=" + csv + " --out=" + dir), 2);
+  EXPECT_EQ(RunTool("--logs=" + csv + " --out=" + dir), 2);
+}
+
+}  // namespace
+}  // namespace softdob
