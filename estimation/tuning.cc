@@ -22,6 +22,8 @@ namespace softdob {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Time of the first step in u [s]: the arm rests (u = 0) until then.
+constexpr double kInputOn = 0.5;
 
 // SplitMix64 of (seed, stream, index): the same numbers on every platform and thread.
 uint64_t Mix(uint64_t x) {
@@ -148,9 +150,11 @@ std::vector<Scenario> MakeTuningScenarios(const Model& model, const ScenarioSetO
         for (int i = 0; i < nq; ++i) tau[i] = rng.Uniform(-options.load_max, options.load_max);
         sc.tau_ext = [tau, zero, tc](double t) { return t >= tc ? tau : zero; };
       }
+      const Eigen::VectorXd u_zero = Eigen::VectorXd::Zero(nu);
       if (entry.kind == "sim1" || entry.kind == "sim2") {
-        sc.input = [u_paper](double) { return u_paper; };
-        sc.breakpoints = {tc};
+        // The paper's step in u, kInputOn after the observer starts (see the header).
+        sc.input = StepSignal(kInputOn, u_zero, u_paper);
+        sc.breakpoints = {kInputOn, tc};
       }
       if (entry.kind == "sim2") {
         if (model.num_segments() < 1) throw InputError("", 0, "sim2", "the model has no segments");
@@ -166,9 +170,9 @@ std::vector<Scenario> MakeTuningScenarios(const Model& model, const ScenarioSetO
         for (auto& v : values) {
           for (int i = 0; i < nu; ++i) v[i] = rng.Uniform(-options.u_max, options.u_max);
         }
-        // values[0] from t = 0 (SequenceSignal: values[0] before times[0] too).
-        sc.input = SequenceSignal({0.0, t1, t2}, values);
-        sc.breakpoints = {t1, tc, t2};
+        values.insert(values.begin(), u_zero);
+        sc.input = SequenceSignal({0.0, kInputOn, t1, t2}, values);  // values[0] = 0
+        sc.breakpoints = {kInputOn, t1, tc, t2};
         std::sort(sc.breakpoints.begin(), sc.breakpoints.end());
       }
       std::ostringstream d;
@@ -298,8 +302,11 @@ CaseMetrics TuningObjective::EvaluateCase(int c, const GainScheduleParams& param
   }
   if (!detected) m.detection_delay = std::isfinite(tc.contact_time) ? config_.max_delay : 0.0;
   m.steady_state_rms = ss_count > 0 ? std::sqrt(ss_sum / ss_count) : 0.0;
-  const double ss_excess =
-      std::isfinite(reference_ss_[c]) ? std::max(0.0, m.steady_state_rms - reference_ss_[c]) : 0.0;
+  double ss_excess = 0.0;
+  if (std::isfinite(reference_ss_[c])) {
+    const double d = m.steady_state_rms - reference_ss_[c];
+    ss_excess = config_.match_steady_state ? std::abs(d) : std::max(0.0, d);
+  }
   m.cost = config_.w_error * m.transient_error + config_.w_false_alarm * m.false_alarm_time +
            config_.w_delay * m.detection_delay + config_.w_steady * ss_excess;
   if (!std::isfinite(m.cost)) return diverged();

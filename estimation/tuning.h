@@ -14,10 +14,10 @@
 //     J_c = w_error  * int_0^{T-W} ||tau_hat - tau_ext||_2 dt                 [N s]
 //         + w_false  * time before t_c with ||tau_hat||_inf > threshold       [s]
 //         + w_delay  * (first t >= t_c with ||tau_hat||_inf > threshold) - t_c [s]
-//         + w_steady * max(0, e_ss - e_ss,ref)                                [N]
+//         + w_steady * max(0, e_ss - e_ss,ref)   (|e_ss - e_ss,ref| if matched)  [N]
 // with e_ss the RMS of tau_hat - tau_ext over the steady window and e_ss,ref that of the
 // reference gains (the paper's): the tuned gains may not buy transient speed with worse
-// steady-state accuracy. J = sum_c J_c. An observer run with a non-finite estimate or
+// steady-state accuracy (or, with match_steady_state, must have the same). J = sum_c J_c. An observer run with a non-finite estimate or
 // rejected samples (divergence) gives J = +inf; the tuner records it and goes on.
 
 #include <cstdint>
@@ -32,12 +32,15 @@ namespace softdob {
 
 // --- Scenario sets -------------------------------------------------------------------
 
-// SPEC: comma-separated KIND:COUNT, e.g. "sim1:4,sim2:2,steps:4". Kinds:
+// SPEC: comma-separated KIND:COUNT, e.g. "sim1:4,sim2:2,steps:4". In every kind the arm
+// rests with u = 0 until the first step in u at t = 0.5 s (the paper steps u at t = 0,
+// where the observer starts: it would then never see u change, which the quiet-input
+// schedule needs). Kinds:
 //   sim1  the paper's Simulation 1 input, a step load tau_ext ~ U(-load_max, load_max)
 //         per coordinate at t_c ~ U(8, 11) s;
 //   sim2  Simulation 2: a Cartesian force [a, b, 0], a, b ~ U(-force_max, force_max) N at
 //         the middle of segment 2 (the last segment if fewer) at t_c ~ U(8, 11) s;
-//   steps as sim1, with u ~ U(-u_max, u_max) per input stepping at 0, at U(3, 6) s and at
+//   steps as sim1, with u ~ U(-u_max, u_max) per input stepping at 0.5, U(3, 6) s and
 //         t_c + U(3, 5) s (while in contact).
 // Every random number comes from (seed, case index): a set is reproducible, and two seeds
 // give disjoint draws (train vs held-out).
@@ -82,7 +85,11 @@ struct ObjectiveConfig {
   double w_error = 1.0;               // per N s of integrated transient error
   double w_false_alarm = 1.0;         // per s of false detection before contact
   double w_delay = 1.0;               // per s of detection delay
-  double w_steady = 100.0;            // per N of steady-state RMS error above the reference
+  double w_steady = 1000.0;           // per N of steady-state RMS error above the reference
+  // false: penalise e_ss above e_ss,ref only ("no worse"); true: penalise |e_ss - e_ss,ref|
+  // (compare at equal steady-state accuracy: with measurement noise e_ss grows with the
+  // steady-state gamma, so this pins it to the reference's).
+  bool match_steady_state = false;
   double detection_threshold = 0.05;  // [N], on ||tau_hat||_inf
   double steady_window = 3.0;         // [s] at the end of each case
   double max_delay = 5.0;             // [s], the delay charged when never detected

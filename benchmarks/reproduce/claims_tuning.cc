@@ -35,9 +35,12 @@ std::vector<Claim> TuningClaims(const Context& ctx) {
   // Budget: ~2 min on 2 cores for the full run, ~20 s with --quick.
   const std::string train_spec = ctx.quick ? "sim1:1,steps:2" : "sim1:2,sim2:1,steps:3";
   const std::string held_spec = ctx.quick ? "sim1:1,sim2:1,steps:2" : "sim1:2,sim2:2,steps:4";
-  const int evals = ctx.quick ? 40 : 160;
+  const int evals = ctx.quick ? 30 : 120;
   ObjectiveConfig config;
   config.threads = ctx.threads;
+  // Compare at equal steady-state accuracy: with 0.1 mm noise on q the steady-state RMS
+  // error grows with the steady-state gamma, so any difference from the paper's is charged.
+  config.match_steady_state = true;
   const GainScheduleParams paper = PaperGains();
   TuningObjective train(Cases(train_spec, ctx.seed, ctx), config, paper);
   GainScheduleParams base = paper;
@@ -48,7 +51,7 @@ std::vector<Claim> TuningClaims(const Context& ctx) {
   start.raise = 0.01;        // neutral: g_quiet ~ 1
   TunerOptions topt;
   topt.max_evaluations = evals;
-  topt.max_seconds = ctx.quick ? 15.0 : 100.0;
+  topt.max_seconds = ctx.quick ? 12.0 : 100.0;
   topt.seed = ctx.seed;
   const std::string out = ctx.out.empty() ? "" : (std::filesystem::path(ctx.out) / "tune").string();
   const TuneResult r = TuneGains(train, DefaultGainSpace(base), start, topt, out);

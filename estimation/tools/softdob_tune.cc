@@ -53,8 +53,11 @@ DEFINE_string(schedules, "desensitize,dynamic_force,quiet_input",
 DEFINE_double(w_error, 1.0, "Weight per N s of integrated transient error, >= 0.");
 DEFINE_double(w_false, 1.0, "Weight per s of false detection before contact, >= 0.");
 DEFINE_double(w_delay, 1.0, "Weight per s of detection delay, >= 0.");
-DEFINE_double(w_steady, 100.0,
+DEFINE_double(w_steady, 1000.0,
               "Weight per N of steady-state RMS error above the start gains', >= 0.");
+DEFINE_bool(match_steady_state, false,
+            "Penalise any difference of the steady-state RMS error from the start gains' (compare "
+            "at equal steady-state accuracy), not only an excess.");
 DEFINE_double(threshold, 0.05, "Detection threshold on ||tau_hat||_inf [N], > 0.");
 DEFINE_double(steady_window, 3.0, "Steady-state window at the end of each case [s], > 0.");
 DEFINE_string(global, "GN_DIRECT_L", "Global stage: GN_DIRECT_L or GN_CRS2_LM.");
@@ -150,6 +153,7 @@ int Run() {
   config.w_false_alarm = FLAGS_w_false;
   config.w_delay = FLAGS_w_delay;
   config.w_steady = FLAGS_w_steady;
+  config.match_steady_state = FLAGS_match_steady_state;
   config.detection_threshold = FLAGS_threshold;
   config.steady_window = FLAGS_steady_window;
   config.threads = FLAGS_threads;
@@ -194,6 +198,7 @@ int Run() {
   j["q_noise_m"] = FLAGS_q_noise;
   j["weights"] = {{"error_per_Ns", FLAGS_w_error},     {"false_alarm_per_s", FLAGS_w_false},
                   {"delay_per_s", FLAGS_w_delay},      {"steady_per_N", FLAGS_w_steady},
+                  {"match_steady_state", FLAGS_match_steady_state},
                   {"threshold_N", FLAGS_threshold},    {"steady_window_s", FLAGS_steady_window}};
   j["reference_gains"] = reference.Describe();
   j["start_gains"] = r.start.Describe();
