@@ -38,37 +38,7 @@ bool IsSkippable(const std::string& line) {
   return t.empty() || t[0] == '#';
 }
 
-}  // namespace
-
-int CsvTable::ColumnIndex(const std::string& name) const {
-  for (size_t i = 0; i < columns.size(); ++i) {
-    if (columns[i] == name) return static_cast<int>(i);
-  }
-  return -1;
-}
-
-Eigen::VectorXd CsvTable::Column(const std::string& name) const {
-  const int c = ColumnIndex(name);
-  if (c < 0) throw InputError(path, 1, name, "required column is missing from the header");
-  return data.col(c);
-}
-
-int CsvTable::CountColumns(const std::string& prefix) const {
-  int k = 0;
-  while (ColumnIndex(prefix + std::to_string(k)) >= 0) ++k;
-  return k;
-}
-
-Eigen::MatrixXd CsvTable::Columns(const std::string& prefix) const {
-  const int k = CountColumns(prefix);
-  Eigen::MatrixXd out(data.rows(), k);
-  for (int i = 0; i < k; ++i) out.col(i) = data.col(ColumnIndex(prefix + std::to_string(i)));
-  return out;
-}
-
-CsvTable ReadCsv(const std::string& path, int min_rows) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "", std::string("cannot open file: ") + std::strerror(errno));
+CsvTable ParseCsvStream(std::istream& in, const std::string& path, int min_rows) {
   CsvTable table;
   table.path = path;
   std::string line;
@@ -126,6 +96,45 @@ CsvTable ReadCsv(const std::string& path, int min_rows) {
   table.data = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
                                               Eigen::RowMajor>>(values.data(), rows, cols);
   return table;
+}
+
+}  // namespace
+
+int CsvTable::ColumnIndex(const std::string& name) const {
+  for (size_t i = 0; i < columns.size(); ++i) {
+    if (columns[i] == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+Eigen::VectorXd CsvTable::Column(const std::string& name) const {
+  const int c = ColumnIndex(name);
+  if (c < 0) throw InputError(path, 1, name, "required column is missing from the header");
+  return data.col(c);
+}
+
+int CsvTable::CountColumns(const std::string& prefix) const {
+  int k = 0;
+  while (ColumnIndex(prefix + std::to_string(k)) >= 0) ++k;
+  return k;
+}
+
+Eigen::MatrixXd CsvTable::Columns(const std::string& prefix) const {
+  const int k = CountColumns(prefix);
+  Eigen::MatrixXd out(data.rows(), k);
+  for (int i = 0; i < k; ++i) out.col(i) = data.col(ColumnIndex(prefix + std::to_string(i)));
+  return out;
+}
+
+CsvTable ReadCsv(const std::string& path, int min_rows) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "", std::string("cannot open file: ") + std::strerror(errno));
+  return ParseCsvStream(in, path, min_rows);
+}
+
+CsvTable ParseCsv(const std::string& text, const std::string& name, int min_rows) {
+  std::istringstream in(text);
+  return ParseCsvStream(in, name, min_rows);
 }
 
 void CheckStrictlyIncreasing(const CsvTable& table, const std::string& name) {

@@ -33,6 +33,8 @@ struct CsvTable {
 // header only (when min_rows > 0), duplicate or empty column names, a row with a wrong
 // number of cells, a non-numeric, NaN or infinite cell.
 CsvTable ReadCsv(const std::string& path, int min_rows = 1);
+// The same on text in memory; `name` stands for the file name in error messages.
+CsvTable ParseCsv(const std::string& text, const std::string& name, int min_rows = 1);
 
 // Checks that column `name` is strictly increasing; throws InputError with the line of
 // the first duplicate or decreasing value.

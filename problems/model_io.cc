@@ -114,6 +114,11 @@ class Parser {
     m.name = root["name"] ? root["name"].as<std::string>() : std::string("unnamed");
     const YAML::Node segs = Required(root, "segments", "segments");
     if (!segs.IsSequence() || segs.size() == 0) Fail(segs, "segments", "expected a non-empty list");
+    constexpr size_t kMaxSegments = 256;
+    if (segs.size() > kMaxSegments) {
+      Fail(segs, "segments", "expected at most " + std::to_string(kMaxSegments) + " segments, got " +
+                                 std::to_string(segs.size()));
+    }
     for (size_t i = 0; i < segs.size(); ++i) {
       const std::string f = "segments[" + std::to_string(i) + "]";
       const YAML::Node s = segs[i];

@@ -1,0 +1,11 @@
+# libFuzzer targets (clang only; configured with -DSOFTDOB_FUZZ=ON by scripts/fuzz.sh).
+foreach(target fuzz_csv fuzz_model_yaml)
+  add_executable(${target} ${target}.cc)
+  target_link_libraries(${target} PRIVATE softdob::problems)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+endforeach()
+if(TARGET softdob::learning)
+  add_executable(fuzz_gp_model fuzz_gp_model.cc)
+  target_link_libraries(fuzz_gp_model PRIVATE softdob::learning)
+  target_link_options(fuzz_gp_model PRIVATE -fsanitize=fuzzer)
+endif()
