@@ -5,8 +5,9 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${SOFTDOB_BUILD_DIR:-$root/build}"
 jobs="${SOFTDOB_JOBS:-$(nproc)}"
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release ${SOFTDOB_CMAKE_ARGS:-} > "$build.configure.log" 2>&1 \
-  || { cat "$build.configure.log"; exit 1; }
+mkdir -p "$build"
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release ${SOFTDOB_CMAKE_ARGS:-} > "$build/configure.log" 2>&1 \
+  || { cat "$build/configure.log"; exit 1; }
 if [ $# -eq 0 ]; then
   cmake --build "$build" -j "$jobs"
 else

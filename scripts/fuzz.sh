@@ -8,8 +8,9 @@ runs="${1:-1000000}"
 build="${SOFTDOB_FUZZ_BUILD_DIR:-$root/build-fuzz}"
 "$root/scripts/install_deps.sh"
 command -v clang++ > /dev/null || { echo "fuzz.sh: clang++ is required (apt-get install clang)"; exit 1; }
+mkdir -p "$build"
 CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSOFTDOB_FUZZ=ON \
-  -DBUILD_BENCHMARKS=OFF > "$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
+  -DBUILD_BENCHMARKS=OFF > "$build/configure.log" 2>&1 || { cat "$build/configure.log"; exit 1; }
 targets=(fuzz_csv fuzz_model_yaml fuzz_gp_model)
 cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"
 corpus="$build/corpus"
