@@ -1,7 +1,9 @@
-# softdob::estimation: the nominal disturbance observers (eqs. 3, 11, 12), Cartesian force
-# mapping, the quasi-static plant of eq. (2) for Theorem 1, and the softdob_estimate job.
+# softdob::estimation: the nominal disturbance observers (eqs. 3, 11, 12), the learned
+# observer (eq. 14) and Algorithm 1, Cartesian force mapping, the paper's protocol on the
+# digital twin, the quasi-static plant of eq. (2) for Theorem 1, and the softdob_estimate job.
 softdob_add_library(estimation
   SOURCES
+    algorithm1.cc
     cartesian_force.cc
     disturbance_observer.cc
     estimate_metrics.cc
@@ -9,11 +11,16 @@ softdob_add_library(estimation
     gain.cc
     gain_schedule.cc
     gains_io.cc
+    learned_observer.cc
     quasi_static_plant.cc
     segment_blocks.cc
+    twin_scenarios.cc
   DEPS softdob::problems softdob::learning Ceres::ceres Eigen3::Eigen glog::glog)
 
 softdob_add_tool(softdob_estimate tools/softdob_estimate.cc softdob::estimation)
+# Algorithm 1 over a twin/training log: writes the GP of Psi_hat (issue 5). Separate from
+# learning/tools/softdob_learn (the generic GP job).
+softdob_add_tool(softdob_learn_psi tools/softdob_learn_psi.cc softdob::estimation)
 
 # Gain-schedule tuning with NLopt (issue 7): a separate, uninstalled library so that the
 # installed softdob::estimation does not depend on NLopt (Debian: libnlopt-cxx-dev).

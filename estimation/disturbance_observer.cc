@@ -100,7 +100,23 @@ void DisturbanceObserver::CalcScaledResidual(const Eigen::VectorXd& q, const Eig
   K_.Multiply(q, &tmp2_);
   *s -= tmp2_;
   *s -= G_;
+  // Eq. (13): r += Psi_hat(q, u)
+  if (correction_ != nullptr) {
+    correction_->Calc(q, u, &psi_);
+    *s += psi_;
+  }
   D_.SolveInPlace(s);
+}
+
+void DisturbanceObserver::SetModelCorrection(std::shared_ptr<ModelCorrection> correction) {
+  if (correction != nullptr) {
+    CHECK_EQ(correction->nq(), nq_) << "model correction nq: expected " << nq_ << ", got "
+                                    << correction->nq();
+    CHECK_EQ(correction->nu(), nu_) << "model correction nu: expected " << nu_ << ", got "
+                                    << correction->nu();
+    psi_.setZero(nq_);
+  }
+  correction_ = std::move(correction);
 }
 
 bool DisturbanceObserver::EvalGain(const Eigen::VectorXd& eta, const Eigen::VectorXd& q,

@@ -83,6 +83,22 @@ struct ObserverOptions {
   bool IsValid(std::string* error) const;
 };
 
+// An additive model correction Psi_hat(q, u) [N] (nq values), the learned observer's
+// term of eqs. (13)/(14) (learned_observer.h): with one set, the observer integrates
+//     D qhat' = -K q - G(q) + A(q) u + Psi_hat(q, u) + c tau_hat
+// instead of eq. (3); everything else (gain, correction c, discretisation) is unchanged,
+// so Theorem 1 holds for the model (13), tau_hat -> tau_ext + Psi - Psi_hat.
+class ModelCorrection {
+ public:
+  virtual ~ModelCorrection() = default;
+  virtual int nq() const = 0;
+  virtual int nu() const = 0;
+  // Writes Psi_hat(q, u) into psi (resized to nq). Should not allocate after the first
+  // call. May throw (e.g. a GP's DataError for a non-finite q); the observer only calls
+  // it with finite samples.
+  virtual void Calc(const Eigen::VectorXd& q, const Eigen::VectorXd& u, Eigen::VectorXd* psi) = 0;
+};
+
 enum class UpdateStatus {
   kOk,
   kNotReset,           // Update before Reset
@@ -125,6 +141,12 @@ class DisturbanceObserver {
   // estimate is updated; on any other status nothing changes.
   UpdateStatus Update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& u);
 
+  // Adds Psi_hat(q, u) to the model residual from the next Reset on (null removes it).
+  // CHECKs sizes (nq, nu). The observer shares ownership (a trainer may update the
+  // correction it points to between samples, Algorithm 1).
+  void SetModelCorrection(std::shared_ptr<ModelCorrection> correction);
+  ModelCorrection* model_correction() const { return correction_.get(); }
+
   const Estimate& estimate() const { return est_; }
   bool is_reset() const { return is_reset_; }
   const Model& model() const { return model_; }
@@ -137,7 +159,8 @@ class DisturbanceObserver {
   int64_t fallback_steps() const { return fallback_steps_; }
   int64_t accepted_steps() const { return accepted_steps_; }
 
-  // s = D^-1 r(q, u), r = -K q - G(q) + A(q) u (allocation-free; exposed for tests).
+  // s = D^-1 r(q, u), r = -K q - G(q) + A(q) u [+ Psi_hat(q, u) with a model
+  // correction] (allocation-free; exposed for tests).
   void CalcScaledResidual(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
                           Eigen::VectorXd* s);
 
@@ -163,6 +186,8 @@ class DisturbanceObserver {
   Eigen::VectorXd eta_new_, eta_dot_, u_dot_, s_new_, qhat_new_, tmp_, tmp2_;
   Eigen::VectorXd G_;
   Eigen::MatrixXd A_;
+  std::shared_ptr<ModelCorrection> correction_;
+  Eigen::VectorXd psi_;
 };
 
 // Eq. (11): constant gain gamma0 > 0 [1/s] (the paper: 10).

@@ -23,6 +23,9 @@
 #include "estimation/disturbance_observer.h"
 #include "estimation/estimate_metrics.h"
 #include "estimation/gains_io.h"
+#include "estimation/learned_observer.h"
+#include "learning/errors.h"
+#include "learning/gp_io.h"
 #include "problems/csv_table.h"
 #include "problems/errors.h"
 #include "problems/gnuplot.h"
@@ -36,7 +39,12 @@ DEFINE_string(log, "",
               "increasing; any sample interval. Required.");
 DEFINE_string(observer, "constant",
               "constant: eq. (11), gamma = gamma0; variable: eq. (12), third-order filter of q "
-              "with pole p and gamma = gamma0 / (2 (1 + ||weight * eta3||^2)).");
+              "with pole p and gamma = gamma0 / (2 (1 + ||weight * eta3||^2)); learned: eq. (14) "
+              "(sign corrected, tau_hat = gamma0 D (q - qhat)) with Psi_hat from --gp, "
+              "constant gain gamma0 (the paper's arm: 0.5).");
+DEFINE_string(gp, "", "--observer=learned: GP model file of Psi_hat (softdob_learn_psi's gp.yaml).");
+DEFINE_string(gp_input, "q", "--observer=learned: GP input, q or qu ([q; gp_u_scale u]).");
+DEFINE_double(gp_u_scale, 1e-5, "--observer=learned with --gp_input=qu: scale of u in the GP input.");
 DEFINE_string(gains, "",
               "Gains file (YAML, estimation/gains_io.h; softdob_tune writes it): the gain-schedule "
               "observer of eq. (3) with those gains. Overrides --observer, --gamma0, --p, --weight.");
@@ -152,10 +160,17 @@ int Run() {
   if (FLAGS_model.empty()) throw InputError("", 0, "--model", "a model file is required");
   if (FLAGS_log.empty()) throw InputError("", 0, "--log", "a log file is required");
   if (FLAGS_out.empty()) throw InputError("", 0, "--out", "an output folder is required");
-  if (FLAGS_observer != "constant" && FLAGS_observer != "variable") {
+  if (FLAGS_observer != "constant" && FLAGS_observer != "variable" &&
+      FLAGS_observer != "learned") {
     throw InputError("", 0, "--observer",
-                     "expected constant or variable, got '" + FLAGS_observer + "'");
+                     "expected constant, variable or learned, got '" + FLAGS_observer + "'");
   }
+  if (FLAGS_observer == "learned" && FLAGS_gp.empty()) {
+    throw InputError("", 0, "--gp", "--observer=learned needs a GP file (--gp=FILE)");
+  }
+  GpInputOptions gp_inputs;
+  gp_inputs.input = ParseGpInput(FLAGS_gp_input);
+  gp_inputs.u_scale = FLAGS_gp_u_scale;
   ObserverOptions options;
   if (FLAGS_hold == "foh") {
     options.hold = SampleHold::kFirstOrder;
@@ -216,6 +231,16 @@ int Run() {
   std::unique_ptr<DisturbanceObserver> obs;
   if (!FLAGS_gains.empty()) {
     obs = MakeScheduleObserver(model, ReadGainsFile(FLAGS_gains), options);
+  } else if (FLAGS_observer == "learned") {
+    std::shared_ptr<learning::MultiOutputGp> gp;
+    try {
+      gp = std::make_shared<learning::MultiOutputGp>(
+          learning::LoadGp(FLAGS_gp, gp_inputs.InputDim(nq, nu), nq));
+    } catch (const learning::DataError& e) {
+      throw InputError(FLAGS_gp, 0, "--gp", e.what());
+    }
+    obs = MakeLearnedConstantGainObserver(
+        model, FLAGS_gamma0, std::make_shared<GpCorrection>(gp, nq, nu, gp_inputs), options);
   } else if (FLAGS_observer == "constant") {
     obs = MakeConstantGainObserver(model, FLAGS_gamma0, options);
   } else {
@@ -288,6 +313,10 @@ int Run() {
   if (!FLAGS_gains.empty()) j["gains_file"] = FLAGS_gains;
   j["observer_description"] = obs->gain()->Describe();
   j["gamma0_per_s"] = FLAGS_gamma0;
+  if (FLAGS_observer == "learned") {
+    j["gp"] = FLAGS_gp;
+    j["gp_input"] = FLAGS_gp_input;
+  }
   if (FLAGS_observer == "variable") {
     j["pole_per_s"] = FLAGS_p;
     j["weight_s2_per_m"] = FLAGS_weight;
@@ -345,8 +374,9 @@ int main(int argc, char** argv) {
       "Estimate external forces on a PCC soft robot from a log of q and u with the nominal\n"
       "disturbance observers of Della Santina et al. 2020 (eq. 11: constant gain; eq. 12:\n"
       "variable gain), and map them to Cartesian forces at a body point.\n"
-      "  softdob_estimate --model=M.yaml --log=log.csv --observer=constant|variable\n"
-      "      [--gamma0=10 --p=10 --weight=10] [--point=SEG:S] --out=DIR\n"
+      "  softdob_estimate --model=M.yaml --log=log.csv --observer=constant|variable|learned\n"
+      "      [--gamma0=10 --p=10 --weight=10] [--gp=gp.yaml --gp_input=q|qu]\n"
+      "      [--point=SEG:S] --out=DIR\n"
       "Writes DIR/estimate.csv (t [s], tau_hat [N], f_hat [N], residual [N], rank, qhat [m],\n"
       "gamma [1/s], correction, status), DIR/summary.json (steady-state error, peak error\n"
       "before contact, RMSE [N] when the log has tau_ext) and DIR/estimate.png (gnuplot).\n"

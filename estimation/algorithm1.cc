@@ -1,0 +1,169 @@
+#include "estimation/algorithm1.h"
+
+#include <glog/logging.h>
+
+#include <cmath>
+#include <utility>
+
+#include "problems/errors.h"
+
+namespace softdob {
+
+bool Algorithm1Options::IsValid(std::string* error) const {
+  if (!(qhat_dot_threshold > 0) || !std::isfinite(qhat_dot_threshold)) {
+    *error = "qhat_dot_threshold must be positive and finite";
+    return false;
+  }
+  if (!(dwell_time >= 0) || !std::isfinite(dwell_time)) {
+    *error = "dwell_time must be >= 0 and finite";
+    return false;
+  }
+  if (!(u_tolerance >= 0) || !std::isfinite(u_tolerance)) {
+    *error = "u_tolerance must be >= 0 and finite";
+    return false;
+  }
+  if (max_appends_per_hold < 1) {
+    *error = "max_appends_per_hold must be >= 1";
+    return false;
+  }
+  if (initial_fit_samples < 2) {
+    *error = "initial_fit_samples must be >= 2";
+    return false;
+  }
+  if (!(inputs.u_scale > 0) || !std::isfinite(inputs.u_scale)) {
+    *error = "inputs.u_scale must be positive and finite";
+    return false;
+  }
+  return gp.IsValid(error);
+}
+
+Algorithm1Trainer::Algorithm1Trainer(const Model& model, double gamma0,
+                                     const Algorithm1Options& options,
+                                     std::shared_ptr<learning::MultiOutputGp> gp)
+    : model_(model), options_(options), gp_(std::move(gp)) {
+  std::string error;
+  if (!options_.IsValid(&error)) throw InputError("", 0, "algorithm 1 options", error);
+  if (gp_ == nullptr) gp_ = std::make_shared<learning::MultiOutputGp>(options_.gp);
+  correction_ = std::make_shared<GpCorrection>(gp_, model.nq(), model.nu(), options_.inputs);
+  observer_ = MakeLearnedConstantGainObserver(model, gamma0, correction_);
+  u_hold_.setZero(model.nu());
+}
+
+UpdateStatus Algorithm1Trainer::Reset(double t0, const Eigen::VectorXd& q0,
+                                      const Eigen::VectorXd& u0) {
+  last_status_ = observer_->Reset(t0, q0, u0);
+  in_window_ = false;
+  steady_ = false;
+  appends_this_hold_ = 0;
+  u_hold_ = u0;
+  return last_status_;
+}
+
+TrainerEvent Algorithm1Trainer::Update(double t, const Eigen::VectorXd& q,
+                                       const Eigen::VectorXd& u) {
+  last_status_ = observer_->Update(t, q, u);
+  if (last_status_ != UpdateStatus::kOk) return TrainerEvent::kRejected;
+  const Estimate& est = observer_->estimate();
+  // A change of u beyond the tolerance starts a new hold.
+  const bool u_held = (u - u_hold_).lpNorm<Eigen::Infinity>() <= options_.u_tolerance;
+  if (!u_held) {
+    u_hold_ = u;
+    appends_this_hold_ = 0;
+    in_window_ = false;
+  }
+  // Algorithm 1, line 5 (as intended): ||qhat'|| < eps with u constant, for dwell_time.
+  const bool quiet = u_held && est.qhat_dot.norm() < options_.qhat_dot_threshold;
+  if (!quiet) {
+    in_window_ = false;
+    steady_ = false;
+    return TrainerEvent::kNone;
+  }
+  if (!in_window_) {
+    in_window_ = true;
+    window_start_ = t;
+  }
+  steady_ = t - window_start_ >= options_.dwell_time;
+  if (!steady_ || !training_ || appends_this_hold_ >= options_.max_appends_per_hold) {
+    return TrainerEvent::kNone;
+  }
+  // Append {q, tau_hat + Psi_hat(q)}.
+  TrainingSample s;
+  s.t = t;
+  s.q = q;
+  s.u = u;
+  options_.inputs.MakeInput(q, u, &s.x);
+  correction_->Calc(q, u, &psi_);
+  s.y = est.tau_hat + psi_;
+  samples_.push_back(s);
+  ++appends_this_hold_;
+  in_window_ = false;  // the next sample of this hold needs another dwell
+  TrainerEvent event = TrainerEvent::kAppended;
+  if (gp_->conditioned()) {
+    gp_->Append(s.x, s.y);
+  } else if (static_cast<int>(samples_.size()) >= options_.initial_fit_samples) {
+    Refit();
+    event = TrainerEvent::kFitted;
+  }
+  return event;
+}
+
+bool Algorithm1Trainer::Refit(learning::MultiOutputFitSummary* summary) {
+  learning::MultiOutputFitSummary s;
+  if (gp_->conditioned()) {
+    s = gp_->Refit();
+  } else {
+    if (samples_.size() < 2) return false;
+    const int n = static_cast<int>(samples_.size());
+    Eigen::MatrixXd X(n, samples_[0].x.size()), Y(n, samples_[0].y.size());
+    for (int i = 0; i < n; ++i) {
+      X.row(i) = samples_[i].x.transpose();
+      Y.row(i) = samples_[i].y.transpose();
+    }
+    s = gp_->Fit(X, Y);
+  }
+  if (summary != nullptr) *summary = s;
+  return true;
+}
+
+TrainingResult RunAlgorithm1(Algorithm1Trainer* trainer, const Eigen::VectorXd& t,
+                             const Eigen::MatrixXd& q, const Eigen::MatrixXd& u) {
+  const Eigen::Index n = t.size();
+  CHECK_EQ(q.rows(), n);
+  CHECK_EQ(u.rows(), n);
+  TrainingResult r;
+  const int nq = static_cast<int>(q.cols());
+  r.estimates.t = t;
+  r.estimates.tau_hat.setZero(n, nq);
+  r.estimates.qhat.setZero(n, nq);
+  r.estimates.gamma.setZero(n);
+  r.estimates.correction.setZero(n);
+  r.estimates.status.assign(n, UpdateStatus::kOk);
+  r.steady.setZero(n);
+  if (n == 0) return r;
+  const size_t before = trainer->samples().size();
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const Eigen::VectorXd qk = q.row(k).transpose(), uk = u.row(k).transpose();
+    UpdateStatus st;
+    if (k == 0 || !trainer->observer()->is_reset()) {
+      st = trainer->Reset(t[k], qk, uk);
+    } else {
+      trainer->Update(t[k], qk, uk);
+      st = trainer->last_status();
+      const size_t now = trainer->samples().size();
+      while (before + r.sample_rows.size() < now) r.sample_rows.push_back(static_cast<int>(k));
+    }
+    r.estimates.status[k] = st;
+    if (st != UpdateStatus::kOk) ++r.rejected;
+    const Estimate& e = trainer->estimate();
+    r.estimates.tau_hat.row(k) = e.tau_hat.transpose();
+    r.estimates.qhat.row(k) = e.qhat.transpose();
+    r.estimates.gamma[k] = e.gamma;
+    r.estimates.correction[k] = e.correction;
+    r.steady[k] = trainer->at_steady_state() ? 1 : 0;
+  }
+  r.estimates.rejected = r.rejected;
+  r.samples.assign(trainer->samples().begin() + static_cast<long>(before), trainer->samples().end());
+  return r;
+}
+
+}  // namespace softdob

@@ -1,0 +1,117 @@
+#ifndef SOFTDOB_ESTIMATION_ALGORITHM1_H_
+#define SOFTDOB_ESTIMATION_ALGORITHM1_H_
+
+// The paper's Algorithm 1: training the learned observer's Psi_hat online.
+//     while training:
+//       run the observer (eq. 14) on (t, q, u)
+//       if the observer is at steady state: append {q, tau_hat + Psi_hat(q)} to the GP
+// At a contact-free steady state tau_hat = Psi(q) - Psi_hat(q), so the appended target
+// tau_hat + Psi_hat(q) is the model error Psi(q) itself.
+// Line 5 of the printed algorithm reads ||qhat|| < eps; the intent (text of Sec. IV) is
+// steady state, so the test here is
+//     ||qhat'|| < qhat_dot_threshold  AND  ||u - u_hold||_inf <= u_tolerance
+// continuously for dwell_time seconds (u_hold: u at the start of the window). After an
+// append the dwell window restarts, so a long hold yields one sample per dwell_time, up to
+// max_appends_per_hold per constant-input hold (a change of u beyond u_tolerance starts a
+// new hold).
+//
+// The GP: inputs q (GpInput::kQ) or (q, u) (kQU), outputs nq. Until it holds
+// initial_fit_samples samples the trainer buffers them (Psi_hat = 0), then fits the
+// hyperparameters once (MultiOutputGp::Fit); later samples go in by rank-one update
+// (MultiOutputGp::Append); Refit() re-optimises the hyperparameters on request.
+// Outside the training phase (set_training(false)) nothing is appended: the trainer is
+// then just the learned observer.
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "estimation/disturbance_observer.h"
+#include "estimation/learned_observer.h"
+#include "learning/multi_output_gp.h"
+
+namespace softdob {
+
+struct Algorithm1Options {
+  double qhat_dot_threshold = 1e-4;  // eps on ||qhat'|| [m/s]
+  double dwell_time = 2.0;           // [s] the test must hold this long
+  double u_tolerance = 1.0;          // [units of u] (Pa on the twin)
+  int max_appends_per_hold = 1;      // >= 1
+  int initial_fit_samples = 2;       // >= 2: first Fit after this many samples
+  GpInputOptions inputs;
+  learning::GpOptions gp;
+  bool IsValid(std::string* error) const;
+};
+
+struct TrainingSample {
+  double t = 0.0;
+  Eigen::VectorXd q, u;   // nq, nu
+  Eigen::VectorXd x, y;   // GP input and target (tau_hat + Psi_hat(q))
+};
+
+enum class TrainerEvent {
+  kNone,          // sample processed, nothing appended
+  kAppended,      // a sample was appended (or buffered before the first fit)
+  kFitted,        // the sample completed the initial set: hyperparameters fitted
+  kRejected,      // the observer rejected the sample (see last_status())
+};
+
+class Algorithm1Trainer {
+ public:
+  // The observer is eq. (14) with constant gain gamma0 > 0 [1/s] (the paper's arm: 0.5).
+  // Throws InputError on invalid options. If gp is non-null it is the starting Psi_hat
+  // (continued training; its options are then used, options.gp ignored).
+  Algorithm1Trainer(const Model& model, double gamma0, const Algorithm1Options& options,
+                    std::shared_ptr<learning::MultiOutputGp> gp = nullptr);
+
+  UpdateStatus Reset(double t0, const Eigen::VectorXd& q0, const Eigen::VectorXd& u0);
+  // One sample through the observer and the steady-state test (sizes CHECKed).
+  TrainerEvent Update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& u);
+
+  void set_training(bool training) { training_ = training; }
+  bool training() const { return training_; }
+  // Refits the GP hyperparameters on all samples (first Fit if still buffering and there
+  // are >= 2 samples). Returns false when there is nothing to fit.
+  bool Refit(learning::MultiOutputFitSummary* summary = nullptr);
+
+  bool at_steady_state() const { return steady_; }
+  UpdateStatus last_status() const { return last_status_; }
+  const std::vector<TrainingSample>& samples() const { return samples_; }
+  const std::shared_ptr<learning::MultiOutputGp>& gp() const { return gp_; }
+  DisturbanceObserver* observer() { return observer_.get(); }
+  const Estimate& estimate() const { return observer_->estimate(); }
+  GpCorrection* correction() { return correction_.get(); }
+  const Algorithm1Options& options() const { return options_; }
+
+ private:
+  Model model_;
+  Algorithm1Options options_;
+  std::shared_ptr<learning::MultiOutputGp> gp_;
+  std::shared_ptr<GpCorrection> correction_;
+  std::unique_ptr<DisturbanceObserver> observer_;
+  bool training_ = true;
+  bool steady_ = false;
+  double window_start_ = 0.0;
+  bool in_window_ = false;
+  Eigen::VectorXd u_hold_;
+  int appends_this_hold_ = 0;
+  UpdateStatus last_status_ = UpdateStatus::kNotReset;
+  std::vector<TrainingSample> samples_;
+  Eigen::VectorXd psi_, x_;
+};
+
+// Runs Algorithm 1 over a whole log (t N, q N x nq, u N x nu) in the training phase.
+struct TrainingResult {
+  std::vector<TrainingSample> samples;
+  std::vector<int> sample_rows;  // log row of each appended sample
+  EstimateLog estimates;         // tau_hat, qhat over the log
+  Eigen::VectorXi steady;        // N, 1 where the steady-state test held
+  int64_t rejected = 0;
+};
+TrainingResult RunAlgorithm1(Algorithm1Trainer* trainer, const Eigen::VectorXd& t,
+                             const Eigen::MatrixXd& q, const Eigen::MatrixXd& u);
+
+}  // namespace softdob
+
+#endif  // SOFTDOB_ESTIMATION_ALGORITHM1_H_

@@ -1,0 +1,106 @@
+#ifndef SOFTDOB_ESTIMATION_LEARNED_OBSERVER_H_
+#define SOFTDOB_ESTIMATION_LEARNED_OBSERVER_H_
+
+// The learned observer of the paper's eqs. (13)/(14):
+//     D qhat' = -K q - G(q) + A(q) u + Psi_hat(q) + c tau_hat,
+//     tau_hat = gamma D (q - qhat).
+// SIGN: eq. (14) prints tau_hat = gamma D (qhat - q); with that sign the estimate
+// diverges (tau_hat' = -gamma (tau_ext - tau_hat) has its pole at +gamma). The correct
+// sign, (q - qhat), is the one of eq. (11) and is used here (DESIGN.md sec. 2).
+// On the model with an unmodelled term Psi, eq. (13) D qd = -K q - G + A u + Psi(q) +
+// tau_ext, Theorem 1 then gives tau_hat' = gamma (tau_ext + Psi - Psi_hat - tau_hat):
+// with Psi_hat = Psi the bias vanishes; the mean error is bounded by the GP's error
+// (Theorem 3).
+//
+// Psi_hat is any fitted multi-output GP of learning/ (output dimension nq) evaluated at
+// GpInput::kQ (x = q, p = nq) or GpInput::kQU (x = [q; u_scale * u], p = nq + nu). The
+// constant-gain (eq. 11) and variable-gain (eq. 12) forms are the nominal observers of
+// disturbance_observer.h with a ModelCorrection (GpCorrection) attached, so their
+// discretisation and stability statements carry over unchanged.
+
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "estimation/disturbance_observer.h"
+#include "learning/multi_output_gp.h"
+#include "learning/predict_workspace.h"
+
+namespace softdob {
+
+enum class GpInput {
+  kQ,   // x = q (nq)
+  kQU,  // x = [q; u_scale u] (nq + nu)
+};
+const char* GpInputName(GpInput input);
+// "q" or "qu"; throws InputError otherwise.
+GpInput ParseGpInput(const std::string& name);
+
+struct GpInputOptions {
+  GpInput input = GpInput::kQ;
+  // Scale of u inside the GP input for kQU (the twin's pressures in Pa: 1e-5 gives bar).
+  double u_scale = 1e-5;
+  int InputDim(int nq, int nu) const { return input == GpInput::kQ ? nq : nq + nu; }
+  // Writes the GP input x (resized) for (q, u).
+  void MakeInput(const Eigen::VectorXd& q, const Eigen::VectorXd& u, Eigen::VectorXd* x) const;
+};
+
+// Psi_hat(q, u) = the GP's predictive mean. The GP is shared (Algorithm 1 appends to it
+// between samples); while it is not conditioned (no data yet) Psi_hat = 0. Throws
+// learning::DataError from Predict for a non-finite input. CHECKs: when conditioned, the
+// GP's input dimension is inputs.InputDim(nq, nu) and its output dimension nq.
+class GpCorrection final : public ModelCorrection {
+ public:
+  GpCorrection(std::shared_ptr<learning::MultiOutputGp> gp, int nq, int nu,
+               const GpInputOptions& inputs = {});
+  int nq() const override { return nq_; }
+  int nu() const override { return nu_; }
+  void Calc(const Eigen::VectorXd& q, const Eigen::VectorXd& u, Eigen::VectorXd* psi) override;
+  // Predictive mean and variance (nq each) of Psi at (q, u); variance 0 when unconditioned.
+  void CalcWithVariance(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
+                        Eigen::VectorXd* mean, Eigen::VectorXd* variance);
+  const learning::MultiOutputGp& gp() const { return *gp_; }
+  const std::shared_ptr<learning::MultiOutputGp>& shared_gp() const { return gp_; }
+  const GpInputOptions& inputs() const { return inputs_; }
+
+ private:
+  void CheckGp() const;
+  std::shared_ptr<learning::MultiOutputGp> gp_;
+  int nq_, nu_;
+  GpInputOptions inputs_;
+  learning::PredictWorkspace ws_;
+  Eigen::VectorXd x_;
+};
+
+// Psi_hat given by a function (tests: Psi_hat = Psi exact). fn(q, u, psi) writes nq values.
+class FunctionCorrection final : public ModelCorrection {
+ public:
+  using Fn = std::function<void(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
+                                Eigen::VectorXd* psi)>;
+  FunctionCorrection(int nq, int nu, Fn fn) : nq_(nq), nu_(nu), fn_(std::move(fn)) {}
+  int nq() const override { return nq_; }
+  int nu() const override { return nu_; }
+  void Calc(const Eigen::VectorXd& q, const Eigen::VectorXd& u, Eigen::VectorXd* psi) override {
+    psi->resize(nq_);
+    fn_(q, u, psi);
+  }
+
+ private:
+  int nq_, nu_;
+  Fn fn_;
+};
+
+// Eq. (14) with constant gain gamma0 (> 0, [1/s]; the paper's arm: 0.5) and correction
+// Psi_hat. correction may be null (then the nominal eq. (11)). CHECKs sizes.
+std::unique_ptr<DisturbanceObserver> MakeLearnedConstantGainObserver(
+    const Model& model, double gamma0, std::shared_ptr<ModelCorrection> correction,
+    const ObserverOptions& options = {});
+// Eq. (14) with the variable gain of eq. (12).
+std::unique_ptr<DisturbanceObserver> MakeLearnedVariableGainObserver(
+    const Model& model, const VariableGainParams& params,
+    std::shared_ptr<ModelCorrection> correction, const ObserverOptions& options = {});
+
+}  // namespace softdob
+
+#endif  // SOFTDOB_ESTIMATION_LEARNED_OBSERVER_H_

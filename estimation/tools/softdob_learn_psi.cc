@@ -1,0 +1,161 @@
+// softdob_learn_psi: the paper's Algorithm 1 over a training log. Runs the learned observer
+// (eq. 14, sign corrected, constant gain gamma0) in the training phase, appends
+// {q, tau_hat + Psi_hat(q)} to a multi-output GP at every detected steady state
+// (||qhat'|| < eps with u constant for the dwell time; rank-one updates after the initial
+// fit), refits the hyperparameters at the end and writes the GP of Psi_hat.
+// (A separate binary from learning/tools/softdob_learn, the generic GP job.)
+//
+//   softdob_learn_psi --model=data/models/paper_arm.yaml --log=training.csv --out=DIR \
+//       [--gamma0=0.5 --eps=1e-4 --dwell=2 --u_tol=1 --appends_per_hold=1 --gp_input=q]
+//
+// Writes DIR/gp.yaml (learning/gp_io.h; load with softdob_estimate --observer=learned
+// --gp=DIR/gp.yaml), DIR/samples.csv (t, x.., y..) and DIR/summary.json. Exit 0 on
+// success, 2 on bad input, 3 when fewer than 2 steady states were found.
+
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "estimation/algorithm1.h"
+#include "learning/errors.h"
+#include "learning/gp_io.h"
+#include "problems/csv_table.h"
+#include "problems/errors.h"
+#include "problems/model_io.h"
+
+DEFINE_string(model, "", "Nominal model file (YAML, SI). Required.");
+DEFINE_string(log, "", "Training log CSV: t [s], q0.. [m], u0.. (softdob twin log). Required.");
+DEFINE_string(out, "", "Output folder. Required.");
+DEFINE_double(gamma0, 0.5, "Observer gain [1/s] (the paper's arm: 0.5).");
+DEFINE_double(eps, 1e-4, "Steady-state threshold on ||qhat'|| [m/s] (Algorithm 1, line 5).");
+DEFINE_double(dwell, 2.0, "Dwell time [s] the steady-state test must hold.");
+DEFINE_double(u_tol, 1.0, "Largest |u - u_hold| (units of u, Pa on the arm) of a constant input.");
+DEFINE_int32(appends_per_hold, 1, "Samples appended per constant-input hold (>= 1).");
+DEFINE_string(gp_input, "q", "GP input: q or qu ([q; gp_u_scale u]).");
+DEFINE_double(gp_u_scale, 1e-5, "Scale of u in the GP input for --gp_input=qu.");
+DEFINE_string(kernel, "se", "GP kernel: se or matern52.");
+DEFINE_int32(restarts, 3, "Hyperparameter fit starts (>= 1).");
+DEFINE_uint64(seed, 1, "Seed of the fit restarts.");
+
+namespace softdob {
+namespace {
+
+int Run() {
+  const auto start = std::chrono::steady_clock::now();
+  if (FLAGS_model.empty()) throw InputError("", 0, "--model", "a model file is required");
+  if (FLAGS_log.empty()) throw InputError("", 0, "--log", "a log file is required");
+  if (FLAGS_out.empty()) throw InputError("", 0, "--out", "an output folder is required");
+  if (!(FLAGS_gamma0 > 0)) throw InputError("", 0, "--gamma0", "must be positive");
+  Algorithm1Options o;
+  o.qhat_dot_threshold = FLAGS_eps;
+  o.dwell_time = FLAGS_dwell;
+  o.u_tolerance = FLAGS_u_tol;
+  o.max_appends_per_hold = FLAGS_appends_per_hold;
+  o.inputs.input = ParseGpInput(FLAGS_gp_input);
+  o.inputs.u_scale = FLAGS_gp_u_scale;
+  if (FLAGS_kernel == "se") {
+    o.gp.kernel = learning::KernelType::kSquaredExponential;
+  } else if (FLAGS_kernel == "matern52") {
+    o.gp.kernel = learning::KernelType::kMatern52;
+  } else {
+    throw InputError("", 0, "--kernel", "expected se or matern52, got '" + FLAGS_kernel + "'");
+  }
+  o.gp.fit.restarts = FLAGS_restarts;
+  o.gp.fit.seed = FLAGS_seed;
+  if (std::string e; !o.IsValid(&e)) throw InputError("", 0, "options", e);
+  EnsureWritableDir(FLAGS_out);
+  const std::filesystem::path out(FLAGS_out);
+
+  const Model model = ReadModelFile(FLAGS_model);
+  if (const std::string e = ValidateModel(model); !e.empty()) throw InputError(FLAGS_model, 0, "", e);
+  const int nq = model.nq(), nu = model.nu();
+  const CsvTable table = ReadCsv(FLAGS_log, 2);
+  CheckStrictlyIncreasing(table, "t");
+  if (table.CountColumns("q") != nq) {
+    throw InputError(FLAGS_log, 1, "q0..", "expected " + std::to_string(nq) + " columns, got " +
+                                               std::to_string(table.CountColumns("q")));
+  }
+  if (nu > 0 && table.CountColumns("u") != nu) {
+    throw InputError(FLAGS_log, 1, "u0..", "expected " + std::to_string(nu) + " columns, got " +
+                                               std::to_string(table.CountColumns("u")));
+  }
+  const Eigen::VectorXd t = table.Column("t");
+  const Eigen::MatrixXd q = table.Columns("q");
+  const Eigen::MatrixXd u = nu > 0 ? table.Columns("u") : Eigen::MatrixXd::Zero(t.size(), 0);
+
+  Algorithm1Trainer trainer(model, FLAGS_gamma0, o);
+  const TrainingResult r = RunAlgorithm1(&trainer, t, q, u);
+  const int n = static_cast<int>(r.samples.size());
+  if (n < 2) {
+    std::cerr << "softdob_learn_psi: " << n
+              << " steady states found (need >= 2); loosen --eps or --dwell, or hold the "
+                 "inputs longer\n";
+    return 3;
+  }
+  learning::MultiOutputFitSummary fit;
+  trainer.Refit(&fit);
+  learning::SaveGp(*trainer.gp(), (out / "gp.yaml").string());
+
+  std::vector<std::string> cols = {"t"};
+  const int p = static_cast<int>(r.samples[0].x.size());
+  for (int i = 0; i < p; ++i) cols.push_back("x" + std::to_string(i));
+  for (int i = 0; i < nq; ++i) cols.push_back("y" + std::to_string(i));
+  Eigen::MatrixXd S(n, 1 + p + nq);
+  for (int k = 0; k < n; ++k) {
+    S(k, 0) = r.samples[k].t;
+    S.row(k).segment(1, p) = r.samples[k].x.transpose();
+    S.row(k).tail(nq) = r.samples[k].y.transpose();
+  }
+  WriteCsv((out / "samples.csv").string(), cols, S);
+
+  nlohmann::json j;
+  j["model"] = FLAGS_model;
+  j["log"] = FLAGS_log;
+  j["gamma0_per_s"] = FLAGS_gamma0;
+  j["eps_m_per_s"] = FLAGS_eps;
+  j["dwell_s"] = FLAGS_dwell;
+  j["u_tolerance"] = FLAGS_u_tol;
+  j["gp_input"] = FLAGS_gp_input;
+  j["samples"] = n;
+  std::vector<double> times;
+  for (const auto& s : r.samples) times.push_back(s.t);
+  j["sample_times_s"] = times;
+  j["rejected_rows"] = r.rejected;
+  j["fit"] = fit.BriefReport();
+  j["fit_success"] = fit.success();
+  j["wall_seconds"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  WriteFileAtomic((out / "summary.json").string(), j.dump(2) + "\n");
+  std::cout << "softdob_learn_psi: " << n << " steady-state samples; wrote "
+            << (out / "gp.yaml").string() << ", samples.csv, summary.json\n";
+  return 0;
+}
+
+}  // namespace
+}  // namespace softdob
+
+int main(int argc, char** argv) {
+  gflags::SetUsageMessage(
+      "Algorithm 1 of Della Santina et al. 2020 over a training log: learns Psi_hat(q) (GP)\n"
+      "from the learned observer's steady states.\n"
+      "  softdob_learn_psi --model=M.yaml --log=training.csv --out=DIR [--gamma0=0.5]\n"
+      "      [--eps=1e-4 --dwell=2 --u_tol=1 --appends_per_hold=1 --gp_input=q|qu]\n"
+      "Writes DIR/gp.yaml, DIR/samples.csv, DIR/summary.json. Exit: 0 ok, 2 bad input,\n"
+      "3 fewer than 2 steady states.");
+  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  google::InitGoogleLogging(argv[0]);
+  FLAGS_logtostderr = true;
+  try {
+    return softdob::Run();
+  } catch (const softdob::InputError& e) {
+    std::cerr << "softdob_learn_psi: " << e.what() << "\n";
+    return 2;
+  } catch (const softdob::learning::DataError& e) {
+    std::cerr << "softdob_learn_psi: " << e.what() << "\n";
+    return 2;
+  }
+}

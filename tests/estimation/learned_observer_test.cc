@@ -1,0 +1,310 @@
+// Issue 5: the learned observer (eqs. 13/14, sign corrected), Algorithm 1 and Theorem 3.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "estimation/algorithm1.h"
+#include "estimation/learned_observer.h"
+#include "problems/dynamics.h"
+#include "tests/estimation/test_util.h"
+
+namespace softdob {
+namespace {
+
+using testing::PaperInput;
+using testing::PaperLoad;
+using testing::PaperModel;
+
+// An unmodelled term of the "real" robot, model (13): smooth in q, a stiffness error
+// and a cross-coupling, [N].
+void TruePsi(const Eigen::VectorXd& q, Eigen::VectorXd* psi) {
+  const int n = static_cast<int>(q.size());
+  psi->resize(n);
+  for (int i = 0; i < n; ++i) {
+    (*psi)[i] = -0.4 * q[i] + 0.05 * std::sin(3.0 * q[(i + 1) % n]) + 0.02;
+  }
+}
+
+// Model (13): D q' = -K q - G(q) + A(q) u + Psi(q) + tau_ext + W, by RK4 (sigma = 0) or
+// Euler-Maruyama (sigma > 0: q += h D^-1 f + D^-1 sigma sqrt(h) N(0, I)) with step h,
+// sampled every `every` steps.
+struct Plant13 {
+  const Model& model;
+  std::function<Eigen::VectorXd(double)> u, tau_ext;
+  double sigma = 0.0;
+  uint64_t seed = 1;
+
+  Eigen::VectorXd Rate(const Eigen::VectorXd& q, double t, DynamicsWorkspace* ws) const {
+    Eigen::VectorXd G, psi, elastic;
+    Eigen::MatrixXd A;
+    CalcGravityForces(model, q, ws, &G);
+    CalcActuationMatrix(model, q, ws, &A);
+    TruePsi(q, &psi);
+    Eigen::VectorXd f = -model.stiffness * q - G + A * u(t) + psi + tau_ext(t);
+    return model.damping.llt().solve(f);
+  }
+
+  void Run(double duration, double h, int every, Eigen::VectorXd* t_out,
+           Eigen::MatrixXd* q_out, Eigen::MatrixXd* u_out) const {
+    const int nq = model.nq();
+    const long steps = std::lround(duration / h);
+    const long n = steps / every + 1;
+    t_out->resize(n);
+    q_out->resize(n, nq);
+    u_out->resize(n, model.nu());
+    DynamicsWorkspace ws;
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(nq);
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> N01(0.0, 1.0);
+    const Eigen::LLT<Eigen::MatrixXd> D(model.damping);
+    Eigen::VectorXd xi(nq);
+    long row = 0;
+    for (long k = 0; k <= steps; ++k) {
+      const double t = k * h;
+      if (k % every == 0) {
+        (*t_out)[row] = t;
+        q_out->row(row) = q.transpose();
+        u_out->row(row) = u(t).transpose();
+        ++row;
+      }
+      if (k == steps) break;
+      if (sigma > 0) {
+        for (int i = 0; i < nq; ++i) xi[i] = N01(rng);
+        q += h * Rate(q, t, &ws) + D.solve(sigma * std::sqrt(h) * xi);
+      } else {
+        // Inputs evaluated just inside the step (steps in u at sample times).
+        const double ti = t + 1e-9;
+        const Eigen::VectorXd k1 = Rate(q, ti, &ws);
+        const Eigen::VectorXd k2 = Rate(q + 0.5 * h * k1, ti + 0.5 * h, &ws);
+        const Eigen::VectorXd k3 = Rate(q + 0.5 * h * k2, ti + 0.5 * h, &ws);
+        const Eigen::VectorXd k4 = Rate(q + h * k3, t + h - 1e-9, &ws);
+        q += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+      }
+    }
+  }
+};
+
+std::shared_ptr<ModelCorrection> ExactPsi(const Model& m) {
+  return std::make_shared<FunctionCorrection>(
+      m.nq(), m.nu(),
+      [](const Eigen::VectorXd& q, const Eigen::VectorXd&, Eigen::VectorXd* psi) {
+        TruePsi(q, psi);
+      });
+}
+
+TEST(LearnedObserver, ExactPsiRemovesTheBiasToIntegratorTolerance) {
+  const Model m = PaperModel();
+  Plant13 plant{m, [](double) { return PaperInput(); },
+                [](double t) { return t >= 15.0 - 1e-12 ? PaperLoad() : Eigen::VectorXd::Zero(6).eval(); }};
+  Eigen::VectorXd t;
+  Eigen::MatrixXd q, u;
+  plant.Run(30.0, 1e-3, 10, &t, &q, &u);
+  const Eigen::Index last = t.size() - 1;
+  Eigen::VectorXd psi_end;
+  TruePsi(q.row(last).transpose(), &psi_end);
+
+  for (int variable = 0; variable < 2; ++variable) {
+    std::unique_ptr<DisturbanceObserver> nominal, learned;
+    if (variable) {
+      nominal = MakeVariableGainObserver(m, VariableGainParams{});
+      learned = MakeLearnedVariableGainObserver(m, VariableGainParams{}, ExactPsi(m));
+    } else {
+      nominal = MakeConstantGainObserver(m, 10.0);
+      learned = MakeLearnedConstantGainObserver(m, 10.0, ExactPsi(m));
+    }
+    const EstimateLog en = RunObserver(nominal.get(), t, q, u);
+    const EstimateLog el = RunObserver(learned.get(), t, q, u);
+    ASSERT_EQ(el.rejected, 0);
+    const Eigen::VectorXd bias_nominal = en.tau_hat.row(last).transpose() - PaperLoad();
+    const Eigen::VectorXd err_learned = el.tau_hat.row(last).transpose() - PaperLoad();
+    // Without Psi_hat the estimate is biased by Psi(q) itself ...
+    EXPECT_LT((bias_nominal - psi_end).norm(), 1e-6) << "variable=" << variable;
+    EXPECT_GT(bias_nominal.norm(), 1e-2);
+    // ... with Psi_hat = Psi the bias is gone (RK4 at 1e-3 s: ~1e-10).
+    EXPECT_LT(err_learned.norm(), 1e-7) << "variable=" << variable;
+    // Before the load, too (t = 14.9 s).
+    EXPECT_LT(el.tau_hat.row(1490).norm(), 1e-7);
+  }
+}
+
+TEST(LearnedObserver, CorrectedSignConvergesToTheLoad) {
+  // Eq. (14) as printed, tau_hat = gamma D (qhat - q), is the observer with gamma -> -gamma,
+  // whose error grows like e^{+gamma t}. The factories use (q - qhat): after 3 s (30 time
+  // constants) tau_hat has converged to tau_ext, with its sign.
+  const Model m = PaperModel();
+  Plant13 plant{m, [](double) { return Eigen::VectorXd::Zero(6).eval(); },
+                [](double) { return PaperLoad(); }};
+  Eigen::VectorXd t;
+  Eigen::MatrixXd q, u;
+  plant.Run(3.0, 1e-3, 10, &t, &q, &u);
+  auto obs = MakeLearnedConstantGainObserver(m, 10.0, ExactPsi(m));
+  const EstimateLog e = RunObserver(obs.get(), t, q, u);
+  const Eigen::VectorXd last = e.tau_hat.row(t.size() - 1).transpose();
+  EXPECT_GT(last.dot(PaperLoad()), 0.9 * PaperLoad().squaredNorm());
+}
+
+// A program of input holds [0, 10), [10, 20), ... on the paper robot with model (13).
+struct HoldLog {
+  Eigen::VectorXd t;
+  Eigen::MatrixXd q, u;
+};
+HoldLog RunHolds(const std::vector<Eigen::VectorXd>& holds, double hold_time,
+                 bool ramp_last = false) {
+  const Model m = PaperModel();
+  auto input = [holds, hold_time, ramp_last](double t) {
+    int k = std::min<int>(static_cast<int>(t / hold_time), static_cast<int>(holds.size()) - 1);
+    if (ramp_last && k == static_cast<int>(holds.size()) - 1) {
+      return Eigen::VectorXd(holds[k] * (1.0 + 0.05 * (t - k * hold_time)));
+    }
+    return holds[k];
+  };
+  Plant13 plant{m, input, [](double) { return Eigen::VectorXd::Zero(6).eval(); }};
+  HoldLog log;
+  plant.Run(hold_time * holds.size(), 1e-3, 10, &log.t, &log.q, &log.u);
+  return log;
+}
+
+Algorithm1Options TestOptions() {
+  Algorithm1Options o;
+  // The plant's slowest mode is ~1 s: after 4..5 s of a hold ||q'|| < 1e-4 m/s.
+  o.qhat_dot_threshold = 1e-4;
+  o.dwell_time = 1.0;
+  o.u_tolerance = 1e-9;
+  o.gp.fit.restarts = 1;
+  o.gp.fit.max_iterations = 50;
+  return o;
+}
+
+std::vector<Eigen::VectorXd> FourHolds() {
+  std::vector<Eigen::VectorXd> h;
+  h.push_back(Eigen::VectorXd::Zero(6));
+  h.push_back(PaperInput());
+  h.push_back(-PaperInput());
+  Eigen::VectorXd u3(6);
+  u3 << 0.05, 0.05, 0.0, 0.05, -0.03, 0.0;
+  h.push_back(u3);
+  return h;
+}
+
+TEST(Algorithm1, AppendsOncePerHoldAtSteadyStateWithTheModelError) {
+  const Model m = PaperModel();
+  const HoldLog log = RunHolds(FourHolds(), 10.0);
+  Algorithm1Trainer trainer(m, 10.0, TestOptions());
+  const TrainingResult r = RunAlgorithm1(&trainer, log.t, log.q, log.u);
+  ASSERT_EQ(r.samples.size(), 4u);
+  ASSERT_TRUE(trainer.gp()->conditioned());
+  EXPECT_EQ(trainer.gp()->num_samples(), 4);
+  for (size_t i = 0; i < r.samples.size(); ++i) {
+    const TrainingSample& s = r.samples[i];
+    // One per hold, at least a dwell time after the hold began, and the test held.
+    EXPECT_EQ(static_cast<int>(s.t / 10.0), static_cast<int>(i));
+    EXPECT_GE(s.t - 10.0 * i, 1.0);
+    EXPECT_EQ(r.steady[r.sample_rows[i]], 1);
+    // Contact-free steady state: the target tau_hat + Psi_hat(q) is Psi(q).
+    Eigen::VectorXd psi;
+    TruePsi(s.q, &psi);
+    EXPECT_LT((s.y - psi).norm(), 1e-4) << "sample " << i;
+  }
+  // Rows flagged steady all have ||qhat'|| under the threshold: recheck on the estimates
+  // by finite differences of qhat.
+  for (Eigen::Index k = 1; k < log.t.size(); ++k) {
+    if (r.steady[k] == 0) continue;
+    const double qd = (r.estimates.qhat.row(k) - r.estimates.qhat.row(k - 1)).norm() / 0.01;
+    EXPECT_LT(qd, 1.2e-4) << "row " << k;
+  }
+}
+
+TEST(Algorithm1, NothingIsAppendedOutsideTheTrainingPhase) {
+  const Model m = PaperModel();
+  const HoldLog log = RunHolds(FourHolds(), 10.0);
+  Algorithm1Trainer trainer(m, 10.0, TestOptions());
+  trainer.set_training(false);
+  const TrainingResult r = RunAlgorithm1(&trainer, log.t, log.q, log.u);
+  EXPECT_TRUE(r.samples.empty());
+  EXPECT_FALSE(trainer.gp()->conditioned());
+  // The detector still runs (steady state was seen) but appended nothing.
+  EXPECT_GT(r.steady.sum(), 0);
+}
+
+TEST(Algorithm1, NoAppendWhileMovingOrWhileTheInputChanges) {
+  const Model m = PaperModel();
+  // Holds shorter than the observer's settling + dwell: never steady.
+  {
+    Algorithm1Options o = TestOptions();
+    o.dwell_time = 3.0;
+    const HoldLog log = RunHolds(FourHolds(), 2.5);
+    Algorithm1Trainer trainer(m, 10.0, o);
+    EXPECT_TRUE(RunAlgorithm1(&trainer, log.t, log.q, log.u).samples.empty());
+  }
+  // The last "hold" is a slow ramp of u: qhat' is small but u is not constant.
+  {
+    std::vector<Eigen::VectorXd> h = {Eigen::VectorXd::Zero(6), PaperInput()};
+    const HoldLog log = RunHolds(h, 10.0, /*ramp_last=*/true);
+    Algorithm1Trainer trainer(m, 10.0, TestOptions());
+    const TrainingResult r = RunAlgorithm1(&trainer, log.t, log.q, log.u);
+    ASSERT_EQ(r.samples.size(), 1u);  // the rest hold only
+    EXPECT_LT(r.samples[0].t, 10.0);
+  }
+}
+
+TEST(Algorithm1, TrainedGpReducesTheBiasAtTheTrainingStates) {
+  const Model m = PaperModel();
+  const std::vector<Eigen::VectorXd> holds = FourHolds();
+  const HoldLog log = RunHolds(holds, 10.0);
+  Algorithm1Options o = TestOptions();
+  o.max_appends_per_hold = 3;
+  Algorithm1Trainer trainer(m, 10.0, o);
+  RunAlgorithm1(&trainer, log.t, log.q, log.u);
+  EXPECT_GE(trainer.samples().size(), 6u);
+  EXPECT_LE(trainer.samples().size(), 12u);
+  ASSERT_TRUE(trainer.Refit());
+  // Run the trained observer over the same log outside the training phase.
+  auto obs = MakeLearnedConstantGainObserver(
+      m, 10.0, std::make_shared<GpCorrection>(trainer.gp(), m.nq(), m.nu(), o.inputs));
+  const EstimateLog el = RunObserver(obs.get(), log.t, log.q, log.u);
+  for (int k = 0; k < 4; ++k) {
+    // Nominal observer: tau_hat -> Psi(q) (the bias); learned: Psi(q) - Psi_hat(q).
+    const Eigen::Index row = (k + 1) * 1000 - 1;
+    Eigen::VectorXd psi;
+    TruePsi(log.q.row(row).transpose(), &psi);
+    EXPECT_LT(el.tau_hat.row(row).norm(), 0.1 * psi.norm()) << "hold " << k;
+  }
+}
+
+TEST(Theorem3, VarianceOfTauHatIsGammaSigmaSquaredOverTwo) {
+  // White noise W of intensity sigma^2 in model (13) (Euler-Maruyama, h = 2e-3 s, every
+  // step sampled), the learned observer with Psi_hat = Psi: tau_hat' = gamma (W - tau_hat),
+  // an Ornstein-Uhlenbeck process with stationary variance gamma sigma^2 / 2. The observer's
+  // exact first-order-hold step gives, per component,
+  //   Var = gamma^2 phi1(x)^2 sigma^2 h / (1 - e^{-2x}),  x = gamma h,
+  // = gamma sigma^2 / 2 (1 + O(x^2)): 1.0000 at x = 0.02 (to 1e-4).
+  const Model m = PaperModel();
+  const double sigma = 0.1, gamma = 10.0, h = 2e-3, duration = 1000.0;
+  Plant13 plant{m, [](double) { return PaperInput(); },
+                [](double) { return Eigen::VectorXd::Zero(6).eval(); }, sigma, 42};
+  Eigen::VectorXd t;
+  Eigen::MatrixXd q, u;
+  plant.Run(duration, h, 1, &t, &q, &u);
+  auto obs = MakeLearnedConstantGainObserver(m, gamma, ExactPsi(m));
+  const EstimateLog e = RunObserver(obs.get(), t, q, u);
+  ASSERT_EQ(e.rejected, 0);
+  const Eigen::Index skip = static_cast<Eigen::Index>(2.0 / h);  // 20 time constants
+  const Eigen::MatrixXd tail = e.tau_hat.bottomRows(t.size() - skip);
+  const Eigen::RowVectorXd mean = tail.colwise().mean();
+  const Eigen::RowVectorXd var =
+      (tail.rowwise() - mean).array().square().colwise().mean();
+  const double expected = gamma * sigma * sigma / 2.0;
+  const double ratio = var.mean() / expected;
+  // Sampling error: ~sqrt(2 / (gamma T)) / sqrt(6) ~ 0.6 % per mean of the six outputs.
+  EXPECT_NEAR(ratio, 1.0, 0.03) << "variances " << var;
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(var[i] / expected, 1.0, 0.06) << "output " << i;
+  // The mean error is bounded by the GP's error, here zero: |mean| ~ sqrt(var / (gamma T)).
+  EXPECT_LT(mean.cwiseAbs().maxCoeff(), 5.0 * std::sqrt(expected / (gamma * duration)) * 3.0);
+}
+
+}  // namespace
+}  // namespace softdob
