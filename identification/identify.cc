@@ -249,38 +249,54 @@ IdentificationResult IdentifyStatics(const Model& initial, const std::vector<Ide
   Eigen::VectorXd theta_k = InitialLogStiffness(initial, map);
   Eigen::VectorXd theta_a = Eigen::VectorXd::Zero(map.num_a());
   const Eigen::VectorXd theta_k0 = theta_k;
-  ceres::Problem problem;
-  std::vector<ceres::ResidualBlockId> blocks;
-  std::vector<double> weights;
-  for (const auto& p : result.rest_phases) {
-    const double w = std::sqrt(static_cast<double>(p.samples()));
-    ceres::CostFunction* f = StaticRestResidual::Create(initial, map, p.q, p.u, w);
-    std::vector<double*> params = {theta_k.data()};
-    if (map.num_a() > 0) params.push_back(theta_a.data());
-    blocks.push_back(problem.AddResidualBlock(f, MakeLoss(options), params));
-    weights.push_back(w);
-  }
-  auto unweighted_rms = [&]() {
-    Eigen::VectorXd r = EvalResiduals(&problem, blocks);
-    for (size_t b = 0; b < blocks.size(); ++b) r.segment(b * nq, nq) /= weights[b];
-    return std::sqrt(r.squaredNorm() / r.size());
+  // Unwhitened, unweighted residual RMS [N] at (theta_k, theta_a).
+  auto force_rms = [&]() {
+    double ss = 0;
+    for (const auto& p : result.rest_phases) {
+      const StaticRestResidual f(initial, map, p.q, p.u, 1.0);
+      Eigen::VectorXd r(nq);
+      const double* params[] = {theta_k.data(), theta_a.data()};
+      f(params, r.data());
+      ss += r.squaredNorm();
+    }
+    return std::sqrt(ss / m);
   };
   StageReport stage;
   stage.name = "statics";
   stage.residuals = m;
-  stage.rms_before = unweighted_rms();
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = options.function_tolerance;
-  so.gradient_tolerance = 1e-16;
-  so.parameter_tolerance = 1e-14;
-  so.num_threads = options.num_threads;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  FillSolverReport(summary, &stage);
-  stage.rms_after = unweighted_rms();
-  const double sigma2 = EvalResiduals(&problem, blocks).squaredNorm() / (m - np);
+  stage.rms_before = force_rms();
+  std::unique_ptr<ceres::Problem> problem;
+  std::vector<ceres::ResidualBlockId> blocks;
+  const int passes = options.whiten ? 2 : 1;
+  for (int pass = 0; pass < passes; ++pass) {
+    // Pass 2 whitens at the pass-1 estimate.
+    const Model guess = ApplyStatics(initial, map, theta_k, theta_a);
+    problem = std::make_unique<ceres::Problem>();
+    blocks.clear();
+    for (const auto& p : result.rest_phases) {
+      const double w = std::sqrt(static_cast<double>(p.samples()));
+      const Eigen::MatrixXd wm =
+          options.whiten ? StaticWhitening(guess, p.q, p.u) : Eigen::MatrixXd();
+      ceres::CostFunction* f = StaticRestResidual::Create(initial, map, p.q, p.u, w, wm);
+      std::vector<double*> params = {theta_k.data()};
+      if (map.num_a() > 0) params.push_back(theta_a.data());
+      blocks.push_back(problem->AddResidualBlock(f, MakeLoss(options), params));
+    }
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.max_num_iterations = options.max_iterations;
+    so.function_tolerance = options.function_tolerance;
+    so.gradient_tolerance = 1e-16;
+    so.parameter_tolerance = 1e-14;
+    so.num_threads = options.num_threads;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, problem.get(), &summary);
+    const int before = stage.iterations;
+    FillSolverReport(summary, &stage);
+    stage.iterations += before;
+  }
+  stage.rms_after = force_rms();
+  const double sigma2 = EvalResiduals(problem.get(), blocks).squaredNorm() / (m - np);
 
   std::vector<std::string> names = map.k_names;
   names.insert(names.end(), map.a_names.begin(), map.a_names.end());
@@ -290,7 +306,7 @@ IdentificationResult IdentifyStatics(const Model& initial, const std::vector<Ide
     interest.push_back(theta_a.data());
     sizes.push_back(map.num_a());
   }
-  const Uncertainty unc = Analyze(&problem, interest, sizes, {}, names, sigma2,
+  const Uncertainty unc = Analyze(problem.get(), interest, sizes, {}, names, sigma2,
                                   options.rank_tolerance, &result.warnings);
   stage.min_relative_singular_value = unc.min_relative_singular_value;
   result.model = ApplyStatics(initial, map, theta_k, theta_a);
@@ -357,28 +373,46 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
                                             "stage");
       continue;
     }
-    ++logs_used;
-    const int first_node = static_cast<int>(nodes.size());
-    for (int k0 = 0; k0 < n; k0 += mlen) {
-      nodes.push_back(std::make_unique<Eigen::VectorXd>(log.q.row(k0).transpose()));
+    // Windows [start, end) after each input change.
+    std::vector<std::pair<int, int>> windows;
+    std::vector<int> starts = {0};
+    for (int k = 1; k < n; ++k) {
+      if ((log.u.row(k) - log.u.row(k - 1)).cwiseAbs().maxCoeff() > 0) starts.push_back(k);
     }
-    int j = first_node;
-    for (int k0 = 0; k0 < n; k0 += mlen, ++j) {
-      const bool has_next = k0 + mlen < n;
-      const int len = std::min(mlen, n - k0);
-      const Eigen::VectorXd t = has_next ? Eigen::VectorXd(log.t.segment(k0, len + 1))
-                                         : Eigen::VectorXd(log.t.segment(k0, len));
-      Eigen::VectorXd tt(len + 1);
-      tt.head(t.size()) = t;
-      if (!has_next) tt[len] = tt[len - 1];  // unused: no step after the last sample
-      ceres::CostFunction* f = ShootingResidual::Create(
-          model, tt, log.q.middleRows(k0, len), log.u.middleRows(k0, len), options.substeps,
-          has_next, options.continuity_weight);
-      std::vector<double*> params = {nodes[j]->data(), theta_d.data()};
-      if (has_next) params.push_back(nodes[j + 1]->data());
-      blocks.push_back(problem.AddResidualBlock(f, nullptr, params));
-      meas_rows.push_back(len * nq);
-      n_meas += len * nq;
+    for (size_t w = 0; w < starts.size(); ++w) {
+      const int next = w + 1 < starts.size() ? starts[w + 1] : n;
+      int end = next;
+      if (options.transient_window > 0) {
+        while (end - 1 > starts[w] && log.t[end - 1] - log.t[starts[w]] > options.transient_window) {
+          --end;
+        }
+      }
+      if (end - starts[w] >= 2) windows.emplace_back(starts[w], end);
+    }
+    if (options.transient_window <= 0) windows = {{0, n}};
+    for (const auto& [w0, w1] : windows) {
+      const int first_node = static_cast<int>(nodes.size());
+      for (int k0 = w0; k0 < w1; k0 += mlen) {
+        nodes.push_back(std::make_unique<Eigen::VectorXd>(log.q.row(k0).transpose()));
+      }
+      ++logs_used;
+      int j = first_node;
+      for (int k0 = w0; k0 < w1; k0 += mlen, ++j) {
+        const bool has_next = k0 + mlen < w1;
+        const int len = std::min(mlen, w1 - k0);
+        Eigen::VectorXd tt(len + 1);
+        const int avail = std::min(len + 1, n - k0);
+        tt.head(avail) = log.t.segment(k0, avail);
+        if (avail < len + 1) tt[len] = tt[len - 1];  // unused: no step after the last sample
+        ceres::CostFunction* f = ShootingResidual::Create(
+            model, tt, log.q.middleRows(k0, len), log.u.middleRows(k0, len), options.substeps,
+            has_next, options.continuity_weight);
+        std::vector<double*> params = {nodes[j]->data(), theta_d.data()};
+        if (has_next) params.push_back(nodes[j + 1]->data());
+        blocks.push_back(problem.AddResidualBlock(f, nullptr, params));
+        meas_rows.push_back(len * nq);
+        n_meas += len * nq;
+      }
     }
   }
   for (auto& n : nodes) nuisance.push_back(n->data());
@@ -412,7 +446,7 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
   ceres::Solve(so, &problem, &summary);
   FillSolverReport(summary, &stage);
   stage.rms_after = output_rms();
-  // Free parameters: the damping plus one initial state per log (continuity pins the rest).
+  // Free parameters: the damping plus one initial state per chain (continuity pins the rest).
   const int free = nq + nq * logs_used;
   const double sigma2 =
       EvalResiduals(&problem, blocks).squaredNorm() / std::max(1, n_meas - free);

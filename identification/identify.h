@@ -33,7 +33,12 @@ struct IdentificationOptions {
   RestDetectorOptions rest;
   std::string loss = "none";  // "none", "huber" or "cauchy" (statics residuals)
   double loss_scale = 1e-2;   // [N], robust loss scale
+  bool whiten = true;          // statics: generalised least squares (residuals.h), 2 passes
   bool transients = true;     // also identify the damping
+  // Damping stage: only the first transient_window seconds after each input change (and
+  // after the log's start) are fitted, each window a multiple-shooting chain of its own
+  // (rest adds little about D); <= 0: whole logs.
+  double transient_window = 3.0;
   int shooting_interval = 10;  // samples per shooting interval, >= 1
   int substeps = 2;            // RK4 steps per sample interval, >= 1
   double continuity_weight = 1e3;  // continuity residual weight (dimensionless)
@@ -57,7 +62,8 @@ struct ParameterEstimate {
 struct StageReport {
   std::string name;          // "statics" or "damping"
   int residuals = 0;
-  double rms_before = 0;     // RMS of the residuals (statics: [N], unweighted; damping: [m])
+  double rms_before = 0;     // RMS of the residuals (statics: [N] unweighted, before
+                             // whitening; damping: output error [m])
   double rms_after = 0;
   int iterations = 0;
   double seconds = 0;

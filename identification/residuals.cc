@@ -2,14 +2,21 @@
 
 #include <glog/logging.h>
 
+#include <Eigen/Cholesky>
+
 #include "problems/dynamics.h"
 
 namespace softdob {
 
 StaticRestResidual::StaticRestResidual(const Model& model, const ParameterMap& map,
                                        const Eigen::VectorXd& q, const Eigen::VectorXd& u,
-                                       double weight)
-    : q_(q), k_index_(map.k_index), a_index_(map.a_index), num_a_(map.num_a()), weight_(weight) {
+                                       double weight, const Eigen::MatrixXd& whitening)
+    : q_(q), k_index_(map.k_index), a_index_(map.a_index), num_a_(map.num_a()), weight_(weight),
+      whitening_(whitening) {
+  if (whitening.size() > 0) {
+    CHECK_EQ(whitening.rows(), model.nq());
+    CHECK_EQ(whitening.cols(), model.nq());
+  }
   CHECK_EQ(q.size(), model.nq()) << "StaticRestResidual: q expected " << model.nq() << ", got "
                                  << q.size();
   CHECK_EQ(u.size(), model.nu()) << "StaticRestResidual: u expected " << model.nu() << ", got "
@@ -33,13 +40,36 @@ StaticRestResidual::StaticRestResidual(const Model& model, const ParameterMap& m
 
 ceres::CostFunction* StaticRestResidual::Create(const Model& model, const ParameterMap& map,
                                                 const Eigen::VectorXd& q,
-                                                const Eigen::VectorXd& u, double weight) {
+                                                const Eigen::VectorXd& u, double weight,
+                                                const Eigen::MatrixXd& whitening) {
   auto* f = new ceres::DynamicAutoDiffCostFunction<StaticRestResidual, kStride>(
-      new StaticRestResidual(model, map, q, u, weight));
+      new StaticRestResidual(model, map, q, u, weight, whitening));
   f->AddParameterBlock(map.num_k());
   if (map.num_a() > 0) f->AddParameterBlock(map.num_a());
   f->SetNumResiduals(model.nq());
   return f;
+}
+
+Eigen::MatrixXd StaticWhitening(const Model& model, const Eigen::VectorXd& q,
+                                const Eigen::VectorXd& u) {
+  using J1 = ceres::Jet<double, 1>;
+  const int nq = model.nq();
+  Eigen::MatrixXd jq(nq, nq);
+  for (int c = 0; c < nq; ++c) {
+    VectorX<J1> x = q.cast<J1>();
+    x[c].v[0] = 1.0;
+    VectorX<J1> f, g;
+    MatrixX<J1> a;
+    CalcElasticForces<J1, double>(model, x, &f);
+    CalcGravityForces<J1, double>(model, x, &g);
+    CalcActuationMatrix<J1, double>(model, x, &a);
+    const VectorX<J1> r = f + g - a * u.cast<J1>();
+    for (int i = 0; i < nq; ++i) jq(i, c) = r[i].v[0];
+  }
+  const Eigen::MatrixXd cov = jq * jq.transpose();
+  const Eigen::LLT<Eigen::MatrixXd> llt(cov);
+  CHECK(llt.info() == Eigen::Success) << "StaticWhitening: singular J_q";
+  return llt.matrixL().solve(Eigen::MatrixXd::Identity(nq, nq));
 }
 
 }  // namespace softdob

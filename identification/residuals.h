@@ -19,14 +19,18 @@ namespace softdob {
 // off-diagonal K, the stiffening term of CalcElasticForces, and column j of A scaled by
 // exp(theta_a[a_index[j]]). G(q) and A(q) at the initial parameters are precomputed (they
 // depend on masses and geometry only, which are not identified). w = sqrt(samples in the
-// phase), so that averaged noise has the same variance in every phase.
+// phase), so that averaged noise has the same variance in every phase, and W (nq x nq,
+// optional, identity when empty) whitens the posture noise: W = L^-1 with
+// L L^T = J_q J_q^T, J_q = d(K q + f_stiff + G - A u)/dq at a parameter guess, so that
+// noise in q (iid) gives iid residuals (generalised least squares; [m] then).
 // Parameter blocks: theta_k (num_k), then theta_a (num_a) when num_a > 0. Residuals: nq.
 class StaticRestResidual {
  public:
   static constexpr int kStride = 4;
   // q: nq, u: nu. CHECKs sizes.
   StaticRestResidual(const Model& model, const ParameterMap& map, const Eigen::VectorXd& q,
-                     const Eigen::VectorXd& u, double weight);
+                     const Eigen::VectorXd& u, double weight,
+                     const Eigen::MatrixXd& whitening = Eigen::MatrixXd());
 
   template <typename T>
   bool operator()(T const* const* p, T* r) const {
@@ -54,13 +58,21 @@ class StaticRestResidual {
       r[s.a] += k[s.a] * (s.c * theta2 * q_[s.a]);
       r[s.a + 1] += k[s.a] * (s.c * theta2 * q_[s.a + 1]);
     }
+    if (whitening_.size() > 0) {
+      std::vector<T> raw(r, r + nq);
+      for (int i = 0; i < nq; ++i) {
+        r[i] = T(0);
+        for (int j = 0; j <= i; ++j) r[i] += T(whitening_(i, j)) * raw[j];
+      }
+    }
     for (int i = 0; i < nq; ++i) r[i] *= T(weight_);
     return true;
   }
 
   static ceres::CostFunction* Create(const Model& model, const ParameterMap& map,
                                      const Eigen::VectorXd& q, const Eigen::VectorXd& u,
-                                     double weight);
+                                     double weight,
+                                     const Eigen::MatrixXd& whitening = Eigen::MatrixXd());
 
  private:
   struct Stiffening {
@@ -77,7 +89,13 @@ class StaticRestResidual {
   int num_a_ = 0;
   std::vector<Stiffening> stiffening_;
   double weight_ = 1.0;
+  Eigen::MatrixXd whitening_;  // lower triangular or empty
 };
+
+// The whitening W = L^-1 of StaticRestResidual for `model` (its K and actuation as the
+// guess) at posture q with input u: J_q by one ceres::Jet<double, 1> pass per coordinate.
+Eigen::MatrixXd StaticWhitening(const Model& model, const Eigen::VectorXd& q,
+                                const Eigen::VectorXd& u);
 
 // Output error by multiple shooting on the quasi-static model (2) without contact:
 //     D qd = -K q - f_stiff(q) - G(q) + A(q) u,   D = diag(exp(theta_d)),
