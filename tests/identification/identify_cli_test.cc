@@ -24,14 +24,18 @@ int RunTool(const std::string& args) {
 }
 
 TEST(IdentifyCli, WritesModelAndSummary) {
-  Model truth = MakePaperSimulationModel();
+  // Tiny masses: the real-mass hanging arm swings for tens of seconds after each step.
+  Model init = MakePaperSimulationModel();
+  for (auto& seg : init.segments) seg.mass = 1e-6;
+  init.damping = 0.3 * Eigen::MatrixXd::Identity(6, 6);
+  Model truth = init;
   truth.stiffness.diagonal() << 3.0, 4.0, 5.0, 3.5, 4.5, 2.5;
   Scenario sc;
   sc.model = truth;
   std::vector<double> times = {0.0, 6.0, 12.0, 18.0};
   std::vector<Eigen::VectorXd> values;
   for (int s = 0; s < 4; ++s) {
-    values.push_back(Eigen::VectorXd::LinSpaced(6, 0.01 * (s + 1), -0.04 + 0.02 * s));
+    values.push_back(0.3 * Eigen::VectorXd::LinSpaced(6, 0.01 * (s + 1), -0.04 + 0.02 * s));
   }
   sc.input = SequenceSignal(times, values);
   sc.breakpoints = times;
@@ -41,7 +45,8 @@ TEST(IdentifyCli, WritesModelAndSummary) {
   const std::string dir = ::testing::TempDir() + "/ident_cli";
   const std::string csv = ::testing::TempDir() + "/ident_cli_log.csv";
   WriteCsv(csv, LogColumns(6, 6), LogTable(log));
-  const std::string model = std::string(SOFTDOB_SOURCE_DIR) + "/data/models/paper_simulation.yaml";
+  const std::string model = ::testing::TempDir() + "/ident_cli_init.yaml";
+  WriteModelFile(model, init);
   ASSERT_EQ(RunTool("--model=" + model + " --logs=" + csv + " --out=" + dir +
                     " --rest_threshold=1e-8 --transients=false"),
             0);
