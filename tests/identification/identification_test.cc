@@ -149,7 +149,7 @@ IdentificationOptions ExactOptions() {
   IdentificationOptions o;
   o.rest.q_threshold = 1e-9;
   o.rest.dwell = 0.5;
-  o.transient_window = 0.5;
+  o.transient_window = 1.0;
   return o;
 }
 
