@@ -18,6 +18,10 @@ bool Algorithm1Options::IsValid(std::string* error) const {
     *error = "dwell_time must be >= 0 and finite";
     return false;
   }
+  if (!(qhat_dot_filter_time >= 0) || !std::isfinite(qhat_dot_filter_time)) {
+    *error = "qhat_dot_filter_time must be >= 0 and finite";
+    return false;
+  }
   if (!(u_tolerance >= 0) || !std::isfinite(u_tolerance)) {
     *error = "u_tolerance must be >= 0 and finite";
     return false;
@@ -56,6 +60,8 @@ UpdateStatus Algorithm1Trainer::Reset(double t0, const Eigen::VectorXd& q0,
   steady_ = false;
   appends_this_hold_ = 0;
   u_hold_ = u0;
+  qhat_dot_filtered_ = observer_->estimate().qhat_dot;
+  t_last_ = t0;
   return last_status_;
 }
 
@@ -64,6 +70,14 @@ TrainerEvent Algorithm1Trainer::Update(double t, const Eigen::VectorXd& q,
   last_status_ = observer_->Update(t, q, u);
   if (last_status_ != UpdateStatus::kOk) return TrainerEvent::kRejected;
   const Estimate& est = observer_->estimate();
+  // Low-pass of qhat' (exact for a held input): f += (1 - e^{-dt/T}) (qhat' - f).
+  if (options_.qhat_dot_filter_time > 0) {
+    const double a = 1.0 - std::exp(-(t - t_last_) / options_.qhat_dot_filter_time);
+    qhat_dot_filtered_ += a * (est.qhat_dot - qhat_dot_filtered_);
+  } else {
+    qhat_dot_filtered_ = est.qhat_dot;
+  }
+  t_last_ = t;
   // A change of u beyond the tolerance starts a new hold.
   const bool u_held = (u - u_hold_).lpNorm<Eigen::Infinity>() <= options_.u_tolerance;
   if (!u_held) {
@@ -72,7 +86,7 @@ TrainerEvent Algorithm1Trainer::Update(double t, const Eigen::VectorXd& q,
     in_window_ = false;
   }
   // Algorithm 1, line 5 (as intended): ||qhat'|| < eps with u constant, for dwell_time.
-  const bool quiet = u_held && est.qhat_dot.norm() < options_.qhat_dot_threshold;
+  const bool quiet = u_held && qhat_dot_filtered_.norm() < options_.qhat_dot_threshold;
   if (!quiet) {
     in_window_ = false;
     steady_ = false;

@@ -10,7 +10,13 @@
 // Line 5 of the printed algorithm reads ||qhat|| < eps; the intent (text of Sec. IV) is
 // steady state, so the test here is
 //     ||qhat'|| < qhat_dot_threshold  AND  ||u - u_hold||_inf <= u_tolerance
-// continuously for dwell_time seconds (u_hold: u at the start of the window). After an
+// continuously for dwell_time seconds (u_hold: u at the start of the window). With
+// measurement noise qhat' = D^-1 r(q, u) + c gamma (q - qhat) carries the noise of K q
+// (on the twin: 0.2 mm mocap noise gives ||qhat'|| ~ 3e-3 m/s), so qhat' may first pass
+// a first-order low-pass filter of time constant qhat_dot_filter_time (0: raw).
+// The test does not by itself say that tau_hat has converged: after the arm settles,
+// ||qhat'|| ~ ||tau_hat - tau_final|| / ||D||, tiny when D is large (the arm's D ~ 500 N s/m),
+// so the dwell time should cover the observer's settling, a few 1/gamma. After an
 // append the dwell window restarts, so a long hold yields one sample per dwell_time, up to
 // max_appends_per_hold per constant-input hold (a change of u beyond u_tolerance starts a
 // new hold).
@@ -36,6 +42,7 @@ namespace softdob {
 struct Algorithm1Options {
   double qhat_dot_threshold = 1e-4;  // eps on ||qhat'|| [m/s]
   double dwell_time = 2.0;           // [s] the test must hold this long
+  double qhat_dot_filter_time = 0.0; // [s] low-pass of qhat' before the test (0: none)
   double u_tolerance = 1.0;          // [units of u] (Pa on the twin)
   int max_appends_per_hold = 1;      // >= 1
   int initial_fit_samples = 2;       // >= 2: first Fit after this many samples
@@ -99,6 +106,8 @@ class Algorithm1Trainer {
   UpdateStatus last_status_ = UpdateStatus::kNotReset;
   std::vector<TrainingSample> samples_;
   Eigen::VectorXd psi_, x_;
+  Eigen::VectorXd qhat_dot_filtered_;
+  double t_last_ = 0.0;
 };
 
 // Runs Algorithm 1 over a whole log (t N, q N x nq, u N x nu) in the training phase.

@@ -8,18 +8,25 @@
 
 namespace softdob {
 
-const char* GpInputName(GpInput input) { return input == GpInput::kQ ? "q" : "qu"; }
+const char* GpInputName(GpInput input) {
+  return input == GpInput::kQ ? "q" : input == GpInput::kU ? "u" : "qu";
+}
 
 GpInput ParseGpInput(const std::string& name) {
   if (name == "q") return GpInput::kQ;
   if (name == "qu") return GpInput::kQU;
-  throw InputError("", 0, "gp input", "expected q or qu, got '" + name + "'");
+  if (name == "u") return GpInput::kU;
+  throw InputError("", 0, "gp input", "expected q, qu or u, got '" + name + "'");
 }
 
 void GpInputOptions::MakeInput(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
                                Eigen::VectorXd* x) const {
   if (input == GpInput::kQ) {
     *x = q;
+    return;
+  }
+  if (input == GpInput::kU) {
+    *x = u_scale * u;
     return;
   }
   x->resize(q.size() + u.size());

@@ -32,16 +32,24 @@ namespace softdob {
 enum class GpInput {
   kQ,   // x = q (nq)
   kQU,  // x = [q; u_scale u] (nq + nu)
+  kU,   // x = u_scale u (nu): Psi_hat of the steady state reached under u (see below)
 };
+// kU: with few steady states and mocap noise, an ARD fit on q can pick length scales far
+// below the noise (on the twin: e^-10 m = 45 um against 0.2 mm noise), and Psi_hat(noisy q)
+// then falls back to the GP mean. u is noise-free; at contact-free steady states q is a
+// function of u, so Psi(q_ss(u)) is a function of u (contacts then move q, not u: Psi_hat
+// is the contact-free correction at the same input).
 const char* GpInputName(GpInput input);
-// "q" or "qu"; throws InputError otherwise.
+// "q", "qu" or "u"; throws InputError otherwise.
 GpInput ParseGpInput(const std::string& name);
 
 struct GpInputOptions {
   GpInput input = GpInput::kQ;
   // Scale of u inside the GP input for kQU (the twin's pressures in Pa: 1e-5 gives bar).
   double u_scale = 1e-5;
-  int InputDim(int nq, int nu) const { return input == GpInput::kQ ? nq : nq + nu; }
+  int InputDim(int nq, int nu) const {
+    return input == GpInput::kQ ? nq : input == GpInput::kU ? nu : nq + nu;
+  }
   // Writes the GP input x (resized) for (q, u).
   void MakeInput(const Eigen::VectorXd& q, const Eigen::VectorXd& u, Eigen::VectorXd* x) const;
 };

@@ -43,7 +43,7 @@ DEFINE_string(observer, "constant",
               "(sign corrected, tau_hat = gamma0 D (q - qhat)) with Psi_hat from --gp, "
               "constant gain gamma0 (the paper's arm: 0.5).");
 DEFINE_string(gp, "", "--observer=learned: GP model file of Psi_hat (softdob_learn_psi's gp.yaml).");
-DEFINE_string(gp_input, "q", "--observer=learned: GP input, q or qu ([q; gp_u_scale u]).");
+DEFINE_string(gp_input, "q", "--observer=learned: GP input, q, qu ([q; gp_u_scale u]) or u (gp_u_scale u).");
 DEFINE_double(gp_u_scale, 1e-5, "--observer=learned with --gp_input=qu: scale of u in the GP input.");
 DEFINE_string(gains, "",
               "Gains file (YAML, estimation/gains_io.h; softdob_tune writes it): the gain-schedule "
@@ -375,7 +375,7 @@ int main(int argc, char** argv) {
       "disturbance observers of Della Santina et al. 2020 (eq. 11: constant gain; eq. 12:\n"
       "variable gain), and map them to Cartesian forces at a body point.\n"
       "  softdob_estimate --model=M.yaml --log=log.csv --observer=constant|variable|learned\n"
-      "      [--gamma0=10 --p=10 --weight=10] [--gp=gp.yaml --gp_input=q|qu]\n"
+      "      [--gamma0=10 --p=10 --weight=10] [--gp=gp.yaml --gp_input=q|qu|u]\n"
       "      [--point=SEG:S] --out=DIR\n"
       "Writes DIR/estimate.csv (t [s], tau_hat [N], f_hat [N], residual [N], rank, qhat [m],\n"
       "gamma [1/s], correction, status), DIR/summary.json (steady-state error, peak error\n"

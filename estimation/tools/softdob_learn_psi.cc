@@ -5,8 +5,8 @@
 // fit), refits the hyperparameters at the end and writes the GP of Psi_hat.
 // (A separate binary from learning/tools/softdob_learn, the generic GP job.)
 //
-//   softdob_learn_psi --model=data/models/paper_arm.yaml --log=training.csv --out=DIR \
-//       [--gamma0=0.5 --eps=1e-4 --dwell=2 --u_tol=1 --appends_per_hold=1 --gp_input=q]
+//   softdob_learn_psi --model=data/models/paper_arm.yaml --log=training.csv --out=DIR
+//       [--gamma0=0.5 --eps=1e-4 --dwell=2 --filter=0 --u_tol=1 --appends_per_hold=1 --gp_input=q]
 //
 // Writes DIR/gp.yaml (learning/gp_io.h; load with softdob_estimate --observer=learned
 // --gp=DIR/gp.yaml), DIR/samples.csv (t, x.., y..) and DIR/summary.json. Exit 0 on
@@ -33,9 +33,10 @@ DEFINE_string(out, "", "Output folder. Required.");
 DEFINE_double(gamma0, 0.5, "Observer gain [1/s] (the paper's arm: 0.5).");
 DEFINE_double(eps, 1e-4, "Steady-state threshold on ||qhat'|| [m/s] (Algorithm 1, line 5).");
 DEFINE_double(dwell, 2.0, "Dwell time [s] the steady-state test must hold.");
+DEFINE_double(filter, 0.0, "Low-pass time constant [s] of qhat' before the test (0: none).");
 DEFINE_double(u_tol, 1.0, "Largest |u - u_hold| (units of u, Pa on the arm) of a constant input.");
 DEFINE_int32(appends_per_hold, 1, "Samples appended per constant-input hold (>= 1).");
-DEFINE_string(gp_input, "q", "GP input: q or qu ([q; gp_u_scale u]).");
+DEFINE_string(gp_input, "q", "GP input: q, qu ([q; gp_u_scale u]) or u (gp_u_scale u).");
 DEFINE_double(gp_u_scale, 1e-5, "Scale of u in the GP input for --gp_input=qu.");
 DEFINE_string(kernel, "se", "GP kernel: se or matern52.");
 DEFINE_int32(restarts, 3, "Hyperparameter fit starts (>= 1).");
@@ -53,6 +54,7 @@ int Run() {
   Algorithm1Options o;
   o.qhat_dot_threshold = FLAGS_eps;
   o.dwell_time = FLAGS_dwell;
+  o.qhat_dot_filter_time = FLAGS_filter;
   o.u_tolerance = FLAGS_u_tol;
   o.max_appends_per_hold = FLAGS_appends_per_hold;
   o.inputs.input = ParseGpInput(FLAGS_gp_input);
@@ -118,6 +120,7 @@ int Run() {
   j["gamma0_per_s"] = FLAGS_gamma0;
   j["eps_m_per_s"] = FLAGS_eps;
   j["dwell_s"] = FLAGS_dwell;
+  j["qhat_dot_filter_s"] = FLAGS_filter;
   j["u_tolerance"] = FLAGS_u_tol;
   j["gp_input"] = FLAGS_gp_input;
   j["samples"] = n;
@@ -143,7 +146,7 @@ int main(int argc, char** argv) {
       "Algorithm 1 of Della Santina et al. 2020 over a training log: learns Psi_hat(q) (GP)\n"
       "from the learned observer's steady states.\n"
       "  softdob_learn_psi --model=M.yaml --log=training.csv --out=DIR [--gamma0=0.5]\n"
-      "      [--eps=1e-4 --dwell=2 --u_tol=1 --appends_per_hold=1 --gp_input=q|qu]\n"
+      "      [--eps=1e-4 --dwell=2 --filter=0 --u_tol=1 --appends_per_hold=1 --gp_input=q|qu|u]\n"
       "Writes DIR/gp.yaml, DIR/samples.csv, DIR/summary.json. Exit: 0 ok, 2 bad input,\n"
       "3 fewer than 2 steady states.");
   gflags::ParseCommandLineFlags(&argc, &argv, true);

@@ -1,0 +1,506 @@
+// Issue 5's claims: the learned observer (eq. 14, sign corrected) trained by Algorithm 1 on
+// the digital twin of the paper's arm (problems/twin.h, Sec. IV-B protocol in
+// estimation/twin_scenarios.h), and Theorem 3's variance.
+//
+// Every number is measured on the twin: the truth model (12 PCC sub-segments, stiffness
+// varying along, stiffening, +-4 % chamber gains) is simulated, its mocap frames (100 Hz,
+// 0.2 mm / 0.2 deg noise) are mapped to the nominal 3-segment coordinates, and the observers
+// use only the nominal model, q and u. Figures: DIR/figures/twin_fig5.png (Fig. 5 layout)
+// and twin_fig8_set*.png (Fig. 8 layout); data in DIR/twin/*.csv.
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <random>
+#include <sstream>
+
+#include "benchmarks/reproduce/claims.h"
+#include "estimation/algorithm1.h"
+#include "estimation/cartesian_force.h"
+#include "estimation/learned_observer.h"
+#include "estimation/twin_scenarios.h"
+#include "learning/gp_io.h"
+#include "problems/csv_table.h"
+#include "problems/dynamics.h"
+#include "problems/gnuplot.h"
+#include "problems/twin.h"
+
+namespace softdob::reproduce {
+namespace {
+
+constexpr double kGamma = 0.5;          // [1/s], the paper's arm
+constexpr double kSettleWindow = 1.0;   // [s] mean over the last second of a hold
+constexpr double kDetectThreshold = 0.3;  // [N] on ||tau_hat||, see the pole note
+constexpr double kDetectDwell = 0.2;      // [s] above the threshold
+constexpr double kMinForce = 0.05;        // [N] alignment: smaller vectors discarded
+
+// GP input u [bar] (learned_observer.h, GpInput::kU). With q or (q, u) and 9 training
+// samples, the fitted length scales on q are ~e^-10 m, far below the mocap noise (0.2 mm),
+// so Psi_hat(noisy q) falls back to the GP mean and the in-sample error barely drops.
+GpInputOptions Inputs() {
+  GpInputOptions o;
+  o.input = GpInput::kU;
+  o.u_scale = 1e-5;
+  return o;
+}
+
+std::string Fmt(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.3g", v);
+  return buf;
+}
+
+std::string FmtVec(const Eigen::Vector3d& v) {
+  return "[" + Fmt(v.x()) + ", " + Fmt(v.y()) + ", " + Fmt(v.z()) + "]";
+}
+
+// Mean of rows [k0, k1] of M.
+Eigen::VectorXd MeanRows(const Eigen::MatrixXd& M, Eigen::Index k0, Eigen::Index k1) {
+  return M.middleRows(k0, k1 - k0 + 1).colwise().mean().transpose();
+}
+
+Eigen::Index RowAt(const Eigen::VectorXd& t, double time) {
+  const auto it = std::lower_bound(t.data(), t.data() + t.size(), time - 1e-9);
+  return std::min<Eigen::Index>(it - t.data(), t.size() - 1);
+}
+
+// Mean ||f_hat|| at the tip (segment 3, s = 1) of the estimate averaged over the last second
+// of each hold, and the configuration-space mean ||tau_hat||.
+struct HoldErrors {
+  double force = 0.0;   // [N] mean over holds
+  double tau = 0.0;     // [N]
+  std::vector<double> per_hold;
+};
+HoldErrors CalcHoldErrors(const Model& nominal, const TwinLog& log, const EstimateLog& est,
+                          const HoldProgram& program) {
+  CartesianForceMapper mapper(nominal);
+  HoldErrors e;
+  for (size_t h = 0; h < program.start.size(); ++h) {
+    const double t1 = program.start[h] + program.hold_time - 0.011;
+    const Eigen::Index k1 = RowAt(log.t, t1), k0 = RowAt(log.t, t1 - kSettleWindow);
+    const Eigen::VectorXd tau = MeanRows(est.tau_hat, k0, k1);
+    const Eigen::VectorXd q = MeanRows(log.q, k0, k1);
+    const CartesianForce f = mapper.Map(q, tau, 2, 1.0);
+    e.per_hold.push_back(f.force.norm());
+    e.force += f.force.norm();
+    e.tau += tau.norm();
+  }
+  e.force /= program.start.size();
+  e.tau /= program.start.size();
+  return e;
+}
+
+EstimateLog RunLearned(const Model& nominal, const std::shared_ptr<learning::MultiOutputGp>& gp,
+                       const TwinLog& log) {
+  auto obs = MakeLearnedConstantGainObserver(
+      nominal, kGamma,
+      gp ? std::make_shared<GpCorrection>(gp, nominal.nq(), nominal.nu(), Inputs()) : nullptr);
+  return RunObserver(obs.get(), log.t, log.q, log.u);
+}
+
+void WriteSeries(const std::filesystem::path& path, const TwinLog& log, const EstimateLog& est,
+                 const Eigen::MatrixXd& f_hat) {
+  std::vector<std::string> cols = {"t"};
+  for (int i = 0; i < 9; ++i) cols.push_back("tau_hat" + std::to_string(i));
+  for (int i = 0; i < 3; ++i) cols.push_back("f_hat" + std::to_string(i));
+  for (int i = 0; i < 3; ++i) cols.push_back("f_ext" + std::to_string(i));
+  Eigen::MatrixXd M(log.t.size(), cols.size());
+  M.col(0) = log.t;
+  M.middleCols(1, 9) = est.tau_hat;
+  M.middleCols(10, 3) = f_hat;
+  M.middleCols(13, 3) = log.f_ext;
+  WriteCsv(path.string(), cols, M);
+}
+
+// Fig. 5 layout: tau_hat over time, no contact (left) and contact (right).
+void PlotFig5(const std::filesystem::path& fig, const std::filesystem::path& a,
+              const std::filesystem::path& b) {
+  std::ostringstream s;
+  s << GnuplotHeader(fig.string(), 1400, 800) << "set multiplot layout 2,2\n";
+  const char* labels[] = {"dx_1", "dy_1", "dL_1", "dx_2", "dy_2", "dL_2", "dx_3", "dy_3", "dL_3"};
+  for (int panel = 0; panel < 2; ++panel) {
+    const std::string f = (panel == 0 ? a : b).string();
+    s << "set title '" << (panel == 0 ? "chamber 2 at 50 kPa (no contact)" : "chamber 2 at 75 kPa (table edge)")
+      << ": learned observer tau\\_hat'\nset xlabel 't [s]'\nset ylabel 'tau\\_hat [N]'\n"
+      << "set datafile separator ','\nplot ";
+    for (int i = 0; i < 9; ++i) {
+      s << (i ? ", " : "") << "'" << f << "' using 1:" << 2 + i << " with lines title '" << labels[i] << "'";
+    }
+    s << "\n";
+  }
+  for (int panel = 0; panel < 2; ++panel) {
+    const std::string f = (panel == 0 ? a : b).string();
+    s << "set title 'Cartesian force at the tip of segment 3 (solid: f\\_hat, dashed: true)'\n"
+      << "set ylabel 'f [N]'\nplot '" << f << "' using 1:11 with lines lc 1 title 'x', '" << f
+      << "' using 1:12 with lines lc 2 title 'y', '" << f
+      << "' using 1:13 with lines lc 3 title 'z', '" << f
+      << "' using 1:14 with lines dt 2 lc 1 notitle, '" << f
+      << "' using 1:15 with lines dt 2 lc 2 notitle, '" << f
+      << "' using 1:16 with lines dt 2 lc 3 notitle\n";
+  }
+  s << "unset multiplot\n";
+  RunGnuplot(fig.string(), s.str());
+}
+
+// Fig. 8 layout: tau_hat over time and the Cartesian force at the pushed segment, with the
+// pole contacts shaded.
+void PlotFig8(const std::filesystem::path& fig, const std::filesystem::path& data,
+              const std::vector<PoleEvent>& events) {
+  std::ostringstream s;
+  s << GnuplotHeader(fig.string(), 1400, 900) << "set multiplot layout 2,1\n";
+  int obj = 1;
+  for (const PoleEvent& e : events) {
+    s << "set object " << obj++ << " rect from " << e.t_start << ", graph 0 to " << e.t_end
+      << ", graph 1 fc rgb '" << (e.direction.y() > 0 ? "#d0e8ff" : "#ffe0d0")
+      << "' fs solid 0.6 noborder behind\n";
+    s << "set label " << obj << " 'S" << e.segment << (e.direction.y() > 0 ? "+" : "-")
+      << "' at " << e.t_start << ", graph 0.95\n";
+  }
+  const std::string f = data.string();
+  s << "set datafile separator ','\nset xlabel 't [s]'\n"
+    << "set title 'learned observer tau\\_hat (blue: push toward (+x,+y), orange: (+x,-y))'\n"
+    << "set ylabel 'tau\\_hat [N]'\nplot ";
+  for (int i = 0; i < 9; ++i) {
+    s << (i ? ", " : "") << "'" << f << "' using 1:" << 2 + i << " with lines title 'tau" << i << "'";
+  }
+  s << "\nset title 'Cartesian force at the middle of the pushed segment (solid: f\\_hat, dashed: true)'\n"
+    << "set ylabel 'f [N]'\nplot '" << f << "' using 1:11 with lines lc 1 title 'x', '" << f
+    << "' using 1:12 with lines lc 2 title 'y', '" << f << "' using 1:13 with lines lc 3 title 'z', '"
+    << f << "' using 1:14 with lines dt 2 lc 1 notitle, '" << f
+    << "' using 1:15 with lines dt 2 lc 2 notitle, '" << f
+    << "' using 1:16 with lines dt 2 lc 3 notitle\nunset multiplot\n";
+  RunGnuplot(fig.string(), s.str());
+}
+
+struct PoleStats {
+  int events = 0, detected = 0, false_alarms = 0;
+  std::vector<double> align_pos, align_neg;
+};
+
+// Detection: ||tau_hat|| > kDetectThreshold for kDetectDwell s. A contact event is
+// detected when such an episode starts within [t_start, t_end + 2 s]; an episode starting
+// outside every such window is a false alarm.
+void AnalysePole(const Model& nominal, const PoleExperiment& exp, const TwinLog& log,
+                 const EstimateLog& est, PoleStats* st, Eigen::MatrixXd* f_hat) {
+  CartesianForceMapper mapper(nominal);
+  const Eigen::Index n = log.t.size();
+  f_hat->setZero(n, 3);
+  // The assumed contact point: the middle of the segment being pushed (or last pushed).
+  std::vector<int> seg_at(n, 0);
+  {
+    size_t e = 0;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      while (e + 1 < exp.events.size() && log.t[k] >= exp.events[e + 1].t_start) ++e;
+      seg_at[k] = exp.events[e].segment;
+    }
+  }
+  for (Eigen::Index k = 0; k < n; ++k) {
+    f_hat->row(k) = mapper.Map(log.q.row(k).transpose(), est.tau_hat.row(k).transpose(),
+                               seg_at[k] - 1, 0.5).force.transpose();
+  }
+  // Episodes above the threshold.
+  std::vector<double> episode_start;
+  double above_since = -1.0;
+  bool counted = false;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const bool above = est.tau_hat.row(k).norm() > kDetectThreshold;
+    if (!above) {
+      above_since = -1.0;
+      counted = false;
+      continue;
+    }
+    if (above_since < 0) above_since = log.t[k];
+    if (!counted && log.t[k] - above_since >= kDetectDwell) {
+      episode_start.push_back(above_since);
+      counted = true;
+    }
+  }
+  std::vector<int> detected(exp.events.size(), 0);
+  for (double ts : episode_start) {
+    bool inside = false;
+    for (size_t e = 0; e < exp.events.size(); ++e) {
+      if (ts >= exp.events[e].t_start && ts <= exp.events[e].t_end + 2.0) {
+        detected[e] = 1;
+        inside = true;
+      }
+    }
+    // An episode that began in an earlier window and is still on counts once, inside.
+    if (!inside) ++st->false_alarms;
+  }
+  // An event whose window is entirely covered by an episode begun earlier is detected too.
+  for (size_t e = 0; e < exp.events.size(); ++e) {
+    const Eigen::Index k0 = RowAt(log.t, exp.events[e].t_touch),
+                       k1 = RowAt(log.t, exp.events[e].t_release);
+    if (!detected[e]) {
+      bool all = true;
+      for (Eigen::Index k = k0; k <= k1; ++k) all = all && est.tau_hat.row(k).norm() > kDetectThreshold;
+      detected[e] = all ? 1 : 0;
+    }
+    st->detected += detected[e];
+    ++st->events;
+    // Alignment over the contact hold.
+    for (Eigen::Index k = k0; k <= k1; ++k) {
+      const Eigen::Vector3d f = f_hat->row(k).transpose();
+      if (f.norm() < kMinForce) continue;
+      const double a = f.normalized().dot(exp.events[e].direction);
+      (exp.events[e].direction.y() > 0 ? st->align_pos : st->align_neg).push_back(a);
+    }
+  }
+}
+
+double Mean(const std::vector<double>& v) {
+  if (v.empty()) return std::nan("");
+  double s = 0;
+  for (double x : v) s += x;
+  return s / v.size();
+}
+double Std(const std::vector<double>& v) {
+  if (v.size() < 2) return std::nan("");
+  const double m = Mean(v);
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / (v.size() - 1));
+}
+
+// Theorem 3 on the paper's simulation robot (3 segments, K = D = 3 I) with an unmodelled
+// Psi(q) = -0.4 q + 0.02 and Psi_hat = Psi: model (13) with white noise W of intensity
+// sigma^2, Euler-Maruyama at h (every step sampled), learned observer gamma = 10.
+double Theorem3Ratio(double duration, double* expected_out, double* var_out) {
+  Model m;
+  m.name = "paper_simulation";
+  for (int i = 0; i < 3; ++i) m.segments.push_back({0.1, 0.1, 0.1, false});
+  m.stiffness = 3.0 * Eigen::MatrixXd::Identity(6, 6);
+  m.damping = 3.0 * Eigen::MatrixXd::Identity(6, 6);
+  m.gravity = Eigen::Vector3d(0, 0, 9.81);
+  ChooseQuadrature(&m);
+  const double sigma = 0.1, gamma = 10.0, h = 2e-3;
+  auto psi_fn = [](const Eigen::VectorXd& q, Eigen::VectorXd* psi) {
+    *psi = -0.4 * q + Eigen::VectorXd::Constant(q.size(), 0.02);
+  };
+  Eigen::VectorXd u(6);
+  u << 0.05, -0.05, 0.05, -0.05, 0.05, -0.05;
+  const long steps = std::lround(duration / h);
+  Eigen::VectorXd t(steps + 1);
+  Eigen::MatrixXd Q(steps + 1, 6), U(steps + 1, 6);
+  std::mt19937_64 rng(42);
+  std::normal_distribution<double> N01(0.0, 1.0);
+  const Eigen::LLT<Eigen::MatrixXd> D(m.damping);
+  DynamicsWorkspace ws;
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(6), G, psi, xi(6);
+  Eigen::MatrixXd A;
+  for (long k = 0; k <= steps; ++k) {
+    t[k] = k * h;
+    Q.row(k) = q.transpose();
+    U.row(k) = u.transpose();
+    CalcGravityForces(m, q, &ws, &G);
+    CalcActuationMatrix(m, q, &ws, &A);
+    psi_fn(q, &psi);
+    for (int i = 0; i < 6; ++i) xi[i] = N01(rng);
+    q += D.solve(h * (-m.stiffness * q - G + A * u + psi) + sigma * std::sqrt(h) * xi);
+  }
+  auto obs = MakeLearnedConstantGainObserver(
+      m, gamma,
+      std::make_shared<FunctionCorrection>(
+          6, 6, [psi_fn](const Eigen::VectorXd& qq, const Eigen::VectorXd&, Eigen::VectorXd* p) {
+            psi_fn(qq, p);
+          }));
+  const EstimateLog e = RunObserver(obs.get(), t, Q, U);
+  const Eigen::Index skip = static_cast<Eigen::Index>(2.0 / h);
+  const Eigen::MatrixXd tail = e.tau_hat.bottomRows(t.size() - skip);
+  const Eigen::RowVectorXd mean = tail.colwise().mean();
+  const double var = (tail.rowwise() - mean).array().square().colwise().mean().mean();
+  *expected_out = gamma * sigma * sigma / 2.0;
+  *var_out = var;
+  return var / *expected_out;
+}
+
+std::vector<Claim> TwinClaims(const Context& ctx) {
+  std::vector<Claim> claims;
+  const std::filesystem::path out(ctx.out);
+  const std::filesystem::path data = out / "twin", figures = out / "figures";
+  std::filesystem::create_directories(data);
+  std::filesystem::create_directories(figures);
+
+  const Twin twin = MakeTwin(TwinOptions());
+  const Model& nominal = twin.nominal;
+  TwinProtocolOptions po;
+  if (ctx.quick) po.held_out_holds = 4;
+  const HoldProgram training = TrainingProgram(po), held_out = HeldOutProgram(po);
+  const TableExperiment table = MakeTableExperiment(twin, po);
+  const int pole_sets = ctx.quick ? 1 : 2;
+  std::vector<PoleExperiment> poles;
+  for (int s = 0; s < pole_sets; ++s) poles.push_back(MakePoleExperiment(twin, po, s));
+
+  // All twin runs, in parallel.
+  std::vector<TwinRun> runs = {MakeHoldRun("training", training, po, 1),
+                               MakeHoldRun("held_out", held_out, po, 2), table.no_contact,
+                               table.contact};
+  for (const auto& p : poles) runs.push_back(p.run);
+  std::vector<TwinLog> logs(runs.size());
+  ParallelFor(static_cast<int>(runs.size()), ctx.threads,
+              [&](int i) { logs[i] = SimulateTwin(twin, runs[i]); });
+  for (size_t i = 0; i < logs.size(); ++i) {
+    if (!logs[i].ok) {
+      claims.push_back({"twin.simulation_failed", "", 1.0, "1", runs[i].name + ": " + logs[i].error});
+      return claims;
+    }
+    WriteCsv((data / (runs[i].name + "_log.csv")).string(), TwinLogColumns(), TwinLogTable(logs[i]));
+  }
+  const TwinLog &train_log = logs[0], &held_log = logs[1], &t50 = logs[2], &t75 = logs[3];
+
+  // Algorithm 1 over the training log.
+  Algorithm1Options ao;
+  // Mocap noise makes ||qhat'|| ~ 3e-3 m/s (K q noise through D^-1): low-pass 0.5 s, eps
+  // 3e-3 m/s; the dwell (8 s = 4 / gamma) covers the observer's settling (algorithm1.h).
+  ao.qhat_dot_threshold = 3e-3;
+  ao.qhat_dot_filter_time = 0.5;
+  ao.dwell_time = 8.0;
+  ao.u_tolerance = 1.0;
+  ao.max_appends_per_hold = 1;
+  ao.inputs = Inputs();
+  Algorithm1Trainer trainer(nominal, kGamma, ao);
+  const TrainingResult tr = RunAlgorithm1(&trainer, train_log.t, train_log.q, train_log.u);
+  learning::MultiOutputFitSummary fit;
+  const bool fitted = trainer.Refit(&fit);
+  if (!fitted) {
+    claims.push_back({"twin.training_failed", "", static_cast<double>(tr.samples.size()), "1",
+                      "fewer than 2 steady states"});
+    return claims;
+  }
+  learning::SaveGp(*trainer.gp(), (data / "gp.yaml").string());
+  const std::shared_ptr<learning::MultiOutputGp> gp = trainer.gp();
+  // The GP at its own samples: max |Psi_hat(x_i) - y_i|.
+  double gp_fit_residual = 0.0;
+  {
+    learning::PredictWorkspace ws;
+    Eigen::VectorXd mean;
+    for (const TrainingSample& smp : tr.samples) {
+      gp->Predict(smp.x, &mean, nullptr, &ws);
+      gp_fit_residual = std::max(gp_fit_residual, (mean - smp.y).cwiseAbs().maxCoeff());
+    }
+  }
+  const std::string train_note = std::to_string(tr.samples.size()) +
+                                 " steady-state samples appended by Algorithm 1 (gamma 0.5, "
+                                 "||qhat'|| low-passed 0.5 s < 3e-3 m/s with u held for 8 s, "
+                                 "one per hold, 9 holds of " +
+                                 Fmt(po.hold_time) + " s); GP input u [bar] (with q or (q, u) the fitted q length scales, ~45 um, fall below the "
+                                 "0.2 mm mocap noise and the in-sample error stays ~0.65 N in configuration space), SE-ARD kernel.";
+
+  // Contact-free errors with / without the GP.
+  const HoldErrors in_without = CalcHoldErrors(nominal, train_log, RunLearned(nominal, nullptr, train_log), training);
+  const HoldErrors in_with = CalcHoldErrors(nominal, train_log, RunLearned(nominal, gp, train_log), training);
+  const HoldErrors out_without = CalcHoldErrors(nominal, held_log, RunLearned(nominal, nullptr, held_log), held_out);
+  const HoldErrors out_with = CalcHoldErrors(nominal, held_log, RunLearned(nominal, gp, held_log), held_out);
+  const std::string err_note =
+      " Mean over holds of ||f_hat|| at the tip of segment 3 (truncated pinv of Jc^T), tau_hat "
+      "averaged over each hold's last second; contact-free, so f_hat is the error. "
+      "Configuration space mean ||tau_hat||: ";
+  claims.push_back({"twin.gp_error_without", "1.27 N (paper, in-sample)", out_without.force, "N",
+                    "Held-out: " + std::to_string(held_out.start.size()) +
+                        " seeded holds, the four chamber pressures U(0, 100 kPa), equal in all "
+                        "segments." + err_note + Fmt(out_without.tau) + " N."});
+  claims.push_back({"twin.gp_error_with", "0.07 N (paper, in-sample)", out_with.force, "N",
+                    "Held-out, learned observer (eq. 14)." + err_note + Fmt(out_with.tau) +
+                        " N. " + train_note});
+  claims.push_back({"twin.gp_error_without_insample", "1.27 N", in_without.force, "N",
+                    "The 9 training holds." + err_note + Fmt(in_without.tau) + " N."});
+  claims.push_back({"twin.gp_error_with_insample", "0.07 N", in_with.force, "N",
+                    "The 9 training holds, learned observer." + err_note + Fmt(in_with.tau) +
+                        " N. The GP at its own samples: max |Psi_hat(x_i) - y_i| = " +
+                        Fmt(gp_fit_residual) + " N."});
+
+  // Experiment 1: the table edge.
+  {
+    CartesianForceMapper mapper(nominal);
+    const EstimateLog e50 = RunLearned(nominal, gp, t50), e75 = RunLearned(nominal, gp, t75);
+    Eigen::MatrixXd f50(t50.t.size(), 3), f75(t75.t.size(), 3);
+    for (Eigen::Index k = 0; k < t50.t.size(); ++k) {
+      f50.row(k) = mapper.Map(t50.q.row(k).transpose(), e50.tau_hat.row(k).transpose(), 2, 1.0).force.transpose();
+    }
+    for (Eigen::Index k = 0; k < t75.t.size(); ++k) {
+      f75.row(k) = mapper.Map(t75.q.row(k).transpose(), e75.tau_hat.row(k).transpose(), 2, 1.0).force.transpose();
+    }
+    WriteSeries(data / "table_50kPa.csv", t50, e50, f50);
+    WriteSeries(data / "table_75kPa.csv", t75, e75, f75);
+    PlotFig5(figures / "twin_fig5.png", data / "table_50kPa.csv", data / "table_75kPa.csv");
+    const Eigen::Index k50 = t50.t.size() - 1, k75 = t75.t.size() - 1;
+    const Eigen::Vector3d fa = MeanRows(f50, RowAt(t50.t, t50.t[k50] - kSettleWindow), k50);
+    const Eigen::Vector3d fb = MeanRows(f75, RowAt(t75.t, t75.t[k75] - kSettleWindow), k75);
+    const Eigen::Vector3d true50 = t50.f_ext.row(k50).transpose(), true75 = t75.f_ext.row(k75).transpose();
+    const Eigen::Vector3d dir = fb.normalized();
+    const std::string geo = " Edge along x through " + FmtVec(table.edge_point) +
+                            " m (radius 5 mm, penalty 2000 N/m), placed from the truth's "
+                            "static equilibria at 50/75 kPa; f_hat at the tip of segment 3, "
+                            "mean of the last second of a 20 s run (ramp at 1 s).";
+    claims.push_back({"twin.table.force_no_contact", "converges to ~0 (Fig. 5)", fa.norm(), "N",
+                      "50 kPa, no contact (true ||f_ext|| = " + Fmt(true50.norm()) + " N); f_hat = " +
+                          FmtVec(fa) + " N." + geo});
+    claims.push_back({"twin.table.force_contact", "clearly non-zero (Fig. 5)", fb.norm(), "N",
+                      "75 kPa, edge contact: f_hat = " + FmtVec(fb) + " N, true f_ext = " +
+                          FmtVec(true75) + " N at " + FmtVec(t75.p_ext.row(k75).transpose()) + " m." + geo});
+    claims.push_back({"twin.table.direction", "-y (paper)", dir.y(), "1",
+                      "y component of the unit direction of f_hat with contact: " + FmtVec(dir) +
+                          "; cosine with the true force direction " +
+                          Fmt(dir.dot(true75.normalized())) +
+                          ". Sign: chamber 2 (+y side, robot_model.h) lengthens the +y side, "
+                          "so with T as printed (DESIGN.md sec. 6) the arm bends toward -y and "
+                          "the edge on that side pushes toward +y; the paper's -y is the same "
+                          "physics in its mirrored frame convention."});
+  }
+
+  // Experiment 2: the pole.
+  PoleStats ps;
+  for (size_t s = 0; s < poles.size(); ++s) {
+    const TwinLog& log = logs[4 + s];
+    const EstimateLog est = RunLearned(nominal, gp, log);
+    Eigen::MatrixXd f_hat;
+    AnalysePole(nominal, poles[s], log, est, &ps, &f_hat);
+    const std::string name = "pole_set" + std::to_string(s);
+    WriteSeries(data / (name + ".csv"), log, est, f_hat);
+    PlotFig8(figures / ("twin_fig8_set" + std::to_string(s) + ".png"), data / (name + ".csv"),
+             poles[s].events);
+  }
+  const std::string pole_note =
+      std::to_string(poles.size()) + " set(s) of 12 pushes (segments 1..3, twice toward (+x,+y), "
+      "twice toward (+x,-y)), pole r = 1 cm, horizontal, indenting " + Fmt(po.pole_indentation * 1e3) +
+      " mm past first touch, " + Fmt(po.pole_hold) + " s hold, " + Fmt(po.pole_gap) +
+      " s gaps, 2000 N/m; chambers inflated at 0.205 s, first push at 0.405 s while tau_hat is "
+      "still converging. Detection: ||tau_hat|| > " + Fmt(kDetectThreshold) + " N for " +
+      Fmt(kDetectDwell) + " s, an episode starting in [push start, push end + 2 s] detects that "
+      "push (a simple threshold rule; issue 8 calibrates the detector).";
+  claims.push_back({"twin.pole.detection_rate", "100 %", ps.events ? double(ps.detected) / ps.events : 0.0,
+                    "1", std::to_string(ps.detected) + "/" + std::to_string(ps.events) + " detected. " + pole_note});
+  claims.push_back({"twin.pole.false_alarms", "(not reported)", double(ps.false_alarms), "1",
+                    "Episodes above the threshold starting outside every push window. " + pole_note});
+  const std::string align_note =
+      "Normalised dot product of f_hat (pinv(Jc^T) tau_hat at the middle of the pushed segment) "
+      "with the push direction, over every sample of the contact holds with ||f_hat|| >= 0.05 N; ";
+  claims.push_back({"twin.pole.alignment_pos.mean", "0.95", Mean(ps.align_pos), "1",
+                    align_note + std::to_string(ps.align_pos.size()) + " samples, (+x,+y)."});
+  claims.push_back({"twin.pole.alignment_pos.std", "0.12", Std(ps.align_pos), "1", align_note + "(+x,+y)."});
+  claims.push_back({"twin.pole.alignment_neg.mean", "0.92", Mean(ps.align_neg), "1",
+                    align_note + std::to_string(ps.align_neg.size()) + " samples, (+x,-y)."});
+  claims.push_back({"twin.pole.alignment_neg.std", "0.08", Std(ps.align_neg), "1", align_note + "(+x,-y)."});
+
+  // Theorem 3.
+  double expected = 0, var = 0;
+  const double duration = ctx.quick ? 200.0 : 1000.0;
+  const double ratio = Theorem3Ratio(duration, &expected, &var);
+  claims.push_back({"theorem3.variance_ratio", "Var(tau_hat) -> gamma sigma^2 / 2 (Theorem 3)", ratio, "1",
+                    "Model (13) on the paper's simulation robot with white noise of intensity "
+                    "sigma^2 = 0.01 N^2 s, Euler-Maruyama h = 2 ms, " + Fmt(duration) +
+                        " s, learned observer gamma = 10 with Psi_hat = Psi; mean over the 6 "
+                        "outputs of the empirical variance (" + Fmt(var) + " N^2) over gamma "
+                        "sigma^2 / 2 = " + Fmt(expected) + " N^2. The exact-hold step's discrete "
+                        "variance differs from it by O((gamma h)^2) = 4e-4."});
+  return claims;
+}
+
+}  // namespace
+
+SOFTDOB_REGISTER_CLAIMS(twin, TwinClaims);
+
+}  // namespace softdob::reproduce
