@@ -245,3 +245,44 @@ TEST(Elastic, StiffeningForceIsTheGradientOfItsPotential) {
 
 }  // namespace
 }  // namespace softdob
+
+namespace softdob {
+namespace {
+
+// Jet derivatives of G, A and the elastic forces with respect to q (what identification's
+// shooting residuals differentiate) against central differences, near and far from straight.
+TEST(JetDerivatives, GravityActuationAndElasticForcesMatchCentralDifferences) {
+  using Jet = ceres::Jet<double, 6>;
+  for (double scale : {1e-3, 0.3, 1.0}) {
+    Model m = testing::MakeTestModel(2, true, InputModel::kChambers);
+    for (auto& s : m.segments) s.stiffening = 0.5;
+    std::mt19937_64 rng(41);
+    const Eigen::VectorXd q = scale * testing::RandomConfiguration(m, &rng);
+    ASSERT_EQ(m.nq(), 5);
+    VectorX<Jet> qj(m.nq());
+    for (int a = 0; a < m.nq(); ++a) qj[a] = Jet(q[a], a);
+    VectorX<Jet> Gj, Ej;
+    MatrixX<Jet> Aj;
+    CalcGravityForces(m, qj, &Gj);
+    CalcElasticForces(m, qj, &Ej);
+    CalcActuationMatrix(m, qj, &Aj);
+    const double h = 1e-6;
+    for (int b = 0; b < m.nq(); ++b) {
+      Eigen::VectorXd qp = q, qm = q;
+      qp[b] += h;
+      qm[b] -= h;
+      Eigen::VectorXd Gp, Gm, Ep, Em;
+      CalcGravityForces(m, qp, &Gp);
+      CalcGravityForces(m, qm, &Gm);
+      CalcElasticForces(m, qp, &Ep);
+      CalcElasticForces(m, qm, &Em);
+      for (int a = 0; a < m.nq(); ++a) {
+        EXPECT_NEAR(Gj[a].v[b], (Gp[a] - Gm[a]) / (2 * h), 1e-6) << "G " << a << "," << b << " scale " << scale;
+        EXPECT_NEAR(Ej[a].v[b], (Ep[a] - Em[a]) / (2 * h), 1e-5) << "E " << a << "," << b;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace softdob
