@@ -12,7 +12,7 @@
 //    contact, MakeEdge along x) placed from the truth's static equilibria so that the
 //    50 kPa posture clears it by half the distance between the two postures and the
 //    75 kPa posture would penetrate it by as much.
-//  - Experiment 2 (pole): two neighbouring chambers inflated at t = 0; from pole_start on,
+//  - Experiment 2 (pole): two neighbouring chambers inflated at t = 0.205 s; from pole_start on,
 //    while the observer is still converging, a horizontal pole (MakeMovingCylinder, axis
 //    perpendicular to the push and to z) pushes the middle of segment 1, 2, 3, each twice
 //    toward (+x, +y) and twice toward (+x, -y) (S_0), in seeded order, indenting by
