@@ -103,9 +103,7 @@ DynamicsWorkspace::~DynamicsWorkspace() = default;
 
 void CalcGravityForces(const Model& model, const Eigen::VectorXd& q, DynamicsWorkspace* ws,
                        Eigen::VectorXd* G) {
-  CalcKinematics(model, q, &ws->kin);
-  internal::CalcSegmentMasses(model, q, ws->kin, true, &ws->segs);
-  internal::CompositeBeyond(ws->segs, &ws->comp);
+  internal::CalcMassMoments(model, q, &ws->kin, &ws->segs, &ws->comp);
   internal::AssembleGravity(model, ws->kin.twist, ws->segs, ws->comp, G);
 }
 

@@ -152,25 +152,31 @@ void AssembleGravity(const ModelTpl<P>& model, const Matrix6X<T>& twist,
   }
 }
 
+// Kinematics, each segment's mass moments and the composites beyond each segment: what
+// B and G are assembled from.
+template <typename T, typename P>
+void CalcMassMoments(const ModelTpl<P>& model, const VectorX<T>& q, KinematicsTpl<T>* kin,
+                     std::vector<SegmentMass<T>>* segs, std::vector<SegmentMass<T>>* comp) {
+  CalcKinematics(model, q, kin);
+  CalcSegmentMasses(model, q, *kin, true, segs);
+  CompositeBeyond(*segs, comp);
+}
+
 }  // namespace internal
 
 template <typename T, typename P>
 void CalcMassMatrix(const ModelTpl<P>& model, const VectorX<T>& q, MatrixX<T>* B) {
   KinematicsTpl<T> kin;
-  CalcKinematics(model, q, &kin);
   std::vector<internal::SegmentMass<T>> segs, comp;
-  internal::CalcSegmentMasses(model, q, kin, true, &segs);
-  internal::CompositeBeyond(segs, &comp);
+  internal::CalcMassMoments(model, q, &kin, &segs, &comp);
   internal::AssembleMassMatrix(model, kin.twist, segs, comp, B);
 }
 
 template <typename T, typename P>
 void CalcGravityForces(const ModelTpl<P>& model, const VectorX<T>& q, VectorX<T>* G) {
   KinematicsTpl<T> kin;
-  CalcKinematics(model, q, &kin);
   std::vector<internal::SegmentMass<T>> segs, comp;
-  internal::CalcSegmentMasses(model, q, kin, true, &segs);
-  internal::CompositeBeyond(segs, &comp);
+  internal::CalcMassMoments(model, q, &kin, &segs, &comp);
   internal::AssembleGravity(model, kin.twist, segs, comp, G);
 }
 

@@ -381,9 +381,12 @@ SimulationLog Simulate(const Scenario& sc) {
       // Stop at each breakpoint inside (t, tk] and restart the integrator there.
       while (ok && t < tk) {  // t is set to exactly t_stop after each leg
         double t_stop = tk;
-        while (next_break < breaks.size() && breaks[next_break] <= t) ++next_break;
-        const bool at_break = next_break < breaks.size() && breaks[next_break] <= tk;
-        if (at_break) t_stop = breaks[next_break];
+        // A breakpoint within round-off of t has been reached; one within round-off of tk
+        // is tk (integrating to a stop time 1e-16 away makes CVODE fail, CV_TOO_CLOSE).
+        const double eps = 1e-9 * std::max(1.0, std::abs(tk));
+        while (next_break < breaks.size() && breaks[next_break] <= t + eps) ++next_break;
+        const bool at_break = next_break < breaks.size() && breaks[next_break] <= tk + eps;
+        if (at_break && breaks[next_break] < tk - eps) t_stop = breaks[next_break];
         switch (o.integrator) {
           case Integrator::kRk4:
             ok = AdvanceRk4(&dyn, o.rk4_step, &t, t_stop, &y, &log.steps, &log.error);

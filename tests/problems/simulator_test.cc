@@ -91,6 +91,20 @@ TEST(Simulator, ExplicitAndImplicitIntegratorsAgree) {
   EXPECT_TRUE(MatricesNear(a.tau_ext.row(k).tail(2), Eigen::RowVector2d::Zero(), 0.0));
 }
 
+TEST(Simulator, BreakpointsWithinRoundOffOfASampleTimeAreHandled) {
+  // 0.2 + 0.5 != 70 * 0.01 in floating point: the breakpoint lands 1e-16 from a sample.
+  const double t_step = 0.2 + 0.5;
+  for (Integrator integrator :
+       {Integrator::kCvodeBdf, Integrator::kDormandPrince45, Integrator::kRk4}) {
+    Scenario sc = MakeSimulation1(Simulation1NominalLoad(), t_step, 1.0);
+    sc.breakpoints = {t_step, 0.3 + 1e-13, 1.0};
+    sc.options.integrator = integrator;
+    const SimulationLog log = Simulate(sc);
+    EXPECT_TRUE(log.ok) << IntegratorName(integrator) << ": " << log.error;
+    EXPECT_EQ(log.t.size(), 101);
+  }
+}
+
 TEST(Simulator, RecordsNoiseWithASeedAndKeepsTheTruth) {
   Scenario sc = MakeSimulation1(Simulation1NominalLoad(), 0.5, 1.0);
   sc.options.q_noise_std = 1e-3;
