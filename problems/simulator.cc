@@ -252,7 +252,6 @@ class CvodeIntegrator {
   bool Advance(double* t, double t_end, Eigen::VectorXd* y, int64_t* steps, int64_t* rejected,
                std::string* error) {
     CVodeSetStopTime(mem_, t_end);
-    const double t_start = *t;
     int flag = CVode(mem_, t_end, y_, t, CV_NORMAL);
     if (flag == CV_ERR_FAILURE || flag == CV_CONV_FAILURE) {
       // An unannounced discontinuity: restart once from where we stopped.
@@ -262,7 +261,6 @@ class CvodeIntegrator {
       CVodeSetStopTime(mem_, t_end);
       flag = CVode(mem_, t_end, y_, t, CV_NORMAL);
     }
-    (void)t_start;
     *y = Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(y_), n_);
     long int nst = 0, netf = 0;
     CVodeGetNumSteps(mem_, &nst);
