@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <unistd.h>
 
@@ -91,7 +92,21 @@ class Reader {
       msg << "expected " << rows << " x " << cols << ", got " << r << " x " << c;
       Fail(where + key, msg.str());
     }
-    const YAML::Binary bin = Get<YAML::Binary>(m, "data", where + key + ".");
+    if (r > 0 && c > std::numeric_limits<Eigen::Index>::max() / 8 / r) {
+      Fail(where + key, "matrix too large: " + std::to_string(r) + " x " + std::to_string(c));
+    }
+    // Validate the base64 text before decoding: yaml-cpp 0.7's DecodeBase64 indexes its
+    // table with the raw char and reads out of bounds on bytes >= 128 (found by
+    // tests/fuzz/fuzz_gp_model).
+    const YAML::Node data = Child(m, "data", where + key + ".");
+    if (!data.IsScalar()) Fail(where + key + ".data", "expected base64 text");
+    for (const char ch : data.Scalar()) {
+      const bool ok = (ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') ||
+                      (ch >= '0' && ch <= '9') || ch == '+' || ch == '/' || ch == '=' ||
+                      ch == ' ' || ch == '\n' || ch == '\r' || ch == '\t';
+      if (!ok) Fail(where + key + ".data", "not base64 (invalid character)");
+    }
+    const std::vector<unsigned char> bin = YAML::DecodeBase64(data.Scalar());
     if (bin.size() != static_cast<size_t>(r * c) * sizeof(double)) {
       Fail(where + key + ".data", "expected " + std::to_string(r * c * sizeof(double)) + " bytes, got " +
                                       std::to_string(bin.size()));

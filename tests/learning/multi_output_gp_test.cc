@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 
 #include "learning/errors.h"
 #include "learning/gp_io.h"
@@ -203,6 +204,25 @@ TEST(GpIoTest, LoadErrorsAreClear) {
         << e.what();
   }
   EXPECT_THROW(LoadGp(TempPath("does_not_exist.yaml")), DataError);
+  {
+    // Regression (fuzz_gp_model): a byte >= 128 inside a !!binary field crashed yaml-cpp's
+    // DecodeBase64; it must be a clear DataError.
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string text = ss.str();
+    const size_t at = text.find("!!binary \"");
+    ASSERT_NE(at, std::string::npos);
+    text.insert(at + 10, "\xff\xfe");
+    const std::string corrupt = TempPath("corrupt_binary.yaml");
+    std::ofstream(corrupt) << text;
+    try {
+      LoadGp(corrupt);
+      FAIL();
+    } catch (const DataError& e) {
+      EXPECT_NE(std::string(e.what()).find("not base64"), std::string::npos) << e.what();
+    }
+  }
   const std::string bad = TempPath("bad.yaml");
   std::ofstream(bad) << "format: softdob-gp\nversion: 1\n";
   try {
