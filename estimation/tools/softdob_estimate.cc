@@ -28,6 +28,7 @@
 #include "learning/gp_io.h"
 #include "problems/csv_table.h"
 #include "problems/errors.h"
+#include "problems/tool_main.h"
 #include "problems/gnuplot.h"
 #include "problems/model_io.h"
 
@@ -370,7 +371,8 @@ int Run() {
 }  // namespace softdob
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
+  return softdob::RunTool(
+      argc, argv, "softdob_estimate",
       "Estimate external forces on a PCC soft robot from a log of q and u with the nominal\n"
       "disturbance observers of Della Santina et al. 2020 (eq. 11: constant gain; eq. 12:\n"
       "variable gain), and map them to Cartesian forces at a body point.\n"
@@ -380,14 +382,6 @@ int main(int argc, char** argv) {
       "Writes DIR/estimate.csv (t [s], tau_hat [N], f_hat [N], residual [N], rank, qhat [m],\n"
       "gamma [1/s], correction, status), DIR/summary.json (steady-state error, peak error\n"
       "before contact, RMSE [N] when the log has tau_ext) and DIR/estimate.png (gnuplot).\n"
-      "Exit status: 0 success, 2 bad input.");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
-  google::InitGoogleLogging(argv[0]);
-  FLAGS_logtostderr = true;
-  try {
-    return softdob::Run();
-  } catch (const softdob::InputError& e) {
-    std::cerr << "softdob_estimate: " << e.what() << "\n";
-    return 2;
-  }
+      "Exit status: 0 success, 2 bad input.",
+      softdob::Run);
 }

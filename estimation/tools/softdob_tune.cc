@@ -23,6 +23,7 @@
 #include "estimation/tuning.h"
 #include "problems/csv_table.h"
 #include "problems/errors.h"
+#include "problems/tool_main.h"
 #include "problems/model_io.h"
 
 DEFINE_string(model, "", "Model file (YAML, SI units; problems/model_io.h). Required.");
@@ -241,7 +242,8 @@ int Run() {
 }  // namespace softdob
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
+  return softdob::RunTool(
+      argc, argv, "softdob_tune",
       "Tune the gain schedule of the disturbance observer (eq. 3 with the eq. (12)\n"
       "desensitisation, a dynamic-force schedule and a quiet-input schedule) on simulated\n"
       "scenarios with NLopt (global stage, then local derivative-free stage).\n"
@@ -251,14 +253,6 @@ int main(int argc, char** argv) {
       "integrated errors in N s, times in s. Writes DIR/gains.yaml (softdob_estimate\n"
       "--gains), DIR/best.json (on every improvement) and DIR/summary.json (objective\n"
       "before/after, per-scenario metrics, evaluations, time). Exit status: 0 success,\n"
-      "2 bad input.");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
-  google::InitGoogleLogging(argv[0]);
-  FLAGS_logtostderr = true;
-  try {
-    return softdob::Run();
-  } catch (const softdob::InputError& e) {
-    std::cerr << "softdob_tune: " << e.what() << "\n";
-    return 2;
-  }
+      "2 bad input.",
+      softdob::Run);
 }

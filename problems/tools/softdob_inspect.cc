@@ -16,6 +16,7 @@
 
 #include "problems/dynamics.h"
 #include "problems/errors.h"
+#include "problems/tool_main.h"
 #include "problems/kinematics.h"
 #include "problems/model_io.h"
 
@@ -120,17 +121,10 @@ int Run() {
 }  // namespace softdob
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
+  return softdob::RunTool(
+      argc, argv, "softdob_inspect",
       "Evaluate a PCC model at one configuration; prints JSON (T_tip, segment_frames, B, G, "
       "Cqd, A, and p, Jv for --point).\n  softdob_inspect --model=M.yaml --q=v1,v2,... "
-      "[--qd=...] [--point=SEG:S]");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
-  google::InitGoogleLogging(argv[0]);
-  FLAGS_logtostderr = true;
-  try {
-    return softdob::Run();
-  } catch (const softdob::InputError& e) {
-    std::cerr << "softdob_inspect: " << e.what() << "\n";
-    return 2;
-  }
+      "[--qd=...] [--point=SEG:S]",
+      softdob::Run);
 }

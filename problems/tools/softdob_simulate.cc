@@ -8,6 +8,8 @@
 // OUT/q.png (configuration over time, the layout of the paper's Fig. 4a).
 
 #include <gflags/gflags.h>
+
+#include "problems/tool_main.h"
 #include <glog/logging.h>
 
 #include <filesystem>
@@ -105,16 +107,9 @@ int Run() {
 }  // namespace softdob
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
+  return softdob::RunTool(
+      argc, argv, "softdob_simulate",
       "Simulate a PCC soft-robot scenario with the full dynamics (paper eq. 1).\n"
-      "  softdob_simulate --scenario=sim1 --out=DIR\n  softdob_simulate --list_scenarios");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
-  google::InitGoogleLogging(argv[0]);
-  FLAGS_logtostderr = true;
-  try {
-    return softdob::Run();
-  } catch (const softdob::InputError& e) {
-    std::cerr << "softdob_simulate: " << e.what() << "\n";
-    return 2;
-  }
+      "  softdob_simulate --scenario=sim1 --out=DIR\n  softdob_simulate --list_scenarios",
+      softdob::Run);
 }

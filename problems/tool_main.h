@@ -1,0 +1,18 @@
+#ifndef SOFTDOB_PROBLEMS_TOOL_MAIN_H_
+#define SOFTDOB_PROBLEMS_TOOL_MAIN_H_
+
+// The shared main() of softdob's command-line jobs: sets the --help usage text, parses the
+// gflags, starts glog on stderr, runs the job, and turns an InputError into its message on
+// stderr ("NAME: FILE:LINE: FIELD: ...") and exit code 2.
+
+#include <functional>
+
+namespace softdob {
+
+// name: the program name used in error messages; run: the job, returning its exit code.
+int RunTool(int argc, char** argv, const char* name, const char* usage,
+            const std::function<int()>& run);
+
+}  // namespace softdob
+
+#endif  // SOFTDOB_PROBLEMS_TOOL_MAIN_H_
