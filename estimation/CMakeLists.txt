@@ -33,3 +33,5 @@ target_link_libraries(softdob_estimation_tuning PUBLIC softdob::estimation
                       PRIVATE NLopt::nlopt_cxx nlohmann_json::nlohmann_json Threads::Threads)
 softdob_add_tool(softdob_tune tools/softdob_tune.cc softdob::estimation_tuning
                  nlohmann_json::nlohmann_json)
+# The digital twin through the paper's protocol, as lab-style logs (the demo's data).
+softdob_add_tool(softdob_twin tools/softdob_twin.cc softdob::estimation nlohmann_json::nlohmann_json)
