@@ -1,20 +1,25 @@
 # softdob::estimation: the nominal disturbance observers (eqs. 3, 11, 12), the learned
-# observer (eq. 14) and Algorithm 1, Cartesian force mapping, the paper's protocol on the
+# observer (eq. 14) and Algorithm 1, Cartesian force mapping, contact detection and
+# localisation with the estimate's covariance (issue 8), the paper's protocol on the
 # digital twin, the quasi-static plant of eq. (2) for Theorem 1, and the softdob_estimate job.
 softdob_add_library(estimation
   SOURCES
     algorithm1.cc
     cartesian_force.cc
+    contact_detector.cc
     disturbance_observer.cc
+    estimate_covariance.cc
     estimate_metrics.cc
     filter.cc
     gain.cc
     gain_schedule.cc
     gains_io.cc
     learned_observer.cc
+    localisation.cc
     quasi_static_plant.cc
     segment_blocks.cc
     twin_scenarios.cc
+    twin_training.cc
   DEPS softdob::problems softdob::learning Ceres::ceres Eigen3::Eigen glog::glog)
 
 softdob_add_tool(softdob_estimate tools/softdob_estimate.cc softdob::estimation)

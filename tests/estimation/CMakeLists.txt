@@ -12,3 +12,6 @@ softdob_add_test(estimation_tune_cli_test SOURCES tune_cli_test.cc DEPS softdob:
 target_compile_definitions(estimation_tune_cli_test PRIVATE SOFTDOB_TUNE_BIN="$<TARGET_FILE:softdob_tune>"
   SOFTDOB_ESTIMATE_BIN="$<TARGET_FILE:softdob_estimate>" SOFTDOB_SIMULATE_BIN="$<TARGET_FILE:softdob_simulate>")
 add_dependencies(estimation_tune_cli_test softdob_tune softdob_estimate softdob_simulate)
+# Issue 8: contact detection, the estimate's covariance, localisation.
+softdob_add_test(estimation_detection_test SOURCES detection_test.cc DEPS softdob::estimation)
+softdob_add_test(estimation_localisation_test SOURCES localisation_test.cc DEPS softdob::estimation)

@@ -1,0 +1,224 @@
+#include "estimation/contact_detector.h"
+
+#include <glog/logging.h>
+
+#include <cmath>
+#include <limits>
+
+#include "problems/errors.h"
+
+namespace softdob {
+namespace {
+
+// Regularised lower incomplete gamma P(a, x), a > 0, x >= 0 (Numerical Recipes 6.2).
+double RegularisedGammaP(double a, double x) {
+  if (x <= 0.0) return 0.0;
+  const double log_prefix = -x + a * std::log(x) - std::lgamma(a);
+  constexpr double kEps = 1e-16;
+  constexpr int kMaxIter = 100000;
+  if (x < a + 1.0) {
+    // Series: P = e^-x x^a / Gamma(a + 1) sum_n x^n / ((a + 1) ... (a + n)).
+    double ap = a, term = 1.0 / a, sum = term;
+    for (int n = 0; n < kMaxIter; ++n) {
+      ap += 1.0;
+      term *= x / ap;
+      sum += term;
+      if (std::abs(term) < std::abs(sum) * kEps) break;
+    }
+    return sum * std::exp(log_prefix);
+  }
+  // Continued fraction for Q = 1 - P (modified Lentz).
+  constexpr double kTiny = 1e-300;
+  double b = x + 1.0 - a, c = 1.0 / kTiny, d = 1.0 / b, h = d;
+  for (int i = 1; i < kMaxIter; ++i) {
+    const double an = -i * (i - a);
+    b += 2.0;
+    d = an * d + b;
+    if (std::abs(d) < kTiny) d = kTiny;
+    c = b + an / c;
+    if (std::abs(c) < kTiny) c = kTiny;
+    d = 1.0 / d;
+    const double del = d * c;
+    h *= del;
+    if (std::abs(del - 1.0) < kEps) break;
+  }
+  return 1.0 - std::exp(log_prefix) * h;
+}
+
+}  // namespace
+
+double ChiSquareCdf(double x, int dof) {
+  CHECK_GE(dof, 1) << "chi-square dof";
+  if (!(x > 0.0)) return 0.0;
+  if (std::isinf(x)) return 1.0;
+  return RegularisedGammaP(0.5 * dof, 0.5 * x);
+}
+
+double ChiSquareQuantile(double p, int dof) {
+  CHECK(p > 0.0 && p < 1.0) << "chi-square quantile: p must be in (0, 1), got " << p;
+  CHECK_GE(dof, 1) << "chi-square dof";
+  double lo = 0.0, hi = std::max(1.0, 2.0 * dof);
+  while (ChiSquareCdf(hi, dof) < p) {
+    lo = hi;
+    hi *= 2.0;
+  }
+  for (int i = 0; i < 200 && hi - lo > 1e-12 * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (ChiSquareCdf(mid, dof) < p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+void ChiSquareMeanBand(int dof, int n, double level, double* lo, double* hi) {
+  CHECK_GE(n, 1);
+  CHECK(level > 0.0 && level < 1.0);
+  const int k = dof * n;
+  *lo = ChiSquareQuantile(0.5 * level, k) / n;
+  *hi = ChiSquareQuantile(1.0 - 0.5 * level, k) / n;
+}
+
+bool DetectorOptions::IsValid(std::string* error) const {
+  if (!(false_alarm_rate > 0.0 && false_alarm_rate < 0.5)) {
+    *error = "false_alarm_rate: must be in (0, 0.5), got " + std::to_string(false_alarm_rate);
+    return false;
+  }
+  if (!(release_rate >= false_alarm_rate && release_rate < 1.0)) {
+    *error = "release_rate: must be in [false_alarm_rate, 1), got " + std::to_string(release_rate);
+    return false;
+  }
+  if (!(min_duration >= 0.0) || !std::isfinite(min_duration)) {
+    *error = "min_duration: must be >= 0 s and finite, got " + std::to_string(min_duration);
+    return false;
+  }
+  if (!(min_off_duration >= 0.0) || !std::isfinite(min_off_duration)) {
+    *error = "min_off_duration: must be >= 0 s and finite, got " +
+             std::to_string(min_off_duration);
+    return false;
+  }
+  return true;
+}
+
+ContactDetector::ContactDetector(int nq, const DetectorOptions& options)
+    : nq_(nq), options_(options), llt_(nq), white_(nq), tau_last_(nq) {
+  CHECK_GE(nq, 1);
+  std::string error;
+  if (!options_.IsValid(&error)) throw InputError("", 0, "detector options", error);
+  d2_on_ = ChiSquareQuantile(1.0 - options_.false_alarm_rate, nq_);
+  d2_off_ = ChiSquareQuantile(1.0 - options_.release_rate, nq_);
+  Reset();
+}
+
+void ContactDetector::Reset() {
+  events_.clear();
+  started_ = false;
+  phase_ = Phase::kIdle;
+  below_since_ = -1.0;
+  tau_last_.setZero();
+  decay_since_before_ = 1.0;
+}
+
+DetectorSample ContactDetector::Update(double t, const Eigen::VectorXd& q,
+                                       const Eigen::VectorXd& tau_hat,
+                                       const Eigen::MatrixXd& cov, double gamma) {
+  CHECK_EQ(q.size(), nq_) << "q: expected " << nq_ << ", got " << q.size();
+  CHECK_EQ(tau_hat.size(), nq_) << "tau_hat: expected " << nq_ << ", got " << tau_hat.size();
+  CHECK(cov.rows() == nq_ && cov.cols() == nq_)
+      << "cov: expected " << nq_ << "x" << nq_ << ", got " << cov.rows() << "x" << cov.cols();
+  CHECK(!started_ || t > t_last_) << "detector: time must increase (" << t << " after "
+                                  << t_last_ << ")";
+  llt_.compute(cov);
+  CHECK(llt_.info() == Eigen::Success) << "detector: covariance not positive definite";
+  // d2 = tau^T Sigma^-1 tau = ||L^-1 tau||^2
+  white_ = llt_.matrixL().solve(tau_hat);
+  DetectorSample out;
+  out.statistic = white_.squaredNorm();
+  out.above_on = out.statistic > d2_on_;
+  const bool above_off = out.statistic > d2_off_;
+  // exp(-int gamma) over the last step (trapezoid).
+  const double step_decay =
+      started_ ? std::exp(-0.5 * (gamma + gamma_last_) * (t - t_last_)) : 1.0;
+
+  auto update_peak = [&](ContactEvent* e) {
+    const double n = tau_hat.norm();
+    e->max_tau_norm = std::max(e->max_tau_norm, n);
+    if (out.statistic > e->peak_statistic) {
+      e->peak_statistic = out.statistic;
+      e->t_peak = t;
+      e->peak_tau = tau_hat;
+      e->peak_cov = cov;
+      e->peak_q = q;
+      e->peak_tau_norm = n;
+      e->decay_to_peak = decay_since_before_;
+    }
+  };
+
+  switch (phase_) {
+    case Phase::kIdle:
+      if (out.above_on) {
+        candidate_ = ContactEvent();
+        candidate_.t_start = t;
+        candidate_.t_before = started_ ? t_last_ : t;
+        candidate_.tau_before = started_ ? tau_last_ : Eigen::VectorXd::Zero(nq_);
+        decay_since_before_ = step_decay;
+        update_peak(&candidate_);
+        phase_ = Phase::kCandidate;
+        if (options_.min_duration <= 0.0) {
+          candidate_.t_detect = t;
+          events_.push_back(candidate_);
+          out.event_declared = true;
+          phase_ = Phase::kContact;
+          below_since_ = -1.0;
+        }
+      }
+      break;
+    case Phase::kCandidate:
+      decay_since_before_ *= step_decay;
+      if (!above_off) {
+        phase_ = Phase::kIdle;
+        break;
+      }
+      update_peak(&candidate_);
+      if (t - candidate_.t_start >= options_.min_duration - 1e-9) {
+        candidate_.t_detect = t;
+        events_.push_back(candidate_);
+        out.event_declared = true;
+        phase_ = Phase::kContact;
+        below_since_ = -1.0;
+      }
+      break;
+    case Phase::kContact: {
+      decay_since_before_ *= step_decay;
+      ContactEvent& e = events_.back();
+      if (above_off) {
+        below_since_ = -1.0;
+        update_peak(&e);
+      } else {
+        if (below_since_ < 0) below_since_ = t;
+        if (t - below_since_ >= options_.min_off_duration - 1e-9) {
+          e.t_end = below_since_;
+          e.open = false;
+          out.event_ended = true;
+          phase_ = Phase::kIdle;
+        }
+      }
+      break;
+    }
+  }
+  out.in_contact = phase_ == Phase::kContact;
+  if (phase_ == Phase::kContact && !events_.empty()) events_.back().t_end = t;
+  started_ = true;
+  t_last_ = t;
+  gamma_last_ = gamma;
+  tau_last_ = tau_hat;
+  return out;
+}
+
+void ContactDetector::Finish() {
+  if (phase_ == Phase::kContact && !events_.empty()) {
+    events_.back().t_end = below_since_ >= 0 ? below_since_ : t_last_;
+    events_.back().open = false;
+  }
+  phase_ = Phase::kIdle;
+}
+
+}  // namespace softdob

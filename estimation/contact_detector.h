@@ -1,0 +1,135 @@
+#ifndef SOFTDOB_ESTIMATION_CONTACT_DETECTOR_H_
+#define SOFTDOB_ESTIMATION_CONTACT_DETECTOR_H_
+
+// Contact detection on the observer's output (issue 8). At each sample the test statistic
+//     d2 = tau_hat^T Sigma^-1 tau_hat
+// is formed, Sigma (nq x nq) the predicted covariance of tau_hat without contact
+// (estimate_covariance.h: Theorem 3's gamma W / 2 + the GP's predictive variance + a
+// model-error term, all estimated from contact-free data). If tau_hat ~ N(0, Sigma)
+// without contact, d2 ~ chi-square(nq), so the ON threshold for a per-sample false-alarm
+// probability alpha is the chi-square quantile
+//     d2_on = ChiSquareQuantile(1 - alpha, nq).
+//
+// WHAT alpha MEANS (and what it does not). alpha is the probability that ONE contact-free
+// sample exceeds d2_on: the marginal exceedance rate, "the fraction of contact-free samples
+// flagged by the raw test". That is what the chi-square quantile gives, and it holds for a
+// time-correlated signal too (correlation changes how exceedances cluster, not their
+// marginal probability). It is NOT the rate of declared contacts: the observer's output is
+// low-pass filtered (correlation time ~ 1/gamma, 2 s on the twin), so exceedances come in
+// runs of many samples, and the minimum duration and the hysteresis below remove only the
+// short runs. The rate of false contact EVENTS (per minute, or per decision window) then
+// depends on the correlation structure and is not a function of alpha alone; it must be
+// measured (benchmarks/reproduce/claims_detect.cc reports both).
+//
+// Event logic (hysteresis and minimum duration):
+//  - a candidate starts at the first sample with d2 > d2_on; it becomes a contact event when
+//    d2 has stayed above d2_off for min_duration seconds (t_detect, the online detection
+//    time); a drop below d2_off before that discards the candidate;
+//  - an event ends at the first sample after which d2 stays below d2_off for
+//    min_off_duration seconds (t_end: the first of those samples);
+//  - d2_off = ChiSquareQuantile(1 - release_rate, nq) <= d2_on (release_rate >= alpha).
+// Each event records its start, detection and end times, the sample of largest d2 (its
+// tau_hat, Sigma, q and ||tau_hat||), and the baseline: tau_hat at the last sample before
+// the candidate started, with the observer's decay exp(-int gamma) since then, so that the
+// contact's own part at the peak is tau_hat(t_peak) - exp(-int gamma) tau_hat(t_before)
+// (Theorem 1: without contact tau_hat relaxes to the bias at rate gamma).
+//
+// Online use: construct, Update per sample (allocation-free after the first event; the
+// events vector grows). CHECKs sizes; options throw InputError when invalid.
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace softdob {
+
+// P(X <= x) for X ~ chi-square(dof): the regularised lower incomplete gamma P(dof/2, x/2)
+// (series below a + 1, Lentz continued fraction above; relative accuracy ~1e-14).
+// CHECKs dof >= 1; x <= 0 gives 0.
+double ChiSquareCdf(double x, int dof);
+// The p-quantile (p in (0, 1), CHECKed): x with ChiSquareCdf(x, dof) = p, by bracketing
+// and bisection to 1e-12 relative.
+double ChiSquareQuantile(double p, int dof);
+// The central (1 - level) band of the MEAN of n independent chi-square(dof) values:
+// [Q(level/2, n dof) / n, Q(1 - level/2, n dof) / n] (level 0.05: the 95 % band).
+void ChiSquareMeanBand(int dof, int n, double level, double* lo, double* hi);
+
+struct DetectorOptions {
+  double false_alarm_rate = 0.01;  // alpha in (0, 0.5): per-sample exceedance probability
+  double release_rate = 0.5;       // in [alpha, 1): d2_off quantile (0.5: the median)
+  double min_duration = 0.2;       // [s] >= 0, above d2_off before an event is declared
+  double min_off_duration = 0.5;   // [s] >= 0, below d2_off before an event ends
+  bool IsValid(std::string* error) const;
+};
+
+struct ContactEvent {
+  double t_start = 0.0;   // [s] first sample above d2_on
+  double t_detect = 0.0;  // [s] declared (t_start + min_duration or later)
+  double t_end = 0.0;     // [s] first sample of the final run below d2_off (last sample if open)
+  bool open = true;       // not ended yet
+  double t_peak = 0.0;    // [s] sample of largest d2
+  double peak_statistic = 0.0;   // d2 at t_peak
+  double peak_tau_norm = 0.0;    // ||tau_hat(t_peak)|| [N]
+  Eigen::VectorXd peak_tau;      // nq, tau_hat(t_peak) [N]
+  Eigen::MatrixXd peak_cov;      // nq x nq, Sigma(t_peak) [N^2]
+  Eigen::VectorXd peak_q;        // nq, q(t_peak) [m]
+  double max_tau_norm = 0.0;     // largest ||tau_hat|| over the event [N]
+  // Baseline: tau_hat at the last sample before t_start, and exp(-int gamma) from there
+  // to t_peak (1 for the first sample of a log).
+  Eigen::VectorXd tau_before;    // nq [N]
+  double t_before = 0.0;         // [s]
+  double decay_to_peak = 1.0;
+  // The contact's own part of tau_hat at the peak: peak_tau - decay_to_peak * tau_before.
+  Eigen::VectorXd ContactTau() const { return peak_tau - decay_to_peak * tau_before; }
+};
+
+struct DetectorSample {
+  double statistic = 0.0;   // d2
+  bool above_on = false;    // d2 > d2_on (the raw per-sample test)
+  bool in_contact = false;  // a declared event is open at this sample
+  bool event_declared = false;  // an event was declared at this sample
+  bool event_ended = false;     // an event ended (its t_end is at or before this sample)
+};
+
+class ContactDetector {
+ public:
+  // nq >= 1 (CHECKed); throws InputError for invalid options.
+  ContactDetector(int nq, const DetectorOptions& options = {});
+
+  // One sample: time t [s] (increasing, CHECKed), q (nq) [m], tau_hat (nq) [N], its
+  // predicted covariance cov (nq x nq, symmetric positive definite; CHECKed by Cholesky)
+  // [N^2], the observer's gain gamma [1/s] at this sample (for the baseline's decay).
+  DetectorSample Update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& tau_hat,
+                        const Eigen::MatrixXd& cov, double gamma);
+  // Closes an open event at the last sample (end of a log).
+  void Finish();
+  void Reset();
+
+  double on_threshold() const { return d2_on_; }
+  double off_threshold() const { return d2_off_; }
+  const DetectorOptions& options() const { return options_; }
+  // Declared events, in order (the last one may be open).
+  const std::vector<ContactEvent>& events() const { return events_; }
+  int nq() const { return nq_; }
+
+ private:
+  int nq_;
+  DetectorOptions options_;
+  double d2_on_, d2_off_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  Eigen::VectorXd white_;
+  std::vector<ContactEvent> events_;
+  // State.
+  bool started_ = false;
+  double t_last_ = 0.0, gamma_last_ = 0.0;
+  enum class Phase { kIdle, kCandidate, kContact } phase_ = Phase::kIdle;
+  ContactEvent candidate_;
+  double below_since_ = -1.0;      // in kContact: first sample of the current run below d2_off
+  Eigen::VectorXd tau_last_;       // tau_hat at the previous sample
+  double decay_since_before_ = 1.0;  // exp(-int gamma) from candidate_.t_before to now
+};
+
+}  // namespace softdob
+
+#endif  // SOFTDOB_ESTIMATION_CONTACT_DETECTOR_H_

@@ -1,0 +1,236 @@
+#include "estimation/estimate_covariance.h"
+
+#include <glog/logging.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+#include "problems/errors.h"
+
+namespace softdob {
+namespace {
+
+bool CheckSymmetricPsd(const Eigen::MatrixXd& m, int n, const std::string& name,
+                       std::string* error) {
+  if (m.rows() != n || m.cols() != n) {
+    *error = name + ": expected " + std::to_string(n) + "x" + std::to_string(n) + ", got " +
+             std::to_string(m.rows()) + "x" + std::to_string(m.cols());
+    return false;
+  }
+  if (!m.allFinite()) {
+    *error = name + ": non-finite entries";
+    return false;
+  }
+  const double scale = std::max(m.cwiseAbs().maxCoeff(), 1e-300);
+  if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale) {
+    *error = name + ": not symmetric";
+    return false;
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(m, Eigen::EigenvaluesOnly);
+  if (n > 0 && es.eigenvalues().minCoeff() < -1e-12 * scale) {
+    *error = name + ": not positive semi-definite (eigenvalue " +
+             std::to_string(es.eigenvalues().minCoeff()) + ")";
+    return false;
+  }
+  return true;
+}
+
+// Fraction of the variance of an exponentially correlated signal (correlation time tau)
+// that is left after removing its mean over a window of length T.
+double WindowVarianceFraction(double T, double tau) {
+  const double r = tau / T;
+  return 1.0 - 2.0 * r * (1.0 - r * (1.0 - std::exp(-T / tau)));
+}
+
+}  // namespace
+
+bool TauCovarianceModel::IsValid(std::string* error) const {
+  const int n = nq();
+  if (n < 1) {
+    *error = "model_error: empty";
+    return false;
+  }
+  if (!(gamma > 0.0) || !std::isfinite(gamma)) {
+    *error = "gamma: must be positive, got " + std::to_string(gamma);
+    return false;
+  }
+  if (!CheckSymmetricPsd(noise_intensity, n, "noise_intensity", error)) return false;
+  if (!CheckSymmetricPsd(model_error, n, "model_error", error)) return false;
+  const Eigen::MatrixXd total = 0.5 * gamma * noise_intensity + model_error;
+  Eigen::LLT<Eigen::MatrixXd> llt(total);
+  if (llt.info() != Eigen::Success) {
+    *error = "gamma W / 2 + model_error: not positive definite";
+    return false;
+  }
+  return true;
+}
+
+void CalcTauCovariance(const TauCovarianceModel& model, double gamma,
+                       const Eigen::VectorXd& gp_var, Eigen::MatrixXd* cov) {
+  const int n = model.nq();
+  CHECK(gp_var.size() == 0 || gp_var.size() == n)
+      << "gp_var: expected " << n << " or 0, got " << gp_var.size();
+  // Sigma = gamma W / 2 + Sigma_model + diag(var_GP)
+  *cov = 0.5 * gamma * model.noise_intensity + model.model_error;
+  if (model.use_gp_variance && gp_var.size() == n) cov->diagonal() += gp_var;
+}
+
+TauCovariancePredictor::TauCovariancePredictor(const TauCovarianceModel& model,
+                                               std::shared_ptr<GpCorrection> gp)
+    : model_(model), gp_(std::move(gp)), gp_mean_(model.nq()), gp_var_(model.nq()) {
+  std::string error;
+  CHECK(model_.IsValid(&error)) << "covariance model: " << error;
+  if (gp_) CHECK_EQ(gp_->nq(), model_.nq()) << "GP output size";
+  gp_var_.setZero();
+}
+
+void TauCovariancePredictor::Calc(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
+                                  double gamma, Eigen::MatrixXd* cov) {
+  if (gp_ && model_.use_gp_variance) {
+    gp_->CalcWithVariance(q, u, &gp_mean_, &gp_var_);
+  } else {
+    gp_var_.setZero();
+  }
+  CalcTauCovariance(model_, gamma, gp_var_, cov);
+}
+
+bool CovarianceCalibrationOptions::IsValid(std::string* error) const {
+  if (!std::isfinite(settle_time) || !std::isfinite(hold_settle_time) ||
+      !std::isfinite(min_window)) {
+    *error = "settle_time, hold_settle_time, min_window: must be finite";
+    return false;
+  }
+  if (!(u_tolerance >= 0.0) || !std::isfinite(u_tolerance)) {
+    *error = "u_tolerance: must be >= 0, got " + std::to_string(u_tolerance);
+    return false;
+  }
+  return true;
+}
+
+CovarianceCalibration CalibrateTauCovariance(const Eigen::VectorXd& t, const Eigen::MatrixXd& u,
+                                             const Eigen::MatrixXd& tau_hat,
+                                             const Eigen::MatrixXd& gp_var, double gamma,
+                                             const CovarianceCalibrationOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError("", 0, "covariance calibration", error);
+  if (!(gamma > 0.0) || !std::isfinite(gamma)) {
+    throw InputError("", 0, "gamma", "must be positive, got " + std::to_string(gamma));
+  }
+  const Eigen::Index N = t.size();
+  const int nq = static_cast<int>(tau_hat.cols());
+  auto size_error = [&](const std::string& what, Eigen::Index got) {
+    return InputError("", 0, what,
+                      "expected " + std::to_string(N) + " rows, got " + std::to_string(got));
+  };
+  if (tau_hat.rows() != N) throw size_error("tau_hat", tau_hat.rows());
+  if (u.rows() != N) throw size_error("u", u.rows());
+  const bool has_gp = gp_var.cols() > 0;
+  if (has_gp && (gp_var.rows() != N || gp_var.cols() != nq)) {
+    throw InputError("", 0, "gp_var", "expected " + std::to_string(N) + "x" +
+                                          std::to_string(nq) + ", got " +
+                                          std::to_string(gp_var.rows()) + "x" +
+                                          std::to_string(gp_var.cols()));
+  }
+  if (N < 2 || nq < 1) throw InputError("", 0, "calibration log", "fewer than 2 samples");
+  const double tau_c = 1.0 / gamma;
+  const double settle = options.settle_time > 0 ? options.settle_time : 5.0 * tau_c;
+  const double hold_settle = options.hold_settle_time > 0 ? options.hold_settle_time : 5.0 * tau_c;
+  const double min_window = options.min_window > 0 ? options.min_window : 4.0 * tau_c;
+
+  CovarianceCalibration out;
+  // M = mean tau tau^T after the settle time; mean GP covariance over the same samples.
+  out.second_moment = Eigen::MatrixXd::Zero(nq, nq);
+  out.mean_gp_cov = Eigen::MatrixXd::Zero(nq, nq);
+  for (Eigen::Index k = 0; k < N; ++k) {
+    if (t[k] - t[0] < settle) continue;
+    const Eigen::VectorXd e = tau_hat.row(k).transpose();
+    out.second_moment += e * e.transpose();
+    if (has_gp) out.mean_gp_cov.diagonal() += gp_var.row(k).transpose();
+    ++out.samples;
+  }
+  if (out.samples == 0) {
+    throw InputError("", 0, "calibration log",
+                     "no samples after the settle time of " + std::to_string(settle) + " s");
+  }
+  out.second_moment /= out.samples;
+  out.mean_gp_cov /= out.samples;
+
+  // Noise: covariance about the mean within each hold window, corrected for the mean's
+  // share of an exponentially correlated signal, weighted by window length.
+  Eigen::MatrixXd noise = Eigen::MatrixXd::Zero(nq, nq);
+  Eigen::Index hold_start = 0;
+  auto close_window = [&](Eigen::Index end) {  // samples [hold_start, end)
+    Eigen::Index k0 = hold_start;
+    while (k0 < end && t[k0] - t[hold_start] < hold_settle) ++k0;
+    while (k0 < end && t[k0] - t[0] < settle) ++k0;
+    if (end - k0 < 3) return;
+    const double T = t[end - 1] - t[k0];
+    if (T < min_window) return;
+    const Eigen::MatrixXd block = tau_hat.middleRows(k0, end - k0);
+    const Eigen::RowVectorXd mean = block.colwise().mean();
+    const Eigen::MatrixXd d = block.rowwise() - mean;
+    const Eigen::MatrixXd cov = d.transpose() * d / static_cast<double>(end - k0);
+    noise += T * cov / WindowVarianceFraction(T, tau_c);
+    out.window_time += T;
+    ++out.windows;
+  };
+  for (Eigen::Index k = 1; k < N; ++k) {
+    if ((u.row(k) - u.row(hold_start)).cwiseAbs().maxCoeff() > options.u_tolerance) {
+      close_window(k);
+      hold_start = k;
+    }
+  }
+  close_window(N);
+  if (out.windows == 0) {
+    throw InputError("", 0, "calibration log",
+                     "no hold window of at least " + std::to_string(min_window) +
+                         " s with u constant (after " + std::to_string(hold_settle) +
+                         " s of settling)");
+  }
+  out.noise_cov = noise / out.window_time;
+  out.noise_cov = 0.5 * (out.noise_cov + out.noise_cov.transpose());
+
+  // Sigma_model = M - Sigma_noise - mean GP covariance, clipped to PSD.
+  Eigen::MatrixXd rest = out.second_moment - out.noise_cov - out.mean_gp_cov;
+  rest = 0.5 * (rest + rest.transpose());
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(rest);
+  Eigen::VectorXd ev = es.eigenvalues();
+  for (int i = 0; i < nq; ++i) {
+    if (ev[i] < 0) {
+      out.clipped_trace += -ev[i];
+      ev[i] = 0.0;
+    }
+  }
+  out.model.gamma = gamma;
+  out.model.noise_intensity = 2.0 * out.noise_cov / gamma;
+  out.model.model_error = es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
+  out.model.model_error = 0.5 * (out.model.model_error + out.model.model_error.transpose());
+  out.model.use_gp_variance = has_gp;
+  return out;
+}
+
+Eigen::Matrix3d CalcForceCovariance(CartesianForceMapper* mapper, const Eigen::VectorXd& q,
+                                    int segment, double s, const Eigen::MatrixXd& cov_tau) {
+  const Eigen::Index nq = q.size();
+  CHECK(cov_tau.rows() == nq && cov_tau.cols() == nq) << "cov_tau: expected " << nq << "x" << nq;
+  Eigen::Matrix3Xd P(3, nq);
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(nq);
+  for (Eigen::Index j = 0; j < nq; ++j) {
+    e[j] = 1.0;
+    P.col(j) = mapper->Map(q, e, segment, s).force;
+    e[j] = 0.0;
+  }
+  // Sigma_f = P Sigma_tau P^T
+  const Eigen::Matrix3d cov = P * cov_tau * P.transpose();
+  return 0.5 * (cov + cov.transpose());
+}
+
+double CalcNees(const Eigen::VectorXd& error, const Eigen::MatrixXd& cov) {
+  CHECK(cov.rows() == error.size() && cov.cols() == error.size()) << "NEES sizes";
+  Eigen::LLT<Eigen::MatrixXd> llt(cov);
+  CHECK(llt.info() == Eigen::Success) << "NEES: covariance not positive definite";
+  return llt.matrixL().solve(error).squaredNorm();
+}
+
+}  // namespace softdob

@@ -1,0 +1,114 @@
+#ifndef SOFTDOB_ESTIMATION_ESTIMATE_COVARIANCE_H_
+#define SOFTDOB_ESTIMATION_ESTIMATE_COVARIANCE_H_
+
+// The predicted covariance of the observer's estimate without contact (issue 8):
+//     Sigma(q, u) = gamma W / 2  +  diag(var_GP(q, u))  +  Sigma_model        [N^2]
+//  - gamma W / 2: Theorem 3, the stationary variance of tau_hat for white noise of
+//    intensity W (nq x nq, N^2 s) in the model (13), at the observer's gain gamma;
+//  - var_GP: the GP's predictive variance of Psi_hat at the current input (the latent
+//    variance, learning/multi_output_gp.h), the uncertainty of the learned correction;
+//  - Sigma_model: what is left of the contact-free error: Psi - Psi_hat beyond the GP's
+//    own variance, and the quasi-static model's transient cross-talk (eq. 2 neglects
+//    inertia), a constant matrix.
+// All three come from contact-free data (CalibrateTauCovariance): a calibration log run
+// through the same observer, never the log that is then evaluated.
+// The Cartesian force f = P tau_hat, P = pinv(Jc^T) (cartesian_force.h, 3 x nq, linear in
+// tau_hat) carries Sigma_f = P Sigma P^T.
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+
+#include "estimation/cartesian_force.h"
+#include "estimation/learned_observer.h"
+
+namespace softdob {
+
+struct TauCovarianceModel {
+  double gamma = 0.0;                // [1/s] the gain the calibration ran at
+  Eigen::MatrixXd noise_intensity;   // W, nq x nq [N^2 s]
+  Eigen::MatrixXd model_error;       // Sigma_model, nq x nq [N^2]
+  bool use_gp_variance = true;       // add var_GP when a GP is given
+  int nq() const { return static_cast<int>(model_error.rows()); }
+  // Sizes, symmetry (1e-9 relative), finiteness, PSD of W and Sigma_model (eigenvalues >=
+  // -1e-12 relative), and gamma W / 2 + Sigma_model positive definite.
+  bool IsValid(std::string* error) const;
+};
+
+// Sigma at gain gamma [1/s] with GP variance gp_var (nq, or empty for none) into cov.
+void CalcTauCovariance(const TauCovarianceModel& model, double gamma,
+                       const Eigen::VectorXd& gp_var, Eigen::MatrixXd* cov);
+
+// Online: Sigma(q, u) for each sample, next to DisturbanceObserver::estimate().
+// Allocation-free after the first call. gp may be null (then var_GP = 0).
+class TauCovariancePredictor {
+ public:
+  // CHECKs model.IsValid and sizes.
+  TauCovariancePredictor(const TauCovarianceModel& model, std::shared_ptr<GpCorrection> gp);
+  // cov (nq x nq) at (q, u) and the observer's current gain [1/s].
+  void Calc(const Eigen::VectorXd& q, const Eigen::VectorXd& u, double gamma,
+            Eigen::MatrixXd* cov);
+  // The GP's variance at the last Calc (zeros without a GP).
+  const Eigen::VectorXd& gp_variance() const { return gp_var_; }
+  const TauCovarianceModel& model() const { return model_; }
+
+ private:
+  TauCovarianceModel model_;
+  std::shared_ptr<GpCorrection> gp_;
+  Eigen::VectorXd gp_mean_, gp_var_;
+};
+
+struct CovarianceCalibrationOptions {
+  // [s] skipped at the start of the log (the observer converging from tau_hat = 0);
+  // <= 0: 5 / gamma.
+  double settle_time = -1.0;
+  // Noise term: windows where u has stayed within u_tolerance of its value at the start of
+  // the window ("holds"), from hold_settle_time after the hold began (<= 0: 5 / gamma) to
+  // its end, if that is at least min_window long (<= 0: 4 / gamma).
+  double hold_settle_time = -1.0;
+  double min_window = -1.0;
+  double u_tolerance = 1.0;  // [units of u] (Pa on the twin)
+  bool IsValid(std::string* error) const;
+};
+
+struct CovarianceCalibration {
+  TauCovarianceModel model;
+  int samples = 0;          // samples in the second moment
+  int windows = 0;          // hold windows in the noise term
+  double window_time = 0.0; // [s] their total length
+  // Diagnostics (nq x nq, N^2): the second moment about zero of tau_hat over the samples,
+  // the noise covariance gamma W / 2, the mean GP covariance, and the trace removed by
+  // clipping Sigma_model to PSD.
+  Eigen::MatrixXd second_moment, noise_cov, mean_gp_cov;
+  double clipped_trace = 0.0;
+};
+
+// Calibrates the model from a contact-free run of the observer: t (N), u (N x nu),
+// tau_hat (N x nq), gp_var (N x nq, or 0 columns without a GP), at constant gain gamma.
+//  - Noise: in each hold window, the covariance of tau_hat about the window mean,
+//    divided by the fraction 1 - (2 tau/T)(1 - (tau/T)(1 - e^{-T/tau})) that survives
+//    removing the mean of an exponentially correlated signal (tau = 1/gamma, Theorem 3's
+//    correlation; T the window length), averaged weighted by T: Sigma_noise; W =
+//    2 Sigma_noise / gamma.
+//  - Sigma_model = M - Sigma_noise - mean(diag var_GP), M = mean of tau_hat tau_hat^T
+//    over all samples after settle_time (about zero, not the mean: the detector tests
+//    against zero), with negative eigenvalues clipped to 0.
+// So the predicted Sigma matches the calibration run's second moment on average.
+// Throws InputError when there are no samples or no hold window, or sizes disagree.
+CovarianceCalibration CalibrateTauCovariance(const Eigen::VectorXd& t, const Eigen::MatrixXd& u,
+                                             const Eigen::MatrixXd& tau_hat,
+                                             const Eigen::MatrixXd& gp_var, double gamma,
+                                             const CovarianceCalibrationOptions& options = {});
+
+// Sigma_f = P cov_tau P^T (3 x 3) [N^2] for the force the mapper gives at (segment, s),
+// P found column by column through the mapper (f is linear in tau_hat), so it is the same
+// truncated or damped pseudo-inverse as the force itself.
+Eigen::Matrix3d CalcForceCovariance(CartesianForceMapper* mapper, const Eigen::VectorXd& q,
+                                    int segment, double s, const Eigen::MatrixXd& cov_tau);
+
+// The NEES of an error e (nq) [N] under cov: e^T cov^-1 e (Cholesky; CHECKs PD).
+double CalcNees(const Eigen::VectorXd& error, const Eigen::MatrixXd& cov);
+
+}  // namespace softdob
+
+#endif  // SOFTDOB_ESTIMATION_ESTIMATE_COVARIANCE_H_

@@ -1,0 +1,193 @@
+#include "estimation/localisation.h"
+
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <type_traits>
+
+// The only translation unit that instantiates the kinematics for this Jet (slow to compile).
+#include "problems/kinematics_impl.h"
+
+namespace softdob {
+
+using Jet4 = ceres::Jet<double, 4>;  // (s, f_x, f_y, f_z)
+template void CalcKinematics<Jet4, double>(const Model&, const VectorX<Jet4>&,
+                                           KinematicsTpl<Jet4>*);
+template Vector3<Jet4> CalcBodyPoint<Jet4, double>(const Model&, const VectorX<Jet4>&,
+                                                   const KinematicsTpl<Jet4>&, int, const Jet4&,
+                                                   Matrix3X<Jet4>*, Matrix3X<Jet4>*,
+                                                   Matrix3<Jet4>*);
+
+namespace {
+
+// The kinematics at the (constant) q, as double and as Jet4 (zero derivatives).
+struct FixedPose {
+  VectorX<double> q;
+  Kinematics kin;
+  VectorX<Jet4> q_jet;
+  KinematicsTpl<Jet4> kin_jet;
+};
+
+// Residual r = L^-1 (Jc(q; segment, s)^T f) - L^-1 tau, nq values; parameters s (1), f (3).
+struct ContactFitResidual {
+  ContactFitResidual(const Model* model, const FixedPose* pose, const Eigen::MatrixXd* l_inv,
+                     const Eigen::VectorXd* tau_white, int segment)
+      : model_(model), pose_(pose), l_inv_(l_inv), tau_white_(tau_white), segment_(segment) {}
+
+  template <typename T>
+  bool operator()(const T* s, const T* f, T* residual) const {
+    Matrix3X<T> jv;
+    if constexpr (std::is_same_v<T, double>) {
+      CalcBodyPoint(*model_, pose_->q, pose_->kin, segment_, s[0], &jv);
+    } else {
+      static_assert(std::is_same_v<T, Jet4>);
+      CalcBodyPoint(*model_, pose_->q_jet, pose_->kin_jet, segment_, s[0], &jv);
+    }
+    const Vector3<T> force(f[0], f[1], f[2]);
+    // tau(s, f) = Jc(s)^T f
+    const VectorX<T> tau = jv.transpose() * force;
+    const Eigen::Index n = tau.size();
+    for (Eigen::Index a = 0; a < n; ++a) {
+      T acc = T(0.0);
+      for (Eigen::Index b = 0; b <= a; ++b) acc += (*l_inv_)(a, b) * tau[b];  // L^-1 lower
+      residual[a] = acc - (*tau_white_)[a];
+    }
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Model* model, const FixedPose* pose,
+                                     const Eigen::MatrixXd* l_inv,
+                                     const Eigen::VectorXd* tau_white, int segment) {
+    return new ceres::AutoDiffCostFunction<ContactFitResidual, ceres::DYNAMIC, 1, 3>(
+        new ContactFitResidual(model, pose, l_inv, tau_white, segment),
+        static_cast<int>(tau_white->size()));
+  }
+
+  const Model* model_;
+  const FixedPose* pose_;
+  const Eigen::MatrixXd* l_inv_;
+  const Eigen::VectorXd* tau_white_;
+  int segment_;
+};
+
+}  // namespace
+
+bool LocalisationOptions::IsValid(std::string* error) const {
+  if (starts.empty()) {
+    *error = "starts: at least one start fraction";
+    return false;
+  }
+  for (double s : starts) {
+    if (!(s >= 0.0 && s <= 1.0)) {
+      *error = "starts: fractions must be in [0, 1], got " + std::to_string(s);
+      return false;
+    }
+  }
+  if (!(ambiguity_chi2 >= 0.0) || !std::isfinite(ambiguity_chi2)) {
+    *error = "ambiguity_chi2: must be >= 0";
+    return false;
+  }
+  if (!(min_separation >= 0.0) || !std::isfinite(min_separation)) {
+    *error = "min_separation: must be >= 0";
+    return false;
+  }
+  if (max_iterations < 1) {
+    *error = "max_iterations: must be >= 1";
+    return false;
+  }
+  return true;
+}
+
+ContactLocaliser::ContactLocaliser(const Model& model, const LocalisationOptions& options)
+    : model_(model), options_(options) {
+  const std::string e = ValidateModel(model_);
+  CHECK(e.empty()) << "localiser model: " << e;
+  std::string error;
+  CHECK(options_.IsValid(&error)) << "localisation options: " << error;
+}
+
+Localisation ContactLocaliser::Localise(const Eigen::VectorXd& q, const Eigen::VectorXd& tau,
+                                        const Eigen::MatrixXd& cov) const {
+  const int nq = model_.nq();
+  CHECK_EQ(q.size(), nq) << "q: expected " << nq << ", got " << q.size();
+  CHECK_EQ(tau.size(), nq) << "tau: expected " << nq << ", got " << tau.size();
+  CHECK(cov.rows() == nq && cov.cols() == nq) << "cov: expected " << nq << "x" << nq;
+  Eigen::LLT<Eigen::MatrixXd> llt(cov);
+  CHECK(llt.info() == Eigen::Success) << "localisation: covariance not positive definite";
+  const Eigen::MatrixXd l_inv =
+      llt.matrixL().solve(Eigen::MatrixXd::Identity(nq, nq)).triangularView<Eigen::Lower>();
+  const Eigen::VectorXd tau_white = l_inv * tau;
+
+  FixedPose pose;
+  pose.q = q;
+  CalcKinematics(model_, pose.q, &pose.kin);
+  pose.q_jet = q.cast<Jet4>();
+  CalcKinematics(model_, pose.q_jet, &pose.kin_jet);
+
+  Localisation out;
+  Eigen::Matrix3Xd jv(3, nq);
+  for (int seg = 0; seg < model_.num_segments(); ++seg) {
+    for (double s0 : options_.starts) {
+      // Start: the weighted least-squares force at s0, min ||L^-1 (Jc^T f - tau)||.
+      CalcBodyPoint(model_, pose.q, pose.kin, seg, s0, &jv);
+      const Eigen::MatrixXd a = l_inv * jv.transpose();
+      Eigen::Vector3d f = a.completeOrthogonalDecomposition().solve(tau_white);
+      double s = s0;
+      ceres::Problem::Options po;
+      ceres::Problem problem(po);
+      problem.AddResidualBlock(
+          ContactFitResidual::Create(&model_, &pose, &l_inv, &tau_white, seg), nullptr, &s,
+          f.data());
+      problem.SetParameterLowerBound(&s, 0, 0.0);
+      problem.SetParameterUpperBound(&s, 0, 1.0);
+      ceres::Solver::Options so;
+      so.linear_solver_type = ceres::DENSE_QR;
+      so.max_num_iterations = options_.max_iterations;
+      so.function_tolerance = 1e-14;
+      so.gradient_tolerance = 1e-14;
+      so.parameter_tolerance = 1e-12;
+      so.logging_type = ceres::SILENT;
+      ceres::Solver::Summary summary;
+      ceres::Solve(so, &problem, &summary);
+      if (!summary.IsSolutionUsable() || !std::isfinite(s) || !f.allFinite()) {
+        ++out.solver_failures;
+        continue;
+      }
+      ContactCandidate c;
+      c.segment = seg;
+      c.s = std::clamp(s, 0.0, 1.0);
+      c.force = f;
+      c.point = CalcBodyPoint(model_, pose.q, pose.kin, seg, c.s, &jv);
+      const Eigen::VectorXd r = jv.transpose() * f - tau;
+      c.residual_norm = r.norm();
+      c.chi2 = (l_inv * r).squaredNorm();
+      out.candidates.push_back(c);
+    }
+  }
+  std::sort(out.candidates.begin(), out.candidates.end(),
+            [](const ContactCandidate& x, const ContactCandidate& y) { return x.chi2 < y.chi2; });
+  out.runner_up.segment = -1;
+  out.runner_up.chi2 = std::numeric_limits<double>::infinity();
+  if (out.candidates.empty()) {
+    out.best.segment = -1;
+    out.best.chi2 = std::numeric_limits<double>::infinity();
+    return out;
+  }
+  out.best = out.candidates.front();
+  for (const ContactCandidate& c : out.candidates) {
+    if (std::abs(c.arc() - out.best.arc()) > options_.min_separation) {
+      out.runner_up = c;
+      break;
+    }
+  }
+  out.ambiguous = out.runner_up.segment >= 0 &&
+                  out.runner_up.chi2 - out.best.chi2 < options_.ambiguity_chi2;
+  return out;
+}
+
+}  // namespace softdob

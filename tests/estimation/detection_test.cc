@@ -1,0 +1,212 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <random>
+
+#include "estimation/cartesian_force.h"
+#include "estimation/contact_detector.h"
+#include "estimation/estimate_covariance.h"
+#include "problems/errors.h"
+#include "problems/kinematics.h"
+#include "tests/estimation/test_util.h"
+
+namespace softdob {
+namespace {
+
+// Chi-square quantiles against published tables (NIST/SEMATECH e-Handbook, 1.3.6.7.4, to
+// the 3 decimals printed there) and the CDF/quantile round trip.
+TEST(ChiSquare, QuantileMatchesTables) {
+  EXPECT_NEAR(ChiSquareQuantile(0.99, 9), 21.666, 1e-3);
+  EXPECT_NEAR(ChiSquareQuantile(0.95, 9), 16.919, 1e-3);
+  EXPECT_NEAR(ChiSquareQuantile(0.99, 1), 6.635, 1e-3);
+  EXPECT_NEAR(ChiSquareQuantile(0.95, 2), 5.991, 1e-3);
+  EXPECT_NEAR(ChiSquareQuantile(0.05, 9), 3.325, 1e-3);
+  EXPECT_NEAR(ChiSquareQuantile(0.999, 100), 149.449, 1e-3);
+  // dof 2: CDF = 1 - e^{-x/2} in closed form.
+  for (double x : {0.1, 1.0, 5.0, 30.0}) EXPECT_NEAR(ChiSquareCdf(x, 2), 1 - std::exp(-x / 2), 1e-14);
+  for (int dof : {1, 3, 9, 45, 900}) {
+    for (double p : {1e-4, 0.025, 0.5, 0.975, 0.9999}) {
+      EXPECT_NEAR(ChiSquareCdf(ChiSquareQuantile(p, dof), dof), p, 1e-10) << dof << " " << p;
+    }
+  }
+  // Large dof: Wilson-Hilferty, relative error ~1e-4 at 900 dof.
+  const double z = 1.959963984540054, k = 900;
+  const double wh = k * std::pow(1 - 2 / (9 * k) + z * std::sqrt(2 / (9 * k)), 3);
+  EXPECT_NEAR(ChiSquareQuantile(0.975, 900) / wh, 1.0, 1e-3);
+  double lo, hi;
+  ChiSquareMeanBand(9, 100, 0.05, &lo, &hi);
+  EXPECT_NEAR(lo, ChiSquareQuantile(0.025, 900) / 100, 1e-12);
+  EXPECT_LT(lo, 9.0);
+  EXPECT_GT(hi, 9.0);
+}
+
+// The detector's ON threshold for a false-alarm rate alpha is the (1 - alpha) quantile of
+// chi-square(nq), and OFF the (1 - release_rate) quantile.
+TEST(ContactDetector, ThresholdFollowsChiSquareQuantile) {
+  for (int nq : {1, 6, 9}) {
+    for (double alpha : {0.001, 0.01, 0.05}) {
+      DetectorOptions o;
+      o.false_alarm_rate = alpha;
+      ContactDetector d(nq, o);
+      EXPECT_DOUBLE_EQ(d.on_threshold(), ChiSquareQuantile(1 - alpha, nq));
+      EXPECT_DOUBLE_EQ(d.off_threshold(), ChiSquareQuantile(0.5, nq));
+    }
+  }
+  DetectorOptions bad;
+  bad.false_alarm_rate = 0.7;
+  EXPECT_THROW(ContactDetector(9, bad), InputError);
+  bad = DetectorOptions();
+  bad.release_rate = 0.001;  // below alpha: OFF above ON
+  EXPECT_THROW(ContactDetector(9, bad), InputError);
+}
+
+// On independent N(0, Sigma) samples with the true Sigma, the fraction of samples above
+// the ON threshold is alpha: 40000 samples, binomial sd sqrt(a (1 - a) / N) = 5e-4 at
+// alpha = 1 %; tolerance 4 sd.
+TEST(ContactDetector, PerSampleExceedanceRateIsAlphaOnWhiteNoise) {
+  const int nq = 9, N = 40000;
+  std::mt19937_64 rng(17);
+  std::normal_distribution<double> n01;
+  Eigen::MatrixXd a(nq, nq);
+  for (int i = 0; i < nq * nq; ++i) a(i) = n01(rng);
+  const Eigen::MatrixXd cov = 1e-3 * (a * a.transpose() + Eigen::MatrixXd::Identity(nq, nq));
+  const Eigen::MatrixXd L = cov.llt().matrixL();
+  ContactDetector d(nq);
+  const Eigen::VectorXd q = Eigen::VectorXd::Zero(nq);
+  Eigen::VectorXd z(nq);
+  int above = 0;
+  double mean_stat = 0;
+  for (int k = 0; k < N; ++k) {
+    for (int i = 0; i < nq; ++i) z[i] = n01(rng);
+    const DetectorSample s = d.Update(0.01 * k, q, L * z, cov, 0.5);
+    above += s.above_on;
+    mean_stat += s.statistic / N;
+  }
+  EXPECT_NEAR(above / double(N), 0.01, 4 * std::sqrt(0.01 * 0.99 / N));
+  EXPECT_NEAR(mean_stat, nq, 4 * std::sqrt(2.0 * nq / N));
+}
+
+// Event logic on a scripted tau_hat: a 0.1 s blip (shorter than min_duration) is no event;
+// a 2 s contact is one event with start, detection (start + min_duration), end (first
+// sample of the final run below OFF) and peak; the contact part removes the baseline's
+// exp(-gamma t) decay exactly for constant gamma.
+TEST(ContactDetector, HysteresisMinimumDurationAndBaseline) {
+  const int nq = 2;
+  const double h = 0.01, gamma = 0.5;
+  DetectorOptions o;
+  o.min_duration = 0.2;
+  o.min_off_duration = 0.3;
+  ContactDetector d(nq, o);
+  const Eigen::MatrixXd cov = 0.01 * Eigen::MatrixXd::Identity(nq, nq);  // sd 0.1 N
+  const Eigen::VectorXd q = Eigen::VectorXd::Zero(nq);
+  const Eigen::Vector2d big(1.0, -0.5), base(0.05, 0.02);
+  // tau: baseline decaying from t = 0, a blip on [1, 1.1), a contact on [3, 5).
+  auto tau_at = [&](double t) -> Eigen::VectorXd {
+    Eigen::VectorXd v = base * std::exp(-gamma * t);
+    if (t >= 1.0 - 1e-9 && t < 1.1 - 1e-9) v += big;
+    if (t >= 3.0 - 1e-9 && t < 5.0 - 1e-9) v += big * (1 + 0.1 * std::sin(t));
+    return v;
+  };
+  int declared = 0, ended = 0;
+  for (int k = 0; k <= 800; ++k) {
+    const double t = k * h;
+    const DetectorSample s = d.Update(t, q, tau_at(t), cov, gamma);
+    declared += s.event_declared;
+    ended += s.event_ended;
+  }
+  d.Finish();
+  ASSERT_EQ(d.events().size(), 1u);
+  EXPECT_EQ(declared, 1);
+  EXPECT_EQ(ended, 1);
+  const ContactEvent& e = d.events()[0];
+  EXPECT_NEAR(e.t_start, 3.0, 1e-9);
+  EXPECT_NEAR(e.t_detect, 3.2, 1e-9);
+  EXPECT_NEAR(e.t_end, 5.0, 1e-9);
+  EXPECT_FALSE(e.open);
+  // Peak of (1 + 0.1 sin t) on [3, 5): at t = 3 (sin 3 = 0.141 > sin t for t in (3, 5)).
+  EXPECT_NEAR(e.t_peak, 3.0, 1e-9);
+  EXPECT_NEAR(e.t_before, 2.99, 1e-9);
+  // Contact part: tau(t_peak) - exp(-gamma (t_peak - t_before)) tau(t_before) = big (1 + 0.1 sin 3).
+  EXPECT_TRUE(testing::MatricesNear(e.ContactTau(), big * (1 + 0.1 * std::sin(3.0)), 1e-12));
+  EXPECT_NEAR(e.max_tau_norm, e.peak_tau_norm, 1e-12);
+}
+
+// Calibration on synthetic contact-free data with the structure of the observer's output:
+// an Ornstein-Uhlenbeck process of Theorem 3's form (tau' = -gamma tau + gamma xi, xi white
+// of intensity W: stationary covariance gamma W / 2) plus a constant bias per hold, holds of
+// 30 s with u constant. The noise term comes back to the OU covariance and the total
+// predicted covariance to the data's second moment.
+TEST(EstimateCovariance, CalibrationRecoversTheorem3NoiseAndTotal) {
+  const int nq = 2;
+  const double h = 0.01, gamma = 0.5, hold = 30.0;
+  const int holds = 40, per_hold = static_cast<int>(hold / h);
+  const int N = holds * per_hold;
+  Eigen::Matrix2d W;
+  W << 4e-3, 1e-3, 1e-3, 2e-3;  // [N^2 s]
+  const Eigen::Matrix2d S = 0.5 * gamma * W;
+  std::mt19937_64 rng(23);
+  std::normal_distribution<double> n01;
+  Eigen::VectorXd t(N);
+  Eigen::MatrixXd u(N, 1), tau(N, nq);
+  // Exact OU step: x1 = a x0 + sqrt(1 - a^2) S^{1/2} z.
+  const double a = std::exp(-gamma * h);
+  const Eigen::Matrix2d Ls = S.llt().matrixL();
+  Eigen::Vector2d x = Eigen::Vector2d::Zero(), bias;
+  for (int k = 0; k < N; ++k) {
+    const int hh = k / per_hold;
+    if (k % per_hold == 0) bias = Eigen::Vector2d(0.05 * n01(rng), 0.03 * n01(rng));
+    x = a * x + std::sqrt(1 - a * a) * Ls * Eigen::Vector2d(n01(rng), n01(rng));
+    t[k] = k * h;
+    u(k, 0) = 10.0 * hh;  // a change beyond u_tolerance (1) starts a new hold
+    tau.row(k) = (x + bias).transpose();
+  }
+  const CovarianceCalibration c =
+      CalibrateTauCovariance(t, u, tau, Eigen::MatrixXd(N, 0), gamma);
+  EXPECT_EQ(c.windows, holds);
+  // Noise: ~40 windows x 20 s / (2 / gamma) ~ 200 correlation times: ~10 % sampling error
+  // on a variance; tolerance 25 % of the largest entry.
+  EXPECT_TRUE(testing::MatricesNear(c.noise_cov, S, 0.25 * S.maxCoeff()));
+  EXPECT_TRUE(testing::MatricesNear(c.model.noise_intensity, W, 0.25 * W.maxCoeff()));
+  // Total predicted covariance = second moment of the data after the settle time (exact by
+  // construction unless clipping was needed).
+  Eigen::MatrixXd total;
+  CalcTauCovariance(c.model, gamma, Eigen::VectorXd(), &total);
+  if (c.clipped_trace == 0.0) {
+    EXPECT_TRUE(testing::MatricesNear(total, c.second_moment, 1e-12));
+  }
+  // Model error ~ the bias covariance diag(0.05^2, 0.03^2) (40 holds: ~22 % sd).
+  EXPECT_NEAR(c.model.model_error(0, 0), 0.0025, 0.0015);
+  EXPECT_NEAR(c.model.model_error(1, 1), 0.0009, 0.0006);
+  std::string err;
+  EXPECT_TRUE(c.model.IsValid(&err)) << err;
+  // No hold long enough: an InputError, not a silent zero.
+  Eigen::MatrixXd u_changing(N, 1);
+  for (int k = 0; k < N; ++k) u_changing(k, 0) = k;
+  EXPECT_THROW(CalibrateTauCovariance(t, u_changing, tau, Eigen::MatrixXd(N, 0), gamma),
+               InputError);
+}
+
+// The force covariance through the pseudo-inverse: with Jc of full rank 3 (bent robot,
+// segment 3), the mapper's P equals pinv(Jc^T), so Sigma_f = P Sigma P^T.
+TEST(EstimateCovariance, ForceCovarianceThroughPseudoInverse) {
+  const Model model = testing::PaperModel();
+  Eigen::VectorXd q(6);
+  q << 0.03, -0.02, 0.05, 0.01, -0.04, 0.03;
+  Kinematics kin;
+  CalcKinematics(model, q, &kin);
+  Eigen::Matrix3Xd jv;
+  CalcBodyPoint(model, q, kin, 2, 0.5, &jv);
+  const Eigen::MatrixXd jt = jv.transpose();  // 6 x 3
+  const Eigen::MatrixXd P = jt.completeOrthogonalDecomposition().pseudoInverse();  // 3 x 6
+  Eigen::MatrixXd a = Eigen::MatrixXd::Random(6, 6);
+  const Eigen::MatrixXd cov = a * a.transpose() + 0.1 * Eigen::MatrixXd::Identity(6, 6);
+  CartesianForceMapper mapper(model);
+  const Eigen::Matrix3d got = CalcForceCovariance(&mapper, q, 2, 0.5, cov);
+  const Eigen::Matrix3d want = P * cov * P.transpose();
+  EXPECT_TRUE(testing::MatricesNear(got, want, 1e-9 * want.norm()));
+  EXPECT_NEAR(CalcNees(Eigen::Vector2d(1.0, 2.0), 4.0 * Eigen::Matrix2d::Identity()), 1.25, 1e-15);
+}
+
+}  // namespace
+}  // namespace softdob

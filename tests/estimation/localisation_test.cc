@@ -1,0 +1,133 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "estimation/localisation.h"
+#include "problems/kinematics.h"
+#include "problems/twin.h"
+#include "tests/estimation/test_util.h"
+
+namespace softdob {
+namespace {
+
+// A bent posture of the paper's arm (nominal model, 3 segments x (dx, dy, dL)).
+Eigen::VectorXd BentArmPose() {
+  Eigen::VectorXd q(9);
+  q << 0.004, -0.006, 0.001, 0.007, 0.003, -0.0005, -0.005, 0.008, 0.0008;  // [m]
+  return q;
+}
+
+Eigen::VectorXd TauOfForce(const Model& model, const Eigen::VectorXd& q, int segment, double s,
+                           const Eigen::Vector3d& f, Eigen::Vector3d* point = nullptr) {
+  Kinematics kin;
+  CalcKinematics(model, q, &kin);
+  Eigen::Matrix3Xd jv;
+  const Eigen::Vector3d p = CalcBodyPoint(model, q, kin, segment, s, &jv);
+  if (point) *point = p;
+  return jv.transpose() * f;
+}
+
+// A known single force at a known point on segments 2 and 3 of the nominal arm model:
+// tau = Jc^T f exactly, 9 equations for (s, f), 4 unknowns. The localiser returns the
+// point and the force; tolerances: Ceres stops at parameter_tolerance 1e-12 relative and
+// the cost is zero at the solution, so s and f come back to ~1e-8 (checked at 1e-6).
+TEST(Localisation, KnownForceAtKnownPointIsLocalisedExactly) {
+  const Model model = MakePaperArmModel();
+  const Eigen::VectorXd q = BentArmPose();
+  ContactLocaliser loc(model);
+  // Covariance (0.01 N)^2 I: chi2 is the residual in units of 0.01 N.
+  const Eigen::MatrixXd cov = 1e-4 * Eigen::MatrixXd::Identity(9, 9);
+  const struct {
+    int segment;
+    double s;
+    Eigen::Vector3d f;
+  } cases[] = {{1, 0.5, {0.7, 0.7, 0.0}},  {1, 0.3, {-0.4, 0.9, 0.2}},
+               {2, 0.5, {0.7, -0.7, 0.0}}, {2, 0.85, {0.2, 0.3, -0.5}},
+               {2, 1.0, {1.0, 0.0, 0.3}}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE("segment " + std::to_string(c.segment + 1) + ", s " + std::to_string(c.s));
+    Eigen::Vector3d p;
+    const Eigen::VectorXd tau = TauOfForce(model, q, c.segment, c.s, c.f, &p);
+    const Localisation r = loc.Localise(q, tau, cov);
+    EXPECT_EQ(r.best.segment, c.segment);
+    EXPECT_NEAR(r.best.s, c.s, 1e-6);
+    EXPECT_TRUE(testing::MatricesNear(r.best.force, c.f, 1e-6));
+    EXPECT_TRUE(testing::MatricesNear(r.best.point, p, 1e-8));
+    EXPECT_LT(r.best.residual_norm, 1e-8);
+    EXPECT_FALSE(r.ambiguous) << "runner-up segment " << r.runner_up.segment + 1 << " s "
+                              << r.runner_up.s << " chi2 " << r.runner_up.chi2;
+    EXPECT_EQ(r.solver_failures, 0);
+  }
+}
+
+// A force on segment 1 of the arm: 3 equations (dx1, dy1, dL1) for 4 unknowns, so every
+// fraction s explains tau exactly. The segment is still identified (segments 2, 3 carry
+// no torque), and the result is flagged ambiguous rather than reporting an arbitrary s.
+TEST(Localisation, FirstSegmentOfArmIsAmbiguousAlongItButRightSegment) {
+  const Model model = MakePaperArmModel();
+  const Eigen::VectorXd q = BentArmPose();
+  ContactLocaliser loc(model);
+  const Eigen::VectorXd tau = TauOfForce(model, q, 0, 0.5, Eigen::Vector3d(0.7, 0.7, 0.0));
+  const Localisation r = loc.Localise(q, tau, 1e-4 * Eigen::MatrixXd::Identity(9, 9));
+  EXPECT_EQ(r.best.segment, 0);
+  EXPECT_LT(r.best.chi2, 1e-10);
+  EXPECT_TRUE(r.ambiguous);
+  // Another point on segment 1 (or its tip, the base of segment 2) explains tau as well.
+  EXPECT_LE(r.runner_up.arc(), 1.0 + 1e-9);
+  EXPECT_LT(r.runner_up.chi2, 1e-10);
+}
+
+// The weighted fit: with a non-diagonal covariance the exact solution is unchanged (zero
+// residual), and on the paper's simulation robot (2 coordinates per segment) a force on
+// segment 3 (6 equations, 4 unknowns) is localised exactly too.
+TEST(Localisation, WeightedAndSimulationRobot) {
+  const Model model = testing::PaperModel();
+  Eigen::VectorXd q(6);
+  q << 0.03, -0.02, 0.05, 0.01, -0.04, 0.03;
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n01;
+  Eigen::MatrixXd a(6, 6);
+  for (int i = 0; i < 36; ++i) a(i) = n01(rng);
+  // Small (sd ~ 3 mN) so that another point cannot explain tau within the noise.
+  const Eigen::MatrixXd cov = 1e-6 * (a * a.transpose() + 6.0 * Eigen::MatrixXd::Identity(6, 6));
+  const Eigen::Vector3d f(0.5, -0.2, 0.8);
+  const Eigen::VectorXd tau = TauOfForce(model, q, 2, 0.4, f);
+  ContactLocaliser loc(model);
+  const Localisation r = loc.Localise(q, tau, cov);
+  EXPECT_EQ(r.best.segment, 2);
+  EXPECT_NEAR(r.best.s, 0.4, 1e-6);
+  EXPECT_TRUE(testing::MatricesNear(r.best.force, f, 1e-6));
+  EXPECT_FALSE(r.ambiguous) << "runner-up segment " << r.runner_up.segment + 1 << " s "
+                            << r.runner_up.s << " chi2 " << r.runner_up.chi2;
+}
+
+// Noise: tau perturbed by N(0, Sigma) still picks the right segment with chi2 of the
+// order of the degrees of freedom left (9 - 4 = 5), and the estimated point stays near.
+TEST(Localisation, NoisyTauKeepsSegment) {
+  const Model model = MakePaperArmModel();
+  const Eigen::VectorXd q = BentArmPose();
+  ContactLocaliser loc(model);
+  const double sigma = 0.01;  // [N]
+  const Eigen::MatrixXd cov = sigma * sigma * Eigen::MatrixXd::Identity(9, 9);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n01;
+  int right = 0;
+  double chi2_sum = 0;
+  const int trials = 10;
+  for (int k = 0; k < trials; ++k) {
+    Eigen::VectorXd tau = TauOfForce(model, q, 2, 0.5, Eigen::Vector3d(1.0, -1.0, 0.0));
+    for (int i = 0; i < 9; ++i) tau[i] += sigma * n01(rng);
+    const Localisation r = loc.Localise(q, tau, cov);
+    right += r.best.segment == 2;
+    chi2_sum += r.best.chi2;
+    EXPECT_NEAR(r.best.s, 0.5, 0.1);
+  }
+  EXPECT_EQ(right, trials);
+  // The mean of 10 chi2(5) values is chi2(50) / 10: inside [2.47, 8.96] with probability
+  // 0.999 (its 0.05 % and 99.95 % quantiles); checked with a margin.
+  EXPECT_GT(chi2_sum / trials, 2.0);
+  EXPECT_LT(chi2_sum / trials, 9.5);
+}
+
+}  // namespace
+}  // namespace softdob
