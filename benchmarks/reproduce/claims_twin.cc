@@ -22,6 +22,7 @@
 #include "estimation/cartesian_force.h"
 #include "estimation/learned_observer.h"
 #include "estimation/twin_scenarios.h"
+#include "estimation/twin_training.h"
 #include "learning/gp_io.h"
 #include "problems/csv_table.h"
 #include "problems/dynamics.h"
@@ -31,7 +32,7 @@
 namespace softdob::reproduce {
 namespace {
 
-constexpr double kGamma = 0.5;          // [1/s], the paper's arm
+constexpr double kGamma = kTwinGamma;   // [1/s], the paper's arm
 constexpr double kSettleWindow = 1.0;   // [s] mean over the last second of a hold
 constexpr double kDetectThreshold = 0.3;  // [N] on ||tau_hat||, see the pole note
 constexpr double kDetectDwell = 0.2;      // [s] above the threshold
@@ -40,12 +41,7 @@ constexpr double kMinForce = 0.05;        // [N] alignment: smaller vectors disc
 // GP input u [bar] (learned_observer.h, GpInput::kU). With q or (q, u) and 9 training
 // samples, the fitted length scales on q are ~e^-10 m, far below the mocap noise (0.2 mm),
 // so Psi_hat(noisy q) falls back to the GP mean and the in-sample error barely drops.
-GpInputOptions Inputs() {
-  GpInputOptions o;
-  o.input = GpInput::kU;
-  o.u_scale = 1e-5;
-  return o;
-}
+GpInputOptions Inputs() { return TwinGpInputs(); }  // estimation/twin_training.h
 
 std::string Fmt(double v) {
   char buf[64];
@@ -352,15 +348,10 @@ std::vector<Claim> TwinClaims(const Context& ctx) {
   const TwinLog &train_log = logs[0], &held_log = logs[1], &t50 = logs[2], &t75 = logs[3];
 
   // Algorithm 1 over the training log.
-  Algorithm1Options ao;
   // Mocap noise makes ||qhat'|| ~ 3e-3 m/s (K q noise through D^-1): low-pass 0.5 s, eps
   // 3e-3 m/s; the dwell (8 s = 4 / gamma) covers the observer's settling (algorithm1.h).
-  ao.qhat_dot_threshold = 3e-3;
-  ao.qhat_dot_filter_time = 0.5;
-  ao.dwell_time = 8.0;
-  ao.u_tolerance = 1.0;
-  ao.max_appends_per_hold = 1;
-  ao.inputs = Inputs();
+  // Shared with the detection claims: estimation/twin_training.h.
+  const Algorithm1Options ao = TwinAlgorithm1Options();
   Algorithm1Trainer trainer(nominal, kGamma, ao);
   const TrainingResult tr = RunAlgorithm1(&trainer, train_log.t, train_log.q, train_log.u);
   learning::MultiOutputFitSummary fit;
