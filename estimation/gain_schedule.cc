@@ -38,6 +38,10 @@ bool GainScheduleParams::IsValid(std::string* error) const {
   if (!(Finite(raise) && raise >= 0.0)) {
     return fail("raise must be >= 0 and finite, got " + std::to_string(raise));
   }
+  if (!positive(velocity_scale, "velocity_scale")) return false;
+  if (!(Finite(boost) && boost >= 0.0)) {
+    return fail("boost must be >= 0 and finite, got " + std::to_string(boost));
+  }
   return true;
 }
 
@@ -51,7 +55,13 @@ std::string GainScheduleParams::Describe() const {
     s << "; quiet input a = " << input_pole << " 1/s, u_ref = " << input_scale
       << ", raise = " << raise;
   }
-  if (!desensitize && !dynamic_force && !quiet_input) s << " (eq. (11), constant)";
+  if (motion_boost) {
+    s << "; motion boost v_ref = " << velocity_scale << " m/s, boost = " << boost
+      << " (a = " << input_pole << " 1/s, u_ref = " << input_scale << ")";
+  }
+  if (!desensitize && !dynamic_force && !quiet_input && !motion_boost) {
+    s << " (eq. (11), constant)";
+  }
   return s.str();
 }
 
@@ -70,6 +80,7 @@ GainScheduleParams ConstantGains(double gamma0) {
   p.desensitize = false;
   p.dynamic_force = false;
   p.quiet_input = false;
+  p.motion_boost = false;
   return p;
 }
 
@@ -151,6 +162,17 @@ T ScheduleGain::operator()(const T* eta, const T* u) const {
     for (int i = 0; i < nu; ++i) s2 += (u[i] - v[i]) * (u[i] - v[i]);
     // 1 + r / (1 + ||u - v||^2 / u_ref^2)
     g = g * (T(1.0) + T(p.raise) / (T(1.0) + s2 / T(p.input_scale * p.input_scale)));
+  }
+  if (p.motion_boost) {
+    const T* eta2 = eta + nq;
+    const T* v = eta + 3 * nq;
+    T w2(0.0), du2(0.0);
+    for (int i = 0; i < nq; ++i) w2 += eta2[i] * eta2[i];
+    for (int i = 0; i < nu; ++i) du2 += (u[i] - v[i]) * (u[i] - v[i]);
+    const T s = w2 / T(p.velocity_scale * p.velocity_scale);
+    // 1 + b (s / (1 + s)) / (1 + ||u - v||^2 / u_ref^2)
+    g = g * (T(1.0) + T(p.boost) * s / (T(1.0) + s) /
+                          (T(1.0) + du2 / T(p.input_scale * p.input_scale)));
   }
   return g;
 }

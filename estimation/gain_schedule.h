@@ -6,10 +6,18 @@
 // names but never tries (Sec. III-B): lower gamma while an estimate of the dynamic forces
 // ||B qdd + C qd|| is large, and raise gamma once u has been constant for a while.
 //
-//     gamma(eta, u) = gamma0 * g_des * g_dyn * g_quiet                            [1/s]
+//     gamma(eta, u) = gamma0 * g_des * g_dyn * g_quiet * g_move                   [1/s]
 //     g_des   = 1 / (2 (1 + ||w eta3||^2))            (eq. (12); 1 when off)
 //     g_dyn   = 1 / (1 + ||B(eta1) eta3||^2 / f_ref^2) (1 when off)
 //     g_quiet = 1 + r / (1 + ||u - v||^2 / u_ref^2)    (1 when off)
+//     g_move  = 1 + b m / (1 + ||u - v||^2 / u_ref^2),  m = s / (1 + s),
+//               s = ||eta2||^2 / v_ref^2              (1 when off)
+//
+// g_move is softdob's own contact-onset schedule (not in the paper): it raises gamma while
+// q moves (eta2 ~ q') although u has been quiet, which on the quasi-static model (2) means
+// a fresh external force (D q' = r(q, u) + tau_ext), and falls back to 1 at rest, so the
+// steady-state gain and hence the steady-state noise (Theorem 3) are unchanged. It shares
+// v and u_ref with g_quiet (used even when g_quiet is off).
 //
 // Filter state (ScheduleFilter), k = 3 nq + nu:
 //     eta = [eta1; eta2; eta3; v], eta1..3 the third-order filter of eq. (12) with pole p
@@ -52,6 +60,10 @@ struct GainScheduleParams {
   double input_pole = 1.0;    // a [1/s], > 0
   double input_scale = 0.01;  // u_ref [units of u: N m or Pa], > 0
   double raise = 1.0;         // r (dimensionless), >= 0
+  // Raise gamma while q moves with u quiet (contact onset), g_move above.
+  bool motion_boost = false;
+  double velocity_scale = 0.01;  // v_ref [m/s], > 0
+  double boost = 1.0;            // b (dimensionless), >= 0
   // Returns true when valid (all values finite and in range), else writes what is wrong.
   bool IsValid(std::string* error) const;
   std::string Describe() const;

@@ -85,7 +85,9 @@ class GainsParser {
 
   GainScheduleParams Parse(const YAML::Node& root) const {
     if (!root.IsMap()) Fail(root, "", "expected a YAML map at the top level");
-    CheckKeys(root, {"gamma0", "pole", "desensitize", "dynamic_force", "quiet_input"}, "");
+    CheckKeys(root,
+              {"gamma0", "pole", "desensitize", "dynamic_force", "quiet_input", "motion_boost"},
+              "");
     GainScheduleParams p;
     if (!root["gamma0"].IsDefined()) Fail(root, "gamma0", "required field is missing");
     Optional(root, "gamma0", "", 0.0, true, &p.gamma0);
@@ -104,6 +106,12 @@ class GainsParser {
       Optional(quiet, "input_pole", "quiet_input.", 0.0, true, &p.input_pole);
       Optional(quiet, "input_scale", "quiet_input.", 0.0, true, &p.input_scale);
       Optional(quiet, "raise", "quiet_input.", 0.0, false, &p.raise);
+    }
+    const YAML::Node move = Section(root, "motion_boost", {"enabled", "velocity_scale", "boost"},
+                                    &p.motion_boost);
+    if (move.IsDefined()) {
+      Optional(move, "velocity_scale", "motion_boost.", 0.0, true, &p.velocity_scale);
+      Optional(move, "boost", "motion_boost.", 0.0, false, &p.boost);
     }
     std::string error;
     CHECK(p.IsValid(&error)) << error;  // every field was range-checked above
@@ -149,7 +157,10 @@ std::string FormatGains(const GainScheduleParams& p) {
     << ", force_scale: " << p.force_scale << "}    # N\n"
     << "quiet_input: {enabled: " << (p.quiet_input ? "true" : "false")
     << ", input_pole: " << p.input_pole << ", input_scale: " << p.input_scale
-    << ", raise: " << p.raise << "}    # 1/s, units of u, 1\n";
+    << ", raise: " << p.raise << "}    # 1/s, units of u, 1\n"
+    << "motion_boost: {enabled: " << (p.motion_boost ? "true" : "false")
+    << ", velocity_scale: " << p.velocity_scale << ", boost: " << p.boost
+    << "}    # m/s, 1 (uses quiet_input's input_pole and input_scale)\n";
   return s.str();
 }
 

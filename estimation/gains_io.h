@@ -10,6 +10,9 @@
 //   dynamic_force: {enabled: false, force_scale: 0.1}           # N, > 0
 //   quiet_input: {enabled: false, input_pole: 1, input_scale: 0.01, raise: 1}
 //                           # 1/s > 0; units of u > 0; dimensionless >= 0
+//   motion_boost: {enabled: false, velocity_scale: 0.01, boost: 1}
+//                           # m/s > 0; dimensionless >= 0 (uses quiet_input's input_pole
+//                           # and input_scale, also when quiet_input is off)
 //
 // Only gamma0 is required; missing fields keep GainScheduleParams' defaults, a missing
 // section is off. Errors throw InputError naming file, line and field: missing file, YAML

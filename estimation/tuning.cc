@@ -513,6 +513,8 @@ double* Field(GainScheduleParams* p, const std::string& name) {
   if (name == "input_pole") return &p->input_pole;
   if (name == "input_scale") return &p->input_scale;
   if (name == "raise") return &p->raise;
+  if (name == "velocity_scale") return &p->velocity_scale;
+  if (name == "boost") return &p->boost;
   LOG(FATAL) << "unknown gain parameter " << name;
   return nullptr;
 }
@@ -544,10 +546,14 @@ GainSpace DefaultGainSpace(const GainScheduleParams& base, double u_unit) {
   s.dims.push_back({"pole", 2.0, 50.0});
   if (base.desensitize) s.dims.push_back({"weight", 0.1, 100.0});
   if (base.dynamic_force) s.dims.push_back({"force_scale", 1e-3, 10.0});
-  if (base.quiet_input) {
+  if (base.quiet_input || base.motion_boost) {
     s.dims.push_back({"input_pole", 0.1, 20.0});
     s.dims.push_back({"input_scale", 1e-3 * u_unit, 1.0 * u_unit});
-    s.dims.push_back({"raise", 0.01, 30.0});
+  }
+  if (base.quiet_input) s.dims.push_back({"raise", 0.01, 30.0});
+  if (base.motion_boost) {
+    s.dims.push_back({"velocity_scale", 1e-4, 1.0});
+    s.dims.push_back({"boost", 0.01, 30.0});
   }
   return s;
 }

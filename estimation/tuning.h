@@ -195,7 +195,8 @@ struct GainSpace {
 };
 // The default space for `base`'s enabled parts: gamma0 [1, 100] 1/s, pole [2, 50] 1/s,
 // weight [0.1, 100] s^2/m, force_scale [1e-3, 10] N, input_pole [0.1, 20] 1/s,
-// input_scale [1e-3, 1] * u_unit, raise [0.01, 30].
+// input_scale [1e-3, 1] * u_unit (these two when quiet_input or motion_boost is on), raise
+// [0.01, 30], velocity_scale [1e-4, 1] m/s, boost [0.01, 30].
 GainSpace DefaultGainSpace(const GainScheduleParams& base, double u_unit = 1.0);
 
 struct TuneResult {

@@ -46,9 +46,11 @@ std::vector<Claim> TuningClaims(const Context& ctx) {
   GainScheduleParams base = paper;
   base.dynamic_force = true;
   base.quiet_input = true;
+  base.motion_boost = true;
   GainScheduleParams start = base;
   start.force_scale = 10.0;  // neutral: g_dyn ~ 1
   start.raise = 0.01;        // neutral: g_quiet ~ 1
+  start.boost = 0.01;        // neutral: g_move ~ 1
   TunerOptions topt;
   topt.max_evaluations = evals;
   topt.max_seconds = ctx.quick ? 12.0 : 100.0;

@@ -2,7 +2,7 @@
 // on simulated scenarios with NLopt (global then local stage; tuning.h).
 //
 //   softdob_tune --model=data/models/paper_simulation.yaml --scenarios=sim1:4,steps:4
-//       --out=out/tune [--schedules=desensitize,dynamic_force,quiet_input] [--seed=1]
+//       --out=out/tune [--schedules=desensitize,dynamic_force,quiet_input,motion_boost]
 //       [--max_evals=300 --max_seconds=600] [--heldout=steps:4 --heldout_seed=2]
 //
 // Writes OUT/gains.yaml (read by softdob_estimate --gains), OUT/best.json on every
@@ -48,9 +48,9 @@ DEFINE_string(start, "",
               "Optional gains file to start from (default: the paper's eq. (12): gamma0 = 10 "
               "1/s, p = 10 1/s, w = 10 s^2/m). It is also the reference for the steady-state "
               "penalty.");
-DEFINE_string(schedules, "desensitize,dynamic_force,quiet_input",
+DEFINE_string(schedules, "desensitize,dynamic_force,quiet_input,motion_boost",
               "Schedules to search (comma-separated, any of desensitize, dynamic_force, "
-              "quiet_input; empty: eq. (11), gamma0 and p only).");
+              "quiet_input, motion_boost; empty: eq. (11), gamma0 and p only).");
 DEFINE_double(w_error, 1.0, "Weight per N s of integrated transient error, >= 0.");
 DEFINE_double(w_false, 1.0, "Weight per s of false detection before contact, >= 0.");
 DEFINE_double(w_delay, 1.0, "Weight per s of detection delay, >= 0.");
@@ -134,7 +134,7 @@ int Run() {
   {
     std::stringstream ss(FLAGS_schedules);
     std::string item;
-    base.desensitize = base.dynamic_force = base.quiet_input = false;
+    base.desensitize = base.dynamic_force = base.quiet_input = base.motion_boost = false;
     while (std::getline(ss, item, ',')) {
       if (item == "desensitize") {
         base.desensitize = true;
@@ -142,10 +142,12 @@ int Run() {
         base.dynamic_force = true;
       } else if (item == "quiet_input") {
         base.quiet_input = true;
+      } else if (item == "motion_boost") {
+        base.motion_boost = true;
       } else if (!item.empty()) {
         throw InputError("", 0, "--schedules",
                          "unknown schedule '" + item +
-                             "' (known: desensitize, dynamic_force, quiet_input)");
+                             "' (known: desensitize, dynamic_force, quiet_input, motion_boost)");
       }
     }
   }
@@ -184,6 +186,7 @@ int Run() {
   GainScheduleParams start_params = base;
   if (base.dynamic_force && !reference.dynamic_force) start_params.force_scale = 10.0;
   if (base.quiet_input && !reference.quiet_input) start_params.raise = 0.01;
+  if (base.motion_boost && !reference.motion_boost) start_params.boost = 0.01;
 
   std::cerr << "softdob_tune: simulating the tuning set\n";
   TuningObjective objective(Cases(model, train_set, "--scenarios"), config, reference);
@@ -245,11 +248,13 @@ int main(int argc, char** argv) {
   return softdob::RunTool(
       argc, argv, "softdob_tune",
       "Tune the gain schedule of the disturbance observer (eq. 3 with the eq. (12)\n"
-      "desensitisation, a dynamic-force schedule and a quiet-input schedule) on simulated\n"
+      "desensitisation, a dynamic-force schedule, a quiet-input schedule and a motion-boost\n"
+      "(contact-onset) schedule) on simulated\n"
       "scenarios with NLopt (global stage, then local derivative-free stage).\n"
       "  softdob_tune --model=M.yaml --scenarios=sim1:4,steps:4 --out=DIR\n"
       "      [--heldout=steps:4 --heldout_seed=1001] [--max_evals=300 --max_seconds=600]\n"
-      "Units: gamma0, p, a in 1/s; w in s^2/m; f_ref in N; u_ref in units of u; errors in N,\n"
+      "Units: gamma0, p, a in 1/s; w in s^2/m; f_ref in N; u_ref in units of u; v_ref in\n"
+      "m/s; errors in N,\n"
       "integrated errors in N s, times in s. Writes DIR/gains.yaml (softdob_estimate\n"
       "--gains), DIR/best.json (on every improvement) and DIR/summary.json (objective\n"
       "before/after, per-scenario metrics, evaluations, time). Exit status: 0 success,\n"

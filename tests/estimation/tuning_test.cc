@@ -49,6 +49,9 @@ TEST(GainSchedule, AutodiffGradientMatchesFiniteDifferences) {
   p.quiet_input = true;
   p.input_scale = 0.02;
   p.raise = 2.0;
+  p.motion_boost = true;
+  p.velocity_scale = 0.02;
+  p.boost = 3.0;
   const int nq = model.nq(), nu = model.nu(), k = 3 * nq + nu;
   AutoDiffGain<ScheduleGain> gain(ScheduleGain{p, model, nq, nu}, k, nu, "test");
   Eigen::VectorXd eta(k), u(nu);
@@ -115,6 +118,7 @@ TEST(GainSchedule, ExtraSchedulesTrackTheLogWithoutRejections) {
   GainScheduleParams p = PaperGains();
   p.dynamic_force = true;
   p.quiet_input = true;
+  p.motion_boost = true;
   auto obs = MakeScheduleObserver(model, p);
   const EstimateLog e = RunObserver(obs.get(), log.t, log.q, log.u);
   EXPECT_EQ(e.rejected, 0);
@@ -124,6 +128,40 @@ TEST(GainSchedule, ExtraSchedulesTrackTheLogWithoutRejections) {
   EXPECT_LT(err.lpNorm<Eigen::Infinity>(), 0.02);
 }
 
+// The contact-onset schedule: at rest (u long constant, q still) g_move = 1, so the
+// steady-state gain equals the schedule without it; while the arm moves under a fresh
+// load with u quiet, gamma is raised by up to 1 + b.
+TEST(GainSchedule, MotionBoostRaisesGammaAtContactOnsetOnlyAndKeepsTheSteadyStateGain) {
+  const Model model = MakePaperSimulationModel();
+  // Simulation 1 with the load at 4 s and 20 s to settle (slowest mode ~ K/D = 1 1/s).
+  const double contact = 4.0;
+  const SimulationLog log = Simulate(MakeSimulation1(Simulation1NominalLoad(), contact, 24.0));
+  ASSERT_TRUE(log.ok);
+  GainScheduleParams off = PaperGains();
+  off.quiet_input = true;
+  off.raise = 0.5;
+  GainScheduleParams on = off;
+  on.motion_boost = true;
+  on.velocity_scale = 1e-2;
+  on.boost = 4.0;
+  auto a = MakeScheduleObserver(model, off);
+  auto b = MakeScheduleObserver(model, on);
+  const EstimateLog ea = RunObserver(a.get(), log.t, log.q, log.u);
+  const EstimateLog eb = RunObserver(b.get(), log.t, log.q, log.u);
+  ASSERT_EQ(eb.rejected, 0);
+  const Eigen::Index last = log.t.size() - 1;
+  // Settled at the end: g_move - 1 ~ b ||eta2||^2 / v_ref^2 is small.
+  EXPECT_NEAR(eb.gamma[last] / ea.gamma[last], 1.0, 1e-3);
+  double max_ratio = 0.0;
+  for (Eigen::Index i = 0; i <= last; ++i) {
+    if (log.t[i] > contact) max_ratio = std::max(max_ratio, eb.gamma[i] / ea.gamma[i]);
+    EXPECT_LE(eb.gamma[i] / ea.gamma[i], 1.0 + on.boost + 1e-12);
+  }
+  EXPECT_GT(max_ratio, 1.5);  // the load moves the arm at ~F/D ~ 0.08 m/s >> v_ref
+  const Eigen::VectorXd err = eb.tau_hat.row(last) - log.tau_ext.row(last);
+  EXPECT_LT(err.lpNorm<Eigen::Infinity>(), 1e-3);
+}
+
 TEST(GainsIo, RoundTripAndClearErrors) {
   GainScheduleParams p = PaperGains();
   p.gamma0 = 23.456789012345678;
@@ -131,8 +169,14 @@ TEST(GainsIo, RoundTripAndClearErrors) {
   p.force_scale = 0.0123;
   p.quiet_input = true;
   p.raise = 3.25;
+  p.motion_boost = true;
+  p.velocity_scale = 0.0271828182845904;
+  p.boost = 4.5;
   const GainScheduleParams r = ParseGains(FormatGains(p), "t.yaml");
   EXPECT_EQ(r.gamma0, p.gamma0);
+  EXPECT_TRUE(r.motion_boost);
+  EXPECT_EQ(r.velocity_scale, p.velocity_scale);
+  EXPECT_EQ(r.boost, p.boost);
   EXPECT_EQ(r.force_scale, p.force_scale);
   EXPECT_EQ(r.raise, p.raise);
   EXPECT_TRUE(r.dynamic_force && r.quiet_input && r.desensitize);
@@ -153,6 +197,9 @@ TEST(GainsIo, RoundTripAndClearErrors) {
   EXPECT_NE(message("gamma0: 10\nquiet_input: {enabled: true, raise: -2}\n").find("g.yaml:2"),
             std::string::npos);
   EXPECT_NE(message("gamma0: [1, 2\n").find("YAML syntax"), std::string::npos);
+  EXPECT_NE(message("gamma0: 10\nmotion_boost: {enabled: true, velocity_scale: 0}\n")
+                .find("motion_boost.velocity_scale"),
+            std::string::npos);
   EXPECT_THROW(ReadGainsFile("/nonexistent/gains.yaml"), InputError);
 }
 
