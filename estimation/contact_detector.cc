@@ -90,6 +90,10 @@ bool DetectorOptions::IsValid(std::string* error) const {
     *error = "min_duration: must be >= 0 s and finite, got " + std::to_string(min_duration);
     return false;
   }
+  if (!(split_drop >= 0.0 && split_drop < 1.0)) {
+    *error = "split_drop: must be in [0, 1), got " + std::to_string(split_drop);
+    return false;
+  }
   if (!(min_off_duration >= 0.0) || !std::isfinite(min_off_duration)) {
     *error = "min_off_duration: must be >= 0 s and finite, got " +
              std::to_string(min_off_duration);
@@ -99,7 +103,7 @@ bool DetectorOptions::IsValid(std::string* error) const {
 }
 
 ContactDetector::ContactDetector(int nq, const DetectorOptions& options)
-    : nq_(nq), options_(options), llt_(nq), white_(nq), tau_last_(nq) {
+    : nq_(nq), options_(options), llt_(nq), white_(nq), tau_last_(nq), tau_min_(nq) {
   CHECK_GE(nq, 1);
   std::string error;
   if (!options_.IsValid(&error)) throw InputError("", 0, "detector options", error);
@@ -168,6 +172,8 @@ DetectorSample ContactDetector::Update(double t, const Eigen::VectorXd& q,
           out.event_declared = true;
           phase_ = Phase::kContact;
           below_since_ = -1.0;
+          split_since_ = -1.0;
+          ResetMinimum(t, tau_hat, out.statistic);
         }
       }
       break;
@@ -184,14 +190,54 @@ DetectorSample ContactDetector::Update(double t, const Eigen::VectorXd& q,
         out.event_declared = true;
         phase_ = Phase::kContact;
         below_since_ = -1.0;
+        split_since_ = -1.0;
+        ResetMinimum(t, tau_hat, out.statistic);
       }
       break;
     case Phase::kContact: {
       decay_since_before_ *= step_decay;
+      decay_since_min_ *= step_decay;
+      // A new contact inside an open event (see the header): the part of tau_hat that free
+      // decay from the least-loaded sample since the peak does not explain.
+      // Armed only once d2 has fallen below split_drop of the peak (the load was released),
+      // so that a held contact is not split.
+      const bool armed = options_.split_drop > 0.0 &&
+                         d2_min_ < options_.split_drop * events_.back().peak_statistic;
+      double d2_rel = 0.0;
+      if (armed) {
+        white_ = llt_.matrixL().solve(tau_hat - decay_since_min_ * tau_min_);
+        d2_rel = white_.squaredNorm();
+      }
+      if (armed && d2_rel > d2_on_) {
+        if (split_since_ < 0) split_since_ = t;
+        if (t - split_since_ >= options_.min_duration - 1e-9) {
+          ContactEvent& old = events_.back();
+          old.t_end = t_min_;
+          old.open = false;
+          out.event_ended = true;
+          ContactEvent e;
+          e.t_start = split_since_;
+          e.t_detect = t;
+          e.t_before = t_min_;
+          e.tau_before = tau_min_;
+          decay_since_before_ = decay_since_min_;
+          update_peak(&e);
+          events_.push_back(e);
+          out.event_declared = true;
+          below_since_ = -1.0;
+          split_since_ = -1.0;
+          ResetMinimum(t, tau_hat, out.statistic);
+          break;
+        }
+      } else {
+        split_since_ = -1.0;
+      }
       ContactEvent& e = events_.back();
       if (above_off) {
         below_since_ = -1.0;
+        const bool new_peak = out.statistic > e.peak_statistic;
         update_peak(&e);
+        if (new_peak && split_since_ < 0) ResetMinimum(t, tau_hat, out.statistic);
       } else {
         if (below_since_ < 0) below_since_ = t;
         if (t - below_since_ >= options_.min_off_duration - 1e-9) {
@@ -201,6 +247,7 @@ DetectorSample ContactDetector::Update(double t, const Eigen::VectorXd& q,
           phase_ = Phase::kIdle;
         }
       }
+      if (out.statistic < d2_min_ && split_since_ < 0) ResetMinimum(t, tau_hat, out.statistic);
       break;
     }
   }
@@ -211,6 +258,13 @@ DetectorSample ContactDetector::Update(double t, const Eigen::VectorXd& q,
   gamma_last_ = gamma;
   tau_last_ = tau_hat;
   return out;
+}
+
+void ContactDetector::ResetMinimum(double t, const Eigen::VectorXd& tau_hat, double d2) {
+  t_min_ = t;
+  tau_min_ = tau_hat;
+  d2_min_ = d2;
+  decay_since_min_ = 1.0;
 }
 
 void ContactDetector::Finish() {

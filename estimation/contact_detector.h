@@ -28,6 +28,16 @@
 //  - an event ends at the first sample after which d2 stays below d2_off for
 //    min_off_duration seconds (t_end: the first of those samples);
 //  - d2_off = ChiSquareQuantile(1 - release_rate, nq) <= d2_on (release_rate >= alpha).
+//  - a NEW contact inside an open event (the observer's output decays with time constant
+//    1/gamma after a release, 2 s on the twin, so a push a few seconds after another finds
+//    the statistic still above OFF): with (t_m, tau_m) the sample of least d2 since the
+//    event's last peak, Theorem 1 predicts tau_hat(t) = exp(-int_{t_m}^t gamma) tau_m
+//    (+ the small bias) without a new load; when the unexplained part
+//    tau_hat - exp(-int gamma) tau_m has d2 > d2_on for min_duration, the open event ends at
+//    t_m and a new one starts (baseline tau_m at t_m). The test is armed only once d2 has
+//    fallen below split_drop (0.25) of the event's peak, i.e. after a release: under a
+//    HELD load tau_hat stays near its peak and free decay from any sample would not
+//    explain it, which must not count as a new contact;
 // Each event records its start, detection and end times, the sample of largest d2 (its
 // tau_hat, Sigma, q and ||tau_hat||), and the baseline: tau_hat at the last sample before
 // the candidate started, with the observer's decay exp(-int gamma) since then, so that the
@@ -60,6 +70,9 @@ struct DetectorOptions {
   double release_rate = 0.5;       // in [alpha, 1): d2_off quantile (0.5: the median)
   double min_duration = 0.2;       // [s] >= 0, above d2_off before an event is declared
   double min_off_duration = 0.5;   // [s] >= 0, below d2_off before an event ends
+  // In [0, 1): the split test is armed once d2 has fallen below split_drop x the event's
+  // peak (0: never split).
+  double split_drop = 0.25;
   bool IsValid(std::string* error) const;
 };
 
@@ -128,6 +141,11 @@ class ContactDetector {
   double below_since_ = -1.0;      // in kContact: first sample of the current run below d2_off
   Eigen::VectorXd tau_last_;       // tau_hat at the previous sample
   double decay_since_before_ = 1.0;  // exp(-int gamma) from candidate_.t_before to now
+  // In kContact: the sample of least d2 since the event's last peak, exp(-int gamma) since
+  // then, and when the split test began to hold (-1: not).
+  void ResetMinimum(double t, const Eigen::VectorXd& tau_hat, double d2);
+  double t_min_ = 0.0, d2_min_ = 0.0, decay_since_min_ = 1.0, split_since_ = -1.0;
+  Eigen::VectorXd tau_min_;
 };
 
 }  // namespace softdob

@@ -4,7 +4,9 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "problems/errors.h"
 
@@ -55,6 +57,10 @@ bool TauCovarianceModel::IsValid(std::string* error) const {
     *error = "gamma: must be positive, got " + std::to_string(gamma);
     return false;
   }
+  if (!(gp_variance_scale >= 0.0 && gp_variance_scale <= 1.0)) {
+    *error = "gp_variance_scale: must be in [0, 1], got " + std::to_string(gp_variance_scale);
+    return false;
+  }
   if (!CheckSymmetricPsd(noise_intensity, n, "noise_intensity", error)) return false;
   if (!CheckSymmetricPsd(model_error, n, "model_error", error)) return false;
   const Eigen::MatrixXd total = 0.5 * gamma * noise_intensity + model_error;
@@ -73,7 +79,9 @@ void CalcTauCovariance(const TauCovarianceModel& model, double gamma,
       << "gp_var: expected " << n << " or 0, got " << gp_var.size();
   // Sigma = gamma W / 2 + Sigma_model + diag(var_GP)
   *cov = 0.5 * gamma * model.noise_intensity + model.model_error;
-  if (model.use_gp_variance && gp_var.size() == n) cov->diagonal() += gp_var;
+  if (model.use_gp_variance && gp_var.size() == n) {
+    cov->diagonal() += model.gp_variance_scale * gp_var;
+  }
 }
 
 TauCovariancePredictor::TauCovariancePredictor(const TauCovarianceModel& model,
@@ -191,22 +199,56 @@ CovarianceCalibration CalibrateTauCovariance(const Eigen::VectorXd& t, const Eig
   out.noise_cov = noise / out.window_time;
   out.noise_cov = 0.5 * (out.noise_cov + out.noise_cov.transpose());
 
-  // Sigma_model = M - Sigma_noise - mean GP covariance, clipped to PSD.
-  Eigen::MatrixXd rest = out.second_moment - out.noise_cov - out.mean_gp_cov;
-  rest = 0.5 * (rest + rest.transpose());
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(rest);
-  Eigen::VectorXd ev = es.eigenvalues();
-  for (int i = 0; i < nq; ++i) {
-    if (ev[i] < 0) {
-      out.clipped_trace += -ev[i];
-      ev[i] = 0.0;
+  // kappa: on a grid in [0, 1], the value of largest Gaussian likelihood of the samples
+  // under Sigma_k(kappa) = Sigma_noise + kappa diag(var_GP,k) + Sigma_model(kappa),
+  // Sigma_model(kappa) = PSD part of M - Sigma_noise - kappa mean GP covariance.
+  auto model_error_for = [&](double kappa, double* clipped) {
+    // Diagonal: the model error is a bias per posture, and a calibration run has few
+    // postures (a full nq x nq estimate from fewer than nq holds is rank deficient and
+    // far too confident in the directions those holds did not excite).
+    const Eigen::VectorXd rest =
+        (out.second_moment - out.noise_cov - kappa * out.mean_gp_cov).diagonal();
+    *clipped = 0.0;
+    Eigen::MatrixXd me = Eigen::MatrixXd::Zero(nq, nq);
+    for (int i = 0; i < nq; ++i) {
+      if (rest[i] < 0) *clipped += -rest[i];
+      me(i, i) = std::max(rest[i], 0.0);
+    }
+    return me;
+  };
+  double kappa = 0.0;
+  if (has_gp && out.mean_gp_cov.trace() > 0.0) {
+    double best = -std::numeric_limits<double>::infinity();
+    Eigen::LLT<Eigen::MatrixXd> llt(nq);
+    for (int g = 0; g <= 20; ++g) {
+      const double k = g / 20.0;
+      double clipped;
+      const Eigen::MatrixXd base = out.noise_cov + model_error_for(k, &clipped);
+      double ll = 0.0;
+      for (Eigen::Index i = 0; i < N; ++i) {
+        if (t[i] - t[0] < settle) continue;
+        Eigen::MatrixXd S = base;
+        S.diagonal() += k * gp_var.row(i).transpose();
+        llt.compute(S);
+        if (llt.info() != Eigen::Success) {
+          ll = -std::numeric_limits<double>::infinity();
+          break;
+        }
+        const Eigen::VectorXd e = tau_hat.row(i).transpose();
+        ll -= 0.5 * (2.0 * llt.matrixLLT().diagonal().array().log().sum() +
+                     llt.matrixL().solve(e).squaredNorm());
+      }
+      if (ll > best) {
+        best = ll;
+        kappa = k;
+      }
     }
   }
+  out.model.model_error = model_error_for(kappa, &out.clipped_trace);
   out.model.gamma = gamma;
   out.model.noise_intensity = 2.0 * out.noise_cov / gamma;
-  out.model.model_error = es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
-  out.model.model_error = 0.5 * (out.model.model_error + out.model.model_error.transpose());
   out.model.use_gp_variance = has_gp;
+  out.model.gp_variance_scale = kappa;
   return out;
 }
 

@@ -2,14 +2,17 @@
 #define SOFTDOB_ESTIMATION_ESTIMATE_COVARIANCE_H_
 
 // The predicted covariance of the observer's estimate without contact (issue 8):
-//     Sigma(q, u) = gamma W / 2  +  diag(var_GP(q, u))  +  Sigma_model        [N^2]
+//     Sigma(q, u) = gamma W / 2  +  kappa diag(var_GP(q, u))  +  Sigma_model        [N^2]
 //  - gamma W / 2: Theorem 3, the stationary variance of tau_hat for white noise of
 //    intensity W (nq x nq, N^2 s) in the model (13), at the observer's gain gamma;
 //  - var_GP: the GP's predictive variance of Psi_hat at the current input (the latent
-//    variance, learning/multi_output_gp.h), the uncertainty of the learned correction;
+//    variance, learning/multi_output_gp.h), the uncertainty of the learned correction,
+//    scaled by kappa in [0, 1]: a GP fitted to a handful of steady states (9 on the twin)
+//    reverts to its prior variance away from them, which overstates the actual error
+//    there several times; kappa is fitted on the contact-free data (below);
 //  - Sigma_model: what is left of the contact-free error: Psi - Psi_hat beyond the GP's
 //    own variance, and the quasi-static model's transient cross-talk (eq. 2 neglects
-//    inertia), a constant matrix.
+//    inertia), a constant diagonal matrix.
 // All three come from contact-free data (CalibrateTauCovariance): a calibration log run
 // through the same observer, never the log that is then evaluated.
 // The Cartesian force f = P tau_hat, P = pinv(Jc^T) (cartesian_force.h, 3 x nq, linear in
@@ -29,6 +32,7 @@ struct TauCovarianceModel {
   Eigen::MatrixXd noise_intensity;   // W, nq x nq [N^2 s]
   Eigen::MatrixXd model_error;       // Sigma_model, nq x nq [N^2]
   bool use_gp_variance = true;       // add var_GP when a GP is given
+  double gp_variance_scale = 1.0;    // kappa in [0, 1]
   int nq() const { return static_cast<int>(model_error.rows()); }
   // Sizes, symmetry (1e-9 relative), finiteness, PSD of W and Sigma_model (eigenvalues >=
   // -1e-12 relative), and gamma W / 2 + Sigma_model positive definite.
@@ -90,9 +94,16 @@ struct CovarianceCalibration {
 //    removing the mean of an exponentially correlated signal (tau = 1/gamma, Theorem 3's
 //    correlation; T the window length), averaged weighted by T: Sigma_noise; W =
 //    2 Sigma_noise / gamma.
-//  - Sigma_model = M - Sigma_noise - mean(diag var_GP), M = mean of tau_hat tau_hat^T
-//    over all samples after settle_time (about zero, not the mean: the detector tests
-//    against zero), with negative eigenvalues clipped to 0.
+//  - M = mean of tau_hat tau_hat^T over all samples after settle_time (about zero, not
+//    the mean: the detector tests against zero);
+//  - Sigma_model(kappa) = the diagonal of M - Sigma_noise - kappa mean(diag var_GP),
+//    negative entries clipped to 0. Diagonal because the model error is a bias per
+//    posture and a calibration run has few postures: a full nq x nq estimate from fewer
+//    than nq holds is rank deficient (on the twin it made the contact-free NEES twice its
+//    expectation on new postures);
+//  - kappa in {0, 0.05, ..., 1}: the largest Gaussian likelihood of the calibration
+//    samples under their predicted Sigma (0: the GP variance does not help, and Sigma is
+//    the constant M).
 // So the predicted Sigma matches the calibration run's second moment on average.
 // Throws InputError when there are no samples or no hold window, or sizes disagree.
 CovarianceCalibration CalibrateTauCovariance(const Eigen::VectorXd& t, const Eigen::MatrixXd& u,

@@ -12,6 +12,7 @@
 
 // The only translation unit that instantiates the kinematics for this Jet (slow to compile).
 #include "problems/kinematics_impl.h"
+#include "estimation/contact_detector.h"  // ChiSquareQuantile
 
 namespace softdob {
 
@@ -94,6 +95,10 @@ bool LocalisationOptions::IsValid(std::string* error) const {
   }
   if (!(min_separation >= 0.0) || !std::isfinite(min_separation)) {
     *error = "min_separation: must be >= 0";
+    return false;
+  }
+  if (!(proximal_level >= 0.0 && proximal_level < 1.0)) {
+    *error = "proximal_level: must be in [0, 1)";
     return false;
   }
   if (max_iterations < 1) {
@@ -179,6 +184,29 @@ Localisation ContactLocaliser::Localise(const Eigen::VectorXd& q, const Eigen::V
     return out;
   }
   out.best = out.candidates.front();
+  // Nested models: a force on segment j > i can also explain coordinates of segments
+  // i+1..j. Prefer the most proximal segment whose best candidate is not significantly
+  // worse than the overall best: chi2_i - chi2_min below the (1 - proximal_level) quantile
+  // of chi-square with the extra coordinates as degrees of freedom (likelihood ratio).
+  if (options_.proximal_level > 0.0) {
+    const int per_segment = nq / model_.num_segments();
+    for (int seg = 0; seg < out.best.segment; ++seg) {
+      const ContactCandidate* c = nullptr;
+      for (const ContactCandidate& x : out.candidates) {
+        if (x.segment == seg) {
+          c = &x;
+          break;
+        }
+      }
+      if (!c) continue;
+      const int dof = (out.best.segment - seg) * per_segment;
+      if (c->chi2 - out.candidates.front().chi2 <
+          ChiSquareQuantile(1.0 - options_.proximal_level, dof)) {
+        out.best = *c;
+        break;
+      }
+    }
+  }
   for (const ContactCandidate& c : out.candidates) {
     if (std::abs(c.arc() - out.best.arc()) > options_.min_separation) {
       out.runner_up = c;

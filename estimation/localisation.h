@@ -13,7 +13,10 @@
 // s bounded to [0, 1], autodiff through the kinematics templated on the scalar) refines
 // (s, f) from f's weighted least-squares value at the start fraction.
 //
-// The result is the candidate of least cost; it is AMBIGUOUS when another candidate more
+// The result is the candidate of least cost, except that a more proximal segment is
+// preferred when the distal one's extra freedom (it can also explain the coordinates of
+// the segments in between, whose tau is noise when the force is proximal) does not improve
+// the cost significantly (a likelihood-ratio test, proximal_level). It is AMBIGUOUS when another candidate more
 // than min_separation away along the body (arc coordinate i + s, in segment lengths)
 // explains tau within ambiguity_chi2 of the best cost. Two cases where that is the
 // physics, not the solver: the point (i, 1) is the point (i + 1, 0) (kept apart by
@@ -34,6 +37,10 @@ struct LocalisationOptions {
   double ambiguity_chi2 = 1.0;   // cost difference below which another point is as good
   double min_separation = 0.25;  // [segment lengths] along the body for "another point"
   int max_iterations = 100;
+  // Nested-model preference (0: off): the most proximal segment whose best cost exceeds
+  // the overall best by less than the (1 - proximal_level) chi-square quantile with the
+  // extra coordinates as degrees of freedom is chosen (likelihood-ratio test).
+  double proximal_level = 0.05;
   bool IsValid(std::string* error) const;
 };
 

@@ -5,7 +5,8 @@ add_executable(softdob_reproduce
   claims.cc
   claims_observers.cc
   claims_tuning.cc
-  claims_twin.cc)
+  claims_twin.cc
+  claims_detect.cc)  # issue 8: detection, covariance (NEES), localisation
 target_compile_options(softdob_reproduce PRIVATE ${SOFTDOB_WARNINGS})
 target_link_libraries(softdob_reproduce PRIVATE softdob::estimation gflags glog::glog
                       nlohmann_json::nlohmann_json Threads::Threads)

@@ -132,6 +132,48 @@ TEST(ContactDetector, HysteresisMinimumDurationAndBaseline) {
   EXPECT_NEAR(e.max_tau_norm, e.peak_tau_norm, 1e-12);
 }
 
+// Two pushes 3.8 s apart through a first-order observer (tau_hat' = gamma (tau_ext -
+// tau_hat), gamma = 0.5, sampled exactly): after the first release tau_hat decays with
+// time constant 2 s and is still far above OFF when the second push starts, so without
+// the split test the two would be one event. The split test (free decay from the
+// least-loaded sample) starts a second event near the second onset, and its contact part
+// is the second load's own response.
+TEST(ContactDetector, SplitsANewContactInsideADecayingEvent) {
+  const int nq = 3;
+  const double h = 0.01, gamma = 0.5;
+  ContactDetector d(nq);
+  const Eigen::MatrixXd cov = 1e-4 * Eigen::MatrixXd::Identity(nq, nq);  // sd 0.01 N
+  const Eigen::VectorXd q = Eigen::VectorXd::Zero(nq);
+  const Eigen::Vector3d f1(1.0, 0.0, 0.5), f2(0.0, -0.8, 0.3);
+  auto load = [&](double t) -> Eigen::Vector3d {
+    if (t >= 1.0 && t < 3.0) return f1;
+    if (t >= 6.8 && t < 8.8) return f2;
+    return Eigen::Vector3d::Zero();
+  };
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(nq);
+  const double a = std::exp(-gamma * h);
+  for (int k = 0; k <= 1600; ++k) {
+    const double t = k * h;
+    if (k > 0) tau = a * tau + (1 - a) * load(t - h);  // ZOH of the load over the step
+    d.Update(t, q, tau, cov, gamma);
+  }
+  d.Finish();
+  ASSERT_EQ(d.events().size(), 2u);
+  const ContactEvent& e1 = d.events()[0];
+  const ContactEvent& e2 = d.events()[1];
+  // tau_hat rises as (1 - e^{-gamma t}) f ~ gamma t f: d2 = 21.7 (0.047 N at sd 0.01 N)
+  // after 0.047 / (gamma ||f||) = 0.08 s (f1) and 0.11 s (f2).
+  EXPECT_GT(e1.t_start, 1.0);
+  EXPECT_LT(e1.t_start, 1.12);
+  EXPECT_GT(e2.t_start, 6.8);
+  EXPECT_LT(e2.t_start, 6.95);
+  EXPECT_LE(e1.t_end, e2.t_start);
+  // Contact part at the second peak: (1 - e^{-gamma (t_peak - 6.8)}) f2 up to the sample
+  // alignment (one step, 0.5 % of the response).
+  const double reached = 1 - std::exp(-gamma * (e2.t_peak - 6.8));
+  EXPECT_TRUE(testing::MatricesNear(e2.ContactTau(), reached * f2, 0.01));
+}
+
 // Calibration on synthetic contact-free data with the structure of the observer's output:
 // an Ornstein-Uhlenbeck process of Theorem 3's form (tau' = -gamma tau + gamma xi, xi white
 // of intensity W: stationary covariance gamma W / 2) plus a constant bias per hold, holds of
@@ -168,12 +210,13 @@ TEST(EstimateCovariance, CalibrationRecoversTheorem3NoiseAndTotal) {
   // on a variance; tolerance 25 % of the largest entry.
   EXPECT_TRUE(testing::MatricesNear(c.noise_cov, S, 0.25 * S.maxCoeff()));
   EXPECT_TRUE(testing::MatricesNear(c.model.noise_intensity, W, 0.25 * W.maxCoeff()));
-  // Total predicted covariance = second moment of the data after the settle time (exact by
-  // construction unless clipping was needed).
+  // The predicted variances = those of the data after the settle time (exact by
+  // construction unless clipping was needed; the model-error term is diagonal).
   Eigen::MatrixXd total;
   CalcTauCovariance(c.model, gamma, Eigen::VectorXd(), &total);
   if (c.clipped_trace == 0.0) {
-    EXPECT_TRUE(testing::MatricesNear(total, c.second_moment, 1e-12));
+    EXPECT_TRUE(testing::MatricesNear(Eigen::VectorXd(total.diagonal()),
+                                      Eigen::VectorXd(c.second_moment.diagonal()), 1e-12));
   }
   // Model error ~ the bias covariance diag(0.05^2, 0.03^2) (40 holds: ~22 % sd).
   EXPECT_NEAR(c.model.model_error(0, 0), 0.0025, 0.0015);
