@@ -10,14 +10,15 @@
 
 namespace softdob {
 
-IdentLog ReadIdentLog(const std::string& path, int nq, int nu, int min_samples) {
+IdentLog ReadIdentLog(const std::string& path, int nq, int nu, int min_samples,
+                      double max_gap) {
   CHECK_GT(nq, 0);
   CHECK_GE(nu, 0);
   const CsvTable table = ReadCsv(path, 1);
   if (table.ColumnIndex("t") < 0) {
     throw InputError(path, 1, "t", "missing time column 't' (layout: t, q0.., u0..)");
   }
-  CheckStrictlyIncreasing(table, "t");
+  CheckStrictlyIncreasing(table, "t", max_gap, "--max_gap");
   const int kq = table.CountColumns("q");
   const int ku = table.CountColumns("u");
   if (kq != nq) {

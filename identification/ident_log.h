@@ -20,8 +20,10 @@ struct IdentLog {
 
 // Reads a log. Throws InputError (file, line, field) when the file is unreadable, t is
 // missing or not strictly increasing, the q or u columns are missing or their count is not
-// nq / nu ("expected N, got M"), or the log has fewer than min_samples rows.
-IdentLog ReadIdentLog(const std::string& path, int nq, int nu, int min_samples = 10);
+// nq / nu ("expected N, got M"), the log has fewer than min_samples rows, or (max_gap > 0)
+// two samples are more than max_gap [s] apart.
+IdentLog ReadIdentLog(const std::string& path, int nq, int nu, int min_samples = 10,
+                      double max_gap = 0.0);
 
 // CHECKs that t, q, u have consistent rows (programmer error otherwise).
 void CheckIdentLog(const IdentLog& log);

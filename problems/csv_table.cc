@@ -137,7 +137,8 @@ CsvTable ParseCsv(const std::string& text, const std::string& name, int min_rows
   return ParseCsvStream(in, name, min_rows);
 }
 
-void CheckStrictlyIncreasing(const CsvTable& table, const std::string& name) {
+void CheckStrictlyIncreasing(const CsvTable& table, const std::string& name, double max_gap,
+                             const std::string& gap_flag) {
   const Eigen::VectorXd t = table.Column(name);
   for (Eigen::Index i = 1; i < t.size(); ++i) {
     if (!(t[i] > t[i - 1])) {
@@ -146,6 +147,14 @@ void CheckStrictlyIncreasing(const CsvTable& table, const std::string& name) {
                                         : "timestamp " + std::to_string(t[i]) +
                                               " is before the previous one " +
                                               std::to_string(t[i - 1]));
+    }
+    if (max_gap > 0.0 && t[i] - t[i - 1] > max_gap) {
+      std::ostringstream m;
+      m << "gap of " << t[i] - t[i - 1] << " s after " << t[i - 1] << " s is longer than the "
+        << "limit of " << max_gap << " s (dropped samples?"
+        << (gap_flag.empty() ? "" : " raise " + gap_flag + " if the log is sampled that slowly")
+        << ")";
+      throw InputError(table.path, table.lines[i], name, m.str());
     }
   }
 }

@@ -36,9 +36,12 @@ CsvTable ReadCsv(const std::string& path, int min_rows = 1);
 // The same on text in memory; `name` stands for the file name in error messages.
 CsvTable ParseCsv(const std::string& text, const std::string& name, int min_rows = 1);
 
-// Checks that column `name` is strictly increasing; throws InputError with the line of
-// the first duplicate or decreasing value.
-void CheckStrictlyIncreasing(const CsvTable& table, const std::string& name);
+// Checks that column `name` is strictly increasing and, with max_gap > 0, that no step
+// exceeds max_gap (a hole in a log: dropped frames, a paused recorder); throws InputError
+// with the line of the first duplicate, decreasing value or gap. `gap_flag` names the
+// setting a user would change (e.g. "--max_gap") in the message.
+void CheckStrictlyIncreasing(const CsvTable& table, const std::string& name,
+                             double max_gap = 0.0, const std::string& gap_flag = "");
 
 // Writes a CSV table (full double precision) through a temporary file in the same folder
 // and a rename, so a failed write leaves no half-written file. Throws InputError when the

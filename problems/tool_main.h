@@ -3,7 +3,8 @@
 
 // The shared main() of softdob's command-line jobs: sets the --help usage text, parses the
 // gflags, starts glog on stderr, runs the job, and turns an InputError into its message on
-// stderr ("NAME: FILE:LINE: FIELD: ...") and exit code 2.
+// stderr ("NAME: FILE:LINE: FIELD: ...") and exit code 2. An unknown flag or a stray
+// positional argument is bad input too (exit 2; gflags alone would exit with 1).
 
 #include <functional>
 

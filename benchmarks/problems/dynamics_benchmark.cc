@@ -1,5 +1,5 @@
 // Kinematics and dynamics cost against the number of segments n (issue 2).
-//   build/benchmarks/problems/problems_benchmark --benchmark_repetitions=5 \
+//   build/benchmarks/problems/problems_benchmark --benchmark_repetitions=5
 //       --benchmark_report_aggregates_only=true
 
 #include <benchmark/benchmark.h>

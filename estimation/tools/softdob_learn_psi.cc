@@ -25,6 +25,7 @@
 #include "learning/gp_io.h"
 #include "problems/csv_table.h"
 #include "problems/errors.h"
+#include "problems/tool_main.h"
 #include "problems/model_io.h"
 
 DEFINE_string(model, "", "Nominal model file (YAML, SI). Required.");
@@ -41,6 +42,9 @@ DEFINE_double(gp_u_scale, 1e-5, "Scale of u in the GP input for --gp_input=qu.")
 DEFINE_string(kernel, "se", "GP kernel: se or matern52.");
 DEFINE_int32(restarts, 3, "Hyperparameter fit starts (>= 1).");
 DEFINE_uint64(seed, 1, "Seed of the fit restarts.");
+DEFINE_double(max_gap, 1.0,
+              "Largest accepted interval between log samples [s] (a longer hole, e.g. dropped "
+              "motion-capture frames, is an error); 0: no limit.");
 
 namespace softdob {
 namespace {
@@ -76,7 +80,8 @@ int Run() {
   if (const std::string e = ValidateModel(model); !e.empty()) throw InputError(FLAGS_model, 0, "", e);
   const int nq = model.nq(), nu = model.nu();
   const CsvTable table = ReadCsv(FLAGS_log, 2);
-  CheckStrictlyIncreasing(table, "t");
+  if (!(FLAGS_max_gap >= 0)) throw InputError("", 0, "--max_gap", "must be >= 0 [s]");
+  CheckStrictlyIncreasing(table, "t", FLAGS_max_gap, "--max_gap");
   if (table.CountColumns("q") != nq) {
     throw InputError(FLAGS_log, 1, "q0..", "expected " + std::to_string(nq) + " columns, got " +
                                                std::to_string(table.CountColumns("q")));
@@ -142,23 +147,19 @@ int Run() {
 }  // namespace softdob
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
+  return softdob::RunTool(
+      argc, argv, "softdob_learn_psi",
       "Algorithm 1 of Della Santina et al. 2020 over a training log: learns Psi_hat(q) (GP)\n"
       "from the learned observer's steady states.\n"
       "  softdob_learn_psi --model=M.yaml --log=training.csv --out=DIR [--gamma0=0.5]\n"
       "      [--eps=1e-4 --dwell=2 --filter=0 --u_tol=1 --appends_per_hold=1 --gp_input=q|qu|u]\n"
       "Writes DIR/gp.yaml, DIR/samples.csv, DIR/summary.json. Exit: 0 ok, 2 bad input,\n"
-      "3 fewer than 2 steady states.");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
-  google::InitGoogleLogging(argv[0]);
-  FLAGS_logtostderr = true;
-  try {
-    return softdob::Run();
-  } catch (const softdob::InputError& e) {
-    std::cerr << "softdob_learn_psi: " << e.what() << "\n";
-    return 2;
-  } catch (const softdob::learning::DataError& e) {
-    std::cerr << "softdob_learn_psi: " << e.what() << "\n";
-    return 2;
-  }
+      "3 fewer than 2 steady states.",
+      [] {
+        try {
+          return softdob::Run();
+        } catch (const softdob::learning::DataError& e) {
+          throw softdob::InputError(FLAGS_log, 0, "", e.what());
+        }
+      });
 }

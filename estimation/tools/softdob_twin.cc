@@ -25,15 +25,21 @@
 #include "problems/tool_main.h"
 #include "problems/twin.h"
 
-DEFINE_string(experiments, "training,held_out,table,pole",
+DEFINE_string(experiments, "training,held_out,calibration,table,pole",
               "Comma-separated runs to simulate: training (9 contact-free holds: rest, each "
               "chamber, each neighbouring pair at 100 kPa), held_out (contact-free holds at "
-              "random pressures), table (chamber 2 at 50 and 75 kPa against a table edge), "
+              "random pressures), calibration (longer contact-free random holds, for "
+              "softdob_estimate --calibration_log), table (chamber 2 at 50 and 75 kPa against a table edge), "
               "pole (--pole_sets sets of 12 pushes of a moving pole, 4 per segment).");
 DEFINE_int32(pole_sets, 1, "Pole experiment sets (seeds 0..N-1: chamber pair and push order), >= 1.");
 DEFINE_double(hold_time, 12.0, "Duration of each training / held-out hold [s], > 0.");
 DEFINE_int32(held_out_holds, 8, "Number of held-out holds, >= 1.");
 DEFINE_uint64(held_out_seed, 7, "Seed of the held-out pressures.");
+DEFINE_double(calibration_hold_time, 24.0,
+              "Duration of each calibration hold [s], > 0 (the covariance calibration skips "
+              "5 / gamma = 10 s of each hold on the paper's arm).");
+DEFINE_int32(calibration_holds, 8, "Number of calibration holds, >= 1.");
+DEFINE_uint64(calibration_seed, 1007, "Seed of the calibration pressures (not the held-out ones).");
 DEFINE_uint64(twin_seed, 1, "Seed of the twin's chamber-gain errors (the 'manufacturing' spread).");
 DEFINE_uint64(mocap_seed, 1, "Seed of the motion-capture noise (each run adds its index).");
 DEFINE_bool(nominal_truth, false,
@@ -63,12 +69,20 @@ int Run() {
   if (!(FLAGS_hold_time > 0)) throw InputError("", 0, "--hold_time", "must be positive [s]");
   if (FLAGS_held_out_holds < 1) throw InputError("", 0, "--held_out_holds", "must be >= 1");
   if (FLAGS_threads < 1) throw InputError("", 0, "--threads", "must be >= 1");
+  if (!(FLAGS_calibration_hold_time > 0)) {
+    throw InputError("", 0, "--calibration_hold_time", "must be positive [s]");
+  }
+  if (FLAGS_calibration_holds < 1) throw InputError("", 0, "--calibration_holds", "must be >= 1");
+  if (FLAGS_calibration_seed == FLAGS_held_out_seed) {
+    throw InputError("", 0, "--calibration_seed", "must differ from --held_out_seed");
+  }
   const std::vector<std::string> experiments = SplitList(FLAGS_experiments);
   if (experiments.empty()) throw InputError("", 0, "--experiments", "no experiment given");
   for (const std::string& e : experiments) {
-    if (e != "training" && e != "held_out" && e != "table" && e != "pole") {
+    if (e != "training" && e != "held_out" && e != "calibration" && e != "table" && e != "pole") {
       throw InputError("", 0, "--experiments",
-                       "unknown experiment '" + e + "' (expected training, held_out, table, pole)");
+                       "unknown experiment '" + e +
+                           "' (expected training, held_out, calibration, table, pole)");
     }
   }
   EnsureWritableDir(FLAGS_out);
@@ -88,6 +102,13 @@ int Run() {
   for (const std::string& e : experiments) {
     if (e == "training") runs.push_back(MakeHoldRun("training", TrainingProgram(po), po, mocap++));
     if (e == "held_out") runs.push_back(MakeHoldRun("held_out", HeldOutProgram(po), po, mocap++));
+    if (e == "calibration") {
+      TwinProtocolOptions pc = po;
+      pc.hold_time = FLAGS_calibration_hold_time;
+      pc.held_out_holds = FLAGS_calibration_holds;
+      pc.held_out_seed = FLAGS_calibration_seed;
+      runs.push_back(MakeHoldRun("calibration", HeldOutProgram(pc), pc, mocap++));
+    }
     if (e == "table") {
       const TableExperiment table = MakeTableExperiment(twin, po);
       runs.push_back(table.no_contact);

@@ -15,6 +15,7 @@
 #include "identification/identify.h"
 #include "problems/csv_table.h"
 #include "problems/errors.h"
+#include "problems/tool_main.h"
 #include "problems/model_io.h"
 
 DEFINE_string(model, "", "Initial model file (YAML, SI units; problems/model_io.h). Required. "
@@ -40,6 +41,9 @@ DEFINE_int32(substeps, 2, "RK4 steps per sample interval, >= 1.");
 DEFINE_double(rank_tolerance, 1e-7,
               "Relative singular value under which a parameter is reported not identifiable.");
 DEFINE_int32(threads, 1, "Ceres threads.");
+DEFINE_double(max_gap, 1.0,
+              "Largest accepted interval between log samples [s] (a longer hole, e.g. dropped "
+              "motion-capture frames, is an error); 0: no limit.");
 
 namespace softdob {
 namespace {
@@ -89,10 +93,11 @@ int Run() {
   options.num_threads = FLAGS_threads;
   const std::string invalid = options.Validate();
   if (!invalid.empty()) throw InputError("", 0, "options", invalid);
+  if (!(FLAGS_max_gap >= 0)) throw InputError("", 0, "--max_gap", "must be >= 0 [s]");
   EnsureWritableDir(FLAGS_out);
   std::vector<IdentLog> logs;
   for (const auto& path : Split(FLAGS_logs)) {
-    logs.push_back(ReadIdentLog(path, initial.nq(), initial.nu()));
+    logs.push_back(ReadIdentLog(path, initial.nq(), initial.nu(), 10, FLAGS_max_gap));
   }
   if (logs.empty()) throw InputError("", 0, "--logs", "no log file given");
   const IdentificationResult result = Identify(initial, logs, options);
@@ -114,23 +119,20 @@ int Run() {
 }  // namespace softdob
 
 int main(int argc, char** argv) {
-  google::InitGoogleLogging(argv[0]);
-  gflags::SetUsageMessage(
+  return softdob::RunTool(
+      argc, argv, "softdob_identify",
       "identifies stiffness K [N/m], actuation (moment slope [N m/Pa] or chamber gains "
       "[1]) and damping D [N s/m] from contact-free logs.\n"
       "  softdob_identify --model=INIT.yaml --logs=a.csv,b.csv --out=DIR\n"
       "Logs: CSV with t [s], q0.. [m], u0.. [N m (paired torques) or Pa (chambers)]; the "
       "inputs must hold still long enough for the arm to come to rest (statics), and the "
       "transitions give the damping. Writes DIR/model.yaml and DIR/summary.json. Exit 2 on "
-      "bad input.");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
-  try {
-    return softdob::Run();
-  } catch (const softdob::InputError& e) {
-    std::cerr << "softdob_identify: " << e.what() << "\n";
-    return 2;
-  } catch (const YAML::Exception& e) {
-    std::cerr << "softdob_identify: " << FLAGS_model << ": " << e.what() << "\n";
-    return 2;
-  }
+      "bad input.",
+      [] {
+        try {
+          return softdob::Run();
+        } catch (const YAML::Exception& e) {
+          throw softdob::InputError(FLAGS_model, 0, "", e.what());
+        }
+      });
 }

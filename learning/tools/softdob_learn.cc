@@ -23,6 +23,7 @@
 #include "learning/multi_output_gp.h"
 #include "problems/csv_table.h"
 #include "problems/errors.h"
+#include "problems/tool_main.h"
 
 DEFINE_string(data, "", "CSV file with a header line naming every column (required).");
 DEFINE_string(inputs, "", "Comma-separated input column names, e.g. q0,q1,q2 (required).");
@@ -48,7 +49,6 @@ namespace {
 using softdob::InputError;
 namespace learning = softdob::learning;
 
-constexpr int kExitBadInput = 2;
 
 std::vector<std::string> SplitNames(const std::string& list, const std::string& flag) {
   std::vector<std::string> names;
@@ -244,27 +244,25 @@ int Run() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
+  return softdob::RunTool(
+      argc, argv, "softdob_learn",
       "fit a Gaussian-process regression from a CSV table\n"
       "  softdob_learn --data=xy.csv --inputs=COLS --outputs=COLS --out=DIR [--kernel=se|matern52]\n"
       "      [--mean=zero|constant|linear] [--restarts=N] [--seed=S] [--holdout=FRACTION]\n"
       "      [--sparse=M] [--threads=T] [--predict=query.csv]\n"
       "One independent GP per output column (own hyperparameters), fitted by L-BFGS on the log\n"
       "marginal likelihood (VFE bound when --sparse > 0). Writes DIR/gp.yaml and DIR/summary.json.\n"
-      "Exit code 0 on success, 2 on bad input.");
-  FLAGS_logtostderr = true;
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
-  google::InitGoogleLogging(argv[0]);
-  try {
-    return Run();
-  } catch (const InputError& e) {
-    std::cerr << "softdob_learn: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const learning::DataError& e) {
-    std::cerr << "softdob_learn: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "softdob_learn: error: " << e.what() << "\n";
-    return 1;
-  }
+      "Exit code 0 on success, 2 on bad input.",
+      [] {
+        try {
+          return Run();
+        } catch (const learning::DataError& e) {
+          throw InputError(FLAGS_data, 0, "", e.what());
+        } catch (const InputError&) {
+          throw;
+        } catch (const std::exception& e) {  // NumericalError and anything unexpected
+          std::cerr << "softdob_learn: error: " << e.what() << "\n";
+          return 1;
+        }
+      });
 }

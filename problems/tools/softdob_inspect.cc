@@ -1,6 +1,6 @@
 // softdob_inspect: evaluates a model at one configuration and prints JSON.
 //
-//   softdob_inspect --model=data/models/paper_simulation.yaml --q=0.01,0,0,0.02,0,0 \
+//   softdob_inspect --model=data/models/paper_simulation.yaml --q=0.01,0,0,0.02,0,0
 //       [--qd=...] [--point=2:0.5]
 //
 // Keys: T_tip (4x4, row-major), segment_frames (S_0..S_n, each 4x4 row-major), B (nq x nq),

@@ -1,5 +1,7 @@
 // libFuzzer target: the gains-file reader (estimation/gains_io.h). Any input must parse to
 // valid gains or throw softdob::InputError; gains that parsed must round-trip exactly.
+#include <glog/logging.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -7,6 +9,13 @@
 
 #include "estimation/gains_io.h"
 #include "problems/errors.h"
+
+// Warnings (e.g. "unknown key ignored") would be printed for most inputs: silence them so
+// the log stays readable and the fuzzer is not slowed down by output.
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  FLAGS_minloglevel = 2;  // errors and fatal only
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

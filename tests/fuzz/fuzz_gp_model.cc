@@ -3,6 +3,8 @@
 // learning::DataError / NumericalError.
 #include <unistd.h>
 
+#include <glog/logging.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <fstream>
@@ -10,6 +12,13 @@
 
 #include "learning/errors.h"
 #include "learning/gp_io.h"
+
+// Warnings (e.g. "unknown key ignored") would be printed for most inputs: silence them so
+// the log stays readable and the fuzzer is not slowed down by output.
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  FLAGS_minloglevel = 2;  // errors and fatal only
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const std::string path = "/tmp/softdob_fuzz_gp_" + std::to_string(::getpid()) + ".yaml";

@@ -73,6 +73,25 @@ TEST(IdentifyCli, BadInputExitsWithTwo) {
   }
   EXPECT_EQ(RunTool("--model=" + model + " --logs=" + csv + " --out=" + dir), 2);
   EXPECT_EQ(RunTool("--logs=" + csv + " --out=" + dir), 2);
+  // A mistyped flag and a stray argument are bad input too (gflags alone exits with 1).
+  EXPECT_EQ(RunTool("--model=" + model + " --log=" + csv + " --out=" + dir), 2);
+  EXPECT_EQ(RunTool("--model=" + model + " --logs=" + csv + " --out=" + dir + " extra"), 2);
+  // A 2 s hole in a 100 Hz log: rejected by the default --max_gap = 1 s, with the line.
+  const std::string gap = ::testing::TempDir() + "/ident_cli_gap.csv";
+  {
+    std::ofstream o(gap);
+    o << "t,q0,q1,q2,q3,q4,q5,u0,u1,u2,u3,u4,u5\n";
+    for (int k = 0; k < 40; ++k) {
+      const double t = 0.01 * k + (k >= 20 ? 2.0 : 0.0);
+      o << t << ",0,0,0,0,0,0,0,0,0,0,0,0\n";
+    }
+  }
+  EXPECT_EQ(RunTool("--model=" + model + " --logs=" + gap + " --out=" + dir), 2);
+  std::ifstream out(::testing::TempDir() + "/ident_cli.out");
+  std::stringstream ss;
+  ss << out.rdbuf();
+  EXPECT_NE(ss.str().find("ident_cli_gap.csv:22: t: gap of 2.01 s"), std::string::npos)
+      << ss.str();
 }
 
 }  // namespace

@@ -85,6 +85,14 @@ TEST_F(IoTest, TimestampsMustIncrease) {
             std::string::npos);
   EXPECT_NE(ErrorOf([&] { back.Column("u0"); }).find("u0: required column is missing"),
             std::string::npos);
+  // A 1.5 s hole in a 100 Hz log (line 4) against a 1 s limit; no limit: accepted.
+  const CsvTable gap = ReadCsv(Write("g.csv", "t,q0\n0,1\n0.01,1\n1.51,2\n1.52,2\n"));
+  EXPECT_NO_THROW(CheckStrictlyIncreasing(gap, "t"));
+  EXPECT_NO_THROW(CheckStrictlyIncreasing(gap, "t", 2.0));
+  const std::string m = ErrorOf([&] { CheckStrictlyIncreasing(gap, "t", 1.0, "--max_gap"); });
+  EXPECT_NE(m.find("g.csv:4: t: gap of 1.5 s after 0.01 s is longer than the limit of 1 s"),
+            std::string::npos) << m;
+  EXPECT_NE(m.find("--max_gap"), std::string::npos) << m;
 }
 
 TEST_F(IoTest, UnwritableFolderFailsBeforeWork) {
