@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "estimation/contact_detector.h"  // ChiSquareQuantile
 #include "problems/errors.h"
 
 namespace softdob {
@@ -218,13 +219,19 @@ CovarianceCalibration CalibrateTauCovariance(const Eigen::VectorXd& t, const Eig
   };
   double kappa = 0.0;
   if (has_gp && out.mean_gp_cov.trace() > 0.0) {
-    double best = -std::numeric_limits<double>::infinity();
+    // Tail levels p and their chi-square(nq) quantiles Q(1 - p).
+    constexpr double kLevels[3] = {0.10, 0.05, 0.01};
+    double quantile[3];
+    for (int j = 0; j < 3; ++j) quantile[j] = ChiSquareQuantile(1.0 - kLevels[j], nq);
+    double best_ll = -std::numeric_limits<double>::infinity();
+    double best_tail = std::numeric_limits<double>::infinity();
     Eigen::LLT<Eigen::MatrixXd> llt(nq);
     for (int g = 0; g <= 20; ++g) {
       const double k = g / 20.0;
       double clipped;
       const Eigen::MatrixXd base = out.noise_cov + model_error_for(k, &clipped);
       double ll = 0.0;
+      int64_t above[3] = {0, 0, 0};
       for (Eigen::Index i = 0; i < N; ++i) {
         if (t[i] - t[0] < settle) continue;
         Eigen::MatrixXd S = base;
@@ -235,14 +242,27 @@ CovarianceCalibration CalibrateTauCovariance(const Eigen::VectorXd& t, const Eig
           break;
         }
         const Eigen::VectorXd e = tau_hat.row(i).transpose();
-        ll -= 0.5 * (2.0 * llt.matrixLLT().diagonal().array().log().sum() +
-                     llt.matrixL().solve(e).squaredNorm());
+        const double d2 = llt.matrixL().solve(e).squaredNorm();
+        for (int j = 0; j < 3; ++j) above[j] += d2 > quantile[j];
+        ll -= 0.5 * (2.0 * llt.matrixLLT().diagonal().array().log().sum() + d2);
       }
-      if (ll > best) {
-        best = ll;
+      if (!std::isfinite(ll)) continue;
+      // Tail mismatch: sum_p log^2(rate_p / p), rates floored at half a sample.
+      double tail = 0.0;
+      for (int j = 0; j < 3; ++j) {
+        const double rate = std::max(double(above[j]), 0.5) / out.samples;
+        tail += std::pow(std::log(rate / kLevels[j]), 2);
+      }
+      const bool better = options.match_tail
+                              ? (tail < best_tail - 1e-12 || (tail <= best_tail + 1e-12 && ll > best_ll))
+                              : ll > best_ll;
+      if (better) {
+        best_ll = ll;
+        best_tail = tail;
         kappa = k;
       }
     }
+    out.tail_mismatch = best_tail;
   }
   out.model.model_error = model_error_for(kappa, &out.clipped_trace);
   out.model.gamma = gamma;

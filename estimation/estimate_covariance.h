@@ -72,6 +72,9 @@ struct CovarianceCalibrationOptions {
   double hold_settle_time = -1.0;
   double min_window = -1.0;
   double u_tolerance = 1.0;  // [units of u] (Pa on the twin)
+  // How kappa is chosen (CalibrateTauCovariance): true, by the calibration samples' tail
+  // against chi-square(nq); false, by their Gaussian likelihood.
+  bool match_tail = true;
   bool IsValid(std::string* error) const;
 };
 
@@ -85,6 +88,8 @@ struct CovarianceCalibration {
   // clipping Sigma_model to PSD.
   Eigen::MatrixXd second_moment, noise_cov, mean_gp_cov;
   double clipped_trace = 0.0;
+  // sum_p log^2(rate_p / p) at the chosen kappa (match_tail; 0 without a GP).
+  double tail_mismatch = 0.0;
 };
 
 // Calibrates the model from a contact-free run of the observer: t (N), u (N x nu),
@@ -101,9 +106,14 @@ struct CovarianceCalibration {
 //    posture and a calibration run has few postures: a full nq x nq estimate from fewer
 //    than nq holds is rank deficient (on the twin it made the contact-free NEES twice its
 //    expectation on new postures);
-//  - kappa in {0, 0.05, ..., 1}: the largest Gaussian likelihood of the calibration
-//    samples under their predicted Sigma (0: the GP variance does not help, and Sigma is
-//    the constant M).
+//  - kappa in {0, 0.05, ..., 1}: the value whose calibration samples' statistic
+//    d2 = tau_hat^T Sigma^-1 tau_hat exceeds the chi-square(nq) (1 - p)-quantiles at the
+//    rates closest to p for p = 10 %, 5 %, 1 % (least sum_p log^2(rate_p / p); ties: the
+//    larger likelihood), options.match_tail; or (match_tail false) the largest Gaussian
+//    likelihood. The likelihood is nearly flat in kappa on the twin (a 20-hold calibration:
+//    13.637 per sample for every kappa in [0, 0.25]) while the tail is not (the 1 % rate
+//    goes from 1.2 % to 0.4 %): the detector's false-alarm rate is a tail property, so the
+//    tail picks kappa. 0: the GP variance does not help, and Sigma is the constant M.
 // So the predicted Sigma matches the calibration run's second moment on average.
 // Throws InputError when there are no samples or no hold window, or sizes disagree.
 CovarianceCalibration CalibrateTauCovariance(const Eigen::VectorXd& t, const Eigen::MatrixXd& u,

@@ -101,11 +101,45 @@ bool LocalisationOptions::IsValid(std::string* error) const {
     *error = "proximal_level: must be in [0, 1)";
     return false;
   }
+  if (!(junction_chi2_scale >= 1.0) || !std::isfinite(junction_chi2_scale)) {
+    *error = "junction_chi2_scale: must be >= 1";
+    return false;
+  }
   if (max_iterations < 1) {
     *error = "max_iterations: must be >= 1";
     return false;
   }
   return true;
+}
+
+ContactChi2Calibration CalibrateContactChi2Scale(const Model& model,
+                                                 const std::vector<KnownContact>& contacts) {
+  const int nq = model.nq();
+  ContactChi2Calibration out;
+  out.contacts = static_cast<int>(contacts.size());
+  out.dof = nq - 3;
+  if (contacts.empty() || out.dof < 1) return out;
+  Kinematics kin;
+  Eigen::Matrix3Xd jv;
+  double sum = 0.0;
+  for (const KnownContact& k : contacts) {
+    CHECK_EQ(k.q.size(), nq) << "q: expected " << nq << ", got " << k.q.size();
+    CHECK_EQ(k.tau.size(), nq) << "tau: expected " << nq << ", got " << k.tau.size();
+    CHECK(k.cov.rows() == nq && k.cov.cols() == nq) << "cov: expected " << nq << "x" << nq;
+    CHECK(k.segment >= 0 && k.segment < model.num_segments()) << "segment " << k.segment;
+    CalcKinematics(model, k.q, &kin);
+    CalcBodyPoint(model, k.q, kin, k.segment, k.s, &jv);
+    Eigen::LLT<Eigen::MatrixXd> llt(k.cov);
+    CHECK(llt.info() == Eigen::Success) << "calibration: covariance not positive definite";
+    const Eigen::MatrixXd a = llt.matrixL().solve(Eigen::MatrixXd(jv.transpose()));
+    const Eigen::VectorXd b = llt.matrixL().solve(k.tau);
+    // chi2 = min_f ||L^-1 (Jc^T f - tau)||^2
+    const Eigen::Vector3d f = a.completeOrthogonalDecomposition().solve(b);
+    sum += (a * f - b).squaredNorm();
+  }
+  out.mean_chi2 = sum / static_cast<double>(contacts.size());
+  out.scale = std::max(1.0, out.mean_chi2 / out.dof);
+  return out;
 }
 
 ContactLocaliser::ContactLocaliser(const Model& model, const LocalisationOptions& options)
@@ -200,8 +234,13 @@ Localisation ContactLocaliser::Localise(const Eigen::VectorXd& q, const Eigen::V
       }
       if (!c) continue;
       const int dof = (out.best.segment - seg) * per_segment;
+      // The distal best within min_separation of the junction with the next-proximal
+      // segment: the evidence is scaled down by the calibrated overdispersion.
+      const bool at_junction =
+          seg == out.best.segment - 1 && out.best.s <= options_.min_separation;
+      const double scale = at_junction ? options_.junction_chi2_scale : 1.0;
       if (c->chi2 - out.candidates.front().chi2 <
-          ChiSquareQuantile(1.0 - options_.proximal_level, dof)) {
+          scale * ChiSquareQuantile(1.0 - options_.proximal_level, dof)) {
         out.best = *c;
         break;
       }

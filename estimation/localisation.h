@@ -16,7 +16,9 @@
 // The result is the candidate of least cost, except that a more proximal segment is
 // preferred when the distal one's extra freedom (it can also explain the coordinates of
 // the segments in between, whose tau is noise when the force is proximal) does not improve
-// the cost significantly (a likelihood-ratio test, proximal_level). It is AMBIGUOUS when another candidate more
+// the cost significantly (a likelihood-ratio test, proximal_level; with its threshold scaled
+// by junction_chi2_scale when the distal point is within min_separation of the junction).
+// It is AMBIGUOUS when another candidate more
 // than min_separation away along the body (arc coordinate i + s, in segment lengths)
 // explains tau within ambiguity_chi2 of the best cost. Two cases where that is the
 // physics, not the solver: the point (i, 1) is the point (i + 1, 0) (kept apart by
@@ -41,6 +43,15 @@ struct LocalisationOptions {
   // the overall best by less than the (1 - proximal_level) chi-square quantile with the
   // extra coordinates as degrees of freedom is chosen (likelihood-ratio test).
   double proximal_level = 0.05;
+  // >= 1: the scale of that test's threshold when the distal candidate lies within
+  // min_separation of its segment's base, i.e. of the proximal segment's tip. Near a
+  // junction the two hypotheses differ only by the distal point's short lever on the
+  // distal segment's coordinates, the same order as the model error's leak into them (the
+  // twin's non-PCC deformation moves a few per cent of a proximal load there), so the
+  // chi-square of a noise-only covariance overstates the evidence by the factor by which
+  // the residual at a KNOWN point exceeds its expectation: CalibrateContactChi2Scale.
+  // 1: the plain test everywhere.
+  double junction_chi2_scale = 1.0;
   bool IsValid(std::string* error) const;
 };
 
@@ -63,6 +74,27 @@ struct Localisation {
   std::vector<ContactCandidate> candidates;  // every converged start, by increasing chi2
   int solver_failures = 0;
 };
+
+// A contact part with a known contact point (a calibration push): q, tau (nq), cov (nq x nq,
+// SPD) as passed to Localise, the 0-based segment and fraction s of the point.
+struct KnownContact {
+  Eigen::VectorXd q, tau;
+  Eigen::MatrixXd cov;
+  int segment = 0;
+  double s = 0.5;
+};
+struct ContactChi2Calibration {
+  int contacts = 0;
+  int dof = 0;            // nq - 3: the force is fitted at the known point
+  double mean_chi2 = 0;   // mean of min_f ||L^-1 (Jc(q; i, s)^T f - tau)||^2 at the known points
+  double scale = 1.0;     // max(1, mean_chi2 / dof): LocalisationOptions::junction_chi2_scale
+};
+// On contacts at KNOWN points (a calibration set, never the data then evaluated): the
+// weighted least-squares force at each point and its chi2, chi-square(nq - 3) if cov were
+// the whole error; the ratio of the mean to nq - 3 is the overdispersion the model error
+// adds. CHECKs sizes and PD; no contacts: scale 1.
+ContactChi2Calibration CalibrateContactChi2Scale(const Model& model,
+                                                 const std::vector<KnownContact>& contacts);
 
 class ContactLocaliser {
  public:

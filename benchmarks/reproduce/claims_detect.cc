@@ -13,7 +13,9 @@
 //    contact-free NEES;
 //  - constant forces: a known constant point load on the truth body at the middle of
 //    segment 1, 2 or 3, over random-pressure holds: NEES of tau_hat - Jc^T f;
-//  - pole: the paper's experiment 2 (twin_scenarios.h): detection delay, localisation.
+//  - pole: the paper's experiment 2 (twin_scenarios.h): detection delay, localisation;
+//  - localisation calibration: another pole set (set 100 + seed; its first 6 pushes in
+//    --quick) with known contact points: the localiser's chi-square scale near a junction.
 // Data in DIR/detect/*.csv.
 
 #include <algorithm>
@@ -149,7 +151,7 @@ std::vector<Claim> DetectClaims(const Context& ctx) {
   TwinProtocolOptions po;
   const uint64_t s0 = ctx.seed;
   // Sizes: quick / full.
-  const int calib_holds = ctx.quick ? 5 : 10;
+  const int calib_holds = ctx.quick ? 5 : 20;
   const double calib_hold_time = 24.0;  // [s] long holds: the noise term's windows (5/gamma settling + 14 s)
   const int eval_runs = ctx.quick ? 1 : 3;
   const int eval_holds = ctx.quick ? 6 : 10;
@@ -192,6 +194,19 @@ std::vector<Claim> DetectClaims(const Context& ctx) {
     poles.push_back(MakePoleExperiment(twin, po, s));
     runs.push_back(poles.back().run);
   }
+  // A separate pole set with known contact points (another chamber pair and push order):
+  // calibrates the localiser's chi-square scale near a junction (localisation.h), never
+  // evaluated.
+  const int loc_calib_set = 100 + static_cast<int>(s0);
+  PoleExperiment loc_calib = MakePoleExperiment(twin, po, loc_calib_set);
+  if (ctx.quick) {  // its first 6 pushes
+    loc_calib.events.resize(std::min<size_t>(6, loc_calib.events.size()));
+    const double t_stop = loc_calib.events.back().t_end + 1.0;
+    loc_calib.run.options.duration = t_stop;
+    std::erase_if(loc_calib.run.breakpoints, [t_stop](double b) { return b >= t_stop; });
+  }
+  runs.push_back(loc_calib.run);
+  runs.back().name = "localisation_calibration";
   std::vector<TwinLog> logs(runs.size());
   ParallelFor(static_cast<int>(runs.size()), ctx.threads,
               [&](int i) { logs[i] = SimulateTwin(twin, runs[i]); });
@@ -201,7 +216,8 @@ std::vector<Claim> DetectClaims(const Context& ctx) {
       return claims;
     }
   }
-  const int i_calib = 1, i_eval = 2, i_force = i_eval + eval_runs, i_pole = i_force + force_runs;
+  const int i_calib = 1, i_eval = 2, i_force = i_eval + eval_runs, i_pole = i_force + force_runs,
+            i_loc_calib = i_pole + pole_sets;
 
   // The GP (Algorithm 1 on the training log), then the covariance from the calibration run.
   const TwinPsi psi = TrainTwinPsi(nominal, logs[0]);
@@ -218,7 +234,9 @@ std::vector<Claim> DetectClaims(const Context& ctx) {
       std::to_string(calib_holds) + " random-pressure holds of " + Fmt(calib_hold_time) +
       " s, seed " + std::to_string(1000 + s0) + "): trace of gamma W/2 " + Fmt(cal.noise_cov.trace()) +
       " N^2 (Theorem 3 term, " + std::to_string(cal.windows) + " hold windows), mean GP variance " +
-      Fmt(cal.mean_gp_cov.trace()) + " N^2 scaled by kappa = " + Fmt(cm.gp_variance_scale) + ", model error " + Fmt(cm.model_error.trace()) +
+      Fmt(cal.mean_gp_cov.trace()) + " N^2 scaled by kappa = " + Fmt(cm.gp_variance_scale) + " (by the calibration samples' tail: "
+      "exceedance rates of the chi2(9) 90/95/99 % quantiles nearest 10/5/1 %, mismatch sum "
+      "log^2(rate/p) " + Fmt(cal.tail_mismatch) + "), model error " + Fmt(cm.model_error.trace()) +
       " N^2 (clipped " + Fmt(cal.clipped_trace) + "), second moment " + Fmt(cal.second_moment.trace()) + " N^2.";
 
   // Contact-free evaluation: false alarms and NEES.
@@ -337,12 +355,75 @@ std::vector<Claim> DetectClaims(const Context& ctx) {
          ". The error includes the nominal-vs-truth Jacobian mismatch at the load point."});
   }
 
-  // The pole: detection delay and localisation.
-  ContactLocaliser localiser(nominal);
+  // The pole: detection delay and localisation. Per push, the contact part of tau_hat
+  // (push_part) and its noise covariance.
+  struct PushPart {
+    Eigen::Index k_on = -1, k_pk = 0, k_b = 0;
+    int ev = -1;
+    bool is_new = false;
+    double decay = 1.0;
+    Eigen::VectorXd tau_c;
+    Eigen::MatrixXd noise_c;
+  };
+  auto push_part = [&](const TwinLog& log, const Processed& p, const PoleEvent& push) {
+    PushPart r;
+    // Onset: first sample of the push with true ||f_ext|| > kOnsetForce.
+    for (Eigen::Index k = RowAt(log.t, push.t_start); k <= RowAt(log.t, push.t_end); ++k) {
+      if (log.f_ext.row(k).norm() > kOnsetForce) {
+        r.k_on = k;
+        break;
+      }
+    }
+    if (r.k_on < 0) return r;
+    const double t_on = log.t[r.k_on];
+    // The event for this push: declared in [onset - 0.5 s, push end + 2 s] (new), or open
+    // at the onset (covering: it began with an earlier push or transient).
+    for (size_t i = 0; i < p.events.size(); ++i) {
+      const ContactEvent& c = p.events[i];
+      if (c.t_detect >= t_on - 0.5 && c.t_detect <= push.t_end + 2.0) {
+        r.ev = static_cast<int>(i);
+        r.is_new = true;
+        break;
+      }
+      if (c.t_start <= t_on && c.t_end >= t_on) r.ev = static_cast<int>(i);
+    }
+    // The contact part of tau_hat at the largest statistic in [onset, release + 0.3 s],
+    // less the baseline before the onset decayed by exp(-gamma dt) (Theorem 1). For a new
+    // event the baseline sample is the event's own (t_before); for a push inside an open
+    // event, the sample before the true onset.
+    const Eigen::Index k_rel = RowAt(log.t, push.t_release + 0.3);
+    r.k_pk = r.k_on;
+    for (Eigen::Index k = r.k_on; k <= k_rel; ++k) if (p.d2[k] > p.d2[r.k_pk]) r.k_pk = k;
+    r.k_b = std::max<Eigen::Index>(0, r.k_on - 1);
+    if (r.ev >= 0 && r.is_new) r.k_b = std::min(r.k_b, RowAt(log.t, p.events[r.ev].t_before));
+    r.decay = std::exp(-kTwinGamma * (log.t[r.k_pk] - log.t[r.k_b]));
+    r.tau_c = p.est.tau_hat.row(r.k_pk).transpose() - r.decay * p.est.tau_hat.row(r.k_b).transpose();
+    // The posture's bias (the model-error and GP terms) cancels in the difference from the
+    // baseline; what is left is the noise at the two samples: (1 + decay^2) gamma W / 2.
+    r.noise_c = (1.0 + r.decay * r.decay) * 0.5 * kTwinGamma * cm.noise_intensity;
+    return r;
+  };
+  // The overdispersion of the contact part's chi2 at KNOWN points, from the calibration pole
+  // set only (each push's contact part at the middle of the pushed segment): the scale of
+  // the proximal preference's threshold near a junction (localisation.h).
+  ContactChi2Calibration rel;
+  {
+    const TwinLog& log = logs[i_loc_calib];
+    const Processed p = RunEstimator(nominal, psi.gp, log, &cm);
+    std::vector<KnownContact> known;
+    for (const PoleEvent& push : loc_calib.events) {
+      const PushPart r = push_part(log, p, push);
+      if (r.k_on < 0) continue;
+      known.push_back({log.q.row(r.k_pk).transpose(), r.tau_c, r.noise_c, push.segment - 1, 0.5});
+    }
+    rel = CalibrateContactChi2Scale(nominal, known);
+  }
+  LocalisationOptions loc_options;
+  loc_options.junction_chi2_scale = rel.scale;
+  ContactLocaliser localiser(nominal, loc_options);
   std::vector<double> delays, arc_err, arc_err_unamb, peak_ratio;
   int pushes = 0, detected_new = 0, covered = 0, right_segment = 0, ambiguous = 0,
       pole_false = 0, right_by_seg[3] = {0, 0, 0}, n_by_seg[3] = {0, 0, 0};
-  std::ostringstream loc_csv;
   std::vector<std::string> loc_cols = {"set", "push", "segment", "t_onset", "t_detect", "delay",
                                        "seg_hat", "s_hat", "f_hat0", "f_hat1", "f_hat2",
                                        "chi2", "residual_N", "ambiguous", "f_true0", "f_true1", "f_true2"};
@@ -355,33 +436,15 @@ std::vector<Claim> DetectClaims(const Context& ctx) {
     for (size_t e = 0; e < exp.events.size(); ++e) {
       const PoleEvent& push = exp.events[e];
       ++pushes;
-      // Onset: first sample of the push with true ||f_ext|| > kOnsetForce.
-      Eigen::Index k_on = -1;
-      for (Eigen::Index k = RowAt(log.t, push.t_start); k <= RowAt(log.t, push.t_end); ++k) {
-        if (log.f_ext.row(k).norm() > kOnsetForce) {
-          k_on = k;
-          break;
-        }
-      }
-      if (k_on < 0) continue;
+      const PushPart part = push_part(log, p, push);
+      if (part.k_on < 0) continue;
+      const Eigen::Index k_on = part.k_on, k_pk = part.k_pk;
+      const int ev = part.ev;
       const double t_on = log.t[k_on];
-      // The event for this push: declared in [onset - 0.5 s, push end + 2 s] (new), or open
-      // at the onset (covering: it began with an earlier push or transient).
-      int ev = -1;
-      bool is_new = false;
-      for (size_t i = 0; i < p.events.size(); ++i) {
-        const ContactEvent& c = p.events[i];
-        if (c.t_detect >= t_on - 0.5 && c.t_detect <= push.t_end + 2.0) {
-          ev = static_cast<int>(i);
-          is_new = true;
-          break;
-        }
-        if (c.t_start <= t_on && c.t_end >= t_on) ev = static_cast<int>(i);
-      }
       double delay = std::nan("");
       if (ev >= 0) {
         event_used[ev] = 1;
-        if (is_new) {
+        if (part.is_new) {
           ++detected_new;
           delay = p.events[ev].t_detect - t_on;
           delays.push_back(delay);
@@ -389,22 +452,7 @@ std::vector<Claim> DetectClaims(const Context& ctx) {
           ++covered;
         }
       }
-      // Localise: the contact part of tau_hat at the largest statistic in [onset, release
-      // + 0.3 s], less the baseline before the onset decayed by exp(-gamma dt) (Theorem 1).
-      // For a new event the baseline sample is the event's own (t_before); for a push inside
-      // an open event, the sample before the true onset.
-      const Eigen::Index k_rel = RowAt(log.t, push.t_release + 0.3);
-      Eigen::Index k_pk = k_on;
-      for (Eigen::Index k = k_on; k <= k_rel; ++k) if (p.d2[k] > p.d2[k_pk]) k_pk = k;
-      Eigen::Index k_b = std::max<Eigen::Index>(0, k_on - 1);
-      if (ev >= 0 && is_new) k_b = std::min(k_b, RowAt(log.t, p.events[ev].t_before));
-      const double decay = std::exp(-kTwinGamma * (log.t[k_pk] - log.t[k_b]));
-      const Eigen::VectorXd tau_c =
-          p.est.tau_hat.row(k_pk).transpose() - decay * p.est.tau_hat.row(k_b).transpose();
-      // The posture's bias (the model-error and GP terms) cancels in the difference from the
-      // baseline; what is left is the noise at the two samples: (1 + decay^2) gamma W / 2.
-      const Eigen::MatrixXd cov_c = (1.0 + decay * decay) * 0.5 * kTwinGamma * cm.noise_intensity;
-      const Localisation L = localiser.Localise(log.q.row(k_pk).transpose(), tau_c, cov_c);
+      const Localisation L = localiser.Localise(log.q.row(k_pk).transpose(), part.tau_c, part.noise_c);
       const int seg = push.segment - 1;
       const bool right = L.best.segment == seg;
       right_segment += right;
@@ -452,8 +500,12 @@ std::vector<Claim> DetectClaims(const Context& ctx) {
       "Per push: tau_hat at the largest statistic in [onset, release + 0.3 s] minus the "
       "baseline before the event (tau_hat there decayed by exp(-gamma dt), Theorem 1), "
       "localised by min ||L^-1 (Jc(q; i, s)^T f - tau)|| (localisation.h: Ceres from s = "
-      "0.2, 0.5, 0.8 on each segment, Sigma = L L^T = (1 + decay^2) gamma W / 2: the noise of the "
-      "difference; the posture's bias cancels in it; nested-model preference for the proximal segment at 5 %). The pole "
+      "0.2, 0.5, 0.8 on each segment, Sigma = L L^T = (1 + decay^2) gamma W / 2 (the noise of the "
+      "difference; the posture's bias cancels in it); nested-model preference for the proximal "
+      "segment at 5 %, its threshold scaled by " + Fmt(rel.scale) + " when the distal point is "
+      "within 0.25 of the junction: the mean chi2 at the known point, " + Fmt(rel.mean_chi2) +
+      ", over its dof " + std::to_string(rel.dof) + " on a separate calibration pole set (set " +
+      std::to_string(loc_calib_set) + ", " + std::to_string(rel.contacts) + " pushes)). The pole "
       "pushes the middle of a truth segment (s = 0.5). Right segment by segment: " +
       std::to_string(right_by_seg[0]) + "/" + std::to_string(n_by_seg[0]) + ", " +
       std::to_string(right_by_seg[1]) + "/" + std::to_string(n_by_seg[1]) + ", " +

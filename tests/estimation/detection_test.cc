@@ -230,6 +230,58 @@ TEST(EstimateCovariance, CalibrationRecoversTheorem3NoiseAndTotal) {
                InputError);
 }
 
+// kappa by the tail: the bias of each hold is N(0, v_h I) with v_h spread over two decades,
+// and the "GP variance" reported is 2 v_h, so kappa = 0.5 makes the normalised error
+// Gaussian (and Sigma_model ~ 0), while a constant Sigma (kappa = 0) has the right second
+// moment but a heavy tail. 200 holds (the tail rates are per hold, not per sample): the
+// chosen kappa is within 0.2 of 0.5 and the 1 % rate within a factor 2 of 1 %.
+TEST(EstimateCovariance, KappaMatchesTheTail) {
+  const int nq = 2;
+  const double h = 0.1, gamma = 0.5, hold = 30.0;
+  const int holds = 200, per_hold = static_cast<int>(hold / h);
+  const int N = holds * per_hold;
+  std::mt19937_64 rng(29);
+  std::normal_distribution<double> n01;
+  std::uniform_real_distribution<double> u01;
+  Eigen::VectorXd t(N);
+  Eigen::MatrixXd u(N, 1), tau(N, nq), gp_var(N, nq);
+  const double a = std::exp(-gamma * h);
+  Eigen::Vector2d x = Eigen::Vector2d::Zero(), bias;
+  double v = 0.0;
+  for (int k = 0; k < N; ++k) {
+    const int hh = k / per_hold;
+    if (k % per_hold == 0) {
+      v = 1e-4 * std::pow(100.0, u01(rng));  // 1e-4 .. 1e-2 [N^2]
+      bias = std::sqrt(v) * Eigen::Vector2d(n01(rng), n01(rng));
+    }
+    x = a * x + std::sqrt((1 - a * a) * 1e-5) * Eigen::Vector2d(n01(rng), n01(rng));
+    t[k] = k * h;
+    u(k, 0) = 10.0 * hh;
+    tau.row(k) = (x + bias).transpose();
+    gp_var.row(k).setConstant(2.0 * v);
+  }
+  const CovarianceCalibration c = CalibrateTauCovariance(t, u, tau, gp_var, gamma);
+  EXPECT_NEAR(c.model.gp_variance_scale, 0.5, 0.2) << "tail mismatch " << c.tail_mismatch;
+  int64_t above = 0, n = 0;
+  Eigen::MatrixXd cov;
+  const double q99 = ChiSquareQuantile(0.99, nq);
+  for (int k = 0; k < N; ++k) {
+    if (t[k] < 10.0) continue;
+    CalcTauCovariance(c.model, gamma, gp_var.row(k).transpose(), &cov);
+    above += CalcNees(tau.row(k).transpose(), cov) > q99;
+    ++n;
+  }
+  const double rate = double(above) / n;
+  EXPECT_GT(rate, 0.005);
+  EXPECT_LT(rate, 0.02);
+  // With a constant Sigma (kappa = 0) the same data has a heavy tail: the likelihood
+  // criterion is offered as well and gives a valid model.
+  CovarianceCalibrationOptions o;
+  o.match_tail = false;
+  std::string err;
+  EXPECT_TRUE(CalibrateTauCovariance(t, u, tau, gp_var, gamma, o).model.IsValid(&err)) << err;
+}
+
 // The force covariance through the pseudo-inverse: with Jc of full rank 3 (bent robot,
 // segment 3), the mapper's P equals pinv(Jc^T), so Sigma_f = P Sigma P^T.
 TEST(EstimateCovariance, ForceCovarianceThroughPseudoInverse) {

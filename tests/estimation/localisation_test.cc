@@ -129,5 +129,62 @@ TEST(Localisation, NoisyTauKeepsSegment) {
   EXPECT_LT(chi2_sum / trials, 9.5);
 }
 
+
+// Near a junction the proximal preference's threshold is scaled by junction_chi2_scale: a
+// force at s = 0.1 on segment 2 of the arm, sized so that segment 1 (which fits its own 3
+// coordinates exactly at any s) misses by chi2 = 15 (above chi2_0.95(3) = 7.81, below
+// 3 x 7.81): the plain test keeps segment 2, the scaled one takes segment 1. The same margin
+// at s = 0.5 (not near the junction) keeps segment 2 with either scale.
+TEST(Localisation, JunctionScaleActsOnlyNearTheJunction) {
+  const Model model = MakePaperArmModel();
+  const Eigen::VectorXd q = BentArmPose();
+  const Eigen::MatrixXd cov = 1e-4 * Eigen::MatrixXd::Identity(9, 9);
+  LocalisationOptions scaled;
+  scaled.junction_chi2_scale = 3.0;
+  const ContactLocaliser plain_loc(model), scaled_loc(model, scaled);
+  for (double s : {0.1, 0.5}) {
+    SCOPED_TRACE("s " + std::to_string(s));
+    const Eigen::Vector3d dir(0.6, -0.8, 0.0);
+    // Segment 1 explains coordinates 0..2 exactly: its chi2 is that of coordinates 3..8.
+    const double chi2_unit = TauOfForce(model, q, 1, s, dir).tail(6).squaredNorm() / 1e-4;
+    const Eigen::VectorXd tau = TauOfForce(model, q, 1, s, std::sqrt(15.0 / chi2_unit) * dir);
+    const Localisation p = plain_loc.Localise(q, tau, cov);
+    const Localisation k = scaled_loc.Localise(q, tau, cov);
+    EXPECT_EQ(p.best.segment, 1);
+    EXPECT_NEAR(p.best.s, s, 1e-5);
+    EXPECT_EQ(k.best.segment, s < 0.25 ? 0 : 1);
+  }
+}
+
+// The overdispersion at known points: exact tau gives chi2 ~ 0 (scale 1); tau with noise
+// of c = 4 times the covariance passed gives a mean chi2 of ~4 x (9 - 3) (40 contacts: the
+// mean of 40 chi2(6) has a relative sd of sqrt(2 / 240) = 0.09; checked at 0.3).
+TEST(Localisation, ChiSquareScaleAtKnownPoints) {
+  const Model model = MakePaperArmModel();
+  const Eigen::VectorXd q = BentArmPose();
+  const double sigma = 0.01;
+  const Eigen::MatrixXd cov = sigma * sigma * Eigen::MatrixXd::Identity(9, 9);
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> n01;
+  std::vector<KnownContact> exact, noisy;
+  for (int k = 0; k < 40; ++k) {
+    const int seg = k % 3;
+    const Eigen::Vector3d f(n01(rng), n01(rng), 0.3 * n01(rng));
+    const Eigen::VectorXd tau = TauOfForce(model, q, seg, 0.5, f);
+    exact.push_back({q, tau, cov, seg, 0.5});
+    Eigen::VectorXd t = tau;
+    for (int i = 0; i < 9; ++i) t[i] += 2.0 * sigma * n01(rng);
+    noisy.push_back({q, t, cov, seg, 0.5});
+  }
+  const ContactChi2Calibration e = CalibrateContactChi2Scale(model, exact);
+  EXPECT_EQ(e.dof, 6);
+  EXPECT_LT(e.mean_chi2, 1e-12);
+  EXPECT_EQ(e.scale, 1.0);
+  const ContactChi2Calibration n = CalibrateContactChi2Scale(model, noisy);
+  EXPECT_EQ(n.contacts, 40);
+  EXPECT_NEAR(n.scale, 4.0, 0.3 * 4.0);
+  EXPECT_EQ(CalibrateContactChi2Scale(model, {}).scale, 1.0);
+}
+
 }  // namespace
 }  // namespace softdob
