@@ -25,6 +25,12 @@ endif()
 if(SOFTDOB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen stops trusting glibc's 16-byte malloc alignment under ASan (Memory.h checks
+  # __SANITIZE_ADDRESS__) and switches to its own offset-header allocator, while Debian's
+  # libceres (built without ASan) uses plain malloc: Eigen objects allocated in Ceres and
+  # freed in our code (e.g. GradientChecker::ProbeResults) then read outside their block.
+  # ASan's malloc is 16-byte aligned too, so keep Eigen on plain malloc, as Ceres is.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 include(GNUInstallDirs)

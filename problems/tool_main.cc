@@ -5,6 +5,7 @@
 
 #include <iostream>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,16 @@ int RunTool(int argc, char** argv, const char* name, const char* usage,
     std::cerr << name << ": " << e.what() << "\n";
     return 2;
   }
+}
+
+std::vector<std::string> SplitCommaList(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
 }
 
 }  // namespace softdob

@@ -7,12 +7,17 @@
 // positional argument is bad input too (exit 2; gflags alone would exit with 1).
 
 #include <functional>
+#include <string>
+#include <vector>
 
 namespace softdob {
 
 // name: the program name used in error messages; run: the job, returning its exit code.
 int RunTool(int argc, char** argv, const char* name, const char* usage,
             const std::function<int()>& run);
+
+// The items of a comma-separated flag value ("a.csv,b.csv"), empty items dropped.
+std::vector<std::string> SplitCommaList(const std::string& s);
 
 }  // namespace softdob
 

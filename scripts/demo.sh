@@ -1,40 +1,64 @@
 #!/usr/bin/env bash
-# The demo: installs the dependencies, builds, and runs the pipeline on the paper's
-# simulated robot: simulate Simulations 1 and 2 with the full PCC dynamics, then estimate
-# the external forces from q and u alone with the observers of eqs. (11) and (12).
-# Writes everything under out/demo/ (or $1).
+# The demo: installs the dependencies, builds, and runs the whole pipeline on the digital
+# twin of the paper's arm, each step a command a user runs on their own logs:
+#   1. softdob_twin       lab-style logs of the twin (training holds, random-pressure
+#                         calibration holds, table edge, pole pushes)
+#   2. softdob_identify   stiffness per segment from the training log's rest phases
+#   3. softdob_learn_psi  Algorithm 1: a GP of the model error Psi from the same log
+#   4. softdob_tune       gain schedule tuned with NLopt on simulated scenarios of the
+#                         identified model
+#   5. softdob_estimate   the learned observer (eq. 14) on the table and pole logs: tau_hat,
+#                         Cartesian force, its covariance (calibrated on the contact-free
+#                         random-pressure log), contact events with their localised point;
+#                         the pole log again with the tuned schedule plus the GP
+# then prints a summary (also written to out/demo/results.json) and lists the plots.
+#   scripts/demo.sh [OUT]      (default out/demo)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${SOFTDOB_BUILD_DIR:-$root/build}"
 out="${1:-$root/out/demo}"
 "$root/scripts/install_deps.sh"
 echo "demo: building (Release)"
-"$root/scripts/build.sh" softdob_simulate softdob_estimate
+"$root/scripts/build.sh" softdob_twin softdob_identify softdob_learn_psi softdob_tune softdob_estimate
 mkdir -p "$out"
-sim="$build/problems/softdob_simulate"
-est="$build/estimation/softdob_estimate"
-echo "demo: [1/4] simulating the paper's Simulation 1 (configuration-space load at 15 s)"
-"$sim" --scenario=sim1 --out="$out/sim1"
-echo "demo: [2/4] simulating the paper's Simulation 2 (1 N Cartesian force at the middle of segment 2)"
-"$sim" --scenario=sim2 --out="$out/sim2"
-echo "demo: [3/4] estimating tau_ext on Simulation 1 with eq. (11) and eq. (12)"
-for obs in constant variable; do
-  "$est" --model="$out/sim1/model.yaml" --log="$out/sim1/log.csv" --observer=$obs --out="$out/est_sim1_$obs"
+bin_twin="$build/estimation/softdob_twin"
+bin_identify="$build/identification/softdob_identify"
+bin_learn="$build/estimation/softdob_learn_psi"
+bin_tune="$build/estimation/softdob_tune"
+bin_estimate="$build/estimation/softdob_estimate"
+start=$(date +%s)
+step() { echo "demo: [$(( $(date +%s) - start )) s] $*"; }
+
+step "[1/5] softdob_twin: simulating the twin (training holds, random calibration holds, table edge at 50/75 kPa, 12 pole pushes)"
+"$bin_twin" --experiments=training,calibration,table,pole --out="$out/twin"
+
+step "[2/5] softdob_identify: stiffness per segment from the training log's rest phases"
+# Motion capture noise is 0.2 mm: a rest is q within 2 mm for 1 s. Damping is kept from the
+# initial model (--transients=false): the multiple-shooting damping fit takes minutes.
+"$bin_identify" --model="$out/twin/model.yaml" --logs="$out/twin/training_log.csv" \
+  --stiffness=per_segment --rest_threshold=2e-3 --transients=false --out="$out/identified" \
+  2> "$out/identify.log" | tail -n 3
+
+step "[3/5] softdob_learn_psi: Algorithm 1 on the training log (GP of the model error)"
+"$bin_learn" --model="$out/identified/model.yaml" --log="$out/twin/training_log.csv" \
+  --gamma0=0.5 --eps=3e-3 --filter=0.5 --dwell=8 --gp_input=u --out="$out/psi"
+
+step "[4/5] softdob_tune: gain schedule on simulated scenarios of the identified model"
+"$bin_tune" --model="$out/identified/model.yaml" --scenarios=sim2:2,steps:2 --u_max=5e4 \
+  --q_noise=2e-4 --max_evals=40 --out="$out/tune" 2>&1 | grep -v '^tune: eval' || true
+
+step "[5/5] softdob_estimate: the learned observer on the table and pole logs"
+for run in table_50kPa table_75kPa pole_set0; do
+  "$bin_estimate" --model="$out/identified/model.yaml" --log="$out/twin/${run}_log.csv" \
+    --observer=learned --gamma0=0.5 --gp="$out/psi/gp.yaml" --gp_input=u --point=3:1 \
+    --calibration_log="$out/twin/calibration_log.csv" --out="$out/estimate_$run"
 done
-echo "demo: [4/4] estimating the Cartesian force on Simulation 2 (eq. 12, point 2:0.5)"
-"$est" --model="$out/sim2/model.yaml" --log="$out/sim2/log.csv" --observer=variable --point=2:0.5 \
-  --out="$out/est_sim2_variable"
-echo "demo: summary"
-for d in est_sim1_constant est_sim1_variable est_sim2_variable; do
-  python3 - "$out/$d/summary.json" "$d" <<'PY'
-import json, sys
-j = json.load(open(sys.argv[1]))
-parts = ["%s %.3g N" % (k[:-2].replace("_", " "), j[k])
-         for k in ("steady_state_error_N", "peak_error_before_contact_N", "rmse_N") if k in j]
-if "f_hat_final_N" in j:
-    parts.append("final f_hat [%s] N" % ", ".join("%.4f" % v for v in j["f_hat_final_N"]))
-print("  %s: %s" % (sys.argv[2], "; ".join(parts)))
-PY
-done
+"$bin_estimate" --model="$out/identified/model.yaml" --log="$out/twin/pole_set0_log.csv" \
+  --gains="$out/tune/gains.yaml" --gp="$out/psi/gp.yaml" --gp_input=u --point=3:1 \
+  --calibration_log="$out/twin/calibration_log.csv" --out="$out/estimate_pole_set0_tuned"
+
+step "summary (also in $out/results.json)"
+python3 "$root/scripts/demo_summary.py" "$out"
 echo "demo: plots"
 find "$out" -name '*.png' | sort | sed 's/^/  /'
+step "done"

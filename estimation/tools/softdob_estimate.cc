@@ -1,7 +1,7 @@
 // softdob_estimate: runs a nominal disturbance observer (paper eq. 11 or 12, the general
 // class of eq. 3) over a logged run and maps the estimate to Cartesian forces.
 //
-//   softdob_estimate --model=data/models/paper_simulation.yaml --log=out/sim1/log.csv \
+//   softdob_estimate --model=data/models/paper_simulation.yaml --log=out/sim1/log.csv
 //       --observer=variable --out=out/est1 [--gamma0=10 --p=10 --weight=10] [--point=2:0.5]
 //
 // Writes OUT/estimate.csv, OUT/summary.json and, with gnuplot, OUT/estimate.png in the
@@ -56,12 +56,19 @@ DEFINE_string(observer, "constant",
               "with pole p and gamma = gamma0 / (2 (1 + ||weight * eta3||^2)); learned: eq. (14) "
               "(sign corrected, tau_hat = gamma0 D (q - qhat)) with Psi_hat from --gp, "
               "constant gain gamma0 (the paper's arm: 0.5).");
-DEFINE_string(gp, "", "--observer=learned: GP model file of Psi_hat (softdob_learn_psi's gp.yaml).");
+DEFINE_string(gp, "",
+              "GP model file of Psi_hat (softdob_learn_psi's gp.yaml), with --observer=learned or "
+              "--gains.");
 DEFINE_string(gp_input, "q", "--observer=learned: GP input, q, qu ([q; gp_u_scale u]) or u (gp_u_scale u).");
 DEFINE_double(gp_u_scale, 1e-5, "--observer=learned with --gp_input=qu: scale of u in the GP input.");
 DEFINE_string(gains, "",
               "Gains file (YAML, estimation/gains_io.h; softdob_tune writes it): the gain-schedule "
-              "observer of eq. (3) with those gains. Overrides --observer, --gamma0, --p, --weight.");
+              "observer of eq. (3) with those gains. Overrides --observer, --gamma0, --p, --weight; "
+              "with --gp the learned correction Psi_hat of eq. (14) is added to it.");
+DEFINE_double(max_gap, 1.0,
+              "Largest accepted interval between log samples [s] (a longer hole, e.g. dropped "
+              "motion-capture frames, is an error naming the line); 0: no limit. The observer "
+              "itself is exact for any interval.");
 DEFINE_double(gamma0, 10.0, "gamma0 [1/s], > 0 (paper: 10).");
 DEFINE_double(p, 10.0, "Pole p of the eq. (12) filter [1/s], > 0 (paper: 10).");
 DEFINE_double(weight, 10.0, "Desensitisation weight w of eq. (12) [s^2/m], >= 0 (paper: 10).");
@@ -280,7 +287,7 @@ struct LogData {
 };
 LogData ReadLog(const std::string& path, const Model& model) {
   LogData d{ReadCsv(path, 1), {}, {}, {}};
-  CheckStrictlyIncreasing(d.table, "t");
+  CheckStrictlyIncreasing(d.table, "t", FLAGS_max_gap, "--max_gap");
   const int nq = model.nq(), nu = model.nu();
   auto check_count = [&](const std::string& prefix, int expected) {
     const int got = d.table.CountColumns(prefix);
@@ -368,6 +375,7 @@ int Run() {
   const int nq = model.nq(), nu = model.nu();
   const PointSpec point = ParsePoint(FLAGS_point, model.num_segments());
 
+  if (!(FLAGS_max_gap >= 0)) throw InputError("", 0, "--max_gap", "must be >= 0 [s]");
   const LogData log = ReadLog(FLAGS_log, model);
   const CsvTable& table = log.table;
   const Eigen::VectorXd& t = log.t;
@@ -387,7 +395,10 @@ int Run() {
   const Eigen::MatrixXd& u = log.u;
 
   std::shared_ptr<learning::MultiOutputGp> gp;
-  if (FLAGS_gains.empty() && FLAGS_observer == "learned") {
+  if (!FLAGS_gp.empty() && FLAGS_gains.empty() && FLAGS_observer != "learned") {
+    throw InputError("", 0, "--gp", "a GP file needs --observer=learned or --gains");
+  }
+  if (!FLAGS_gp.empty()) {
     try {
       gp = std::make_shared<learning::MultiOutputGp>(
           learning::LoadGp(FLAGS_gp, gp_inputs.InputDim(nq, nu), nq));
@@ -401,6 +412,10 @@ int Run() {
     std::unique_ptr<DisturbanceObserver> o;
     if (!FLAGS_gains.empty()) {
       o = MakeScheduleObserver(model, ReadGainsFile(FLAGS_gains), options);
+      if (gp) {  // the tuned schedule with the learned correction of eq. (14)
+        *corr = std::make_shared<GpCorrection>(gp, nq, nu, gp_inputs);
+        o->SetModelCorrection(*corr);
+      }
     } else if (FLAGS_observer == "learned") {
       *corr = std::make_shared<GpCorrection>(gp, nq, nu, gp_inputs);
       o = MakeLearnedConstantGainObserver(model, FLAGS_gamma0, *corr, options);
@@ -622,11 +637,11 @@ int Run() {
   if (!FLAGS_gains.empty()) j["gains_file"] = FLAGS_gains;
   j["observer_description"] = obs->gain()->Describe();
   j["gamma0_per_s"] = FLAGS_gamma0;
-  if (FLAGS_observer == "learned") {
+  if (!FLAGS_gp.empty()) {
     j["gp"] = FLAGS_gp;
     j["gp_input"] = FLAGS_gp_input;
   }
-  if (FLAGS_observer == "variable") {
+  if (FLAGS_observer == "variable" && FLAGS_gains.empty()) {
     j["pole_per_s"] = FLAGS_p;
     j["weight_s2_per_m"] = FLAGS_weight;
   }

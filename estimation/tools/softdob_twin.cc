@@ -51,16 +51,6 @@ DEFINE_string(out, "", "Output folder (created; must be writable). Required.");
 namespace softdob {
 namespace {
 
-std::vector<std::string> SplitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
-
 nlohmann::json VecJson(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 int Run() {
@@ -76,7 +66,7 @@ int Run() {
   if (FLAGS_calibration_seed == FLAGS_held_out_seed) {
     throw InputError("", 0, "--calibration_seed", "must differ from --held_out_seed");
   }
-  const std::vector<std::string> experiments = SplitList(FLAGS_experiments);
+  const std::vector<std::string> experiments = SplitCommaList(FLAGS_experiments);
   if (experiments.empty()) throw InputError("", 0, "--experiments", "no experiment given");
   for (const std::string& e : experiments) {
     if (e != "training" && e != "held_out" && e != "calibration" && e != "table" && e != "pole") {

@@ -48,16 +48,6 @@ DEFINE_double(max_gap, 1.0,
 namespace softdob {
 namespace {
 
-std::vector<std::string> Split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
-
 int Run() {
   if (FLAGS_model.empty()) throw InputError("", 0, "--model", "required");
   if (FLAGS_logs.empty()) throw InputError("", 0, "--logs", "required");
@@ -96,7 +86,7 @@ int Run() {
   if (!(FLAGS_max_gap >= 0)) throw InputError("", 0, "--max_gap", "must be >= 0 [s]");
   EnsureWritableDir(FLAGS_out);
   std::vector<IdentLog> logs;
-  for (const auto& path : Split(FLAGS_logs)) {
+  for (const auto& path : SplitCommaList(FLAGS_logs)) {
     logs.push_back(ReadIdentLog(path, initial.nq(), initial.nu(), 10, FLAGS_max_gap));
   }
   if (logs.empty()) throw InputError("", 0, "--logs", "no log file given");

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Regenerates README.md's results table and the figures in benchmarks/reproduce/figures/:
+# runs every claim group of softdob_reproduce (full run: 100 per Monte Carlo; ~10 min on 2
+# cores), rewrites the table between README.md's results-table markers from its
+# results.json, and re-makes the Fig. 4 analogues (Simulations 1 and 2 through
+# softdob_simulate + softdob_estimate) and the twin's Fig. 5 / Fig. 8 analogues.
+#   scripts/reproduce.sh            full run into out/reproduce/, updates README.md + figures
+#   scripts/reproduce.sh --quick    quick run into out/reproduce-quick/; only checks that
+#                                   README.md's table has the run's ids (what CI does)
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+build="${SOFTDOB_BUILD_DIR:-$root/build}"
+quick=0
+[ "${1:-}" = "--quick" ] && quick=1
+"$root/scripts/install_deps.sh"
+"$root/scripts/build.sh" softdob_reproduce softdob_simulate softdob_estimate
+rep="$build/benchmarks/estimation/reproduce/softdob_reproduce"
+if [ $quick = 1 ]; then
+  out="$root/out/reproduce-quick"
+  "$rep" --quick --out="$out"
+  python3 "$root/scripts/results_table.py" check "$root/README.md" "$out/results.json"
+  exit 0
+fi
+out="$root/out/reproduce"
+"$rep" --out="$out"
+python3 "$root/scripts/results_table.py" update "$root/README.md" "$out/results.json"
+figs="$root/benchmarks/reproduce/figures"
+mkdir -p "$figs"
+cp "$out"/figures/*.png "$figs/"
+# Fig. 4 analogues: the paper's Simulations 1 and 2, eqs. (11) and (12).
+sim="$build/problems/softdob_simulate"
+est="$build/estimation/softdob_estimate"
+for s in sim1 sim2; do
+  "$sim" --scenario=$s --out="$out/$s" > /dev/null
+  point=""
+  [ $s = sim2 ] && point="--point=2:0.5"
+  for obs in constant variable; do
+    "$est" --model="$out/$s/model.yaml" --log="$out/$s/log.csv" --observer=$obs $point \
+      --out="$out/est_${s}_$obs" > /dev/null
+    cp "$out/est_${s}_$obs/estimate.png" "$figs/${s}_$obs.png"
+  done
+done
+echo "reproduce.sh: README.md's table and $(ls "$figs"/*.png | wc -l) figures in $figs updated"
