@@ -21,6 +21,7 @@
 #include "benchmarks/reproduce/claims.h"
 #include "problems/csv_table.h"
 #include "problems/errors.h"
+#include "problems/tool_main.h"
 
 DEFINE_string(out, "", "Output folder (created; must be writable). Required.");
 DEFINE_bool(quick, false, "10 runs per Monte Carlo instead of 100.");
@@ -93,18 +94,11 @@ int Run() {
 }  // namespace softdob::reproduce
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
+  return softdob::RunTool(
+      argc, argv, "softdob_reproduce",
       "Reproduce the paper's claims with the real code.\n"
-      "  softdob_reproduce --out=DIR [--quick] [--threads=N] [--seed=S]\n"
+      "  softdob_reproduce --out=DIR [--quick] [--threads=N] [--seed=S] [--only=GROUP]\n"
       "Writes DIR/results.json and DIR/results.md (one entry per claim: id, paper, value, "
-      "unit, note).");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
-  google::InitGoogleLogging(argv[0]);
-  FLAGS_logtostderr = true;
-  try {
-    return softdob::reproduce::Run();
-  } catch (const softdob::InputError& e) {
-    std::cerr << "softdob_reproduce: " << e.what() << "\n";
-    return 2;
-  }
+      "unit, note). Groups: detect, observers, tuning, twin.",
+      softdob::reproduce::Run);
 }
