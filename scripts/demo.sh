@@ -45,7 +45,9 @@ step "[3/5] softdob_learn_psi: Algorithm 1 on the training log (GP of the model 
 
 step "[4/5] softdob_tune: gain schedule on simulated scenarios of the identified model"
 "$bin_tune" --model="$out/identified/model.yaml" --scenarios=sim2:2,steps:2 --u_max=5e4 \
-  --q_noise=2e-4 --max_evals=40 --out="$out/tune" 2>&1 | grep -v '^tune: eval' || true
+  --q_noise=2e-4 --max_evals=40 --out="$out/tune" > "$out/tune.log" 2>&1 \
+  || { cat "$out/tune.log"; exit 1; }
+grep -v '^tune: eval' "$out/tune.log"   # the per-evaluation progress lines stay in tune.log
 
 step "[5/5] softdob_estimate: the learned observer on the table and pole logs"
 for run in table_50kPa table_75kPa pole_set0; do
