@@ -46,7 +46,10 @@ class GainsParser {
   void CheckKeys(const YAML::Node& map, const std::set<std::string>& known,
                  const std::string& where) const {
     for (const auto& kv : map) {
-      const std::string key = kv.first.as<std::string>();
+      // A key must be a plain name: yaml-cpp's as<std::string>() throws on a map or
+      // sequence used as a key ("{a: 1}: 10"), which escaped as a crash (fuzz_gains).
+      if (!kv.first.IsScalar()) Fail(kv.first, where, "a key must be a plain name");
+      const std::string key = kv.first.Scalar();
       if (!known.count(key)) {
         std::string list;
         for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;

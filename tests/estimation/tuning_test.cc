@@ -197,6 +197,11 @@ TEST(GainsIo, RoundTripAndClearErrors) {
   EXPECT_NE(message("gamma0: 10\nquiet_input: {enabled: true, raise: -2}\n").find("g.yaml:2"),
             std::string::npos);
   EXPECT_NE(message("gamma0: [1, 2\n").find("YAML syntax"), std::string::npos);
+  // Found by tests/fuzz/fuzz_gains (std::terminate from yaml-cpp): a map used as a key.
+  EXPECT_NE(message("!!( {!!gamma0:3}: 10 \xdd\n\nquiet_input: \n").find("a key must be a plain name"),
+            std::string::npos);
+  EXPECT_NE(message("gamma0: 10\n[a, b]: 3\n").find("a key must be a plain name"),
+            std::string::npos);
   EXPECT_NE(message("gamma0: 10\nmotion_boost: {enabled: true, velocity_scale: 0}\n")
                 .find("motion_boost.velocity_scale"),
             std::string::npos);
