@@ -156,6 +156,17 @@ DetectorSample ContactDetector::Update(double t, const Eigen::VectorXd& q,
     }
   };
 
+  // The candidate becomes a contact event at this sample.
+  auto declare_candidate = [&] {
+    candidate_.t_detect = t;
+    events_.push_back(candidate_);
+    out.event_declared = true;
+    phase_ = Phase::kContact;
+    below_since_ = -1.0;
+    split_since_ = -1.0;
+    ResetMinimum(t, tau_hat, out.statistic);
+  };
+
   switch (phase_) {
     case Phase::kIdle:
       if (out.above_on) {
@@ -166,15 +177,7 @@ DetectorSample ContactDetector::Update(double t, const Eigen::VectorXd& q,
         decay_since_before_ = step_decay;
         update_peak(&candidate_);
         phase_ = Phase::kCandidate;
-        if (options_.min_duration <= 0.0) {
-          candidate_.t_detect = t;
-          events_.push_back(candidate_);
-          out.event_declared = true;
-          phase_ = Phase::kContact;
-          below_since_ = -1.0;
-          split_since_ = -1.0;
-          ResetMinimum(t, tau_hat, out.statistic);
-        }
+        if (options_.min_duration <= 0.0) declare_candidate();
       }
       break;
     case Phase::kCandidate:
@@ -184,15 +187,7 @@ DetectorSample ContactDetector::Update(double t, const Eigen::VectorXd& q,
         break;
       }
       update_peak(&candidate_);
-      if (t - candidate_.t_start >= options_.min_duration - 1e-9) {
-        candidate_.t_detect = t;
-        events_.push_back(candidate_);
-        out.event_declared = true;
-        phase_ = Phase::kContact;
-        below_since_ = -1.0;
-        split_since_ = -1.0;
-        ResetMinimum(t, tau_hat, out.statistic);
-      }
+      if (t - candidate_.t_start >= options_.min_duration - 1e-9) declare_candidate();
       break;
     case Phase::kContact: {
       decay_since_before_ *= step_decay;
