@@ -242,12 +242,20 @@ void SaveGp(const MultiOutputGp& gp, const std::string& path) {
 }
 
 MultiOutputGp LoadGp(const std::string& path, int expected_input_dim, int expected_output_dim) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw DataError(path + ": cannot open model file");
+  std::ostringstream text;
+  text << file.rdbuf();
+  if (file.bad()) throw DataError(path + ": read failed");
+  return ParseGp(text.str(), path, expected_input_dim, expected_output_dim);
+}
+
+MultiOutputGp ParseGp(const std::string& text, const std::string& path, int expected_input_dim,
+                      int expected_output_dim) {
   const Reader rd(path);
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw DataError(path + ": cannot open model file");
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw DataError(path + ": not a YAML model file: " + e.what());
   }

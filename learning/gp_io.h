@@ -32,6 +32,11 @@ void SaveGp(const MultiOutputGp& gp, const std::string& path);
 // expected 6").
 MultiOutputGp LoadGp(const std::string& path, int expected_input_dim = -1, int expected_output_dim = -1);
 
+// The same from the file's text already in memory; `path` only names the source in errors.
+// LoadGp reads the file and calls this (the GP fuzz target calls it directly).
+MultiOutputGp ParseGp(const std::string& text, const std::string& path, int expected_input_dim = -1,
+                      int expected_output_dim = -1);
+
 }  // namespace softdob::learning
 
 #endif  // SOFTDOB_LEARNING_GP_IO_H_

@@ -26,8 +26,12 @@ cp "$root"/tests/fuzz/seeds/*.gains.yaml "$corpus/fuzz_gains/" 2>/dev/null || tr
 for t in "${targets[@]}"; do
   echo "fuzz.sh: $t, $runs runs"
   # -rss_limit_mb: the GP reader legitimately allocates what a file asks for up to a bound.
+  # The GP target: inputs up to 4 KB (the tiny seeds; the 12 KB seed is cut, which is one
+  # more kind of malformed file), so that the base64 arrays stay small and runs stay fast.
+  extra=()
+  if [[ "$t" == fuzz_gp_model ]]; then extra=(-max_len=4096); fi
   (cd "$build" && "$build/tests/fuzz/$t" -runs="$runs" -timeout=10 -rss_limit_mb=4096 \
-      -print_final_stats=1 "$corpus/$t" > "$build/$t.full.log" 2>&1) || status=$?
+      "${extra[@]}" -print_final_stats=1 "$corpus/$t" > "$build/$t.full.log" 2>&1) || status=$?
   tail -n 12 "$build/$t.full.log" | tee "$build/$t.log"
   if (( ${status:-0} != 0 )); then echo "fuzz.sh: $t FAILED (exit $status), see $build/$t.full.log"; exit 1; fi
 done

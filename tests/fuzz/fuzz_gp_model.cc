@@ -1,13 +1,11 @@
-// libFuzzer target: the GP model reader (learning/gp_io.h), which reads a file: each
-// input is written to a private temporary file first. Any input must load or throw
+// libFuzzer target: the GP model reader (learning/gp_io.h). Each input is parsed from
+// memory by ParseGp, the function LoadGp calls after reading the file (the file read
+// itself is std::ifstream and is not fuzzed). Any input must load or throw
 // learning::DataError / NumericalError.
-#include <unistd.h>
-
 #include <glog/logging.h>
 
 #include <cstddef>
 #include <cstdint>
-#include <fstream>
 #include <string>
 
 #include "learning/errors.h"
@@ -21,13 +19,9 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static const std::string path = "/tmp/softdob_fuzz_gp_" + std::to_string(::getpid()) + ".yaml";
-  {
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
-  }
+  const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    (void)softdob::learning::LoadGp(path);
+    (void)softdob::learning::ParseGp(text, "fuzz.gp.yaml");
   } catch (const softdob::learning::DataError&) {
   } catch (const softdob::learning::NumericalError&) {
   }

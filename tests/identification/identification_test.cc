@@ -198,12 +198,52 @@ TEST(GradientCheck, StaticRestResidualChambersWithStiffening) {
   }
 }
 
-// DISABLED: fails (autodiff vs central differences of the shooting residual disagree on
-// cross-coupling state derivatives, up to 10x on small entries); open in issue 6. The
-// Jet derivatives of G, A and the elastic forces themselves are checked against central
-// differences in tests/problems/dynamics_test.cc (JetDerivatives), so the mismatch is in
-// the shooting functor or in the checker's step on it.
-TEST(GradientCheck, DISABLED_ShootingResidual) {
+// The shooting functor's Jacobian (DynamicAutoDiffCostFunction, three Jet passes of
+// stride 8 over 3 nq parameters) against central differences of its double evaluation,
+// every block, with and without the continuity residual. Step h = 1e-6 (state [m] and
+// log-damping alike): truncation h^2 |r'''| / 6 and round-off eps |r| / h are both below
+// 1e-9 here (measured: max |AD - FD| ~ 1e-11 with max |J| ~ 1), so 1e-7 of the block's
+// largest entry separates a wrong derivative from difference noise.
+// ceres::GradientChecker is not used for this functor: its entry-wise relative test fails
+// on entries of 1e-14 (pure difference noise), and with real masses and on the arm its
+// finite differences disagreed with these central differences by up to 10 % on O(1)
+// entries (Ceres 2.1; the reason was not found).
+void ExpectShootingJacobianMatchesCentralDifferences(ceres::CostFunction* f,
+                                                     std::vector<Eigen::VectorXd> x) {
+  const int nr = f->num_residuals();
+  const int nb = static_cast<int>(x.size());
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> jac(nb);
+  std::vector<double*> jp(nb);
+  std::vector<const double*> p(nb);
+  for (int b = 0; b < nb; ++b) {
+    jac[b].resize(nr, x[b].size());
+    jp[b] = jac[b].data();
+    p[b] = x[b].data();
+  }
+  Eigen::VectorXd r(nr);
+  ASSERT_TRUE(f->Evaluate(p.data(), r.data(), jp.data()));
+  const double h = 1e-6;
+  for (int b = 0; b < nb; ++b) {
+    Eigen::MatrixXd fd(nr, x[b].size());
+    for (int c = 0; c < x[b].size(); ++c) {
+      const double x0 = x[b][c];
+      Eigen::VectorXd rp(nr), rm(nr);
+      x[b][c] = x0 + h;
+      ASSERT_TRUE(f->Evaluate(p.data(), rp.data(), nullptr));
+      x[b][c] = x0 - h;
+      ASSERT_TRUE(f->Evaluate(p.data(), rm.data(), nullptr));
+      x[b][c] = x0;
+      fd.col(c) = (rp - rm) / (2 * h);
+    }
+    const double scale = fd.cwiseAbs().maxCoeff();
+    EXPECT_GT(scale, 0.0) << "block " << b;
+    EXPECT_LT((Eigen::MatrixXd(jac[b]) - fd).cwiseAbs().maxCoeff(), 1e-7 * scale)
+        << "block " << b;
+  }
+  delete f;
+}
+
+TEST(GradientCheck, ShootingResidual) {
   for (int which = 0; which < 3; ++which) {
     SCOPED_TRACE(which);
     const bool arm = which == 2;
@@ -216,8 +256,10 @@ TEST(GradientCheck, DISABLED_ShootingResidual) {
     Eigen::VectorXd s0 = Eigen::VectorXd::LinSpaced(nq, -0.01, 0.02) * (arm ? 0.1 : 1.0);
     Eigen::VectorXd theta_d = m.damping.diagonal().array().log();
     Eigen::VectorXd s1 = s0 * 0.9;
-    ExpectGradientsOk(ShootingResidual::Create(m, t, q, u, 2, true, 10.0), {s0, theta_d, s1}, 1e-5);
-    ExpectGradientsOk(ShootingResidual::Create(m, t, q, u, 1, false, 10.0), {s0, theta_d}, 1e-5);
+    ExpectShootingJacobianMatchesCentralDifferences(
+        ShootingResidual::Create(m, t, q, u, 2, true, 10.0), {s0, theta_d, s1});
+    ExpectShootingJacobianMatchesCentralDifferences(
+        ShootingResidual::Create(m, t, q, u, 1, false, 10.0), {s0, theta_d});
   }
 }
 

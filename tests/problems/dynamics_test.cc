@@ -6,6 +6,8 @@
 
 #include "problems/dynamics.h"
 #include "problems/dynamics_impl.h"
+#include "problems/scenarios.h"
+#include "problems/twin.h"
 #include "tests/problems/test_models.h"
 
 namespace softdob {
@@ -279,6 +281,58 @@ TEST(JetDerivatives, GravityActuationAndElasticForcesMatchCentralDifferences) {
       for (int a = 0; a < m.nq(); ++a) {
         EXPECT_NEAR(Gj[a].v[b], (Gp[a] - Gm[a]) / (2 * h), 1e-6) << "G " << a << "," << b << " scale " << scale;
         EXPECT_NEAR(Ej[a].v[b], (Ep[a] - Em[a]) / (2 * h), 1e-5) << "E " << a << "," << b;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace softdob
+
+namespace softdob {
+namespace {
+
+// The same check on the models the identification fits (paired torques with real masses,
+// the paper's chamber-driven arm), near straight (the series branch of pcc_segment.h) and
+// bent, and A(q) too (it depends on q for paired torques).
+TEST(JetDerivatives, PaperModelsNearStraightAndBent) {
+  using Jet = ceres::Jet<double, 9>;
+  Model sim = MakePaperSimulationModel();
+  for (auto& s : sim.segments) s.mass = 0.1;
+  const Model arm = MakePaperArmModel();
+  for (const Model* m : std::vector<const Model*>{&sim, &arm}) {
+    const int nq = m->nq();
+    for (double scale : {1e-4, 1e-2, 0.3}) {
+      SCOPED_TRACE(::testing::Message() << "nq " << nq << " scale " << scale);
+      Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(nq, -1.0, 2.0) * scale *
+                          m->segments[0].radius;
+      VectorX<Jet> qj(nq);
+      for (int a = 0; a < nq; ++a) qj[a] = Jet(q[a], a);
+      VectorX<Jet> Gj, Ej;
+      MatrixX<Jet> Aj;
+      CalcGravityForces(*m, qj, &Gj);
+      CalcElasticForces(*m, qj, &Ej);
+      CalcActuationMatrix(*m, qj, &Aj);
+      const double h = 1e-7 * m->segments[0].radius;
+      double gmax = 0;
+      for (int a = 0; a < nq; ++a) gmax = std::max(gmax, Gj[a].v.head(nq).cwiseAbs().maxCoeff());
+      for (int b = 0; b < nq; ++b) {
+        Eigen::VectorXd qp = q, qm = q;
+        qp[b] += h;
+        qm[b] -= h;
+        Eigen::VectorXd Gp, Gm;
+        Eigen::MatrixXd Ap, Am;
+        CalcGravityForces(*m, qp, &Gp);
+        CalcGravityForces(*m, qm, &Gm);
+        CalcActuationMatrix(*m, qp, &Ap);
+        CalcActuationMatrix(*m, qm, &Am);
+        for (int a = 0; a < nq; ++a) {
+          EXPECT_NEAR(Gj[a].v[b], (Gp[a] - Gm[a]) / (2 * h), 1e-6 * gmax) << "G " << a << "," << b;
+          for (int c = 0; c < m->nu(); ++c) {
+            EXPECT_NEAR(Aj(a, c).v[b], (Ap(a, c) - Am(a, c)) / (2 * h), 1e-5)
+                << "A " << a << "," << c << "," << b;
+          }
+        }
       }
     }
   }
