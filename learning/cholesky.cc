@@ -3,13 +3,67 @@
 #include <glog/logging.h>
 
 #include <Eigen/Cholesky>
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <sstream>
 #include <thread>
 
+#include "learning/dense_kernels.h"
 #include "learning/errors.h"
 
+#define SOFTDOB_DENSE_KERNELS_NAMESPACE kernels_generic
+#include "learning/dense_kernels.inc"
+#undef SOFTDOB_DENSE_KERNELS_NAMESPACE
+
+#if !SOFTDOB_HAVE_AVX2_KERNELS
+// Built without dense_kernels_avx2.cc (not x86-64, or SOFTDOB_AVX2_KERNELS=OFF): never
+// selected (DenseIsaAvailable(kAvx2) is false), defined so that the dispatch links.
+namespace softdob::learning::kernels_avx2 {
+bool CholeskyLower(double*, std::ptrdiff_t, std::ptrdiff_t, int) { std::abort(); }
+void InvertFromCholeskyLower(double*, std::ptrdiff_t, std::ptrdiff_t, int) { std::abort(); }
+}  // namespace softdob::learning::kernels_avx2
+#endif
+
 namespace softdob::learning {
+
+namespace {
+
+bool CpuHasAvx2() {
+#if SOFTDOB_HAVE_AVX2_KERNELS && (defined(__x86_64__) || defined(__i386__))
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#else
+  return false;
+#endif
+}
+
+// The selected DenseIsa: the best available one, unless SOFTDOB_DENSE_ISA=generic.
+std::atomic<int>& SelectedIsa() {
+  static std::atomic<int> isa([] {
+    const char* env = std::getenv("SOFTDOB_DENSE_ISA");
+    if (env != nullptr && std::strcmp(env, "generic") == 0) return static_cast<int>(DenseIsa::kGeneric);
+    return static_cast<int>(CpuHasAvx2() ? DenseIsa::kAvx2 : DenseIsa::kGeneric);
+  }());
+  return isa;
+}
+
+}  // namespace
+
+bool DenseIsaAvailable(DenseIsa isa) {
+  return isa == DenseIsa::kGeneric || (isa == DenseIsa::kAvx2 && CpuHasAvx2());
+}
+
+DenseIsa ActiveDenseIsa() { return static_cast<DenseIsa>(SelectedIsa().load(std::memory_order_relaxed)); }
+
+bool SetDenseIsa(DenseIsa isa) {
+  if (!DenseIsaAvailable(isa)) return false;
+  SelectedIsa().store(static_cast<int>(isa), std::memory_order_relaxed);
+  return true;
+}
+
+std::string DenseIsaName(DenseIsa isa) { return isa == DenseIsa::kAvx2 ? "avx2" : "generic"; }
 
 bool JitterOptions::IsValid(std::string* error) const {
   if (!(initial_relative > 0.0) || !std::isfinite(initial_relative)) {
@@ -60,126 +114,21 @@ double CholeskyWithJitter(const JitterOptions& options, Eigen::MatrixXd* A, int 
   throw NumericalError(msg.str());
 }
 
-namespace {
-
-constexpr Eigen::Index kBaseBlock = 64;
-constexpr Eigen::Index kCholeskyBaseBlock = 128;
-
-// Runs a then b; concurrently (b on a second thread) when threads >= 2. Neither may throw.
-template <typename A, typename B>
-void RunPair(int threads, const A& a, const B& b) {
-  if (threads >= 2) {
-    std::thread t(b);
-    a();
-    t.join();
-  } else {
-    a();
-    b();
-  }
-}
-
-// Lower triangle of A <- its inverse (A lower triangular, nonsingular).
-void InvertLowerInPlace(Eigen::Ref<Eigen::MatrixXd> A, int threads) {
-  const Eigen::Index n = A.rows();
-  if (n <= kBaseBlock) {
-    Eigen::MatrixXd inv = Eigen::MatrixXd::Identity(n, n);
-    A.triangularView<Eigen::Lower>().solveInPlace(inv);
-    A.triangularView<Eigen::Lower>() = inv;
-    return;
-  }
-  const Eigen::Index h = n / 2;
-  const Eigen::Index m = n - h;
-  auto A11 = A.topLeftCorner(h, h);
-  auto A21 = A.bottomLeftCorner(m, h);
-  auto A22 = A.bottomRightCorner(m, m);
-  RunPair(threads, [&] { InvertLowerInPlace(A11, 1); }, [&] { InvertLowerInPlace(A22, 1); });
-  // [A11 0; A21 A22]^-1 = [B11 0; -B22 A21 B11  B22], B = inverses of the diagonal blocks:
-  // T = A21 B11 (rows independent), then A21 = -B22 T (columns independent).
-  Eigen::MatrixXd T(m, h);
-  const Eigen::Index r1 = m / 2;
-  RunPair(
-      threads, [&] { T.topRows(r1).noalias() = A21.topRows(r1) * A11.triangularView<Eigen::Lower>(); },
-      [&] { T.bottomRows(m - r1).noalias() = A21.bottomRows(m - r1) * A11.triangularView<Eigen::Lower>(); });
-  const Eigen::Index c1 = h / 2;
-  RunPair(
-      threads, [&] { A21.leftCols(c1).noalias() = -(A22.triangularView<Eigen::Lower>() * T.leftCols(c1)); },
-      [&] {
-        A21.rightCols(h - c1).noalias() = -(A22.triangularView<Eigen::Lower>() * T.rightCols(h - c1));
-      });
-}
-
-// Lower triangle of A <- lower triangle of A^T A (A lower triangular), LAPACK's lauum.
-void LowerTransposeTimesSelfInPlace(Eigen::Ref<Eigen::MatrixXd> A, int threads) {
-  const Eigen::Index n = A.rows();
-  if (n <= kBaseBlock) {
-    const Eigen::MatrixXd Lo = A.triangularView<Eigen::Lower>();
-    Eigen::MatrixXd P = Lo.transpose() * Lo;
-    A.triangularView<Eigen::Lower>() = P;
-    return;
-  }
-  const Eigen::Index h = n / 2;
-  const Eigen::Index m = n - h;
-  auto A11 = A.topLeftCorner(h, h);
-  auto A21 = A.bottomLeftCorner(m, h);
-  auto A22 = A.bottomRightCorner(m, m);
-  // [A11 0; A21 A22]^T [A11 0; A21 A22] = [A11^T A11 + A21^T A21, .; A22^T A21, A22^T A22].
-  // Both tasks read the original A21; the second needs the original A22 before its lauum.
-  Eigen::MatrixXd T(m, h);
-  RunPair(
-      threads,
-      [&] {
-        LowerTransposeTimesSelfInPlace(A11, 1);
-        A11.selfadjointView<Eigen::Lower>().rankUpdate(A21.transpose());
-      },
-      [&] {
-        T.noalias() = A22.triangularView<Eigen::Lower>().transpose() * A21;
-        LowerTransposeTimesSelfInPlace(A22, 1);
-      });
-  A21 = T;
-}
-
-}  // namespace
-
 bool CholeskyInPlace(Eigen::Ref<Eigen::MatrixXd> A, int threads) {
-  const Eigen::Index n = A.rows();
-  if (n <= kCholeskyBaseBlock) {
-    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(A);
-    return llt.info() == Eigen::Success;
+  CHECK_EQ(A.rows(), A.cols());
+  if (ActiveDenseIsa() == DenseIsa::kAvx2) {
+    return kernels_avx2::CholeskyLower(A.data(), A.rows(), A.outerStride(), threads);
   }
-  const Eigen::Index h = n / 2;
-  const Eigen::Index m = n - h;
-  auto A11 = A.topLeftCorner(h, h);
-  auto A21 = A.bottomLeftCorner(m, h);
-  auto A22 = A.bottomRightCorner(m, m);
-  // A11 = L11 L11^T; L21 = A21 L11^-T (rows independent); A22 - L21 L21^T = L22 L22^T.
-  if (!CholeskyInPlace(A11, threads)) return false;
-  const Eigen::Index r1 = m / 2;
-  const auto L11t = A11.triangularView<Eigen::Lower>().transpose();
-  RunPair(
-      threads, [&] { L11t.solveInPlace<Eigen::OnTheRight>(A21.topRows(r1)); },
-      [&] {
-        auto rest = A21.bottomRows(m - r1);
-        L11t.solveInPlace<Eigen::OnTheRight>(rest);
-      });
-  // Lower triangle of A22 -= L21 L21^T, split at s = m / sqrt(2) into two equal areas:
-  // the top triangle, and the bottom rectangle plus triangle.
-  const Eigen::Index s = static_cast<Eigen::Index>(static_cast<double>(m) / std::sqrt(2.0));
-  RunPair(
-      threads,
-      [&] { A22.topLeftCorner(s, s).selfadjointView<Eigen::Lower>().rankUpdate(A21.topRows(s), -1.0); },
-      [&] {
-        A22.bottomLeftCorner(m - s, s).noalias() -= A21.bottomRows(m - s) * A21.topRows(s).transpose();
-        A22.bottomRightCorner(m - s, m - s).selfadjointView<Eigen::Lower>().rankUpdate(
-            A21.bottomRows(m - s), -1.0);
-      });
-  return CholeskyInPlace(A22, threads);
+  return kernels_generic::CholeskyLower(A.data(), A.rows(), A.outerStride(), threads);
 }
 
 void InvertFromCholeskyInPlace(Eigen::Ref<Eigen::MatrixXd> L, int threads) {
   CHECK_EQ(L.rows(), L.cols());
-  // A^-1 = L^-T L^-1.
-  InvertLowerInPlace(L, threads);
-  LowerTransposeTimesSelfInPlace(L, threads);
+  if (ActiveDenseIsa() == DenseIsa::kAvx2) {
+    kernels_avx2::InvertFromCholeskyLower(L.data(), L.rows(), L.outerStride(), threads);
+  } else {
+    kernels_generic::InvertFromCholeskyLower(L.data(), L.rows(), L.outerStride(), threads);
+  }
 }
 
 bool CholeskyAppend(int n, const Eigen::VectorXd& b, double a, Eigen::MatrixXd* L) {

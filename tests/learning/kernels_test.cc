@@ -96,6 +96,48 @@ TEST(CholeskyTest, RecursiveFactorisationMatchesEigenOnAnyThreadCount) {
   EXPECT_FALSE(CholeskyInPlace(N, 2));
 }
 
+// Both instruction sets of the dense kernels (cholesky.h, DenseIsa): each against Eigen's
+// LLT and the inverse identity, each bit for bit the same on one or two threads, and the
+// two within round-off of each other (FMA and wider partial sums change the last bits).
+// Without AVX2 on the CPU (or in the build) only kGeneric is checked.
+TEST(CholeskyTest, DenseIsasAgree) {
+  const DenseIsa initial = ActiveDenseIsa();
+  const int n = 523;
+  Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, n);
+  const Eigen::MatrixXd A = B * B.transpose() / n + Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd expected = A.llt().matrixL();
+  std::vector<Eigen::MatrixXd> factors, inverses;
+  for (DenseIsa isa : {DenseIsa::kGeneric, DenseIsa::kAvx2}) {
+    if (!SetDenseIsa(isa)) {
+      EXPECT_FALSE(DenseIsaAvailable(isa));
+      continue;
+    }
+    SCOPED_TRACE(DenseIsaName(isa));
+    EXPECT_EQ(ActiveDenseIsa(), isa);
+    Eigen::MatrixXd L1 = A, L2 = A;
+    ASSERT_TRUE(CholeskyInPlace(L1, 1));
+    ASSERT_TRUE(CholeskyInPlace(L2, 2));
+    const Eigen::MatrixXd got = L1.triangularView<Eigen::Lower>();
+    EXPECT_TRUE(CompareMatrices(got, expected, 1e-12));
+    EXPECT_TRUE(CompareMatrices(got, Eigen::MatrixXd(L2.triangularView<Eigen::Lower>()), 0.0));
+    factors.push_back(got);
+    InvertFromCholeskyInPlace(L1, 1);
+    InvertFromCholeskyInPlace(L2, 2);
+    const Eigen::MatrixXd inv = L1.selfadjointView<Eigen::Lower>();
+    EXPECT_TRUE(CompareMatrices(inv, Eigen::MatrixXd(L2.selfadjointView<Eigen::Lower>()), 0.0));
+    EXPECT_TRUE(CompareMatrices(inv * A, Eigen::MatrixXd::Identity(n, n), 1e-12));
+    inverses.push_back(inv);
+    Eigen::MatrixXd N = -Eigen::MatrixXd::Identity(300, 300);
+    EXPECT_FALSE(CholeskyInPlace(N, 2));
+  }
+  if (factors.size() == 2) {
+    // |L| and |A^-1| are O(1) here (A = B B^T / n + I, eigenvalues in [1, ~5]).
+    EXPECT_TRUE(CompareMatrices(factors[0], factors[1], 1e-13));
+    EXPECT_TRUE(CompareMatrices(inverses[0], inverses[1], 1e-13));
+  }
+  ASSERT_TRUE(SetDenseIsa(initial));
+}
+
 TEST(CholeskyTest, AppendMatchesBatch) {
   const int n = 40;
   Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, n);

@@ -1,0 +1,35 @@
+#ifndef SOFTDOB_LEARNING_DENSE_KERNELS_H_
+#define SOFTDOB_LEARNING_DENSE_KERNELS_H_
+
+// Internal to softdob::learning (installed with the other headers, but not API): the O(n^3) dense kernels behind
+// CholeskyInPlace and InvertFromCholeskyInPlace (cholesky.h), compiled twice from
+// dense_kernels.inc:
+//   kernels_generic  in cholesky.cc, with the build's flags (SSE2 on x86-64 by default);
+//   kernels_avx2     in dense_kernels_avx2.cc, with -mavx2 -mfma, and Eigen renamed to a
+//                    private namespace in that translation unit (see there why), called
+//                    only when the CPU reports AVX2 and FMA.
+// This header must not include Eigen: dense_kernels_avx2.cc includes it before its own,
+// renamed, Eigen. Column-major storage, a(i, j) = a[i + j * lda].
+#include <cstddef>
+
+namespace softdob::learning {
+
+#define SOFTDOB_DECLARE_DENSE_KERNELS                                                          \
+  /* Lower Cholesky in place (lower triangle read and written); false when not PD. */         \
+  bool CholeskyLower(double* a, std::ptrdiff_t n, std::ptrdiff_t lda, int threads);           \
+  /* Lower triangle of L (the factor of A) <- lower triangle of A^-1 = L^-T L^-1. */          \
+  void InvertFromCholeskyLower(double* a, std::ptrdiff_t n, std::ptrdiff_t lda, int threads);
+
+namespace kernels_generic {
+SOFTDOB_DECLARE_DENSE_KERNELS
+}  // namespace kernels_generic
+
+namespace kernels_avx2 {
+SOFTDOB_DECLARE_DENSE_KERNELS
+}  // namespace kernels_avx2
+
+#undef SOFTDOB_DECLARE_DENSE_KERNELS
+
+}  // namespace softdob::learning
+
+#endif  // SOFTDOB_LEARNING_DENSE_KERNELS_H_
