@@ -18,7 +18,20 @@ namespace softdob::learning {
   /* Lower Cholesky in place (lower triangle read and written); false when not PD. */         \
   bool CholeskyLower(double* a, std::ptrdiff_t n, std::ptrdiff_t lda, int threads);           \
   /* Lower triangle of L (the factor of A) <- lower triangle of A^-1 = L^-T L^-1. */          \
-  void InvertFromCholeskyLower(double* a, std::ptrdiff_t n, std::ptrdiff_t lda, int threads);
+  void InvertFromCholeskyLower(double* a, std::ptrdiff_t n, std::ptrdiff_t lda, int threads); \
+  /* Lower triangle and diagonal of the Gram matrix K(i, j) = sf2 g(r_ij), r_ij^2 =        */ \
+  /* sum_d il2[d] (x(i, d) - x(j, d))^2, x: n x p (column-major, leading dimension ldx);   */ \
+  /* g as in kernels.h, kernel 0 = squared exponential, 1 = Matern 5/2.                     */ \
+  void GramLower(int kernel, const double* x, std::ptrdiff_t n, std::ptrdiff_t ldx, int p,    \
+                 const double* il2, double sf2, double* k, std::ptrdiff_t ldk);                \
+  /* The strict-lower-triangle part of the log marginal likelihood gradient                */ \
+  /* (marginal_likelihood.cc): with w_ij = alpha_i alpha_j - kinv(i, j), i > j,            */ \
+  /*   *g_sf2 += sf2 sum w_ij g(r_ij),                                                      */ \
+  /*   g_l[d] += sf2 sum w_ij G(r_ij) il2[d] (x(i, d) - x(j, d))^2   (G as in kernels.h),    */ \
+  /* the pair (i, j), (j, i) cancelling the trace's 1/2. kinv: lower triangle read.         */ \
+  void AccumulateLmlGradient(int kernel, const double* x, std::ptrdiff_t n, std::ptrdiff_t ldx,  \
+                             int p, const double* il2, double sf2, const double* kinv,         \
+                             std::ptrdiff_t ldk, const double* alpha, double* g_sf2, double* g_l);
 
 namespace kernels_generic {
 SOFTDOB_DECLARE_DENSE_KERNELS

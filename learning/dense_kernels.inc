@@ -1,9 +1,15 @@
-// The recursive blocked dense kernels of cholesky.h, included by cholesky.cc (namespace
+// The recursive blocked dense kernels of cholesky.h and the O(n^2 p) Gram and gradient
+// loops of kernels.cc and marginal_likelihood.cc, included by cholesky.cc (namespace
 // kernels_generic) and by dense_kernels_avx2.cc (namespace kernels_avx2, compiled with
 // -mavx2 -mfma against a privately renamed Eigen). The including file defines
 // SOFTDOB_DENSE_KERNELS_NAMESPACE and has included <Eigen/Core>, <Eigen/Cholesky>, <cmath>
 // and <thread>; declarations in dense_kernels.h. No glog here (its inline templates would
 // be compiled with the AVX2 flags too): preconditions are the callers'.
+// Results must not depend on the alignment of the callers' buffers (which are only 16-byte
+// aligned while the AVX2 packets are 32 bytes): no elementwise expression with a
+// non-exact scalar/packet difference (exp, sqrt of sums, reductions) is evaluated straight
+// into or over caller memory; GEMM-type products pack their operands and are independent
+// of it. Tested by CholeskyTest.DenseKernelsIndependentOfAlignment.
 
 namespace softdob::learning::SOFTDOB_DENSE_KERNELS_NAMESPACE {
 
@@ -123,6 +129,7 @@ bool CholeskyRecursive(MatrixRef A, int threads) {
 }
 
 using MatrixMap = Eigen::Map<Eigen::MatrixXd, Eigen::Unaligned, Eigen::OuterStride<>>;
+using ConstMatrixMap = Eigen::Map<const Eigen::MatrixXd, Eigen::Unaligned, Eigen::OuterStride<>>;
 
 }  // namespace
 
@@ -136,6 +143,66 @@ void InvertFromCholeskyLower(double* a, std::ptrdiff_t n, std::ptrdiff_t lda, in
   // A^-1 = L^-T L^-1.
   InvertLowerInPlace(L, threads);
   LowerTransposeTimesSelfInPlace(L, threads);
+}
+
+void GramLower(int kernel, const double* x, std::ptrdiff_t n, std::ptrdiff_t ldx, int p,
+               const double* il2, double sf2, double* k, std::ptrdiff_t ldk) {
+  const ConstMatrixMap X(x, n, p, Eigen::OuterStride<>(ldx));
+  MatrixMap K(k, n, n, Eigen::OuterStride<>(ldk));
+  // Column-wise over the lower triangle, vectorised over i (one input dimension at a time,
+  // contiguous in X). Computed into g (this file's allocation, aligned to the packet size)
+  // and copied to K: an elementwise expression written straight into K would start with a
+  // scalar (std::exp) peel up to the first packet-aligned element of K's column, and with
+  // 32-byte packets where that is depends on where the caller's malloc put K (16-byte
+  // aligned only), i.e. the last bit of K would depend on the allocation.
+  Eigen::ArrayXd r2(n), s(n), g(n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const Eigen::Index m = n - j;
+    r2.head(m).setZero();
+    for (int d = 0; d < p; ++d) {
+      r2.head(m) += il2[d] * (X.col(d).tail(m).array() - X(j, d)).square();
+    }
+    if (kernel == 0) {
+      g.head(m) = sf2 * (-0.5 * r2.head(m)).exp();
+    } else {
+      s.head(m) = (5.0 * r2.head(m)).sqrt();
+      g.head(m) = sf2 * (1.0 + s.head(m) + s.head(m).square() / 3.0) * (-s.head(m)).exp();
+    }
+    K.col(j).tail(m) = g.head(m).matrix();
+  }
+}
+
+void AccumulateLmlGradient(int kernel, const double* x, std::ptrdiff_t n, std::ptrdiff_t ldx,
+                           int p, const double* il2, double sf2, const double* kinv,
+                           std::ptrdiff_t ldk, const double* alpha, double* g_sf2, double* g_l) {
+  const ConstMatrixMap X(x, n, p, Eigen::OuterStride<>(ldx));
+  const ConstMatrixMap Kinv(kinv, n, n, Eigen::OuterStride<>(ldk));
+  const Eigen::Map<const Eigen::ArrayXd> a(alpha, n);
+  Eigen::Map<Eigen::VectorXd> gl(g_l, p);
+  double gs = 0.0;
+  Eigen::MatrixXd D2(n, p);
+  Eigen::ArrayXd r2(n), w(n), c(n), s(n), e(n);
+  for (Eigen::Index j = 0; j + 1 < n; ++j) {
+    const Eigen::Index m = n - 1 - j;
+    // D2(i, d) = (x_id - x_jd)^2 / l_d^2, r2 = sum_d D2(i, d), for i = j+1..n-1.
+    for (int d = 0; d < p; ++d) {
+      D2.col(d).head(m) = il2[d] * (X.col(d).tail(m).array() - X(j, d)).square();
+    }
+    r2.head(m) = D2.topRows(m).rowwise().sum();
+    w.head(m) = a.tail(m) * a[j] - Kinv.col(j).tail(m).array();
+    if (kernel == 0) {
+      c.head(m) = w.head(m) * (-0.5 * r2.head(m)).exp();
+      gs += c.head(m).sum();
+    } else {
+      s.head(m) = (5.0 * r2.head(m)).sqrt();
+      e.head(m) = (-s.head(m)).exp();
+      gs += (w.head(m) * (1.0 + s.head(m) + s.head(m).square() / 3.0) * e.head(m)).sum();
+      c.head(m) = w.head(m) * (5.0 / 3.0) * (1.0 + s.head(m)) * e.head(m);
+    }
+    // d/d log l_d += sum_i sf2 W_ij G_ij D2(i, d).
+    gl.noalias() += sf2 * D2.topRows(m).transpose() * c.head(m).matrix();
+  }
+  *g_sf2 += sf2 * gs;
 }
 
 }  // namespace softdob::learning::SOFTDOB_DENSE_KERNELS_NAMESPACE

@@ -2,6 +2,9 @@
 
 #include <glog/logging.h>
 
+#include "learning/cholesky.h"
+#include "learning/dense_kernels.h"
+
 namespace softdob::learning {
 
 std::string KernelName(KernelType type) {
@@ -53,19 +56,13 @@ void Kernel::CalcGram(const Eigen::MatrixXd& Xt, Eigen::MatrixXd* K) const {
   CHECK_EQ(Xt.rows(), input_dim()) << "expected " << input_dim() << " input rows, got " << Xt.rows();
   const Eigen::Index n = Xt.cols();
   K->resize(n, n);
-  // Column-wise over the lower triangle, vectorised over i (one input dimension at a time,
-  // contiguous in X = Xt^T), then mirrored to the upper triangle.
+  // The lower triangle (GramLower, dense_kernels.h, on the selected DenseIsa), then mirrored
+  // to the upper one.
   const Eigen::MatrixXd X = Xt.transpose();
-  Eigen::ArrayXd r2(n), g(n);
-  for (Eigen::Index j = 0; j < n; ++j) {
-    const Eigen::Index m = n - j;
-    r2.head(m).setZero();
-    for (int d = 0; d < input_dim(); ++d) {
-      r2.head(m) += inv_sq_length_[d] * (X.col(d).tail(m).array() - X(j, d)).square();
-    }
-    CalcCorrelations(r2.head(m), &g);
-    K->col(j).tail(m) = signal_variance_ * g.head(m);
-  }
+  const int type = type_ == KernelType::kSquaredExponential ? 0 : 1;
+  const auto gram = ActiveDenseIsa() == DenseIsa::kAvx2 ? &kernels_avx2::GramLower
+                                                        : &kernels_generic::GramLower;
+  gram(type, X.data(), n, n, input_dim(), inv_sq_length_.data(), signal_variance_, K->data(), n);
   K->triangularView<Eigen::StrictlyUpper>() = K->transpose();
 }
 

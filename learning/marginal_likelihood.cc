@@ -8,6 +8,8 @@
 #include <numbers>
 #include <vector>
 
+#include "learning/dense_kernels.h"
+
 namespace softdob::learning {
 
 double CalcGlsAndAlpha(int n, const Eigen::MatrixXd& L, const Eigen::MatrixXd& W,
@@ -34,45 +36,24 @@ double CalcGlsAndAlpha(int n, const Eigen::MatrixXd& L, const Eigen::MatrixXd& W
 
 namespace {
 
-// The gradient loop over the strict lower triangle of K^-1 (Kinv) and alpha, one column j
-// at a time, vectorised over i > j. Kernel-specific code is hoisted out through the
-// template parameter.
-template <KernelType kType>
+// The gradient: the diagonal terms here, the strict lower triangle of K^-1 (Kinv) and
+// alpha in AccumulateLmlGradient (dense_kernels.h, one column at a time, vectorised over
+// i > j, on the selected DenseIsa).
 void AccumulateGradient(const Kernel& kernel, double noise_variance, const Eigen::MatrixXd& X,
                         const Eigen::MatrixXd& Kinv, const Eigen::VectorXd& alpha,
                         Eigen::VectorXd* gradient) {
   const int p = kernel.input_dim();
   const Eigen::Index n = X.rows();
   const double sf2 = kernel.signal_variance();
-  const Eigen::VectorXd& il2 = kernel.inverse_squared_length_scales();
   // Diagonal: W_jj = alpha_j^2 - Kinv_jj, k(x_j, x_j) = sf2, no length-scale term.
   const double trace_w = (alpha.array().square() - Kinv.diagonal().array()).sum();
   double g_sf2 = 0.5 * sf2 * trace_w;
   Eigen::VectorXd g_l = Eigen::VectorXd::Zero(p);
-  Eigen::MatrixXd D2(n, p);
-  Eigen::ArrayXd r2(n), w(n), corr(n), c(n);
-  for (Eigen::Index j = 0; j + 1 < n; ++j) {
-    const Eigen::Index m = n - 1 - j;
-    // D2(i, d) = (x_id - x_jd)^2 / l_d^2, r2 = sum_d D2(i, d), for i = j+1..n-1.
-    for (int d = 0; d < p; ++d) {
-      D2.col(d).head(m) = il2[d] * (X.col(d).tail(m).array() - X(j, d)).square();
-    }
-    r2.head(m) = D2.topRows(m).rowwise().sum();
-    // W_ij = alpha_i alpha_j - Kinv_ij; the pair (i, j), (j, i) cancels the trace's 1/2.
-    w.head(m) = alpha.tail(m).array() * alpha[j] - Kinv.col(j).tail(m).array();
-    if constexpr (kType == KernelType::kSquaredExponential) {
-      corr.head(m) = (-0.5 * r2.head(m)).exp();
-      c.head(m) = w.head(m) * corr.head(m);
-      g_sf2 += sf2 * c.head(m).sum();
-    } else {
-      const Eigen::ArrayXd s = (5.0 * r2.head(m)).sqrt();
-      const Eigen::ArrayXd e = (-s).exp();
-      g_sf2 += sf2 * (w.head(m) * (1.0 + s + s.square() / 3.0) * e).sum();
-      c.head(m) = w.head(m) * (5.0 / 3.0) * (1.0 + s) * e;
-    }
-    // d/d log l_d += sum_i sf2 W_ij G_ij D2(i, d).
-    g_l.noalias() += sf2 * D2.topRows(m).transpose() * c.head(m).matrix();
-  }
+  const int type = kernel.type() == KernelType::kSquaredExponential ? 0 : 1;
+  const auto accumulate = ActiveDenseIsa() == DenseIsa::kAvx2 ? &kernels_avx2::AccumulateLmlGradient
+                                                              : &kernels_generic::AccumulateLmlGradient;
+  accumulate(type, X.data(), n, X.outerStride(), p, kernel.inverse_squared_length_scales().data(), sf2,
+             Kinv.data(), Kinv.outerStride(), alpha.data(), &g_sf2, g_l.data());
   gradient->resize(p + 2);
   (*gradient)[0] = g_sf2;
   gradient->segment(1, p) = g_l;
@@ -117,12 +98,7 @@ double CalcLogMarginalLikelihood(KernelType kernel_type, MeanType mean, const Ji
     ws->Kinv = ws->L;
     InvertFromCholeskyInPlace(ws->Kinv, ws->threads);
     ws->X = Xt.transpose();
-    if (kernel_type == KernelType::kSquaredExponential) {
-      AccumulateGradient<KernelType::kSquaredExponential>(kernel, sn2, ws->X, ws->Kinv, ws->alpha,
-                                                          gradient);
-    } else {
-      AccumulateGradient<KernelType::kMatern52>(kernel, sn2, ws->X, ws->Kinv, ws->alpha, gradient);
-    }
+    AccumulateGradient(kernel, sn2, ws->X, ws->Kinv, ws->alpha, gradient);
   }
   return lml;
 }

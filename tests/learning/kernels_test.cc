@@ -5,8 +5,11 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "learning/cholesky.h"
+#include "learning/dense_kernels.h"
 #include "learning/errors.h"
 #include "tests/learning/test_util.h"
 
@@ -136,6 +139,65 @@ TEST(CholeskyTest, DenseIsasAgree) {
     EXPECT_TRUE(CompareMatrices(inverses[0], inverses[1], 1e-13));
   }
   ASSERT_TRUE(SetDenseIsa(initial));
+}
+
+// The dense kernels give the same bits wherever the caller's buffer starts (offsets of
+// 0..3 doubles: 16-byte aligned or not, 32-byte aligned or not), for both ISAs; this is
+// what makes the factorisations reproducible run to run and on any thread count.
+TEST(CholeskyTest, DenseKernelsIndependentOfAlignment) {
+  const int n = 301, p = 3;
+  Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, n);
+  const Eigen::MatrixXd A = B * B.transpose() / n + Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd X = Eigen::MatrixXd::Random(n, p);
+  const Eigen::VectorXd alpha = Eigen::VectorXd::Random(n);
+  const double il2[p] = {1.5, 0.7, 2.0};
+  for (DenseIsa isa : {DenseIsa::kGeneric, DenseIsa::kAvx2}) {
+    if (!DenseIsaAvailable(isa)) continue;
+    SCOPED_TRACE(DenseIsaName(isa));
+    const bool avx2 = isa == DenseIsa::kAvx2;
+    Eigen::MatrixXd ref_l, ref_inv, ref_k[2];
+    Eigen::VectorXd ref_g[2];
+    for (int offset = 0; offset < 4; ++offset) {
+      std::vector<double> buffer(offset + n * n), xbuf(offset + n * p);
+      Eigen::Map<Eigen::MatrixXd> M(buffer.data() + offset, n, n);
+      Eigen::Map<Eigen::MatrixXd> Xm(xbuf.data() + offset, n, p);
+      Xm = X;
+      M = A;
+      ASSERT_TRUE(avx2 ? kernels_avx2::CholeskyLower(M.data(), n, n, 1)
+                       : kernels_generic::CholeskyLower(M.data(), n, n, 1));
+      const Eigen::MatrixXd l = M.triangularView<Eigen::Lower>();
+      avx2 ? kernels_avx2::InvertFromCholeskyLower(M.data(), n, n, 2)
+           : kernels_generic::InvertFromCholeskyLower(M.data(), n, n, 2);
+      const Eigen::MatrixXd inv = M.triangularView<Eigen::Lower>();
+      Eigen::MatrixXd k[2];
+      Eigen::VectorXd g[2];
+      for (int type = 0; type < 2; ++type) {
+        M.setZero();
+        avx2 ? kernels_avx2::GramLower(type, Xm.data(), n, n, p, il2, 1.3, M.data(), n)
+             : kernels_generic::GramLower(type, Xm.data(), n, n, p, il2, 1.3, M.data(), n);
+        k[type] = M;
+        g[type] = Eigen::VectorXd::Zero(p + 1);
+        M = inv;
+        avx2 ? kernels_avx2::AccumulateLmlGradient(type, Xm.data(), n, n, p, il2, 1.3, M.data(), n,
+                                                    alpha.data(), &g[type][p], g[type].data())
+             : kernels_generic::AccumulateLmlGradient(type, Xm.data(), n, n, p, il2, 1.3, M.data(), n,
+                                                       alpha.data(), &g[type][p], g[type].data());
+      }
+      if (offset == 0) {
+        ref_l = l;
+        ref_inv = inv;
+        for (int type = 0; type < 2; ++type) ref_k[type] = k[type], ref_g[type] = g[type];
+        continue;
+      }
+      SCOPED_TRACE("offset " + std::to_string(offset));
+      EXPECT_TRUE(CompareMatrices(l, ref_l, 0.0));
+      EXPECT_TRUE(CompareMatrices(inv, ref_inv, 0.0));
+      for (int type = 0; type < 2; ++type) {
+        EXPECT_TRUE(CompareMatrices(k[type], ref_k[type], 0.0));
+        EXPECT_TRUE(CompareMatrices(g[type], ref_g[type], 0.0));
+      }
+    }
+  }
 }
 
 TEST(CholeskyTest, AppendMatchesBatch) {
