@@ -31,7 +31,11 @@ namespace softdob::learning {
   /* the pair (i, j), (j, i) cancelling the trace's 1/2. kinv: lower triangle read.         */ \
   void AccumulateLmlGradient(int kernel, const double* x, std::ptrdiff_t n, std::ptrdiff_t ldx,  \
                              int p, const double* il2, double sf2, const double* kinv,         \
-                             std::ptrdiff_t ldk, const double* alpha, double* g_sf2, double* g_l);
+                             std::ptrdiff_t ldk, const double* alpha, double* g_sf2, double* g_l); \
+  /* k^T C k from the lower triangle and diagonal of the symmetric C (m x m): each stored   */ \
+  /* element read once (m^2 / 2 multiply-adds, half of a symmetric matrix-vector product).  */ \
+  double SymmetricQuadraticForm(const double* c, std::ptrdiff_t m, std::ptrdiff_t ldc,            \
+                                const double* k);
 
 namespace kernels_generic {
 SOFTDOB_DECLARE_DENSE_KERNELS

@@ -205,4 +205,37 @@ void AccumulateLmlGradient(int kernel, const double* x, std::ptrdiff_t n, std::p
   *g_sf2 += sf2 * gs;
 }
 
+double SymmetricQuadraticForm(const double* c, std::ptrdiff_t m, std::ptrdiff_t ldc,
+                              const double* k) {
+  // k^T C k = sum_j k_j (C_jj k_j + 2 sum_{i > j} C_ij k_i), the inner sums by packets with
+  // unaligned loads from the first element on (no alignment peel, see the top of the file)
+  // into four accumulators (enough independent multiply-adds to hide their latency), then
+  // one packet at a time, the remainder scalar: the same operations for any alignment.
+  namespace ei = Eigen::internal;
+  using Packet = ei::packet_traits<double>::type;
+  constexpr std::ptrdiff_t kSize = ei::unpacket_traits<Packet>::size;
+  double q = 0.0;
+  for (std::ptrdiff_t j = 0; j < m; ++j) {
+    const double* col = c + j * ldc;
+    std::ptrdiff_t i = j + 1;
+    Packet acc0 = ei::pset1<Packet>(0.0);
+    Packet acc1 = acc0, acc2 = acc0, acc3 = acc0;
+    for (; i + 4 * kSize <= m; i += 4 * kSize) {
+      acc0 = ei::pmadd(ei::ploadu<Packet>(col + i), ei::ploadu<Packet>(k + i), acc0);
+      acc1 = ei::pmadd(ei::ploadu<Packet>(col + i + kSize), ei::ploadu<Packet>(k + i + kSize), acc1);
+      acc2 = ei::pmadd(ei::ploadu<Packet>(col + i + 2 * kSize), ei::ploadu<Packet>(k + i + 2 * kSize),
+                       acc2);
+      acc3 = ei::pmadd(ei::ploadu<Packet>(col + i + 3 * kSize), ei::ploadu<Packet>(k + i + 3 * kSize),
+                       acc3);
+    }
+    for (; i + kSize <= m; i += kSize) {
+      acc0 = ei::pmadd(ei::ploadu<Packet>(col + i), ei::ploadu<Packet>(k + i), acc0);
+    }
+    double t = ei::predux(ei::padd(ei::padd(acc0, acc1), ei::padd(acc2, acc3)));
+    for (; i < m; ++i) t += col[i] * k[i];
+    q += k[j] * (col[j] * k[j] + 2.0 * t);
+  }
+  return q;
+}
+
 }  // namespace softdob::learning::SOFTDOB_DENSE_KERNELS_NAMESPACE

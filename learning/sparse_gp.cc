@@ -11,6 +11,7 @@
 #include <string>
 
 #include "learning/data_checks.h"
+#include "learning/dense_kernels.h"
 #include "learning/errors.h"
 
 namespace softdob::learning {
@@ -351,10 +352,12 @@ void SparseGp::PredictFromShared(const Eigen::MatrixXd& D2, const double* hx, do
   for (int i = 0; i < q_; ++i) mu += hx[i] * beta_[i];
   *mean = mu;
   if (variance != nullptr) {
-    // variance = k(x, x) - k^T C k.
-    ws->a.resize(m);
-    ws->a.noalias() = C_.selfadjointView<Eigen::Lower>() * ws->k;
-    *variance = std::max(kernel_.signal_variance() - ws->k.dot(ws->a), 0.0);
+    // variance = k(x, x) - k^T C k, C's lower triangle read once (dense_kernels.h).
+    const auto quadratic_form = ActiveDenseIsa() == DenseIsa::kAvx2
+                                    ? &kernels_avx2::SymmetricQuadraticForm
+                                    : &kernels_generic::SymmetricQuadraticForm;
+    const double ktck = quadratic_form(C_.data(), m, C_.outerStride(), ws->k.data());
+    *variance = std::max(kernel_.signal_variance() - ktck, 0.0);
   }
 }
 

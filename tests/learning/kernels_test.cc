@@ -156,6 +156,7 @@ TEST(CholeskyTest, DenseKernelsIndependentOfAlignment) {
     SCOPED_TRACE(DenseIsaName(isa));
     const bool avx2 = isa == DenseIsa::kAvx2;
     Eigen::MatrixXd ref_l, ref_inv, ref_k[2];
+    double ref_quadratic = 0.0;
     Eigen::VectorXd ref_g[2];
     for (int offset = 0; offset < 4; ++offset) {
       std::vector<double> buffer(offset + n * n), xbuf(offset + n * p);
@@ -169,6 +170,13 @@ TEST(CholeskyTest, DenseKernelsIndependentOfAlignment) {
       avx2 ? kernels_avx2::InvertFromCholeskyLower(M.data(), n, n, 2)
            : kernels_generic::InvertFromCholeskyLower(M.data(), n, n, 2);
       const Eigen::MatrixXd inv = M.triangularView<Eigen::Lower>();
+      std::vector<double> abuf(offset + n);
+      Eigen::Map<Eigen::VectorXd> am(abuf.data() + offset, n);
+      am = alpha;
+      const double quadratic = avx2 ? kernels_avx2::SymmetricQuadraticForm(M.data(), n, n, am.data())
+                                    : kernels_generic::SymmetricQuadraticForm(M.data(), n, n, am.data());
+      const Eigen::MatrixXd inv_full = inv.selfadjointView<Eigen::Lower>();
+      EXPECT_NEAR(quadratic, alpha.dot(inv_full * alpha), 1e-12 * std::abs(quadratic));
       Eigen::MatrixXd k[2];
       Eigen::VectorXd g[2];
       for (int type = 0; type < 2; ++type) {
@@ -186,12 +194,14 @@ TEST(CholeskyTest, DenseKernelsIndependentOfAlignment) {
       if (offset == 0) {
         ref_l = l;
         ref_inv = inv;
+        ref_quadratic = quadratic;
         for (int type = 0; type < 2; ++type) ref_k[type] = k[type], ref_g[type] = g[type];
         continue;
       }
       SCOPED_TRACE("offset " + std::to_string(offset));
       EXPECT_TRUE(CompareMatrices(l, ref_l, 0.0));
       EXPECT_TRUE(CompareMatrices(inv, ref_inv, 0.0));
+      EXPECT_EQ(quadratic, ref_quadratic);
       for (int type = 0; type < 2; ++type) {
         EXPECT_TRUE(CompareMatrices(k[type], ref_k[type], 0.0));
         EXPECT_TRUE(CompareMatrices(g[type], ref_g[type], 0.0));
