@@ -93,7 +93,14 @@ Uncertainty Analyze(ceres::Problem* problem, const std::vector<double*>& interes
     w << "; its value is the initial one or arbitrary: excite it, or fix or share it";
     warnings->push_back(w.str());
   }
-  if (all_ok) {
+  if (all_ok && ns > 0) {
+    // With nuisance blocks, the covariance of the interest parameters is the inverse of
+    // the Schur complement just formed (the marginal of (J^T J)^-1): what
+    // ceres::Covariance would return, without its second Jacobian and sparse QR of the
+    // whole problem (most of the damping stage's analysis time). Checked by the seeded
+    // Monte Carlo of identification_test (Recovery.NoisyDampingMonteCarlo).
+    out.cov = s.inverse();
+  } else if (all_ok) {
     ceres::Covariance::Options co;
     co.algorithm_type = ns > 0 ? ceres::SPARSE_QR : ceres::DENSE_SVD;
     co.min_reciprocal_condition_number = rank_tol * rank_tol;
@@ -187,7 +194,7 @@ std::string IdentificationOptions::Validate() const {
     return "loss must be none, huber or cauchy, got '" + loss + "'";
   }
   if (!(loss_scale > 0)) return "loss_scale must be > 0 [N]";
-  if (shooting_interval < 1) return "shooting_interval must be >= 1 sample";
+  if (shooting_interval < 0) return "shooting_interval must be >= 0 samples (0: whole windows)";
   if (substeps < 1) return "substeps must be >= 1";
   if (!(continuity_weight > 0)) return "continuity_weight must be > 0";
   if (!(rank_tolerance > 0 && rank_tolerance < 1)) return "rank_tolerance must be in (0, 1)";
@@ -349,7 +356,9 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
   const auto t0 = std::chrono::steady_clock::now();
   const Model& model = result->model;
   const int nq = model.nq();
-  const int mlen = options.shooting_interval;
+  // 0: one shooting interval per window (single shooting of each window).
+  const int mlen = options.shooting_interval > 0 ? options.shooting_interval
+                                                 : std::numeric_limits<int>::max() / 2;
   Eigen::VectorXd theta_d(nq);
   for (int i = 0; i < nq; ++i) {
     theta_d[i] = std::log(model.damping(i, i) > 0 ? model.damping(i, i) : 1.0);
@@ -364,6 +373,10 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
   std::vector<int> meas_rows;  // measurement rows of each block (then nq continuity rows)
   int logs_used = 0;
   int n_meas = 0;
+  std::vector<ceres::CostFunction*> block_funcs;  // owned by the problem
+  std::vector<Eigen::VectorXd*> block_next;       // next node of each block, or null
+  std::vector<const IdentLog*> used_logs;
+  std::vector<std::vector<std::pair<int, int>>> used_windows;
   for (const auto& log : logs) {
     CheckIdentLog(log);
     CHECK_EQ(log.q.cols(), nq);
@@ -390,6 +403,38 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
       if (end - starts[w] >= 2) windows.emplace_back(starts[w], end);
     }
     if (options.transient_window <= 0) windows = {{0, n}};
+    used_logs.push_back(&log);
+    used_windows.push_back(windows);
+  }
+  // Start from the equation-error estimate (linear, residuals.h) over the whole windows
+  // (increments much larger than the posture noise; short intervals near rest bias it low,
+  // errors in variables): the output-error fit then needs a few iterations. Coordinates it
+  // cannot estimate (not excited, or a non-positive value from noise) keep the model's
+  // value.
+  const Eigen::VectorXd d_ee =
+      EquationErrorDamping(model, used_logs, used_windows, std::numeric_limits<int>::max() / 2);
+  double tau_max = 0;  // slowest time constant D_ii / K_ii of the estimate [s]
+  for (int i = 0; i < nq; ++i) {
+    if (std::isfinite(d_ee[i]) && d_ee[i] > 0) {
+      theta_d[i] = std::log(d_ee[i]);
+      if (model.stiffness(i, i) > 0) tau_max = std::max(tau_max, d_ee[i] / model.stiffness(i, i));
+    }
+  }
+  // The shooting windows end kTransientTaus slowest time constants after the change (the
+  // rest of the response is within e^-8 of its final value and says nothing about D), or
+  // at transient_window, whichever is first.
+  constexpr double kTransientTaus = 8.0;
+  for (size_t l = 0; l < used_logs.size() && tau_max > 0; ++l) {
+    for (auto& [w0, w1] : used_windows[l]) {
+      while (w1 - 1 > w0 + 1 && used_logs[l]->t[w1 - 1] - used_logs[l]->t[w0] > kTransientTaus * tau_max) {
+        --w1;
+      }
+    }
+  }
+  for (size_t l = 0; l < used_logs.size(); ++l) {
+    const IdentLog& log = *used_logs[l];
+    const int n = log.samples();
+    const auto& windows = used_windows[l];
     for (const auto& [w0, w1] : windows) {
       const int first_node = static_cast<int>(nodes.size());
       for (int k0 = w0; k0 < w1; k0 += mlen) {
@@ -406,10 +451,12 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
         if (avail < len + 1) tt[len] = tt[len - 1];  // unused: no step after the last sample
         ceres::CostFunction* f = ShootingResidual::Create(
             model, tt, log.q.middleRows(k0, len), log.u.middleRows(k0, len), options.substeps,
-            has_next, options.continuity_weight);
+            has_next, options.continuity_weight, options.exact_sensitivity);
         std::vector<double*> params = {nodes[j]->data(), theta_d.data()};
         if (has_next) params.push_back(nodes[j + 1]->data());
         blocks.push_back(problem.AddResidualBlock(f, nullptr, params));
+        block_funcs.push_back(f);
+        block_next.push_back(has_next ? nodes[j + 1].get() : nullptr);
         meas_rows.push_back(len * nq);
         n_meas += len * nq;
       }
@@ -433,7 +480,24 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
     }
     return std::sqrt(ss / n_meas);
   };
-  stage.rms_before = output_rms();
+  {  // RMS at the initial model's damping (the fit starts from the equation-error one)
+    const Eigen::VectorXd start = theta_d;
+    theta_d = theta_d0;
+    stage.rms_before = output_rms();
+    theta_d = start;
+  }
+  // Nodes after the first of each chain start on the simulated trajectory from it (zero
+  // continuity residuals), not on the noisy samples: with the continuity weight the
+  // noisy start would dominate the cost and make Gauss-Newton crawl along the constraint.
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    if (block_next[b] == nullptr) continue;
+    const ceres::CostFunction* f = block_funcs[b];
+    std::vector<double*> params;
+    problem.GetParameterBlocksForResidualBlock(blocks[b], &params);
+    Eigen::VectorXd r(f->num_residuals());
+    f->Evaluate(params.data(), r.data(), nullptr);
+    *block_next[b] += r.tail(nq) / options.continuity_weight;
+  }
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   so.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;

@@ -6,10 +6,15 @@
 //    qd = qdd = 0 and no contact, K q + G(q) - A(q) u = 0, is solved in least squares for
 //    the stiffness diagonal and the actuation scale(s) (parametrisation.h), all
 //    log-parametrised (positive). Optional robust loss.
-// 2. Transients (IdentifyDamping): output error by multiple shooting on the quasi-static
-//    model (2), D qd = -K q - G(q) + A(q) u, with K and actuation from step 1 held fixed,
-//    gives the damping diagonal. Nuisance parameters: one state per shooting node.
-// 3. Uncertainty: ceres::Covariance of the log-parameters, scaled by the residual variance
+// 2. Transients (IdentifyDamping): output error by shooting on the quasi-static model
+//    (2), D qd = -K q - G(q) + A(q) u, with K and actuation from step 1 held fixed, gives
+//    the damping diagonal: windows after each input change (transient_window, cut at 8
+//    slowest time constants), one shooting interval per window by default (multiple
+//    shooting with shooting_interval > 0), started from the linear equation-error
+//    estimate (residuals.h). Nuisance parameters: one state per shooting node.
+// 3. Uncertainty: ceres::Covariance of the log-parameters (statics; for the damping, with
+//    nuisance states, the inverse of the Schur complement below, the same matrix), scaled
+//    by the residual variance
 //    s^2 = sum r^2 / (m - p) (the residuals are not whitened), mapped to the parameters by
 //    the delta method (se(v) = v se(theta)). Identifiability: the eigenvalues of the
 //    information matrix of the parameters (nuisance states eliminated by a Schur
@@ -39,12 +44,26 @@ struct IdentificationOptions {
   // after the log's start) are fitted, each window a multiple-shooting chain of its own
   // (rest adds little about D); <= 0: whole logs.
   double transient_window = 3.0;
-  int shooting_interval = 10;  // samples per shooting interval, >= 1
+  // Samples per shooting interval; 0 (default): one interval per window, i.e. single
+  // shooting of each window from its own estimated initial state. Model (2) is strongly
+  // stable (time constants D/K ~ 0.1 s on the paper's arm), so windows of a few seconds
+  // are well conditioned for single shooting, while the penalised continuity of multiple
+  // shooting (continuity_weight) made Gauss-Newton crawl: 44 iterations instead of 2 to
+  // the same cost on 60 s of the arm (benchmarks/identification). Use intervals for long
+  // windows of a weakly damped arm.
+  int shooting_interval = 0;
   int substeps = 2;            // RK4 steps per sample interval, >= 1
   double continuity_weight = 1e3;  // continuity residual weight (dimensionless)
+  // Shooting Jacobians: exact forward sensitivities (true) or the rate's state Jacobian
+  // held over each sample interval (false, ~4 substeps x faster; residuals.h).
+  bool exact_sensitivity = false;
   double rank_tolerance = 1e-7;    // relative singular-value threshold (see above)
   int max_iterations = 200;
-  double function_tolerance = 1e-14;
+  // Relative cost change at which a stage stops. On noisy logs Gauss-Newton converges
+  // linearly (non-zero residual; ~0.15 per iteration on the arm), and at 1e-8 the last
+  // step changes log D by < 1e-3, far below its standard error; noise-free fits converge
+  // quadratically and stop on the parameter tolerance instead.
+  double function_tolerance = 1e-8;
   int num_threads = 1;
   // Returns "" when valid, else what is wrong.
   std::string Validate() const;

@@ -4,10 +4,12 @@
 // as double members; the snavely_reprojection_error.h pattern).
 #include <ceres/ceres.h>
 
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "identification/ident_log.h"
 #include "identification/parametrisation.h"
 #include "problems/robot_model.h"
 
@@ -106,28 +108,37 @@ Eigen::MatrixXd StaticWhitening(const Model& model, const Eigen::VectorXd& q,
 //                       and, when there is a next node, continuity
 //                       w_c (x(t_{k0+length}) - s_{j+1})          [m]
 // Parameter blocks: s_j (nq), theta_d (nq), then s_{j+1} (nq) when has_next.
-class ShootingResidual {
+// Jacobians by forward sensitivities through the RK4 stages: at every stage one Jet pass
+// (ceres::Jet, kChunk derivatives per pass) gives the rate F and dF/dx exactly, and
+// P = d x / d(s_j, theta_d) (nq x 2 nq) is propagated with the same RK4 weights, which is
+// the exact derivative of the discrete integrator (what autodiff of the whole chain would
+// give) at one Jet pass per stage instead of one per 8 parameters.
+// exact_sensitivity = false (the identification default) evaluates dF/dx once per sample
+// interval, at its start, and holds it over that interval's stages and substeps: one Jet
+// pass per sample interval instead of 4 per substep; the residuals stay exact, so on noise-free data
+// the fit's fixed point is unchanged (J^T r = 0 at r = 0), and the Jacobian differs from
+// the exact one by O(h |d(dF/dx)/dt|) (tested), which only slows Gauss-Newton
+// convergence and perturbs the standard errors by as much.
+class ShootingResidual : public ceres::CostFunction {
  public:
-  static constexpr int kStride = 8;
+  static constexpr int kChunk = 12;  // Jet size of the rate's state Jacobian
   // t: length + 1 sample times, q: length measured postures (rows), u: length inputs.
   ShootingResidual(const Model& model, const Eigen::VectorXd& t, const Eigen::MatrixXd& q,
                    const Eigen::MatrixXd& u, int substeps, bool has_next,
-                   double continuity_weight);
+                   double continuity_weight, bool exact_sensitivity = true);
 
-  // Defined in shooting.cc, instantiated for double and the Jet of Create().
-  template <typename T>
-  bool operator()(T const* const* p, T* r) const;
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
 
   static ceres::CostFunction* Create(const Model& model, const Eigen::VectorXd& t,
                                      const Eigen::MatrixXd& q, const Eigen::MatrixXd& u,
-                                     int substeps, bool has_next, double continuity_weight);
-  int num_residuals() const;
+                                     int substeps, bool has_next, double continuity_weight,
+                                     bool exact_sensitivity = true);
 
  private:
-  template <typename T>
-  void Rate(const Eigen::Matrix<T, Eigen::Dynamic, 1>& x, const Eigen::VectorXd& u,
-            const Eigen::Matrix<T, Eigen::Dynamic, 1>& inv_d,
-            Eigen::Matrix<T, Eigen::Dynamic, 1>* xd) const;
+  // g = A(x) u - f(x) - G(x) (the rate times D) and, when gx != nullptr, dg/dx (nq x nq).
+  void Force(const Eigen::VectorXd& x, const Eigen::VectorXd& u, Eigen::VectorXd* g,
+             Eigen::MatrixXd* gx) const;
   Model model_;
   Eigen::VectorXd t_;
   Eigen::MatrixXd q_;
@@ -135,7 +146,19 @@ class ShootingResidual {
   int substeps_;
   bool has_next_;
   double continuity_weight_;
+  bool exact_;
 };
+
+// Equation-error estimate of the damping diagonal, the linear problem that starts the
+// output-error fit: over each interval [t_a, t_b] of a chain, integrating model (2) gives
+//     D_ii (q_i(t_b) - q_i(t_a)) = int_{t_a}^{t_b} g_i(q, u) dt,
+// g = A(q) u - f(q) - G(q) at the model's K and actuation, the integral by the trapezoid
+// rule on the samples with u held (zero-order hold). Least squares per coordinate over all
+// intervals [k0, k0 + length] of the windows (sample index pairs, end exclusive) of each
+// log. Returns NaN for a coordinate whose increments are all zero (not excited).
+Eigen::VectorXd EquationErrorDamping(const Model& model, const std::vector<const IdentLog*>& logs,
+                                     const std::vector<std::vector<std::pair<int, int>>>& windows,
+                                     int length);
 
 }  // namespace softdob
 

@@ -1,15 +1,20 @@
-// The multiple-shooting residual of residuals.h. This is the one file that includes
+// The multiple-shooting residual of residuals.h (forward sensitivities) and the
+// equation-error damping estimate. This is the one file that includes
 // problems/dynamics_impl.h, to instantiate G(q), A(q) and the elastic forces for the Jet
-// type of ShootingResidual::Create().
+// of the rate's state Jacobian.
 #include <ceres/ceres.h>
 #include <glog/logging.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include "identification/residuals.h"
 #include "problems/dynamics_impl.h"
 
 namespace softdob {
 
-using ShootingJet = ceres::Jet<double, ShootingResidual::kStride>;
+using ShootingJet = ceres::Jet<double, ShootingResidual::kChunk>;
 
 template void CalcGravityForces<ShootingJet, double>(const Model&, const VectorX<ShootingJet>&,
                                                      VectorX<ShootingJet>*);
@@ -19,16 +24,58 @@ template void CalcActuationMatrix<ShootingJet, double>(const Model&,
 template void CalcElasticForces<ShootingJet, double>(const Model&, const VectorX<ShootingJet>&,
                                                      VectorX<ShootingJet>*);
 
+namespace {
+
+// g = A(x) u - f(x) - G(x), and dg/dx when gx != nullptr (Jet passes of kChunk columns).
+void CalcQuasiStaticForce(const Model& model, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                          Eigen::VectorXd* g, Eigen::MatrixXd* gx) {
+  const int nq = model.nq();
+  if (gx == nullptr) {
+    Eigen::VectorXd f, grav;
+    Eigen::MatrixXd a;
+    CalcElasticForces<double, double>(model, x, &f);
+    CalcGravityForces<double, double>(model, x, &grav);
+    CalcActuationMatrix<double, double>(model, x, &a);
+    *g = a * u - f - grav;
+    return;
+  }
+  constexpr int kChunk = ShootingResidual::kChunk;
+  g->resize(nq);
+  gx->resize(nq, nq);
+  for (int c0 = 0; c0 < nq; c0 += kChunk) {
+    VectorX<ShootingJet> xj(nq);
+    for (int i = 0; i < nq; ++i) {
+      xj[i] = ShootingJet(x[i]);
+      if (i >= c0 && i < c0 + kChunk) xj[i].v[i - c0] = 1.0;
+    }
+    VectorX<ShootingJet> f, grav;
+    MatrixX<ShootingJet> a;
+    CalcElasticForces<ShootingJet, double>(model, xj, &f);
+    CalcGravityForces<ShootingJet, double>(model, xj, &grav);
+    CalcActuationMatrix<ShootingJet, double>(model, xj, &a);
+    const VectorX<ShootingJet> gj = a * u.cast<ShootingJet>() - f - grav;
+    const int width = std::min(kChunk, nq - c0);
+    for (int i = 0; i < nq; ++i) {
+      if (c0 == 0) (*g)[i] = gj[i].a;
+      gx->block(i, c0, 1, width) = gj[i].v.head(width).transpose();
+    }
+  }
+}
+
+}  // namespace
+
 ShootingResidual::ShootingResidual(const Model& model, const Eigen::VectorXd& t,
                                    const Eigen::MatrixXd& q, const Eigen::MatrixXd& u,
-                                   int substeps, bool has_next, double continuity_weight)
+                                   int substeps, bool has_next, double continuity_weight,
+                                   bool exact_sensitivity)
     : model_(model),
       t_(t),
       q_(q),
       u_(u),
       substeps_(substeps),
       has_next_(has_next),
-      continuity_weight_(continuity_weight) {
+      continuity_weight_(continuity_weight),
+      exact_(exact_sensitivity) {
   CHECK_GE(q.rows(), 1);
   CHECK_EQ(t.size(), q.rows() + 1) << "ShootingResidual: t expected " << q.rows() + 1
                                    << ", got " << t.size();
@@ -36,72 +83,139 @@ ShootingResidual::ShootingResidual(const Model& model, const Eigen::VectorXd& t,
   CHECK_EQ(q.cols(), model.nq());
   CHECK_EQ(u.cols(), model.nu());
   CHECK_GE(substeps, 1);
+  const int nq = model.nq();
+  mutable_parameter_block_sizes()->push_back(nq);
+  mutable_parameter_block_sizes()->push_back(nq);
+  if (has_next) mutable_parameter_block_sizes()->push_back(nq);
+  set_num_residuals(nq * (static_cast<int>(q.rows()) + (has_next ? 1 : 0)));
 }
 
-int ShootingResidual::num_residuals() const {
-  return model_.nq() * (static_cast<int>(q_.rows()) + (has_next_ ? 1 : 0));
+void ShootingResidual::Force(const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                             Eigen::VectorXd* g, Eigen::MatrixXd* gx) const {
+  CalcQuasiStaticForce(model_, x, u, g, gx);
 }
 
-template <typename T>
-void ShootingResidual::Rate(const Eigen::Matrix<T, Eigen::Dynamic, 1>& x,
-                            const Eigen::VectorXd& u,
-                            const Eigen::Matrix<T, Eigen::Dynamic, 1>& inv_d,
-                            Eigen::Matrix<T, Eigen::Dynamic, 1>* xd) const {
-  VectorX<T> f, g;
-  MatrixX<T> a;
-  CalcElasticForces<T, double>(model_, x, &f);
-  CalcGravityForces<T, double>(model_, x, &g);
-  CalcActuationMatrix<T, double>(model_, x, &a);
-  // qd = D^-1 (-K q - f_stiff - G + A u), eq. (2) without tau_ext
-  *xd = (a * u.template cast<T>() - f - g).cwiseProduct(inv_d);
-}
-
-template <typename T>
-bool ShootingResidual::operator()(T const* const* p, T* r) const {
+bool ShootingResidual::Evaluate(double const* const* p, double* r, double** jac) const {
   const int nq = model_.nq();
-  using Vec = Eigen::Matrix<T, Eigen::Dynamic, 1>;
-  Vec x = Eigen::Map<const Vec>(p[0], nq);
-  Vec inv_d(nq);
-  for (int i = 0; i < nq; ++i) inv_d[i] = exp(-p[1][i]);
-  Vec k1, k2, k3, k4;
   const int length = static_cast<int>(q_.rows());
+  const bool want = jac != nullptr;
+  Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(p[0], nq);
+  Eigen::VectorXd inv_d(nq);
+  for (int i = 0; i < nq; ++i) inv_d[i] = std::exp(-p[1][i]);
+  // P = [dx/ds_j | dx/dtheta_d], nq x 2 nq.
+  Eigen::MatrixXd P;
+  if (want) {
+    P.setZero(nq, 2 * nq);
+    P.leftCols(nq).setIdentity();
+  }
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const int nr = num_residuals();
+  auto write_rows = [&](int row0, double scale) {
+    for (int b = 0; b < 2; ++b) {
+      if (jac[b] == nullptr) continue;
+      Eigen::Map<RowMajor> J(jac[b], nr, nq);
+      J.middleRows(row0, nq) = scale * P.middleCols(b * nq, nq);
+    }
+  };
+  // Stage: k = inv_d o g(xs); dk = diag(inv_d) g_x dxs + [0 | -diag(k)].
+  Eigen::VectorXd g, k[4];
+  Eigen::MatrixXd gx, dk[4];
+  auto stage = [&](const Eigen::VectorXd& xs, const Eigen::MatrixXd* dxs, const Eigen::VectorXd& u,
+                   int s) {
+    // Frozen: dg/dx from the first stage of the sample interval (see residuals.h).
+    const bool jet = want && (exact_ || s == 0);
+    Force(xs, u, &g, jet ? &gx : nullptr);
+    k[s] = g.cwiseProduct(inv_d);
+    if (want) {
+      dk[s].noalias() = inv_d.asDiagonal() * (gx * *dxs);
+      dk[s].rightCols(nq).diagonal() -= k[s];
+    }
+  };
   for (int m = 0; m < length; ++m) {
-    for (int i = 0; i < nq; ++i) r[m * nq + i] = x[i] - T(q_(m, i));
+    for (int i = 0; i < nq; ++i) r[m * nq + i] = x[i] - q_(m, i);
+    if (want) write_rows(m * nq, 1.0);
     if (m == length - 1 && !has_next_) break;
     const Eigen::VectorXd u = u_.row(m).transpose();
     const double h = (t_[m + 1] - t_[m]) / substeps_;
     for (int s = 0; s < substeps_; ++s) {
-      // Classical RK4 step of eq. (2)
-      Rate<T>(x, u, inv_d, &k1);
-      Rate<T>(Vec(x + T(0.5 * h) * k1), u, inv_d, &k2);
-      Rate<T>(Vec(x + T(0.5 * h) * k2), u, inv_d, &k3);
-      Rate<T>(Vec(x + T(h) * k3), u, inv_d, &k4);
-      x += T(h / 6.0) * (k1 + T(2.0) * k2 + T(2.0) * k3 + k4);
+      // Classical RK4 step of eq. (2), and the same step of its sensitivity.
+      Eigen::MatrixXd Ps;
+      if (s == 0 || exact_) {
+        stage(x, &P, u, 0);
+      } else {  // frozen dg/dx: keep the interval's first Jacobian
+        Force(x, u, &g, nullptr);
+        k[0] = g.cwiseProduct(inv_d);
+        if (want) {
+          dk[0].noalias() = inv_d.asDiagonal() * (gx * P);
+          dk[0].rightCols(nq).diagonal() -= k[0];
+        }
+      }
+      if (want) Ps = P + (0.5 * h) * dk[0];
+      stage(x + (0.5 * h) * k[0], &Ps, u, 1);
+      if (want) Ps = P + (0.5 * h) * dk[1];
+      stage(x + (0.5 * h) * k[1], &Ps, u, 2);
+      if (want) Ps = P + h * dk[2];
+      stage(x + h * k[2], &Ps, u, 3);
+      x += (h / 6.0) * (k[0] + 2.0 * k[1] + 2.0 * k[2] + k[3]);
+      if (want) P += (h / 6.0) * (dk[0] + 2.0 * dk[1] + 2.0 * dk[2] + dk[3]);
     }
   }
   if (has_next_) {
-    for (int i = 0; i < nq; ++i) {
-      r[length * nq + i] = T(continuity_weight_) * (x[i] - p[2][i]);
+    const double w = continuity_weight_;
+    for (int i = 0; i < nq; ++i) r[length * nq + i] = w * (x[i] - p[2][i]);
+    if (want) {
+      write_rows(length * nq, w);
+      if (jac[2] != nullptr) {
+        Eigen::Map<RowMajor> J(jac[2], nr, nq);
+        J.setZero();
+        J.bottomRows(nq).diagonal().setConstant(-w);
+      }
     }
   }
   return true;
 }
 
-template bool ShootingResidual::operator()<double>(double const* const*, double*) const;
-template bool ShootingResidual::operator()<ShootingJet>(ShootingJet const* const*,
-                                                        ShootingJet*) const;
-
 ceres::CostFunction* ShootingResidual::Create(const Model& model, const Eigen::VectorXd& t,
                                               const Eigen::MatrixXd& q,
                                               const Eigen::MatrixXd& u, int substeps,
-                                              bool has_next, double continuity_weight) {
-  auto* functor = new ShootingResidual(model, t, q, u, substeps, has_next, continuity_weight);
-  auto* f = new ceres::DynamicAutoDiffCostFunction<ShootingResidual, kStride>(functor);
-  f->AddParameterBlock(model.nq());
-  f->AddParameterBlock(model.nq());
-  if (has_next) f->AddParameterBlock(model.nq());
-  f->SetNumResiduals(functor->num_residuals());
-  return f;
+                                              bool has_next, double continuity_weight,
+                                              bool exact_sensitivity) {
+  return new ShootingResidual(model, t, q, u, substeps, has_next, continuity_weight,
+                              exact_sensitivity);
+}
+
+Eigen::VectorXd EquationErrorDamping(const Model& model, const std::vector<const IdentLog*>& logs,
+                                     const std::vector<std::vector<std::pair<int, int>>>& windows,
+                                     int length) {
+  CHECK_EQ(logs.size(), windows.size());
+  CHECK_GE(length, 1);
+  const int nq = model.nq();
+  Eigen::VectorXd num = Eigen::VectorXd::Zero(nq), den = Eigen::VectorXd::Zero(nq);
+  Eigen::VectorXd g0, g1;
+  for (size_t l = 0; l < logs.size(); ++l) {
+    const IdentLog& log = *logs[l];
+    for (const auto& [w0, w1] : windows[l]) {
+      // Integral of g over [t_k, t_{k+1}] by the trapezoid rule with u_k held.
+      for (int k0 = w0; k0 + 1 < w1; k0 += length) {
+        const int k1 = std::min(k0 + length, w1 - 1);
+        Eigen::VectorXd integral = Eigen::VectorXd::Zero(nq);
+        for (int k = k0; k < k1; ++k) {
+          const Eigen::VectorXd u = log.u.row(k).transpose();
+          CalcQuasiStaticForce(model, log.q.row(k).transpose(), u, &g0, nullptr);
+          CalcQuasiStaticForce(model, log.q.row(k + 1).transpose(), u, &g1, nullptr);
+          integral += 0.5 * (log.t[k + 1] - log.t[k]) * (g0 + g1);
+        }
+        const Eigen::VectorXd dq = (log.q.row(k1) - log.q.row(k0)).transpose();
+        num += dq.cwiseProduct(integral);
+        den += dq.cwiseProduct(dq);
+      }
+    }
+  }
+  Eigen::VectorXd d(nq);
+  for (int i = 0; i < nq; ++i) {
+    d[i] = den[i] > 0 ? num[i] / den[i] : std::numeric_limits<double>::quiet_NaN();
+  }
+  return d;
 }
 
 }  // namespace softdob

@@ -25,7 +25,7 @@ void CalcNodePoint(const ModelTpl<P>& model, const VectorX<T>& q, const Kinemati
   const T dL = c == 3 ? q[a0 + 2] : T(0);
   SegmentPose<T> pose;
   CalcSegmentPose<T>(q[a0], q[a0 + 1], T(seg.rest_length) + dL, T(seg.radius), T(s), true,
-                     &pose);
+                     &pose, /*rotation_derivatives=*/false);
   *p = kin.o[i] + kin.R[i] * pose.t;
   J->setZero();
   for (int k = 0; k < c; ++k) J->col(k) = kin.R[i] * pose.dt[k];
@@ -49,11 +49,17 @@ struct SegmentMass {
 };
 
 // Adds the point mass mw at p, with own-coordinate Jacobian J (first c columns), to sm.
+// gravity_only: only what G needs (m, h, Jsum; Pi, pxJ and own stay zero), about half
+// the work, which matters for the Jet passes of identification.
 template <typename T>
 void AccumulatePointMass(const T& mw, const Vector3<T>& p, const Matrix3<T>& J, int c,
-                         bool own_terms, SegmentMass<T>* sm) {
+                         bool own_terms, SegmentMass<T>* sm, bool gravity_only = false) {
   sm->m += mw;
   sm->h += mw * p;
+  if (gravity_only) {
+    for (int b = 0; b < c; ++b) sm->Jsum.col(b) += mw * J.col(b);
+    return;
+  }
   sm->Pi += mw * (p.squaredNorm() * Matrix3<T>::Identity() - p * p.transpose());
   if (!own_terms) return;
   for (int b = 0; b < c; ++b) {
@@ -69,7 +75,7 @@ void AccumulatePointMass(const T& mw, const Vector3<T>& p, const Matrix3<T>& J, 
 template <typename T, typename P>
 void CalcSegmentMasses(const ModelTpl<P>& model, const VectorX<T>& q,
                        const KinematicsTpl<T>& kin, bool own_terms,
-                       std::vector<SegmentMass<T>>* segs) {
+                       std::vector<SegmentMass<T>>* segs, bool gravity_only = false) {
   const int n = model.num_segments();
   CHECK(!model.quad_nodes.empty()) << "model has no quadrature rule: call ChooseQuadrature";
   segs->assign(n, SegmentMass<T>());
@@ -79,7 +85,7 @@ void CalcSegmentMasses(const ModelTpl<P>& model, const VectorX<T>& q,
       Matrix3<T> J;
       CalcNodePoint(model, q, kin, i, model.quad_nodes[k], &p, &J);
       AccumulatePointMass(T(model.segments[i].mass) * model.quad_weights[k], p, J,
-                          model.dofs(i), own_terms, &(*segs)[i]);
+                          model.dofs(i), own_terms, &(*segs)[i], gravity_only);
     }
   }
 }
@@ -176,7 +182,9 @@ template <typename T, typename P>
 void CalcGravityForces(const ModelTpl<P>& model, const VectorX<T>& q, VectorX<T>* G) {
   KinematicsTpl<T> kin;
   std::vector<internal::SegmentMass<T>> segs, comp;
-  internal::CalcMassMoments(model, q, &kin, &segs, &comp);
+  CalcKinematics(model, q, &kin);
+  internal::CalcSegmentMasses(model, q, kin, true, &segs, /*gravity_only=*/true);
+  internal::CompositeBeyond(segs, &comp);
   internal::AssembleGravity(model, kin.twist, segs, comp, G);
 }
 

@@ -90,8 +90,11 @@ struct SegmentPose {
 // dx, dy [m]: bending coordinates of the whole segment; length [m]: L0 + dL;
 // radius [m]: d > 0; s: fraction of the segment in [0, 1].
 template <typename T>
+// rotation_derivatives = false leaves dR unset (only t and dt are needed for a point's
+// Jacobian, e.g. by the mass integrals).
 void CalcSegmentPose(const T& dx, const T& dy, const T& length, const T& radius,
-                     const T& s, bool with_derivatives, SegmentPose<T>* pose) {
+                     const T& s, bool with_derivatives, SegmentPose<T>* pose,
+                     bool rotation_derivatives = true) {
   const T v[2] = {s * dx / radius, s * dy / radius};
   const T u = v[0] * v[0] + v[1] * v[1];
   const T ls = s * length;
@@ -115,7 +118,7 @@ void CalcSegmentPose(const T& dx, const T& dy, const T& length, const T& radius,
   for (int k = 0; k < 2; ++k) {
     const T uk = T(2) * v[k];
     Matrix3<T>& dR = pose->dR[k];
-    for (int i = 0; i < 2; ++i) {
+    for (int i = 0; i < 2 && rotation_derivatives; ++i) {
       for (int j = 0; j < 2; ++j) {
         // d(delta_ij - beta v_i v_j)
         T d = -dbeta * uk * v[i] * v[j];
@@ -130,7 +133,7 @@ void CalcSegmentPose(const T& dx, const T& dy, const T& length, const T& radius,
       dR(2, i) = d * ds;
     }
     // d(1 - beta u)
-    dR(2, 2) = -(dbeta * uk * u + beta * uk) * ds;
+    if (rotation_derivatives) dR(2, 2) = -(dbeta * uk * u + beta * uk) * ds;
     Vector3<T>& dt = pose->dt[k];
     for (int i = 0; i < 2; ++i) {
       T d = dbeta * uk * v[i];

@@ -35,8 +35,17 @@ DEFINE_double(rest_threshold, 1e-4, "Rest detector: max change of q over a rest 
 DEFINE_double(rest_dwell, 1.0, "Rest detector: minimum rest duration [s], >= 0.");
 DEFINE_string(loss, "none", "Robust loss on the statics residuals: none, huber or cauchy.");
 DEFINE_double(loss_scale, 1e-2, "Robust loss scale [N], > 0.");
-DEFINE_bool(transients, true, "Also identify the damping by multiple shooting on model (2).");
-DEFINE_int32(shooting_interval, 10, "Samples per shooting interval, >= 1.");
+DEFINE_bool(transients, true,
+            "Also identify the damping: output error (shooting) on model (2) over the first "
+            "--transient_window seconds after each input change, started from the linear "
+            "equation-error estimate.");
+DEFINE_double(transient_window, 3.0,
+              "Seconds after each input change fitted by the damping stage; <= 0: whole logs.");
+DEFINE_int32(shooting_interval, 0,
+             "Samples per shooting interval; 0: one per window (single shooting), >= 0.");
+DEFINE_bool(exact_sensitivity, false,
+            "Damping stage: exact RK4 sensitivities (one Jet pass per stage) instead of the "
+            "rate Jacobian held over each sample interval (about 8x cheaper, same fit).");
 DEFINE_int32(substeps, 2, "RK4 steps per sample interval, >= 1.");
 DEFINE_double(rank_tolerance, 1e-7,
               "Relative singular value under which a parameter is reported not identifiable.");
@@ -78,6 +87,8 @@ int Run() {
   options.loss_scale = FLAGS_loss_scale;
   options.transients = FLAGS_transients;
   options.shooting_interval = FLAGS_shooting_interval;
+  options.transient_window = FLAGS_transient_window;
+  options.exact_sensitivity = FLAGS_exact_sensitivity;
   options.substeps = FLAGS_substeps;
   options.rank_tolerance = FLAGS_rank_tolerance;
   options.num_threads = FLAGS_threads;

@@ -129,12 +129,63 @@ SimulationLog MakeStaticLog(const Model& model, double hold, bool only_x) {
   return log;
 }
 
+// Model (2) itself, D qd = A(q) u - K q - f_stiff(q) - G(q), integrated by RK4 at 1/64 of
+// the 10 ms sample period (global error ~ (h K / D)^4 ~ 1e-11 relative, far below the
+// 1e-6 asked of the fit), under the same input steps as SimulateSteps: the noise-free log
+// that an exact damping recovery needs (CVODE on model (1) with tiny masses is off model
+// (2) by m K / D^2 ~ 1e-5).
+SimulationLog IntegrateQuasiStatic(const Model& model, double hold) {
+  const double a[6][6] = {{0.05, -0.05, 0.03, 0.02, -0.04, 0.05},
+                          {-0.03, 0.04, 0.05, -0.05, 0.02, 0.03},
+                          {0.02, 0.05, -0.04, 0.03, 0.05, -0.02},
+                          {0.04, -0.02, 0.02, 0.05, -0.03, -0.05},
+                          {-0.05, -0.03, -0.02, -0.04, 0.04, 0.02},
+                          {0.01, 0.02, 0.04, -0.02, -0.05, 0.04}};
+  const int per = static_cast<int>(hold / 0.01);
+  const int nq = model.nq();
+  const Eigen::VectorXd inv_d = model.damping.diagonal().cwiseInverse();
+  auto rate = [&](const Eigen::VectorXd& q, const Eigen::VectorXd& u) {
+    Eigen::VectorXd f, g;
+    Eigen::MatrixXd am;
+    CalcElasticForces<double, double>(model, q, &f);
+    CalcGravityForces<double, double>(model, q, &g);
+    CalcActuationMatrix<double, double>(model, q, &am);
+    return Eigen::VectorXd((am * u - f - g).cwiseProduct(inv_d));
+  };
+  SimulationLog log;
+  log.t.resize(6 * per);
+  log.q_true.resize(6 * per, nq);
+  log.u.resize(6 * per, model.nu());
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(nq);
+  constexpr int kSub = 64;
+  const double h = 0.01 / kSub;
+  for (int k = 0; k < 6 * per; ++k) {
+    const Eigen::VectorXd u = 0.3 * Eigen::Map<const Eigen::VectorXd>(a[k / per], 6);
+    log.t[k] = 0.01 * k;
+    log.q_true.row(k) = q.transpose();
+    log.u.row(k) = u.transpose();
+    for (int s = 0; s < kSub; ++s) {
+      const Eigen::VectorXd k1 = rate(q, u);
+      const Eigen::VectorXd k2 = rate(q + 0.5 * h * k1, u);
+      const Eigen::VectorXd k3 = rate(q + 0.5 * h * k2, u);
+      const Eigen::VectorXd k4 = rate(q + h * k3, u);
+      q += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+  }
+  log.q = log.q_true;
+  return log;
+}
+
 const SimulationLog& HeavyLog() {  // real masses: gravity matters in the statics
   static const SimulationLog log = MakeStaticLog(TruthModel(0.1), 2.0, false);
   return log;
 }
-const SimulationLog& QuasiStaticLog() {  // tiny masses: model (2) holds to ~1e-7
+const SimulationLog& QuasiStaticLog() {  // tiny masses: model (2) holds to ~1e-5
   static const SimulationLog log = SimulateSteps(TruthModel(1e-6), 4.0, false);
+  return log;
+}
+const SimulationLog& ModelTwoLog() {  // model (2) exactly, real masses (gravity matters)
+  static const SimulationLog log = IntegrateQuasiStatic(TruthModel(0.1), 4.0);
   return log;
 }
 
@@ -260,6 +311,34 @@ TEST(GradientCheck, ShootingResidual) {
         ShootingResidual::Create(m, t, q, u, 2, true, 10.0), {s0, theta_d, s1});
     ExpectShootingJacobianMatchesCentralDifferences(
         ShootingResidual::Create(m, t, q, u, 1, false, 10.0), {s0, theta_d});
+    // The held (frozen) rate Jacobian of the identification default: same residuals to
+    // round-off, Jacobian within the O(h |d(dF/dx)/dt|) it trades for speed (measured:
+    // 3e-3 of the largest entry with paired torques, whose A(q) turns along the step;
+    // 9e-5 on the chamber arm, where only gravity's Jacobian changes).
+    std::unique_ptr<ceres::CostFunction> exact(ShootingResidual::Create(m, t, q, u, 2, true, 10.0));
+    std::unique_ptr<ceres::CostFunction> held(
+        ShootingResidual::Create(m, t, q, u, 2, true, 10.0, /*exact_sensitivity=*/false));
+    const int nr = exact->num_residuals();
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    RowMajor je[3], jh[3];
+    double* pe[3];
+    double* ph[3];
+    for (int b = 0; b < 3; ++b) {
+      je[b].resize(nr, nq);
+      jh[b].resize(nr, nq);
+      pe[b] = je[b].data();
+      ph[b] = jh[b].data();
+    }
+    const double* x[] = {s0.data(), theta_d.data(), s1.data()};
+    Eigen::VectorXd re(nr), rh(nr);
+    ASSERT_TRUE(exact->Evaluate(x, re.data(), pe));
+    ASSERT_TRUE(held->Evaluate(x, rh.data(), ph));
+    EXPECT_LT((re - rh).cwiseAbs().maxCoeff(), 1e-15 * (1 + re.cwiseAbs().maxCoeff()));
+    for (int b = 0; b < 3; ++b) {
+      const double diff = (je[b] - jh[b]).cwiseAbs().maxCoeff() / je[b].cwiseAbs().maxCoeff();
+      std::cout << "held Jacobian, model " << which << " block " << b << ": " << diff << "\n";
+      EXPECT_LT(diff, 1e-2) << "block " << b;
+    }
   }
 }
 
@@ -302,27 +381,38 @@ TEST(Recovery, ExactStiffnessFromNoiseFreeLog) {
   EXPECT_TRUE(r.warnings.empty()) << r.warnings[0];
 }
 
-// DISABLED: damping comes back to 4.7e-7..1.4e-4 relative, not the issue's 1e-6 (suspected:
-// RK4 at 5 ms inside the shooting intervals, and model (2) fitted to logs of model (1));
-// it also takes 80-160 s. Open in issue 6.
-TEST(Recovery, DISABLED_ExactStiffnessAndDampingQuasiStatic) {
-  const Model truth = TruthModel(1e-6);
+// Statics and damping to 1e-6 from a noise-free log of model (2) (ModelTwoLog). The fit
+// integrates with 16 RK4 substeps (h = 0.625 ms; worst damping error measured 1.5e-7)
+// against the log's 64: with 8 substeps the worst is 2.6e-6 and with the default 2 it is
+// larger still, the fit's own RK4 discretisation error (the same with exact
+// sensitivities, which converge in 3 iterations instead of 9), not a fitting error.
+TEST(Recovery, ExactStiffnessAndDampingFromModelTwo) {
+  const Model truth = TruthModel(0.1);
+  IdentificationOptions o = ExactOptions();
+  o.substeps = 16;
   const IdentificationResult r =
-      Identify(InitialGuess(truth), {ToIdentLog(QuasiStaticLog(), 0, 0)}, ExactOptions());
+      Identify(InitialGuess(truth), {ToIdentLog(ModelTwoLog(), 0, 0)}, o);
   ASSERT_EQ(r.parameters.size(), 12u);
   for (int i = 0; i < 6; ++i) {
     EXPECT_LT(RelErr(r.model.stiffness(i, i), truth.stiffness(i, i)), 1e-6) << i;
-    // Damping to 2e-5, not 1e-6: the fit integrates model (2) by RK4 at h = 5 ms against
-    // tau = D/K ~ 0.06 s, while the log comes from CVODE on model (1) with 1e-6 kg masses.
-    EXPECT_LT(RelErr(r.model.damping(i, i), truth.damping(i, i)), 2e-5) << i;
-    std::cout << "  " << r.parameters[6 + i].name << " rel. error "
-              << RelErr(r.model.damping(i, i), truth.damping(i, i)) << ", stiffness rel. error "
-              << RelErr(r.model.stiffness(i, i), truth.stiffness(i, i)) << "\n";
+    EXPECT_LT(RelErr(r.model.damping(i, i), truth.damping(i, i)), 1e-6) << i;
   }
   ASSERT_EQ(r.stages.size(), 2u);
   EXPECT_LT(r.stages[1].rms_after, 1e-3 * r.stages[1].rms_before);
-  std::cout << "damping stage: " << r.stages[1].iterations << " iterations, "
-            << r.stages[1].seconds << " s\n";
+  EXPECT_TRUE(r.stages[1].converged) << r.stages[1].termination;
+}
+
+// The equation-error start alone: on the noise-free log its trapezoid rule (10 ms steps
+// against time constants D/K >= 0.06 s, the first intervals after a step carrying most of
+// the increment and of the curvature) is accurate to a few percent (3.7 % measured at
+// worst), close enough for the output-error fit to converge in a few iterations.
+TEST(Recovery, EquationErrorDampingIsAGoodStart) {
+  const Model truth = TruthModel(0.1);
+  const IdentLog log = ToIdentLog(ModelTwoLog(), 0, 0);
+  std::vector<std::pair<int, int>> windows;
+  for (int s = 0; s < 6; ++s) windows.emplace_back(s * 400, s * 400 + 100);
+  const Eigen::VectorXd d = EquationErrorDamping(truth, {&log}, {windows}, 1000);
+  for (int i = 0; i < 6; ++i) EXPECT_LT(RelErr(d[i], truth.damping(i, i)), 5e-2) << i;
 }
 
 // ---------------------------------------------------------------- noisy logs
@@ -348,7 +438,9 @@ TEST(Recovery, NoisyStiffnessWithinThreeSigmaAndMonteCarlo) {
       within1 += z < 1.0;
       beyond3 += z > 3.0;
       ++total;
-      if (run == 0) EXPECT_LT(z, 3.0) << "parameter " << i;
+      if (run == 0) {
+        EXPECT_LT(z, 3.0) << "parameter " << i;
+      }
     }
     est.push_back(e);
     se.push_back(s);
@@ -374,19 +466,65 @@ TEST(Recovery, NoisyStiffnessWithinThreeSigmaAndMonteCarlo) {
   }
 }
 
-TEST(Recovery, NoisyDampingWithinThreeSigma) {
-  const Model truth = TruthModel(1e-6);
+// Damping from noisy logs (0.1 mm on q, seeded), statics then damping on each: every run's
+// estimates within 3 standard errors, and over the runs the standard errors match the
+// spread (the damping's standard errors come from the Schur complement of the nuisance
+// states, identify.cc, and are conditional on the identified K; K's own spread here is
+// ~0.1 %, well below the damping's). 20 runs (3 under ASan, where one run costs ~10x:
+// there the memory checks matter, not the statistics). Bands: with 20 runs the sample
+// spread is uncertain by ~1/sqrt(2 * 19) = 16 %, so spread/sigma in [0.55, 1.6] is ~3
+// of those; within 1 sigma 68 % expected, [0.5, 0.85] for 120 values.
+TEST(Recovery, NoisyDampingMonteCarlo) {
+  const Model truth = TruthModel(0.1);
   IdentificationOptions o;
   o.rest.q_threshold = 1e-3;
-  o.transient_window = 0.5;
-  const IdentificationResult r =
-      Identify(InitialGuess(truth), {ToIdentLog(QuasiStaticLog(), 1e-4, 7)}, o);
-  ASSERT_EQ(r.parameters.size(), 12u);
+#if defined(__SANITIZE_ADDRESS__)
+  const int runs = 3;
+#else
+  const int runs = 20;
+#endif
+  std::vector<Eigen::VectorXd> est, se;
+  int within1 = 0, beyond3 = 0, total = 0;
+  for (int run = 0; run < runs; ++run) {
+    const IdentificationResult r =
+        Identify(InitialGuess(truth), {ToIdentLog(ModelTwoLog(), 1e-4, 500 + run)}, o);
+    ASSERT_EQ(r.parameters.size(), 12u);
+    Eigen::VectorXd e(6), s(6);
+    for (int i = 0; i < 6; ++i) {
+      const auto& p = r.parameters[6 + i];
+      ASSERT_TRUE(std::isfinite(p.std_error)) << p.name;
+      EXPECT_LT(p.std_error, 0.05 * p.value) << p.name;
+      e[i] = p.value;
+      s[i] = p.std_error;
+      const double z = std::abs(p.value - truth.damping(i, i)) / p.std_error;
+      within1 += z < 1.0;
+      beyond3 += z > 3.0;
+      ++total;
+      EXPECT_LT(z, 4.0) << p.name << " run " << run;
+    }
+    est.push_back(e);
+    se.push_back(s);
+  }
+  const double frac1 = static_cast<double>(within1) / total;
+  std::cout << "damping Monte Carlo (" << runs << " runs): within 1 sigma " << frac1
+            << ", beyond 3 sigma " << beyond3 << "/" << total << "\n";
+  if (runs < 20) return;
+  EXPECT_GT(frac1, 0.5);
+  EXPECT_LT(frac1, 0.85);
+  EXPECT_LE(beyond3, 3);
   for (int i = 0; i < 6; ++i) {
-    const auto& p = r.parameters[6 + i];
-    ASSERT_TRUE(std::isfinite(p.std_error));
-    EXPECT_LT(std::abs(p.value - truth.damping(i, i)), 3.0 * p.std_error) << p.name;
-    EXPECT_LT(p.std_error, 0.05 * p.value) << p.name;
+    double mean = 0, mean_se = 0;
+    for (int run = 0; run < runs; ++run) {
+      mean += est[run][i] / runs;
+      mean_se += se[run][i] / runs;
+    }
+    double var = 0;
+    for (int run = 0; run < runs; ++run) var += std::pow(est[run][i] - mean, 2) / (runs - 1);
+    const double ratio = std::sqrt(var) / mean_se;
+    std::cout << "  d" << i << ": spread/sigma = " << ratio << ", sigma/value = "
+              << mean_se / mean << "\n";
+    EXPECT_GT(ratio, 0.55) << i;
+    EXPECT_LT(ratio, 1.6) << i;
   }
 }
 

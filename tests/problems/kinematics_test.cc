@@ -15,7 +15,7 @@ using Jet6 = ceres::Jet<double, 6>;
 template void CalcKinematics<Jet6, double>(const Model&, const VectorX<Jet6>&,
                                            KinematicsTpl<Jet6>*);
 template void CalcSegmentPose<Jet6>(const Jet6&, const Jet6&, const Jet6&, const Jet6&,
-                                    const Jet6&, bool, SegmentPose<Jet6>*);
+                                    const Jet6&, bool, SegmentPose<Jet6>*, bool);
 
 namespace {
 
