@@ -520,6 +520,17 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
                                   sigma2, options.rank_tolerance, &result->warnings);
   stage.min_relative_singular_value = unc.min_relative_singular_value;
   for (int i = 0; i < nq; ++i) {
+    // A damping the logs do not determine drifts along its flat direction (to 1e164 N s/m
+    // seen on the twin's elongations), which would break every model that uses it: keep
+    // the initial model's value instead and say so.
+    if (!unc.identifiable[i]) {
+      theta_d[i] = theta_d0[i];
+      result->warnings.push_back(map.d_names[i] + " kept at its initial value " +
+                                 std::to_string(std::exp(theta_d0[i])) +
+                                 " N s/m (not identifiable from these logs)");
+    }
+  }
+  for (int i = 0; i < nq; ++i) {
     ParameterEstimate e;
     e.name = map.d_names[i];
     e.unit = "N s/m";

@@ -12,3 +12,5 @@ target_link_libraries(softdob_reproduce PRIVATE softdob::estimation gflags glog:
                       nlohmann_json::nlohmann_json Threads::Threads)
 # Issue 7: tune.* claims (NLopt through softdob::estimation_tuning).
 target_link_libraries(softdob_reproduce PRIVATE softdob::estimation_tuning)
+# Issue 6: ident.* and twin.*_identified claims (softdob::identification).
+target_link_libraries(softdob_reproduce PRIVATE softdob::identification)

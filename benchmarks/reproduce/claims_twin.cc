@@ -23,10 +23,12 @@
 #include "estimation/learned_observer.h"
 #include "estimation/twin_scenarios.h"
 #include "estimation/twin_training.h"
+#include "identification/identify.h"
 #include "learning/gp_io.h"
 #include "problems/csv_table.h"
 #include "problems/dynamics.h"
 #include "problems/gnuplot.h"
+#include "problems/model_io.h"
 #include "problems/twin.h"
 
 namespace softdob::reproduce {
@@ -402,6 +404,120 @@ std::vector<Claim> TwinClaims(const Context& ctx) {
                     "The 9 training holds, learned observer." + err_note + Fmt(in_with.tau) +
                         " N. The GP at its own samples: max |Psi_hat(x_i) - y_i| = " +
                         Fmt(gp_fit_residual) + " N."});
+
+  // Issue 6: the same pipeline on an IDENTIFIED model. softdob_identify's statics (stiffness
+  // per segment, one global moment slope) and damping (shooting on model (2) after each
+  // hold change) on the training log itself, from a start 50 % off; then Algorithm 1 and
+  // the held-out errors again with that model in place of the nominal one.
+  {
+    IdentLog il;
+    il.name = "twin training log";
+    il.t = train_log.t;
+    il.q = train_log.q;
+    il.u = train_log.u;
+    Model start = nominal;
+    start.stiffness *= 0.5;
+    start.damping = 250.0 * Eigen::MatrixXd::Identity(nominal.nq(), nominal.nq());
+    start.chamber_moment_slope *= 1.5;
+    // Actuation fixed at its (1.5 x) start for the model the pipeline uses: with a free
+    // slope, stiffness and slope trade off (only gravity separates them, see the
+    // actuation claim), which the learned observer pays for.
+    start.chamber_moment_slope = nominal.chamber_moment_slope;
+    IdentificationOptions io;
+    io.stiffness = StiffnessParametrisation::kPerSegment;
+    io.actuation = ActuationParametrisation::kFixed;
+    io.rest.q_threshold = 2e-3;  // 0.2 mm mocap noise through the inverse map: ~10 sigma
+    io.num_threads = ctx.threads;
+    const IdentificationResult ir = Identify(start, {il}, io);
+    IdentificationOptions io_slope = io;
+    io_slope.actuation = ActuationParametrisation::kGlobalSlope;
+    Model start_slope = start;
+    start_slope.chamber_moment_slope *= 1.5;
+    const IdentificationResult ir_slope = IdentifyStatics(start_slope, {il}, io_slope);
+    double k_slope_mean = 0;
+    for (int s = 0; s < 3; ++s) k_slope_mean += ir_slope.model.stiffness(3 * s, 3 * s) / 3;
+    WriteFileAtomic((data / "identified_summary.json").string(), FormatSummaryJson(ir, io));
+    WriteModelFile((data / "identified_model.yaml").string(), ir.model);
+    const Model& identified = ir.model;
+    double k_err = 0, d_err = 0, a_err = 0, d_bend_err = 0;
+    int d_used = 0;
+    std::ostringstream kv, dv;
+    for (const ParameterEstimate& p : ir.parameters) {
+      if (p.unit == "N/m") {
+        k_err = std::max(k_err, std::abs(p.value / nominal.stiffness(0, 0) - 1));
+        kv << " " << Fmt(p.value) << " (se " << Fmt(p.std_error) << ")";
+      }
+    }
+    for (int i = 0; i < nominal.nq(); ++i) {
+      const ParameterEstimate& p = ir.parameters[ir.parameters.size() - nominal.nq() + i];
+      dv << " " << Fmt(p.value) << (p.identifiable ? "" : "*");
+      if (!p.identifiable) continue;
+      d_err = std::max(d_err, std::abs(p.value / nominal.damping(i, i) - 1));
+      if (i % 3 != 2 && i >= 3) {
+        d_bend_err = std::max(d_bend_err, std::abs(p.value / nominal.damping(i, i) - 1));
+      }
+      ++d_used;
+    }
+    a_err = std::abs(ir_slope.model.chamber_moment_slope / nominal.chamber_moment_slope - 1);
+    const std::string truth_note =
+        " 'True' is the paper's nominal value: the twin's truth has 4 sub-segments per "
+        "segment whose series stiffness and damping equal the nominal ones, +-20 % along the "
+        "segment, stiffening, and chamber gains 1 + 4 % N(0,1), so a 3-segment PCC model "
+        "has no exact true value; the nominal one is what an ideal identification would "
+        "approach. From a start at 0.5 K, D = 250 N s/m (nominal slope, fixed); training "
+        "log (9 holds, 0.2 mm mocap noise); model and summary in twin/identified_model.yaml, identified_summary.json (" +
+        std::to_string(ir.warnings.size()) + " warnings), " + Fmt(ir.seconds) + " s.";
+    claims.push_back({"ident.stiffness_rel_error", "(issue 6; the paper took K from its ref. [4])",
+                      k_err, "1",
+                      "max |k / 4241 N/m - 1| over the 6 per-segment stiffnesses (bending, "
+                      "elongation):" + kv.str() + " N/m." + truth_note});
+    claims.push_back({"ident.actuation_rel_error", "(issue 6)", a_err, "1",
+                      "|slope / 1.80682e-6 N m/Pa - 1|: statics with one global moment slope "
+                      "free (start 1.5 x) beside the per-segment stiffness: slope " +
+                          Fmt(ir_slope.model.chamber_moment_slope) +
+                          " N m/Pa with mean bending stiffness " + Fmt(k_slope_mean) +
+                          " N/m: their ratio is " +
+                          Fmt(ir_slope.model.chamber_moment_slope / k_slope_mean /
+                              (nominal.chamber_moment_slope / nominal.stiffness(0, 0))) +
+                          " x the nominal one. On these holds only gravity separates slope "
+                          "from stiffness, so they trade off (correlation in the summary)." +
+                          truth_note});
+    claims.push_back({"ident.damping_rel_error", "(issue 6)", d_err, "1",
+                      "max |d_i / d_i,nominal - 1| over the " + std::to_string(d_used) +
+                          " identifiable damping coordinates (values [N s/m], * = flagged not "
+                          "identifiable, excluded):" + dv.str() + ". Bending of segments 2 "
+                          "and 3 alone: " + Fmt(d_bend_err) + ". The output error stays at "
+                          "the mocap noise (RMS " + Fmt(ir.stages.back().rms_before) + " -> " +
+                          Fmt(ir.stages.back().rms_after) + " m): 9 hold changes excite "
+                          "transients of 1-2 mm, segment 1's bending and the elongations "
+                          "barely above the 0.2 mm noise, so their damping is poorly "
+                          "determined; a log designed for identification (many pressure "
+                          "steps per chamber) is what they need." + truth_note});
+
+    Algorithm1Trainer trainer_id(identified, kGamma, ao);
+    const TrainingResult tr_id = RunAlgorithm1(&trainer_id, train_log.t, train_log.q, train_log.u);
+    learning::MultiOutputFitSummary fit_id;
+    if (trainer_id.Refit(&fit_id)) {
+      const std::shared_ptr<learning::MultiOutputGp> gp_id = trainer_id.gp();
+      const HoldErrors id_without =
+          CalcHoldErrors(identified, held_log, RunLearned(identified, nullptr, held_log), held_out);
+      const HoldErrors id_with =
+          CalcHoldErrors(identified, held_log, RunLearned(identified, gp_id, held_log), held_out);
+      claims.push_back({"twin.gp_error_without_identified", "1.27 N (paper, nominal model)",
+                        id_without.force, "N",
+                        "As twin.gp_error_without (held-out), on the identified model." +
+                            err_note + Fmt(id_without.tau) + " N."});
+      claims.push_back({"twin.gp_error_with_identified", "0.07 N (paper, nominal model)",
+                        id_with.force, "N",
+                        "As twin.gp_error_with (held-out, learned observer), with the "
+                        "identified model and a GP trained on it (" +
+                            std::to_string(tr_id.samples.size()) + " steady states)." +
+                            err_note + Fmt(id_with.tau) + " N."});
+    } else {
+      claims.push_back({"twin.gp_error_with_identified", "0.07 N", std::nan(""), "N",
+                        "Algorithm 1 found fewer than 2 steady states with the identified model"});
+    }
+  }
 
   // Experiment 1: the table edge.
   {

@@ -546,6 +546,10 @@ TEST(Identifiability, UnexcitedCoordinateIsReported) {
     EXPECT_EQ(r.parameters[i].identifiable, !un) << r.parameters[i].name;
     EXPECT_EQ(std::isnan(r.parameters[i].std_error), un) << r.parameters[i].name;
     EXPECT_EQ(r.parameters[6 + i].identifiable, !un) << r.parameters[6 + i].name;
+    if (un) {  // an undetermined damping keeps the initial model's value
+      EXPECT_EQ(r.model.damping(i, i), InitialGuess(truth).damping(i, i));
+      EXPECT_EQ(r.parameters[6 + i].value, r.parameters[6 + i].initial);
+    }
     if (!un) {
       EXPECT_LT(RelErr(r.model.stiffness(i, i), truth.stiffness(i, i)), 1e-6);
     }
