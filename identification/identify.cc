@@ -200,6 +200,7 @@ std::string IdentificationOptions::Validate() const {
   if (!(rank_tolerance > 0 && rank_tolerance < 1)) return "rank_tolerance must be in (0, 1)";
   if (max_iterations < 1) return "max_iterations must be >= 1";
   if (num_threads < 1) return "num_threads must be >= 1";
+  if (sensitivity_refresh < 0) return "sensitivity_refresh must be >= 0 samples (0: exact)";
   return "";
 }
 
@@ -451,7 +452,7 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
         if (avail < len + 1) tt[len] = tt[len - 1];  // unused: no step after the last sample
         ceres::CostFunction* f = ShootingResidual::Create(
             model, tt, log.q.middleRows(k0, len), log.u.middleRows(k0, len), options.substeps,
-            has_next, options.continuity_weight, options.exact_sensitivity);
+            has_next, options.continuity_weight, options.sensitivity_refresh);
         std::vector<double*> params = {nodes[j]->data(), theta_d.data()};
         if (has_next) params.push_back(nodes[j + 1]->data());
         blocks.push_back(problem.AddResidualBlock(f, nullptr, params));

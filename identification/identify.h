@@ -54,9 +54,10 @@ struct IdentificationOptions {
   int shooting_interval = 0;
   int substeps = 2;            // RK4 steps per sample interval, >= 1
   double continuity_weight = 1e3;  // continuity residual weight (dimensionless)
-  // Shooting Jacobians: exact forward sensitivities (true) or the rate's state Jacobian
-  // held over each sample interval (false, ~4 substeps x faster; residuals.h).
-  bool exact_sensitivity = false;
+  // Shooting Jacobians: the rate's state Jacobian re-evaluated every this many sample
+  // intervals and held in between (residuals.h), or 0: exact forward sensitivities
+  // (one Jet pass per RK4 stage; 80x the passes at 2 substeps). >= 0.
+  int sensitivity_refresh = 10;
   double rank_tolerance = 1e-7;    // relative singular-value threshold (see above)
   int max_iterations = 200;
   // Relative cost change at which a stage stops. On noisy logs Gauss-Newton converges

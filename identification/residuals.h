@@ -113,19 +113,21 @@ Eigen::MatrixXd StaticWhitening(const Model& model, const Eigen::VectorXd& q,
 // P = d x / d(s_j, theta_d) (nq x 2 nq) is propagated with the same RK4 weights, which is
 // the exact derivative of the discrete integrator (what autodiff of the whole chain would
 // give) at one Jet pass per stage instead of one per 8 parameters.
-// exact_sensitivity = false (the identification default) evaluates dF/dx once per sample
-// interval, at its start, and holds it over that interval's stages and substeps: one Jet
-// pass per sample interval instead of 4 per substep; the residuals stay exact, so on noise-free data
-// the fit's fixed point is unchanged (J^T r = 0 at r = 0), and the Jacobian differs from
-// the exact one by O(h |d(dF/dx)/dt|) (tested), which only slows Gauss-Newton
-// convergence and perturbs the standard errors by as much.
+// sensitivity_refresh = N >= 1 (the identification default is 10) evaluates dF/dx once
+// every N sample intervals, at the first stage of that interval, and holds it over the
+// stages and substeps in between: one Jet pass per N samples instead of 4 per substep
+// (0: exact, every stage). The residuals stay exact, so on noise-free data the fit's fixed
+// point is unchanged (J^T r = 0 at r = 0), and the Jacobian differs from the exact one by
+// O(N h |d(dF/dx)/dt|) (tested), which only changes the Gauss-Newton steps and the
+// standard errors by as much. On the paper's arm dF/dx is -D^-1 K plus gravity's slowly
+// varying share, so holding it over 0.1 s costs nothing measurable.
 class ShootingResidual : public ceres::CostFunction {
  public:
   static constexpr int kChunk = 12;  // Jet size of the rate's state Jacobian
   // t: length + 1 sample times, q: length measured postures (rows), u: length inputs.
   ShootingResidual(const Model& model, const Eigen::VectorXd& t, const Eigen::MatrixXd& q,
                    const Eigen::MatrixXd& u, int substeps, bool has_next,
-                   double continuity_weight, bool exact_sensitivity = true);
+                   double continuity_weight, int sensitivity_refresh = 0);
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
@@ -133,7 +135,7 @@ class ShootingResidual : public ceres::CostFunction {
   static ceres::CostFunction* Create(const Model& model, const Eigen::VectorXd& t,
                                      const Eigen::MatrixXd& q, const Eigen::MatrixXd& u,
                                      int substeps, bool has_next, double continuity_weight,
-                                     bool exact_sensitivity = true);
+                                     int sensitivity_refresh = 0);
 
  private:
   // g = A(x) u - f(x) - G(x) (the rate times D) and, when gx != nullptr, dg/dx (nq x nq).
@@ -146,7 +148,7 @@ class ShootingResidual : public ceres::CostFunction {
   int substeps_;
   bool has_next_;
   double continuity_weight_;
-  bool exact_;
+  int refresh_;
 };
 
 // Equation-error estimate of the damping diagonal, the linear problem that starts the

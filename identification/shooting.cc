@@ -67,7 +67,7 @@ void CalcQuasiStaticForce(const Model& model, const Eigen::VectorXd& x, const Ei
 ShootingResidual::ShootingResidual(const Model& model, const Eigen::VectorXd& t,
                                    const Eigen::MatrixXd& q, const Eigen::MatrixXd& u,
                                    int substeps, bool has_next, double continuity_weight,
-                                   bool exact_sensitivity)
+                                   int sensitivity_refresh)
     : model_(model),
       t_(t),
       q_(q),
@@ -75,7 +75,7 @@ ShootingResidual::ShootingResidual(const Model& model, const Eigen::VectorXd& t,
       substeps_(substeps),
       has_next_(has_next),
       continuity_weight_(continuity_weight),
-      exact_(exact_sensitivity) {
+      refresh_(sensitivity_refresh) {
   CHECK_GE(q.rows(), 1);
   CHECK_EQ(t.size(), q.rows() + 1) << "ShootingResidual: t expected " << q.rows() + 1
                                    << ", got " << t.size();
@@ -83,6 +83,7 @@ ShootingResidual::ShootingResidual(const Model& model, const Eigen::VectorXd& t,
   CHECK_EQ(q.cols(), model.nq());
   CHECK_EQ(u.cols(), model.nu());
   CHECK_GE(substeps, 1);
+  CHECK_GE(sensitivity_refresh, 0);
   const int nq = model.nq();
   mutable_parameter_block_sizes()->push_back(nq);
   mutable_parameter_block_sizes()->push_back(nq);
@@ -120,42 +121,34 @@ bool ShootingResidual::Evaluate(double const* const* p, double* r, double** jac)
   // Stage: k = inv_d o g(xs); dk = diag(inv_d) g_x dxs + [0 | -diag(k)].
   Eigen::VectorXd g, k[4];
   Eigen::MatrixXd gx, dk[4];
+  // jet: evaluate dg/dx here; otherwise the last one is held (see residuals.h).
   auto stage = [&](const Eigen::VectorXd& xs, const Eigen::MatrixXd* dxs, const Eigen::VectorXd& u,
-                   int s) {
-    // Frozen: dg/dx from the first stage of the sample interval (see residuals.h).
-    const bool jet = want && (exact_ || s == 0);
-    Force(xs, u, &g, jet ? &gx : nullptr);
+                   int s, bool jet) {
+    Force(xs, u, &g, want && jet ? &gx : nullptr);
     k[s] = g.cwiseProduct(inv_d);
     if (want) {
       dk[s].noalias() = inv_d.asDiagonal() * (gx * *dxs);
       dk[s].rightCols(nq).diagonal() -= k[s];
     }
   };
+  const bool exact = refresh_ == 0;
   for (int m = 0; m < length; ++m) {
     for (int i = 0; i < nq; ++i) r[m * nq + i] = x[i] - q_(m, i);
     if (want) write_rows(m * nq, 1.0);
     if (m == length - 1 && !has_next_) break;
     const Eigen::VectorXd u = u_.row(m).transpose();
     const double h = (t_[m + 1] - t_[m]) / substeps_;
+    const bool fresh = exact || m % refresh_ == 0;
     for (int s = 0; s < substeps_; ++s) {
       // Classical RK4 step of eq. (2), and the same step of its sensitivity.
       Eigen::MatrixXd Ps;
-      if (s == 0 || exact_) {
-        stage(x, &P, u, 0);
-      } else {  // frozen dg/dx: keep the interval's first Jacobian
-        Force(x, u, &g, nullptr);
-        k[0] = g.cwiseProduct(inv_d);
-        if (want) {
-          dk[0].noalias() = inv_d.asDiagonal() * (gx * P);
-          dk[0].rightCols(nq).diagonal() -= k[0];
-        }
-      }
+      stage(x, &P, u, 0, exact || (fresh && s == 0));
       if (want) Ps = P + (0.5 * h) * dk[0];
-      stage(x + (0.5 * h) * k[0], &Ps, u, 1);
+      stage(x + (0.5 * h) * k[0], &Ps, u, 1, exact);
       if (want) Ps = P + (0.5 * h) * dk[1];
-      stage(x + (0.5 * h) * k[1], &Ps, u, 2);
+      stage(x + (0.5 * h) * k[1], &Ps, u, 2, exact);
       if (want) Ps = P + h * dk[2];
-      stage(x + h * k[2], &Ps, u, 3);
+      stage(x + h * k[2], &Ps, u, 3, exact);
       x += (h / 6.0) * (k[0] + 2.0 * k[1] + 2.0 * k[2] + k[3]);
       if (want) P += (h / 6.0) * (dk[0] + 2.0 * dk[1] + 2.0 * dk[2] + dk[3]);
     }
@@ -179,9 +172,9 @@ ceres::CostFunction* ShootingResidual::Create(const Model& model, const Eigen::V
                                               const Eigen::MatrixXd& q,
                                               const Eigen::MatrixXd& u, int substeps,
                                               bool has_next, double continuity_weight,
-                                              bool exact_sensitivity) {
+                                              int sensitivity_refresh) {
   return new ShootingResidual(model, t, q, u, substeps, has_next, continuity_weight,
-                              exact_sensitivity);
+                              sensitivity_refresh);
 }
 
 Eigen::VectorXd EquationErrorDamping(const Model& model, const std::vector<const IdentLog*>& logs,

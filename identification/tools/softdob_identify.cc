@@ -43,9 +43,9 @@ DEFINE_double(transient_window, 3.0,
               "Seconds after each input change fitted by the damping stage; <= 0: whole logs.");
 DEFINE_int32(shooting_interval, 0,
              "Samples per shooting interval; 0: one per window (single shooting), >= 0.");
-DEFINE_bool(exact_sensitivity, false,
-            "Damping stage: exact RK4 sensitivities (one Jet pass per stage) instead of the "
-            "rate Jacobian held over each sample interval (about 8x cheaper, same fit).");
+DEFINE_int32(sensitivity_refresh, 10,
+             "Damping stage: samples between evaluations of the rate's state Jacobian (held "
+             "in between; the fit's residuals stay exact); 0: exact RK4 sensitivities.");
 DEFINE_int32(substeps, 2, "RK4 steps per sample interval, >= 1.");
 DEFINE_double(rank_tolerance, 1e-7,
               "Relative singular value under which a parameter is reported not identifiable.");
@@ -88,7 +88,7 @@ int Run() {
   options.transients = FLAGS_transients;
   options.shooting_interval = FLAGS_shooting_interval;
   options.transient_window = FLAGS_transient_window;
-  options.exact_sensitivity = FLAGS_exact_sensitivity;
+  options.sensitivity_refresh = FLAGS_sensitivity_refresh;
   options.substeps = FLAGS_substeps;
   options.rank_tolerance = FLAGS_rank_tolerance;
   options.num_threads = FLAGS_threads;

@@ -311,13 +311,14 @@ TEST(GradientCheck, ShootingResidual) {
         ShootingResidual::Create(m, t, q, u, 2, true, 10.0), {s0, theta_d, s1});
     ExpectShootingJacobianMatchesCentralDifferences(
         ShootingResidual::Create(m, t, q, u, 1, false, 10.0), {s0, theta_d});
-    // The held (frozen) rate Jacobian of the identification default: same residuals to
-    // round-off, Jacobian within the O(h |d(dF/dx)/dt|) it trades for speed (measured:
-    // 3e-3 of the largest entry with paired torques, whose A(q) turns along the step;
-    // 9e-5 on the chamber arm, where only gravity's Jacobian changes).
+    // The held rate Jacobian of the identification default (here refreshed every 2 of
+    // the 4 samples): same residuals to round-off, Jacobian within the
+    // O(N h |d(dF/dx)/dt|) it trades for speed (measured: 6e-3 of the largest entry with
+    // paired torques, whose A(q) turns along the steps; 2e-4 on the chamber arm, where
+    // only gravity's Jacobian changes).
     std::unique_ptr<ceres::CostFunction> exact(ShootingResidual::Create(m, t, q, u, 2, true, 10.0));
     std::unique_ptr<ceres::CostFunction> held(
-        ShootingResidual::Create(m, t, q, u, 2, true, 10.0, /*exact_sensitivity=*/false));
+        ShootingResidual::Create(m, t, q, u, 2, true, 10.0, /*sensitivity_refresh=*/2));
     const int nr = exact->num_residuals();
     using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
     RowMajor je[3], jh[3];
