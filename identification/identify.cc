@@ -387,21 +387,30 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
                                             "stage");
       continue;
     }
-    // Windows [start, end) after each input change.
-    std::vector<std::pair<int, int>> windows;
-    std::vector<int> starts = {0};
+    // Windows [start, end): one per input-change episode, a maximal run of samples whose
+    // input differs from the previous one (a pressure ramp is one episode, a step one
+    // sample), plus the log's start; each runs from the episode's first change to
+    // transient_window after its last change, or to the next episode.
+    auto changed = [&](int k) {
+      return (log.u.row(k) - log.u.row(k - 1)).cwiseAbs().maxCoeff() > 0;
+    };
+    std::vector<std::pair<int, int>> episodes = {{0, 0}};  // first, last change
     for (int k = 1; k < n; ++k) {
-      if ((log.u.row(k) - log.u.row(k - 1)).cwiseAbs().maxCoeff() > 0) starts.push_back(k);
-    }
-    for (size_t w = 0; w < starts.size(); ++w) {
-      const int next = w + 1 < starts.size() ? starts[w + 1] : n;
-      int end = next;
-      if (options.transient_window > 0) {
-        while (end - 1 > starts[w] && log.t[end - 1] - log.t[starts[w]] > options.transient_window) {
-          --end;
-        }
+      if (!changed(k)) continue;
+      if (episodes.size() > 1 && episodes.back().second == k - 1) {
+        episodes.back().second = k;
+      } else {
+        episodes.emplace_back(k, k);
       }
-      if (end - starts[w] >= 2) windows.emplace_back(starts[w], end);
+    }
+    std::vector<std::pair<int, int>> windows;
+    for (size_t w = 0; w < episodes.size(); ++w) {
+      const int begin = episodes[w].first, last = episodes[w].second;
+      int end = w + 1 < episodes.size() ? episodes[w + 1].first : n;
+      if (options.transient_window > 0) {
+        while (end - 1 > last && log.t[end - 1] - log.t[last] > options.transient_window) --end;
+      }
+      if (end - begin >= 2) windows.emplace_back(begin, end);
     }
     if (options.transient_window <= 0) windows = {{0, n}};
     used_logs.push_back(&log);
@@ -426,8 +435,13 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
   // at transient_window, whichever is first.
   constexpr double kTransientTaus = 8.0;
   for (size_t l = 0; l < used_logs.size() && tau_max > 0; ++l) {
+    const IdentLog& log = *used_logs[l];
     for (auto& [w0, w1] : used_windows[l]) {
-      while (w1 - 1 > w0 + 1 && used_logs[l]->t[w1 - 1] - used_logs[l]->t[w0] > kTransientTaus * tau_max) {
+      int last = w0;  // the window's last input change
+      for (int k = w0 + 1; k < w1; ++k) {
+        if ((log.u.row(k) - log.u.row(k - 1)).cwiseAbs().maxCoeff() > 0) last = k;
+      }
+      while (w1 - 1 > std::max(w0 + 1, last) && log.t[w1 - 1] - log.t[last] > kTransientTaus * tau_max) {
         --w1;
       }
     }

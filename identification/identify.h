@@ -8,7 +8,8 @@
 //    log-parametrised (positive). Optional robust loss.
 // 2. Transients (IdentifyDamping): output error by shooting on the quasi-static model
 //    (2), D qd = -K q - G(q) + A(q) u, with K and actuation from step 1 held fixed, gives
-//    the damping diagonal: windows after each input change (transient_window, cut at 8
+//    the damping diagonal: windows after each input-change episode (a ramp is one;
+//    transient_window, cut at 8
 //    slowest time constants), one shooting interval per window by default (multiple
 //    shooting with shooting_interval > 0), started from the linear equation-error
 //    estimate (residuals.h). Nuisance parameters: one state per shooting node.
@@ -40,7 +41,8 @@ struct IdentificationOptions {
   double loss_scale = 1e-2;   // [N], robust loss scale
   bool whiten = true;          // statics: generalised least squares (residuals.h), 2 passes
   bool transients = true;     // also identify the damping
-  // Damping stage: only the first transient_window seconds after each input change (and
+  // Damping stage: only the first transient_window seconds after each input-change
+  // episode (its last change; a ramp is one episode) (and
   // after the log's start) are fitted, each window a multiple-shooting chain of its own
   // (rest adds little about D); <= 0: whole logs.
   double transient_window = 3.0;

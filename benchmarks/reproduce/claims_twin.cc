@@ -486,13 +486,12 @@ std::vector<Claim> TwinClaims(const Context& ctx) {
                       "max |d_i / d_i,nominal - 1| over the " + std::to_string(d_used) +
                           " identifiable damping coordinates (values [N s/m], * = flagged not "
                           "identifiable, excluded):" + dv.str() + ". Bending of segments 2 "
-                          "and 3 alone: " + Fmt(d_bend_err) + ". The output error stays at "
-                          "the mocap noise (RMS " + Fmt(ir.stages.back().rms_before) + " -> " +
-                          Fmt(ir.stages.back().rms_after) + " m): 9 hold changes excite "
-                          "transients of 1-2 mm, segment 1's bending and the elongations "
-                          "barely above the 0.2 mm noise, so their damping is poorly "
-                          "determined; a log designed for identification (many pressure "
-                          "steps per chamber) is what they need." + truth_note});
+                          "and 3 alone: " + Fmt(d_bend_err) + ". Fitted over each hold "
+                          "change (the 0.5 s pressure ramp is one input-change episode) and up "
+                          "to 8 time constants after it; output error RMS " +
+                          Fmt(ir.stages.back().rms_before) + " -> " +
+                          Fmt(ir.stages.back().rms_after) + " m against 0.2 mm mocap noise: "
+                          "the 9 hold changes are this log's only transients." + truth_note});
 
     Algorithm1Trainer trainer_id(identified, kGamma, ao);
     const TrainingResult tr_id = RunAlgorithm1(&trainer_id, train_log.t, train_log.q, train_log.u);

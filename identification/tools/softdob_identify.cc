@@ -37,10 +37,11 @@ DEFINE_string(loss, "none", "Robust loss on the statics residuals: none, huber o
 DEFINE_double(loss_scale, 1e-2, "Robust loss scale [N], > 0.");
 DEFINE_bool(transients, true,
             "Also identify the damping: output error (shooting) on model (2) over the first "
-            "--transient_window seconds after each input change, started from the linear "
+            "--transient_window seconds after each input change or ramp, started from the linear "
             "equation-error estimate.");
 DEFINE_double(transient_window, 3.0,
-              "Seconds after each input change fitted by the damping stage; <= 0: whole logs.");
+              "Seconds after each input change (the end of a ramp) fitted by the damping stage; "
+              "<= 0: whole logs.");
 DEFINE_int32(shooting_interval, 0,
              "Samples per shooting interval; 0: one per window (single shooting), >= 0.");
 DEFINE_int32(sensitivity_refresh, 10,
