@@ -9,10 +9,9 @@
 // 2. Transients (IdentifyDamping): output error by shooting on the quasi-static model
 //    (2), D qd = -K q - G(q) + A(q) u, with K and actuation from step 1 held fixed, gives
 //    the damping diagonal: windows after each input-change episode (a ramp is one;
-//    transient_window, cut at 8
-//    slowest time constants), one shooting interval per window by default (multiple
-//    shooting with shooting_interval > 0), started from the linear equation-error
-//    estimate (residuals.h). Nuisance parameters: one state per shooting node.
+//    transient_window, cut at 8 slowest time constants), one shooting interval per window
+//    by default (multiple shooting with shooting_interval > 0), started from the linear
+//    equation-error estimate (residuals.h). Nuisance parameters: one state per node.
 // 3. Uncertainty: ceres::Covariance of the log-parameters (statics; for the damping, with
 //    nuisance states, the inverse of the Schur complement below, the same matrix), scaled
 //    by the residual variance
@@ -42,9 +41,9 @@ struct IdentificationOptions {
   bool whiten = true;          // statics: generalised least squares (residuals.h), 2 passes
   bool transients = true;     // also identify the damping
   // Damping stage: only the first transient_window seconds after each input-change
-  // episode (its last change; a ramp is one episode) (and
-  // after the log's start) are fitted, each window a multiple-shooting chain of its own
-  // (rest adds little about D); <= 0: whole logs.
+  // episode (after its last change; a ramp is one episode) and after the log's start are
+  // fitted, each window a shooting chain of its own, and at most 8 of the slowest time
+  // constants (rest adds little about D); <= 0: whole logs.
   double transient_window = 3.0;
   // Samples per shooting interval; 0 (default): one interval per window, i.e. single
   // shooting of each window from its own estimated initial state. Model (2) is strongly
