@@ -32,11 +32,10 @@ step() { echo "demo: [$(( $(date +%s) - start )) s] $*"; }
 step "[1/5] softdob_twin: simulating the twin (training holds, random calibration holds, table edge at 50/75 kPa, 12 pole pushes)"
 "$bin_twin" --experiments=training,calibration,table,pole --out="$out/twin"
 
-step "[2/5] softdob_identify: stiffness per segment from the training log's rest phases"
-# Motion capture noise is 0.2 mm: a rest is q within 2 mm for 1 s. Damping is kept from the
-# initial model (--transients=false): the multiple-shooting damping fit takes minutes.
+step "[2/5] softdob_identify: stiffness per segment from the training log's rest phases, damping from its transients"
+# Motion capture noise is 0.2 mm: a rest is q within 2 mm for 1 s.
 "$bin_identify" --model="$out/twin/model.yaml" --logs="$out/twin/training_log.csv" \
-  --stiffness=per_segment --rest_threshold=2e-3 --transients=false --out="$out/identified" \
+  --stiffness=per_segment --rest_threshold=2e-3 --out="$out/identified" \
   2> "$out/identify.log" | tail -n 3
 
 step "[3/5] softdob_learn_psi: Algorithm 1 on the training log (GP of the model error)"

@@ -78,7 +78,7 @@ def main(out):
 
     ident = load(os.path.join(out, "identified", "summary.json"))
     stiff = [p for p in ident["parameters"] if p["name"].startswith("stiffness")]
-    act = [p for p in ident["parameters"] if not p["name"].startswith("stiffness")]
+    act = [p for p in ident["parameters"] if p["name"].startswith("actuation")]
     res["identify"] = {
         "stiffness_N_per_m": [p["value"] for p in stiff],
         "stiffness_std_error_N_per_m": [p["std_error"] for p in stiff],
@@ -88,6 +88,9 @@ def main(out):
         "rest_phases": len(ident["rest_phases"]),
         "warnings": len(ident["warnings"]),
     }
+    damp = [p for p in ident["parameters"] if p["unit"] == "N s/m"]
+    if damp:
+        res["identify"]["damping_N_s_per_m"] = [p["value"] for p in damp]
     lines.append("identify: %d rest phases; stiffness %.0f..%.0f N/m (paper 4241, +-%.0f..%.0f "
                  "std. error)%s; statics residual %.3g -> %.3g N; %d warnings" % (
                      len(ident["rest_phases"]), min(p["value"] for p in stiff),
@@ -96,6 +99,9 @@ def main(out):
                      "".join("; %s = %.4g" % (p["name"], p["value"]) for p in act),
                      ident["stages"][0]["rms_before"], ident["stages"][0]["rms_after"],
                      len(ident["warnings"])))
+    if damp:
+        lines.append("identify: damping %s N s/m (paper 480 650 480 500 840 570 340 640 490)" %
+                     " ".join("%.0f" % p["value"] for p in damp))
 
     psi = load(os.path.join(out, "psi", "summary.json"))
     res["learn_psi"] = {"samples": psi["samples"], "fit_success": psi["fit_success"]}
