@@ -406,9 +406,10 @@ std::vector<Claim> TwinClaims(const Context& ctx) {
                         Fmt(gp_fit_residual) + " N."});
 
   // Issue 6: the same pipeline on an IDENTIFIED model. softdob_identify's statics (stiffness
-  // per segment, one global moment slope) and damping (shooting on model (2) after each
-  // hold change) on the training log itself, from a start 50 % off; then Algorithm 1 and
-  // the held-out errors again with that model in place of the nominal one.
+  // per segment, actuation fixed) and damping (shooting on model (2) after each hold
+  // change) on the training log itself, from a start 50 % off; then Algorithm 1 and the
+  // held-out errors again with that model in place of the nominal one. A second statics
+  // fit with a free global moment slope gives the actuation claim.
   {
     IdentLog il;
     il.name = "twin training log";
@@ -418,11 +419,9 @@ std::vector<Claim> TwinClaims(const Context& ctx) {
     Model start = nominal;
     start.stiffness *= 0.5;
     start.damping = 250.0 * Eigen::MatrixXd::Identity(nominal.nq(), nominal.nq());
-    start.chamber_moment_slope *= 1.5;
-    // Actuation fixed at its (1.5 x) start for the model the pipeline uses: with a free
+    // Actuation fixed at the nominal slope for the model the pipeline uses: with a free
     // slope, stiffness and slope trade off (only gravity separates them, see the
     // actuation claim), which the learned observer pays for.
-    start.chamber_moment_slope = nominal.chamber_moment_slope;
     IdentificationOptions io;
     io.stiffness = StiffnessParametrisation::kPerSegment;
     io.actuation = ActuationParametrisation::kFixed;
