@@ -417,6 +417,26 @@ TEST(Recovery, EquationErrorDampingIsAGoodStart) {
 }
 
 // ---------------------------------------------------------------- noisy logs
+// Over Monte Carlo runs of parameter i: the sample standard deviation of the estimates
+// over the mean reported standard error, and the two means.
+struct SpreadOverSigma {
+  double ratio = 0, mean = 0, mean_se = 0;
+};
+SpreadOverSigma CalcSpreadOverSigma(const std::vector<Eigen::VectorXd>& est,
+                                    const std::vector<Eigen::VectorXd>& se, int i) {
+  const int runs = static_cast<int>(est.size());
+  SpreadOverSigma m;
+  for (int run = 0; run < runs; ++run) {
+    m.mean += est[run][i] / runs;
+    m.mean_se += se[run][i] / runs;
+  }
+  double var = 0;
+  for (int run = 0; run < runs; ++run) var += std::pow(est[run][i] - m.mean, 2) / (runs - 1);
+  m.ratio = std::sqrt(var) / m.mean_se;
+  return m;
+}
+
+
 TEST(Recovery, NoisyStiffnessWithinThreeSigmaAndMonteCarlo) {
   const Model truth = TruthModel(0.1);
   IdentificationOptions o;
@@ -453,14 +473,8 @@ TEST(Recovery, NoisyStiffnessWithinThreeSigmaAndMonteCarlo) {
   EXPECT_LT(frac1, 0.82);
   EXPECT_LE(beyond3, 3);
   for (int i = 0; i < 6; ++i) {
-    double mean = 0, mean_se = 0;
-    for (int run = 0; run < runs; ++run) {
-      mean += est[run][i] / runs;
-      mean_se += se[run][i] / runs;
-    }
-    double var = 0;
-    for (int run = 0; run < runs; ++run) var += std::pow(est[run][i] - mean, 2) / (runs - 1);
-    const double ratio = std::sqrt(var) / mean_se;
+    const SpreadOverSigma m = CalcSpreadOverSigma(est, se, i);
+    const double ratio = m.ratio;
     std::cout << "  k" << i << ": spread/sigma = " << ratio << "\n";
     EXPECT_GT(ratio, 0.6) << i;
     EXPECT_LT(ratio, 1.6) << i;
@@ -514,16 +528,10 @@ TEST(Recovery, NoisyDampingMonteCarlo) {
   EXPECT_LT(frac1, 0.85);
   EXPECT_LE(beyond3, 3);
   for (int i = 0; i < 6; ++i) {
-    double mean = 0, mean_se = 0;
-    for (int run = 0; run < runs; ++run) {
-      mean += est[run][i] / runs;
-      mean_se += se[run][i] / runs;
-    }
-    double var = 0;
-    for (int run = 0; run < runs; ++run) var += std::pow(est[run][i] - mean, 2) / (runs - 1);
-    const double ratio = std::sqrt(var) / mean_se;
+    const SpreadOverSigma m = CalcSpreadOverSigma(est, se, i);
+    const double ratio = m.ratio;
     std::cout << "  d" << i << ": spread/sigma = " << ratio << ", sigma/value = "
-              << mean_se / mean << "\n";
+              << m.mean_se / m.mean << "\n";
     EXPECT_GT(ratio, 0.55) << i;
     EXPECT_LT(ratio, 1.6) << i;
   }
