@@ -273,36 +273,26 @@ IdentificationResult IdentifyStatics(const Model& initial, const std::vector<Ide
   stage.name = "statics";
   stage.residuals = m;
   stage.rms_before = force_rms();
-  std::unique_ptr<ceres::Problem> problem;
+  auto problem = std::make_unique<ceres::Problem>();
   std::vector<ceres::ResidualBlockId> blocks;
-  const int passes = options.whiten ? 2 : 1;
-  for (int pass = 0; pass < passes; ++pass) {
-    // Pass 2 whitens at the pass-1 estimate.
-    const Model guess = ApplyStatics(initial, map, theta_k, theta_a);
-    problem = std::make_unique<ceres::Problem>();
-    blocks.clear();
-    for (const auto& p : result.rest_phases) {
-      const double w = std::sqrt(static_cast<double>(p.samples()));
-      const Eigen::MatrixXd wm =
-          options.whiten ? StaticWhitening(guess, p.q, p.u) : Eigen::MatrixXd();
-      ceres::CostFunction* f = StaticRestResidual::Create(initial, map, p.q, p.u, w, wm);
-      std::vector<double*> params = {theta_k.data()};
-      if (map.num_a() > 0) params.push_back(theta_a.data());
-      blocks.push_back(problem->AddResidualBlock(f, MakeLoss(options), params));
-    }
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::DENSE_QR;
-    so.max_num_iterations = options.max_iterations;
-    so.function_tolerance = options.function_tolerance;
-    so.gradient_tolerance = 1e-16;
-    so.parameter_tolerance = 1e-14;
-    so.num_threads = options.num_threads;
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, problem.get(), &summary);
-    const int before = stage.iterations;
-    FillSolverReport(summary, &stage);
-    stage.iterations += before;
+  for (const auto& p : result.rest_phases) {
+    const double w = std::sqrt(static_cast<double>(p.samples()));
+    ceres::CostFunction* f =
+        StaticRestResidual::Create(initial, map, p.q, p.u, w, options.whiten);
+    std::vector<double*> params = {theta_k.data()};
+    if (map.num_a() > 0) params.push_back(theta_a.data());
+    blocks.push_back(problem->AddResidualBlock(f, MakeLoss(options), params));
   }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = options.max_iterations;
+  so.function_tolerance = options.function_tolerance;
+  so.gradient_tolerance = 1e-16;
+  so.parameter_tolerance = 1e-14;
+  so.num_threads = options.num_threads;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, problem.get(), &summary);
+  FillSolverReport(summary, &stage);
   stage.rms_after = force_rms();
   const double sigma2 = EvalResiduals(problem.get(), blocks).squaredNorm() / (m - np);
 

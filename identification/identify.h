@@ -38,7 +38,9 @@ struct IdentificationOptions {
   RestDetectorOptions rest;
   std::string loss = "none";  // "none", "huber" or "cauchy" (statics residuals)
   double loss_scale = 1e-2;   // [N], robust loss scale
-  bool whiten = true;          // statics: generalised least squares (residuals.h), 2 passes
+  // Statics residual J_q(theta)^-1 f [m], the first-order output error (residuals.h),
+  // instead of the force f [N].
+  bool whiten = true;
   bool transients = true;     // also identify the damping
   // Damping stage: only the first transient_window seconds after each input-change
   // episode (after its last change; a ramp is one episode) and after the log's start are

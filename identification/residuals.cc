@@ -2,7 +2,6 @@
 
 #include <glog/logging.h>
 
-#include <Eigen/Cholesky>
 
 #include "problems/dynamics.h"
 
@@ -10,15 +9,11 @@ namespace softdob {
 
 StaticRestResidual::StaticRestResidual(const Model& model, const ParameterMap& map,
                                        const Eigen::VectorXd& q, const Eigen::VectorXd& u,
-                                       double weight, const Eigen::MatrixXd& whitening)
+                                       double weight, bool whiten)
     : q_(q), k_index_(map.k_index), a_index_(map.a_index), num_a_(map.num_a()), weight_(weight),
-      whitening_(whitening) {
-  if (whitening.size() > 0) {
-    CHECK_EQ(whitening.rows(), model.nq());
-    CHECK_EQ(whitening.cols(), model.nq());
-  }
-  CHECK_EQ(q.size(), model.nq()) << "StaticRestResidual: q expected " << model.nq() << ", got "
-                                 << q.size();
+      whiten_(whiten) {
+  const int nq = model.nq();
+  CHECK_EQ(q.size(), nq) << "StaticRestResidual: q expected " << nq << ", got " << q.size();
   CHECK_EQ(u.size(), model.nu()) << "StaticRestResidual: u expected " << model.nu() << ", got "
                                  << u.size();
   Eigen::VectorXd g;
@@ -31,9 +26,38 @@ StaticRestResidual::StaticRestResidual(const Model& model, const ParameterMap& m
   k_off.diagonal().setZero();
   k_offdiag_q_ = k_off * q;
   for (int s = 0; s < model.num_segments(); ++s) {
-    if (model.segments[s].stiffening != 0.0) {
-      stiffening_.push_back({model.offset(s), model.segments[s].stiffening,
-                             model.segments[s].radius});
+    const double c = model.segments[s].stiffening;
+    if (c == 0.0) continue;
+    const int o = model.offset(s);
+    const double d2 = model.segments[s].radius * model.segments[s].radius;
+    const double x = q[o], y = q[o + 1];
+    const double theta2 = (x * x + y * y) / d2;
+    Eigen::Matrix2d dq;
+    dq << theta2 + 2 * x * x / d2, 2 * x * y / d2, 2 * x * y / d2, theta2 + 2 * y * y / d2;
+    stiffening_.push_back({o, c, model.segments[s].radius, c * dq});
+  }
+  if (!whiten) return;
+  // dG/dq and d(A u)/dq per column: one ceres::Jet<double, 1> pass per coordinate.
+  using J1 = ceres::Jet<double, 1>;
+  jq_fixed_ = k_off;
+  jq_actuation_.assign(num_a_, Eigen::MatrixXd::Zero(nq, nq));
+  for (int c = 0; c < nq; ++c) {
+    VectorX<J1> x = q.cast<J1>();
+    x[c].v[0] = 1.0;
+    VectorX<J1> gj;
+    MatrixX<J1> aj;
+    CalcGravityForces<J1, double>(model, x, &gj);
+    CalcActuationMatrix<J1, double>(model, x, &aj);
+    for (int i = 0; i < nq; ++i) {
+      jq_fixed_(i, c) += gj[i].v[0];
+      for (int j = 0; j < static_cast<int>(a_index_.size()); ++j) {
+        const double d = aj(i, j).v[0] * u[j];
+        if (a_index_[j] < 0) {
+          jq_fixed_(i, c) -= d;
+        } else {
+          jq_actuation_[a_index_[j]](i, c) += d;
+        }
+      }
     }
   }
 }
@@ -41,35 +65,13 @@ StaticRestResidual::StaticRestResidual(const Model& model, const ParameterMap& m
 ceres::CostFunction* StaticRestResidual::Create(const Model& model, const ParameterMap& map,
                                                 const Eigen::VectorXd& q,
                                                 const Eigen::VectorXd& u, double weight,
-                                                const Eigen::MatrixXd& whitening) {
+                                                bool whiten) {
   auto* f = new ceres::DynamicAutoDiffCostFunction<StaticRestResidual, kStride>(
-      new StaticRestResidual(model, map, q, u, weight, whitening));
+      new StaticRestResidual(model, map, q, u, weight, whiten));
   f->AddParameterBlock(map.num_k());
   if (map.num_a() > 0) f->AddParameterBlock(map.num_a());
   f->SetNumResiduals(model.nq());
   return f;
-}
-
-Eigen::MatrixXd StaticWhitening(const Model& model, const Eigen::VectorXd& q,
-                                const Eigen::VectorXd& u) {
-  using J1 = ceres::Jet<double, 1>;
-  const int nq = model.nq();
-  Eigen::MatrixXd jq(nq, nq);
-  for (int c = 0; c < nq; ++c) {
-    VectorX<J1> x = q.cast<J1>();
-    x[c].v[0] = 1.0;
-    VectorX<J1> f, g;
-    MatrixX<J1> a;
-    CalcElasticForces<J1, double>(model, x, &f);
-    CalcGravityForces<J1, double>(model, x, &g);
-    CalcActuationMatrix<J1, double>(model, x, &a);
-    const VectorX<J1> r = f + g - a * u.cast<J1>();
-    for (int i = 0; i < nq; ++i) jq(i, c) = r[i].v[0];
-  }
-  const Eigen::MatrixXd cov = jq * jq.transpose();
-  const Eigen::LLT<Eigen::MatrixXd> llt(cov);
-  CHECK(llt.info() == Eigen::Success) << "StaticWhitening: singular J_q";
-  return llt.matrixL().solve(Eigen::MatrixXd::Identity(nq, nq));
 }
 
 }  // namespace softdob

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 
 #include "identification/ident_log.h"
 #include "identification/parametrisation.h"
@@ -16,71 +17,85 @@
 namespace softdob {
 
 // Statics at one rest phase (eq. (1) with qd = qdd = 0, no contact):
-//     r = w (K(theta_k) q + f_stiff(q; theta_k) + G(q) - A(q; theta_a) u)      [N]
+//     f = K(theta_k) q + f_stiff(q; theta_k) + G(q) - A(q; theta_a) u      [N]
 // with q the phase's mean posture, K_ii = exp(theta_k[k_index[i]]), the initial model's
 // off-diagonal K, the stiffening term of CalcElasticForces, and column j of A scaled by
-// exp(theta_a[a_index[j]]). G(q) and A(q) at the initial parameters are precomputed (they
-// depend on masses and geometry only, which are not identified). w = sqrt(samples in the
-// phase), so that averaged noise has the same variance in every phase, and W (nq x nq,
-// optional, identity when empty) whitens the posture noise: W = L^-1 with
-// L L^T = J_q J_q^T, J_q = d(K q + f_stiff + G - A u)/dq at a parameter guess, so that
-// noise in q (iid) gives iid residuals (generalised least squares; [m] then).
+// exp(theta_a[a_index[j]]). G(q) and A(q) and their q-derivatives at the initial
+// parameters are precomputed (they depend on masses and geometry only, which are not
+// identified). The residual is
+//     r = w f                  (whiten = false)  [N], or
+//     r = w J_q(theta)^-1 f    (whiten = true)   [m],
+// w = sqrt(samples in the phase) (averaged noise has the same variance in every phase),
+// J_q = df/dq at the current parameters. J_q^-1 f is the first-order output error: the
+// posture change that would bring q to an equilibrium of the model (f(q + dq) = 0), so
+// iid posture noise gives iid residuals whatever theta is (generalised least squares with
+// the weight re-evaluated at every theta). A fixed weight (at a guess) would leave the
+// errors-in-variables bias of the force residual: with noise, |K q| shrinks with K, so an
+// unexcited coordinate's stiffness is pulled to 0; J_q(theta)^-1 f does not depend on
+// such a K at all (its Jacobian column vanishes and the rank test flags it, or a prior
+// decides it; identify.h).
 // Parameter blocks: theta_k (num_k), then theta_a (num_a) when num_a > 0. Residuals: nq.
 class StaticRestResidual {
  public:
   static constexpr int kStride = 4;
   // q: nq, u: nu. CHECKs sizes.
   StaticRestResidual(const Model& model, const ParameterMap& map, const Eigen::VectorXd& q,
-                     const Eigen::VectorXd& u, double weight,
-                     const Eigen::MatrixXd& whitening = Eigen::MatrixXd());
+                     const Eigen::VectorXd& u, double weight, bool whiten = false);
 
   template <typename T>
   bool operator()(T const* const* p, T* r) const {
+    using MatT = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
+    using VecT = Eigen::Matrix<T, Eigen::Dynamic, 1>;
     const int nq = static_cast<int>(q_.size());
     const T* theta_k = p[0];
     const T* theta_a = num_a_ > 0 ? p[1] : nullptr;
-    std::vector<T> k(nq);
+    VecT k(nq);
     for (int i = 0; i < nq; ++i) k[i] = exp(theta_k[k_index_[i]]);
+    VecT scale(num_a_);
+    for (int a = 0; a < num_a_; ++a) scale[a] = exp(theta_a[a]);
+    VecT f(nq);
     for (int i = 0; i < nq; ++i) {
       // K q (fixed off-diagonal part, identified diagonal) + G
-      T f = T(k_offdiag_q_[i] + g_[i]) + k[i] * q_[i];
+      f[i] = T(k_offdiag_q_[i] + g_[i]) + k[i] * q_[i];
       // - A u, column j scaled by exp(theta_a)
       for (int j = 0; j < static_cast<int>(a_index_.size()); ++j) {
         if (a_index_[j] < 0) {
-          f -= T(au_(i, j));
+          f[i] -= T(au_(i, j));
         } else {
-          f -= T(au_(i, j)) * exp(theta_a[a_index_[j]]);
+          f[i] -= T(au_(i, j)) * scale[a_index_[j]];
         }
       }
-      r[i] = f;
     }
     // Stiffening: K_aa c theta^2 (dx, dy), theta^2 = (dx^2 + dy^2) / d^2
     for (const auto& s : stiffening_) {
       const double theta2 = (q_[s.a] * q_[s.a] + q_[s.a + 1] * q_[s.a + 1]) / (s.d * s.d);
-      r[s.a] += k[s.a] * (s.c * theta2 * q_[s.a]);
-      r[s.a + 1] += k[s.a] * (s.c * theta2 * q_[s.a + 1]);
+      f[s.a] += k[s.a] * (s.c * theta2 * q_[s.a]);
+      f[s.a + 1] += k[s.a] * (s.c * theta2 * q_[s.a + 1]);
     }
-    if (whitening_.size() > 0) {
-      std::vector<T> raw(r, r + nq);
-      for (int i = 0; i < nq; ++i) {
-        r[i] = T(0);
-        for (int j = 0; j <= i; ++j) r[i] += T(whitening_(i, j)) * raw[j];
+    if (whiten_) {
+      // J_q = d(K q)/dq + d f_stiff/dq + dG/dq - d(A u)/dq at the current parameters.
+      MatT jq = jq_fixed_.cast<T>();
+      for (int i = 0; i < nq; ++i) jq(i, i) += k[i];
+      for (int a = 0; a < num_a_; ++a) jq -= scale[a] * jq_actuation_[a].cast<T>();
+      for (const auto& s : stiffening_) {
+        jq.template block<2, 2>(s.a, s.a) += k[s.a] * s.dq.cast<T>();
       }
+      f = jq.partialPivLu().solve(f).eval();
     }
-    for (int i = 0; i < nq; ++i) r[i] *= T(weight_);
+    for (int i = 0; i < nq; ++i) r[i] = f[i] * T(weight_);
     return true;
   }
 
   static ceres::CostFunction* Create(const Model& model, const ParameterMap& map,
                                      const Eigen::VectorXd& q, const Eigen::VectorXd& u,
-                                     double weight,
-                                     const Eigen::MatrixXd& whitening = Eigen::MatrixXd());
+                                     double weight, bool whiten = false);
 
  private:
   struct Stiffening {
     int a;
     double c;
     double d;
+    Eigen::Matrix2d dq;  // d(c theta^2 (dx, dy))/d(dx, dy) at q
   };
   Eigen::VectorXd q_;
   Eigen::VectorXd g_;            // G(q)
@@ -91,13 +106,12 @@ class StaticRestResidual {
   int num_a_ = 0;
   std::vector<Stiffening> stiffening_;
   double weight_ = 1.0;
-  Eigen::MatrixXd whitening_;  // lower triangular or empty
+  bool whiten_ = false;
+  // d(K_offdiag q + G - sum of the fixed columns of A u)/dq at q (nq x nq)
+  Eigen::MatrixXd jq_fixed_;
+  // per actuation parameter a: d(sum of the columns j with a_index[j] = a of A u)/dq
+  std::vector<Eigen::MatrixXd> jq_actuation_;
 };
-
-// The whitening W = L^-1 of StaticRestResidual for `model` (its K and actuation as the
-// guess) at posture q with input u: J_q by one ceres::Jet<double, 1> pass per coordinate.
-Eigen::MatrixXd StaticWhitening(const Model& model, const Eigen::VectorXd& q,
-                                const Eigen::VectorXd& u);
 
 // Output error by multiple shooting on the quasi-static model (2) without contact:
 //     D qd = -K q - f_stiff(q) - G(q) + A(q) u,   D = diag(exp(theta_d)),

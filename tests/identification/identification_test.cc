@@ -10,6 +10,8 @@
 #include <fstream>
 #include <random>
 
+#include <Eigen/LU>
+
 #include "identification/identify.h"
 #include "identification/residuals.h"
 #include "problems/dynamics.h"
@@ -230,7 +232,9 @@ TEST(GradientCheck, StaticRestResidualPairedTorques) {
     q << 0.02, -0.01, 0.03, 0.015, -0.02, 0.01;
     u << 0.05, -0.05, 0.03, 0.02, -0.04, 0.05;
     Eigen::VectorXd theta = InitialLogStiffness(m, map).array() + 0.1;
-    ExpectGradientsOk(StaticRestResidual::Create(m, map, q, u, 3.0), {theta});
+    for (bool whiten : {false, true}) {
+      ExpectGradientsOk(StaticRestResidual::Create(m, map, q, u, 3.0, whiten), {theta});
+    }
   }
 }
 
@@ -245,7 +249,10 @@ TEST(GradientCheck, StaticRestResidualChambersWithStiffening) {
     Eigen::VectorXd u = Eigen::VectorXd::LinSpaced(12, 0.0, 1e5);
     Eigen::VectorXd theta_k = InitialLogStiffness(m, map);
     Eigen::VectorXd theta_a = Eigen::VectorXd::LinSpaced(map.num_a(), -0.1, 0.1);
-    ExpectGradientsOk(StaticRestResidual::Create(m, map, q, u, 1.0), {theta_k, theta_a});
+    for (bool whiten : {false, true}) {
+      ExpectGradientsOk(StaticRestResidual::Create(m, map, q, u, 1.0, whiten),
+                        {theta_k, theta_a});
+    }
   }
 }
 
@@ -366,6 +373,48 @@ TEST(StaticRestResidual, MatchesProblemsDynamics) {
 }
 
 // ---------------------------------------------------------------- exact recovery
+// The whitened statics residual is J_q^-1 f at the functor's parameters, f = K q + f_stiff
+// + G - A u of problems/ for the model with those parameters applied (ApplyStatics), J_q
+// its q-Jacobian by central differences (h = 1e-6 m: truncation ~h^2 |f'''| ~ 1e-12 of J,
+// round-off eps |f| / h ~ 1e-10; 1e-6 of |r| separates a wrong term, e.g. a missing
+// stiffening or actuation derivative, which changes r by > 1e-3 here). The arm with
+// stiffening and per-chamber gains at theta_a != 0, so that every precomputed term counts.
+TEST(StaticRestResidual, WhitenedIsFirstOrderOutputError) {
+  Model m = MakePaperArmModel();
+  for (auto& s : m.segments) s.stiffening = 2.0;
+  const ParameterMap map = MakeParameterMap(m, StiffnessParametrisation::kPerSegment,
+                                            ActuationParametrisation::kPerChamber, nullptr);
+  const Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(9, -0.004, 0.005);
+  const Eigen::VectorXd u = Eigen::VectorXd::LinSpaced(12, 0.0, 1e5);
+  const Eigen::VectorXd theta_k = InitialLogStiffness(m, map).array() + 0.2;
+  const Eigen::VectorXd theta_a = Eigen::VectorXd::LinSpaced(map.num_a(), -0.3, 0.3);
+  const Model applied = ApplyStatics(m, map, theta_k, theta_a);
+  auto force = [&](const Eigen::VectorXd& x) {
+    Eigen::VectorXd f, g;
+    Eigen::MatrixXd a;
+    CalcElasticForces<double, double>(applied, x, &f);
+    CalcGravityForces<double, double>(applied, x, &g);
+    CalcActuationMatrix<double, double>(applied, x, &a);
+    return Eigen::VectorXd(f + g - a * u);
+  };
+  Eigen::MatrixXd jq(9, 9);
+  const double h = 1e-6;
+  for (int c = 0; c < 9; ++c) {
+    Eigen::VectorXd xp = q, xm = q;
+    xp[c] += h;
+    xm[c] -= h;
+    jq.col(c) = (force(xp) - force(xm)) / (2 * h);
+  }
+  const Eigen::VectorXd expected = 3.0 * jq.partialPivLu().solve(force(q));
+  std::unique_ptr<ceres::CostFunction> cf(StaticRestResidual::Create(m, map, q, u, 3.0, true));
+  const double* p[] = {theta_k.data(), theta_a.data()};
+  Eigen::VectorXd r(9);
+  ASSERT_TRUE(cf->Evaluate(p, r.data(), nullptr));
+  EXPECT_GT(expected.norm(), 1e-4);
+  EXPECT_LT((r - expected).norm(), 1e-6 * expected.norm()) << r.transpose() << "\n"
+                                                          << expected.transpose();
+}
+
 TEST(Recovery, ExactStiffnessFromNoiseFreeLog) {
   const Model truth = TruthModel(0.1);
   IdentificationOptions o = ExactOptions();
