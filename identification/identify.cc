@@ -1,11 +1,13 @@
 #include "identification/identify.h"
 
 #include <ceres/ceres.h>
+#include <ceres/normal_prior.h>
 #include <glog/logging.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -32,23 +34,16 @@ struct Uncertainty {
   double min_relative_singular_value = 0;
 };
 
-// Information of the interest blocks with the nuisance blocks eliminated (Schur
-// complement of J^T J), its spectrum for identifiability, and ceres::Covariance for the
-// covariance when every parameter is identifiable.
-Uncertainty Analyze(ceres::Problem* problem, const std::vector<double*>& interest,
-                    const std::vector<int>& sizes, const std::vector<double*>& nuisance,
-                    const std::vector<std::string>& names, double sigma2, double rank_tol,
-                    std::vector<std::string>* warnings) {
-  int np = 0;
-  for (int s : sizes) np += s;
-  CHECK_EQ(static_cast<int>(names.size()), np);
-  Uncertainty out;
-  out.identifiable.assign(np, true);
-  out.cov = Eigen::MatrixXd::Constant(np, np, kNaN);
-
+// Information of the interest blocks (np parameters) from the residual blocks `blocks`,
+// with the nuisance blocks eliminated: the Schur complement S = H_pp - H_ps H_ss^-1 H_sp
+// of H = J^T J.
+Eigen::MatrixXd Information(ceres::Problem* problem, const std::vector<double*>& interest,
+                            int np, const std::vector<double*>& nuisance,
+                            const std::vector<ceres::ResidualBlockId>& blocks) {
   ceres::Problem::EvaluateOptions eo;
   eo.parameter_blocks = interest;
   eo.parameter_blocks.insert(eo.parameter_blocks.end(), nuisance.begin(), nuisance.end());
+  eo.residual_blocks = blocks;
   ceres::CRSMatrix crs;
   problem->Evaluate(eo, nullptr, nullptr, nullptr, &crs);
   std::vector<Eigen::Triplet<double>> trip;
@@ -68,10 +63,29 @@ Uncertainty Analyze(ceres::Problem* problem, const std::vector<double*>& interes
     const Eigen::MatrixXd hsp = Eigen::MatrixXd(h.bottomLeftCorner(ns, np));
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(hss);
     CHECK(ldlt.info() == Eigen::Success) << "nuisance information not factorisable";
-    // S = H_pp - H_ps H_ss^-1 H_sp
     s -= hsp.transpose() * ldlt.solve(hsp);
   }
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (s + s.transpose()));
+  return 0.5 * (s + s.transpose());
+}
+
+// Identifiability from the spectrum of the information of the interest blocks (nuisance
+// eliminated), and ceres::Covariance for the covariance when every parameter is
+// identifiable. `blocks`: the data residual blocks.
+Uncertainty Analyze(ceres::Problem* problem, const std::vector<double*>& interest,
+                    const std::vector<int>& sizes, const std::vector<double*>& nuisance,
+                    const std::vector<ceres::ResidualBlockId>& blocks,
+                    const std::vector<std::string>& names, double sigma2, double rank_tol,
+                    std::vector<std::string>* warnings,
+                    const std::vector<bool>& has_prior = {}) {
+  int np = 0;
+  for (int s : sizes) np += s;
+  CHECK_EQ(static_cast<int>(names.size()), np);
+  Uncertainty out;
+  out.identifiable.assign(np, true);
+  out.cov = Eigen::MatrixXd::Constant(np, np, kNaN);
+  const Eigen::MatrixXd s = Information(problem, interest, np, nuisance, blocks);
+  const int ns = static_cast<int>(nuisance.size());
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(s);
   const Eigen::VectorXd lambda = eig.eigenvalues().cwiseMax(0.0);
   const double lmax = lambda.maxCoeff();
   out.min_relative_singular_value = lmax > 0 ? std::sqrt(lambda.minCoeff() / lmax) : 0.0;
@@ -83,14 +97,21 @@ Uncertainty Analyze(ceres::Problem* problem, const std::vector<double*>& interes
     w << "not identifiable from these logs (rank-deficient Jacobian, relative singular value "
       << (lmax > 0 ? std::sqrt(lambda[e] / lmax) : 0.0) << "): ";
     bool first = true;
+    bool all_priors = !has_prior.empty();
     for (int i = 0; i < np; ++i) {
       if (std::abs(eig.eigenvectors()(i, e)) > 0.1) {
         out.identifiable[i] = false;
         w << (first ? "" : ", ") << names[i];
         first = false;
+        if (!has_prior.empty() && !has_prior[i]) all_priors = false;
       }
     }
-    w << "; its value is the initial one or arbitrary: excite it, or fix or share it";
+    if (all_priors) {
+      w << "; its value and standard error come from its prior";
+    } else {
+      w << "; its value is the initial one or arbitrary: excite it, give it a prior, or fix "
+           "or share it";
+    }
     warnings->push_back(w.str());
   }
   if (all_ok && ns > 0) {
@@ -185,6 +206,88 @@ void FillSolverReport(const ceres::Solver::Summary& s, StageReport* st) {
   st->converged = s.termination_type == ceres::CONVERGENCE;
 }
 
+// Priors of one parameter block: per parameter the prior (sd = 0: none) and its mean in
+// theta, theta_initial + ln(prior value / initial value) (theta is ln(value) or ln(scale)).
+struct BlockPriors {
+  std::vector<ParameterPrior> prior;
+  Eigen::VectorXd theta_mean;
+  std::vector<bool> has;
+  bool any() const { return std::find(has.begin(), has.end(), true) != has.end(); }
+};
+
+BlockPriors MakeBlockPriors(const Priors& priors, const std::vector<std::string>& names,
+                            const std::vector<double>& initial_values,
+                            const Eigen::VectorXd& theta_initial) {
+  BlockPriors b;
+  const int n = static_cast<int>(names.size());
+  b.theta_mean = theta_initial;
+  for (int i = 0; i < n; ++i) {
+    b.prior.push_back(FindPrior(priors, names[i], initial_values[i]));
+    b.has.push_back(b.prior[i].sd > 0);
+    b.theta_mean[i] = theta_initial[i] + std::log(b.prior[i].value / initial_values[i]);
+  }
+  return b;
+}
+
+// Adds s (theta - theta_mean) / sd for the parameters of `block` (offset `first` in
+// `bp`, `n` of them) that have a prior, as one ceres::NormalPrior.
+void AddPriorBlock(ceres::Problem* problem, double* block, int first, int n,
+                   const BlockPriors& bp, double s) {
+  int rows = 0;
+  for (int i = 0; i < n; ++i) rows += bp.has[first + i];
+  if (rows == 0) return;
+  ceres::Matrix a = ceres::Matrix::Zero(rows, n);
+  int r = 0;
+  for (int i = 0; i < n; ++i) {
+    if (bp.has[first + i]) a(r++, i) = s / bp.prior[first + i].sd;
+  }
+  problem->AddResidualBlock(new ceres::NormalPrior(a, Eigen::VectorXd(bp.theta_mean.segment(first, n))),
+                            nullptr, block);
+}
+
+// Residual variance floor (a noise-free fit has s^2 ~ 0): 1e-30 ([m^2] or [N^2]),
+// round-off level.
+constexpr double kVarianceFloor = 1e-30;
+
+// Posterior covariance of theta with priors: `info` is the data information (Schur
+// complement of J^T J of the data residuals, at the posterior mode) and sigma2 the data
+// residual variance. The parameters the data determine get the inverse of info / s^2 +
+// diag(1 / sd^2) over them (prior terms where they have one); a parameter flagged as not
+// determined gets its prior's variance sd^2 and no correlation (the data add nothing
+// along its flat direction, by the flag's definition; taking the flat direction's data
+// information as exactly zero is also what keeps this well conditioned: in a noise-free
+// fit info / s^2 is ~1e20 times the prior's information), or NaN without a prior.
+Eigen::MatrixXd PosteriorCovariance(const Eigen::MatrixXd& info, double sigma2,
+                                    const std::vector<bool>& identifiable,
+                                    const BlockPriors& bp) {
+  const int n = static_cast<int>(info.rows());
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(n, n);
+  std::vector<int> det;
+  for (int i = 0; i < n; ++i) {
+    if (identifiable[i]) det.push_back(i);
+  }
+  const int nd = static_cast<int>(det.size());
+  Eigen::MatrixXd p(nd, nd);
+  for (int a = 0; a < nd; ++a) {
+    for (int b = 0; b < nd; ++b) p(a, b) = info(det[a], det[b]) / std::max(sigma2, kVarianceFloor);
+    if (bp.has[det[a]]) p(a, a) += 1.0 / (bp.prior[det[a]].sd * bp.prior[det[a]].sd);
+  }
+  const Eigen::MatrixXd pinv = p.ldlt().solve(Eigen::MatrixXd::Identity(nd, nd));
+  for (int a = 0; a < nd; ++a) {
+    for (int b = 0; b < nd; ++b) cov(det[a], det[b]) = pinv(a, b);
+  }
+  for (int i = 0; i < n; ++i) {
+    if (identifiable[i]) continue;
+    if (bp.has[i]) {
+      cov(i, i) = bp.prior[i].sd * bp.prior[i].sd;
+    } else {
+      cov.row(i).setConstant(kNaN);
+      cov.col(i).setConstant(kNaN);
+    }
+  }
+  return cov;
+}
+
 }  // namespace
 
 std::string IdentificationOptions::Validate() const {
@@ -234,6 +337,12 @@ IdentificationResult IdentifyStatics(const Model& initial, const std::vector<Ide
   const ParameterMap map =
       MakeParameterMap(initial, options.stiffness, options.actuation, &note);
   if (!note.empty()) result.warnings.push_back(note);
+  {  // every prior must name a parameter of this identification (statics or damping)
+    std::vector<std::string> all = map.k_names;
+    all.insert(all.end(), map.a_names.begin(), map.a_names.end());
+    all.insert(all.end(), map.d_names.begin(), map.d_names.end());
+    CheckPriorNames(options.priors, all);
+  }
   const int np = map.num_k() + map.num_a();
   const int m = nq * static_cast<int>(result.rest_phases.size());
   if (m <= np) {
@@ -293,7 +402,6 @@ IdentificationResult IdentifyStatics(const Model& initial, const std::vector<Ide
   ceres::Solver::Summary summary;
   ceres::Solve(so, problem.get(), &summary);
   FillSolverReport(summary, &stage);
-  stage.rms_after = force_rms();
   const double sigma2 = EvalResiduals(problem.get(), blocks).squaredNorm() / (m - np);
 
   std::vector<std::string> names = map.k_names;
@@ -304,32 +412,64 @@ IdentificationResult IdentifyStatics(const Model& initial, const std::vector<Ide
     interest.push_back(theta_a.data());
     sizes.push_back(map.num_a());
   }
-  const Uncertainty unc = Analyze(problem.get(), interest, sizes, {}, names, sigma2,
-                                  options.rank_tolerance, &result.warnings);
+  // Initial values in the parameters' units, and theta there.
+  std::vector<double> initial_values(np);
+  Eigen::VectorXd theta0(np);
+  for (int i = 0; i < np; ++i) {
+    if (i < map.num_k()) {
+      initial_values[i] = std::exp(theta_k0[i]);
+      theta0[i] = theta_k0[i];
+    } else {
+      const int a = i - map.num_k();
+      initial_values[i] = map.num_a() == 1 ? initial.chamber_moment_slope
+                          : initial.chamber_gain.empty() ? 1.0
+                                                         : initial.chamber_gain[a];
+      theta0[i] = 0;
+    }
+  }
+  const BlockPriors bp = MakeBlockPriors(options.priors, names, initial_values, theta0);
+  Uncertainty unc = Analyze(problem.get(), interest, sizes, {}, blocks, names, sigma2,
+                            options.rank_tolerance, &result.warnings, bp.has);
   stage.min_relative_singular_value = unc.min_relative_singular_value;
+  if (bp.any()) {
+    // Second solve with the priors, from the data-only fit; parameters the data do not
+    // determine start at their prior's value (the data-only fit leaves them anywhere).
+    for (int i = 0; i < np; ++i) {
+      if (unc.identifiable[i] || !bp.has[i]) continue;
+      (i < map.num_k() ? theta_k[i] : theta_a[i - map.num_k()]) = bp.theta_mean[i];
+    }
+    const double s = std::sqrt(std::max(sigma2, kVarianceFloor));
+    AddPriorBlock(problem.get(), theta_k.data(), 0, map.num_k(), bp, s);
+    if (map.num_a() > 0) {
+      AddPriorBlock(problem.get(), theta_a.data(), map.num_k(), map.num_a(), bp, s);
+    }
+    ceres::Solve(so, problem.get(), &summary);
+    const int before = stage.iterations;
+    FillSolverReport(summary, &stage);
+    stage.iterations += before;
+    unc.cov = PosteriorCovariance(Information(problem.get(), interest, np, {}, blocks), sigma2,
+                                  unc.identifiable, bp);
+  }
+  stage.rms_after = force_rms();
   result.model = ApplyStatics(initial, map, theta_k, theta_a);
   for (int i = 0; i < np; ++i) {
     ParameterEstimate e;
     e.name = names[i];
     e.identifiable = unc.identifiable[i];
+    e.initial = initial_values[i];
     if (i < map.num_k()) {
       e.unit = "N/m";
-      e.initial = std::exp(theta_k0[i]);
       e.value = std::exp(theta_k[i]);
     } else {
-      const int a = i - map.num_k();
-      if (map.num_a() == 1) {
-        e.unit = "N m/Pa";
-        e.initial = initial.chamber_moment_slope;
-        e.value = result.model.chamber_moment_slope;
-      } else {
-        e.unit = "1";
-        e.initial = initial.chamber_gain.empty() ? 1.0 : initial.chamber_gain[a];
-        e.value = e.initial * std::exp(theta_a[a]);
-      }
+      e.unit = map.num_a() == 1 ? "N m/Pa" : "1";
+      e.value = e.initial * std::exp(theta_a[i - map.num_k()]);
+    }
+    if (bp.has[i]) {
+      e.prior_value = bp.prior[i].value;
+      e.prior_sd = bp.prior[i].sd;
     }
     // Delta method: se(v) = v se(ln v)
-    e.std_error = e.identifiable ? e.value * std::sqrt(unc.cov(i, i)) : kNaN;
+    e.std_error = e.identifiable || bp.has[i] ? e.value * std::sqrt(unc.cov(i, i)) : kNaN;
     result.parameters.push_back(e);
   }
   result.correlation.resize(0, 0);
@@ -521,15 +661,37 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
       EvalResiduals(&problem, blocks).squaredNorm() / std::max(1, n_meas - free);
   const ParameterMap map = MakeParameterMap(model, StiffnessParametrisation::kPerCoordinate,
                                             ActuationParametrisation::kFixed, nullptr);
-  const Uncertainty unc = Analyze(&problem, {theta_d.data()}, {nq}, nuisance, map.d_names,
-                                  sigma2, options.rank_tolerance, &result->warnings);
+  std::vector<double> initial_values(nq);
+  for (int i = 0; i < nq; ++i) initial_values[i] = std::exp(theta_d0[i]);
+  const BlockPriors bp = MakeBlockPriors(options.priors, map.d_names, initial_values, theta_d0);
+  Uncertainty unc = Analyze(&problem, {theta_d.data()}, {nq}, nuisance, blocks, map.d_names,
+                            sigma2, options.rank_tolerance, &result->warnings, bp.has);
   stage.min_relative_singular_value = unc.min_relative_singular_value;
+  // A damping the logs do not determine drifts along its flat direction (to 1e164 N s/m
+  // seen on the twin's elongations), which would break every model that uses it: it keeps
+  // the initial model's value (said in a warning), or starts the fit with priors at its
+  // prior's value.
+  auto reset_undetermined = [&]() {
+    for (int i = 0; i < nq; ++i) {
+      if (!unc.identifiable[i]) theta_d[i] = bp.has[i] ? bp.theta_mean[i] : theta_d0[i];
+    }
+  };
+  reset_undetermined();
+  if (bp.any()) {
+    AddPriorBlock(&problem, theta_d.data(), 0, nq, bp, std::sqrt(std::max(sigma2, kVarianceFloor)));
+    ceres::Solve(so, &problem, &summary);
+    const int before = stage.iterations;
+    FillSolverReport(summary, &stage);
+    stage.iterations += before;
+    for (int i = 0; i < nq; ++i) {  // those without a prior stay at the initial value
+      if (!unc.identifiable[i] && !bp.has[i]) theta_d[i] = theta_d0[i];
+    }
+    unc.cov = PosteriorCovariance(Information(&problem, {theta_d.data()}, nq, nuisance, blocks),
+                                  sigma2, unc.identifiable, bp);
+    stage.rms_after = output_rms();
+  }
   for (int i = 0; i < nq; ++i) {
-    // A damping the logs do not determine drifts along its flat direction (to 1e164 N s/m
-    // seen on the twin's elongations), which would break every model that uses it: keep
-    // the initial model's value instead and say so.
-    if (!unc.identifiable[i]) {
-      theta_d[i] = theta_d0[i];
+    if (!unc.identifiable[i] && !bp.has[i]) {
       result->warnings.push_back(map.d_names[i] + " kept at its initial value " +
                                  std::to_string(std::exp(theta_d0[i])) +
                                  " N s/m (not identifiable from these logs)");
@@ -542,7 +704,11 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
     e.initial = std::exp(theta_d0[i]);
     e.value = std::exp(theta_d[i]);
     e.identifiable = unc.identifiable[i];
-    e.std_error = e.identifiable ? e.value * std::sqrt(unc.cov(i, i)) : kNaN;
+    if (bp.has[i]) {
+      e.prior_value = bp.prior[i].value;
+      e.prior_sd = bp.prior[i].sd;
+    }
+    e.std_error = e.identifiable || bp.has[i] ? e.value * std::sqrt(unc.cov(i, i)) : kNaN;
     result->parameters.push_back(e);
   }
   AppendCorrelation(unc.cov, result);
@@ -572,7 +738,9 @@ std::string FormatSummaryJson(const IdentificationResult& result,
                   {"rest_dwell_s", options.rest.dwell},
                   {"transients", options.transients},
                   {"shooting_interval_samples", options.shooting_interval},
-                  {"substeps", options.substeps}};
+                  {"substeps", options.substeps},
+                  {"prior_default_sd", options.priors.default_sd},
+                  {"priors_given", static_cast<int>(options.priors.by_name.size())}};
   j["parameters"] = json::array();
   for (const auto& p : result.parameters) {
     j["parameters"].push_back({{"name", p.name},
@@ -580,7 +748,10 @@ std::string FormatSummaryJson(const IdentificationResult& result,
                                {"initial", p.initial},
                                {"value", p.value},
                                {"std_error", num(p.std_error)},
-                               {"identifiable", p.identifiable}});
+                               {"identifiable", p.identifiable},
+                               {"prior", p.prior_sd > 0 ? json{{"value", p.prior_value},
+                                                               {"sd", p.prior_sd}}
+                                                        : json(nullptr)}});
   }
   json corr = json::array();
   for (int a = 0; a < result.correlation.rows(); ++a) {

@@ -28,6 +28,7 @@
 
 #include "identification/ident_log.h"
 #include "identification/parametrisation.h"
+#include "identification/priors.h"
 #include "problems/robot_model.h"
 
 namespace softdob {
@@ -69,6 +70,15 @@ struct IdentificationOptions {
   // quadratically and stop on the parameter tolerance instead.
   double function_tolerance = 1e-8;
   int num_threads = 1;
+  // Optional log-normal priors (priors.h; none by default). A stage with priors is solved
+  // twice: on the data alone (its residual variance s^2 and the identifiability test
+  // come from this fit, so "not identifiable" still means "by these logs"), then with
+  // ceres::NormalPrior residuals s (theta - ln(prior value)) / sd added, which makes the
+  // cost s^2 times the negative log posterior; the reported value is the posterior mode
+  // and the standard error from the posterior information (s^2 (J^T J)^-1 with the prior
+  // rows). A parameter the logs do not determine then takes its prior's value and
+  // standard error, with a warning that says so.
+  Priors priors;
   // Returns "" when valid, else what is wrong.
   std::string Validate() const;
 };
@@ -78,8 +88,10 @@ struct ParameterEstimate {
   std::string unit;
   double initial = 0;
   double value = 0;
-  double std_error = 0;  // NaN when not identifiable or the covariance failed
-  bool identifiable = true;
+  double std_error = 0;  // NaN when not identifiable (and no prior) or the covariance failed
+  bool identifiable = true;  // by the logs alone
+  double prior_value = 0;    // the prior's value, or 0 without a prior
+  double prior_sd = 0;       // its sd of ln(value), 0 without a prior
 };
 
 struct StageReport {

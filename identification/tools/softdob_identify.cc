@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "identification/identify.h"
+#include "identification/priors.h"
 #include "problems/csv_table.h"
 #include "problems/errors.h"
 #include "problems/tool_main.h"
@@ -51,6 +52,11 @@ DEFINE_int32(substeps, 2, "RK4 steps per sample interval, >= 1.");
 DEFINE_double(rank_tolerance, 1e-7,
               "Relative singular value under which a parameter is reported not identifiable.");
 DEFINE_int32(threads, 1, "Ceres threads.");
+DEFINE_double(prior_sd, -1,
+              "Log-normal prior on every identified parameter at its initial value, with this "
+              "standard deviation of ln(value) (~ relative; e.g. 0.3), for those without an "
+              "entry in the model file's identification.priors; 0: none; < 0 (default): the "
+              "model file's identification.priors.default_sd, else none.");
 DEFINE_double(max_gap, 1.0,
               "Largest accepted interval between log samples [s] (a longer hole, e.g. dropped "
               "motion-capture frames, is an error); 0: no limit.");
@@ -71,7 +77,10 @@ int Run() {
     const YAML::Node id = root["identification"];
     if (id["stiffness"]) stiffness = id["stiffness"].as<std::string>();
     if (id["actuation"]) actuation = id["actuation"].as<std::string>();
+    if (id["priors"]) options.priors = ParsePriors(id["priors"], FLAGS_model, "identification.priors");
   }
+  if (FLAGS_prior_sd >= 0) options.priors.default_sd = FLAGS_prior_sd;
+  options.priors.file = FLAGS_model;
   if (!FLAGS_stiffness.empty()) stiffness = FLAGS_stiffness;
   if (!FLAGS_actuation.empty()) actuation = FLAGS_actuation;
   if (!ParseStiffnessParametrisation(stiffness, &options.stiffness)) {
@@ -107,8 +116,13 @@ int Run() {
   WriteFileAtomic(FLAGS_out + "/summary.json", FormatSummaryJson(result, options));
   for (const auto& w : result.warnings) std::cerr << "warning: " << w << "\n";
   for (const auto& p : result.parameters) {
-    std::cout << p.name << " = " << p.value << " +- " << p.std_error << " " << p.unit
-              << (p.identifiable ? "" : "  (NOT IDENTIFIABLE)") << "\n";
+    std::cout << p.name << " = " << p.value << " +- " << p.std_error << " " << p.unit;
+    if (p.prior_sd > 0) std::cout << "  (prior " << p.prior_value << ", sd of ln " << p.prior_sd << ")";
+    if (!p.identifiable) {
+      std::cout << (p.prior_sd > 0 ? "  (NOT IDENTIFIABLE from the logs: the prior's value)"
+                                   : "  (NOT IDENTIFIABLE)");
+    }
+    std::cout << "\n";
   }
   for (const auto& s : result.stages) {
     std::cout << s.name << ": rms " << s.rms_before << " -> " << s.rms_after << ", "

@@ -1,4 +1,4 @@
-softdob_add_test(identification_test SOURCES identification_test.cc DEPS softdob::identification)
+softdob_add_test(identification_test SOURCES identification_test.cc DEPS softdob::identification yaml-cpp)
 softdob_add_test(identification_cli_test SOURCES identify_cli_test.cc
   DEPS softdob::identification nlohmann_json::nlohmann_json)
 target_compile_definitions(identification_cli_test PRIVATE

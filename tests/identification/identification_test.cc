@@ -4,6 +4,7 @@
 #include <ceres/ceres.h>
 #include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -13,6 +14,7 @@
 #include <Eigen/LU>
 
 #include "identification/identify.h"
+#include "identification/priors.h"
 #include "identification/residuals.h"
 #include "problems/dynamics.h"
 #include "problems/errors.h"
@@ -180,10 +182,6 @@ SimulationLog IntegrateQuasiStatic(const Model& model, double hold) {
 
 const SimulationLog& HeavyLog() {  // real masses: gravity matters in the statics
   static const SimulationLog log = MakeStaticLog(TruthModel(0.1), 2.0, false);
-  return log;
-}
-const SimulationLog& QuasiStaticLog() {  // tiny masses: model (2) holds to ~1e-5
-  static const SimulationLog log = SimulateSteps(TruthModel(1e-6), 4.0, false);
   return log;
 }
 const SimulationLog& ModelTwoLog() {  // model (2) exactly, real masses (gravity matters)
@@ -620,6 +618,161 @@ TEST(Identifiability, UnexcitedCoordinateIsReported) {
     }
   }
   EXPECT_TRUE(warned);
+}
+
+// ---------------------------------------------------------------- priors
+// Noise-free log with one bending direction of every segment unexcited (as above), every
+// parameter given a prior (default_sd 0.2): the undetermined ones are flagged as before and
+// take their prior's value with its standard error (se(ln v) = sd: the data add nothing),
+// with a warning that says so; the determined ones are those of the fit without priors
+// to 1e-6 (with a noise-free fit the prior weight s / sd is ~0).
+TEST(Priors, UndeterminedParametersTakeTheirPriors) {
+  const Model truth = TruthModel(1e-6);
+  static const SimulationLog sim = SimulateSteps(TruthModel(1e-6), 4.0, true);
+  IdentificationOptions o = ExactOptions();
+  o.shooting_interval = 20;
+  const Model init = InitialGuess(truth);
+  const IdentificationResult plain = Identify(init, {ToIdentLog(sim, 0, 0)}, o);
+  o.priors.default_sd = 0.2;
+  const IdentificationResult r = Identify(init, {ToIdentLog(sim, 0, 0)}, o);
+  ASSERT_EQ(r.parameters.size(), 12u);
+  int undetermined = 0;
+  for (int i = 0; i < 12; ++i) {
+    const auto& p = r.parameters[i];
+    EXPECT_EQ(p.prior_sd, 0.2) << p.name;
+    EXPECT_EQ(p.prior_value, p.initial) << p.name;
+    EXPECT_EQ(p.identifiable, plain.parameters[i].identifiable) << p.name;
+    if (p.identifiable) {
+      EXPECT_LT(RelErr(p.value, plain.parameters[i].value), 1e-6) << p.name;
+    } else {
+      ++undetermined;
+      EXPECT_LT(RelErr(p.value, p.initial), 1e-9) << p.name;
+      EXPECT_NEAR(p.std_error / p.value, 0.2, 1e-12) << p.name;
+    }
+  }
+  EXPECT_EQ(undetermined, 6);  // 3 stiffnesses, 3 dampings
+  int prior_warnings = 0;
+  for (const auto& w : r.warnings) prior_warnings += w.find("come from its prior") != std::string::npos;
+  EXPECT_GE(prior_warnings, 2) << "one per stage at least";
+}
+
+// The same log with 0.1 mm posture noise. Without priors an unexcited coordinate's
+// stiffness is not flat under noise: the first-order output error couples it to the
+// excited coordinates through J_q^-1, and the fit drifts it to ~0 (measured: 0.015 N/m
+// against the initial 3; only the data-level "not excited" warning flags it), which then
+// spoils the damping of the excited coordinates (0.265 against a true 0.3, 0.8 se) and
+// makes the unexcited ones 0.0013 and 7e4. With priors (default_sd 0.2) every parameter is
+// finite, the unexcited coordinates stay within half a prior sd of the prior's value with
+// standard errors close to the prior's, and the excited ones are within 4 of their
+// standard errors of the truth (measured <= 1.8).
+TEST(Priors, NoisyUnexcitedCoordinatesStayAtTheirPriors) {
+  const Model truth = TruthModel(1e-6);
+  static const SimulationLog sim = SimulateSteps(TruthModel(1e-6), 4.0, true);
+  std::vector<bool> unexcited(6);
+  for (int i = 0; i < 6; ++i) unexcited[i] = sim.q_true.col(i).cwiseAbs().maxCoeff() < 1e-12;
+  IdentificationOptions o;
+  o.rest.q_threshold = 1e-3;
+  o.priors.default_sd = 0.2;
+  const IdentificationResult r = Identify(InitialGuess(truth), {ToIdentLog(sim, 1e-4, 9)}, o);
+  ASSERT_EQ(r.parameters.size(), 12u);
+  for (int i = 0; i < 12; ++i) {
+    const auto& p = r.parameters[i];
+    const double truth_value = i < 6 ? truth.stiffness(i, i) : truth.damping(i - 6, i - 6);
+    std::cout << p.name << ": " << p.value << " +- " << p.std_error << " (truth " << truth_value
+              << (p.identifiable ? ")" : ", not identifiable from the log)") << "\n";
+    ASSERT_TRUE(std::isfinite(p.value) && std::isfinite(p.std_error)) << p.name;
+    if (unexcited[i % 6]) {
+      EXPECT_LT(std::abs(std::log(p.value / p.prior_value)), 0.5 * 0.2) << p.name;
+      EXPECT_GT(p.std_error / p.value, 0.8 * 0.2) << p.name;
+      EXPECT_LE(p.std_error / p.value, 0.2 * (1 + 1e-9)) << p.name;
+    } else {
+      EXPECT_LT(std::abs(p.value - truth_value), 4 * p.std_error) << p.name;
+    }
+  }
+}
+
+// A prior with the data's own precision halfway away: for a Gaussian posterior the
+// marginal update of one parameter is the scalar one whatever the correlations (a Kalman
+// update with H = e_i), so ln v moves to the midpoint of the data-only estimate and the
+// prior mean and its standard error shrinks by sqrt(2). Noisy statics (0.1 mm, 6 holds)
+// and noisy damping (model (2) log); the residual is nonlinear in ln v only through terms
+// of relative size (shift) ~ 3 se ~ 1e-2 here, hence 5 % of se as the tolerance.
+TEST(Priors, EqualPrecisionPriorMovesHalfway) {
+  const Model truth = TruthModel(0.1);
+  struct Case {
+    const SimulationLog* log;
+    bool transients;
+    int parameter;
+  };
+  for (const Case& c : {Case{&HeavyLog(), false, 2}, Case{&ModelTwoLog(), true, 6 + 1}}) {
+    SCOPED_TRACE(c.parameter);
+    IdentificationOptions o;
+    o.rest.q_threshold = 1e-3;
+    o.transients = c.transients;
+    const std::vector<IdentLog> logs = {ToIdentLog(*c.log, 1e-4, 77)};
+    const IdentificationResult data = Identify(InitialGuess(truth), logs, o);
+    const auto& p0 = data.parameters[c.parameter];
+    ASSERT_TRUE(p0.identifiable);
+    const double s = p0.std_error / p0.value;  // se of ln v
+    ASSERT_GT(s, 0.0);
+    const std::string key = p0.name.substr(0, p0.name.find(' '));
+    o.priors.by_name[key] = {p0.value * std::exp(3 * s), s};
+    const IdentificationResult post = Identify(InitialGuess(truth), logs, o);
+    const auto& p1 = post.parameters[c.parameter];
+    const double shift = std::log(p1.value / p0.value) / s;
+    std::cout << p0.name << ": shift " << shift << " se (expected 1.5), se ratio "
+              << (p1.std_error / p1.value) / s << " (expected 0.7071)\n";
+    EXPECT_NEAR(shift, 1.5, 0.05);
+    EXPECT_NEAR((p1.std_error / p1.value) / s, std::sqrt(0.5), 0.05 * std::sqrt(0.5));
+    // Parameters without a prior report none.
+    EXPECT_EQ(post.parameters[0].prior_sd == 0, c.parameter != 0);
+  }
+}
+
+TEST(Priors, ParseAndNameErrors) {
+  auto parse = [](const std::string& text) {
+    return ParsePriors(YAML::Load(text), "arm.yaml", "identification.priors");
+  };
+  const Priors ok = parse("default_sd: 0.3\nstiffness.q0: {value: 4000, sd: 0.1}\n"
+                          "damping.q2: {sd: 0.5}\n");
+  EXPECT_EQ(ok.default_sd, 0.3);
+  ASSERT_EQ(ok.by_name.size(), 2u);
+  EXPECT_EQ(ok.by_name.at("stiffness.q0").value, 4000);
+  EXPECT_EQ(FindPrior(ok, "damping.q2 (segment 2, dx)", 480).value, 480);
+  EXPECT_EQ(FindPrior(ok, "damping.q2 (segment 2, dx)", 480).sd, 0.5);
+  EXPECT_EQ(FindPrior(ok, "damping.q1 (segment 1, dy)", 480).sd, 0.3);
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"[1, 2]", "identification.priors"},
+      {"stiffness.q0: {sd: -1}", "identification.priors.stiffness.q0.sd"},
+      {"stiffness.q0: {value: 0, sd: 1}", "identification.priors.stiffness.q0.value"},
+      {"stiffness.q0: {value: 10}", "identification.priors.stiffness.q0.sd"},
+      {"stiffness.q0: {sd: abc}", "identification.priors.stiffness.q0.sd"},
+      {"stiffness.q0: {sd: 1, mean: 3}", "identification.priors.stiffness.q0"},
+      {"stiffness.q0: 3", "identification.priors.stiffness.q0"},
+      {"default_sd: -0.1", "identification.priors.default_sd"},
+      {"\ndefault_sd: .nan", "identification.priors.default_sd"},
+  };
+  for (const auto& [text, field] : bad) {
+    try {
+      parse(text);
+      ADD_FAILURE() << "no throw: " << text;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), field) << text << ": " << e.what();
+      EXPECT_EQ(e.file(), "arm.yaml");
+    }
+  }
+  // A prior on a parameter the identification does not have.
+  IdentificationOptions o;
+  o.rest.q_threshold = 1e-3;
+  o.transients = false;
+  o.priors = parse("stiffness.q9: {sd: 0.1}");
+  try {
+    IdentifyStatics(InitialGuess(TruthModel(0.1)), {ToIdentLog(HeavyLog(), 0, 0)}, o);
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "identification.priors.stiffness.q9");
+    EXPECT_NE(std::string(e.what()).find("stiffness.q5"), std::string::npos) << e.what();
+  }
 }
 
 // ---------------------------------------------------------------- bad logs

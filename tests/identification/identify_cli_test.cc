@@ -60,6 +60,16 @@ TEST(IdentifyCli, WritesModelAndSummary) {
   EXPECT_TRUE(j["parameters"][0].contains("std_error"));
   EXPECT_LT(j["stages"][0]["rms_after"].get<double>(), j["stages"][0]["rms_before"].get<double>());
   EXPECT_TRUE(j.contains("warnings"));
+  EXPECT_TRUE(j["parameters"][0]["prior"].is_null());
+  // With a prior on every parameter (--prior_sd): listed per parameter.
+  ASSERT_EQ(RunTool("--model=" + model + " --logs=" + csv + " --out=" + dir +
+                    " --rest_threshold=1e-8 --transients=false --prior_sd=0.3"),
+            0);
+  std::ifstream f2(dir + "/summary.json");
+  const nlohmann::json j2 = nlohmann::json::parse(f2);
+  EXPECT_EQ(j2["options"]["prior_default_sd"].get<double>(), 0.3);
+  EXPECT_EQ(j2["parameters"][0]["prior"]["sd"].get<double>(), 0.3);
+  EXPECT_DOUBLE_EQ(j2["parameters"][0]["prior"]["value"].get<double>(), init.stiffness(0, 0));
 }
 
 TEST(IdentifyCli, BadInputExitsWithTwo) {
@@ -87,11 +97,28 @@ TEST(IdentifyCli, BadInputExitsWithTwo) {
     }
   }
   EXPECT_EQ(RunTool("--model=" + model + " --logs=" + gap + " --out=" + dir), 2);
-  std::ifstream out(::testing::TempDir() + "/ident_cli.out");
-  std::stringstream ss;
-  ss << out.rdbuf();
-  EXPECT_NE(ss.str().find("ident_cli_gap.csv:22: t: gap of 2.01 s"), std::string::npos)
-      << ss.str();
+  auto output = []() {
+    std::ifstream out(::testing::TempDir() + "/ident_cli.out");
+    std::stringstream ss;
+    ss << out.rdbuf();
+    return ss.str();
+  };
+  EXPECT_NE(output().find("ident_cli_gap.csv:22: t: gap of 2.01 s"), std::string::npos)
+      << output();
+  // A bad prior in the model file: its field, with the file.
+  const std::string bad_prior = ::testing::TempDir() + "/ident_cli_bad_prior.yaml";
+  {
+    std::ifstream in(model);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::ofstream o(bad_prior);
+    o << text.str() << "\nidentification:\n  priors:\n    stiffness.q0: {sd: -1}\n";
+  }
+  EXPECT_EQ(RunTool("--model=" + bad_prior + " --logs=" + gap + " --out=" + dir), 2);
+  EXPECT_NE(output().find("ident_cli_bad_prior.yaml:"), std::string::npos) << output();
+  EXPECT_NE(output().find("identification.priors.stiffness.q0.sd: must be > 0"),
+            std::string::npos)
+      << output();
 }
 
 }  // namespace
