@@ -33,6 +33,26 @@ else()
   target_compile_definitions(softdob_learning PRIVATE SOFTDOB_HAVE_AVX2_KERNELS=0)
 endif()
 
+# And with AVX-512 (F, DQ), chosen at run time before the AVX2 copy when the CPU has it.
+option(SOFTDOB_AVX512_KERNELS "learning/: AVX-512 dense kernels, dispatched at run time (x86-64)" ON)
+set(_softdob_avx512 OFF)
+if(_softdob_avx2 AND SOFTDOB_AVX512_KERNELS)
+  check_cxx_compiler_flag("-mavx512f -mavx512dq -mavx2 -mfma" SOFTDOB_CXX_HAS_AVX512)
+  if(SOFTDOB_CXX_HAS_AVX512)
+    set(_softdob_avx512 ON)
+  endif()
+endif()
+if(_softdob_avx512)
+  target_sources(softdob_learning PRIVATE dense_kernels_avx512.cc)
+  # GCC 12 warns inside its own avx512fintrin.h (uninitialised __Y of the masked intrinsics
+  # Eigen uses): not ours to fix.
+  set_source_files_properties(dense_kernels_avx512.cc PROPERTIES COMPILE_OPTIONS
+    "-mavx512f;-mavx512dq;-mavx2;-mfma;-Wno-maybe-uninitialized")
+  target_compile_definitions(softdob_learning PRIVATE SOFTDOB_HAVE_AVX512_KERNELS=1)
+else()
+  target_compile_definitions(softdob_learning PRIVATE SOFTDOB_HAVE_AVX512_KERNELS=0)
+endif()
+
 
 # The generic fit job; it uses softdob::problems for CSV reading only.
 if(TARGET softdob_problems)

@@ -17,45 +17,77 @@
 #include "learning/dense_kernels.inc"
 #undef SOFTDOB_DENSE_KERNELS_NAMESPACE
 
-#if !SOFTDOB_HAVE_AVX2_KERNELS
-// Built without dense_kernels_avx2.cc (not x86-64, or SOFTDOB_AVX2_KERNELS=OFF): never
-// selected (DenseIsaAvailable(kAvx2) is false), defined so that the dispatch links.
-namespace softdob::learning::kernels_avx2 {
-bool CholeskyLower(double*, std::ptrdiff_t, std::ptrdiff_t, int) { std::abort(); }
-void InvertFromCholeskyLower(double*, std::ptrdiff_t, std::ptrdiff_t, int) { std::abort(); }
-}  // namespace softdob::learning::kernels_avx2
-#endif
-
 namespace softdob::learning {
 
 namespace {
 
-bool CpuHasAvx2() {
-#if SOFTDOB_HAVE_AVX2_KERNELS && (defined(__x86_64__) || defined(__i386__))
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#define SOFTDOB_DENSE_KERNEL_TABLE(ns)                                                          \
+  DenseKernels {                                                                                \
+    &ns::CholeskyLower, &ns::InvertFromCholeskyLower, &ns::GramLower, &ns::AccumulateLmlGradient, \
+        &ns::SymmetricQuadraticForm                                                            \
+  }
+
+// The tables of the instruction sets built in, indexed by DenseIsa; a copy left out of the
+// build (not x86-64, SOFTDOB_AVX2_KERNELS / SOFTDOB_AVX512_KERNELS off) is never selected
+// (DenseIsaAvailable is false) and has a null table.
+const DenseKernels kTables[3] = {
+    SOFTDOB_DENSE_KERNEL_TABLE(kernels_generic),
+#if SOFTDOB_HAVE_AVX2_KERNELS
+    SOFTDOB_DENSE_KERNEL_TABLE(kernels_avx2),
 #else
+    DenseKernels{},
+#endif
+#if SOFTDOB_HAVE_AVX512_KERNELS
+    SOFTDOB_DENSE_KERNEL_TABLE(kernels_avx512),
+#else
+    DenseKernels{},
+#endif
+};
+#undef SOFTDOB_DENSE_KERNEL_TABLE
+
+bool CpuHas(DenseIsa isa) {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_cpu_init();
+  const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  switch (isa) {
+    case DenseIsa::kGeneric:
+      return true;
+    case DenseIsa::kAvx2:
+      return SOFTDOB_HAVE_AVX2_KERNELS && avx2;
+    case DenseIsa::kAvx512:
+      // libgcc's check includes the OS's support of the ZMM state (XGETBV).
+      return SOFTDOB_HAVE_AVX512_KERNELS && avx2 && __builtin_cpu_supports("avx512f") &&
+             __builtin_cpu_supports("avx512dq");
+  }
   return false;
+#else
+  return isa == DenseIsa::kGeneric;
 #endif
 }
 
-// The selected DenseIsa: the best available one, unless SOFTDOB_DENSE_ISA=generic.
+// The selected DenseIsa: the best available one, unless SOFTDOB_DENSE_ISA names another
+// available one (generic, avx2, avx512).
 std::atomic<int>& SelectedIsa() {
   static std::atomic<int> isa([] {
     const char* env = std::getenv("SOFTDOB_DENSE_ISA");
-    if (env != nullptr && std::strcmp(env, "generic") == 0) return static_cast<int>(DenseIsa::kGeneric);
-    return static_cast<int>(CpuHasAvx2() ? DenseIsa::kAvx2 : DenseIsa::kGeneric);
+    for (DenseIsa named : {DenseIsa::kGeneric, DenseIsa::kAvx2, DenseIsa::kAvx512}) {
+      if (env != nullptr && DenseIsaName(named) == env && CpuHas(named)) return static_cast<int>(named);
+    }
+    for (DenseIsa best : {DenseIsa::kAvx512, DenseIsa::kAvx2}) {
+      if (CpuHas(best)) return static_cast<int>(best);
+    }
+    return static_cast<int>(DenseIsa::kGeneric);
   }());
   return isa;
 }
 
 }  // namespace
 
-bool DenseIsaAvailable(DenseIsa isa) {
-  return isa == DenseIsa::kGeneric || (isa == DenseIsa::kAvx2 && CpuHasAvx2());
-}
+bool DenseIsaAvailable(DenseIsa isa) { return CpuHas(isa); }
 
 DenseIsa ActiveDenseIsa() { return static_cast<DenseIsa>(SelectedIsa().load(std::memory_order_relaxed)); }
+
+const DenseKernels& ActiveDenseKernels() { return kTables[static_cast<int>(ActiveDenseIsa())]; }
 
 bool SetDenseIsa(DenseIsa isa) {
   if (!DenseIsaAvailable(isa)) return false;
@@ -63,7 +95,13 @@ bool SetDenseIsa(DenseIsa isa) {
   return true;
 }
 
-std::string DenseIsaName(DenseIsa isa) { return isa == DenseIsa::kAvx2 ? "avx2" : "generic"; }
+std::string DenseIsaName(DenseIsa isa) {
+  switch (isa) {
+    case DenseIsa::kAvx2: return "avx2";
+    case DenseIsa::kAvx512: return "avx512";
+    default: return "generic";
+  }
+}
 
 bool JitterOptions::IsValid(std::string* error) const {
   if (!(initial_relative > 0.0) || !std::isfinite(initial_relative)) {
@@ -116,19 +154,12 @@ double CholeskyWithJitter(const JitterOptions& options, Eigen::MatrixXd* A, int 
 
 bool CholeskyInPlace(Eigen::Ref<Eigen::MatrixXd> A, int threads) {
   CHECK_EQ(A.rows(), A.cols());
-  if (ActiveDenseIsa() == DenseIsa::kAvx2) {
-    return kernels_avx2::CholeskyLower(A.data(), A.rows(), A.outerStride(), threads);
-  }
-  return kernels_generic::CholeskyLower(A.data(), A.rows(), A.outerStride(), threads);
+  return ActiveDenseKernels().cholesky_lower(A.data(), A.rows(), A.outerStride(), threads);
 }
 
 void InvertFromCholeskyInPlace(Eigen::Ref<Eigen::MatrixXd> L, int threads) {
   CHECK_EQ(L.rows(), L.cols());
-  if (ActiveDenseIsa() == DenseIsa::kAvx2) {
-    kernels_avx2::InvertFromCholeskyLower(L.data(), L.rows(), L.outerStride(), threads);
-  } else {
-    kernels_generic::InvertFromCholeskyLower(L.data(), L.rows(), L.outerStride(), threads);
-  }
+  ActiveDenseKernels().invert_from_cholesky_lower(L.data(), L.rows(), L.outerStride(), threads);
 }
 
 bool CholeskyAppend(int n, const Eigen::VectorXd& b, double a, Eigen::MatrixXd* L) {

@@ -40,21 +40,22 @@ void InvertFromCholeskyInPlace(Eigen::Ref<Eigen::MatrixXd> L, int threads = 1);
 bool CholeskyInPlace(Eigen::Ref<Eigen::MatrixXd> A, int threads = 1);
 
 // The instruction set of the O(n^3) kernels above (CholeskyInPlace, hence
-// CholeskyWithJitter, and InvertFromCholeskyInPlace): kAvx2 runs them from a translation unit
-// compiled with -mavx2 -mfma (its own copy of Eigen, see dense_kernels_avx2.cc), chosen at
-// run time when the CPU reports AVX2 and FMA; kGeneric is the build's baseline (SSE2 on
-// x86-64). The default is the best available one; the environment variable
-// SOFTDOB_DENSE_ISA=generic forces kGeneric. The two differ in round-off only (FMA, wider
-// partial sums), ~1e-16 relative per operation; either is deterministic and independent
-// of threads.
-enum class DenseIsa { kGeneric, kAvx2 };
+// CholeskyWithJitter, and InvertFromCholeskyInPlace) and of the O(n^2 p) Gram and gradient
+// loops (dense_kernels.h): kAvx2 / kAvx512 run them from a translation unit compiled with
+// -mavx2 -mfma / -mavx512f -mavx512dq (each with its own copy of Eigen, see
+// dense_kernels_avx2.cc), chosen at run time when the CPU reports AVX2 and FMA / AVX-512 F
+// and DQ; kGeneric is the build's baseline (SSE2 on x86-64). The default is the best
+// available one; the environment variable SOFTDOB_DENSE_ISA=generic (or avx2, avx512)
+// selects another available one. They differ in round-off only (FMA, wider partial sums),
+// ~1e-16 relative per operation; each is deterministic and independent of threads.
+enum class DenseIsa { kGeneric, kAvx2, kAvx512 };
 bool DenseIsaAvailable(DenseIsa isa);
 DenseIsa ActiveDenseIsa();
 // Selects the instruction set for all later calls (tests, benchmarks); false, leaving the
 // selection unchanged, when it is not available. Not to be called while a factorisation
 // runs on another thread.
 bool SetDenseIsa(DenseIsa isa);
-std::string DenseIsaName(DenseIsa isa);  // "avx2", "generic"
+std::string DenseIsaName(DenseIsa isa);  // "generic", "avx2", "avx512"
 
 // Bordered Cholesky append, O(n^2): given L (lower, top-left n x n block of *L, capacity
 // rows/cols >= n + 1), the new column b = A(0..n-1, n) and the new diagonal a = A(n, n),

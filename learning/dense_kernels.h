@@ -2,12 +2,16 @@
 #define SOFTDOB_LEARNING_DENSE_KERNELS_H_
 
 // Internal to softdob::learning (installed with the other headers, but not API): the O(n^3) dense kernels behind
-// CholeskyInPlace and InvertFromCholeskyInPlace (cholesky.h), compiled twice from
-// dense_kernels.inc:
+// CholeskyInPlace and InvertFromCholeskyInPlace (cholesky.h) and the O(n^2 p) loops, compiled
+// up to three times from dense_kernels.inc:
 //   kernels_generic  in cholesky.cc, with the build's flags (SSE2 on x86-64 by default);
 //   kernels_avx2     in dense_kernels_avx2.cc, with -mavx2 -mfma, and Eigen renamed to a
 //                    private namespace in that translation unit (see there why), called
-//                    only when the CPU reports AVX2 and FMA.
+//                    only when the CPU reports AVX2 and FMA;
+//   kernels_avx512   in dense_kernels_avx512.cc, likewise with -mavx512f -mavx512dq (Eigen's
+//                    8-double packets and its AVX-512 GEMM micro-kernel), called only when
+//                    the CPU (and the OS) report AVX-512 F and DQ.
+// Callers go through ActiveDenseKernels() (below), the table of the selected DenseIsa.
 // This header must not include Eigen: dense_kernels_avx2.cc includes it before its own,
 // renamed, Eigen. Column-major storage, a(i, j) = a[i + j * lda].
 #include <cstddef>
@@ -45,7 +49,29 @@ namespace kernels_avx2 {
 SOFTDOB_DECLARE_DENSE_KERNELS
 }  // namespace kernels_avx2
 
+namespace kernels_avx512 {
+SOFTDOB_DECLARE_DENSE_KERNELS
+}  // namespace kernels_avx512
+
 #undef SOFTDOB_DECLARE_DENSE_KERNELS
+
+// The kernels above of one instruction set.
+struct DenseKernels {
+  bool (*cholesky_lower)(double* a, std::ptrdiff_t n, std::ptrdiff_t lda, int threads);
+  void (*invert_from_cholesky_lower)(double* a, std::ptrdiff_t n, std::ptrdiff_t lda, int threads);
+  void (*gram_lower)(int kernel, const double* x, std::ptrdiff_t n, std::ptrdiff_t ldx, int p,
+                     const double* il2, double sf2, double* k, std::ptrdiff_t ldk);
+  void (*accumulate_lml_gradient)(int kernel, const double* x, std::ptrdiff_t n, std::ptrdiff_t ldx,
+                                  int p, const double* il2, double sf2, const double* kinv,
+                                  std::ptrdiff_t ldk, const double* alpha, double* g_sf2,
+                                  double* g_l);
+  double (*symmetric_quadratic_form)(const double* c, std::ptrdiff_t m, std::ptrdiff_t ldc,
+                                     const double* k);
+};
+
+// The table of the selected instruction set (ActiveDenseIsa(), cholesky.h); defined in
+// cholesky.cc.
+const DenseKernels& ActiveDenseKernels();
 
 }  // namespace softdob::learning
 

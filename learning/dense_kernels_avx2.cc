@@ -1,5 +1,6 @@
 // The dense kernels of dense_kernels.inc compiled with -mavx2 -mfma (learning/CMakeLists.txt),
-// called by cholesky.cc only when the CPU reports AVX2 and FMA.
+// called by cholesky.cc only when the CPU reports AVX2 and FMA. dense_kernels_avx512.cc is
+// the same with -mavx512f -mavx512dq (and its own renamed Eigen).
 //
 // Why Eigen is renamed here. Eigen compiled for AVX picks its packets (4 doubles) and its
 // heap allocator at preprocessing time: with AVX the default alignment is 32 (64 with

@@ -60,9 +60,8 @@ void Kernel::CalcGram(const Eigen::MatrixXd& Xt, Eigen::MatrixXd* K) const {
   // to the upper one.
   const Eigen::MatrixXd X = Xt.transpose();
   const int type = type_ == KernelType::kSquaredExponential ? 0 : 1;
-  const auto gram = ActiveDenseIsa() == DenseIsa::kAvx2 ? &kernels_avx2::GramLower
-                                                        : &kernels_generic::GramLower;
-  gram(type, X.data(), n, n, input_dim(), inv_sq_length_.data(), signal_variance_, K->data(), n);
+  ActiveDenseKernels().gram_lower(type, X.data(), n, n, input_dim(), inv_sq_length_.data(),
+                                  signal_variance_, K->data(), n);
   K->triangularView<Eigen::StrictlyUpper>() = K->transpose();
 }
 

@@ -50,10 +50,10 @@ void AccumulateGradient(const Kernel& kernel, double noise_variance, const Eigen
   double g_sf2 = 0.5 * sf2 * trace_w;
   Eigen::VectorXd g_l = Eigen::VectorXd::Zero(p);
   const int type = kernel.type() == KernelType::kSquaredExponential ? 0 : 1;
-  const auto accumulate = ActiveDenseIsa() == DenseIsa::kAvx2 ? &kernels_avx2::AccumulateLmlGradient
-                                                              : &kernels_generic::AccumulateLmlGradient;
-  accumulate(type, X.data(), n, X.outerStride(), p, kernel.inverse_squared_length_scales().data(), sf2,
-             Kinv.data(), Kinv.outerStride(), alpha.data(), &g_sf2, g_l.data());
+  ActiveDenseKernels().accumulate_lml_gradient(type, X.data(), n, X.outerStride(), p,
+                                               kernel.inverse_squared_length_scales().data(), sf2,
+                                               Kinv.data(), Kinv.outerStride(), alpha.data(), &g_sf2,
+                                               g_l.data());
   gradient->resize(p + 2);
   (*gradient)[0] = g_sf2;
   gradient->segment(1, p) = g_l;

@@ -353,10 +353,8 @@ void SparseGp::PredictFromShared(const Eigen::MatrixXd& D2, const double* hx, do
   *mean = mu;
   if (variance != nullptr) {
     // variance = k(x, x) - k^T C k, C's lower triangle read once (dense_kernels.h).
-    const auto quadratic_form = ActiveDenseIsa() == DenseIsa::kAvx2
-                                    ? &kernels_avx2::SymmetricQuadraticForm
-                                    : &kernels_generic::SymmetricQuadraticForm;
-    const double ktck = quadratic_form(C_.data(), m, C_.outerStride(), ws->k.data());
+    const double ktck =
+        ActiveDenseKernels().symmetric_quadratic_form(C_.data(), m, C_.outerStride(), ws->k.data());
     *variance = std::max(kernel_.signal_variance() - ktck, 0.0);
   }
 }

@@ -10,6 +10,9 @@
 #include "learning/multi_output_gp.h"
 #include "learning/sparse_gp.h"
 #include "learning/marginal_likelihood.h"
+#include "learning/cholesky.h"
+#include "learning/dense_kernels.h"
+#include "learning/kernels.h"
 
 namespace softdob::learning {
 namespace {
@@ -82,6 +85,47 @@ void BM_LmlValue(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_LmlValue)->Arg(1000)->Arg(4000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The phases of BM_LmlAndGradient on one thread (same data and theta): 0 = Gram matrix,
+// 1 = Cholesky, 2 = inverse from the factor, 3 = gradient loop over the lower triangle.
+void BM_LmlPhase(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int phase = static_cast<int>(state.range(1));
+  Eigen::MatrixXd X, Y;
+  MakeData(n, kDim, 1, 1, &X, &Y);
+  const Eigen::MatrixXd Xt = X.transpose();
+  const Kernel kernel(KernelType::kSquaredExponential, Hyperparameters::Unpack(TypicalTheta(kDim)));
+  Eigen::MatrixXd K;
+  kernel.CalcGram(Xt, &K);
+  K.diagonal().array() += 0.01;
+  Eigen::MatrixXd L = K;
+  CholeskyInPlace(L);
+  Eigen::MatrixXd Kinv = L;
+  InvertFromCholeskyInPlace(Kinv);
+  const Eigen::VectorXd alpha = Y.col(0);
+  Eigen::MatrixXd A;
+  Eigen::VectorXd gl(kDim);
+  double gs = 0.0;
+  for (auto _ : state) {
+    switch (phase) {
+      case 0: kernel.CalcGram(Xt, &A); break;
+      case 1: A = K; CholeskyInPlace(A); break;
+      case 2: A = L; InvertFromCholeskyInPlace(A); break;
+      default:
+        gl.setZero();
+        ActiveDenseKernels().accumulate_lml_gradient(
+            0, X.data(), n, X.outerStride(), kDim, kernel.inverse_squared_length_scales().data(),
+            kernel.signal_variance(), Kinv.data(), Kinv.outerStride(), alpha.data(), &gs, gl.data());
+    }
+    benchmark::DoNotOptimize(A.data());
+    benchmark::DoNotOptimize(gl.data());
+  }
+}
+BENCHMARK(BM_LmlPhase)
+    ->ArgsProduct({{1000, 2000}, {0, 1, 2, 3}})
+    ->ArgNames({"N", "phase"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 Hyperparameters TypicalHyperparameters(int p) { return Hyperparameters::Unpack(TypicalTheta(p)); }
 

@@ -99,10 +99,10 @@ TEST(CholeskyTest, RecursiveFactorisationMatchesEigenOnAnyThreadCount) {
   EXPECT_FALSE(CholeskyInPlace(N, 2));
 }
 
-// Both instruction sets of the dense kernels (cholesky.h, DenseIsa): each against Eigen's
-// LLT and the inverse identity, each bit for bit the same on one or two threads, and the
-// two within round-off of each other (FMA and wider partial sums change the last bits).
-// Without AVX2 on the CPU (or in the build) only kGeneric is checked.
+// All instruction sets of the dense kernels (cholesky.h, DenseIsa): each against Eigen's
+// LLT and the inverse identity, each bit for bit the same on one or two threads, and all
+// within round-off of each other (FMA and wider partial sums change the last bits).
+// Those the CPU (or the build) lacks are skipped.
 TEST(CholeskyTest, DenseIsasAgree) {
   const DenseIsa initial = ActiveDenseIsa();
   const int n = 523;
@@ -110,7 +110,7 @@ TEST(CholeskyTest, DenseIsasAgree) {
   const Eigen::MatrixXd A = B * B.transpose() / n + Eigen::MatrixXd::Identity(n, n);
   const Eigen::MatrixXd expected = A.llt().matrixL();
   std::vector<Eigen::MatrixXd> factors, inverses;
-  for (DenseIsa isa : {DenseIsa::kGeneric, DenseIsa::kAvx2}) {
+  for (DenseIsa isa : {DenseIsa::kGeneric, DenseIsa::kAvx2, DenseIsa::kAvx512}) {
     if (!SetDenseIsa(isa)) {
       EXPECT_FALSE(DenseIsaAvailable(isa));
       continue;
@@ -133,16 +133,16 @@ TEST(CholeskyTest, DenseIsasAgree) {
     Eigen::MatrixXd N = -Eigen::MatrixXd::Identity(300, 300);
     EXPECT_FALSE(CholeskyInPlace(N, 2));
   }
-  if (factors.size() == 2) {
+  for (size_t k = 1; k < factors.size(); ++k) {
     // |L| and |A^-1| are O(1) here (A = B B^T / n + I, eigenvalues in [1, ~5]).
-    EXPECT_TRUE(CompareMatrices(factors[0], factors[1], 1e-13));
-    EXPECT_TRUE(CompareMatrices(inverses[0], inverses[1], 1e-13));
+    EXPECT_TRUE(CompareMatrices(factors[0], factors[k], 1e-13));
+    EXPECT_TRUE(CompareMatrices(inverses[0], inverses[k], 1e-13));
   }
   ASSERT_TRUE(SetDenseIsa(initial));
 }
 
 // The dense kernels give the same bits wherever the caller's buffer starts (offsets of
-// 0..3 doubles: 16-byte aligned or not, 32-byte aligned or not), for both ISAs; this is
+// 0..7 doubles: 16-, 32-, 64-byte aligned or not), for every ISA; this is
 // what makes the factorisations reproducible run to run and on any thread count.
 TEST(CholeskyTest, DenseKernelsIndependentOfAlignment) {
   const int n = 301, p = 3;
@@ -151,45 +151,40 @@ TEST(CholeskyTest, DenseKernelsIndependentOfAlignment) {
   const Eigen::MatrixXd X = Eigen::MatrixXd::Random(n, p);
   const Eigen::VectorXd alpha = Eigen::VectorXd::Random(n);
   const double il2[p] = {1.5, 0.7, 2.0};
-  for (DenseIsa isa : {DenseIsa::kGeneric, DenseIsa::kAvx2}) {
-    if (!DenseIsaAvailable(isa)) continue;
+  const DenseIsa initial = ActiveDenseIsa();
+  for (DenseIsa isa : {DenseIsa::kGeneric, DenseIsa::kAvx2, DenseIsa::kAvx512}) {
+    if (!SetDenseIsa(isa)) continue;
     SCOPED_TRACE(DenseIsaName(isa));
-    const bool avx2 = isa == DenseIsa::kAvx2;
+    const DenseKernels& kernels = ActiveDenseKernels();
     Eigen::MatrixXd ref_l, ref_inv, ref_k[2];
     double ref_quadratic = 0.0;
     Eigen::VectorXd ref_g[2];
-    for (int offset = 0; offset < 4; ++offset) {
+    for (int offset = 0; offset < 8; ++offset) {
       std::vector<double> buffer(offset + n * n), xbuf(offset + n * p);
       Eigen::Map<Eigen::MatrixXd> M(buffer.data() + offset, n, n);
       Eigen::Map<Eigen::MatrixXd> Xm(xbuf.data() + offset, n, p);
       Xm = X;
       M = A;
-      ASSERT_TRUE(avx2 ? kernels_avx2::CholeskyLower(M.data(), n, n, 1)
-                       : kernels_generic::CholeskyLower(M.data(), n, n, 1));
+      ASSERT_TRUE(kernels.cholesky_lower(M.data(), n, n, 1));
       const Eigen::MatrixXd l = M.triangularView<Eigen::Lower>();
-      avx2 ? kernels_avx2::InvertFromCholeskyLower(M.data(), n, n, 2)
-           : kernels_generic::InvertFromCholeskyLower(M.data(), n, n, 2);
+      kernels.invert_from_cholesky_lower(M.data(), n, n, 2);
       const Eigen::MatrixXd inv = M.triangularView<Eigen::Lower>();
       std::vector<double> abuf(offset + n);
       Eigen::Map<Eigen::VectorXd> am(abuf.data() + offset, n);
       am = alpha;
-      const double quadratic = avx2 ? kernels_avx2::SymmetricQuadraticForm(M.data(), n, n, am.data())
-                                    : kernels_generic::SymmetricQuadraticForm(M.data(), n, n, am.data());
+      const double quadratic = kernels.symmetric_quadratic_form(M.data(), n, n, am.data());
       const Eigen::MatrixXd inv_full = inv.selfadjointView<Eigen::Lower>();
       EXPECT_NEAR(quadratic, alpha.dot(inv_full * alpha), 1e-12 * std::abs(quadratic));
       Eigen::MatrixXd k[2];
       Eigen::VectorXd g[2];
       for (int type = 0; type < 2; ++type) {
         M.setZero();
-        avx2 ? kernels_avx2::GramLower(type, Xm.data(), n, n, p, il2, 1.3, M.data(), n)
-             : kernels_generic::GramLower(type, Xm.data(), n, n, p, il2, 1.3, M.data(), n);
+        kernels.gram_lower(type, Xm.data(), n, n, p, il2, 1.3, M.data(), n);
         k[type] = M;
         g[type] = Eigen::VectorXd::Zero(p + 1);
         M = inv;
-        avx2 ? kernels_avx2::AccumulateLmlGradient(type, Xm.data(), n, n, p, il2, 1.3, M.data(), n,
-                                                    alpha.data(), &g[type][p], g[type].data())
-             : kernels_generic::AccumulateLmlGradient(type, Xm.data(), n, n, p, il2, 1.3, M.data(), n,
-                                                       alpha.data(), &g[type][p], g[type].data());
+        kernels.accumulate_lml_gradient(type, Xm.data(), n, n, p, il2, 1.3, M.data(), n, alpha.data(),
+                                        &g[type][p], g[type].data());
       }
       if (offset == 0) {
         ref_l = l;
@@ -208,6 +203,7 @@ TEST(CholeskyTest, DenseKernelsIndependentOfAlignment) {
       }
     }
   }
+  ASSERT_TRUE(SetDenseIsa(initial));
 }
 
 TEST(CholeskyTest, AppendMatchesBatch) {
