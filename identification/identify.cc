@@ -298,12 +298,15 @@ std::string IdentificationOptions::Validate() const {
   }
   if (!(loss_scale > 0)) return "loss_scale must be > 0 [N]";
   if (shooting_interval < 0) return "shooting_interval must be >= 0 samples (0: whole windows)";
-  if (substeps < 1) return "substeps must be >= 1";
+  if (substeps < 0) return "substeps must be >= 0 (0: chosen from the time constants)";
   if (!(continuity_weight > 0)) return "continuity_weight must be > 0";
   if (!(rank_tolerance > 0 && rank_tolerance < 1)) return "rank_tolerance must be in (0, 1)";
   if (max_iterations < 1) return "max_iterations must be >= 1";
   if (num_threads < 1) return "num_threads must be >= 1";
   if (sensitivity_refresh < 0) return "sensitivity_refresh must be >= 0 samples (0: exact)";
+  if (!(transient_time_constants >= 0)) {
+    return "transient_time_constants must be >= 0 (0: no cut)";
+  }
   return "";
 }
 
@@ -508,6 +511,7 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
   std::vector<Eigen::VectorXd*> block_next;       // next node of each block, or null
   std::vector<const IdentLog*> used_logs;
   std::vector<std::vector<std::pair<int, int>>> used_windows;
+  std::vector<std::vector<int>> used_last;  // each window's last input change
   for (const auto& log : logs) {
     CheckIdentLog(log);
     CHECK_EQ(log.q.cols(), nq);
@@ -534,17 +538,25 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
       }
     }
     std::vector<std::pair<int, int>> windows;
+    std::vector<int> lasts;
     for (size_t w = 0; w < episodes.size(); ++w) {
       const int begin = episodes[w].first, last = episodes[w].second;
       int end = w + 1 < episodes.size() ? episodes[w + 1].first : n;
       if (options.transient_window > 0) {
         while (end - 1 > last && log.t[end - 1] - log.t[last] > options.transient_window) --end;
       }
-      if (end - begin >= 2) windows.emplace_back(begin, end);
+      if (end - begin >= 2) {
+        windows.emplace_back(begin, end);
+        lasts.push_back(last);
+      }
     }
-    if (options.transient_window <= 0) windows = {{0, n}};
+    if (options.transient_window <= 0) {
+      windows = {{0, n}};
+      lasts = {episodes.back().second};
+    }
     used_logs.push_back(&log);
     used_windows.push_back(windows);
+    used_last.push_back(lasts);
   }
   // Start from the equation-error estimate (linear, residuals.h) over the whole windows
   // (increments much larger than the posture noise; short intervals near rest bias it low,
@@ -560,21 +572,43 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
       if (model.stiffness(i, i) > 0) tau_max = std::max(tau_max, d_ee[i] / model.stiffness(i, i));
     }
   }
-  // The shooting windows end kTransientTaus slowest time constants after the change (the
-  // rest of the response is within e^-8 of its final value and says nothing about D), or
-  // at transient_window, whichever is first.
-  constexpr double kTransientTaus = 8.0;
-  for (size_t l = 0; l < used_logs.size() && tau_max > 0; ++l) {
+  // The shooting windows end transient_time_constants slowest time constants after the
+  // window's last input change (the rest of the response says next to nothing about D),
+  // or at transient_window, whichever is first.
+  const double cut = options.transient_time_constants * tau_max;
+  for (size_t l = 0; l < used_logs.size() && cut > 0; ++l) {
     const IdentLog& log = *used_logs[l];
-    for (auto& [w0, w1] : used_windows[l]) {
-      int last = w0;  // the window's last input change
-      for (int k = w0 + 1; k < w1; ++k) {
-        if ((log.u.row(k) - log.u.row(k - 1)).cwiseAbs().maxCoeff() > 0) last = k;
-      }
-      while (w1 - 1 > std::max(w0 + 1, last) && log.t[w1 - 1] - log.t[last] > kTransientTaus * tau_max) {
-        --w1;
+    for (size_t w = 0; w < used_windows[l].size(); ++w) {
+      auto& [w0, w1] = used_windows[l][w];
+      const int last = used_last[l][w];
+      while (w1 - 1 > std::max(w0 + 1, last) && log.t[w1 - 1] - log.t[last] > cut) --w1;
+    }
+  }
+  // RK4 substeps: given, or (0) the fewest with z = h_sub |lambda| <= kMaxRk4Step for the
+  // fastest eigenvalue lambda of the rate's state Jacobian -D^-1 d(f + G - A u)/dq at the
+  // start values (elastic, gravity and actuation terms), evaluated at the first and last
+  // sample of every window, h the longest sample interval in the windows. For a mode
+  // x' = -x / tau, RK4 makes a relative error ~z^4 / 120 in the response (3e-5 at
+  // z = 0.25), far below posture noise on any step worth fitting, and is stable up to
+  // z = 2.78; the paper's arm at 100 Hz gets 1.
+  constexpr double kMaxRk4Step = 0.25;
+  int substeps = options.substeps;
+  if (substeps == 0) {
+    const Eigen::VectorXd d_inv = (-theta_d.array()).exp();
+    double rate = 0, h = 0;
+    for (size_t l = 0; l < used_logs.size(); ++l) {
+      const IdentLog& log = *used_logs[l];
+      for (const auto& [w0, w1] : used_windows[l]) {
+        for (int k = w0 + 1; k < w1; ++k) h = std::max(h, log.t[k] - log.t[k - 1]);
+        for (int k : {w0, w1 - 1}) {
+          const Eigen::MatrixXd jac = d_inv.asDiagonal() *
+              CalcStaticForceJacobian(model, log.q.row(k).transpose(), log.u.row(k).transpose());
+          rate = std::max(rate, jac.eigenvalues().cwiseAbs().maxCoeff());
+        }
       }
     }
+    substeps = std::max(1, static_cast<int>(std::ceil(rate * h / kMaxRk4Step - 1e-12)));
+    substeps = std::min(substeps, 1000);
   }
   for (size_t l = 0; l < used_logs.size(); ++l) {
     const IdentLog& log = *used_logs[l];
@@ -595,7 +629,7 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
         tt.head(avail) = log.t.segment(k0, avail);
         if (avail < len + 1) tt[len] = tt[len - 1];  // unused: no step after the last sample
         ceres::CostFunction* f = ShootingResidual::Create(
-            model, tt, log.q.middleRows(k0, len), log.u.middleRows(k0, len), options.substeps,
+            model, tt, log.q.middleRows(k0, len), log.u.middleRows(k0, len), substeps,
             has_next, options.continuity_weight, options.sensitivity_refresh);
         std::vector<double*> params = {nodes[j]->data(), theta_d.data()};
         if (has_next) params.push_back(nodes[j + 1]->data());
@@ -611,6 +645,7 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
   StageReport stage;
   stage.name = "damping";
   stage.residuals = n_meas;
+  stage.rk4_substeps = substeps;
   if (logs_used == 0) {
     result->warnings.push_back("damping not identified: no usable log");
     return;
@@ -771,7 +806,8 @@ std::string FormatSummaryJson(const IdentificationResult& result,
                            {"seconds", s.seconds},
                            {"converged", s.converged},
                            {"termination", s.termination},
-                           {"min_relative_singular_value", s.min_relative_singular_value}});
+                           {"min_relative_singular_value", s.min_relative_singular_value},
+                           {"rk4_substeps", s.rk4_substeps}});
   }
   j["rest_phases"] = json::array();
   for (const auto& p : result.rest_phases) {

@@ -9,7 +9,7 @@
 // 2. Transients (IdentifyDamping): output error by shooting on the quasi-static model
 //    (2), D qd = -K q - G(q) + A(q) u, with K and actuation from step 1 held fixed, gives
 //    the damping diagonal: windows after each input-change episode (a ramp is one;
-//    transient_window, cut at 8 slowest time constants), one shooting interval per window
+//    transient_window, cut at transient_time_constants), one shooting interval per window
 //    by default (multiple shooting with shooting_interval > 0), started from the linear
 //    equation-error estimate (residuals.h). Nuisance parameters: one state per node.
 // 3. Uncertainty: ceres::Covariance of the log-parameters (statics; for the damping, with
@@ -45,9 +45,14 @@ struct IdentificationOptions {
   bool transients = true;     // also identify the damping
   // Damping stage: only the first transient_window seconds after each input-change
   // episode (after its last change; a ramp is one episode) and after the log's start are
-  // fitted, each window a shooting chain of its own, and at most 8 of the slowest time
-  // constants (rest adds little about D); <= 0: whole logs.
+  // fitted, each window a shooting chain of its own; <= 0: whole logs.
   double transient_window = 3.0;
+  // ... and at most this many of the slowest time constants D_ii / K_ii (of the
+  // equation-error estimate) after the last change; 0: no such cut. A first-order step
+  // response's sensitivity to its time constant is (t / tau) e^(-t / tau), so the samples
+  // after n tau carry a fraction int_n^inf x^2 e^(-2x) dx / (1/4) of the information about
+  // it: 0.3 % after 5 tau, 2e-5 after 8 tau.
+  double transient_time_constants = 5.0;
   // Samples per shooting interval; 0 (default): one interval per window, i.e. single
   // shooting of each window from its own estimated initial state. Model (2) is strongly
   // stable (time constants D/K ~ 0.1 s on the paper's arm), so windows of a few seconds
@@ -56,7 +61,9 @@ struct IdentificationOptions {
   // the same cost on 60 s of the arm (benchmarks/identification). Use intervals for long
   // windows of a weakly damped arm.
   int shooting_interval = 0;
-  int substeps = 2;            // RK4 steps per sample interval, >= 1
+  // RK4 steps per sample interval, >= 1, or 0 (default): the fewest that keep h_sub |lambda|
+  // <= 1/4 for the rate's fastest eigenvalue (identify.cc; 1 on the paper's arm at 100 Hz).
+  int substeps = 0;
   double continuity_weight = 1e3;  // continuity residual weight (dimensionless)
   // Shooting Jacobians: the rate's state Jacobian re-evaluated every this many sample
   // intervals and held in between (residuals.h), or 0: exact forward sensitivities
@@ -105,6 +112,7 @@ struct StageReport {
   std::string termination;   // Ceres' message
   bool converged = false;
   double min_relative_singular_value = 0;  // sqrt(lambda_min / lambda_max) of the information
+  int rk4_substeps = 0;      // damping: RK4 steps per sample interval used
 };
 
 struct IdentificationResult {

@@ -74,4 +74,25 @@ ceres::CostFunction* StaticRestResidual::Create(const Model& model, const Parame
   return f;
 }
 
+Eigen::MatrixXd CalcStaticForceJacobian(const Model& model, const Eigen::VectorXd& q,
+                                        const Eigen::VectorXd& u) {
+  using J1 = ceres::Jet<double, 1>;
+  const int nq = model.nq();
+  CHECK_EQ(q.size(), nq);
+  CHECK_EQ(u.size(), model.nu());
+  Eigen::MatrixXd jq(nq, nq);
+  for (int c = 0; c < nq; ++c) {
+    VectorX<J1> x = q.cast<J1>();
+    x[c].v[0] = 1.0;
+    VectorX<J1> f, g;
+    MatrixX<J1> a;
+    CalcElasticForces<J1, double>(model, x, &f);
+    CalcGravityForces<J1, double>(model, x, &g);
+    CalcActuationMatrix<J1, double>(model, x, &a);
+    const VectorX<J1> r = f + g - a * u.cast<J1>();
+    for (int i = 0; i < nq; ++i) jq(i, c) = r[i].v[0];
+  }
+  return jq;
+}
+
 }  // namespace softdob

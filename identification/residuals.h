@@ -113,6 +113,11 @@ class StaticRestResidual {
   std::vector<Eigen::MatrixXd> jq_actuation_;
 };
 
+// d(f_elastic(q) + G(q) - A(q) u)/dq of `model` (nq x nq), by one ceres::Jet<double, 1>
+// pass per coordinate: minus the state Jacobian of D qd in model (2).
+Eigen::MatrixXd CalcStaticForceJacobian(const Model& model, const Eigen::VectorXd& q,
+                                        const Eigen::VectorXd& u);
+
 // Output error by multiple shooting on the quasi-static model (2) without contact:
 //     D qd = -K q - f_stiff(q) - G(q) + A(q) u,   D = diag(exp(theta_d)),
 // integrated with classical RK4 (`substeps` steps per sample interval, u held over each

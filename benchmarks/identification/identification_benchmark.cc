@@ -58,7 +58,16 @@ const IdentLog& ArmLog() {
   return log;
 }
 
-void BM_IdentifyArm60s(benchmark::State& state, bool transients, double window, int threads) {
+struct ArmRun {
+  bool transients = true;
+  double window = 3.0;     // transient_window [s]
+  int threads = 1;
+  double taus = 5.0;       // transient_time_constants
+  int substeps = 0;        // 0: chosen (1 here)
+};
+
+void BM_IdentifyArm60s(benchmark::State& state, ArmRun run) {
+  const bool transients = run.transients;
   const IdentLog& log = ArmLog();
   Model initial = MakePaperArmModel();
   initial.stiffness *= 0.5;
@@ -67,14 +76,20 @@ void BM_IdentifyArm60s(benchmark::State& state, bool transients, double window, 
   o.stiffness = StiffnessParametrisation::kPerSegment;
   o.rest.q_threshold = 1e-3;
   o.transients = transients;
-  o.transient_window = window;
-  o.num_threads = threads;
+  o.transient_window = run.window;
+  o.num_threads = run.threads;
+  o.transient_time_constants = run.taus;
+  o.substeps = run.substeps;
   double seconds_damping = 0;
+  int iterations_damping = 0;
   double worst_rel = 0;  // damping relative error against the simulated truth
   for (auto _ : state) {
     const IdentificationResult r = Identify(initial, {log}, o);
     benchmark::DoNotOptimize(r.model.stiffness(0, 0));
-    if (r.stages.size() > 1) seconds_damping = r.stages[1].seconds;
+    if (r.stages.size() > 1) {
+      seconds_damping = r.stages[1].seconds;
+      iterations_damping = r.stages[1].iterations;
+    }
     const Model truth = MakePaperArmModel();
     for (int i = 0; i < 9 && transients; ++i) {
       worst_rel = std::max(worst_rel, std::abs(r.model.damping(i, i) / truth.damping(i, i) - 1));
@@ -84,6 +99,7 @@ void BM_IdentifyArm60s(benchmark::State& state, bool transients, double window, 
   if (transients) {
     state.counters["damping_stage_s"] = seconds_damping;
     state.counters["damping_max_rel_err"] = worst_rel;
+    state.counters["damping_iterations"] = iterations_damping;
   }
 }
 // One shooting block of the arm (10 samples, 1 RK4 step each): residuals only, and
@@ -108,21 +124,24 @@ void BM_ShootingBlock(benchmark::State& state, bool jacobians) {
 }
 BENCHMARK_CAPTURE(BM_ShootingBlock, residuals, false)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_ShootingBlock, jacobians, true)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_IdentifyArm60s, statics, false, 3.0, 1)->Unit(benchmark::kMillisecond);
-// Damping over the default 3 s after each step (here: all 6000 samples), and over 1 s
-// (8 time constants of the arm), on one and two threads.
-BENCHMARK_CAPTURE(BM_IdentifyArm60s, with_damping_window3s_1thread, true, 3.0, 1)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1);
-BENCHMARK_CAPTURE(BM_IdentifyArm60s, with_damping_window3s_2threads, true, 3.0, 2)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1);
-BENCHMARK_CAPTURE(BM_IdentifyArm60s, with_damping_window1s_1thread, true, 1.0, 1)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1);
-BENCHMARK_CAPTURE(BM_IdentifyArm60s, with_damping_window1s_2threads, true, 1.0, 2)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_IdentifyArm60s, statics, ArmRun{.transients = false})
+    ->Unit(benchmark::kMillisecond);
+// Statics + damping: the defaults (3 s after each step, cut at 5 time constants of the
+// arm, ~1 s; RK4 substeps chosen: 1), on one and two threads; the defaults before
+// (8 time constants, 2 substeps); a 1 s window. One iteration each (seconds per run).
+void RegisterDamping(const char* name, ArmRun run) {
+  benchmark::RegisterBenchmark((std::string("BM_IdentifyArm60s/") + name).c_str(),
+                               BM_IdentifyArm60s, run)
+      ->Unit(benchmark::kMillisecond)
+      ->Iterations(1);
+}
+const bool registered = [] {
+  RegisterDamping("with_damping_default_1thread", {});
+  RegisterDamping("with_damping_default_2threads", {.threads = 2});
+  RegisterDamping("with_damping_8taus_2substeps_1thread", {.taus = 8.0, .substeps = 2});
+  RegisterDamping("with_damping_window1s_1thread", {.window = 1.0});
+  return true;
+}();
 
 }  // namespace
 }  // namespace softdob

@@ -48,7 +48,14 @@ DEFINE_int32(shooting_interval, 0,
 DEFINE_int32(sensitivity_refresh, 10,
              "Damping stage: samples between evaluations of the rate's state Jacobian (held "
              "in between; the fit's residuals stay exact); 0: exact RK4 sensitivities.");
-DEFINE_int32(substeps, 2, "RK4 steps per sample interval, >= 1.");
+DEFINE_int32(substeps, 0,
+             "RK4 steps per sample interval of the damping fit, >= 1; 0: the fewest with "
+             "h |lambda| <= 1/4 for the fastest eigenvalue of model (2)'s state Jacobian (1 on "
+             "the paper's arm at 100 Hz).");
+DEFINE_double(transient_time_constants, 5.0,
+              "Damping fit: each window ends at most this many of the slowest time constants "
+              "D_ii / K_ii after its last input change (0.3 % of the information about D lies "
+              "beyond 5); 0: no such cut.");
 DEFINE_double(rank_tolerance, 1e-7,
               "Relative singular value under which a parameter is reported not identifiable.");
 DEFINE_int32(threads, 1, "Ceres threads.");
@@ -100,6 +107,7 @@ int Run() {
   options.transient_window = FLAGS_transient_window;
   options.sensitivity_refresh = FLAGS_sensitivity_refresh;
   options.substeps = FLAGS_substeps;
+  options.transient_time_constants = FLAGS_transient_time_constants;
   options.rank_tolerance = FLAGS_rank_tolerance;
   options.num_threads = FLAGS_threads;
   const std::string invalid = options.Validate();
@@ -126,7 +134,9 @@ int Run() {
   }
   for (const auto& s : result.stages) {
     std::cout << s.name << ": rms " << s.rms_before << " -> " << s.rms_after << ", "
-              << s.iterations << " iterations, " << s.seconds << " s\n";
+              << s.iterations << " iterations, " << s.seconds << " s";
+    if (s.rk4_substeps > 0) std::cout << ", " << s.rk4_substeps << " RK4 substep(s)";
+    std::cout << "\n";
   }
   return 0;
 }
