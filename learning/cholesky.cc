@@ -3,12 +3,14 @@
 #include <glog/logging.h>
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "learning/dense_kernels.h"
 #include "learning/errors.h"
@@ -21,10 +23,10 @@ namespace softdob::learning {
 
 namespace {
 
-#define SOFTDOB_DENSE_KERNEL_TABLE(ns)                                                          \
-  DenseKernels {                                                                                \
-    &ns::CholeskyLower, &ns::InvertFromCholeskyLower, &ns::GramLower, &ns::AccumulateLmlGradient, \
-        &ns::SymmetricQuadraticForm                                                            \
+#define SOFTDOB_DENSE_KERNEL_TABLE(ns)                                                        \
+  DenseKernels {                                                                              \
+    &ns::CholeskyLower, &ns::InvertFromCholeskyWorkSize, &ns::InvertFromCholeskyLower,       \
+        &ns::GramLower, &ns::AccumulateLmlGradient, &ns::SymmetricQuadraticForm              \
   }
 
 // The tables of the instruction sets built in, indexed by DenseIsa; a copy left out of the
@@ -157,9 +159,16 @@ bool CholeskyInPlace(Eigen::Ref<Eigen::MatrixXd> A, int threads) {
   return ActiveDenseKernels().cholesky_lower(A.data(), A.rows(), A.outerStride(), threads);
 }
 
-void InvertFromCholeskyInPlace(Eigen::Ref<Eigen::MatrixXd> L, int threads) {
+void InvertFromCholeskyInPlace(Eigen::Ref<Eigen::MatrixXd> L, int threads, Eigen::VectorXd* work) {
   CHECK_EQ(L.rows(), L.cols());
-  ActiveDenseKernels().invert_from_cholesky_lower(L.data(), L.rows(), L.outerStride(), threads);
+  const DenseKernels& kernels = ActiveDenseKernels();
+  double* scratch = nullptr;
+  if (work != nullptr) {
+    const Eigen::Index size = kernels.invert_from_cholesky_work_size(L.rows(), threads);
+    if (work->size() < size) work->resize(size);
+    scratch = work->data();
+  }
+  kernels.invert_from_cholesky_lower(L.data(), L.rows(), L.outerStride(), threads, scratch);
 }
 
 bool CholeskyAppend(int n, const Eigen::VectorXd& b, double a, Eigen::MatrixXd* L) {

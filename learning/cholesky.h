@@ -31,8 +31,12 @@ double CholeskyWithJitter(const JitterOptions& options, Eigen::MatrixXd* A, int 
 // A^-1 into the lower triangle of *L (in place, no explicit inversion of A: L^-1 by a
 // recursive triangular inversion, then L^-T L^-1, about n^3 flops in total instead of the
 // 7/3 n^3 of llt.solve(I)). The strict upper triangle of *L is not read and not written.
-// threads as for CholeskyWithJitter (same result for any value).
-void InvertFromCholeskyInPlace(Eigen::Ref<Eigen::MatrixXd> L, int threads = 1);
+// threads as for CholeskyWithJitter (same result for any value). work (optional): scratch
+// of about n^2 / 4 doubles (resized when too small, kept by the caller for the next call:
+// without it every call touches that much fresh memory, and page faults are expensive on
+// some VMs); the result does not depend on it.
+void InvertFromCholeskyInPlace(Eigen::Ref<Eigen::MatrixXd> L, int threads = 1,
+                               Eigen::VectorXd* work = nullptr);
 
 // Recursive blocked lower Cholesky in place (lower triangle read and written), the two
 // halves of every block update on two threads when threads >= 2. Returns false when A is

@@ -21,8 +21,13 @@ namespace softdob::learning {
 #define SOFTDOB_DECLARE_DENSE_KERNELS                                                          \
   /* Lower Cholesky in place (lower triangle read and written); false when not PD. */         \
   bool CholeskyLower(double* a, std::ptrdiff_t n, std::ptrdiff_t lda, int threads);           \
-  /* Lower triangle of L (the factor of A) <- lower triangle of A^-1 = L^-T L^-1. */          \
-  void InvertFromCholeskyLower(double* a, std::ptrdiff_t n, std::ptrdiff_t lda, int threads); \
+  /* Lower triangle of L (the factor of A) <- lower triangle of A^-1 = L^-T L^-1. work:    */ \
+  /* InvertFromCholeskyWorkSize(n, threads) doubles of scratch (any alignment), or null to  */ \
+  /* allocate them here (a caller repeating the call keeps them, so that no fresh pages    */ \
+  /* are touched every time: n^2 / 4 and more, page faults are expensive on some VMs).     */ \
+  std::ptrdiff_t InvertFromCholeskyWorkSize(std::ptrdiff_t n, int threads);                   \
+  void InvertFromCholeskyLower(double* a, std::ptrdiff_t n, std::ptrdiff_t lda, int threads,  \
+                               double* work);                                                  \
   /* Lower triangle and diagonal of the Gram matrix K(i, j) = sf2 g(r_ij), r_ij^2 =        */ \
   /* sum_d il2[d] (x(i, d) - x(j, d))^2, x: n x p (column-major, leading dimension ldx);   */ \
   /* g as in kernels.h, kernel 0 = squared exponential, 1 = Matern 5/2.                     */ \
@@ -58,7 +63,9 @@ SOFTDOB_DECLARE_DENSE_KERNELS
 // The kernels above of one instruction set.
 struct DenseKernels {
   bool (*cholesky_lower)(double* a, std::ptrdiff_t n, std::ptrdiff_t lda, int threads);
-  void (*invert_from_cholesky_lower)(double* a, std::ptrdiff_t n, std::ptrdiff_t lda, int threads);
+  std::ptrdiff_t (*invert_from_cholesky_work_size)(std::ptrdiff_t n, int threads);
+  void (*invert_from_cholesky_lower)(double* a, std::ptrdiff_t n, std::ptrdiff_t lda, int threads,
+                                     double* work);
   void (*gram_lower)(int kernel, const double* x, std::ptrdiff_t n, std::ptrdiff_t ldx, int p,
                      const double* il2, double sf2, double* k, std::ptrdiff_t ldk);
   void (*accumulate_lml_gradient)(int kernel, const double* x, std::ptrdiff_t n, std::ptrdiff_t ldx,

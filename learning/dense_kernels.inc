@@ -2,8 +2,8 @@
 // loops of kernels.cc and marginal_likelihood.cc, included by cholesky.cc (namespace
 // kernels_generic) and by dense_kernels_avx2.cc (namespace kernels_avx2, compiled with
 // -mavx2 -mfma against a privately renamed Eigen). The including file defines
-// SOFTDOB_DENSE_KERNELS_NAMESPACE and has included <Eigen/Core>, <Eigen/Cholesky>, <cmath>
-// and <thread>; declarations in dense_kernels.h. No glog here (its inline templates would
+// SOFTDOB_DENSE_KERNELS_NAMESPACE and has included <Eigen/Core>, <Eigen/Cholesky>,
+// <algorithm>, <cmath>, <thread> and <vector>; declarations in dense_kernels.h. No glog here (its inline templates would
 // be compiled with the AVX2 flags too): preconditions are the callers'.
 // Results must not depend on the alignment of the callers' buffers (which are only 16-byte
 // aligned while the AVX2 packets are 32 bytes): no elementwise expression with a
@@ -33,8 +33,25 @@ void RunPair(int threads, const A& a, const B& b) {
   }
 }
 
-// Lower triangle of A <- its inverse (A lower triangular, nonsingular).
-void InvertLowerInPlace(MatrixRef A, int threads) {
+using MatrixMap = Eigen::Map<Eigen::MatrixXd, Eigen::Unaligned, Eigen::OuterStride<>>;
+using ConstMatrixMap = Eigen::Map<const Eigen::MatrixXd, Eigen::Unaligned, Eigen::OuterStride<>>;
+using ScratchMap = Eigen::Map<Eigen::MatrixXd>;
+
+// The scratch (doubles) of InvertLowerInPlace for an n x n block: its T (m x h) is used
+// after the two half-size inversions, which (concurrently when threads >= 2) use two
+// disjoint regions at the same place.
+Eigen::Index InvertLowerWork(Eigen::Index n, int threads) {
+  if (n <= kBaseBlock) return 0;
+  const Eigen::Index h = n / 2;
+  const Eigen::Index m = n - h;
+  const Eigen::Index a = InvertLowerWork(h, 1);
+  const Eigen::Index b = InvertLowerWork(m, 1);
+  return std::max(m * h, threads >= 2 ? a + b : std::max(a, b));
+}
+
+// Lower triangle of A <- its inverse (A lower triangular, nonsingular). work: at least
+// InvertLowerWork(n, threads) doubles (any alignment: only operands of packed products).
+void InvertLowerInPlace(MatrixRef A, int threads, double* work) {
   const Eigen::Index n = A.rows();
   if (n <= kBaseBlock) {
     Eigen::MatrixXd inv = Eigen::MatrixXd::Identity(n, n);
@@ -47,10 +64,11 @@ void InvertLowerInPlace(MatrixRef A, int threads) {
   auto A11 = A.topLeftCorner(h, h);
   auto A21 = A.bottomLeftCorner(m, h);
   auto A22 = A.bottomRightCorner(m, m);
-  RunPair(threads, [&] { InvertLowerInPlace(A11, 1); }, [&] { InvertLowerInPlace(A22, 1); });
+  double* work22 = threads >= 2 ? work + InvertLowerWork(h, 1) : work;
+  RunPair(threads, [&] { InvertLowerInPlace(A11, 1, work); }, [&] { InvertLowerInPlace(A22, 1, work22); });
   // [A11 0; A21 A22]^-1 = [B11 0; -B22 A21 B11  B22], B = inverses of the diagonal blocks:
   // T = A21 B11 (rows independent), then A21 = -B22 T (columns independent).
-  Eigen::MatrixXd T(m, h);
+  ScratchMap T(work, m, h);
   const Eigen::Index r1 = m / 2;
   RunPair(
       threads, [&] { T.topRows(r1).noalias() = A21.topRows(r1) * A11.triangularView<Eigen::Lower>(); },
@@ -63,8 +81,21 @@ void InvertLowerInPlace(MatrixRef A, int threads) {
       });
 }
 
+// The scratch of LowerTransposeTimesSelfInPlace: its T (m x h) lives through the second
+// task (and concurrently with the first when threads >= 2), the half-size products use
+// regions after it.
+Eigen::Index LauumWork(Eigen::Index n, int threads) {
+  if (n <= kBaseBlock) return 0;
+  const Eigen::Index h = n / 2;
+  const Eigen::Index m = n - h;
+  const Eigen::Index a = LauumWork(h, 1);
+  const Eigen::Index b = LauumWork(m, 1);
+  return threads >= 2 ? m * h + a + b : std::max(a, m * h + b);
+}
+
 // Lower triangle of A <- lower triangle of A^T A (A lower triangular), LAPACK's lauum.
-void LowerTransposeTimesSelfInPlace(MatrixRef A, int threads) {
+// work: at least LauumWork(n, threads) doubles.
+void LowerTransposeTimesSelfInPlace(MatrixRef A, int threads, double* work) {
   const Eigen::Index n = A.rows();
   if (n <= kBaseBlock) {
     const Eigen::MatrixXd Lo = A.triangularView<Eigen::Lower>();
@@ -79,16 +110,17 @@ void LowerTransposeTimesSelfInPlace(MatrixRef A, int threads) {
   auto A22 = A.bottomRightCorner(m, m);
   // [A11 0; A21 A22]^T [A11 0; A21 A22] = [A11^T A11 + A21^T A21, .; A22^T A21, A22^T A22].
   // Both tasks read the original A21; the second needs the original A22 before its lauum.
-  Eigen::MatrixXd T(m, h);
+  ScratchMap T(work, m, h);
+  double* work11 = threads >= 2 ? work + m * h + LauumWork(m, 1) : work;
   RunPair(
       threads,
       [&] {
-        LowerTransposeTimesSelfInPlace(A11, 1);
+        LowerTransposeTimesSelfInPlace(A11, 1, work11);
         A11.selfadjointView<Eigen::Lower>().rankUpdate(A21.transpose());
       },
       [&] {
         T.noalias() = A22.triangularView<Eigen::Lower>().transpose() * A21;
-        LowerTransposeTimesSelfInPlace(A22, 1);
+        LowerTransposeTimesSelfInPlace(A22, 1, work + m * h);
       });
   A21 = T;
 }
@@ -128,9 +160,6 @@ bool CholeskyRecursive(MatrixRef A, int threads) {
   return CholeskyRecursive(A22, threads);
 }
 
-using MatrixMap = Eigen::Map<Eigen::MatrixXd, Eigen::Unaligned, Eigen::OuterStride<>>;
-using ConstMatrixMap = Eigen::Map<const Eigen::MatrixXd, Eigen::Unaligned, Eigen::OuterStride<>>;
-
 }  // namespace
 
 bool CholeskyLower(double* a, std::ptrdiff_t n, std::ptrdiff_t lda, int threads) {
@@ -138,11 +167,21 @@ bool CholeskyLower(double* a, std::ptrdiff_t n, std::ptrdiff_t lda, int threads)
   return CholeskyRecursive(A, threads);
 }
 
-void InvertFromCholeskyLower(double* a, std::ptrdiff_t n, std::ptrdiff_t lda, int threads) {
+std::ptrdiff_t InvertFromCholeskyWorkSize(std::ptrdiff_t n, int threads) {
+  return std::max(InvertLowerWork(n, threads), LauumWork(n, threads));
+}
+
+void InvertFromCholeskyLower(double* a, std::ptrdiff_t n, std::ptrdiff_t lda, int threads,
+                             double* work) {
   MatrixMap L(a, n, n, Eigen::OuterStride<>(lda));
+  std::vector<double> own;
+  if (work == nullptr) {
+    own.resize(static_cast<std::size_t>(InvertFromCholeskyWorkSize(n, threads)));
+    work = own.data();
+  }
   // A^-1 = L^-T L^-1.
-  InvertLowerInPlace(L, threads);
-  LowerTransposeTimesSelfInPlace(L, threads);
+  InvertLowerInPlace(L, threads, work);
+  LowerTransposeTimesSelfInPlace(L, threads, work);
 }
 
 void GramLower(int kernel, const double* x, std::ptrdiff_t n, std::ptrdiff_t ldx, int p,

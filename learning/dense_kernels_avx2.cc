@@ -16,9 +16,11 @@
 // the interface (plain pointers, dense_kernels.h) and this file's allocations are freed
 // by this file's code. The configuration macros the build may set for its own Eigen are
 // dropped for the same reason.
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <thread>
+#include <vector>
 
 #include "learning/dense_kernels.h"
 

@@ -5,9 +5,11 @@
 // with AVX2). Eigen is renamed to a private namespace for the reasons given in
 // dense_kernels_avx2.cc (with AVX-512 its default alignment, hence its heap allocator, is
 // 64 bytes).
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <thread>
+#include <vector>
 
 #include "learning/dense_kernels.h"
 

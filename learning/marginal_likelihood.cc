@@ -96,7 +96,7 @@ double CalcLogMarginalLikelihood(KernelType kernel_type, MeanType mean, const Ji
   if (gradient != nullptr) {
     // K^-1 from the factor (lower triangle), then 1/2 tr((alpha alpha^T - K^-1) dK).
     ws->Kinv = ws->L;
-    InvertFromCholeskyInPlace(ws->Kinv, ws->threads);
+    InvertFromCholeskyInPlace(ws->Kinv, ws->threads, &ws->inverse_work);
     ws->X = Xt.transpose();
     AccumulateGradient(kernel, sn2, ws->X, ws->Kinv, ws->alpha, gradient);
   }

@@ -14,6 +14,7 @@ namespace softdob::learning {
 struct LmlWorkspace {
   Eigen::MatrixXd L;     // n x n, lower triangle: Cholesky factor of K + sigma_n^2 I (+ jitter)
   Eigen::MatrixXd Kinv;  // n x n, lower triangle: K^-1 (gradient only)
+  Eigen::VectorXd inverse_work;  // scratch of InvertFromCholeskyInPlace (gradient only)
   Eigen::MatrixXd X;     // n x p, inputs (one dimension contiguous; gradient only)
   Eigen::MatrixXd H;     // n x q basis
   Eigen::MatrixXd W;     // n x q, L^-1 H

@@ -88,11 +88,20 @@ TEST(CholeskyTest, RecursiveFactorisationMatchesEigenOnAnyThreadCount) {
   const Eigen::MatrixXd got2 = L2.triangularView<Eigen::Lower>();
   EXPECT_TRUE(CompareMatrices(got1, expected, 1e-12));
   EXPECT_TRUE(CompareMatrices(got1, got2, 0.0));
+  Eigen::MatrixXd L3 = L1, L4 = L1;
   InvertFromCholeskyInPlace(L1, 1);
   InvertFromCholeskyInPlace(L2, 2);
   const Eigen::MatrixXd inv1 = L1.selfadjointView<Eigen::Lower>();
   const Eigen::MatrixXd inv2 = L2.selfadjointView<Eigen::Lower>();
   EXPECT_TRUE(CompareMatrices(inv1, inv2, 0.0));
+  // With the caller's scratch (filled with NaN, reused across thread counts): same bits.
+  Eigen::VectorXd work = Eigen::VectorXd::Constant(7, std::nan(""));
+  InvertFromCholeskyInPlace(L3, 2, &work);
+  EXPECT_GE(work.size(), n * n / 4);
+  work.setConstant(std::nan(""));
+  InvertFromCholeskyInPlace(L4, 1, &work);
+  EXPECT_TRUE(CompareMatrices(Eigen::MatrixXd(L3.selfadjointView<Eigen::Lower>()), inv1, 0.0));
+  EXPECT_TRUE(CompareMatrices(Eigen::MatrixXd(L4.selfadjointView<Eigen::Lower>()), inv1, 0.0));
   EXPECT_TRUE(CompareMatrices(inv1 * A, Eigen::MatrixXd::Identity(n, n), 1e-11));
   // Not positive definite: reported, not NaN.
   Eigen::MatrixXd N = -Eigen::MatrixXd::Identity(300, 300);
@@ -167,7 +176,7 @@ TEST(CholeskyTest, DenseKernelsIndependentOfAlignment) {
       M = A;
       ASSERT_TRUE(kernels.cholesky_lower(M.data(), n, n, 1));
       const Eigen::MatrixXd l = M.triangularView<Eigen::Lower>();
-      kernels.invert_from_cholesky_lower(M.data(), n, n, 2);
+      kernels.invert_from_cholesky_lower(M.data(), n, n, 2, nullptr);
       const Eigen::MatrixXd inv = M.triangularView<Eigen::Lower>();
       std::vector<double> abuf(offset + n);
       Eigen::Map<Eigen::VectorXd> am(abuf.data() + offset, n);
