@@ -551,6 +551,7 @@ TEST(Recovery, NoisyDampingMonteCarlo) {
     const IdentificationResult r =
         Identify(InitialGuess(truth), {ToIdentLog(ModelTwoLog(), 1e-4, 500 + run)}, o);
     ASSERT_EQ(r.parameters.size(), 12u);
+    if (run == 0) std::cout << "RK4 substeps chosen: " << r.stages[1].rk4_substeps << "\n";
     Eigen::VectorXd e(6), s(6);
     for (int i = 0; i < 6; ++i) {
       const auto& p = r.parameters[6 + i];
