@@ -5,6 +5,9 @@
 // stderr naming file, line and column where it applies), 1 on any other failure.
 #include <gflags/gflags.h>
 #include <glog/logging.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -244,6 +247,16 @@ int Run() {
 }  // namespace
 
 int main(int argc, char** argv) {
+#if defined(__GLIBC__)
+  // Every L-BFGS step allocates and frees Eigen's GEMM packing buffers (several MB at
+  // N >= 1000). With glibc's adaptive defaults the heap top is trimmed after each step and
+  // regrown in the next, and every regrown page is a page fault: on the 2-core VM of issue
+  // 4 that was a third of the fit at N = 1000 (3 starts: 2.7 s -> 1.7 s with these settings,
+  // N = 2000: 13.1 s -> 11 s). Blocks below 32 MiB come from the heap and up to 256 MiB of
+  // free heap top is kept for reuse (this process only; the library itself sets nothing).
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
   return softdob::RunTool(
       argc, argv, "softdob_learn",
       "fit a Gaussian-process regression from a CSV table\n"
