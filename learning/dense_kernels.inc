@@ -37,6 +37,45 @@ using MatrixMap = Eigen::Map<Eigen::MatrixXd, Eigen::Unaligned, Eigen::OuterStri
 using ConstMatrixMap = Eigen::Map<const Eigen::MatrixXd, Eigen::Unaligned, Eigen::OuterStride<>>;
 using ScratchMap = Eigen::Map<Eigen::MatrixXd>;
 
+constexpr Eigen::Index kLevel3BaseBlock = 128;
+
+using ConstMatrixRef = Eigen::Ref<const Eigen::MatrixXd>;
+
+// B <- B L^-T (L lower triangular k x k, B r x k), recursively on L's columns so that most
+// of the work is plain GEMM (Eigen's triangular solve runs its diagonal blocks through a
+// slower kernel): [X1 X2] [L1^T L2^T; 0 L3^T] = [B1 B2] gives X1 L1^T = B1, then
+// X2 L3^T = B2 - X1 L2^T.
+void SolveRightLowerTranspose(ConstMatrixRef L, MatrixRef B) {
+  const Eigen::Index k = L.rows();
+  if (k <= kLevel3BaseBlock) {
+    L.transpose().triangularView<Eigen::Upper>().solveInPlace<Eigen::OnTheRight>(B);
+    return;
+  }
+  const Eigen::Index k1 = k / 2;
+  const Eigen::Index k2 = k - k1;
+  auto X1 = B.leftCols(k1);
+  auto X2 = B.rightCols(k2);
+  SolveRightLowerTranspose(L.topLeftCorner(k1, k1), X1);
+  X2.noalias() -= X1 * L.bottomLeftCorner(k2, k1).transpose();
+  SolveRightLowerTranspose(L.bottomRightCorner(k2, k2), X2);
+}
+
+// Lower triangle of C (m x m) += alpha A A^T (A m x k), recursively on C's rows so that
+// the off-diagonal blocks are plain GEMM: C11 += alpha A1 A1^T, C21 += alpha A2 A1^T,
+// C22 += alpha A2 A2^T.
+void LowerRankUpdate(MatrixRef C, ConstMatrixRef A, double alpha) {
+  const Eigen::Index m = C.rows();
+  if (m <= kLevel3BaseBlock) {
+    C.selfadjointView<Eigen::Lower>().rankUpdate(A, alpha);
+    return;
+  }
+  const Eigen::Index m1 = m / 2;
+  const Eigen::Index m2 = m - m1;
+  LowerRankUpdate(C.topLeftCorner(m1, m1), A.topRows(m1), alpha);
+  C.bottomLeftCorner(m2, m1).noalias() += alpha * (A.bottomRows(m2) * A.topRows(m1).transpose());
+  LowerRankUpdate(C.bottomRightCorner(m2, m2), A.bottomRows(m2), alpha);
+}
+
 // The scratch (doubles) of InvertLowerInPlace for an n x n block: its T (m x h) is used
 // after the two half-size inversions, which (concurrently when threads >= 2) use two
 // disjoint regions at the same place.
@@ -116,7 +155,7 @@ void LowerTransposeTimesSelfInPlace(MatrixRef A, int threads, double* work) {
       threads,
       [&] {
         LowerTransposeTimesSelfInPlace(A11, 1, work11);
-        A11.selfadjointView<Eigen::Lower>().rankUpdate(A21.transpose());
+        LowerRankUpdate(A11, A21.transpose(), 1.0);
       },
       [&] {
         T.noalias() = A22.triangularView<Eigen::Lower>().transpose() * A21;
@@ -139,23 +178,17 @@ bool CholeskyRecursive(MatrixRef A, int threads) {
   // A11 = L11 L11^T; L21 = A21 L11^-T (rows independent); A22 - L21 L21^T = L22 L22^T.
   if (!CholeskyRecursive(A11, threads)) return false;
   const Eigen::Index r1 = m / 2;
-  const auto L11t = A11.triangularView<Eigen::Lower>().transpose();
   RunPair(
-      threads, [&] { L11t.solveInPlace<Eigen::OnTheRight>(A21.topRows(r1)); },
-      [&] {
-        auto rest = A21.bottomRows(m - r1);
-        L11t.solveInPlace<Eigen::OnTheRight>(rest);
-      });
+      threads, [&] { SolveRightLowerTranspose(A11, A21.topRows(r1)); },
+      [&] { SolveRightLowerTranspose(A11, A21.bottomRows(m - r1)); });
   // Lower triangle of A22 -= L21 L21^T, split at s = m / sqrt(2) into two equal areas:
   // the top triangle, and the bottom rectangle plus triangle.
   const Eigen::Index s = static_cast<Eigen::Index>(static_cast<double>(m) / std::sqrt(2.0));
   RunPair(
-      threads,
-      [&] { A22.topLeftCorner(s, s).selfadjointView<Eigen::Lower>().rankUpdate(A21.topRows(s), -1.0); },
+      threads, [&] { LowerRankUpdate(A22.topLeftCorner(s, s), A21.topRows(s), -1.0); },
       [&] {
         A22.bottomLeftCorner(m - s, s).noalias() -= A21.bottomRows(m - s) * A21.topRows(s).transpose();
-        A22.bottomRightCorner(m - s, m - s).selfadjointView<Eigen::Lower>().rankUpdate(
-            A21.bottomRows(m - s), -1.0);
+        LowerRankUpdate(A22.bottomRightCorner(m - s, m - s), A21.bottomRows(m - s), -1.0);
       });
   return CholeskyRecursive(A22, threads);
 }

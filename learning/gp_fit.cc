@@ -10,6 +10,8 @@
 #include <random>
 #include <sstream>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "learning/errors.h"
 #include "learning/marginal_likelihood.h"
@@ -75,6 +77,7 @@ class NegativeLmlFunction : public ceres::FirstOrderFunction {
       *cost = std::numeric_limits<double>::infinity();
       return false;
     }
+    history_.emplace_back(theta, lml);
     const Eigen::VectorXd outside =
         theta - theta.cwiseMax(box_.lower).cwiseMin(box_.upper);
     *cost = -lml + penalty_ * outside.squaredNorm();
@@ -85,11 +88,24 @@ class NegativeLmlFunction : public ceres::FirstOrderFunction {
   }
   int NumParameters() const override { return static_cast<int>(box_.lower.size()); }
 
+  // The log marginal likelihood of an earlier successful evaluation at exactly theta (the
+  // objective is deterministic: re-evaluating gives the same bits), or false.
+  bool Lookup(const Eigen::VectorXd& theta, double* lml) const {
+    for (auto it = history_.rbegin(); it != history_.rend(); ++it) {
+      if (it->first == theta) {
+        *lml = it->second;
+        return true;
+      }
+    }
+    return false;
+  }
+
  private:
   LmlObjective objective_;
   ThetaBox box_;
   double penalty_;
   int* evaluations_;  // owned by the caller's RestartSummary (one function per start)
+  mutable std::vector<std::pair<Eigen::VectorXd, double>> history_;  // successful evaluations
 };
 
 // Uniform in [0, 1) from 53 random bits: the same numbers on every standard library.
@@ -128,17 +144,20 @@ void RunStart(const LmlObjective& objective, const ThetaBox& box, const FitOptio
   solver_options.use_approximate_eigenvalue_bfgs_scaling = true;
   ProgressCallback progress(start);
   if (options.log_progress) solver_options.callbacks.push_back(&progress);
-  ceres::GradientProblem problem(
-      new NegativeLmlFunction(objective, box, options.bound_penalty, &out->evaluations));
+  auto* function = new NegativeLmlFunction(objective, box, options.bound_penalty, &out->evaluations);
+  ceres::GradientProblem problem(function);  // owns function
   ceres::GradientProblemSolver::Summary summary;
   ceres::Solve(solver_options, problem, theta.data(), &summary);
   out->iterations = static_cast<int>(summary.iterations.size());
   out->message = summary.message;
   out->theta = theta;
-  // Re-evaluate at the final point (ceres reports the penalised cost).
-  Eigen::VectorXd g;
+  // The unpenalised LML at the final point (ceres reports the penalised cost): the final
+  // point is an evaluated iterate, so normally looked up (saves one full evaluation per
+  // start); otherwise evaluated again.
   try {
-    const double lml = objective(theta, &g);
+    double lml;
+    Eigen::VectorXd g;
+    if (!function->Lookup(theta, &lml)) lml = objective(theta, &g);
     out->usable = std::isfinite(lml) && summary.termination_type != ceres::FAILURE;
     out->log_marginal_likelihood = out->usable ? lml : -std::numeric_limits<double>::infinity();
   } catch (const NumericalError& e) {

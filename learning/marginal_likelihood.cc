@@ -95,7 +95,9 @@ double CalcLogMarginalLikelihood(KernelType kernel_type, MeanType mean, const Ji
 
   if (gradient != nullptr) {
     // K^-1 from the factor (lower triangle), then 1/2 tr((alpha alpha^T - K^-1) dK).
-    ws->Kinv = ws->L;
+    // The factor is no longer needed: inverted in its own buffer, swapped into Kinv (the
+    // former Kinv buffer is the next call's L).
+    ws->Kinv.swap(ws->L);
     InvertFromCholeskyInPlace(ws->Kinv, ws->threads, &ws->inverse_work);
     ws->X = Xt.transpose();
     AccumulateGradient(kernel, sn2, ws->X, ws->Kinv, ws->alpha, gradient);

@@ -12,7 +12,10 @@ namespace softdob::learning {
 // Buffers reused across evaluations (the fit calls the likelihood hundreds of times at the
 // same N: no allocation after the first call).
 struct LmlWorkspace {
-  Eigen::MatrixXd L;     // n x n, lower triangle: Cholesky factor of K + sigma_n^2 I (+ jitter)
+  // n x n, lower triangle: Cholesky factor of K + sigma_n^2 I (+ jitter). With a gradient
+  // the factor is inverted in its own buffer, which is then swapped into Kinv (no n x n
+  // copy): after such a call L holds no factor, only storage for the next call.
+  Eigen::MatrixXd L;
   Eigen::MatrixXd Kinv;  // n x n, lower triangle: K^-1 (gradient only)
   Eigen::VectorXd inverse_work;  // scratch of InvertFromCholeskyInPlace (gradient only)
   Eigen::MatrixXd X;     // n x p, inputs (one dimension contiguous; gradient only)
