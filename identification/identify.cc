@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "identification/residuals.h"
+#include "problems/dynamics.h"
 #include "problems/errors.h"
 
 namespace softdob {
@@ -243,6 +244,24 @@ void AddPriorBlock(ceres::Problem* problem, double* block, int first, int n,
   }
   problem->AddResidualBlock(new ceres::NormalPrior(a, Eigen::VectorXd(bp.theta_mean.segment(first, n))),
                             nullptr, block);
+}
+
+// Below this damping ratio the quasi-static model (2) is reported as inadequate: for a
+// mode m x'' + d x' + k x = 0 the slow time constant is d / k (1 + 1 / (4 zeta^2) + ...),
+// so model (2) biases the damping by ~1 / (4 zeta^2): 2.8 % at zeta = 3, 0.2 % on the
+// paper's arm (zeta ~ 11).
+constexpr double kMinQuasiStaticDampingRatio = 3.0;
+
+// (q_k, qd_k) of a log, qd by central differences (one-sided at the ends): the start of a
+// full-model shooting node.
+Eigen::VectorXd FullState(const IdentLog& log, int k) {
+  const int nq = static_cast<int>(log.q.cols()), n = log.samples();
+  const int a = std::max(0, k - 1), b = std::min(n - 1, k + 1);
+  Eigen::VectorXd x(2 * nq);
+  x.head(nq) = log.q.row(k).transpose();
+  x.tail(nq) = b > a ? Eigen::VectorXd((log.q.row(b) - log.q.row(a)).transpose() / (log.t[b] - log.t[a]))
+                     : Eigen::VectorXd::Zero(nq);
+  return x;
 }
 
 // Residual variance floor (a noise-free fit has s^2 ~ 0): 1e-30 ([m^2] or [N^2]),
@@ -564,13 +583,39 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
   // cannot estimate (not excited, or a non-positive value from noise) keep the model's
   // value.
   const Eigen::VectorXd d_ee =
-      EquationErrorDamping(model, used_logs, used_windows, std::numeric_limits<int>::max() / 2);
-  double tau_max = 0;  // slowest time constant D_ii / K_ii of the estimate [s]
+      EquationErrorDamping(model, used_logs, used_windows, std::numeric_limits<int>::max() / 2,
+                           options.full_dynamics);
   for (int i = 0; i < nq; ++i) {
-    if (std::isfinite(d_ee[i]) && d_ee[i] > 0) {
-      theta_d[i] = std::log(d_ee[i]);
-      if (model.stiffness(i, i) > 0) tau_max = std::max(tau_max, d_ee[i] / model.stiffness(i, i));
+    if (std::isfinite(d_ee[i]) && d_ee[i] > 0) theta_d[i] = std::log(d_ee[i]);
+  }
+  // Slowest time constant [s]: D_ii / K_ii (overdamped), or the envelope 2 B_ii / D_ii of an
+  // underdamped coordinate, with B at the first window's start; and the damping ratios
+  // zeta_i = D_ii / (2 sqrt(K_ii B_ii)), which say whether the quasi-static model (2) holds.
+  double tau_max = 0, zeta_min = std::numeric_limits<double>::infinity();
+  int zeta_arg = 0;
+  if (!used_logs.empty() && !used_windows[0].empty()) {
+    Eigen::MatrixXd b;
+    CalcMassMatrix<double, double>(model, used_logs[0]->q.row(used_windows[0][0].first).transpose(),
+                                   &b);
+    for (int i = 0; i < nq; ++i) {
+      const double di = std::exp(theta_d[i]), ki = model.stiffness(i, i);
+      if (ki <= 0) continue;
+      tau_max = std::max(tau_max, di / ki);
+      if (options.full_dynamics) tau_max = std::max(tau_max, 2 * b(i, i) / di);
+      const double zeta = di / (2 * std::sqrt(ki * b(i, i)));
+      if (zeta < zeta_min) {
+        zeta_min = zeta;
+        zeta_arg = i;
+      }
     }
+  }
+  if (!options.full_dynamics && zeta_min < kMinQuasiStaticDampingRatio) {
+    std::ostringstream w;
+    w << "inertia matters: coordinate q" << zeta_arg << " has damping ratio "
+      << zeta_min << " (D / (2 sqrt(K B)) at the start values, < " << kMinQuasiStaticDampingRatio
+      << "), so the quasi-static model (2) misfits its transients and biases the damping; "
+         "fit the full model (1) (full_dynamics, --full_dynamics)";
+    result->warnings.push_back(w.str());
   }
   // The shooting windows end transient_time_constants slowest time constants after the
   // window's last input change (the rest of the response says next to nothing about D),
@@ -601,8 +646,17 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
       for (const auto& [w0, w1] : used_windows[l]) {
         for (int k = w0 + 1; k < w1; ++k) h = std::max(h, log.t[k] - log.t[k - 1]);
         for (int k : {w0, w1 - 1}) {
-          const Eigen::MatrixXd jac = d_inv.asDiagonal() *
-              CalcStaticForceJacobian(model, log.q.row(k).transpose(), log.u.row(k).transpose());
+          Eigen::MatrixXd jac;
+          if (options.full_dynamics) {
+            Eigen::VectorXd xdot;
+            if (!CalcFullModelRate(model, FullState(log, k), log.u.row(k).transpose(),
+                                   theta_d.array().exp(), &xdot, &jac)) {
+              continue;  // not finite at a logged state: nothing to learn about the rate
+            }
+          } else {
+            jac = d_inv.asDiagonal() * CalcStaticForceJacobian(model, log.q.row(k).transpose(),
+                                                               log.u.row(k).transpose());
+          }
           rate = std::max(rate, jac.eigenvalues().cwiseAbs().maxCoeff());
         }
       }
@@ -617,7 +671,8 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
     for (const auto& [w0, w1] : windows) {
       const int first_node = static_cast<int>(nodes.size());
       for (int k0 = w0; k0 < w1; k0 += mlen) {
-        nodes.push_back(std::make_unique<Eigen::VectorXd>(log.q.row(k0).transpose()));
+        nodes.push_back(std::make_unique<Eigen::VectorXd>(
+            options.full_dynamics ? FullState(log, k0) : Eigen::VectorXd(log.q.row(k0).transpose())));
       }
       ++logs_used;
       int j = first_node;
@@ -628,9 +683,16 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
         const int avail = std::min(len + 1, n - k0);
         tt.head(avail) = log.t.segment(k0, avail);
         if (avail < len + 1) tt[len] = tt[len - 1];  // unused: no step after the last sample
-        ceres::CostFunction* f = ShootingResidual::Create(
-            model, tt, log.q.middleRows(k0, len), log.u.middleRows(k0, len), substeps,
-            has_next, options.continuity_weight, options.sensitivity_refresh);
+        ceres::CostFunction* f =
+            options.full_dynamics
+                ? FullShootingResidual::Create(model, tt, log.q.middleRows(k0, len),
+                                               log.u.middleRows(k0, len), substeps, has_next,
+                                               options.continuity_weight,
+                                               options.sensitivity_refresh)
+                : ShootingResidual::Create(model, tt, log.q.middleRows(k0, len),
+                                           log.u.middleRows(k0, len), substeps, has_next,
+                                           options.continuity_weight,
+                                           options.sensitivity_refresh);
         std::vector<double*> params = {nodes[j]->data(), theta_d.data()};
         if (has_next) params.push_back(nodes[j + 1]->data());
         blocks.push_back(problem.AddResidualBlock(f, nullptr, params));
@@ -676,7 +738,7 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
     problem.GetParameterBlocksForResidualBlock(blocks[b], &params);
     Eigen::VectorXd r(f->num_residuals());
     f->Evaluate(params.data(), r.data(), nullptr);
-    *block_next[b] += r.tail(nq) / options.continuity_weight;
+    *block_next[b] += r.tail(block_next[b]->size()) / options.continuity_weight;
   }
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
@@ -691,7 +753,7 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
   FillSolverReport(summary, &stage);
   stage.rms_after = output_rms();
   // Free parameters: the damping plus one initial state per chain (continuity pins the rest).
-  const int free = nq + nq * logs_used;
+  const int free = nq + (options.full_dynamics ? 2 * nq : nq) * logs_used;
   const double sigma2 =
       EvalResiduals(&problem, blocks).squaredNorm() / std::max(1, n_meas - free);
   const ParameterMap map = MakeParameterMap(model, StiffnessParametrisation::kPerCoordinate,

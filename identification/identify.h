@@ -61,6 +61,11 @@ struct IdentificationOptions {
   // the same cost on 60 s of the arm (benchmarks/identification). Use intervals for long
   // windows of a weakly damped arm.
   int shooting_interval = 0;
+  // Damping stage on the full model (1), state (q, qd), instead of the quasi-static model
+  // (2) (residuals.h FullShootingResidual): for arms whose inertia matters. The windows then
+  // also last up to transient_time_constants envelopes 2 B_ii / D_ii. With the default
+  // (false), a damping ratio D / (2 sqrt(K B)) below 2 at the start values gives a warning.
+  bool full_dynamics = false;
   // RK4 steps per sample interval, >= 1, or 0 (default): the fewest that keep h_sub |lambda|
   // <= 1/4 for the rate's fastest eigenvalue (identify.cc; 1 on the paper's arm at 100 Hz).
   int substeps = 0;

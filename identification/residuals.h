@@ -170,6 +170,55 @@ class ShootingResidual : public ceres::CostFunction {
   int refresh_;
 };
 
+// Output error by shooting on the full model (1) without contact, for arms whose inertia
+// matters (damping ratio D / (2 sqrt(K B)) of order 1 or less), state x = (q, qd):
+//     qdd = B(q)^-1 (A(q) u - f(q) - G(q) - C(q, qd) qd - D qd),  D = diag(exp(theta_d)),
+// integrated with classical RK4 as ShootingResidual (u held over each sample interval)
+// from the node state s_j = (q, qd) over `length` sample intervals.
+// Residuals:  q(t_{k0+m}) - q_{k0+m}, m = 0..length-1 (nq each) [m]   and, with a next
+//             node, w_c (x(t_{k0+length}) - s_{j+1}) (2 nq) [m, m/s].
+// Parameter blocks: s_j (2 nq), theta_d (nq), then s_{j+1} (2 nq) when has_next.
+// Jacobians by forward sensitivities through the RK4 stages, P = dx/d(s_j, theta_d)
+// (2 nq x 3 nq). The rate's state Jacobian: with a the stage's acceleration, R(q, qd) =
+// B(q) a + C(q, qd) qd + D qd + f(q) + G(q) - A(q) u gives da/dx = -B^-1 dR/dx; dR/dq of
+// B a + f + G - A u by one ceres::Jet pass per 12 coordinates, and the Coriolis term
+// C(q, qd) qd (problems/ computes it in double only) by central differences: exact to
+// round-off along qd, where it is quadratic, and O(h^2) along q (h = 1e-6 of the scale of
+// q; ~1e-12 relative, tested). Held over sensitivity_refresh samples as ShootingResidual.
+class FullShootingResidual : public ceres::CostFunction {
+ public:
+  FullShootingResidual(const Model& model, const Eigen::VectorXd& t, const Eigen::MatrixXd& q,
+                       const Eigen::MatrixXd& u, int substeps, bool has_next,
+                       double continuity_weight, int sensitivity_refresh = 0);
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+  static ceres::CostFunction* Create(const Model& model, const Eigen::VectorXd& t,
+                                     const Eigen::MatrixXd& q, const Eigen::MatrixXd& u,
+                                     int substeps, bool has_next, double continuity_weight,
+                                     int sensitivity_refresh = 0);
+
+ private:
+  Model model_;
+  Eigen::VectorXd t_;
+  Eigen::MatrixXd q_;
+  Eigen::MatrixXd u_;
+  int substeps_;
+  bool has_next_;
+  double continuity_weight_;
+  int refresh_;
+};
+
+// The full model's rate xdot = (qd, qdd) at x = (q, qd) with damping diag(d) and input u,
+// and, when fx != nullptr, its state Jacobian (2 nq x 2 nq) as FullShootingResidual
+// computes it; *b_inverse (may be null) gets B(q)^-1. False when x or the result is not
+// finite (a diverging trial step; the functor then returns false and Ceres rejects the
+// step).
+bool CalcFullModelRate(const Model& model, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                       const Eigen::VectorXd& d, Eigen::VectorXd* xdot, Eigen::MatrixXd* fx,
+                       Eigen::MatrixXd* b_inverse = nullptr);
+
 // Equation-error estimate of the damping diagonal, the linear problem that starts the
 // output-error fit: over each interval [t_a, t_b] of a chain, integrating model (2) gives
 //     D_ii (q_i(t_b) - q_i(t_a)) = int_{t_a}^{t_b} g_i(q, u) dt,
@@ -177,9 +226,12 @@ class ShootingResidual : public ceres::CostFunction {
 // rule on the samples with u held (zero-order hold). Least squares per coordinate over all
 // intervals [k0, k0 + length] of the windows (sample index pairs, end exclusive) of each
 // log. Returns NaN for a coordinate whose increments are all zero (not excited).
+// full_dynamics: the full model (1) instead, D_ii (q_i(t_b) - q_i(t_a)) = int (g - B qdd -
+// C qd)_i dt, with central-difference velocities (B qdd by B at each interval's midpoint
+// times the velocity change; C qd by the trapezoid rule).
 Eigen::VectorXd EquationErrorDamping(const Model& model, const std::vector<const IdentLog*>& logs,
                                      const std::vector<std::vector<std::pair<int, int>>>& windows,
-                                     int length);
+                                     int length, bool full_dynamics = false);
 
 }  // namespace softdob
 

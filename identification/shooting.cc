@@ -1,13 +1,14 @@
 // The multiple-shooting residual of residuals.h (forward sensitivities) and the
 // equation-error damping estimate. This is the one file that includes
-// problems/dynamics_impl.h, to instantiate G(q), A(q) and the elastic forces for the Jet
-// of the rate's state Jacobian.
+// problems/dynamics_impl.h, to instantiate G(q), A(q), the elastic forces and B(q) (for
+// shooting_full.cc) for the Jet of the rate's state Jacobian.
 #include <ceres/ceres.h>
 #include <glog/logging.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "identification/residuals.h"
 #include "problems/dynamics_impl.h"
@@ -23,6 +24,9 @@ template void CalcActuationMatrix<ShootingJet, double>(const Model&,
                                                        MatrixX<ShootingJet>*);
 template void CalcElasticForces<ShootingJet, double>(const Model&, const VectorX<ShootingJet>&,
                                                      VectorX<ShootingJet>*);
+// For the full model's rate Jacobian (shooting_full.cc).
+template void CalcMassMatrix<ShootingJet, double>(const Model&, const VectorX<ShootingJet>&,
+                                                  MatrixX<ShootingJet>*);
 
 namespace {
 
@@ -179,14 +183,21 @@ ceres::CostFunction* ShootingResidual::Create(const Model& model, const Eigen::V
 
 Eigen::VectorXd EquationErrorDamping(const Model& model, const std::vector<const IdentLog*>& logs,
                                      const std::vector<std::vector<std::pair<int, int>>>& windows,
-                                     int length) {
+                                     int length, bool full_dynamics) {
   CHECK_EQ(logs.size(), windows.size());
   CHECK_GE(length, 1);
   const int nq = model.nq();
   Eigen::VectorXd num = Eigen::VectorXd::Zero(nq), den = Eigen::VectorXd::Zero(nq);
   Eigen::VectorXd g0, g1;
+  Eigen::MatrixXd b;
   for (size_t l = 0; l < logs.size(); ++l) {
     const IdentLog& log = *logs[l];
+    const int n = log.samples();
+    // Central-difference velocity at sample k (one-sided at the ends).
+    auto velocity = [&](int k) {
+      const int a = std::max(0, k - 1), c = std::min(n - 1, k + 1);
+      return Eigen::VectorXd((log.q.row(c) - log.q.row(a)).transpose() / (log.t[c] - log.t[a]));
+    };
     for (const auto& [w0, w1] : windows[l]) {
       // Integral of g over [t_k, t_{k+1}] by the trapezoid rule with u_k held.
       for (int k0 = w0; k0 + 1 < w1; k0 += length) {
@@ -194,9 +205,19 @@ Eigen::VectorXd EquationErrorDamping(const Model& model, const std::vector<const
         Eigen::VectorXd integral = Eigen::VectorXd::Zero(nq);
         for (int k = k0; k < k1; ++k) {
           const Eigen::VectorXd u = log.u.row(k).transpose();
-          CalcQuasiStaticForce(model, log.q.row(k).transpose(), u, &g0, nullptr);
-          CalcQuasiStaticForce(model, log.q.row(k + 1).transpose(), u, &g1, nullptr);
+          const Eigen::VectorXd qa = log.q.row(k).transpose(), qb = log.q.row(k + 1).transpose();
+          CalcQuasiStaticForce(model, qa, u, &g0, nullptr);
+          CalcQuasiStaticForce(model, qb, u, &g1, nullptr);
           integral += 0.5 * (log.t[k + 1] - log.t[k]) * (g0 + g1);
+          if (full_dynamics) {
+            // - int (B qdd + C qd) dt: B at the midpoint times the velocity change, and
+            // the Coriolis forces by the trapezoid rule.
+            const Eigen::VectorXd va = velocity(k), vb = velocity(k + 1);
+            CalcMassMatrix<double, double>(model, Eigen::VectorXd(0.5 * (qa + qb)), &b);
+            integral -= b * (vb - va);
+            integral -= 0.5 * (log.t[k + 1] - log.t[k]) *
+                        (CalcCoriolisForces(model, qa, va) + CalcCoriolisForces(model, qb, vb));
+          }
         }
         const Eigen::VectorXd dq = (log.q.row(k1) - log.q.row(k0)).transpose();
         num += dq.cwiseProduct(integral);

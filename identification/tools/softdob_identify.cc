@@ -45,6 +45,10 @@ DEFINE_double(transient_window, 3.0,
               "<= 0: whole logs.");
 DEFINE_int32(shooting_interval, 0,
              "Samples per shooting interval; 0: one per window (single shooting), >= 0.");
+DEFINE_bool(full_dynamics, false,
+            "Fit the damping on the full model (1), state (q, qd), instead of the quasi-static "
+            "model (2): for arms whose inertia matters (a warning says so when the damping "
+            "ratio D / (2 sqrt(K B)) is below 3).");
 DEFINE_int32(sensitivity_refresh, 10,
              "Damping stage: samples between evaluations of the rate's state Jacobian (held "
              "in between; the fit's residuals stay exact); 0: exact RK4 sensitivities.");
@@ -104,6 +108,7 @@ int Run() {
   options.loss_scale = FLAGS_loss_scale;
   options.transients = FLAGS_transients;
   options.shooting_interval = FLAGS_shooting_interval;
+  options.full_dynamics = FLAGS_full_dynamics;
   options.transient_window = FLAGS_transient_window;
   options.sensitivity_refresh = FLAGS_sensitivity_refresh;
   options.substeps = FLAGS_substeps;

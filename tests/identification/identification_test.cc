@@ -184,6 +184,14 @@ const SimulationLog& HeavyLog() {  // real masses: gravity matters in the static
   static const SimulationLog log = MakeStaticLog(TruthModel(0.1), 2.0, false);
   return log;
 }
+// Real masses (0.1 kg per segment), where inertia matters: damping ratios 0.1 to 1.7,
+// printed by the test that uses it. The full model (1), CVODE at tight tolerances; 3 s
+// holds (the arm still swings at each step: the damping stage needs no rest).
+constexpr double kInertialMass = 0.1;  // [kg] per segment
+const SimulationLog& InertialLog() {
+  static const SimulationLog log = SimulateSteps(TruthModel(kInertialMass), 3.0, false);
+  return log;
+}
 const SimulationLog& ModelTwoLog() {  // model (2) exactly, real masses (gravity matters)
   static const SimulationLog log = IntegrateQuasiStatic(TruthModel(0.1), 4.0);
   return log;
@@ -265,7 +273,8 @@ TEST(GradientCheck, StaticRestResidualChambersWithStiffening) {
 // finite differences disagreed with these central differences by up to 10 % on O(1)
 // entries (Ceres 2.1; the reason was not found).
 void ExpectShootingJacobianMatchesCentralDifferences(ceres::CostFunction* f,
-                                                     std::vector<Eigen::VectorXd> x) {
+                                                     std::vector<Eigen::VectorXd> x,
+                                                     double tol = 1e-7) {
   const int nr = f->num_residuals();
   const int nb = static_cast<int>(x.size());
   std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> jac(nb);
@@ -293,7 +302,7 @@ void ExpectShootingJacobianMatchesCentralDifferences(ceres::CostFunction* f,
     }
     const double scale = fd.cwiseAbs().maxCoeff();
     EXPECT_GT(scale, 0.0) << "block " << b;
-    EXPECT_LT((Eigen::MatrixXd(jac[b]) - fd).cwiseAbs().maxCoeff(), 1e-7 * scale)
+    EXPECT_LT((Eigen::MatrixXd(jac[b]) - fd).cwiseAbs().maxCoeff(), tol * scale)
         << "block " << b;
   }
   delete f;
@@ -346,6 +355,85 @@ TEST(GradientCheck, ShootingResidual) {
       EXPECT_LT(diff, 1e-2) << "block " << b;
     }
   }
+}
+
+// The full-model shooting functor's Jacobian against central differences of its double
+// evaluation (as for ShootingResidual), on the masses of InertialLog (inertia matters) with
+// a moving start state, with and without continuity.
+// Tolerance 1e-6 of the block's largest entry: the Coriolis part of the rate's Jacobian is
+// itself a central difference inside the functor (residuals.h; ~1e-10 relative), and the
+// outer difference adds ~1e-9.
+TEST(GradientCheck, FullShootingResidual) {
+  const Model m = TruthModel(kInertialMass);
+  const SimulationLog& log = InertialLog();
+  for (bool has_next : {false, true}) {
+    SCOPED_TRACE(has_next);
+    const int k0 = 205, len = 10;
+    ceres::CostFunction* f = FullShootingResidual::Create(
+        m, log.t.segment(k0, len + 1), log.q_true.middleRows(k0, len), log.u.middleRows(k0, len),
+        2, has_next, 3.0, 0);
+    Eigen::VectorXd s0(12), s1(12);
+    s0 << log.q_true.row(k0).transpose(), log.qd.row(k0).transpose();
+    s1 << log.q_true.row(k0 + len).transpose(), log.qd.row(k0 + len).transpose();
+    s0.tail(6).array() += 0.01;
+    Eigen::VectorXd theta = m.damping.diagonal().array().log() + 0.1;
+    std::vector<Eigen::VectorXd> x = {s0, theta};
+    if (has_next) x.push_back(s1);
+    ExpectShootingJacobianMatchesCentralDifferences(f, x, 1e-6);
+  }
+}
+
+// Where inertia matters (InertialLog: damping ratios from 0.1, printed below), the
+// quasi-static fit of a noise-free full-model (1) log is biased and says
+// so in a warning, while the full-model fit recovers the damping (to 1e-4 relative: the
+// CVODE log's tolerance and the fit's RK4 error; measured below).
+TEST(Recovery, FullDynamicsDampingWhereInertiaMatters) {
+  const Model truth = TruthModel(kInertialMass);
+  Eigen::MatrixXd b;
+  CalcMassMatrix<double, double>(truth, Eigen::VectorXd::Zero(6), &b);
+  for (int i = 0; i < 6; ++i) {
+    std::cout << "q" << i << ": zeta = "
+              << truth.damping(i, i) / (2 * std::sqrt(truth.stiffness(i, i) * b(i, i))) << "\n";
+  }
+  // The damping stage alone, on the true stiffness (the holds are too short to settle).
+  // The first two steps, 2 s of each (the fit's cost is in the stiff inertial modes: ~20
+  // RK4 substeps per sample).
+  IdentificationOptions o = ExactOptions();
+  o.transient_window = 2.0;
+  IdentLog log = ToIdentLog(InertialLog(), 0, 0);
+#if defined(__SANITIZE_ADDRESS__)
+  const int samples = 300;  // the first step only: ~10x the cost under ASan
+#else
+  const int samples = 600;
+#endif
+  log.t.conservativeResize(samples);
+  log.q.conservativeResize(samples, Eigen::NoChange);
+  log.u.conservativeResize(samples, Eigen::NoChange);
+  auto fit = [&](bool full_dynamics) {
+    IdentificationResult r;
+    r.model = InitialGuess(truth);
+    r.model.stiffness = truth.stiffness;
+    o.full_dynamics = full_dynamics;
+    IdentifyDamping({log}, o, &r);
+    return r;
+  };
+  const IdentificationResult qs = fit(false);
+  const IdentificationResult full = fit(true);
+  double qs_err = 0, full_err = 0;
+  for (int i = 0; i < 6; ++i) {
+    qs_err = std::max(qs_err, RelErr(qs.model.damping(i, i), truth.damping(i, i)));
+    full_err = std::max(full_err, RelErr(full.model.damping(i, i), truth.damping(i, i)));
+  }
+  std::cout << "damping, worst relative error: quasi-static " << qs_err << ", full model "
+            << full_err << " (" << full.stages.back().rk4_substeps << " RK4 substeps, "
+            << full.stages.back().iterations << " iterations, " << full.stages.back().seconds
+            << " s)\n";
+  EXPECT_LT(full_err, 1e-4);
+  EXPECT_GT(qs_err, 0.05);
+  bool warned = false;
+  for (const auto& w : qs.warnings) warned |= w.find("inertia matters") != std::string::npos;
+  EXPECT_TRUE(warned);
+  for (const auto& w : full.warnings) EXPECT_EQ(w.find("inertia matters"), std::string::npos) << w;
 }
 
 // The statics functor at the true parameters is K q + G - A u of problems/ (sqrt-weighted).

@@ -1,0 +1,199 @@
+// Shooting on the full model (1) (residuals.h). The Jet instantiations it needs (B, G, A,
+// f for ceres::Jet<double, 12>) live in shooting.cc, the one file of identification/ that
+// includes problems/dynamics_impl.h.
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+#include "identification/residuals.h"
+#include "problems/dynamics.h"
+
+namespace softdob {
+
+namespace {
+using ShootingJet = ceres::Jet<double, ShootingResidual::kChunk>;
+}  // namespace
+
+bool CalcFullModelRate(const Model& model, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                       const Eigen::VectorXd& d, Eigen::VectorXd* xdot, Eigen::MatrixXd* fx,
+                       Eigen::MatrixXd* b_inverse) {
+  const int nq = model.nq();
+  CHECK_EQ(x.size(), 2 * nq);
+  CHECK_EQ(d.size(), nq);
+  if (!x.allFinite()) return false;
+  const Eigen::VectorXd q = x.head(nq), v = x.tail(nq);
+  DynamicsTerms terms;
+  CalcDynamicsTerms(model, q, v, &terms);
+  Eigen::VectorXd f;
+  CalcElasticForces<double, double>(model, q, &f);
+  const Eigen::LLT<Eigen::MatrixXd> llt(terms.B);
+  if (llt.info() != Eigen::Success) return false;
+  const Eigen::VectorXd a = llt.solve(terms.A * u - f - terms.G - terms.Cqd - d.cwiseProduct(v));
+  xdot->resize(2 * nq);
+  xdot->head(nq) = v;
+  xdot->tail(nq) = a;
+  if (b_inverse != nullptr) *b_inverse = llt.solve(Eigen::MatrixXd::Identity(nq, nq));
+  if (fx == nullptr) return xdot->allFinite();
+  // dR/dq and dR/dqd of R = B(q) a + C(q, qd) qd + D qd + f + G - A u at fixed a.
+  Eigen::MatrixXd rq(nq, nq), rv(nq, nq);
+  constexpr int kChunk = ShootingResidual::kChunk;
+  for (int c0 = 0; c0 < nq; c0 += kChunk) {
+    VectorX<ShootingJet> qj(nq);
+    for (int i = 0; i < nq; ++i) {
+      qj[i] = ShootingJet(q[i]);
+      if (i >= c0 && i < c0 + kChunk) qj[i].v[i - c0] = 1.0;
+    }
+    MatrixX<ShootingJet> bj, aj;
+    VectorX<ShootingJet> fj, gj;
+    CalcMassMatrix<ShootingJet, double>(model, qj, &bj);
+    CalcElasticForces<ShootingJet, double>(model, qj, &fj);
+    CalcGravityForces<ShootingJet, double>(model, qj, &gj);
+    CalcActuationMatrix<ShootingJet, double>(model, qj, &aj);
+    const VectorX<ShootingJet> rj = bj * a.cast<ShootingJet>() + fj + gj - aj * u.cast<ShootingJet>();
+    const int width = std::min(kChunk, nq - c0);
+    for (int i = 0; i < nq; ++i) rq.block(i, c0, 1, width) = rj[i].v.head(width).transpose();
+  }
+  // C(q, qd) qd: central differences (exact along qd, where it is quadratic).
+  const double hq = 1e-6 * std::max(1e-3, q.cwiseAbs().maxCoeff());
+  const double hv = 1e-6 * std::max(1e-3, v.cwiseAbs().maxCoeff());
+  for (int c = 0; c < nq; ++c) {
+    Eigen::VectorXd p = q, m = q;
+    p[c] += hq;
+    m[c] -= hq;
+    rq.col(c) += (CalcCoriolisForces(model, p, v) - CalcCoriolisForces(model, m, v)) / (2 * hq);
+    p = v;
+    m = v;
+    p[c] += hv;
+    m[c] -= hv;
+    rv.col(c) = (CalcCoriolisForces(model, q, p) - CalcCoriolisForces(model, q, m)) / (2 * hv);
+  }
+  rv.diagonal() += d;
+  fx->setZero(2 * nq, 2 * nq);
+  fx->topRightCorner(nq, nq).setIdentity();
+  fx->bottomLeftCorner(nq, nq) = -llt.solve(rq);
+  fx->bottomRightCorner(nq, nq) = -llt.solve(rv);
+  return xdot->allFinite() && fx->allFinite();
+}
+
+FullShootingResidual::FullShootingResidual(const Model& model, const Eigen::VectorXd& t,
+                                           const Eigen::MatrixXd& q, const Eigen::MatrixXd& u,
+                                           int substeps, bool has_next, double continuity_weight,
+                                           int sensitivity_refresh)
+    : model_(model),
+      t_(t),
+      q_(q),
+      u_(u),
+      substeps_(substeps),
+      has_next_(has_next),
+      continuity_weight_(continuity_weight),
+      refresh_(sensitivity_refresh) {
+  CHECK_GE(q.rows(), 1);
+  CHECK_EQ(t.size(), q.rows() + 1) << "FullShootingResidual: t expected " << q.rows() + 1
+                                   << ", got " << t.size();
+  CHECK_EQ(u.rows(), q.rows());
+  CHECK_EQ(q.cols(), model.nq());
+  CHECK_EQ(u.cols(), model.nu());
+  CHECK_GE(substeps, 1);
+  CHECK_GE(sensitivity_refresh, 0);
+  const int nq = model.nq();
+  mutable_parameter_block_sizes()->push_back(2 * nq);
+  mutable_parameter_block_sizes()->push_back(nq);
+  if (has_next) mutable_parameter_block_sizes()->push_back(2 * nq);
+  set_num_residuals(nq * static_cast<int>(q.rows()) + (has_next ? 2 * nq : 0));
+}
+
+bool FullShootingResidual::Evaluate(double const* const* p, double* r, double** jac) const {
+  const int nq = model_.nq(), nx = 2 * nq;
+  const int length = static_cast<int>(q_.rows());
+  const bool want = jac != nullptr;
+  Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(p[0], nx);
+  Eigen::VectorXd d(nq);
+  for (int i = 0; i < nq; ++i) d[i] = std::exp(p[1][i]);
+  // P = [dx/ds_j | dx/dtheta_d], 2 nq x 3 nq.
+  Eigen::MatrixXd P;
+  if (want) {
+    P.setZero(nx, nx + nq);
+    P.leftCols(nx).setIdentity();
+  }
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const int nr = num_residuals();
+  // Rows row0.. of blocks 0 and 1 from `rows` rows of P.
+  auto write_rows = [&](int row0, int rows, double scale) {
+    if (jac[0] != nullptr) {
+      Eigen::Map<RowMajor> J(jac[0], nr, nx);
+      J.middleRows(row0, rows) = scale * P.topLeftCorner(rows, nx);
+    }
+    if (jac[1] != nullptr) {
+      Eigen::Map<RowMajor> J(jac[1], nr, nq);
+      J.middleRows(row0, rows) = scale * P.block(0, nx, rows, nq);
+    }
+  };
+  Eigen::VectorXd k[4];
+  Eigen::MatrixXd fx, binv, dk[4];
+  // Stage: dk = fx dxs + [0 | d a / d theta], d a / d theta_i = -B^-1 e_i d_i qd_i.
+  bool ok = true;
+  auto stage = [&](const Eigen::VectorXd& xs, const Eigen::MatrixXd* dxs,
+                   const Eigen::VectorXd& u, int s, bool jet) {
+    if (!CalcFullModelRate(model_, xs, u, d, &k[s], want && jet ? &fx : nullptr,
+                           want ? &binv : nullptr)) {
+      ok = false;  // a diverging trial step: Ceres rejects it
+      k[s] = Eigen::VectorXd::Zero(xs.size());
+      if (want) dk[s] = Eigen::MatrixXd::Zero(dxs->rows(), dxs->cols());
+      return;
+    }
+    if (want) {
+      dk[s].noalias() = fx * *dxs;
+      dk[s].bottomRightCorner(nq, nq).noalias() -=
+          binv * d.cwiseProduct(xs.tail(nq)).asDiagonal();
+    }
+  };
+  const bool exact = refresh_ == 0;
+  for (int m = 0; m < length; ++m) {
+    for (int i = 0; i < nq; ++i) r[m * nq + i] = x[i] - q_(m, i);
+    if (want) write_rows(m * nq, nq, 1.0);
+    if (m == length - 1 && !has_next_) break;
+    const Eigen::VectorXd u = u_.row(m).transpose();
+    const double h = (t_[m + 1] - t_[m]) / substeps_;
+    const bool fresh = exact || m % refresh_ == 0;
+    for (int s = 0; s < substeps_; ++s) {
+      Eigen::MatrixXd Ps;
+      stage(x, &P, u, 0, exact || (fresh && s == 0));
+      if (want) Ps = P + (0.5 * h) * dk[0];
+      stage(x + (0.5 * h) * k[0], &Ps, u, 1, exact);
+      if (want) Ps = P + (0.5 * h) * dk[1];
+      stage(x + (0.5 * h) * k[1], &Ps, u, 2, exact);
+      if (want) Ps = P + h * dk[2];
+      stage(x + h * k[2], &Ps, u, 3, exact);
+      x += (h / 6.0) * (k[0] + 2.0 * k[1] + 2.0 * k[2] + k[3]);
+      if (want) P += (h / 6.0) * (dk[0] + 2.0 * dk[1] + 2.0 * dk[2] + dk[3]);
+      if (!ok) return false;
+    }
+  }
+  if (has_next_) {
+    const double w = continuity_weight_;
+    for (int i = 0; i < nx; ++i) r[length * nq + i] = w * (x[i] - p[2][i]);
+    if (want) {
+      write_rows(length * nq, nx, w);
+      if (jac[2] != nullptr) {
+        Eigen::Map<RowMajor> J(jac[2], nr, nx);
+        J.setZero();
+        J.bottomRows(nx).diagonal().setConstant(-w);
+      }
+    }
+  }
+  return true;
+}
+
+ceres::CostFunction* FullShootingResidual::Create(const Model& model, const Eigen::VectorXd& t,
+                                                  const Eigen::MatrixXd& q,
+                                                  const Eigen::MatrixXd& u, int substeps,
+                                                  bool has_next, double continuity_weight,
+                                                  int sensitivity_refresh) {
+  return new FullShootingResidual(model, t, q, u, substeps, has_next, continuity_weight,
+                                  sensitivity_refresh);
+}
+
+}  // namespace softdob
