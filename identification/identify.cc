@@ -664,6 +664,14 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
     substeps = std::max(1, static_cast<int>(std::ceil(rate * h / kMaxRk4Step - 1e-12)));
     substeps = std::min(substeps, 1000);
   }
+  if (options.full_dynamics && zeta_min >= kMinQuasiStaticDampingRatio) {
+    std::ostringstream w;
+    w << "every damping ratio is >= " << kMinQuasiStaticDampingRatio << " (smallest " << zeta_min
+      << ", q" << zeta_arg << "): the quasi-static model (2) fits about as well (bias ~1/(4 "
+         "zeta^2)) at a fraction of the cost; the full model's fast inertial modes need "
+      << substeps << " RK4 substep(s) per sample here";
+    result->warnings.push_back(w.str());
+  }
   for (size_t l = 0; l < used_logs.size(); ++l) {
     const IdentLog& log = *used_logs[l];
     const int n = log.samples();

@@ -487,7 +487,9 @@ std::vector<Claim> TwinClaims(const Context& ctx) {
                           "identifiable, excluded):" + dv.str() + ". Bending of segments 2 "
                           "and 3 alone: " + Fmt(d_bend_err) + ". Fitted over each hold "
                           "change (the 0.5 s pressure ramp is one input-change episode) and up "
-                          "to 8 time constants after it; output error RMS " +
+                          "to 5 time constants after it (" +
+                          std::to_string(ir.stages.back().rk4_substeps) +
+                          " RK4 substep(s)); output error RMS " +
                           Fmt(ir.stages.back().rms_before) + " -> " +
                           Fmt(ir.stages.back().rms_after) + " m against 0.2 mm mocap noise: "
                           "the 9 hold changes are this log's only transients." + truth_note});
