@@ -246,11 +246,11 @@ void AddPriorBlock(ceres::Problem* problem, double* block, int first, int n,
                             nullptr, block);
 }
 
-// Below this damping ratio the quasi-static model (2) is reported as inadequate: for a
-// mode m x'' + d x' + k x = 0 the slow time constant is d / k (1 + 1 / (4 zeta^2) + ...),
-// so model (2) biases the damping by ~1 / (4 zeta^2): 2.8 % at zeta = 3, 0.2 % on the
-// paper's arm (zeta ~ 11).
-constexpr double kMinQuasiStaticDampingRatio = 3.0;
+// Above this relative distance between a mode of the quasi-static model (2) and the
+// nearest mode of the full model (1), model (2) is reported as inadequate for the damping
+// fit (for one coordinate m x'' + d x' + k x = 0 the distance is ~1 / (4 zeta^2), the
+// bias of the damping model (2) would give: 3 % at zeta ~ 2.9).
+constexpr double kMaxQuasiStaticMismatch = 0.03;
 
 // (q_k, qd_k) of a log, qd by central differences (one-sided at the ends): the start of a
 // full-model shooting node.
@@ -588,33 +588,49 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
   for (int i = 0; i < nq; ++i) {
     if (std::isfinite(d_ee[i]) && d_ee[i] > 0) theta_d[i] = std::log(d_ee[i]);
   }
-  // Slowest time constant [s]: D_ii / K_ii (overdamped), or the envelope 2 B_ii / D_ii of an
-  // underdamped coordinate, with B at the first window's start; and the damping ratios
-  // zeta_i = D_ii / (2 sqrt(K_ii B_ii)), which say whether the quasi-static model (2) holds.
-  double tau_max = 0, zeta_min = std::numeric_limits<double>::infinity();
-  int zeta_arg = 0;
+  // Slowest time constant [s]: D_ii / K_ii of model (2); with full_dynamics also the
+  // slowest decay 1 / |Re lambda| of the full model's linearisation. Whether model (2)
+  // holds: its modes mu = eig(-D^-1 J) against the full model's lambda =
+  // eig([0 I; -B^-1 J, -B^-1 D]) (J = d(f + G - A u)/dq) at the first window's start
+  // (qd = 0): each mu should have a lambda within kMaxQuasiStaticMismatch of it (for one
+  // coordinate, lambda_slow = mu (1 + 1 / (4 zeta^2) + ...)).
+  double tau_max = 0;
+  for (int i = 0; i < nq; ++i) {
+    if (model.stiffness(i, i) > 0) tau_max = std::max(tau_max, std::exp(theta_d[i]) / model.stiffness(i, i));
+  }
+  double mismatch = 0;
   if (!used_logs.empty() && !used_windows[0].empty()) {
-    Eigen::MatrixXd b;
-    CalcMassMatrix<double, double>(model, used_logs[0]->q.row(used_windows[0][0].first).transpose(),
-                                   &b);
-    for (int i = 0; i < nq; ++i) {
-      const double di = std::exp(theta_d[i]), ki = model.stiffness(i, i);
-      if (ki <= 0) continue;
-      tau_max = std::max(tau_max, di / ki);
-      if (options.full_dynamics) tau_max = std::max(tau_max, 2 * b(i, i) / di);
-      const double zeta = di / (2 * std::sqrt(ki * b(i, i)));
-      if (zeta < zeta_min) {
-        zeta_min = zeta;
-        zeta_arg = i;
+    const int k = used_windows[0][0].first;
+    const Eigen::VectorXd q0 = used_logs[0]->q.row(k).transpose();
+    const Eigen::VectorXd u0 = used_logs[0]->u.row(k).transpose();
+    const Eigen::VectorXd d = theta_d.array().exp();
+    Eigen::VectorXd x0 = Eigen::VectorXd::Zero(2 * nq), xdot;
+    x0.head(nq) = q0;
+    Eigen::MatrixXd fx;
+    if (CalcFullModelRate(model, x0, u0, d, &xdot, &fx)) {
+      const Eigen::VectorXcd lambda = fx.eigenvalues();
+      const Eigen::VectorXcd mu =
+          (-(d.cwiseInverse().asDiagonal() * CalcStaticForceJacobian(model, q0, u0))).eigenvalues();
+      for (int i = 0; i < mu.size(); ++i) {
+        double best = std::numeric_limits<double>::infinity();
+        for (int j = 0; j < lambda.size(); ++j) best = std::min(best, std::abs(lambda[j] - mu[i]));
+        if (std::abs(mu[i]) > 0) mismatch = std::max(mismatch, best / std::abs(mu[i]));
+      }
+      if (options.full_dynamics) {
+        double slowest = std::numeric_limits<double>::infinity();
+        for (int j = 0; j < lambda.size(); ++j) {
+          if (std::abs(lambda[j].real()) > 0) slowest = std::min(slowest, std::abs(lambda[j].real()));
+        }
+        if (std::isfinite(slowest)) tau_max = std::max(tau_max, 1.0 / slowest);
       }
     }
   }
-  if (!options.full_dynamics && zeta_min < kMinQuasiStaticDampingRatio) {
+  if (!options.full_dynamics && mismatch > kMaxQuasiStaticMismatch) {
     std::ostringstream w;
-    w << "inertia matters: coordinate q" << zeta_arg << " has damping ratio "
-      << zeta_min << " (D / (2 sqrt(K B)) at the start values, < " << kMinQuasiStaticDampingRatio
-      << "), so the quasi-static model (2) misfits its transients and biases the damping; "
-         "fit the full model (1) (full_dynamics, --full_dynamics)";
+    w << "inertia matters: a mode of the quasi-static model (2) is " << 100 * mismatch
+      << " % away from the nearest mode of the full model (1) at the start values (> "
+      << 100 * kMaxQuasiStaticMismatch << " %), so model (2) misfits the transients and "
+         "biases the damping; fit the full model (full_dynamics, --full_dynamics)";
     result->warnings.push_back(w.str());
   }
   // The shooting windows end transient_time_constants slowest time constants after the
@@ -664,11 +680,11 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
     substeps = std::max(1, static_cast<int>(std::ceil(rate * h / kMaxRk4Step - 1e-12)));
     substeps = std::min(substeps, 1000);
   }
-  if (options.full_dynamics && zeta_min >= kMinQuasiStaticDampingRatio) {
+  if (options.full_dynamics && mismatch <= kMaxQuasiStaticMismatch) {
     std::ostringstream w;
-    w << "every damping ratio is >= " << kMinQuasiStaticDampingRatio << " (smallest " << zeta_min
-      << ", q" << zeta_arg << "): the quasi-static model (2) fits about as well (bias ~1/(4 "
-         "zeta^2)) at a fraction of the cost; the full model's fast inertial modes need "
+    w << "the quasi-static model (2)'s modes are within " << 100 * mismatch
+      << " % of the full model's: model (2) fits about as well at a fraction of the cost; the "
+         "full model's fast inertial modes need "
       << substeps << " RK4 substep(s) per sample here";
     result->warnings.push_back(w.str());
   }

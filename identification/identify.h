@@ -63,8 +63,9 @@ struct IdentificationOptions {
   int shooting_interval = 0;
   // Damping stage on the full model (1), state (q, qd), instead of the quasi-static model
   // (2) (residuals.h FullShootingResidual): for arms whose inertia matters. The windows then
-  // also last up to transient_time_constants envelopes 2 B_ii / D_ii. With the default
-  // (false), a damping ratio D / (2 sqrt(K B)) below 2 at the start values gives a warning.
+  // also last up to transient_time_constants of the full model's slowest decay. Either way
+  // the two models' modes are compared at the start values (identify.cc), and a warning
+  // says when the other model would be the better choice.
   bool full_dynamics = false;
   // RK4 steps per sample interval, >= 1, or 0 (default): the fewest that keep h_sub |lambda|
   // <= 1/4 for the rate's fastest eigenvalue (identify.cc; 1 on the paper's arm at 100 Hz).

@@ -47,8 +47,8 @@ DEFINE_int32(shooting_interval, 0,
              "Samples per shooting interval; 0: one per window (single shooting), >= 0.");
 DEFINE_bool(full_dynamics, false,
             "Fit the damping on the full model (1), state (q, qd), instead of the quasi-static "
-            "model (2): for arms whose inertia matters (a warning says so when the damping "
-            "ratio D / (2 sqrt(K B)) is below 3).");
+            "model (2): for arms whose inertia matters (a warning says so when a mode of model "
+            "(2) is > 3 % from the full model's).");
 DEFINE_int32(sensitivity_refresh, 10,
              "Damping stage: samples between evaluations of the rate's state Jacobian (held "
              "in between; the fit's residuals stay exact); 0: exact RK4 sensitivities.");
