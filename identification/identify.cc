@@ -598,7 +598,20 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
   for (int i = 0; i < nq; ++i) {
     if (model.stiffness(i, i) > 0) tau_max = std::max(tau_max, std::exp(theta_d[i]) / model.stiffness(i, i));
   }
+  // Longest sample interval in the windows [s] (the RK4 substeps below).
+  double h = 0;
+  for (size_t l = 0; l < used_logs.size(); ++l) {
+    for (const auto& [w0, w1] : used_windows[l]) {
+      for (int k = w0 + 1; k < w1; ++k) h = std::max(h, used_logs[l]->t[k] - used_logs[l]->t[k - 1]);
+    }
+  }
+  // RK4 steps per sample: the fewest with h_sub |lambda| <= kMaxRk4Step (see below).
+  constexpr double kMaxRk4Step = 0.25;
+  auto substeps_for = [&](double rate) {
+    return std::min(1000, std::max(1, static_cast<int>(std::ceil(rate * h / kMaxRk4Step - 1e-12))));
+  };
   double mismatch = 0;
+  int full_substeps = 0;  // what the full model would need at the first window's start
   if (!used_logs.empty() && !used_windows[0].empty()) {
     const int k = used_windows[0][0].first;
     const Eigen::VectorXd q0 = used_logs[0]->q.row(k).transpose();
@@ -609,6 +622,7 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
     Eigen::MatrixXd fx;
     if (CalcFullModelRate(model, x0, u0, d, &xdot, &fx)) {
       const Eigen::VectorXcd lambda = fx.eigenvalues();
+      full_substeps = substeps_for(lambda.cwiseAbs().maxCoeff());
       const Eigen::VectorXcd mu =
           (-(d.cwiseInverse().asDiagonal() * CalcStaticForceJacobian(model, q0, u0))).eigenvalues();
       for (int i = 0; i < mu.size(); ++i) {
@@ -629,8 +643,10 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
     std::ostringstream w;
     w << "inertia matters: a mode of the quasi-static model (2) is " << 100 * mismatch
       << " % away from the nearest mode of the full model (1) at the start values (> "
-      << 100 * kMaxQuasiStaticMismatch << " %), so model (2) misfits the transients and "
-         "biases the damping; fit the full model (full_dynamics, --full_dynamics)";
+      << 100 * kMaxQuasiStaticMismatch << " %): model (2) may misfit transients that excite "
+         "that mode and bias the damping; compare with the full model (full_dynamics, "
+         "--full_dynamics), which needs about "
+      << full_substeps << " RK4 substep(s) per sample here (its fast inertial modes)";
     result->warnings.push_back(w.str());
   }
   // The shooting windows end transient_time_constants slowest time constants after the
@@ -652,15 +668,13 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
   // x' = -x / tau, RK4 makes a relative error ~z^4 / 120 in the response (3e-5 at
   // z = 0.25), far below posture noise on any step worth fitting, and is stable up to
   // z = 2.78; the paper's arm at 100 Hz gets 1.
-  constexpr double kMaxRk4Step = 0.25;
   int substeps = options.substeps;
   if (substeps == 0) {
     const Eigen::VectorXd d_inv = (-theta_d.array()).exp();
-    double rate = 0, h = 0;
+    double rate = 0;
     for (size_t l = 0; l < used_logs.size(); ++l) {
       const IdentLog& log = *used_logs[l];
       for (const auto& [w0, w1] : used_windows[l]) {
-        for (int k = w0 + 1; k < w1; ++k) h = std::max(h, log.t[k] - log.t[k - 1]);
         for (int k : {w0, w1 - 1}) {
           Eigen::MatrixXd jac;
           if (options.full_dynamics) {
@@ -677,8 +691,7 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
         }
       }
     }
-    substeps = std::max(1, static_cast<int>(std::ceil(rate * h / kMaxRk4Step - 1e-12)));
-    substeps = std::min(substeps, 1000);
+    substeps = substeps_for(rate);
   }
   if (options.full_dynamics && mismatch <= kMaxQuasiStaticMismatch) {
     std::ostringstream w;
