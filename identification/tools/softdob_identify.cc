@@ -9,6 +9,7 @@
 #include <glog/logging.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <iostream>
 #include <sstream>
 
@@ -90,6 +91,7 @@ int Run() {
     if (id["actuation"]) actuation = id["actuation"].as<std::string>();
     if (id["priors"]) options.priors = ParsePriors(id["priors"], FLAGS_model, "identification.priors");
   }
+  if (!std::isfinite(FLAGS_prior_sd)) throw InputError("", 0, "--prior_sd", "must be finite");
   if (FLAGS_prior_sd >= 0) options.priors.default_sd = FLAGS_prior_sd;
   options.priors.file = FLAGS_model;
   if (!FLAGS_stiffness.empty()) stiffness = FLAGS_stiffness;
