@@ -201,6 +201,21 @@ void AppendCorrelation(const Eigen::MatrixXd& cov, IdentificationResult* result)
   result->correlation = c;
 }
 
+// Both stages' Gauss-Newton settings (Levenberg-Marquardt; the sparse one on Eigen's
+// sparse Cholesky: the damping stage's nuisance states make J^T J block-sparse).
+ceres::Solver::Options MakeSolverOptions(const IdentificationOptions& options,
+                                         ceres::LinearSolverType linear_solver) {
+  ceres::Solver::Options so;
+  so.linear_solver_type = linear_solver;
+  so.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+  so.max_num_iterations = options.max_iterations;
+  so.function_tolerance = options.function_tolerance;
+  so.gradient_tolerance = 1e-16;
+  so.parameter_tolerance = 1e-14;
+  so.num_threads = options.num_threads;
+  return so;
+}
+
 void FillSolverReport(const ceres::Solver::Summary& s, StageReport* st) {
   st->iterations = static_cast<int>(s.iterations.size()) - 1;
   st->termination = s.message;
@@ -414,13 +429,7 @@ IdentificationResult IdentifyStatics(const Model& initial, const std::vector<Ide
     if (map.num_a() > 0) params.push_back(theta_a.data());
     blocks.push_back(problem->AddResidualBlock(f, MakeLoss(options), params));
   }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = options.function_tolerance;
-  so.gradient_tolerance = 1e-16;
-  so.parameter_tolerance = 1e-14;
-  so.num_threads = options.num_threads;
+  const ceres::Solver::Options so = MakeSolverOptions(options, ceres::DENSE_QR);
   ceres::Solver::Summary summary;
   ceres::Solve(so, problem.get(), &summary);
   FillSolverReport(summary, &stage);
@@ -777,14 +786,7 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
     f->Evaluate(params.data(), r.data(), nullptr);
     *block_next[b] += r.tail(block_next[b]->size()) / options.continuity_weight;
   }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  so.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
-  so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = options.function_tolerance;
-  so.gradient_tolerance = 1e-16;
-  so.parameter_tolerance = 1e-14;
-  so.num_threads = options.num_threads;
+  const ceres::Solver::Options so = MakeSolverOptions(options, ceres::SPARSE_NORMAL_CHOLESKY);
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   FillSolverReport(summary, &stage);

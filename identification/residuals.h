@@ -118,6 +118,25 @@ class StaticRestResidual {
 Eigen::MatrixXd CalcStaticForceJacobian(const Model& model, const Eigen::VectorXd& q,
                                         const Eigen::VectorXd& u);
 
+// The data of one shooting interval, shared by ShootingResidual and FullShootingResidual:
+// t: length + 1 sample times, q: length measured postures (rows), u: length inputs (held
+// over each interval), RK4 substeps per interval, whether a continuity residual to the
+// next node follows, its weight, and the sensitivity refresh (samples; 0: exact).
+struct ShootingData {
+  ShootingData(const Model& model, const Eigen::VectorXd& t, const Eigen::MatrixXd& q,
+               const Eigen::MatrixXd& u, int substeps, bool has_next, double continuity_weight,
+               int sensitivity_refresh);  // CHECKs sizes and ranges
+  int length() const { return static_cast<int>(q.rows()); }
+  Model model;
+  Eigen::VectorXd t;
+  Eigen::MatrixXd q;
+  Eigen::MatrixXd u;
+  int substeps;
+  bool has_next;
+  double continuity_weight;
+  int refresh;
+};
+
 // Output error by multiple shooting on the quasi-static model (2) without contact:
 //     D qd = -K q - f_stiff(q) - G(q) + A(q) u,   D = diag(exp(theta_d)),
 // integrated with classical RK4 (`substeps` steps per sample interval, u held over each
@@ -157,17 +176,7 @@ class ShootingResidual : public ceres::CostFunction {
                                      int sensitivity_refresh = 0);
 
  private:
-  // g = A(x) u - f(x) - G(x) (the rate times D) and, when gx != nullptr, dg/dx (nq x nq).
-  void Force(const Eigen::VectorXd& x, const Eigen::VectorXd& u, Eigen::VectorXd* g,
-             Eigen::MatrixXd* gx) const;
-  Model model_;
-  Eigen::VectorXd t_;
-  Eigen::MatrixXd q_;
-  Eigen::MatrixXd u_;
-  int substeps_;
-  bool has_next_;
-  double continuity_weight_;
-  int refresh_;
+  ShootingData data_;
 };
 
 // Output error by shooting on the full model (1) without contact, for arms whose inertia
@@ -200,14 +209,7 @@ class FullShootingResidual : public ceres::CostFunction {
                                      int sensitivity_refresh = 0);
 
  private:
-  Model model_;
-  Eigen::VectorXd t_;
-  Eigen::MatrixXd q_;
-  Eigen::MatrixXd u_;
-  int substeps_;
-  bool has_next_;
-  double continuity_weight_;
-  int refresh_;
+  ShootingData data_;
 };
 
 // The full model's rate xdot = (qd, qdd) at x = (q, qd) with damping diag(d) and input u,

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "identification/residuals.h"
+#include "identification/shooting_rk4.h"
 #include "problems/dynamics_impl.h"
 
 namespace softdob {
@@ -68,26 +69,33 @@ void CalcQuasiStaticForce(const Model& model, const Eigen::VectorXd& x, const Ei
 
 }  // namespace
 
-ShootingResidual::ShootingResidual(const Model& model, const Eigen::VectorXd& t,
-                                   const Eigen::MatrixXd& q, const Eigen::MatrixXd& u,
-                                   int substeps, bool has_next, double continuity_weight,
-                                   int sensitivity_refresh)
-    : model_(model),
-      t_(t),
-      q_(q),
-      u_(u),
-      substeps_(substeps),
-      has_next_(has_next),
-      continuity_weight_(continuity_weight),
-      refresh_(sensitivity_refresh) {
+ShootingData::ShootingData(const Model& model_in, const Eigen::VectorXd& t_in,
+                           const Eigen::MatrixXd& q_in, const Eigen::MatrixXd& u_in,
+                           int substeps_in, bool has_next_in, double continuity_weight_in,
+                           int sensitivity_refresh)
+    : model(model_in),
+      t(t_in),
+      q(q_in),
+      u(u_in),
+      substeps(substeps_in),
+      has_next(has_next_in),
+      continuity_weight(continuity_weight_in),
+      refresh(sensitivity_refresh) {
   CHECK_GE(q.rows(), 1);
-  CHECK_EQ(t.size(), q.rows() + 1) << "ShootingResidual: t expected " << q.rows() + 1
+  CHECK_EQ(t.size(), q.rows() + 1) << "shooting interval: t expected " << q.rows() + 1
                                    << ", got " << t.size();
   CHECK_EQ(u.rows(), q.rows());
   CHECK_EQ(q.cols(), model.nq());
   CHECK_EQ(u.cols(), model.nu());
   CHECK_GE(substeps, 1);
   CHECK_GE(sensitivity_refresh, 0);
+}
+
+ShootingResidual::ShootingResidual(const Model& model, const Eigen::VectorXd& t,
+                                   const Eigen::MatrixXd& q, const Eigen::MatrixXd& u,
+                                   int substeps, bool has_next, double continuity_weight,
+                                   int sensitivity_refresh)
+    : data_(model, t, q, u, substeps, has_next, continuity_weight, sensitivity_refresh) {
   const int nq = model.nq();
   mutable_parameter_block_sizes()->push_back(nq);
   mutable_parameter_block_sizes()->push_back(nq);
@@ -95,14 +103,9 @@ ShootingResidual::ShootingResidual(const Model& model, const Eigen::VectorXd& t,
   set_num_residuals(nq * (static_cast<int>(q.rows()) + (has_next ? 1 : 0)));
 }
 
-void ShootingResidual::Force(const Eigen::VectorXd& x, const Eigen::VectorXd& u,
-                             Eigen::VectorXd* g, Eigen::MatrixXd* gx) const {
-  CalcQuasiStaticForce(model_, x, u, g, gx);
-}
-
 bool ShootingResidual::Evaluate(double const* const* p, double* r, double** jac) const {
-  const int nq = model_.nq();
-  const int length = static_cast<int>(q_.rows());
+  const int nq = data_.model.nq();
+  const int length = data_.length();
   const bool want = jac != nullptr;
   Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(p[0], nq);
   Eigen::VectorXd inv_d(nq);
@@ -122,43 +125,27 @@ bool ShootingResidual::Evaluate(double const* const* p, double* r, double** jac)
       J.middleRows(row0, nq) = scale * P.middleCols(b * nq, nq);
     }
   };
-  // Stage: k = inv_d o g(xs); dk = diag(inv_d) g_x dxs + [0 | -diag(k)].
-  Eigen::VectorXd g, k[4];
-  Eigen::MatrixXd gx, dk[4];
-  // jet: evaluate dg/dx here; otherwise the last one is held (see residuals.h).
-  auto stage = [&](const Eigen::VectorXd& xs, const Eigen::MatrixXd* dxs, const Eigen::VectorXd& u,
-                   int s, bool jet) {
-    Force(xs, u, &g, want && jet ? &gx : nullptr);
-    k[s] = g.cwiseProduct(inv_d);
+  // Stage: k = inv_d o g(xs); dk = diag(inv_d) g_x dxs + [0 | -diag(k)]; g_x is held
+  // between jet stages (residuals.h).
+  Eigen::VectorXd g;
+  Eigen::MatrixXd gx;
+  auto stage = [&](const Eigen::VectorXd& xs, const Eigen::MatrixXd* dxs,
+                   const Eigen::VectorXd& u, bool jet, Eigen::VectorXd* k, Eigen::MatrixXd* dk) {
+    CalcQuasiStaticForce(data_.model, xs, u, &g, want && jet ? &gx : nullptr);
+    *k = g.cwiseProduct(inv_d);
     if (want) {
-      dk[s].noalias() = inv_d.asDiagonal() * (gx * *dxs);
-      dk[s].rightCols(nq).diagonal() -= k[s];
+      dk->noalias() = inv_d.asDiagonal() * (gx * *dxs);
+      dk->rightCols(nq).diagonal() -= *k;
     }
+    return true;
   };
-  const bool exact = refresh_ == 0;
-  for (int m = 0; m < length; ++m) {
-    for (int i = 0; i < nq; ++i) r[m * nq + i] = x[i] - q_(m, i);
+  auto measure = [&](int m) {
+    for (int i = 0; i < nq; ++i) r[m * nq + i] = x[i] - data_.q(m, i);
     if (want) write_rows(m * nq, 1.0);
-    if (m == length - 1 && !has_next_) break;
-    const Eigen::VectorXd u = u_.row(m).transpose();
-    const double h = (t_[m + 1] - t_[m]) / substeps_;
-    const bool fresh = exact || m % refresh_ == 0;
-    for (int s = 0; s < substeps_; ++s) {
-      // Classical RK4 step of eq. (2), and the same step of its sensitivity.
-      Eigen::MatrixXd Ps;
-      stage(x, &P, u, 0, exact || (fresh && s == 0));
-      if (want) Ps = P + (0.5 * h) * dk[0];
-      stage(x + (0.5 * h) * k[0], &Ps, u, 1, exact);
-      if (want) Ps = P + (0.5 * h) * dk[1];
-      stage(x + (0.5 * h) * k[1], &Ps, u, 2, exact);
-      if (want) Ps = P + h * dk[2];
-      stage(x + h * k[2], &Ps, u, 3, exact);
-      x += (h / 6.0) * (k[0] + 2.0 * k[1] + 2.0 * k[2] + k[3]);
-      if (want) P += (h / 6.0) * (dk[0] + 2.0 * dk[1] + 2.0 * dk[2] + dk[3]);
-    }
-  }
-  if (has_next_) {
-    const double w = continuity_weight_;
+  };
+  internal::IntegrateShootingInterval(data_, want, &x, &P, stage, measure);
+  if (data_.has_next) {
+    const double w = data_.continuity_weight;
     for (int i = 0; i < nq; ++i) r[length * nq + i] = w * (x[i] - p[2][i]);
     if (want) {
       write_rows(length * nq, w);

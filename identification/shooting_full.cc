@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "identification/residuals.h"
+#include "identification/shooting_rk4.h"
 #include "problems/dynamics.h"
 
 namespace softdob {
@@ -82,22 +83,7 @@ FullShootingResidual::FullShootingResidual(const Model& model, const Eigen::Vect
                                            const Eigen::MatrixXd& q, const Eigen::MatrixXd& u,
                                            int substeps, bool has_next, double continuity_weight,
                                            int sensitivity_refresh)
-    : model_(model),
-      t_(t),
-      q_(q),
-      u_(u),
-      substeps_(substeps),
-      has_next_(has_next),
-      continuity_weight_(continuity_weight),
-      refresh_(sensitivity_refresh) {
-  CHECK_GE(q.rows(), 1);
-  CHECK_EQ(t.size(), q.rows() + 1) << "FullShootingResidual: t expected " << q.rows() + 1
-                                   << ", got " << t.size();
-  CHECK_EQ(u.rows(), q.rows());
-  CHECK_EQ(q.cols(), model.nq());
-  CHECK_EQ(u.cols(), model.nu());
-  CHECK_GE(substeps, 1);
-  CHECK_GE(sensitivity_refresh, 0);
+    : data_(model, t, q, u, substeps, has_next, continuity_weight, sensitivity_refresh) {
   const int nq = model.nq();
   mutable_parameter_block_sizes()->push_back(2 * nq);
   mutable_parameter_block_sizes()->push_back(nq);
@@ -106,8 +92,8 @@ FullShootingResidual::FullShootingResidual(const Model& model, const Eigen::Vect
 }
 
 bool FullShootingResidual::Evaluate(double const* const* p, double* r, double** jac) const {
-  const int nq = model_.nq(), nx = 2 * nq;
-  const int length = static_cast<int>(q_.rows());
+  const int nq = data_.model.nq(), nx = 2 * nq;
+  const int length = data_.length();
   const bool want = jac != nullptr;
   Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(p[0], nx);
   Eigen::VectorXd d(nq);
@@ -131,49 +117,28 @@ bool FullShootingResidual::Evaluate(double const* const* p, double* r, double** 
       J.middleRows(row0, rows) = scale * P.block(0, nx, rows, nq);
     }
   };
-  Eigen::VectorXd k[4];
-  Eigen::MatrixXd fx, binv, dk[4];
-  // Stage: dk = fx dxs + [0 | d a / d theta], d a / d theta_i = -B^-1 e_i d_i qd_i.
-  bool ok = true;
+  // Stage: dk = fx dxs + [0 | d a / d theta], d a / d theta_i = -B^-1 e_i d_i qd_i; fx is
+  // held between jet stages.
+  Eigen::MatrixXd fx, binv;
   auto stage = [&](const Eigen::VectorXd& xs, const Eigen::MatrixXd* dxs,
-                   const Eigen::VectorXd& u, int s, bool jet) {
-    if (!CalcFullModelRate(model_, xs, u, d, &k[s], want && jet ? &fx : nullptr,
+                   const Eigen::VectorXd& u, bool jet, Eigen::VectorXd* k, Eigen::MatrixXd* dk) {
+    if (!CalcFullModelRate(data_.model, xs, u, d, k, want && jet ? &fx : nullptr,
                            want ? &binv : nullptr)) {
-      ok = false;  // a diverging trial step: Ceres rejects it
-      k[s] = Eigen::VectorXd::Zero(xs.size());
-      if (want) dk[s] = Eigen::MatrixXd::Zero(dxs->rows(), dxs->cols());
-      return;
+      return false;  // a diverging trial step: Ceres rejects it
     }
     if (want) {
-      dk[s].noalias() = fx * *dxs;
-      dk[s].bottomRightCorner(nq, nq).noalias() -=
-          binv * d.cwiseProduct(xs.tail(nq)).asDiagonal();
+      dk->noalias() = fx * *dxs;
+      dk->bottomRightCorner(nq, nq).noalias() -= binv * d.cwiseProduct(xs.tail(nq)).asDiagonal();
     }
+    return true;
   };
-  const bool exact = refresh_ == 0;
-  for (int m = 0; m < length; ++m) {
-    for (int i = 0; i < nq; ++i) r[m * nq + i] = x[i] - q_(m, i);
+  auto measure = [&](int m) {
+    for (int i = 0; i < nq; ++i) r[m * nq + i] = x[i] - data_.q(m, i);
     if (want) write_rows(m * nq, nq, 1.0);
-    if (m == length - 1 && !has_next_) break;
-    const Eigen::VectorXd u = u_.row(m).transpose();
-    const double h = (t_[m + 1] - t_[m]) / substeps_;
-    const bool fresh = exact || m % refresh_ == 0;
-    for (int s = 0; s < substeps_; ++s) {
-      Eigen::MatrixXd Ps;
-      stage(x, &P, u, 0, exact || (fresh && s == 0));
-      if (want) Ps = P + (0.5 * h) * dk[0];
-      stage(x + (0.5 * h) * k[0], &Ps, u, 1, exact);
-      if (want) Ps = P + (0.5 * h) * dk[1];
-      stage(x + (0.5 * h) * k[1], &Ps, u, 2, exact);
-      if (want) Ps = P + h * dk[2];
-      stage(x + h * k[2], &Ps, u, 3, exact);
-      x += (h / 6.0) * (k[0] + 2.0 * k[1] + 2.0 * k[2] + k[3]);
-      if (want) P += (h / 6.0) * (dk[0] + 2.0 * dk[1] + 2.0 * dk[2] + dk[3]);
-      if (!ok) return false;
-    }
-  }
-  if (has_next_) {
-    const double w = continuity_weight_;
+  };
+  if (!internal::IntegrateShootingInterval(data_, want, &x, &P, stage, measure)) return false;
+  if (data_.has_next) {
+    const double w = data_.continuity_weight;
     for (int i = 0; i < nx; ++i) r[length * nq + i] = w * (x[i] - p[2][i]);
     if (want) {
       write_rows(length * nq, nx, w);
