@@ -402,7 +402,7 @@ TEST(Recovery, FullDynamicsDampingWhereInertiaMatters) {
   o.transient_window = 2.0;
   IdentLog log = ToIdentLog(InertialLog(), 0, 0);
 #if defined(__SANITIZE_ADDRESS__)
-  const int samples = 300;  // the first step only: ~10x the cost under ASan
+  const int samples = 120;  // 1.2 s of the first step: ASan costs ~15x here
 #else
   const int samples = 600;
 #endif
