@@ -31,9 +31,11 @@ namespace softdob {
 // iid posture noise gives iid residuals whatever theta is (generalised least squares with
 // the weight re-evaluated at every theta). A fixed weight (at a guess) would leave the
 // errors-in-variables bias of the force residual: with noise, |K q| shrinks with K, so an
-// unexcited coordinate's stiffness is pulled to 0; J_q(theta)^-1 f does not depend on
-// such a K at all (its Jacobian column vanishes and the rank test flags it, or a prior
-// decides it; identify.h).
+// unexcited coordinate's stiffness is pulled to 0. J_q(theta)^-1 f removes that pull on
+// the coordinate's own row (noise-free, its Jacobian column vanishes and the rank test
+// flags it), but with noise the coupling through J_q^-1 to the excited coordinates can
+// still drift it (identification_test Priors.NoisyUnexcitedCoordinatesStayAtTheirPriors:
+// 0.015 N/m from 3); a prior decides it (identify.h).
 // Parameter blocks: theta_k (num_k), then theta_a (num_a) when num_a > 0. Residuals: nq.
 class StaticRestResidual {
  public:
