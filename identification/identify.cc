@@ -222,6 +222,17 @@ void FillSolverReport(const ceres::Solver::Summary& s, StageReport* st) {
   st->converged = s.termination_type == ceres::CONVERGENCE;
 }
 
+// The second solve of a stage with priors (identify.h): from the data-only fit; the
+// stage reports both solves' iterations and the second's termination.
+void SolveWithPriors(const ceres::Solver::Options& so, ceres::Problem* problem,
+                     StageReport* stage) {
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, problem, &summary);
+  const int before = stage->iterations;
+  FillSolverReport(summary, stage);
+  stage->iterations += before;
+}
+
 // Priors of one parameter block: per parameter the prior (sd = 0: none) and its mean in
 // theta, theta_initial + ln(prior value / initial value) (theta is ln(value) or ln(scale)).
 struct BlockPriors {
@@ -474,10 +485,7 @@ IdentificationResult IdentifyStatics(const Model& initial, const std::vector<Ide
     if (map.num_a() > 0) {
       AddPriorBlock(problem.get(), theta_a.data(), map.num_k(), map.num_a(), bp, s);
     }
-    ceres::Solve(so, problem.get(), &summary);
-    const int before = stage.iterations;
-    FillSolverReport(summary, &stage);
-    stage.iterations += before;
+    SolveWithPriors(so, problem.get(), &stage);
     unc.cov = PosteriorCovariance(Information(problem.get(), interest, np, {}, blocks), sigma2,
                                   unc.identifiable, bp);
   }
@@ -807,18 +815,12 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
   // seen on the twin's elongations), which would break every model that uses it: it keeps
   // the initial model's value (said in a warning), or starts the fit with priors at its
   // prior's value.
-  auto reset_undetermined = [&]() {
-    for (int i = 0; i < nq; ++i) {
-      if (!unc.identifiable[i]) theta_d[i] = bp.has[i] ? bp.theta_mean[i] : theta_d0[i];
-    }
-  };
-  reset_undetermined();
+  for (int i = 0; i < nq; ++i) {
+    if (!unc.identifiable[i]) theta_d[i] = bp.has[i] ? bp.theta_mean[i] : theta_d0[i];
+  }
   if (bp.any()) {
     AddPriorBlock(&problem, theta_d.data(), 0, nq, bp, std::sqrt(std::max(sigma2, kVarianceFloor)));
-    ceres::Solve(so, &problem, &summary);
-    const int before = stage.iterations;
-    FillSolverReport(summary, &stage);
-    stage.iterations += before;
+    SolveWithPriors(so, &problem, &stage);
     for (int i = 0; i < nq; ++i) {  // those without a prior stay at the initial value
       if (!unc.identifiable[i] && !bp.has[i]) theta_d[i] = theta_d0[i];
     }
