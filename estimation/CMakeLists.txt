@@ -10,6 +10,7 @@ softdob_add_library(estimation
     disturbance_observer.cc
     estimate_covariance.cc
     estimate_metrics.cc
+    evaluation.cc
     filter.cc
     gain.cc
     gain_schedule.cc

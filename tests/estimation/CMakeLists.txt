@@ -15,3 +15,5 @@ add_dependencies(estimation_tune_cli_test softdob_tune softdob_estimate softdob_
 # Issue 8: contact detection, the estimate's covariance, localisation.
 softdob_add_test(estimation_detection_test SOURCES detection_test.cc DEPS softdob::estimation)
 softdob_add_test(estimation_localisation_test SOURCES localisation_test.cc DEPS softdob::estimation)
+# Issue 16: the evaluation protocol (CLI events against ground truth).
+softdob_add_test(estimation_evaluation_test SOURCES evaluation_test.cc DEPS softdob::estimation)

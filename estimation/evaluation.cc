@@ -1,0 +1,399 @@
+#include "estimation/evaluation.h"
+
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "problems/errors.h"
+
+namespace softdob {
+namespace {
+
+// Positions 0..n-1 ordered by key(i), ties in list order.
+template <typename Key>
+std::vector<int> StableOrder(int n, Key key) {
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key(a) < key(b); });
+  return order;
+}
+
+bool StartsIn(const ScoredEvent& e, const TrueContact& c, double tol) {
+  return c.t_on - tol <= e.t_start && e.t_start <= c.t_off;
+}
+
+// The truth sample nearest to t (ties: the earlier); t_truth non-empty and increasing.
+Eigen::Index NearestSample(const Eigen::VectorXd& t_truth, double t) {
+  const double* begin = t_truth.data();
+  const double* end = begin + t_truth.size();
+  const Eigen::Index k = std::lower_bound(begin, end, t) - begin;  // first >= t
+  if (k == 0) return 0;
+  if (k == t_truth.size()) return k - 1;
+  return (t - t_truth[k - 1] <= t_truth[k] - t) ? k - 1 : k;
+}
+
+// Assigns each contact (in t_on order) its match, or its masking event, by the header's rules.
+void MatchContacts(const std::vector<TrueContact>& contacts, const std::vector<ScoredEvent>& events,
+                   double tol, Evaluation* ev) {
+  const int nc = static_cast<int>(contacts.size());
+  const int ne = static_cast<int>(events.size());
+  const std::vector<int> by_start = StableOrder(ne, [&](int i) { return events[i].t_start; });
+  for (int ci : StableOrder(nc, [&](int i) { return contacts[i].t_on; })) {
+    const TrueContact& c = contacts[ci];
+    EventMatch& m = ev->matches[ci];
+    m.contact = ci;
+    bool any_starts = false;
+    for (int ei : by_start) {
+      const ScoredEvent& e = events[ei];
+      if (!StartsIn(e, c, tol)) continue;
+      any_starts = true;
+      if (ev->event_contact[ei] >= 0) continue;  // taken by an earlier contact
+      ev->event_contact[ei] = ci;
+      m.event = ei;
+      m.status = MatchStatus::kDetected;
+      // delay = t_detect - t_on, duration error = t_end - t_off.
+      m.delay = e.t_detect - c.t_on;
+      m.duration_error = e.t_end - c.t_off;
+      break;
+    }
+    if (m.event >= 0 || any_starts) continue;
+    for (int ei : by_start) {
+      const ScoredEvent& e = events[ei];
+      if (e.t_start < c.t_on - tol && e.t_end >= c.t_on) {
+        m.status = MatchStatus::kMasked;
+        m.masked_by = ei;
+        break;
+      }
+    }
+  }
+}
+
+// The localisation and force figures of one detected contact.
+void ScoreLocalisation(const TrueContact& c, const ScoredEvent& e, const Eigen::VectorXd& t_truth,
+                       const Eigen::MatrixXd& f_truth, const EvaluationOptions& options,
+                       EventMatch* m) {
+  if (!e.localised || (options.skip_ambiguous && e.ambiguous)) return;
+  m->localised = true;
+  m->segment_hit = e.segment == c.segment;
+  // Arc coordinate along the body [segment lengths]: (segment - 1) + s.
+  m->arc_error = std::abs((e.segment - 1 + e.s) - (c.segment - 1 + c.s));
+  if (t_truth.size() == 0) return;
+  const Eigen::Vector3d f_true = f_truth.row(NearestSample(t_truth, e.t_peak)).transpose();
+  const double n_true = f_true.norm();
+  if (!(n_true >= options.min_true_force) || n_true == 0.0) return;
+  const double n_hat = e.force.norm();
+  m->force_scored = true;
+  m->force_ratio = n_hat / n_true;
+  m->direction_cosine = n_hat > 0.0 ? e.force.dot(f_true) / (n_hat * n_true) : 0.0;
+}
+
+// Rates from the counts (0 over empty sets).
+void UpdateRates(Evaluation* ev) {
+  ev->missed = ev->contacts - ev->detected - ev->masked;
+  ev->detection_rate = ev->contacts > 0 ? double(ev->detected) / ev->contacts : 0.0;
+  ev->segment_accuracy = ev->localised > 0 ? double(ev->segment_hits) / ev->localised : 0.0;
+  ev->false_events_per_minute =
+      ev->observed_minutes > 0.0 ? ev->false_events / ev->observed_minutes : 0.0;
+}
+
+template <typename T>
+void Append(const std::vector<T>& from, std::vector<T>* to) {
+  to->insert(to->end(), from.begin(), from.end());
+}
+
+// An integer >= 1 in a cell (segment ids, contact ids).
+int PositiveInt(const CsvTable& table, int row, const std::string& column) {
+  const double v = table.data(row, table.ColumnIndex(column));
+  if (v < 1.0 || v != std::floor(v) || v > 1e9) {
+    throw InputError(table.path, table.lines[row], column,
+                     "expected an integer >= 1, got " + std::to_string(v));
+  }
+  return static_cast<int>(v);
+}
+
+double Fraction(const CsvTable& table, int row, const std::string& column) {
+  const double v = table.data(row, table.ColumnIndex(column));
+  if (!(v >= 0.0 && v <= 1.0)) {
+    throw InputError(table.path, table.lines[row], column,
+                     "expected a fraction in [0, 1], got " + std::to_string(v));
+  }
+  return v;
+}
+
+// Throws InputError naming the first of `names` missing from the header.
+void RequireColumns(const CsvTable& table, const std::vector<std::string>& names) {
+  for (const std::string& n : names) {
+    if (table.ColumnIndex(n) < 0) {
+      throw InputError(table.path, 1, n, "required column is missing from the header");
+    }
+  }
+}
+
+Eigen::Vector3d Row3(const CsvTable& table, int row, const std::string& prefix) {
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) v[i] = table.data(row, table.ColumnIndex(prefix + std::to_string(i)));
+  return v;
+}
+
+// The localisation columns of events.csv row r into e.
+void ReadLocalisation(const CsvTable& table, int r, ScoredEvent* e) {
+  e->localised = true;
+  e->segment = PositiveInt(table, r, "segment");
+  e->s = Fraction(table, r, "s");
+  e->point = Row3(table, r, "p");
+  e->force = Row3(table, r, "f");
+  e->chi2 = table.data(r, table.ColumnIndex("chi2"));
+  e->residual = table.data(r, table.ColumnIndex("residual"));
+  const double a = table.data(r, table.ColumnIndex("ambiguous"));
+  if (a != 0.0 && a != 1.0) {
+    throw InputError(table.path, table.lines[r], "ambiguous",
+                     "expected 0 or 1, got " + std::to_string(a));
+  }
+  e->ambiguous = a == 1.0;
+}
+
+}  // namespace
+
+int ContactKindCode(const std::string& kind) {
+  if (kind == "push") return 0;
+  if (kind == "pole") return 1;
+  if (kind == "table") return 2;
+  return -1;
+}
+
+std::string ContactKindName(int code) {
+  switch (code) {
+    case 0:
+      return "push";
+    case 1:
+      return "pole";
+    case 2:
+      return "table";
+    default:
+      return "";
+  }
+}
+
+bool EvaluationOptions::IsValid(std::string* error) const {
+  if (!(onset_tolerance >= 0.0 && std::isfinite(onset_tolerance))) {
+    *error = "onset_tolerance must be finite and >= 0, got " + std::to_string(onset_tolerance);
+    return false;
+  }
+  if (!(min_true_force >= 0.0 && std::isfinite(min_true_force))) {
+    *error = "min_true_force must be finite and >= 0, got " + std::to_string(min_true_force);
+    return false;
+  }
+  return true;
+}
+
+Evaluation EvaluateEvents(const std::vector<TrueContact>& contacts,
+                          const std::vector<ScoredEvent>& events, const Eigen::VectorXd& t_truth,
+                          const Eigen::MatrixXd& f_truth, const EvaluationOptions& options) {
+  std::string error;
+  CHECK(options.IsValid(&error)) << error;
+  CHECK_EQ(f_truth.rows(), t_truth.size()) << "f_truth rows: expected " << t_truth.size();
+  CHECK(f_truth.cols() == 3 || t_truth.size() == 0)
+      << "f_truth columns: expected 3, got " << f_truth.cols();
+  const double tol = options.onset_tolerance;
+  Evaluation ev;
+  ev.contacts = static_cast<int>(contacts.size());
+  ev.events = static_cast<int>(events.size());
+  ev.matches.resize(contacts.size());
+  ev.event_contact.assign(events.size(), -1);
+  ev.event_false.assign(events.size(), false);
+  MatchContacts(contacts, events, tol, &ev);
+  // Per-contact lists in t_on order.
+  for (int ci : StableOrder(ev.contacts, [&](int i) { return contacts[i].t_on; })) {
+    EventMatch& m = ev.matches[ci];
+    if (m.status == MatchStatus::kMasked) ++ev.masked;
+    if (m.status != MatchStatus::kDetected) continue;
+    ++ev.detected;
+    ev.delays.push_back(m.delay);
+    ev.duration_errors.push_back(m.duration_error);
+    const ScoredEvent& e = events[m.event];
+    ev.ambiguous += e.localised && e.ambiguous;
+    ScoreLocalisation(contacts[ci], e, t_truth, f_truth, options, &m);
+    if (!m.localised) continue;
+    ++ev.localised;
+    ev.segment_hits += m.segment_hit;
+    ev.arc_errors.push_back(m.arc_error);
+    if (!m.force_scored) continue;
+    ev.force_ratios.push_back(m.force_ratio);
+    ev.direction_cosines.push_back(m.direction_cosine);
+  }
+  // False: overlaps no [t_on - tol, t_off + tol]; extra: overlaps one but matched none.
+  for (int ei = 0; ei < ev.events; ++ei) {
+    const ScoredEvent& e = events[ei];
+    const bool overlaps = std::any_of(contacts.begin(), contacts.end(), [&](const TrueContact& c) {
+      return e.t_start <= c.t_off + tol && e.t_end >= c.t_on - tol;
+    });
+    ev.event_false[ei] = !overlaps;
+    ev.false_events += !overlaps;
+    ev.extra_events += overlaps && ev.event_contact[ei] < 0;
+  }
+  if (t_truth.size() > 0) ev.observed_minutes = (t_truth[t_truth.size() - 1] - t_truth[0]) / 60.0;
+  UpdateRates(&ev);
+  return ev;
+}
+
+void Accumulate(const Evaluation& part, Evaluation* total) {
+  total->contacts += part.contacts;
+  total->detected += part.detected;
+  total->masked += part.masked;
+  total->events += part.events;
+  total->false_events += part.false_events;
+  total->extra_events += part.extra_events;
+  total->observed_minutes += part.observed_minutes;
+  total->localised += part.localised;
+  total->segment_hits += part.segment_hits;
+  total->ambiguous += part.ambiguous;
+  Append(part.delays, &total->delays);
+  Append(part.duration_errors, &total->duration_errors);
+  Append(part.arc_errors, &total->arc_errors);
+  Append(part.force_ratios, &total->force_ratios);
+  Append(part.direction_cosines, &total->direction_cosines);
+  Append(part.matches, &total->matches);
+  Append(part.event_contact, &total->event_contact);
+  Append(part.event_false, &total->event_false);
+  UpdateRates(total);
+}
+
+std::vector<bool> WindowMask(const Eigen::VectorXd& t, const TimeWindows& windows) {
+  for (const auto& [t0, t1] : windows) CHECK_LE(t0, t1) << "window [t0, t1)";
+  std::vector<bool> mask(t.size(), false);
+  for (Eigen::Index k = 0; k < t.size(); ++k) {
+    for (const auto& [t0, t1] : windows) {
+      if (t0 <= t[k] && t[k] < t1) {
+        mask[k] = true;
+        break;
+      }
+    }
+  }
+  return mask;
+}
+
+SampleStats EvaluateContactFreeMasked(const CsvTable& estimate, const std::vector<bool>& mask,
+                                      const std::string& force_prefix) {
+  CHECK_EQ(static_cast<int>(mask.size()), estimate.rows()) << "mask size";
+  const std::string f = force_prefix + "f_hat";
+  RequireColumns(estimate, {"t", "tau_hat0", "statistic", "above_on", f + "0", f + "1", f + "2"});
+  SampleStats st;
+  st.nq = estimate.CountColumns("tau_hat");
+  const Eigen::VectorXd d2 = estimate.Column("statistic");
+  const Eigen::VectorXd above = estimate.Column("above_on");
+  const Eigen::MatrixXd f_hat = estimate.Columns(f).leftCols(3);
+  double sum_d2 = 0.0, sum_f = 0.0;
+  for (int k = 0; k < estimate.rows(); ++k) {
+    if (!mask[k]) continue;
+    ++st.samples;
+    st.above_on += above[k] != 0.0;
+    sum_d2 += d2[k];
+    sum_f += f_hat.row(k).norm();
+  }
+  if (st.samples == 0) return st;
+  st.false_alarm_rate = double(st.above_on) / st.samples;
+  st.nees = sum_d2 / st.samples;
+  st.nees_per_dof = st.nees / st.nq;
+  st.mean_force_error = sum_f / st.samples;
+  return st;
+}
+
+SampleStats EvaluateContactFree(const CsvTable& estimate, const TimeWindows& windows,
+                                const std::string& force_prefix) {
+  RequireColumns(estimate, {"t"});
+  return EvaluateContactFreeMasked(estimate, WindowMask(estimate.Column("t"), windows),
+                                   force_prefix);
+}
+
+double Median(std::vector<double> values) {
+  if (values.empty()) return std::nan("");
+  const size_t n = values.size();
+  std::nth_element(values.begin(), values.begin() + n / 2, values.end());
+  const double upper = values[n / 2];
+  if (n % 2) return upper;
+  const double lower = *std::max_element(values.begin(), values.begin() + n / 2);
+  return 0.5 * (lower + upper);
+}
+
+std::vector<ScoredEvent> EventsFromTable(const CsvTable& table) {
+  RequireColumns(table, {"event", "t_start", "t_detect", "t_end", "t_peak", "peak_statistic",
+                         "peak_tau_norm", "max_tau_norm"});
+  const bool localised = table.ColumnIndex("segment") >= 0;
+  if (localised) {
+    RequireColumns(table,
+                   {"s", "p0", "p1", "p2", "f0", "f1", "f2", "chi2", "residual", "ambiguous"});
+  }
+  auto cell = [&](int r, const char* c) { return table.data(r, table.ColumnIndex(c)); };
+  std::vector<ScoredEvent> events(table.rows());
+  for (int r = 0; r < table.rows(); ++r) {
+    ScoredEvent& e = events[r];
+    e.event = PositiveInt(table, r, "event");
+    e.t_start = cell(r, "t_start");
+    e.t_detect = cell(r, "t_detect");
+    e.t_end = cell(r, "t_end");
+    e.t_peak = cell(r, "t_peak");
+    e.peak_statistic = cell(r, "peak_statistic");
+    e.peak_tau_norm = cell(r, "peak_tau_norm");
+    e.max_tau_norm = cell(r, "max_tau_norm");
+    const int line = table.lines[r];
+    if (e.t_detect < e.t_start) throw InputError(table.path, line, "t_detect", "before t_start");
+    if (e.t_end < e.t_start) throw InputError(table.path, line, "t_end", "before t_start");
+    if (e.t_peak < e.t_start || e.t_peak > e.t_end) {
+      throw InputError(table.path, line, "t_peak", "outside [t_start, t_end]");
+    }
+    if (localised) ReadLocalisation(table, r, &e);
+  }
+  return events;
+}
+
+std::vector<ScoredEvent> ReadEvents(const std::string& path) {
+  return EventsFromTable(ReadCsv(path, 0));
+}
+
+std::vector<TrueContact> ContactsFromTable(const CsvTable& table) {
+  RequireColumns(table, {"contact", "kind", "t_on", "t_off", "segment", "s", "f0", "f1", "f2"});
+  std::vector<TrueContact> contacts(table.rows());
+  for (int r = 0; r < table.rows(); ++r) {
+    TrueContact& c = contacts[r];
+    const int line = table.lines[r];
+    if (PositiveInt(table, r, "contact") != r + 1) {
+      throw InputError(table.path, line, "contact",
+                       "expected " + std::to_string(r + 1) + " (the row's 1-based position)");
+    }
+    const double kind = table.data(r, table.ColumnIndex("kind"));
+    c.kind = kind == std::floor(kind) && std::abs(kind) < 10 ? ContactKindName(int(kind)) : "";
+    if (c.kind.empty()) {
+      throw InputError(table.path, line, "kind",
+                       "expected 0 (push), 1 (pole) or 2 (table), got " + std::to_string(kind));
+    }
+    c.t_on = table.data(r, table.ColumnIndex("t_on"));
+    c.t_off = table.data(r, table.ColumnIndex("t_off"));
+    if (c.t_off < c.t_on) throw InputError(table.path, line, "t_off", "before t_on");
+    c.segment = PositiveInt(table, r, "segment");
+    c.s = Fraction(table, r, "s");
+    c.force = Row3(table, r, "f");
+  }
+  return contacts;
+}
+
+std::vector<TrueContact> ReadContacts(const std::string& path) {
+  return ContactsFromTable(ReadCsv(path, 0));
+}
+
+void WriteContacts(const std::string& path, const std::vector<TrueContact>& contacts) {
+  const std::vector<std::string> cols = {"contact", "kind", "t_on", "t_off", "segment",
+                                         "s",       "f0",   "f1",   "f2"};
+  Eigen::MatrixXd data(contacts.size(), cols.size());
+  for (size_t i = 0; i < contacts.size(); ++i) {
+    const TrueContact& c = contacts[i];
+    const int kind = ContactKindCode(c.kind);
+    CHECK_GE(kind, 0) << "unknown contact kind '" << c.kind << "'";
+    data.row(i) << double(i + 1), kind, c.t_on, c.t_off, c.segment, c.s, c.force.x(), c.force.y(),
+        c.force.z();
+  }
+  WriteCsv(path, cols, data);
+}
+
+}  // namespace softdob
