@@ -1,4 +1,5 @@
-# softdob_reproduce: the paper's claims, one registered group per .cc (claims.h).
+# softdob_reproduce: the paper's claims, one registered group per .cc (claims.h), each
+# claim checked against its pass band in bands.yaml (issue 16).
 # Later issues add their claims_*.cc files here.
 add_executable(softdob_reproduce
   reproduce_main.cc
@@ -8,9 +9,25 @@ add_executable(softdob_reproduce
   claims_twin.cc
   claims_detect.cc)  # issue 8: detection, covariance (NEES), localisation
 target_compile_options(softdob_reproduce PRIVATE ${SOFTDOB_WARNINGS})
+# --bands defaults to this source tree's bands.yaml.
+target_compile_definitions(softdob_reproduce PRIVATE SOFTDOB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(softdob_reproduce PRIVATE softdob::estimation gflags glog::glog
-                      nlohmann_json::nlohmann_json Threads::Threads)
+                      nlohmann_json::nlohmann_json yaml-cpp Threads::Threads)
 # Issue 7: tune.* claims (NLopt through softdob::estimation_tuning).
 target_link_libraries(softdob_reproduce PRIVATE softdob::estimation_tuning)
 # Issue 6: ident.* and twin.*_identified claims (softdob::identification).
 target_link_libraries(softdob_reproduce PRIVATE softdob::identification)
+
+# Issue 16: the program enforces the bands. A cheap group (observers, --quick: ~1 s per
+# run) with the real band file (exit 0), an impossible band (exit 1, the id on stderr),
+# a missing band (exit 1) and malformed band files (exit 2).
+if(BUILD_TESTING)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME softdob_reproduce_bands_test
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bands_test.py
+                     $<TARGET_FILE:softdob_reproduce> ${CMAKE_CURRENT_SOURCE_DIR}/bands.yaml
+                     observers ${CMAKE_CURRENT_BINARY_DIR}/bands_test)
+    set_tests_properties(softdob_reproduce_bands_test PROPERTIES TIMEOUT 300)
+  endif()
+endif()

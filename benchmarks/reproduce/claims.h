@@ -6,9 +6,12 @@
 // a .cc file to this folder with
 //     SOFTDOB_REGISTER_CLAIMS(my_group, MyGroupFunction);
 // and lists it in CMakeLists.txt; the program runs every registered group in name order.
+// Every claim id needs an entry in bands.yaml (its pass band; ReadBandFile below).
 
 #include <cstdint>
 #include <functional>
+#include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -54,6 +57,53 @@ void ParallelFor(int n, int threads, const std::function<void(int)>& fn);
 // Deterministic uniform numbers in [lo, hi) for (seed, stream, index): SplitMix64, the
 // same on every platform and independent of the thread that draws them.
 double Uniform(uint64_t seed, uint64_t stream, uint64_t index, double lo, double hi);
+
+// A claim's pass band for one kind of run: the value must lie in [lo, hi] (inclusive; lo
+// may be -inf, hi +inf, not both). NaN is never inside.
+struct Band {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool Contains(double v) const { return v >= lo && v <= hi; }
+};
+
+// One entry of the band file: a band for the full run, one for --quick, and where they
+// come from (the goal where it is met; else the measured value with its margin).
+struct BandEntry {
+  Band full, quick;
+  std::string why;
+  const Band& For(bool quick_run) const { return quick_run ? quick : full; }
+};
+
+// The band file (benchmarks/reproduce/bands.yaml), one exact claim id per entry:
+//     detect.false_alarm_rate:
+//       full: [0.001, 0.01]     # [lo, hi]; .inf / -.inf for an open side
+//       quick: [0.0005, 0.02]
+//       why: "..."
+// Throws InputError ("FILE:LINE: ID.FIELD: message") for a file that cannot be read, bad
+// YAML, an entry that is not a map, a missing or unknown field, a bound that is not a
+// number (or NaN, or lo = +inf, hi = -inf), lo > hi, a band open on both sides (it would
+// check only for NaN), an empty `why`, or a duplicate id.
+std::map<std::string, BandEntry> ParseBandFile(const std::string& yaml, const std::string& name);
+std::map<std::string, BandEntry> ReadBandFile(const std::string& path);
+
+// A claim that fails its band check, or a band entry no claim used.
+struct BandViolation {
+  std::string id;
+  double value = std::numeric_limits<double>::quiet_NaN();
+  bool has_band = false;
+  Band band;
+  std::string reason;  // "outside its band", "no band", "duplicate claim id", "stale band entry"
+};
+
+// The violations of `claims` against `bands` for the run's kind (quick or full): a value
+// outside its band (NaN is outside), a claim without a band, a claim id produced twice, and,
+// with check_stale (a run of all groups), a band entry for an id no claim has.
+std::vector<BandViolation> CheckBands(const std::vector<Claim>& claims,
+                                      const std::map<std::string, BandEntry>& bands,
+                                      bool quick, bool check_stale);
+
+// "[0.95, 1]", "<= 0.2", ">= 0.9" (%.4g), as the README's table shows a band.
+std::string FormatBand(const Band& band);
 
 }  // namespace softdob::reproduce
 

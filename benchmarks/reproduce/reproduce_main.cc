@@ -1,11 +1,15 @@
-// softdob_reproduce: runs the paper's experiments with the real code and writes one entry
-// per claim to DIR/results.json and DIR/results.md.
+// softdob_reproduce: runs the paper's experiments with the real code, writes one entry per
+// claim to DIR/results.json and DIR/results.md, and checks every claim against its pass band
+// (bands.yaml: one exact id per entry, a band for the full run and one for --quick).
 //
 //   softdob_reproduce --out=out/reproduce          (full: 100 runs per Monte Carlo)
 //   softdob_reproduce --out=out/reproduce --quick  (10 runs per Monte Carlo)
 //
-// Claim groups register themselves (claims.h); results are deterministic for a seed,
-// whatever the thread count.
+// Exit status: 0 when every claim is inside its band; 1 (after writing both files) when a
+// claim is outside its band (NaN is outside), has no band, or, in a run of all groups, a
+// band entry names an id the run did not produce; 2 for bad input (a malformed band file,
+// an unknown --only group). Claim groups register themselves (claims.h); results are
+// deterministic for a seed, whatever the thread count.
 
 #include <gflags/gflags.h>
 #include <glog/logging.h>
@@ -28,6 +32,8 @@ DEFINE_bool(quick, false, "10 runs per Monte Carlo instead of 100.");
 DEFINE_int32(threads, 0, "Worker threads (0: all cores).");
 DEFINE_uint64(seed, 1, "Seed of the Monte Carlo draws.");
 DEFINE_string(only, "", "Run only the claim group with this name (default: all).");
+DEFINE_string(bands, SOFTDOB_SOURCE_DIR "/benchmarks/reproduce/bands.yaml",
+              "The pass bands of the claims (YAML; default: the source tree's file).");
 
 namespace softdob::reproduce {
 namespace {
@@ -37,8 +43,110 @@ std::string MarkdownCell(std::string s) {
   return s;
 }
 
+std::string FormatValue(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.4g", v);
+  return buf;
+}
+
+// A bound in JSON: a number, or null for an open side (JSON has no infinity).
+nlohmann::json BandJson(const Band& b) {
+  auto bound = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
+  return nlohmann::json::array({bound(b.lo), bound(b.hi)});
+}
+
+// Runs the selected groups (all, or --only's) in name order. An unknown --only is bad input.
+std::vector<Claim> RunGroups(const Context& ctx) {
+  std::vector<Claim> claims;
+  bool found = FLAGS_only.empty();
+  std::string names;
+  for (const ClaimGroup& g : RegisteredGroups()) {
+    names += (names.empty() ? "" : ", ") + g.name;
+    if (!FLAGS_only.empty() && g.name != FLAGS_only) continue;
+    found = true;
+    const auto t0 = std::chrono::steady_clock::now();
+    std::cerr << "softdob_reproduce: running " << g.name << "...\n";
+    for (Claim& c : g.run(ctx)) claims.push_back(std::move(c));
+    std::cerr << "softdob_reproduce: " << g.name << " done in "
+              << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+              << " s\n";
+  }
+  if (!found) throw InputError("", 0, "--only", "no claim group '" + FLAGS_only + "' (groups: " + names + ")");
+  return claims;
+}
+
+// results.json: the run, every claim with its band and in_band, and the violations.
+nlohmann::json ResultsJson(const Context& ctx, double wall, const std::vector<Claim>& claims,
+                           const std::map<std::string, BandEntry>& bands,
+                           const std::vector<BandViolation>& violations) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const Claim& c : claims) {
+    nlohmann::json j;
+    j["id"] = c.id;
+    j["paper"] = c.paper;
+    j["value"] = std::isfinite(c.value) ? nlohmann::json(c.value) : nlohmann::json();
+    j["unit"] = c.unit;
+    j["note"] = c.note;
+    const auto it = bands.find(c.id);
+    j["band"] = it != bands.end() ? BandJson(it->second.For(ctx.quick)) : nlohmann::json();
+    j["in_band"] = it != bands.end() && it->second.For(ctx.quick).Contains(c.value);
+    list.push_back(j);
+  }
+  nlohmann::json viol = nlohmann::json::array();
+  for (const BandViolation& v : violations) {
+    viol.push_back({{"id", v.id},
+                    {"value", std::isfinite(v.value) ? nlohmann::json(v.value) : nlohmann::json()},
+                    {"band", v.has_band ? BandJson(v.band) : nlohmann::json()},
+                    {"kind", ctx.quick ? "quick" : "full"},
+                    {"reason", v.reason}});
+  }
+  nlohmann::json out;
+  out["quick"] = ctx.quick;
+  out["seed"] = ctx.seed;
+  out["threads"] = ctx.threads;
+  out["wall_seconds"] = wall;
+  out["only"] = FLAGS_only;
+  out["bands_file"] = FLAGS_bands;
+  out["claims"] = list;
+  out["violations"] = viol;
+  return out;
+}
+
+// results.md: the claims' table with the band of the run's kind, then the violations.
+std::string ResultsMarkdown(const Context& ctx, double wall, const std::vector<Claim>& claims,
+                            const std::map<std::string, BandEntry>& bands,
+                            const std::vector<BandViolation>& violations) {
+  std::ostringstream md;
+  md << "# softdob_reproduce results\n\n"
+     << (ctx.quick ? "Quick run (10 per Monte Carlo)" : "Full run (100 per Monte Carlo)")
+     << ", seed " << ctx.seed << ", " << ctx.threads << " threads; bands from " << FLAGS_bands
+     << " (" << (ctx.quick ? "quick" : "full") << ").\n\n"
+     << "| id | paper | value | band | in band | unit | note |\n|---|---|---|---|---|---|---|\n";
+  for (const Claim& c : claims) {
+    const auto it = bands.find(c.id);
+    const bool has = it != bands.end();
+    const bool in = has && it->second.For(ctx.quick).Contains(c.value);
+    md << "| " << c.id << " | " << MarkdownCell(c.paper) << " | " << FormatValue(c.value) << " | "
+       << (has ? FormatBand(it->second.For(ctx.quick)) : "none") << " | " << (in ? "yes" : "NO")
+       << " | " << c.unit << " | " << MarkdownCell(c.note) << " |\n";
+  }
+  if (violations.empty()) {
+    md << "\nEvery claim is inside its band.\n";
+  } else {
+    md << "\n## Band violations\n\n";
+    for (const BandViolation& v : violations) {
+      md << "- `" << v.id << "`: " << v.reason << " (value " << FormatValue(v.value) << ", band "
+         << (v.has_band ? FormatBand(v.band) : "none") << ")\n";
+    }
+  }
+  md << "\nWall time " << wall << " s.\n";
+  return md.str();
+}
+
 int Run() {
   if (FLAGS_out.empty()) throw InputError("", 0, "--out", "an output folder is required");
+  // Read first: a malformed band file is bad input (exit 2) before minutes of running.
+  const std::map<std::string, BandEntry> bands = ReadBandFile(FLAGS_bands);
   EnsureWritableDir(FLAGS_out);
   Context ctx;
   ctx.quick = FLAGS_quick;
@@ -47,47 +155,28 @@ int Run() {
   ctx.seed = FLAGS_seed;
   ctx.out = FLAGS_out;
   const auto start = std::chrono::steady_clock::now();
-  nlohmann::json claims = nlohmann::json::array();
-  std::ostringstream md;
-  md << "# softdob_reproduce results\n\n"
-     << (ctx.quick ? "Quick run (10 per Monte Carlo)" : "Full run (100 per Monte Carlo)")
-     << ", seed " << ctx.seed << ", " << ctx.threads << " threads.\n\n"
-     << "| id | paper | value | unit | note |\n|---|---|---|---|---|\n";
-  for (const ClaimGroup& g : RegisteredGroups()) {
-    if (!FLAGS_only.empty() && g.name != FLAGS_only) continue;
-    const auto t0 = std::chrono::steady_clock::now();
-    std::cerr << "softdob_reproduce: running " << g.name << "...\n";
-    for (const Claim& c : g.run(ctx)) {
-      nlohmann::json j;
-      j["id"] = c.id;
-      j["paper"] = c.paper;
-      j["value"] = std::isfinite(c.value) ? nlohmann::json(c.value) : nlohmann::json();
-      j["unit"] = c.unit;
-      j["note"] = c.note;
-      claims.push_back(j);
-      char v[64];
-      std::snprintf(v, sizeof(v), "%.4g", c.value);
-      md << "| " << c.id << " | " << MarkdownCell(c.paper) << " | " << v << " | " << c.unit
-         << " | " << MarkdownCell(c.note) << " |\n";
-    }
-    std::cerr << "softdob_reproduce: " << g.name << " done in "
-              << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
-              << " s\n";
-  }
+  const std::vector<Claim> claims = RunGroups(ctx);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  nlohmann::json out;
-  out["quick"] = ctx.quick;
-  out["seed"] = ctx.seed;
-  out["threads"] = ctx.threads;
-  out["wall_seconds"] = wall;
-  out["claims"] = claims;
+  // Stale entries only in a run of all groups: --only produces a subset of the ids.
+  const std::vector<BandViolation> violations =
+      CheckBands(claims, bands, ctx.quick, /*check_stale=*/FLAGS_only.empty());
   const std::filesystem::path dir(FLAGS_out);
-  WriteFileAtomic((dir / "results.json").string(), out.dump(2) + "\n");
-  md << "\nWall time " << wall << " s.\n";
-  WriteFileAtomic((dir / "results.md").string(), md.str());
+  WriteFileAtomic((dir / "results.json").string(),
+                  ResultsJson(ctx, wall, claims, bands, violations).dump(2) + "\n");
+  WriteFileAtomic((dir / "results.md").string(),
+                  ResultsMarkdown(ctx, wall, claims, bands, violations));
   std::cout << "softdob_reproduce: " << claims.size() << " claims in " << wall << " s; wrote "
             << (dir / "results.json").string() << ", results.md\n";
-  return 0;
+  const char* kind = ctx.quick ? "quick" : "full";
+  for (const BandViolation& v : violations) {
+    std::cerr << "softdob_reproduce: band violation: " << v.id << " = " << FormatValue(v.value)
+              << ", band " << (v.has_band ? FormatBand(v.band) : "none") << " (" << kind
+              << "): " << v.reason << "\n";
+  }
+  if (violations.empty()) return 0;
+  std::cerr << "softdob_reproduce: " << violations.size() << " band violation(s) against "
+            << FLAGS_bands << "\n";
+  return 1;
 }
 
 }  // namespace
@@ -96,9 +185,12 @@ int Run() {
 int main(int argc, char** argv) {
   return softdob::RunTool(
       argc, argv, "softdob_reproduce",
-      "Reproduce the paper's claims with the real code.\n"
+      "Reproduce the paper's claims with the real code and check them against their bands.\n"
       "  softdob_reproduce --out=DIR [--quick] [--threads=N] [--seed=S] [--only=GROUP]\n"
+      "                    [--bands=FILE]\n"
       "Writes DIR/results.json and DIR/results.md (one entry per claim: id, paper, value, "
-      "unit, note). Groups: detect, observers, tuning, twin.",
+      "unit, note, band, in_band; and the violations). Exit 1 when a claim is outside its "
+      "band (or has none, or a band names an id the run did not produce); 2 for a malformed "
+      "band file. Groups: detect, observers, tuning, twin.",
       softdob::reproduce::Run);
 }

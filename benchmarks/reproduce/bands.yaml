@@ -1,0 +1,141 @@
+# Pass bands of softdob_reproduce's claims (issue 16). softdob_reproduce exits 1 when a claim
+# is outside the band of its run's kind (`full`, or `quick` for --quick; NaN is outside),
+# has no entry here, or, in a run of all groups, an entry names an id the run did not
+# produce; 2 when this file is malformed. One exact claim id per entry:
+#   ID:
+#     full: [lo, hi]     # inclusive; .inf / -.inf for an open side (not both)
+#     quick: [lo, hi]
+#     why: "where the band comes from"   (one line)
+# A band is the goal where the code meets it (a detection rate of 1, the chi-square band of
+# a NEES mean, Theorem 3's ratio 1). Otherwise it is the value measured with this code and
+# seed 1 plus a margin, and `why` says "measured": for a value the seeds fix (every claim here
+# is deterministic for a seed) a few % for round-off, compiler and platform (CVODE's adaptive
+# steps, Ceres, the GP's hyperparameter search); wider where a small count or a posture-level
+# bias makes the value jump under a small change. Bands hold for seed 1; another --seed may
+# leave the measured ones. Measured by `softdob_reproduce --out=/tmp/rep_full` and `--quick`.
+
+# --- observers (claims_observers.cc): the paper's Simulations 1 and 2, Theorem 1 ---------
+sim1.max_steady_state_error.constant:
+  full: [-.inf, 2.0e-5]
+  quick: [-.inf, 2.0e-6]
+  why: "paper: 'always zero'; measured 6.6e-6 (full) / 3.7e-7 (quick): CVODE's tolerance and the transient still decaying 15 s after the step; bound 3x / 5x the measured (an observer that does not converge leaves 1e-3 and more)"
+sim1.max_steady_state_error.variable:
+  full: [-.inf, 2.0e-5]
+  quick: [-.inf, 2.0e-6]
+  why: "paper: 'always zero'; measured 6.75e-6 (full) / 4.1e-7 (quick); bound 3x / 5x the measured, as for .constant"
+sim1.crosstalk_peak.constant:
+  full: [0.2599, 0.2705]
+  quick: [0.2599, 0.2705]
+  why: "measured 0.2652 N (deterministic, the same in both runs) +- 2 %; the paper's claim is only that (12)'s peak is lower: see .variable"
+sim1.crosstalk_peak.variable:
+  full: [0.0969, 0.1009]
+  quick: [0.0969, 0.1009]
+  why: "measured 0.09888 N (deterministic) +- 2 %; the paper's claim, (12) rejects cross-talk better, holds while it stays under .constant's band (0.26)"
+sim2.max_steady_state_error.constant:
+  full: [-.inf, 5.0e-8]
+  quick: [-.inf, 5.0e-8]
+  why: "paper: 'always zero'; measured 8.9e-9 (full) / 8.4e-9 (quick); bound ~5x the measured (round-off of the integrator's tolerance)"
+sim2.max_steady_state_error.variable:
+  full: [-.inf, 1.0e-7]
+  quick: [-.inf, 1.0e-7]
+  why: "paper: 'always zero'; measured 1.97e-8 (full) / 1.87e-8 (quick); bound ~5x the measured"
+sim2.crosstalk_peak.constant:
+  full: [0.2599, 0.2705]
+  quick: [0.2599, 0.2705]
+  why: "the same run as Simulation 1 before 15 s: measured 0.2652 N +- 2 %"
+sim2.crosstalk_peak.variable:
+  full: [0.0969, 0.1009]
+  quick: [0.0969, 0.1009]
+  why: "the same run as Simulation 1 before 15 s: measured 0.09888 N +- 2 %"
+theorem1.closed_form_max_error:
+  full: [5.18e-5, 5.50e-5]
+  quick: [5.18e-5, 5.50e-5]
+  why: "measured 5.344e-5 N at 100 Hz (deterministic; second order in the sample interval) +- 3 %: a wrong correction term of eq. (12) gives 3e-2 N"
+
+# --- tuning (claims_tuning.cc): issue 7's tuned gain schedule ------------------------------
+tune.transient_error_ratio:
+  full: [-.inf, 0.7]
+  quick: [-.inf, 0.85]
+  why: "full: issue 7's goal, >= 30 % lower transient error (ratio <= 0.7; measured 0.633); quick (30 evaluations, 12 s budget): measured 0.765, goal not met, bound +11 %; both runs end on their evaluation count, not the time budget, on this machine"
+tune.false_alarms:
+  full: [0, 0]
+  quick: [0, 1]
+  why: "full: goal, no false detection before contact (measured 0); quick: measured 1 with the short tuning budget (the paper's gains: 6), so at most 1"
+
+# --- twin (claims_twin.cc): the learned observer, identification, table and pole ---------
+twin.gp_error_without:
+  full: [0.0999, 0.1105]
+  quick: [0.1229, 0.1358]
+  why: "measured 0.1052 N (full) / 0.1293 N (quick, 4 held-out holds) +- 5 % (GP hyperparameter search and CVODE)"
+twin.gp_error_with:
+  full: [0.1042, 0.1152]
+  quick: [0.1268, 0.1402]
+  why: "measured 0.1097 N (full) / 0.1335 N (quick) +- 5 %; the paper's 0.07 N is in-sample (see _insample); out of sample the GP does not help on the twin"
+twin.gp_error_without_insample:
+  full: [0.1227, 0.1356]
+  quick: [0.1227, 0.1356]
+  why: "measured 0.1291 N (both runs) +- 5 %"
+twin.gp_error_with_insample:
+  full: [0.01377, 0.01521]
+  quick: [0.01377, 0.01521]
+  why: "measured 0.01449 N (both runs) +- 5 %; in-sample the GP removes 89 % of the error (paper: 0.07 of 1.27 N)"
+ident.stiffness_rel_error:
+  full: [0.02548, 0.02816]
+  quick: [0.02548, 0.02816]
+  why: "measured 0.02682 (both runs) +- 5 % (Ceres, CVODE)"
+ident.actuation_rel_error:
+  full: [0.02915, 0.03221]
+  quick: [0.02915, 0.03221]
+  why: "measured 0.03068 (both runs) +- 5 %"
+ident.damping_rel_error:
+  full: [0.3138, 0.3468]
+  quick: [0.3138, 0.3468]
+  why: "measured 0.3303 (both runs) +- 5 %: damping is weakly excited on the twin's protocol"
+twin.gp_error_without_identified:
+  full: [0.0980, 0.1084]
+  quick: [0.1191, 0.1316]
+  why: "measured 0.1032 N (full) / 0.1254 N (quick) +- 5 %"
+twin.gp_error_with_identified:
+  full: [0.1066, 0.1178]
+  quick: [0.1300, 0.1437]
+  why: "measured 0.1122 N (full) / 0.1369 N (quick) +- 5 %"
+twin.table.force_no_contact:
+  full: [0.0248, 0.0274]
+  quick: [0.0248, 0.0274]
+  why: "paper: converges to ~0; measured 0.02613 N (both runs) +- 5 %"
+twin.table.force_contact:
+  full: [0.1025, 0.1133]
+  quick: [0.1025, 0.1133]
+  why: "paper: clearly non-zero; measured 0.1079 N (both runs) +- 5 %, 4x force_no_contact"
+twin.table.direction:
+  full: [0.98, 1]
+  quick: [0.98, 1]
+  why: "y component of a unit vector, measured 0.9956 (both runs): the paper's -y in its mirrored frame (see the note); >= 0.98 is within 11 degrees of the axis"
+twin.pole.detection_rate:
+  full: [1, 1]
+  quick: [1, 1]
+  why: "paper: 100 %; met (measured 1)"
+twin.pole.false_alarms:
+  full: [0, 0]
+  quick: [0, 0]
+  why: "goal, no false alarm; met (measured 0)"
+twin.pole.alignment_pos.mean:
+  full: [0.9253, 0.9631]
+  quick: [0.9272, 0.9651]
+  why: "paper 0.95; measured 0.9442 (full, 2 pole sets) / 0.9461 (quick, 1) +- 2 %"
+twin.pole.alignment_pos.std:
+  full: [0.0903, 0.1103]
+  quick: [0.0823, 0.1006]
+  why: "paper 0.12; measured 0.1003 (full) / 0.0915 (quick) +- 10 % (a spread over ~1100 correlated samples moves more than a mean)"
+twin.pole.alignment_neg.mean:
+  full: [0.9247, 0.9625]
+  quick: [0.9436, 0.9821]
+  why: "paper 0.92; measured 0.9436 (full) / 0.9628 (quick) +- 2 %"
+twin.pole.alignment_neg.std:
+  full: [0.1105, 0.1351]
+  quick: [0.0679, 0.0830]
+  why: "paper 0.08; measured 0.1228 (full) / 0.0755 (quick) +- 10 %"
+theorem3.variance_ratio:
+  full: [0.97, 1.03]
+  quick: [0.95, 1.05]
+  why: "Theorem 3: ratio 1; the sample variance of the OU output over T s has relative sd sqrt(2 / (gamma T)) per output, ~0.6 % (full, 1000 s) / 1.3 % (quick, 200 s) over 6 outputs: band ~5 / 4 sd (measured 1.010 / 1.007)"
