@@ -45,6 +45,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 # SUNDIALS CVODE: the stiff (BDF) integrator of the simulator; no chosen dependency has one.
 find_package(SUNDIALS 6 REQUIRED)
+# MuJoCo 2.2 (Debian libmujoco-dev): the independent-physics twin (problems/mujoco_twin.h).
+find_package(mujoco 2.2 REQUIRED)
 
 set(SOFTDOB_WARNINGS -Wall -Wextra)
 

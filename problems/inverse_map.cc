@@ -60,6 +60,7 @@ SegmentCoordinates InvertSegmentFrame(const Segment& seg, const Eigen::Matrix3d&
     if (!seg.elongation) problem.SetManifold(c, new ceres::SubsetManifold(3, {2}));
     ceres::Solver::Options options;
     options.max_num_iterations = 50;
+    options.logging_type = ceres::SILENT;  // a stalled step near straight is not an error
     options.function_tolerance = 1e-18;
     options.parameter_tolerance = 1e-16;
     options.gradient_tolerance = 1e-18;
@@ -75,7 +76,7 @@ SegmentCoordinates InvertSegmentFrame(const Segment& seg, const Eigen::Matrix3d&
 
 Eigen::VectorXd InvertFrames(const Model& model, const std::vector<Eigen::Matrix3d>& R,
                              const std::vector<Eigen::Vector3d>& o,
-                             std::vector<double>* residuals) {
+                             std::vector<double>* residuals, bool refine) {
   const int n = model.num_segments();
   CHECK_EQ(static_cast<int>(R.size()), n + 1) << "frames: expected " << n + 1 << ", got " << R.size();
   CHECK_EQ(static_cast<int>(o.size()), n + 1) << "origins: expected " << n + 1 << ", got " << o.size();
@@ -86,7 +87,7 @@ Eigen::VectorXd InvertFrames(const Model& model, const std::vector<Eigen::Matrix
     const Eigen::Matrix3d Ri = Eigen::Quaterniond(R[i]).normalized().toRotationMatrix();
     const Eigen::Matrix3d R_rel = Ri.transpose() * R[i + 1];
     const Eigen::Vector3d t_rel = Ri.transpose() * (o[i + 1] - o[i]);
-    const SegmentCoordinates c = InvertSegmentFrame(model.segments[i], R_rel, t_rel);
+    const SegmentCoordinates c = InvertSegmentFrame(model.segments[i], R_rel, t_rel, refine);
     q.segment(model.offset(i), model.dofs(i)) = c.q.head(model.dofs(i));
     if (residuals) (*residuals)[i] = c.residual;
   }

@@ -29,9 +29,10 @@ SegmentCoordinates InvertSegmentFrame(const Segment& segment, const Eigen::Matri
                                       const Eigen::Vector3d& t_rel, bool refine = true);
 
 // Measured frames S_0..S_n (orientations and origins in any common world frame) to q (nq).
+// refine = false: the closed form only (exact for reachable frames; no least squares).
 Eigen::VectorXd InvertFrames(const Model& model, const std::vector<Eigen::Matrix3d>& R,
                              const std::vector<Eigen::Vector3d>& o,
-                             std::vector<double>* residuals = nullptr);
+                             std::vector<double>* residuals = nullptr, bool refine = true);
 
 }  // namespace softdob
 

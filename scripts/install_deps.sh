@@ -7,6 +7,7 @@ PACKAGES=(
   libeigen3-dev libceres-dev libnlopt-cxx-dev libgflags-dev libgoogle-glog-dev
   libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev nlohmann-json3-dev gnuplot-nox
   libsundials-dev
+  libmujoco-dev libqhull-dev
   python3
 )
 missing=()

@@ -17,3 +17,12 @@ gravity: [0, 0, 9.81]
 actuation:
   model: chambers
   moment_slope: 1.80682e-6
+# The MuJoCo twin's truth (problems/mujoco_twin.h); the observers ignore this section.
+twin:
+  links_per_segment: 10
+  stiffness_gradient: 0.3      # base links stiffer, series compliance kept
+  gain_spread: 0.04            # chamber gains off by a few percent (seeded)
+  timestep: 0.005
+  mocap_position_noise: 2.0e-4
+  mocap_rotation_noise: 0.0034907   # 0.2 deg
+  seed: 1

@@ -4,3 +4,4 @@ softdob_add_test(problems_simulator_test SOURCES simulator_test.cc DEPS softdob:
 softdob_add_test(problems_io_test SOURCES io_test.cc DEPS softdob::problems)
 softdob_add_test(problems_inverse_map_test SOURCES inverse_map_test.cc DEPS softdob::problems)
 softdob_add_test(problems_twin_test SOURCES twin_test.cc DEPS softdob::problems)
+softdob_add_test(problems_mujoco_twin_test SOURCES mujoco_twin_test.cc DEPS softdob::problems)
