@@ -108,7 +108,7 @@ class Parser {
   Model Parse(const YAML::Node& root) const {
     if (!root.IsMap()) Fail(root, "", "expected a YAML map at the top level");
     WarnUnknown(root, {"name", "segments", "stiffness", "damping", "gravity", "actuation",
-                       "quadrature_points", "units", "identification", "twin"},
+                       "quadrature_points", "units", "identification", "twin", "evaluation"},
                 "");
     Model m;
     m.name = root["name"] ? root["name"].as<std::string>() : std::string("unnamed");

@@ -20,10 +20,11 @@ namespace {
 
 constexpr double kParked = 100.0;             // [m] where unused mocap bodies wait
 constexpr double kContactThreshold = 0.01;    // [N] a truth contact episode
-constexpr double kEpisodeMergeGap = 0.1;      // [s] shorter gaps do not split an episode
+constexpr double kEpisodeMergeGap = 0.3;      // [s] shorter gaps (a bounce) do not split an episode
 constexpr double kApproachSpeed = 0.01;       // [m/s] the push probe's approach (0.05 mm a step)
 constexpr double kProbeStiffness = 2000.0;    // [N/m] the probe controller's contact model
 constexpr double kProbeTimeConstant = 0.05;   // [s] its closed-loop time constant
+constexpr double kPoleStiffness = 1e5;        // [N/m] the pole's force limiter's contact model
 
 // The generalised-force directions of chamber k at q = 0 (robot_model.h), as the bending
 // moment about the local (x, y) axes per unit pressure and gain, and the axial force.
@@ -579,16 +580,47 @@ Eigen::Quaterniond ZTo(const Eigen::Vector3d& axis) {
   return Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis.normalized());
 }
 
-void MovePole(const MujocoTwin::Impl& I, const std::vector<PoleMove>& moves, double t, mjData* d) {
-  for (const PoleMove& p : moves) {
-    if (t >= p.t_start && t < p.t_end) {
-      const double x = Trapezoid(t, p.t_start, p.t_end, p.approach);
-      SetMocap(d, I.pole_mocap, p.p_start + p.travel * x * p.direction.normalized(), ZTo(p.axis));
+// The pole follows its scripted path, but stops advancing while its contact force exceeds
+// force_cap (a hand-held or compliantly mounted pole): it then holds until it retracts.
+class PoleDriver {
+ public:
+  explicit PoleDriver(const MujocoTwin::Impl& I) : I_(I) {}
+  void Step(const std::vector<PoleMove>& moves, double t, double h, double force, mjData* d) {
+    for (size_t k = 0; k < moves.size(); ++k) {
+      const PoleMove& p = moves[k];
+      if (t < p.t_start || t >= p.t_end) continue;
+      if (static_cast<int>(k) != current_) {
+        current_ = static_cast<int>(k);
+        x_ = 0.0;
+        touched_ = false;
+      }
+      const double target = Trapezoid(t, p.t_start, p.t_end, p.approach);
+      const double rate = 1.0 / std::max(p.approach, h);
+      // Advance toward the profile at most at its own rate, and in contact at most as an
+      // integral force controller toward force_cap allows (a stiff contact model, 1e5 N/m,
+      // so the loop stays stable where the arm is stiffest, near its base); retract freely.
+      // Once it has touched, it stays force-limited for this move: a light arm bounces off
+      // a rigid pole, and advancing at full rate between bounces would hammer it.
+      touched_ = touched_ || force > 0.0;
+      double step = rate * h;
+      if (touched_) {
+        step = std::min(step, h * (p.force_cap - force) /
+                                  (kPoleStiffness * kProbeTimeConstant * std::max(p.travel, 1e-6)));
+      }
+      x_ = std::min(target, x_ + step);
+      SetMocap(d, I_.pole_mocap, p.p_start + p.travel * x_ * p.direction.normalized(), ZTo(p.axis));
       return;
     }
+    current_ = -1;
+    SetMocap(d, I_.pole_mocap, Eigen::Vector3d(kParked, kParked, 0));
   }
-  SetMocap(d, I.pole_mocap, Eigen::Vector3d(kParked, kParked, 0));
-}
+
+ private:
+  const MujocoTwin::Impl& I_;
+  int current_ = -1;
+  double x_ = 0.0;
+  bool touched_ = false;
+};
 
 // Rotation by a rotation vector (AngleAxis of its norm).
 Eigen::Matrix3d Exp(const Eigen::Vector3d& w) {
@@ -660,12 +692,18 @@ std::vector<MujocoContact> ExtractContacts(const MujocoRun& run, const Eigen::Ve
       c.kind = kKinds[src];
       c.t_on = t[a];
       c.t_off = t[b];
-      const int mid = (a + b) / 2;
-      c.segment = trace[src].segment[mid];
-      c.s = trace[src].s[mid];
+      // The middle half of the episode: its mean force, and the body point of its
+      // largest sample (gap samples of a bounce have no contact point).
       const int q0 = a + (b - a) / 4, q1 = std::max(q0, b - (b - a) / 4);
-      for (int k = q0; k <= q1; ++k) c.force += trace[src].force[k];
+      int largest = q0;
+      for (int k = q0; k <= q1; ++k) {
+        c.force += trace[src].force[k];
+        if (trace[src].norm[k] > trace[src].norm[largest]) largest = k;
+      }
       c.force /= (q1 - q0 + 1);
+      c.segment = trace[src].segment[largest];
+      c.s = trace[src].s[largest];
+      const int mid = (a + b) / 2;
       const double tm = t[mid];
       if (src == kPusher) {
         for (size_t k = 0; k < run.pushes.size(); ++k) {
@@ -707,9 +745,7 @@ MujocoLog MujocoTwin::Simulate(const MujocoRun& run) const {
   const auto wall0 = std::chrono::steady_clock::now();
   DataPtr data(mj_makeData(m));
   mjData* d = data.get();
-  if (!run.boxes.empty()) {
-    SetMocap(d, I.table_mocap, run.boxes[0].center, Eigen::Quaterniond(run.boxes[0].R));
-  }
+
   const double h = options_.timestep;
   const int substeps = static_cast<int>(std::lround(run.sample_period / h));
   const int samples = static_cast<int>(std::floor(run.duration / run.sample_period + 1e-9)) + 1;
@@ -724,6 +760,7 @@ MujocoLog MujocoTwin::Simulate(const MujocoRun& run) const {
   SourceTrace trace[kNumSources];
   std::mt19937_64 rng(run.mocap_seed);
   PushProbe probe(I, N);
+  PoleDriver pole(I);
   Eigen::VectorXd u(nu);
   double E0 = 0.0, W_in = 0.0, W_diss = 0.0, worst = 0.0, scale = 0.0;
   mj_forward(m, d);
@@ -764,8 +801,15 @@ MujocoLog MujocoTwin::Simulate(const MujocoRun& run) const {
       const double t = tk + j * h;
       u = run.inputs(t);
       Eigen::Map<Eigen::VectorXd>(d->qfrc_applied, m->nv) = I.actuation * u;
-      probe.Step(run.pushes, t, h, CalcContactLoads(m, d, I).pusher_normal, d);
-      MovePole(I, run.poles, t, d);
+      const ContactLoads now = CalcContactLoads(m, d, I);
+      probe.Step(run.pushes, t, h, now.pusher_normal, d);
+      pole.Step(run.poles, t, h, now.force[kPole].norm(), d);
+      if (!run.boxes.empty()) {
+        const BoxObstacle& box = run.boxes[0];
+        if (t >= box.t_appear) {
+          SetMocap(d, I.table_mocap, box.center, Eigen::Quaterniond(box.R));
+        }
+      }
       const Eigen::Map<const Eigen::VectorXd> v0(d->qvel, m->nv);
       const Eigen::VectorXd v_before = v0;
       mj_step(m, d);

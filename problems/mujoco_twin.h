@@ -103,9 +103,10 @@ struct PointPush {
   double radius = 0.005;  // [m]
 };
 
-// A horizontal pole (a capsule on a mocap body, axis `axis`), scripted in position: from
-// t_start it moves along `direction` from p_start to p_start + travel * direction over
-// `approach` s, holds until t_end - approach, and returns. Positions in S_0.
+// A pole (a capsule on a mocap body, axis `axis`), scripted in position: from t_start it
+// moves along `direction` from p_start to p_start + travel * direction over `approach` s,
+// holds until t_end - approach, and returns; while its contact force exceeds force_cap it
+// stops advancing (a hand-held or compliantly mounted pole). Positions in S_0.
 struct PoleMove {
   Eigen::Vector3d p_start = Eigen::Vector3d::Zero();
   Eigen::Vector3d direction = Eigen::Vector3d::UnitX();
@@ -113,7 +114,8 @@ struct PoleMove {
   double travel = 0.05;
   double t_start = 0.0, t_end = 1.0;
   double approach = 0.3;
-  double radius = 0.01, half_length = 0.1;
+  double radius = 0.01, half_length = 0.1;  // [m] (MJCF: fixed at 0.01 and 0.1)
+  double force_cap = 1.0;                    // [N]
 };
 
 // A fixed box (the table) of half sizes kTableHalfSize: centre and orientation (world =
@@ -122,6 +124,7 @@ inline const Eigen::Vector3d kTableHalfSize(0.15, 0.15, 0.05);  // [m]
 struct BoxObstacle {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  double t_appear = 0.0;  // [s] parked before (slid in once the arm has settled)
 };
 
 struct MujocoRun {

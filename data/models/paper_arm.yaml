@@ -26,3 +26,9 @@ twin:
   mocap_position_noise: 2.0e-4
   mocap_rotation_noise: 0.0034907   # 0.2 deg
   seed: 1
+# The held-out evaluation protocol's ranges (problems/mujoco_protocol.h).
+evaluation:
+  input_max: 1.0e5           # Pa: chambers in [0, 100 kPa], the training pressure
+  push_force: [0.3, 1.0]     # N, uniform
+  pole_indentation: 0.004    # m past first touch
+  settle_time: 8.0           # s: 4 / gamma at the paper's gamma0 = 0.5

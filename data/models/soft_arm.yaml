@@ -29,3 +29,9 @@ twin:
   mocap_position_noise: 2.0e-4
   mocap_rotation_noise: 0.0034907   # 0.2 deg
   seed: 11
+# The held-out evaluation protocol's ranges (problems/mujoco_protocol.h).
+evaluation:
+  input_max: 0.06            # N m: torques in [-0.06, 0.06], bends of up to ~0.3 rad a segment
+  push_force: [0.05, 0.2]    # N, uniform (0.2 N at the tip deflects it ~9 cm)
+  pole_indentation: 0.02     # m past first touch (the arm yields: ~2 N/m at the tip)
+  settle_time: 8.0           # s
