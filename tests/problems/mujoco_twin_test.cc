@@ -241,7 +241,9 @@ TEST(MujocoTwin, BadTruthOptionsNameFileAndField) {
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   {
     std::ofstream out(path);
-    out << text << "  bogus_key: 3\n";
+    std::string bad = text;
+    bad.insert(bad.find("twin:\n") + 6, "  bogus_key: 3\n");
+    out << bad;
   }
   try {
     ReadMujocoTruthOptions(path, 3);
