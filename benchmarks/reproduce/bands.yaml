@@ -14,6 +14,44 @@
 # bias makes the value jump under a small change. Bands hold for seed 1; another --seed may
 # leave the measured ones. Measured by `softdob_reproduce --out=/tmp/rep_full` and `--quick`.
 
+# --- detect (claims_detect.cc): detection, NEES, localisation on the PCC twin -----------
+detect.false_alarm_rate:
+  full: [0.001, 0.02]
+  quick: [0, 0.03]
+  why: "nominal alpha = 1 %; measured 0.41 % (full, 30 postures) / 0 (quick, 6): the error is a bias per posture, so the rate moves by a factor ~2 between posture sets (README of benchmarks/reproduce) and is all-or-nothing over 6; band full 1/10 .. 2x nominal, quick <= 3x nominal (a covariance a few times too small gives more)"
+detect.false_events_per_min:
+  full: [0, 2]
+  quick: [0, 2]
+  why: "measured 0.67 (full: 4 events in 360 s) / 0 (quick, 72 s); bound 2 per minute, 3 Poisson sd above the full count (10 events), at most 2 events in the quick run"
+detect.nees_mean.contact_free:
+  full: [7.667, 10.44]
+  quick: [6.135, 12.41]
+  why: "goal: the 95 % band of the mean of n independent chi2(9) values, chi2(9n)/n quantiles, n = 36 (full) / 7 (quick) samples; met (8.44 / 7.54)"
+detect.nees_mean.constant_force:
+  full: [6.761, 11.56]
+  quick: [5.931, 12.70]
+  why: "goal: the chi2(9n)/n 95 % band, n = 12 (full) / 6 (quick); met (8.82 / 7.42)"
+detect.delay_s:
+  full: [0.2, 0.45]
+  quick: [0.2, 0.4]
+  why: "lower: the detector's 0.2 s minimum duration after the first exceedance (faster means the event logic broke); upper: measured median 0.355 s (full, 36 pushes) / 0.28 s (quick, 12) + 27 % / + 43 %"
+detect.pole_detection_rate:
+  full: [1, 1]
+  quick: [1, 1]
+  why: "paper: 100 %; met (36/36, 12/12 pushes overlapped by an event)"
+localise.segment_accuracy:
+  full: [0.9, 1]
+  quick: [0.9, 1]
+  why: "issue 8 aims >= 0.95, NOT met since the pushes are localised at the detector's own event peaks: measured 34/36 = 0.944 (full) / 11/12 = 0.917 (quick); the band allows one more miss in the full run (33/36) and none in the quick one"
+localise.arc_error:
+  full: [-.inf, 0.12]
+  quick: [-.inf, 0.25]
+  why: "measured median 0.078 (full, 36 pushes) / 0.159 (quick, 12) segment lengths + 50 %: segment-1 pushes are ambiguous along s (start points at |s - 0.5| = 0.3), so the median of 12 jumps; a wrong segment costs >= 0.5"
+localise.force_ratio:
+  full: [0.93, 1.03]
+  quick: [0.93, 1.03]
+  why: "a first-order observer's magnitude, ~1; measured 0.978 (full, 10 unambiguous pushes) / 0.976 (quick, 6), band measured +- 5 %"
+
 # --- observers (claims_observers.cc): the paper's Simulations 1 and 2, Theorem 1 ---------
 sim1.max_steady_state_error.constant:
   full: [-.inf, 2.0e-5]

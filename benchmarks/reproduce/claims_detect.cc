@@ -15,8 +15,14 @@
 //    segment 1, 2 or 3, over random-pressure holds: NEES of tau_hat - Jc^T f;
 //  - pole: the paper's experiment 2 (twin_scenarios.h): detection delay, localisation;
 //  - localisation calibration: another pole set (set 100 + seed; its first 6 pushes in
-//    --quick) with known contact points: the localiser's chi-square scale near a junction.
+//    --quick) with known contact points: the localiser's chi-square scale near a junction
+//    (the junction rule), never one of the evaluated pole sets 0, 1, 2.
+// The pole pushes are scored from the detector's own events: an event is matched to a push
+// by the overlap of its [t_start, t_end] with the push's true contact interval and
+// localised at its own peak (as softdob_estimate does); the truth matches and scores only.
 // Data in DIR/detect/*.csv.
+
+#include <glog/logging.h>
 
 #include <algorithm>
 #include <cmath>
@@ -138,6 +144,248 @@ void CollectNees(const Processed& p, const Eigen::VectorXd& t, const Eigen::Matr
       next += kNeesSpacing;
     }
   }
+}
+
+// A pole push matched to the detector's own events. The truth gives the push's contact
+// interval (the first and last samples of the push with true ||f_ext|| > kOnsetForce); it
+// is used only to match events to pushes and to score them, never to choose the sample
+// that is localised (that is the event's own peak, as softdob_estimate localises).
+struct PushMatch {
+  Eigen::Index k_on = -1, k_off = -1;  // true contact interval (-1: the pole never touched)
+  int ev = -1;          // the event whose [t_start, t_end] overlaps [t_on, t_off] longest
+  bool is_new = false;  // that event overlaps no earlier push's contact interval
+};
+
+bool Overlaps(const ContactEvent& c, double a, double b) { return c.t_start <= b && c.t_end >= a; }
+
+// pushes in time order (twin_scenarios.h); events as the detector declared them.
+std::vector<PushMatch> MatchPushes(const TwinLog& log, const std::vector<PoleEvent>& pushes,
+                                   const std::vector<ContactEvent>& events) {
+  std::vector<PushMatch> m(pushes.size());
+  for (size_t e = 0; e < pushes.size(); ++e) {
+    for (Eigen::Index k = RowAt(log.t, pushes[e].t_start); k <= RowAt(log.t, pushes[e].t_end); ++k) {
+      if (log.f_ext.row(k).norm() <= kOnsetForce) continue;
+      if (m[e].k_on < 0) m[e].k_on = k;
+      m[e].k_off = k;
+    }
+    if (m[e].k_on < 0) continue;
+    const double a = log.t[m[e].k_on], b = log.t[m[e].k_off];
+    double longest = -1.0;
+    for (size_t i = 0; i < events.size(); ++i) {
+      if (!Overlaps(events[i], a, b)) continue;
+      const double overlap = std::min(events[i].t_end, b) - std::max(events[i].t_start, a);
+      if (overlap > longest) {
+        longest = overlap;
+        m[e].ev = static_cast<int>(i);
+      }
+    }
+  }
+  for (size_t e = 0; e < pushes.size(); ++e) {
+    if (m[e].ev < 0) continue;
+    const ContactEvent& c = events[m[e].ev];
+    m[e].is_new = true;
+    for (size_t j = 0; j < e; ++j) {
+      if (m[j].k_on >= 0 && Overlaps(c, log.t[m[j].k_on], log.t[m[j].k_off])) m[e].is_new = false;
+    }
+  }
+  return m;
+}
+
+// The noise covariance of an event's contact part ContactTau(): the posture's bias (model
+// error, GP) cancels in the difference from the baseline, the noise of the two samples
+// stays, (1 + decay^2) gamma W / 2 (as softdob_estimate localises an event).
+Eigen::MatrixXd ContactNoise(const ContactEvent& ev, const TauCovarianceModel& cm) {
+  const double d = ev.decay_to_peak;
+  return (1.0 + d * d) * 0.5 * kTwinGamma * cm.noise_intensity;
+}
+
+// The pole experiments' data for the detection-delay and localisation claims.
+struct PoleData {
+  const Model* nominal;
+  std::shared_ptr<learning::MultiOutputGp> gp;
+  const TauCovarianceModel* cm;
+  std::vector<const TwinLog*> logs;        // the evaluation pole sets
+  std::vector<const PoleExperiment*> sets;
+  std::vector<int> set_seeds;
+  const TwinLog* calib_log;                // the localisation calibration set
+  const PoleExperiment* calib;
+  int calib_seed;
+  std::filesystem::path data;              // DIR/detect
+};
+
+// The junction rule's chi-square scale (localisation.h) from the calibration pole set only:
+// each push detected by an event of its own (matched as in the evaluation and overlapping
+// no earlier push), that event's contact part at its peak as the evaluation localises it,
+// the known point the middle of the pushed segment.
+ContactChi2Calibration CalibrateJunctionScale(const PoleData& d) {
+  const Processed p = RunEstimator(*d.nominal, d.gp, *d.calib_log, d.cm);
+  const std::vector<PushMatch> m = MatchPushes(*d.calib_log, d.calib->events, p.events);
+  std::vector<KnownContact> known;
+  for (size_t e = 0; e < m.size(); ++e) {
+    if (m[e].ev < 0 || !m[e].is_new) continue;
+    const ContactEvent& ev = p.events[m[e].ev];
+    known.push_back({ev.peak_q, ev.ContactTau(), ContactNoise(ev, *d.cm),
+                     d.calib->events[e].segment - 1, 0.5});
+  }
+  return CalibrateContactChi2Scale(*d.nominal, known);
+}
+
+// The tallies of the pole evaluation.
+struct PoleScores {
+  std::vector<double> delays, arc_err, arc_err_unamb, force_ratio;
+  int pushes = 0, untouched = 0, missed = 0, detected_new = 0, covered = 0, right_segment = 0,
+      ambiguous = 0, false_events = 0, right_by_seg[3] = {0, 0, 0}, n_by_seg[3] = {0, 0, 0};
+};
+
+// Every evaluation push scored from its matched event (localised at the event's peak);
+// per push rows into DIR/detect/pole_localisation.csv.
+PoleScores ScorePoles(const PoleData& d, const ContactLocaliser& localiser) {
+  PoleScores s;
+  const std::vector<std::string> cols = {
+      "set", "push", "segment", "t_onset", "t_release", "event", "t_detect", "delay", "t_peak",
+      "seg_hat", "s_hat", "f_hat0", "f_hat1", "f_hat2", "chi2", "residual_N", "ambiguous",
+      "f_true0", "f_true1", "f_true2"};
+  std::vector<std::vector<double>> rows;
+  const double nan = std::nan("");
+  for (size_t set = 0; set < d.sets.size(); ++set) {
+    const TwinLog& log = *d.logs[set];
+    const PoleExperiment& exp = *d.sets[set];
+    const Processed p = RunEstimator(*d.nominal, d.gp, log, d.cm);
+    const std::vector<PushMatch> match = MatchPushes(log, exp.events, p.events);
+    for (const ContactEvent& c : p.events) {
+      bool any = false;
+      for (const PushMatch& m : match) {
+        any = any || (m.k_on >= 0 && Overlaps(c, log.t[m.k_on], log.t[m.k_off]));
+      }
+      s.false_events += !any;
+    }
+    for (size_t e = 0; e < exp.events.size(); ++e) {
+      const PoleEvent& push = exp.events[e];
+      const PushMatch& m = match[e];
+      const int seg = push.segment - 1;
+      ++s.pushes;
+      ++s.n_by_seg[seg];
+      if (m.k_on < 0) {
+        ++s.untouched;
+        continue;
+      }
+      const double t_on = log.t[m.k_on];
+      std::vector<double> row = {double(set), double(e), double(push.segment), t_on, push.t_release};
+      if (m.ev < 0) {  // missed: not localised, counted as a wrong segment
+        ++s.missed;
+        row.resize(cols.size(), nan);
+        rows.push_back(row);
+        continue;
+      }
+      const ContactEvent& ev = p.events[m.ev];
+      double delay = nan;
+      if (m.is_new) {
+        ++s.detected_new;
+        delay = ev.t_detect - t_on;
+        s.delays.push_back(delay);
+      } else {
+        ++s.covered;
+      }
+      const Localisation L = localiser.Localise(ev.peak_q, ev.ContactTau(), ContactNoise(ev, *d.cm));
+      const bool right = L.best.segment == seg;
+      s.right_segment += right;
+      s.right_by_seg[seg] += right;
+      s.ambiguous += L.ambiguous;
+      const double err = std::abs(L.best.arc() - (seg + 0.5));
+      s.arc_err.push_back(err);
+      if (!L.ambiguous) s.arc_err_unamb.push_back(err);
+      const Eigen::Vector3d f_true = log.f_ext.row(RowAt(log.t, ev.t_peak)).transpose();
+      // A first-order observer has reached 1 - exp(-gamma (t_peak - t_on)) of a step by then.
+      const double reached = 1.0 - std::exp(-kTwinGamma * (ev.t_peak - t_on));
+      if (f_true.norm() > 0.05 && reached > 0.0 && !L.ambiguous) {
+        s.force_ratio.push_back(L.best.force.norm() / (reached * f_true.norm()));
+      }
+      for (double v : {double(m.ev), ev.t_detect, delay, ev.t_peak, double(L.best.segment + 1),
+                       L.best.s, L.best.force.x(), L.best.force.y(), L.best.force.z(), L.best.chi2,
+                       L.best.residual_norm, double(L.ambiguous), f_true.x(), f_true.y(),
+                       f_true.z()}) {
+        row.push_back(v);
+      }
+      rows.push_back(row);
+    }
+  }
+  Eigen::MatrixXd M(rows.size(), cols.size());
+  for (size_t r = 0; r < rows.size(); ++r) {
+    for (size_t c = 0; c < cols.size(); ++c) M(r, c) = rows[r][c];
+  }
+  WriteCsv((d.data / "pole_localisation.csv").string(), cols, M);
+  return s;
+}
+
+// detect.delay_s, detect.pole_detection_rate and the localise.* claims.
+void AppendPoleClaims(const PoleData& d, std::vector<Claim>* claims) {
+  // The calibration set must be none of the evaluation sets (its chamber pair and push
+  // order come from its set seed, its mocap noise from 100 + that seed).
+  for (int s : d.set_seeds) CHECK_NE(s, d.calib_seed) << "calibration pole set is evaluated";
+  const ContactChi2Calibration rel = CalibrateJunctionScale(d);
+  LocalisationOptions loc_options;
+  loc_options.junction_chi2_scale = rel.scale;
+  const ContactLocaliser localiser(*d.nominal, loc_options);
+  const PoleScores s = ScorePoles(d, localiser);
+  const int nq = d.nominal->nq();
+  std::string eval_sets;
+  for (int seed : d.set_seeds) eval_sets += (eval_sets.empty() ? "" : ", ") + std::to_string(seed);
+  const std::string pole_note =
+      std::to_string(d.sets.size()) + " pole set(s) (sets " + eval_sets + ") x 12 pushes "
+      "(twin_scenarios.h: segments 1..3, (+x, +-y), 2 s holds, 3.5 s gaps, the first while the "
+      "observer still converges). Each push is matched to the detector's own event whose "
+      "[t_start, t_end] overlaps the push's TRUE contact interval (samples with true ||f_ext|| "
+      "> 0.01 N) longest; the truth is used for this matching and for scoring only. Detector: "
+      "alpha = 1 % (ON chi2_0.99(9) = " + Fmt(ChiSquareQuantile(1 - kAlpha, nq)) + "), OFF at "
+      "the chi2(9) median, 0.2 s minimum duration, 0.5 s below OFF to end.";
+  claims->push_back(
+      {"detect.delay_s", "(the paper detects by eye)", Median(s.delays), "s",
+       "Median of t_detect - true onset over the " + std::to_string(s.delays.size()) +
+           " pushes whose matched event overlaps no earlier push (" +
+           std::to_string(s.detected_new) + "/" + std::to_string(s.pushes) + " pushes; " +
+           std::to_string(s.covered) + " more matched an event that began on an earlier push, "
+           "whose tau_hat decays with time constant 1/gamma = 2 s; " +
+           std::to_string(s.missed) + " missed, " + std::to_string(s.untouched) +
+           " never touched; " + std::to_string(s.false_events) +
+           " events overlapped no push). " + pole_note});
+  claims->push_back({"detect.pole_detection_rate", "100 %",
+                     s.pushes ? double(s.detected_new + s.covered) / s.pushes : 0.0, "1",
+                     "Pushes whose true contact interval some event overlaps. " + pole_note});
+  const std::string loc_note =
+      "Per push: its matched event localised at the event's OWN peak (t_peak, q there; no time "
+      "chosen from the truth), as softdob_estimate does: the contact part ContactTau() = "
+      "tau_hat(t_peak) - exp(-int gamma) tau_hat(t_before) (the baseline before the event, "
+      "Theorem 1), by min ||L^-1 (Jc(q; i, s)^T f - tau)|| (localisation.h: Ceres from s = "
+      "0.2, 0.5, 0.8 on each segment, Sigma = L L^T = (1 + decay^2) gamma W / 2, the noise of the "
+      "difference; the posture's bias cancels in it); nested-model preference for the proximal "
+      "segment at 5 %, its threshold scaled by " + Fmt(rel.scale) + " when the distal point is "
+      "within 0.25 of the junction. That junction rule was designed after looking at the "
+      "evaluation sets' misses; its scale is calibrated ONLY on a separate pole set (set " +
+      std::to_string(d.calib_seed) + ", mocap noise seed " + std::to_string(100 + d.calib_seed) +
+      "; the evaluation sets are " + eval_sets + "): the mean chi2 at the known point (middle of "
+      "the pushed segment) of its " + std::to_string(rel.contacts) + " pushes detected by an "
+      "event of their own, " + Fmt(rel.mean_chi2) + ", over its dof " + std::to_string(rel.dof) +
+      ". A missed push counts as a wrong segment. Right segment by segment: " +
+      std::to_string(s.right_by_seg[0]) + "/" + std::to_string(s.n_by_seg[0]) + ", " +
+      std::to_string(s.right_by_seg[1]) + "/" + std::to_string(s.n_by_seg[1]) + ", " +
+      std::to_string(s.right_by_seg[2]) + "/" + std::to_string(s.n_by_seg[2]) + "; " +
+      std::to_string(s.ambiguous) + " flagged ambiguous. Per push: DIR/detect/pole_localisation.csv.";
+  claims->push_back({"localise.segment_accuracy", "(not in the paper; issue 8 aims >= 0.95)",
+                     s.pushes ? double(s.right_segment) / s.pushes : 0.0, "1", loc_note});
+  claims->push_back(
+      {"localise.arc_error", "(not in the paper)", Median(s.arc_err), "segment lengths",
+       "Median |(i_hat + s_hat) - (i + 0.5)| over the " + std::to_string(s.arc_err.size()) +
+       " localised pushes (segment lengths along the body). Over the " +
+       std::to_string(s.arc_err_unamb.size()) + " not flagged ambiguous: " +
+       Fmt(Median(s.arc_err_unamb)) + ". On segment 1, with 3 coordinates (dx, dy, dL), a "
+       "force has 3 components plus s against 3 equations: every s on it explains tau_hat "
+       "equally (flagged ambiguous), so its s is not identifiable from tau_hat alone. " + loc_note});
+  claims->push_back(
+      {"localise.force_ratio", "(not in the paper)", Median(s.force_ratio), "1",
+       "Median over the " + std::to_string(s.force_ratio.size()) + " unambiguous localisations "
+       "with true ||f|| > 0.05 N at the event's peak of ||f_hat|| / ((1 - exp(-gamma (t_peak - "
+       "onset))) ||f_true(t_peak)||) at the localised point: the force magnitude against what a "
+       "first-order observer can have reached by then. " + loc_note});
 }
 
 std::vector<Claim> DetectClaims(const Context& ctx) {
@@ -355,175 +603,14 @@ std::vector<Claim> DetectClaims(const Context& ctx) {
          ". The error includes the nominal-vs-truth Jacobian mismatch at the load point."});
   }
 
-  // The pole: detection delay and localisation. Per push, the contact part of tau_hat
-  // (push_part) and its noise covariance.
-  struct PushPart {
-    Eigen::Index k_on = -1, k_pk = 0, k_b = 0;
-    int ev = -1;
-    bool is_new = false;
-    double decay = 1.0;
-    Eigen::VectorXd tau_c;
-    Eigen::MatrixXd noise_c;
-  };
-  auto push_part = [&](const TwinLog& log, const Processed& p, const PoleEvent& push) {
-    PushPart r;
-    // Onset: first sample of the push with true ||f_ext|| > kOnsetForce.
-    for (Eigen::Index k = RowAt(log.t, push.t_start); k <= RowAt(log.t, push.t_end); ++k) {
-      if (log.f_ext.row(k).norm() > kOnsetForce) {
-        r.k_on = k;
-        break;
-      }
-    }
-    if (r.k_on < 0) return r;
-    const double t_on = log.t[r.k_on];
-    // The event for this push: declared in [onset - 0.5 s, push end + 2 s] (new), or open
-    // at the onset (covering: it began with an earlier push or transient).
-    for (size_t i = 0; i < p.events.size(); ++i) {
-      const ContactEvent& c = p.events[i];
-      if (c.t_detect >= t_on - 0.5 && c.t_detect <= push.t_end + 2.0) {
-        r.ev = static_cast<int>(i);
-        r.is_new = true;
-        break;
-      }
-      if (c.t_start <= t_on && c.t_end >= t_on) r.ev = static_cast<int>(i);
-    }
-    // The contact part of tau_hat at the largest statistic in [onset, release + 0.3 s],
-    // less the baseline before the onset decayed by exp(-gamma dt) (Theorem 1). For a new
-    // event the baseline sample is the event's own (t_before); for a push inside an open
-    // event, the sample before the true onset.
-    const Eigen::Index k_rel = RowAt(log.t, push.t_release + 0.3);
-    r.k_pk = r.k_on;
-    for (Eigen::Index k = r.k_on; k <= k_rel; ++k) if (p.d2[k] > p.d2[r.k_pk]) r.k_pk = k;
-    r.k_b = std::max<Eigen::Index>(0, r.k_on - 1);
-    if (r.ev >= 0 && r.is_new) r.k_b = std::min(r.k_b, RowAt(log.t, p.events[r.ev].t_before));
-    r.decay = std::exp(-kTwinGamma * (log.t[r.k_pk] - log.t[r.k_b]));
-    r.tau_c = p.est.tau_hat.row(r.k_pk).transpose() - r.decay * p.est.tau_hat.row(r.k_b).transpose();
-    // The posture's bias (the model-error and GP terms) cancels in the difference from the
-    // baseline; what is left is the noise at the two samples: (1 + decay^2) gamma W / 2.
-    r.noise_c = (1.0 + r.decay * r.decay) * 0.5 * kTwinGamma * cm.noise_intensity;
-    return r;
-  };
-  // The overdispersion of the contact part's chi2 at KNOWN points, from the calibration pole
-  // set only (each push's contact part at the middle of the pushed segment): the scale of
-  // the proximal preference's threshold near a junction (localisation.h).
-  ContactChi2Calibration rel;
-  {
-    const TwinLog& log = logs[i_loc_calib];
-    const Processed p = RunEstimator(nominal, psi.gp, log, &cm);
-    std::vector<KnownContact> known;
-    for (const PoleEvent& push : loc_calib.events) {
-      const PushPart r = push_part(log, p, push);
-      if (r.k_on < 0) continue;
-      known.push_back({log.q.row(r.k_pk).transpose(), r.tau_c, r.noise_c, push.segment - 1, 0.5});
-    }
-    rel = CalibrateContactChi2Scale(nominal, known);
+  // The pole: detection delay and localisation, from the detector's own events.
+  PoleData pd{&nominal, psi.gp, &cm, {}, {}, {}, &logs[i_loc_calib], &loc_calib, loc_calib_set, data};
+  for (int s = 0; s < pole_sets; ++s) {
+    pd.logs.push_back(&logs[i_pole + s]);
+    pd.sets.push_back(&poles[s]);
+    pd.set_seeds.push_back(s);
   }
-  LocalisationOptions loc_options;
-  loc_options.junction_chi2_scale = rel.scale;
-  ContactLocaliser localiser(nominal, loc_options);
-  std::vector<double> delays, arc_err, arc_err_unamb, peak_ratio;
-  int pushes = 0, detected_new = 0, covered = 0, right_segment = 0, ambiguous = 0,
-      pole_false = 0, right_by_seg[3] = {0, 0, 0}, n_by_seg[3] = {0, 0, 0};
-  std::vector<std::string> loc_cols = {"set", "push", "segment", "t_onset", "t_detect", "delay",
-                                       "seg_hat", "s_hat", "f_hat0", "f_hat1", "f_hat2",
-                                       "chi2", "residual_N", "ambiguous", "f_true0", "f_true1", "f_true2"};
-  std::vector<std::vector<double>> loc_rows;
-  for (int set = 0; set < pole_sets; ++set) {
-    const TwinLog& log = logs[i_pole + set];
-    const PoleExperiment& exp = poles[set];
-    const Processed p = RunEstimator(nominal, psi.gp, log, &cm);
-    std::vector<int> event_used(p.events.size(), 0);
-    for (size_t e = 0; e < exp.events.size(); ++e) {
-      const PoleEvent& push = exp.events[e];
-      ++pushes;
-      const PushPart part = push_part(log, p, push);
-      if (part.k_on < 0) continue;
-      const Eigen::Index k_on = part.k_on, k_pk = part.k_pk;
-      const int ev = part.ev;
-      const double t_on = log.t[k_on];
-      double delay = std::nan("");
-      if (ev >= 0) {
-        event_used[ev] = 1;
-        if (part.is_new) {
-          ++detected_new;
-          delay = p.events[ev].t_detect - t_on;
-          delays.push_back(delay);
-        } else {
-          ++covered;
-        }
-      }
-      const Localisation L = localiser.Localise(log.q.row(k_pk).transpose(), part.tau_c, part.noise_c);
-      const int seg = push.segment - 1;
-      const bool right = L.best.segment == seg;
-      right_segment += right;
-      right_by_seg[seg] += right;
-      ++n_by_seg[seg];
-      ambiguous += L.ambiguous;
-      const double err = std::abs(L.best.arc() - (seg + 0.5));
-      arc_err.push_back(err);
-      if (!L.ambiguous) arc_err_unamb.push_back(err);
-      const Eigen::Vector3d f_true = log.f_ext.row(k_pk).transpose();
-      // The observer has reached 1 - exp(-gamma (t_pk - t_on)) of a step by the peak.
-      const double reached = 1.0 - std::exp(-kTwinGamma * (log.t[k_pk] - t_on));
-      if (f_true.norm() > 0.05 && !L.ambiguous) peak_ratio.push_back(L.best.force.norm() / (reached * f_true.norm()));
-      loc_rows.push_back({double(set), double(e), double(push.segment), t_on,
-                          ev >= 0 ? p.events[ev].t_detect : std::nan(""), delay,
-                          double(L.best.segment + 1), L.best.s, L.best.force.x(), L.best.force.y(),
-                          L.best.force.z(), L.best.chi2, L.best.residual_norm, double(L.ambiguous),
-                          f_true.x(), f_true.y(), f_true.z()});
-    }
-    for (size_t i = 0; i < p.events.size(); ++i) pole_false += !event_used[i];
-  }
-  {
-    Eigen::MatrixXd M(loc_rows.size(), loc_cols.size());
-    for (size_t r = 0; r < loc_rows.size(); ++r) {
-      for (size_t c = 0; c < loc_cols.size(); ++c) M(r, c) = loc_rows[r][c];
-    }
-    WriteCsv((data / "pole_localisation.csv").string(), loc_cols, M);
-  }
-  const std::string pole_note =
-      std::to_string(pole_sets) + " pole set(s) x 12 pushes (twin_scenarios.h: segments 1..3, "
-      "(+x, +-y), 2 s holds, 3.5 s gaps, the first while the observer still converges). Onset: "
-      "first sample with true ||f_ext|| > 0.01 N. Detector: alpha = 1 % (ON chi2_0.99(9) = " +
-      Fmt(ChiSquareQuantile(1 - kAlpha, nq)) + "), OFF at the chi2(9) median, 0.2 s minimum "
-      "duration, 0.5 s below OFF to end.";
-  claims.push_back({"detect.delay_s", "(the paper detects by eye)", Median(delays), "s",
-                    "Median of t_detect - onset over the " + std::to_string(delays.size()) +
-                        " pushes detected by a new event (" + std::to_string(detected_new) + "/" +
-                        std::to_string(pushes) + " pushes; " + std::to_string(covered) +
-                        " more fell inside an event still open from the previous push, whose "
-                        "tau_hat decays with time constant 1/gamma = 2 s; " +
-                        std::to_string(pole_false) + " events matched no push). " + pole_note});
-  claims.push_back({"detect.pole_detection_rate", "100 %", pushes ? double(detected_new + covered) / pushes : 0.0,
-                    "1", "Pushes detected by a new event or inside an open one. " + pole_note});
-  const std::string loc_note =
-      "Per push: tau_hat at the largest statistic in [onset, release + 0.3 s] minus the "
-      "baseline before the event (tau_hat there decayed by exp(-gamma dt), Theorem 1), "
-      "localised by min ||L^-1 (Jc(q; i, s)^T f - tau)|| (localisation.h: Ceres from s = "
-      "0.2, 0.5, 0.8 on each segment, Sigma = L L^T = (1 + decay^2) gamma W / 2 (the noise of the "
-      "difference; the posture's bias cancels in it); nested-model preference for the proximal "
-      "segment at 5 %, its threshold scaled by " + Fmt(rel.scale) + " when the distal point is "
-      "within 0.25 of the junction: the mean chi2 at the known point, " + Fmt(rel.mean_chi2) +
-      ", over its dof " + std::to_string(rel.dof) + " on a separate calibration pole set (set " +
-      std::to_string(loc_calib_set) + ", " + std::to_string(rel.contacts) + " pushes)). The pole "
-      "pushes the middle of a truth segment (s = 0.5). Right segment by segment: " +
-      std::to_string(right_by_seg[0]) + "/" + std::to_string(n_by_seg[0]) + ", " +
-      std::to_string(right_by_seg[1]) + "/" + std::to_string(n_by_seg[1]) + ", " +
-      std::to_string(right_by_seg[2]) + "/" + std::to_string(n_by_seg[2]) + "; " +
-      std::to_string(ambiguous) + " flagged ambiguous. Per push: DIR/detect/pole_localisation.csv.";
-  claims.push_back({"localise.segment_accuracy", "(not in the paper; issue 8 aims >= 0.95)",
-                    pushes ? double(right_segment) / pushes : 0.0, "1", loc_note});
-  claims.push_back(
-      {"localise.arc_error", "(not in the paper)", Median(arc_err), "segment lengths",
-       "Median |(i_hat + s_hat) - (i + 0.5)| over all pushes (segment lengths along the body). "
-       "Over the " + std::to_string(arc_err_unamb.size()) + " pushes not flagged ambiguous: " +
-       Fmt(Median(arc_err_unamb)) + ". On segment 1, with 3 coordinates (dx, dy, dL), a "
-       "force has 3 components plus s against 3 equations: every s on it explains tau_hat "
-       "equally (flagged ambiguous), so its s is not identifiable from tau_hat alone. " + loc_note});
-  claims.push_back({"localise.force_ratio", "(not in the paper)", Median(peak_ratio), "1",
-                    "Median over unambiguous localisations with ||f_true|| > 0.05 N at the peak of ||f_hat|| / ((1 - exp(-gamma (t_peak - onset))) ||f_true||) at the "
-                    "localised point: the force magnitude against what a first-order observer "
-                    "can have reached by then. " + loc_note});
+  AppendPoleClaims(pd, &claims);
   return claims;
 }
 
