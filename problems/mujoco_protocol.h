@@ -53,7 +53,7 @@ struct MujocoProtocolOptions {
   int training_random_holds = 0;
   uint64_t training_seed = 101;
   int calibration_holds = 8;
-  double calibration_hold_time = 16.0;
+  double calibration_hold_time = 24.0;  // softdob_estimate needs 4 / gamma after 5 / gamma
   uint64_t calibration_seed = 202;
   uint64_t eval_seed = 303;
   int eval_holds = 8;

@@ -692,15 +692,16 @@ std::vector<MujocoContact> ExtractContacts(const MujocoRun& run, const Eigen::Ve
       c.kind = kKinds[src];
       c.t_on = t[a];
       c.t_off = t[b];
-      // The middle half of the episode: its mean force, and the body point of its
-      // largest sample (gap samples of a bounce have no contact point).
+      // The mean force over the middle half of the episode, and the body point of its
+      // largest sample (gap samples of a bounce have no contact point; the largest, above
+      // the threshold, always has one).
       const int q0 = a + (b - a) / 4, q1 = std::max(q0, b - (b - a) / 4);
-      int largest = q0;
-      for (int k = q0; k <= q1; ++k) {
-        c.force += trace[src].force[k];
+      for (int k = q0; k <= q1; ++k) c.force += trace[src].force[k];
+      c.force /= (q1 - q0 + 1);
+      int largest = a;
+      for (int k = a; k <= b; ++k) {
         if (trace[src].norm[k] > trace[src].norm[largest]) largest = k;
       }
-      c.force /= (q1 - q0 + 1);
       c.segment = trace[src].segment[largest];
       c.s = trace[src].s[largest];
       const int mid = (a + b) / 2;

@@ -7,7 +7,8 @@ add_executable(softdob_reproduce
   claims_observers.cc
   claims_tuning.cc
   claims_twin.cc
-  claims_detect.cc)  # issue 8: detection, covariance (NEES), localisation
+  claims_detect.cc   # issue 8: detection, covariance (NEES), localisation
+  claims_heldout.cc)  # issue 16: the MuJoCo twins through the held-out protocol
 target_compile_options(softdob_reproduce PRIVATE ${SOFTDOB_WARNINGS})
 # --bands defaults to this source tree's bands.yaml.
 target_compile_definitions(softdob_reproduce PRIVATE SOFTDOB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -17,6 +18,11 @@ target_link_libraries(softdob_reproduce PRIVATE softdob::estimation gflags glog:
 target_link_libraries(softdob_reproduce PRIVATE softdob::estimation_tuning)
 # Issue 6: ident.* and twin.*_identified claims (softdob::identification).
 target_link_libraries(softdob_reproduce PRIVATE softdob::identification)
+# Issue 16: heldout.* runs the CLI jobs themselves and scores what they write.
+add_dependencies(softdob_reproduce softdob_estimate softdob_learn_psi)
+target_compile_definitions(softdob_reproduce PRIVATE
+  SOFTDOB_ESTIMATE_BIN="$<TARGET_FILE:softdob_estimate>"
+  SOFTDOB_LEARN_PSI_BIN="$<TARGET_FILE:softdob_learn_psi>")
 
 # Issue 16: the program enforces the bands. A cheap group (observers, --quick: ~1 s per
 # run) with the real band file (exit 0), an impossible band (exit 1, the id on stderr),

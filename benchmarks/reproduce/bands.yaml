@@ -177,3 +177,224 @@ theorem3.variance_ratio:
   full: [0.97, 1.03]
   quick: [0.95, 1.05]
   why: "Theorem 3: ratio 1; the sample variance of the OU output over T s has relative sd sqrt(2 / (gamma T)) per output, ~0.6 % (full, 1000 s) / 1.3 % (quick, 200 s) over 6 outputs: band ~5 / 4 sd (measured 1.010 / 1.007)"
+
+# --- heldout (claims_heldout.cc): the MuJoCo twins through the held-out protocol ---------
+# docs/evaluation.md. Not yet good (issues 18, 19 move them): measured with this code, seed
+# 1, full and --quick runs of `softdob_reproduce --only=heldout`; margins for the discrete
+# counts of 16-44 contacts and the per-posture biases; the real-time factor has the goal.
+heldout.paper_arm.detection_rate:
+  full: [0.7182, 0.9182]
+  quick: [0.5375, 0.8375]
+  why: "measured 0.8182 (full) / 0.6875 (quick), not a goal: +-0.1 (2-4 contacts) full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.masked_contacts:
+  full: [4, 10]
+  quick: [1, 7]
+  why: "measured 7 (full) / 4 (quick), not a goal: +-3 contacts full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.delay_s:
+  full: [0.3605, 0.6695]
+  quick: [0.378, 0.702]
+  why: "measured 0.515 (full) / 0.54 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.duration_error_s:
+  full: [6.464, 12.01]
+  quick: [7.007, 13.01]
+  why: "measured 9.235 (full) / 10.01 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.false_events_per_min:
+  full: [0.8898, 1.653]
+  quick: [0.9844, 1.828]
+  why: "measured 1.271 (full) / 1.406 (quick), not a goal: +-30 % (at least 0.3 per minute) full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.false_alarm_rate:
+  full: [0.02262, 0.04202]
+  quick: [0.03266, 0.06066]
+  why: "measured 0.03232 (full) / 0.04666 (quick), not a goal: +-30 % (at least 0.002) full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.nees_moving:
+  full: [7.21, 10.81]
+  quick: [7.274, 10.91]
+  why: "measured 9.012 (full) / 9.092 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.nees_resting:
+  full: [11.07, 16.6]
+  quick: [10.4, 15.6]
+  why: "measured 13.84 (full) / 13 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.segment_accuracy:
+  full: [0.6778, 0.8778]
+  quick: [0.5773, 0.8773]
+  why: "measured 0.7778 (full) / 0.7273 (quick), not a goal: +-0.1 (2-4 contacts) full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.arc_error:
+  full: [0.1668, 0.3097]
+  quick: [0.1144, 0.2124]
+  why: "measured 0.2383 (full) / 0.1634 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.force_ratio_median:
+  full: [0.9033, 1.677]
+  quick: [0.5067, 0.941]
+  why: "measured 1.29 (full) / 0.7238 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.direction_cosine_median:
+  full: [0.8844, 1.0]
+  quick: [0.7975, 0.9975]
+  why: "measured 0.9844 (full) / 0.8975 (quick), not a goal: +-0.1 full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.nominal.detection_rate:
+  full: [0.65, 0.85]
+  quick: [0.475, 0.775]
+  why: "measured 0.75 (full) / 0.625 (quick), not a goal: +-0.1 (2-4 contacts) full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.nominal.masked_contacts:
+  full: [5, 11]
+  quick: [1, 7]
+  why: "measured 8 (full) / 4 (quick), not a goal: +-3 contacts full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.nominal.delay_s:
+  full: [0.413, 0.767]
+  quick: [0.441, 0.819]
+  why: "measured 0.59 (full) / 0.63 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.nominal.duration_error_s:
+  full: [5.698, 10.58]
+  quick: [6.255, 11.62]
+  why: "measured 8.14 (full) / 8.935 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.nominal.false_events_per_min:
+  full: [0.2085, 0.8085]
+  quick: [0.1688, 0.7688]
+  why: "measured 0.5085 (full) / 0.4688 (quick), not a goal: +-30 % (at least 0.3 per minute) full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.nominal.false_alarm_rate:
+  full: [8.321e-05, 0.004083]
+  quick: [0.0, 0.002833]
+  why: "measured 0.002083 (full) / 0.0008332 (quick), not a goal: +-30 % (at least 0.002) full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.nominal.nees_moving:
+  full: [6.633, 9.949]
+  quick: [6.955, 10.43]
+  why: "measured 8.291 (full) / 8.694 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.nominal.nees_resting:
+  full: [7.691, 11.54]
+  quick: [8.054, 12.08]
+  why: "measured 9.614 (full) / 10.07 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.nominal.segment_accuracy:
+  full: [0.6576, 0.8576]
+  quick: [0.45, 0.75]
+  why: "measured 0.7576 (full) / 0.6 (quick), not a goal: +-0.1 (2-4 contacts) full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.nominal.arc_error:
+  full: [0.1468, 0.2726]
+  quick: [0.1023, 0.19]
+  why: "measured 0.2097 (full) / 0.1461 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.nominal.force_ratio_median:
+  full: [0.5694, 1.058]
+  quick: [0.5496, 1.021]
+  why: "measured 0.8135 (full) / 0.7851 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.nominal.direction_cosine_median:
+  full: [0.8861, 1.0]
+  quick: [0.8167, 1.0]
+  why: "measured 0.9861 (full) / 0.9167 (quick), not a goal: +-0.1 full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.gp_error_without:
+  full: [0.05416, 0.08124]
+  quick: [0.04394, 0.06591]
+  why: "measured 0.0677 (full) / 0.05492 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.gp_error_with:
+  full: [0.05304, 0.07956]
+  quick: [0.04093, 0.0614]
+  why: "measured 0.0663 (full) / 0.05116 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.paper_arm.realtime_factor:
+  full: [10, .inf]
+  quick: [10, .inf]
+  why: "goal: at least 10x real time (issue 16); met: 15 (full) / 15.6 (quick) on a loaded 2-core VM"
+heldout.soft_arm.detection_rate:
+  full: [0.6273, 0.8273]
+  quick: [0.475, 0.775]
+  why: "measured 0.7273 (full) / 0.625 (quick), not a goal: +-0.1 (2-4 contacts) full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.masked_contacts:
+  full: [1, 7]
+  quick: [1, 7]
+  why: "measured 4 (full) / 4 (quick), not a goal: +-3 contacts full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.delay_s:
+  full: [0.3675, 0.6825]
+  quick: [0.4515, 0.8385]
+  why: "measured 0.525 (full) / 0.645 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.duration_error_s:
+  full: [1.155, 2.145]
+  quick: [0.595, 1.105]
+  why: "measured 1.65 (full) / 0.85 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.false_events_per_min:
+  full: [10.32, 19.17]
+  quick: [8.531, 15.84]
+  why: "measured 14.75 (full) / 12.19 (quick), not a goal: +-30 % (at least 0.3 per minute) full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.false_alarm_rate:
+  full: [0.1348, 0.2503]
+  quick: [0.1385, 0.2572]
+  why: "measured 0.1925 (full) / 0.1978 (quick), not a goal: +-30 % (at least 0.002) full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.nees_moving:
+  full: [24.48, 36.72]
+  quick: [20.1, 30.16]
+  why: "measured 30.6 (full) / 25.13 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.nees_resting:
+  full: [5.838, 8.756]
+  quick: [6.51, 9.766]
+  why: "measured 7.297 (full) / 8.138 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.segment_accuracy:
+  full: [0.5563, 0.7562]
+  quick: [0.45, 0.75]
+  why: "measured 0.6562 (full) / 0.6 (quick), not a goal: +-0.1 (2-4 contacts) full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.arc_error:
+  full: [0.1153, 0.2142]
+  quick: [0.1181, 0.2194]
+  why: "measured 0.1648 (full) / 0.1688 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.force_ratio_median:
+  full: [1.538, 2.856]
+  quick: [1.576, 2.926]
+  why: "measured 2.197 (full) / 2.251 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.direction_cosine_median:
+  full: [0.2583, 0.4583]
+  quick: [0.298, 0.498]
+  why: "measured 0.3583 (full) / 0.398 (quick), not a goal: +-0.1 full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.nominal.detection_rate:
+  full: [0.5591, 0.7591]
+  quick: [0.475, 0.775]
+  why: "measured 0.6591 (full) / 0.625 (quick), not a goal: +-0.1 (2-4 contacts) full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.nominal.masked_contacts:
+  full: [7, 13]
+  quick: [1, 7]
+  why: "measured 10 (full) / 4 (quick), not a goal: +-3 contacts full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.nominal.delay_s:
+  full: [0.434, 0.806]
+  quick: [0.476, 0.884]
+  why: "measured 0.62 (full) / 0.68 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.nominal.duration_error_s:
+  full: [1.169, 2.171]
+  quick: [0.938, 1.742]
+  why: "measured 1.67 (full) / 1.34 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.nominal.false_events_per_min:
+  full: [10.86, 20.16]
+  quick: [8.531, 15.84]
+  why: "measured 15.51 (full) / 12.19 (quick), not a goal: +-30 % (at least 0.3 per minute) full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.nominal.false_alarm_rate:
+  full: [0.1392, 0.2586]
+  quick: [0.1453, 0.2699]
+  why: "measured 0.1989 (full) / 0.2076 (quick), not a goal: +-30 % (at least 0.002) full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.nominal.nees_moving:
+  full: [23.9, 35.85]
+  quick: [20.23, 30.34]
+  why: "measured 29.87 (full) / 25.28 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.nominal.nees_resting:
+  full: [6.156, 9.234]
+  quick: [6.317, 9.476]
+  why: "measured 7.695 (full) / 7.897 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.nominal.segment_accuracy:
+  full: [0.6586, 0.8586]
+  quick: [0.55, 0.85]
+  why: "measured 0.7586 (full) / 0.7 (quick), not a goal: +-0.1 (2-4 contacts) full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.nominal.arc_error:
+  full: [0.1014, 0.1884]
+  quick: [0.09479, 0.176]
+  why: "measured 0.1449 (full) / 0.1354 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.nominal.force_ratio_median:
+  full: [2.226, 4.135]
+  quick: [0.9207, 1.71]
+  why: "measured 3.181 (full) / 1.315 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.nominal.direction_cosine_median:
+  full: [0.182, 0.382]
+  quick: [0.3378, 0.5378]
+  why: "measured 0.282 (full) / 0.4378 (quick), not a goal: +-0.1 full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.gp_error_without:
+  full: [0.06029, 0.09043]
+  quick: [0.08257, 0.1239]
+  why: "measured 0.07536 (full) / 0.1032 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.gp_error_with:
+  full: [0.05687, 0.08531]
+  quick: [0.07412, 0.1112]
+  why: "measured 0.07109 (full) / 0.09265 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
+heldout.soft_arm.realtime_factor:
+  full: [10, .inf]
+  quick: [10, .inf]
+  why: "goal: at least 10x real time (issue 16); met: 28 (full) / 26.9 (quick) on a loaded 2-core VM"

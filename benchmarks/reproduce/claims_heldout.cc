@@ -1,0 +1,285 @@
+// Issue 16's heldout.* claims: both MuJoCo twins (data/models/paper_arm.yaml,
+// soft_arm.yaml; problems/mujoco_twin.h) through the held-out evaluation protocol
+// (problems/mujoco_protocol.h, docs/evaluation.md), scored only from what the CLI writes.
+//
+// Per arm: the twin writes its logs (training, calibration, and the evaluation runs on
+// their own seed); softdob_learn_psi runs Algorithm 1 on the training log; softdob_estimate
+// runs each evaluation log twice, with the nominal observer (eq. 11) and with the learned
+// one (eq. 14, the GP), each calibrated on the calibration log (its covariance.json then
+// reused); the events.csv and estimate.csv it writes are matched to the twin's true
+// contacts by time overlap (estimation/evaluation.h). No truth timing reaches the
+// estimator or the scoring of a localisation; no flag was chosen on these seeds.
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "benchmarks/reproduce/claims.h"
+#include "estimation/evaluation.h"
+#include "problems/csv_table.h"
+#include "problems/model_io.h"
+#include "problems/mujoco_protocol.h"
+#include "problems/mujoco_twin.h"
+
+namespace softdob::reproduce {
+namespace {
+
+namespace fs = std::filesystem;
+
+// An arm and the CLI flags it is run with (chosen from the arm's units and time scales
+// before any evaluation run, never changed after looking at one).
+struct Arm {
+  std::string name;
+  double gamma0;                          // [1/s] both observers
+  std::vector<std::string> learn_flags;   // softdob_learn_psi
+  std::vector<std::string> common_flags;  // softdob_estimate, both observers
+};
+
+std::vector<Arm> Arms() {
+  return {
+      // The paper's gamma0 and the demo's Algorithm 1 settings (README, the demo).
+      {"paper_arm", 0.5,
+       {"--eps=3e-3", "--filter=0.5", "--dwell=8", "--gp_input=u"},
+       {}},
+      // Torques in N m: input tolerances and the GP's input scale in N m (the defaults are
+      // sized for Pa); gamma0 = 2 for an arm that settles in about a second.
+      {"soft_arm", 2.0,
+       {"--eps=3e-3", "--filter=0.5", "--dwell=4", "--gp_input=u", "--u_tol=1e-4",
+        "--gp_u_scale=10"},
+       {"--calibration_u_tolerance=1e-4", "--gp_u_scale=10"}},
+  };
+}
+
+std::string Quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// Runs a softdob job; on failure throws with the tail of its output.
+void RunJob(const std::string& bin, const std::vector<std::string>& args, const fs::path& log) {
+  std::string cmd = Quote(bin);
+  for (const std::string& a : args) cmd += " " + Quote(a);
+  cmd += " > " + Quote(log.string()) + " 2>&1";
+  if (std::system(cmd.c_str()) != 0) {
+    std::ifstream in(log);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string tail = text.str();
+    if (tail.size() > 2000) tail = tail.substr(tail.size() - 2000);
+    throw std::runtime_error("heldout: failed: " + cmd + "\n" + tail);
+  }
+}
+
+const std::vector<std::string> kContactRuns = {"pushes", "pole", "table_contact"};
+const std::vector<std::string> kFreeRuns = {"holds", "motion", "table_no_contact"};
+
+// The learned observer's and the nominal observer's estimate runs of one arm.
+struct Config {
+  std::string name;  // "nominal", "learned"
+  std::vector<std::string> flags;
+};
+
+void RunEstimates(const Arm& arm, const fs::path& dir, const Context& ctx,
+                  const std::vector<Config>& configs) {
+  const std::string gamma = "--gamma0=" + std::to_string(arm.gamma0);
+  for (const Config& c : configs) {
+    // The calibration once per configuration (on the holds run), its covariance reused.
+    const fs::path first = dir / ("est_" + c.name + "_holds");
+    std::vector<std::string> args = {"--model=" + (dir / "model.yaml").string(),
+                                     "--log=" + (dir / "holds_log.csv").string(),
+                                     "--out=" + first.string(), gamma, "--point=3:1",
+                                     "--plots=false",
+                                     "--calibration_log=" + (dir / "calibration_log.csv").string()};
+    args.insert(args.end(), c.flags.begin(), c.flags.end());
+    args.insert(args.end(), arm.common_flags.begin(), arm.common_flags.end());
+    RunJob(SOFTDOB_ESTIMATE_BIN, args, dir / ("est_" + c.name + "_holds.log"));
+  }
+  std::vector<std::pair<Config, std::string>> jobs;
+  for (const Config& c : configs) {
+    for (const auto& runs : {kContactRuns, kFreeRuns}) {
+      for (const std::string& r : runs) {
+        if (r != "holds") jobs.push_back({c, r});
+      }
+    }
+  }
+  ParallelFor(static_cast<int>(jobs.size()), ctx.threads, [&](int i) {
+    const auto& [c, r] = jobs[i];
+    std::vector<std::string> args = {
+        "--model=" + (dir / "model.yaml").string(), "--log=" + (dir / (r + "_log.csv")).string(),
+        "--out=" + (dir / ("est_" + c.name + "_" + r)).string(), gamma, "--point=3:1",
+        "--plots=false",
+        "--covariance=" + (dir / ("est_" + c.name + "_holds") / "covariance.json").string()};
+    args.insert(args.end(), c.flags.begin(), c.flags.end());
+    args.insert(args.end(), arm.common_flags.begin(), arm.common_flags.end());
+    RunJob(SOFTDOB_ESTIMATE_BIN, args, dir / ("est_" + c.name + "_" + r + ".log"));
+  });
+}
+
+// The protocol's scored windows (mujoco_protocol.h): motion after the first settle
+// ("moving"), and the second half of every evaluation hold ("resting").
+TimeWindows MovingWindows(const MujocoProtocolOptions& o) {
+  return {{o.settle_time, o.settle_time + o.motion_duration + 1.0}};
+}
+TimeWindows RestingWindows(const MujocoProtocolOptions& o) {
+  TimeWindows w;
+  for (int k = 0; k < o.eval_holds; ++k) {
+    const double start = o.settle_time + k * o.eval_hold_time;
+    w.push_back({start + 0.5 * o.eval_hold_time, start + o.eval_hold_time});
+  }
+  return w;
+}
+
+struct Scores {
+  Evaluation contacts;      // over the contact runs
+  int free_events = 0;      // events on contact-free runs after the first settle
+  double free_minutes = 0;  // their scored time
+  SampleStats moving, resting, all_free;
+};
+
+Scores ScoreConfig(const fs::path& dir, const std::string& config, const MujocoProtocolOptions& o,
+                   const EvaluationOptions& eo) {
+  Scores s;
+  for (const std::string& r : kContactRuns) {
+    const CsvTable truth = ReadCsv((dir / (r + "_log.csv")).string());
+    const fs::path est = dir / ("est_" + config + "_" + r);
+    Eigen::MatrixXd f(truth.rows(), 3);
+    for (int a = 0; a < 3; ++a) f.col(a) = truth.Column("f_ext" + std::to_string(a));
+    const Evaluation e = EvaluateEvents(ReadContacts((dir / (r + "_contacts.csv")).string()),
+                                        ReadEvents((est / "events.csv").string()),
+                                        truth.Column("t"), f, eo);
+    Accumulate(e, &s.contacts);
+  }
+  std::vector<bool> free_mask;
+  for (const std::string& r : kFreeRuns) {
+    const fs::path est = dir / ("est_" + config + "_" + r);
+    for (const ScoredEvent& ev : ReadEvents((est / "events.csv").string())) {
+      if (ev.t_start >= o.settle_time) ++s.free_events;
+    }
+    const CsvTable table = ReadCsv((est / "estimate.csv").string());
+    const Eigen::VectorXd t = table.Column("t");
+    s.free_minutes += (t[t.size() - 1] - o.settle_time) / 60.0;
+    if (r == "motion") s.moving = EvaluateContactFree(table, MovingWindows(o));
+    if (r == "holds") s.resting = EvaluateContactFree(table, RestingWindows(o));
+  }
+  return s;
+}
+
+std::string Fmt(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.3g", v);
+  return buf;
+}
+
+// The event-level claims of one configuration; infix "" (the learned observer, the full
+// pipeline) or ".nominal".
+void AddEventClaims(const std::string& arm, const std::string& infix, const std::string& how,
+                    const Scores& s, std::vector<Claim>* out) {
+  const Evaluation& e = s.contacts;
+  const std::string p = "heldout." + arm + infix + ".";
+  const std::string base = how + " " + std::to_string(e.contacts) + " true contacts (pushes, pole, table) ";
+  std::vector<double> abs_dur;
+  for (double d : e.duration_errors) abs_dur.push_back(std::abs(d));
+  const double minutes = s.free_minutes;
+  const double fa = (s.moving.above_on + s.resting.above_on) /
+                    std::max(1.0, double(s.moving.samples + s.resting.samples));
+  out->push_back({p + "detection_rate", "(issue 16; the paper: 100 % of 12 pole pushes)",
+                  e.detection_rate, "1", base + ": a contact is detected when an event of events.csv starts in it (estimation/evaluation.h)."});
+  out->push_back({p + "masked_contacts", "(issue 16)", double(e.masked), "count",
+                  base + ": contacts inside an event that began before them."});
+  out->push_back({p + "delay_s", "(issue 16)", Median(e.delays), "s",
+                  base + ": median t_detect - true onset over " + std::to_string(e.delays.size()) + " detected contacts."});
+  out->push_back({p + "duration_error_s", "(issue 16)", Median(abs_dur), "s",
+                  base + ": median |event end - true release|."});
+  out->push_back({p + "false_events_per_min", "(issue 16)", minutes > 0 ? s.free_events / minutes : 0.0, "1/min",
+                  how + " " + std::to_string(s.free_events) + " events on " + Fmt(minutes) +
+                      " min of contact-free runs (random holds, random motion, the untouched table) after the first settle."});
+  out->push_back({p + "false_alarm_rate", "(issue 16: the nominal --false_alarm_rate is 0.01)", fa, "1",
+                  how + " fraction of contact-free samples with the statistic above the detector's ON threshold (random motion after the first settle, and the second half of every random hold)."});
+  out->push_back({p + "nees_moving", "(issue 16: chi-square mean nq)", s.moving.nees, "1",
+                  how + " mean tau_hat^T Sigma^-1 tau_hat over " + std::to_string(s.moving.samples) +
+                      " samples of contact-free random motion; nq = " + std::to_string(s.moving.nq) + "."});
+  out->push_back({p + "nees_resting", "(issue 16: chi-square mean nq)", s.resting.nees, "1",
+                  how + " the same over the second half of " + std::to_string(s.resting.samples / 1) +
+                      " samples of random holds; nq = " + std::to_string(s.resting.nq) + "."});
+  out->push_back({p + "segment_accuracy", "(issue 16)", e.segment_accuracy, "1",
+                  base + ": localised segment (events.csv, at the event's own peak) equal to the true one, over " +
+                      std::to_string(e.localised) + " localised detections."});
+  out->push_back({p + "arc_error", "(issue 16)", Median(e.arc_errors), "segment lengths",
+                  base + ": median |arc position (segment - 1 + s) localised - true|."});
+  out->push_back({p + "force_ratio_median", "(issue 16)", Median(e.force_ratios), "1",
+                  base + ": median ||f at the localised point|| / ||true force at the event's peak|| (true force >= min_true_force), over " +
+                      std::to_string(e.force_ratios.size()) + "."});
+  out->push_back({p + "direction_cosine_median", "(issue 16)", Median(e.direction_cosines), "1",
+                  base + ": median cosine between the localised force and the true one at the event's peak."});
+}
+
+std::vector<Claim> ArmClaims(const Arm& arm, const Context& ctx) {
+  const std::string model_file = std::string(SOFTDOB_SOURCE_DIR) + "/data/models/" + arm.name + ".yaml";
+  const fs::path dir = fs::path(ctx.out) / "heldout" / arm.name;
+  EnsureWritableDir(dir.string());
+  const Model model = ReadModelFile(model_file);
+  const MujocoTwin twin(model, ReadMujocoTruthOptions(model_file, model.num_segments()));
+  MujocoProtocolOptions o = ReadMujocoProtocolOptions(model_file);
+  if (ctx.quick) o = o.Quick();
+  const std::vector<MujocoRunSummary> runs =
+      WriteMujocoExperiments(twin, o, MujocoExperimentNames(), dir.string(), ctx.threads);
+  double simulated = 0.0, wall = 0.0;
+  for (const MujocoRunSummary& r : runs) {
+    simulated += r.duration;
+    wall += r.wall_seconds;
+  }
+  std::vector<std::string> learn = {"--model=" + (dir / "model.yaml").string(),
+                                    "--log=" + (dir / "training_log.csv").string(),
+                                    "--out=" + (dir / "psi").string(),
+                                    "--gamma0=" + std::to_string(arm.gamma0)};
+  learn.insert(learn.end(), arm.learn_flags.begin(), arm.learn_flags.end());
+  RunJob(SOFTDOB_LEARN_PSI_BIN, learn, dir / "learn_psi.log");
+  std::vector<std::string> gp_flags = {"--observer=learned", "--gp=" + (dir / "psi" / "gp.yaml").string()};
+  for (const std::string& f : arm.learn_flags) {
+    if (f.rfind("--gp_input", 0) == 0) gp_flags.push_back(f);
+  }
+  const std::vector<Config> configs = {{"nominal", {"--observer=constant"}}, {"learned", gp_flags}};
+  RunEstimates(arm, dir, ctx, configs);
+  EvaluationOptions eo;
+  eo.min_true_force = 0.5 * o.push_force_min;
+  const Scores nominal = ScoreConfig(dir, "nominal", o, eo);
+  const Scores learned = ScoreConfig(dir, "learned", o, eo);
+  std::string flags;
+  for (const std::string& f : arm.common_flags) flags += " " + f;
+  const std::string gamma = "--gamma0=" + Fmt(arm.gamma0);
+  std::vector<Claim> claims;
+  AddEventClaims(arm.name, "", "Learned observer (softdob_estimate --observer=learned --gp, " + gamma + flags + ", calibrated):",
+                 learned, &claims);
+  AddEventClaims(arm.name, ".nominal", "Nominal observer (softdob_estimate --observer=constant " + gamma + flags + ", calibrated):",
+                 nominal, &claims);
+  claims.push_back({"heldout." + arm.name + ".gp_error_without", "1.27 N (paper, in-sample)",
+                    nominal.resting.mean_force_error, "N",
+                    "Mean ||f_hat|| at the tip (--point=3:1) over the second half of " + std::to_string(o.eval_holds) +
+                        " contact-free random holds (evaluation seed), nominal observer."});
+  claims.push_back({"heldout." + arm.name + ".gp_error_with", "0.07 N (paper, in-sample)",
+                    learned.resting.mean_force_error, "N",
+                    "The same with the GP of Algorithm 1 trained on the paper's 9 holds (training seed)."});
+  claims.push_back({"heldout." + arm.name + ".realtime_factor", "(issue 16: >= 10)",
+                    wall > 0 ? simulated / wall : 0.0, "1",
+                    "Arm seconds simulated per wall second by the MuJoCo twin (" + Fmt(simulated) +
+                        " s; per run on one thread, runs 2 in parallel, mocap inverse map included)."});
+  return claims;
+}
+
+std::vector<Claim> HeldoutClaims(const Context& ctx) {
+  std::vector<Claim> all;
+  for (const Arm& arm : Arms()) {
+    std::vector<Claim> c = ArmClaims(arm, ctx);
+    all.insert(all.end(), c.begin(), c.end());
+  }
+  return all;
+}
+
+}  // namespace
+
+SOFTDOB_REGISTER_CLAIMS(heldout, HeldoutClaims);
+
+}  // namespace softdob::reproduce
