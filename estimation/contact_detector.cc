@@ -230,9 +230,13 @@ DetectorSample ContactDetector::Update(double t, const Eigen::VectorXd& q,
       ContactEvent& e = events_.back();
       if (above_off) {
         below_since_ = -1.0;
-        const bool new_peak = out.statistic > e.peak_statistic;
-        update_peak(&e);
-        if (new_peak && split_since_ < 0) ResetMinimum(t, tau_hat, out.statistic);
+        // While a split is pending the samples belong to the new contact: were they this
+        // event's peak, the split would end it (at t_min_) before its own peak.
+        if (split_since_ < 0) {
+          const bool new_peak = out.statistic > e.peak_statistic;
+          update_peak(&e);
+          if (new_peak) ResetMinimum(t, tau_hat, out.statistic);
+        }
       } else {
         if (below_since_ < 0) below_since_ = t;
         if (t - below_since_ >= options_.min_off_duration - 1e-9) {

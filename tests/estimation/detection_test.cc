@@ -174,6 +174,43 @@ TEST(ContactDetector, SplitsANewContactInsideADecayingEvent) {
   EXPECT_TRUE(testing::MatricesNear(e2.ContactTau(), reached * f2, 0.01));
 }
 
+// A second, larger load rising while a split is pending (gamma = 5: tau_hat passes the
+// first event's peak within the split's min_duration): those samples are the new
+// contact's, so every event keeps t_start <= t_peak <= t_end (the split once ended the
+// first event at its minimum, before a peak it had taken from the second; events.csv then
+// had t_peak outside the event, found on the MuJoCo soft arm's random motion).
+TEST(ContactDetector, PendingSplitSamplesDoNotBecomeTheOldEventsPeak) {
+  const int nq = 3;
+  const double h = 0.01, gamma = 5.0;
+  ContactDetector d(nq);
+  const Eigen::MatrixXd cov = 1e-4 * Eigen::MatrixXd::Identity(nq, nq);
+  const Eigen::VectorXd q = Eigen::VectorXd::Zero(nq);
+  const Eigen::Vector3d f1(1.0, 0.0, 0.5), f2(0.0, -3.0, 0.3);
+  auto load = [&](double t) -> Eigen::Vector3d {
+    if (t >= 1.0 && t < 2.0) return f1;
+    if (t >= 2.4 && t < 4.0) return f2;
+    return Eigen::Vector3d::Zero();
+  };
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(nq);
+  const double a = std::exp(-gamma * h);
+  for (int k = 0; k <= 800; ++k) {
+    const double t = k * h;
+    if (k > 0) tau = a * tau + (1 - a) * load(t - h);
+    d.Update(t, q, tau, cov, gamma);
+  }
+  d.Finish();
+  ASSERT_EQ(d.events().size(), 2u);
+  for (const ContactEvent& e : d.events()) {
+    EXPECT_LE(e.t_start, e.t_peak);
+    EXPECT_LE(e.t_peak, e.t_end);
+  }
+  // The first event's peak is the first load's (before its release at 2 s), the second's
+  // the second load's.
+  EXPECT_LT(d.events()[0].t_peak, 2.01);
+  EXPECT_GT(d.events()[1].t_peak, 2.4);
+  EXPECT_NEAR(d.events()[1].peak_tau_norm, f2.norm(), 0.01 * f2.norm());
+}
+
 // Calibration on synthetic contact-free data with the structure of the observer's output:
 // an Ornstein-Uhlenbeck process of Theorem 3's form (tau' = -gamma tau + gamma xi, xi white
 // of intensity W: stationary covariance gamma W / 2) plus a constant bias per hold, holds of
