@@ -837,18 +837,29 @@ MujocoLog MujocoTwin::Simulate(const MujocoRun& run) const {
   return log;
 }
 
-MujocoTwin::Rest MujocoTwin::SettleAt(const Eigen::VectorXd& u, double settle) const {
-  const Impl& I = *impl_;
+namespace {
+
+// The chain after `settle` s at constant inputs u, no contact (positions computed).
+DataPtr Settle(const MujocoTwin::Impl& I, const Eigen::VectorXd& u, double settle, double h) {
   const mjModel* m = I.model;
   DataPtr data(mj_makeData(m));
   mjData* d = data.get();
   const Eigen::VectorXd tau = I.actuation * u;
-  const int steps = static_cast<int>(std::ceil(settle / options_.timestep));
+  const int steps = static_cast<int>(std::ceil(settle / h));
   for (int j = 0; j < steps; ++j) {
     Eigen::Map<Eigen::VectorXd>(d->qfrc_applied, m->nv) = tau;
     mj_step(m, d);
   }
   mj_forward(m, d);
+  return data;
+}
+
+}  // namespace
+
+MujocoTwin::Rest MujocoTwin::SettleAt(const Eigen::VectorXd& u, double settle) const {
+  const Impl& I = *impl_;
+  const DataPtr data = Settle(I, u, settle, options_.timestep);
+  const mjData* d = data.get();
   Rest rest;
   const int n = nominal_.num_segments();
   std::vector<Eigen::Matrix3d> R(n + 1, Eigen::Matrix3d::Identity());
@@ -865,20 +876,11 @@ MujocoTwin::Rest MujocoTwin::SettleAt(const Eigen::VectorXd& u, double settle) c
 void MujocoTwin::BodyPointAtRest(const Eigen::VectorXd& u, double settle, int segment, double s,
                                  Eigen::Vector3d* p, Eigen::Vector3d* tangent) const {
   const Impl& I = *impl_;
-  const mjModel* m = I.model;
-  DataPtr data(mj_makeData(m));
-  mjData* d = data.get();
-  const Eigen::VectorXd tau = I.actuation * u;
-  const int steps = static_cast<int>(std::ceil(settle / options_.timestep));
-  for (int j = 0; j < steps; ++j) {
-    Eigen::Map<Eigen::VectorXd>(d->qfrc_applied, m->nv) = tau;
-    mj_step(m, d);
-  }
-  mj_forward(m, d);
+  const DataPtr data = Settle(I, u, settle, options_.timestep);
   const ChainPoint cp = LocatePoint(I.links, options_.links_per_segment, segment, s);
   const int body = I.link_body[cp.link];
-  *tangent = BodyRot(d, body).col(2);
-  *p = BodyPos(d, body) + *tangent * cp.z;
+  *tangent = BodyRot(data.get(), body).col(2);
+  *p = BodyPos(data.get(), body) + *tangent * cp.z;
 }
 
 // ---------------------------------------------------------------------------------------

@@ -45,8 +45,12 @@ fi
 if [ "${SOFTDOB_SKIP_SANITIZERS:-0}" != 1 ]; then
   stage "ASan + UBSan build (-O1) in $asan_build"
   mkdir -p "$asan_build"
+  # The AVX2 / AVX-512 copies of learning/'s dense kernels are the generic copy's source
+  # (dense_kernels.inc) compiled with other -m flags: under the sanitizers the generic copy
+  # checks that source, and the two extra Eigen-heavy translation units are not built.
   cmake -S "$root" -B "$asan_build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
-    -DSOFTDOB_SANITIZE=ON -DBUILD_BENCHMARKS=OFF > "$asan_build/configure.log" 2>&1 \
+    -DSOFTDOB_SANITIZE=ON -DBUILD_BENCHMARKS=OFF -DSOFTDOB_AVX2_KERNELS=OFF \
+    -DSOFTDOB_AVX512_KERNELS=OFF > "$asan_build/configure.log" 2>&1 \
     || { cat "$asan_build/configure.log"; exit 1; }
   cmake --build "$asan_build" -j "$jobs"
   stage "running the test suite under ASan + UBSan"

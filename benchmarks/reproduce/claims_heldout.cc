@@ -107,10 +107,12 @@ void RunEstimates(const Arm& arm, const fs::path& dir, const Context& ctx,
   }
   ParallelFor(static_cast<int>(jobs.size()), ctx.threads, [&](int i) {
     const auto& [c, r] = jobs[i];
+    // One plot per arm (the learned observer on the pushes: README's held-out figures).
+    const bool plot = c.name == "learned" && r == "pushes";
     std::vector<std::string> args = {
         "--model=" + (dir / "model.yaml").string(), "--log=" + (dir / (r + "_log.csv")).string(),
         "--out=" + (dir / ("est_" + c.name + "_" + r)).string(), gamma, "--point=3:1",
-        "--plots=false",
+        plot ? "--plots=true" : "--plots=false",
         "--covariance=" + (dir / ("est_" + c.name + "_holds") / "covariance.json").string()};
     args.insert(args.end(), c.flags.begin(), c.flags.end());
     args.insert(args.end(), arm.common_flags.begin(), arm.common_flags.end());

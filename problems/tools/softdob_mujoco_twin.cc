@@ -3,7 +3,7 @@
 //
 //   softdob_mujoco_twin --model=data/models/soft_arm.yaml --out=out/soft_twin [--quick]
 //       [--experiments=training,calibration,holds,motion,pushes,pole,table_no_contact,
-//        table_contact] [--threads=2] [--links=N]
+//        table_contact] [--threads=2] [--links=N] [--training_random_holds=N]
 //
 // Writes, per run, OUT/NAME_log.csv (t [s], q0.. [m] from noisy mocap frames by the
 // inverse map, u0.. [Pa or N m], then the truth a lab does not have: f_ext0..2 [N] and
@@ -34,6 +34,9 @@ DEFINE_string(experiments, "",
 DEFINE_bool(quick, false, "The protocol's quick variant (fewer pushes, shorter logs).");
 DEFINE_int32(threads, 2, "Runs simulated in parallel, >= 1.");
 DEFINE_int32(links, 0, "Links per segment (0: the model file's twin: section).");
+DEFINE_int32(training_random_holds, 0,
+             "Random holds (training seed) appended to the paper's 9 training holds, >= 0: "
+             "the richer training set.");
 
 namespace softdob {
 namespace {
@@ -43,11 +46,15 @@ int Run() {
   if (FLAGS_out.empty()) throw InputError("", 0, "--out", "an output folder is required");
   if (FLAGS_threads < 1) throw InputError("", 0, "--threads", "must be >= 1");
   if (FLAGS_links < 0) throw InputError("", 0, "--links", "must be >= 0");
+  if (FLAGS_training_random_holds < 0) {
+    throw InputError("", 0, "--training_random_holds", "must be >= 0");
+  }
   const Model model = ReadModelFile(FLAGS_model);
   MujocoTruthOptions truth = ReadMujocoTruthOptions(FLAGS_model, model.num_segments());
   if (FLAGS_links > 0) truth.links_per_segment = FLAGS_links;
   MujocoProtocolOptions protocol = ReadMujocoProtocolOptions(FLAGS_model);
   if (FLAGS_quick) protocol = protocol.Quick();
+  protocol.training_random_holds = FLAGS_training_random_holds;
   std::vector<std::string> names = SplitCommaList(FLAGS_experiments);
   const std::vector<std::string> all = MujocoExperimentNames();
   if (names.empty()) names = all;
