@@ -361,9 +361,15 @@ std::vector<MujocoRunSummary> WriteMujocoExperiments(const MujocoTwin& twin,
                MujocoFrameTable(log));
       WriteCsv((out / (run.name + "_contacts.csv")).string(), MujocoContactColumns(),
                MujocoContactTable(log.contacts));
-      summary[i] = {run.name,        static_cast<int>(log.t.size()),
-                    static_cast<int>(log.contacts.size()), run.duration,
-                    log.wall_seconds, log.realtime_factor, log.energy_error};
+      MujocoRunSummary& r = summary[i];
+      r.name = run.name;
+      r.samples = static_cast<int>(log.t.size());
+      r.contacts = static_cast<int>(log.contacts.size());
+      r.duration = run.duration;
+      r.wall_seconds = log.wall_seconds;
+      r.cpu_seconds = log.cpu_seconds;
+      r.realtime_factor = log.realtime_factor;
+      r.energy_error = log.energy_error;
     }
   };
   std::vector<std::thread> pool;

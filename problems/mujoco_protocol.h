@@ -85,12 +85,14 @@ MujocoRun MakeMujocoExperiment(const MujocoTwin& twin, const MujocoProtocolOptio
 // Simulates the named runs (threads in parallel) and writes, per run, DIR/NAME_log.csv
 // (MujocoLogColumns), DIR/NAME_frames.csv and DIR/NAME_contacts.csv, plus DIR/model.yaml
 // (the nominal model the observers use) and DIR/twin.xml (the MJCF); returns a summary
-// (per run: samples, duration, wall seconds, real-time factor, contacts, energy error).
+// (per run: samples, duration, wall and CPU seconds, real-time factor per CPU second,
+// contacts, energy error).
 // Throws InputError when a run diverges.
 struct MujocoRunSummary {
   std::string name;
   int samples = 0, contacts = 0;
-  double duration = 0.0, wall_seconds = 0.0, realtime_factor = 0.0, energy_error = 0.0;
+  double duration = 0.0, wall_seconds = 0.0, cpu_seconds = 0.0, realtime_factor = 0.0;
+  double energy_error = 0.0;
 };
 std::vector<MujocoRunSummary> WriteMujocoExperiments(const MujocoTwin& twin,
                                                      const MujocoProtocolOptions& o,

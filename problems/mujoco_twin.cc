@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <ctime>
 #include <map>
 #include <random>
 #include <sstream>
@@ -454,6 +455,14 @@ double Trapezoid(double t, double t0, double t1, double ramp) {
   return std::clamp(std::min(t - t0, t1 - t) / ramp, 0.0, 1.0);
 }
 
+// CPU time of the calling thread [s]: the real-time factor is per CPU second, so that a
+// shared machine's other work does not change it (wall time is reported beside it).
+double ThreadCpuSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 enum Source { kPusher = 0, kPole = 1, kTable = 2, kNumSources = 3 };
 
 // The contact loads on the arm at the current state, per obstacle.
@@ -744,6 +753,7 @@ MujocoLog MujocoTwin::Simulate(const MujocoRun& run) const {
   const int N = options_.links_per_segment;
   CheckRun(run, options_, nu);
   const auto wall0 = std::chrono::steady_clock::now();
+  const double cpu0 = ThreadCpuSeconds();
   DataPtr data(mj_makeData(m));
   mjData* d = data.get();
 
@@ -833,7 +843,8 @@ MujocoLog MujocoTwin::Simulate(const MujocoRun& run) const {
   log.contacts = ExtractContacts(run, log.t, trace);
   log.energy_error = scale > 0 ? worst / scale : 0.0;
   log.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  log.realtime_factor = log.wall_seconds > 0 ? run.duration / log.wall_seconds : 0.0;
+  log.cpu_seconds = ThreadCpuSeconds() - cpu0;
+  log.realtime_factor = log.cpu_seconds > 0 ? run.duration / log.cpu_seconds : 0.0;
   return log;
 }
 

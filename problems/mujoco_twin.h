@@ -160,7 +160,8 @@ struct MujocoLog {
   std::vector<MujocoContact> contacts;
   double energy_error = 0.0;  // max |E - E0 - W_in + W_diss| / max(E) over the run (no contact)
   double wall_seconds = 0.0;
-  double realtime_factor = 0.0;  // simulated / wall seconds
+  double cpu_seconds = 0.0;      // CPU time of the simulating thread
+  double realtime_factor = 0.0;  // simulated seconds per CPU second (mocap inverse map included)
   bool ok = true;
   std::string error;
 };

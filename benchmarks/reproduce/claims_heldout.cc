@@ -228,10 +228,10 @@ std::vector<Claim> ArmClaims(const Arm& arm, const Context& ctx) {
   if (ctx.quick) o = o.Quick();
   const std::vector<MujocoRunSummary> runs =
       WriteMujocoExperiments(twin, o, MujocoExperimentNames(), dir.string(), ctx.threads);
-  double simulated = 0.0, wall = 0.0;
+  double simulated = 0.0, cpu = 0.0;
   for (const MujocoRunSummary& r : runs) {
     simulated += r.duration;
-    wall += r.wall_seconds;
+    cpu += r.cpu_seconds;
   }
   std::vector<std::string> learn = {"--model=" + (dir / "model.yaml").string(),
                                     "--log=" + (dir / "training_log.csv").string(),
@@ -265,9 +265,9 @@ std::vector<Claim> ArmClaims(const Arm& arm, const Context& ctx) {
                     learned.resting.mean_force_error, "N",
                     "The same with the GP of Algorithm 1 trained on the paper's 9 holds (training seed)."});
   claims.push_back({"heldout." + arm.name + ".realtime_factor", "(issue 16: >= 10)",
-                    wall > 0 ? simulated / wall : 0.0, "1",
-                    "Arm seconds simulated per wall second by the MuJoCo twin (" + Fmt(simulated) +
-                        " s; per run on one thread, runs 2 in parallel, mocap inverse map included)."});
+                    cpu > 0 ? simulated / cpu : 0.0, "1",
+                    "Arm seconds simulated per CPU second by the MuJoCo twin (" + Fmt(simulated) +
+                        " s of arm time; each run on one thread, the mocap inverse map included; CPU, not wall, time so that a shared machine's load does not move it)."});
   return claims;
 }
 

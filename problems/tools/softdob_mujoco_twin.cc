@@ -11,7 +11,8 @@
 // e{k}_x.. [m], e{k}_qx..qw), OUT/NAME_contacts.csv (the true contact episodes: kind,
 // t_on, t_off [s], segment, s, mean force [N]); OUT/model.yaml (the nominal model the
 // observers use, without the twin's truth), OUT/twin.xml (the MJCF) and OUT/summary.json
-// (per run: samples, duration, wall seconds, real-time factor, contacts, energy balance).
+// (per run: samples, duration, wall and CPU seconds, real-time factor per CPU second,
+// contacts, energy balance).
 #include <gflags/gflags.h>
 #include <glog/logging.h>
 
@@ -75,24 +76,27 @@ int Run() {
   j["links_per_segment"] = truth.links_per_segment;
   j["dofs"] = twin.nv();
   j["quick"] = FLAGS_quick;
-  double simulated = 0.0, wall = 0.0;
+  double simulated = 0.0, cpu = 0.0;
   for (const MujocoRunSummary& r : runs) {
     j["runs"].push_back({{"name", r.name},
                          {"samples", r.samples},
                          {"duration_s", r.duration},
                          {"wall_seconds", r.wall_seconds},
+                         {"cpu_seconds", r.cpu_seconds},
                          {"realtime_factor", r.realtime_factor},
                          {"contacts", r.contacts},
                          {"energy_balance_error", r.energy_error}});
     simulated += r.duration;
-    wall += r.wall_seconds;
-    std::cerr << "  " << r.name << ": " << r.duration << " s simulated in " << r.wall_seconds
-              << " s (" << r.realtime_factor << "x real time), " << r.contacts << " contacts\n";
+    cpu += r.cpu_seconds;
+    std::cerr << "  " << r.name << ": " << r.duration << " s simulated in " << r.cpu_seconds
+              << " CPU s (" << r.realtime_factor << "x real time; wall " << r.wall_seconds
+              << " s), " << r.contacts << " contacts\n";
   }
-  j["realtime_factor"] = wall > 0 ? simulated / wall : 0.0;
+  j["realtime_factor"] = cpu > 0 ? simulated / cpu : 0.0;
   WriteFileAtomic((std::filesystem::path(FLAGS_out) / "summary.json").string(), j.dump(2) + "\n");
   std::cout << "softdob_mujoco_twin: " << simulated << " s of arm time, " << j["realtime_factor"]
-            << "x real time (single-thread, per run); wrote " << FLAGS_out << "\n";
+            << "x real time (arm seconds per CPU second of a run's thread); wrote " << FLAGS_out
+            << "\n";
   return 0;
 }
 
