@@ -548,6 +548,12 @@ class PushProbe {
     // MuJoCo's soft contact at this timestep indents by millimetres (a soft skin); the
     // probe may go as deep as the link's radius.
     delta_ = std::clamp(delta_, -0.005, radius_);
+    // The push direction made normal to the backbone where it is now: a soft arm turns by
+    // up to a radian under a push, and a probe held along its first normal would cut into
+    // the link by (r + r_p)(1 - cos) whatever the indentation (a 0.2 N push went to 11 N).
+    const Eigen::Vector3d tz = BodyRot(d, I_.link_body[cp_.link]).col(2);
+    const Eigen::Vector3d n = direction_ - direction_.dot(tz) * tz;
+    if (n.norm() > 1e-6) n_ = n.normalized();
     const Eigen::Vector3d pt = PointNow(d);
     SetMocap(d, I_.pusher_mocap, pt - n_ * (radius_ + p.radius - delta_));
   }
@@ -569,7 +575,8 @@ class PushProbe {
     radius_ = I_.model->geom_size[3 * FirstGeom(cp_.link)];
     // The push direction, made normal to the backbone at the point.
     const Eigen::Vector3d tz = BodyRot(d, I_.link_body[cp_.link]).col(2);
-    n_ = p.direction - p.direction.dot(tz) * tz;
+    direction_ = p.direction.normalized();
+    n_ = direction_ - direction_.dot(tz) * tz;
     CHECK_GT(n_.norm(), 1e-6) << "push direction along the backbone";
     n_.normalize();
     delta_ = -0.001;  // 1 mm off the surface
@@ -581,7 +588,8 @@ class PushProbe {
   int N_;
   int current_ = -1;
   ChainPoint cp_;
-  Eigen::Vector3d n_ = Eigen::Vector3d::UnitX();
+  Eigen::Vector3d direction_ = Eigen::Vector3d::UnitX();  // the push's, unit
+  Eigen::Vector3d n_ = Eigen::Vector3d::UnitX();           // its part normal to the backbone
   double delta_ = 0.0, radius_ = 0.0;
 };
 

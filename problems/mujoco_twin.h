@@ -88,11 +88,12 @@ struct MujocoTruthOptions {
 // contact_damping_ratio, mocap_position_noise, mocap_rotation_noise, seed.
 MujocoTruthOptions ReadMujocoTruthOptions(const std::string& model_path, int num_segments);
 
-// A sphere pushed into the body by a force-controlled indenter (a lab's push probe): at
-// t_start it is placed beside the body point (segment 0-based, fraction s) on the side
-// -direction (unit, normal to the backbone there, in S_0), then it follows that point and
-// sets its indentation each control step so that the measured contact force ramps to
-// `force` [N] over `ramp` s, holds until t_end - ramp, and ramps back; then it is parked.
+// A sphere pushed into the body by a force-controlled indenter (a lab's push probe): from
+// t_start it sits beside the body point (segment 0-based, fraction s) on the side
+// -n, n = `direction` (S_0) made normal to the backbone at the point as it is at each step,
+// follows that point and sets its indentation each step so that the measured contact force
+// ramps to `force` [N] over `ramp` s, holds until t_end - ramp, and ramps back; then it is
+// parked.
 struct PointPush {
   int segment = 0;
   double s = 0.5;

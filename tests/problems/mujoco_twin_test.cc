@@ -149,12 +149,15 @@ TEST(MujocoTwin, PushProbeForceMatchesTargetAndStatics) {
   run.pushes = {push};
   const MujocoLog log = twin.Simulate(run);
   ASSERT_TRUE(log.ok) << log.error;
-  const Eigen::Index k = log.t.size() - 20;  // 0.2 s before the end, ramped back at 3.7 s
+  // Held at the target over the last second of the hold (every sample: 0.01 N, the
+  // controller's settled error is ~2e-3 N), parked (no force) after t_end.
   const Eigen::Index k_hold = static_cast<Eigen::Index>(3.5 / 0.01);
+  for (Eigen::Index k = k_hold - 100; k <= k_hold; ++k) {
+    EXPECT_NEAR(log.f_ext.row(k).norm(), 0.5, 0.01) << "t = " << log.t[k];
+  }
   const Eigen::Vector3d f = log.f_ext.row(k_hold).transpose();
-  EXPECT_NEAR(f.norm(), 0.5, 0.01);
   EXPECT_GT(f.normalized().dot(push.direction), 0.999);
-  EXPECT_LT(log.f_ext.row(k).norm(), 0.5);
+  EXPECT_EQ(log.f_ext.row(log.t.size() - 1).norm(), 0.0);
   ASSERT_EQ(log.contacts.size(), 1u);
   const MujocoContact& c = log.contacts[0];
   EXPECT_EQ(c.kind, "push");
