@@ -64,15 +64,16 @@ INSTANTIATE_TEST_SUITE_P(All, IntegratorTest,
                          [](const auto& info) { return std::string(IntegratorName(info.param)); });
 
 TEST(Simulator, SettlesAtTheIndependentlySolvedStaticEquilibrium) {
-  Scenario sc = MakeSimulation1(Simulation1NominalLoad(), 0.0, 40.0);
+  Scenario sc = MakeSimulation1(Simulation1NominalLoad(), 0.0, 20.0);
   const SimulationLog log = Simulate(sc);
   ASSERT_TRUE(log.ok) << log.error;
   const Eigen::VectorXd u = log.u.row(log.t.size() - 1).transpose();
   const Eigen::VectorXd q_end = log.q_true.row(log.t.size() - 1).transpose();
   const StaticSolution sol = SolveStaticEquilibrium(sc.model, u, Simulation1NominalLoad());
   ASSERT_TRUE(sol.converged) << sol.message;
-  // The slowest mode decays like exp(-t K/D) ~ exp(-40): the remaining transient is far
-  // below the integrator's tolerance.
+  // The slowest mode decays like exp(-t K/D) ~ exp(-20) ~ 2e-9: the remaining transient is
+  // below the 1e-7 checked here (10 s, exp(-10) ~ 5e-5, would not be). 20 s, not 40: the
+  // run took 159 s of the sanitizer stage on a loaded machine.
   EXPECT_TRUE(MatricesNear(q_end, sol.q, 1e-7));
 }
 
