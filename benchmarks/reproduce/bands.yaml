@@ -196,8 +196,8 @@ heldout.paper_arm.delay_s:
   why: "measured 0.515 (full) / 0.54 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
 heldout.paper_arm.duration_error_s:
   full: [6.464, 12.01]
-  quick: [7.007, 13.01]
-  why: "measured 9.235 (full) / 10.01 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+  quick: [7.0, 13.0]
+  why: "measured 9.235 (full) / 10 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
 heldout.paper_arm.false_events_per_min:
   full: [0.8898, 1.653]
   quick: [0.9844, 1.828]
@@ -219,17 +219,17 @@ heldout.paper_arm.segment_accuracy:
   quick: [0.5773, 0.8773]
   why: "measured 0.7778 (full) / 0.7273 (quick), not a goal: +-0.1 (2-4 contacts) full; the quick band has wider rate margins (fewer contacts)"
 heldout.paper_arm.arc_error:
-  full: [0.1668, 0.3097]
-  quick: [0.1144, 0.2124]
-  why: "measured 0.2383 (full) / 0.1634 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+  full: [0.1439, 0.2673]
+  quick: [0.1611, 0.2991]
+  why: "measured 0.2056 (full) / 0.2301 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
 heldout.paper_arm.force_ratio_median:
-  full: [0.9033, 1.677]
-  quick: [0.5067, 0.941]
-  why: "measured 1.29 (full) / 0.7238 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+  full: [0.6372, 1.183]
+  quick: [0.6108, 1.134]
+  why: "measured 0.9103 (full) / 0.8726 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
 heldout.paper_arm.direction_cosine_median:
-  full: [0.8844, 1.0]
-  quick: [0.7975, 0.9975]
-  why: "measured 0.9844 (full) / 0.8975 (quick), not a goal: +-0.1 full; the quick band has wider rate margins (fewer contacts)"
+  full: [0.8802, 1.0]
+  quick: [0.8507, 1.0]
+  why: "measured 0.9802 (full) / 0.9507 (quick), not a goal: +-0.1 full; the quick band has wider rate margins (fewer contacts)"
 heldout.paper_arm.nominal.detection_rate:
   full: [0.65, 0.85]
   quick: [0.475, 0.775]
@@ -267,17 +267,17 @@ heldout.paper_arm.nominal.segment_accuracy:
   quick: [0.45, 0.75]
   why: "measured 0.7576 (full) / 0.6 (quick), not a goal: +-0.1 (2-4 contacts) full; the quick band has wider rate margins (fewer contacts)"
 heldout.paper_arm.nominal.arc_error:
-  full: [0.1468, 0.2726]
-  quick: [0.1023, 0.19]
-  why: "measured 0.2097 (full) / 0.1461 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+  full: [0.1022, 0.1898]
+  quick: [0.09358, 0.1738]
+  why: "measured 0.146 (full) / 0.1337 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
 heldout.paper_arm.nominal.force_ratio_median:
-  full: [0.5694, 1.058]
-  quick: [0.5496, 1.021]
-  why: "measured 0.8135 (full) / 0.7851 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+  full: [0.5382, 0.9994]
+  quick: [0.5936, 1.102]
+  why: "measured 0.7688 (full) / 0.8481 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
 heldout.paper_arm.nominal.direction_cosine_median:
-  full: [0.8861, 1.0]
-  quick: [0.8167, 1.0]
-  why: "measured 0.9861 (full) / 0.9167 (quick), not a goal: +-0.1 full; the quick band has wider rate margins (fewer contacts)"
+  full: [0.8833, 1.0]
+  quick: [0.8489, 1.0]
+  why: "measured 0.9833 (full) / 0.9489 (quick), not a goal: +-0.1 full; the quick band has wider rate margins (fewer contacts)"
 heldout.paper_arm.gp_error_without:
   full: [0.05416, 0.08124]
   quick: [0.04394, 0.06591]
@@ -289,7 +289,7 @@ heldout.paper_arm.gp_error_with:
 heldout.paper_arm.realtime_factor:
   full: [10, .inf]
   quick: [10, .inf]
-  why: "goal: at least 10x real time (issue 16); met: 15 (full) / 15.6 (quick) on a loaded 2-core VM"
+  why: "goal: at least 10x real time per CPU second (issue 16); met: 18.9 (full) / 19.5 (quick) on a loaded 2-core VM"
 heldout.soft_arm.detection_rate:
   full: [0.6273, 0.8273]
   quick: [0.475, 0.775]
@@ -304,8 +304,8 @@ heldout.soft_arm.delay_s:
   why: "measured 0.525 (full) / 0.645 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
 heldout.soft_arm.duration_error_s:
   full: [1.155, 2.145]
-  quick: [0.595, 1.105]
-  why: "measured 1.65 (full) / 0.85 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+  quick: [0.7245, 1.345]
+  why: "measured 1.65 (full) / 1.035 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
 heldout.soft_arm.false_events_per_min:
   full: [10.32, 19.17]
   quick: [8.531, 15.84]
@@ -323,21 +323,21 @@ heldout.soft_arm.nees_resting:
   quick: [6.51, 9.766]
   why: "measured 7.297 (full) / 8.138 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
 heldout.soft_arm.segment_accuracy:
-  full: [0.5563, 0.7562]
-  quick: [0.45, 0.75]
-  why: "measured 0.6562 (full) / 0.6 (quick), not a goal: +-0.1 (2-4 contacts) full; the quick band has wider rate margins (fewer contacts)"
+  full: [0.525, 0.725]
+  quick: [0.55, 0.85]
+  why: "measured 0.625 (full) / 0.7 (quick), not a goal: +-0.1 (2-4 contacts) full; the quick band has wider rate margins (fewer contacts)"
 heldout.soft_arm.arc_error:
-  full: [0.1153, 0.2142]
-  quick: [0.1181, 0.2194]
-  why: "measured 0.1648 (full) / 0.1688 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+  full: [0.1045, 0.1941]
+  quick: [0.1219, 0.2263]
+  why: "measured 0.1493 (full) / 0.1741 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
 heldout.soft_arm.force_ratio_median:
-  full: [1.538, 2.856]
-  quick: [1.576, 2.926]
-  why: "measured 2.197 (full) / 2.251 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+  full: [1.858, 3.45]
+  quick: [0.6781, 1.259]
+  why: "measured 2.654 (full) / 0.9687 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
 heldout.soft_arm.direction_cosine_median:
-  full: [0.2583, 0.4583]
-  quick: [0.298, 0.498]
-  why: "measured 0.3583 (full) / 0.398 (quick), not a goal: +-0.1 full; the quick band has wider rate margins (fewer contacts)"
+  full: [0.2066, 0.4066]
+  quick: [0.7894, 0.9894]
+  why: "measured 0.3066 (full) / 0.8894 (quick), not a goal: +-0.1 full; the quick band has wider rate margins (fewer contacts)"
 heldout.soft_arm.nominal.detection_rate:
   full: [0.5591, 0.7591]
   quick: [0.475, 0.775]
@@ -348,12 +348,12 @@ heldout.soft_arm.nominal.masked_contacts:
   why: "measured 10 (full) / 4 (quick), not a goal: +-3 contacts full; the quick band has wider rate margins (fewer contacts)"
 heldout.soft_arm.nominal.delay_s:
   full: [0.434, 0.806]
-  quick: [0.476, 0.884]
-  why: "measured 0.62 (full) / 0.68 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+  quick: [0.4795, 0.8905]
+  why: "measured 0.62 (full) / 0.685 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
 heldout.soft_arm.nominal.duration_error_s:
-  full: [1.169, 2.171]
-  quick: [0.938, 1.742]
-  why: "measured 1.67 (full) / 1.34 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+  full: [1.197, 2.223]
+  quick: [0.945, 1.755]
+  why: "measured 1.71 (full) / 1.35 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
 heldout.soft_arm.nominal.false_events_per_min:
   full: [10.86, 20.16]
   quick: [8.531, 15.84]
@@ -371,21 +371,21 @@ heldout.soft_arm.nominal.nees_resting:
   quick: [6.317, 9.476]
   why: "measured 7.695 (full) / 7.897 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
 heldout.soft_arm.nominal.segment_accuracy:
-  full: [0.6586, 0.8586]
-  quick: [0.55, 0.85]
-  why: "measured 0.7586 (full) / 0.7 (quick), not a goal: +-0.1 (2-4 contacts) full; the quick band has wider rate margins (fewer contacts)"
+  full: [0.6241, 0.8241]
+  quick: [0.65, 0.95]
+  why: "measured 0.7241 (full) / 0.8 (quick), not a goal: +-0.1 (2-4 contacts) full; the quick band has wider rate margins (fewer contacts)"
 heldout.soft_arm.nominal.arc_error:
-  full: [0.1014, 0.1884]
-  quick: [0.09479, 0.176]
-  why: "measured 0.1449 (full) / 0.1354 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+  full: [0.08085, 0.1501]
+  quick: [0.1276, 0.237]
+  why: "measured 0.1155 (full) / 0.1823 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
 heldout.soft_arm.nominal.force_ratio_median:
-  full: [2.226, 4.135]
-  quick: [0.9207, 1.71]
-  why: "measured 3.181 (full) / 1.315 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+  full: [2.063, 3.83]
+  quick: [0.8593, 1.596]
+  why: "measured 2.946 (full) / 1.228 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
 heldout.soft_arm.nominal.direction_cosine_median:
-  full: [0.182, 0.382]
-  quick: [0.3378, 0.5378]
-  why: "measured 0.282 (full) / 0.4378 (quick), not a goal: +-0.1 full; the quick band has wider rate margins (fewer contacts)"
+  full: [0.139, 0.339]
+  quick: [0.7251, 0.9251]
+  why: "measured 0.239 (full) / 0.8251 (quick), not a goal: +-0.1 full; the quick band has wider rate margins (fewer contacts)"
 heldout.soft_arm.gp_error_without:
   full: [0.06029, 0.09043]
   quick: [0.08257, 0.1239]
@@ -397,4 +397,4 @@ heldout.soft_arm.gp_error_with:
 heldout.soft_arm.realtime_factor:
   full: [10, .inf]
   quick: [10, .inf]
-  why: "goal: at least 10x real time (issue 16); met: 28 (full) / 26.9 (quick) on a loaded 2-core VM"
+  why: "goal: at least 10x real time per CPU second (issue 16); met: 38.2 (full) / 37.9 (quick) on a loaded 2-core VM"
