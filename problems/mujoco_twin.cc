@@ -740,6 +740,39 @@ std::vector<MujocoContact> ExtractContacts(const MujocoRun& run, const Eigen::Ve
   return contacts;
 }
 
+// Records sample k at time tk: motion capture, inputs, and the truth per obstacle.
+void RecordSample(const Model& nominal, const MujocoTwin::Impl& I, const MujocoTruthOptions& o,
+                  const MujocoRun& run, int k, double tk, const mjData* d, std::mt19937_64* rng,
+                  MujocoLog* log, SourceTrace (&trace)[kNumSources]) {
+  const ContactLoads L = CalcContactLoads(I.model, d, I);
+  const MocapSample mc = CaptureFrames(nominal, I, o, d, rng);
+  log->t[k] = tk;
+  log->q.row(k) = mc.q.transpose();
+  log->q_clean.row(k) = mc.q_clean.transpose();
+  log->u.row(k) = run.inputs(tk).transpose();
+  log->frames.row(k) = mc.frames.transpose();
+  Eigen::Vector3d f_total = Eigen::Vector3d::Zero(), p_w = Eigen::Vector3d::Zero();
+  double w = 0.0;
+  for (int src = 0; src < kNumSources; ++src) {
+    f_total += L.force[src];
+    p_w += L.force[src].norm() * L.point[src];
+    w += L.force[src].norm();
+    int seg = 0;
+    double s = 0.0;
+    if (L.link[src] >= 0) {
+      const int body = I.link_body[L.link[src]];
+      const double z = (L.point[src] - BodyPos(d, body)).dot(BodyRot(d, body).col(2));
+      PointToSegment(I.links, o.links_per_segment, L.link[src], z, &seg, &s);
+    }
+    trace[src].norm.push_back(L.force[src].norm());
+    trace[src].force.push_back(L.force[src]);
+    trace[src].segment.push_back(seg);
+    trace[src].s.push_back(s);
+  }
+  log->f_ext.row(k) = f_total.transpose();
+  log->p_ext.row(k) = (w > 0 ? Eigen::Vector3d(p_w / w) : Eigen::Vector3d::Zero()).transpose();
+}
+
 void CheckRun(const MujocoRun& run, const MujocoTruthOptions& o, int nu) {
   CHECK(run.inputs) << run.name << ": no input signal";
   CHECK_EQ(run.inputs(0.0).size(), nu) << run.name << ": input size";
@@ -785,34 +818,7 @@ MujocoLog MujocoTwin::Simulate(const MujocoRun& run) const {
   mj_forward(m, d);
   for (int k = 0; k < samples; ++k) {
     const double tk = k * run.sample_period;
-    // Record the sample at tk.
-    const ContactLoads L = CalcContactLoads(m, d, I);
-    const MocapSample mc = CaptureFrames(nominal_, I, options_, d, &rng);
-    log.t[k] = tk;
-    log.q.row(k) = mc.q.transpose();
-    log.q_clean.row(k) = mc.q_clean.transpose();
-    log.u.row(k) = run.inputs(tk).transpose();
-    log.frames.row(k) = mc.frames.transpose();
-    Eigen::Vector3d f_total = Eigen::Vector3d::Zero(), p_w = Eigen::Vector3d::Zero();
-    double w = 0.0;
-    for (int src = 0; src < kNumSources; ++src) {
-      f_total += L.force[src];
-      p_w += L.force[src].norm() * L.point[src];
-      w += L.force[src].norm();
-      int seg = 0;
-      double s = 0.0;
-      if (L.link[src] >= 0) {
-        const int body = I.link_body[L.link[src]];
-        const double z = (L.point[src] - BodyPos(d, body)).dot(BodyRot(d, body).col(2));
-        PointToSegment(I.links, N, L.link[src], z, &seg, &s);
-      }
-      trace[src].norm.push_back(L.force[src].norm());
-      trace[src].force.push_back(L.force[src]);
-      trace[src].segment.push_back(seg);
-      trace[src].s.push_back(s);
-    }
-    log.f_ext.row(k) = f_total.transpose();
-    log.p_ext.row(k) = (w > 0 ? Eigen::Vector3d(p_w / w) : Eigen::Vector3d::Zero()).transpose();
+    RecordSample(nominal_, I, options_, run, k, tk, d, &rng, &log, trace);
     if (k == 0) E0 = d->energy[0] + d->energy[1];
     if (k + 1 == samples) break;
     // Integrate to t_{k+1}: inputs, the probe and the pole updated at every step.

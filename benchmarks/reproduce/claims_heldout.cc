@@ -82,20 +82,26 @@ struct Config {
   std::vector<std::string> flags;
 };
 
+// softdob_estimate on run `r` of an arm in configuration c, into DIR/est_C_R; the
+// covariance either calibrated (--calibration_log) or read (--covariance).
+void RunEstimate(const Arm& arm, const fs::path& dir, const Config& c, const std::string& r,
+                 const std::string& covariance_flag, bool plot) {
+  std::vector<std::string> args = {
+      "--model=" + (dir / "model.yaml").string(), "--log=" + (dir / (r + "_log.csv")).string(),
+      "--out=" + (dir / ("est_" + c.name + "_" + r)).string(),
+      "--gamma0=" + std::to_string(arm.gamma0), "--point=3:1",
+      plot ? "--plots=true" : "--plots=false", covariance_flag};
+  args.insert(args.end(), c.flags.begin(), c.flags.end());
+  args.insert(args.end(), arm.common_flags.begin(), arm.common_flags.end());
+  RunJob(SOFTDOB_ESTIMATE_BIN, args, dir / ("est_" + c.name + "_" + r + ".log"));
+}
+
 void RunEstimates(const Arm& arm, const fs::path& dir, const Context& ctx,
                   const std::vector<Config>& configs) {
-  const std::string gamma = "--gamma0=" + std::to_string(arm.gamma0);
+  // The calibration once per configuration (on the holds run), its covariance reused.
   for (const Config& c : configs) {
-    // The calibration once per configuration (on the holds run), its covariance reused.
-    const fs::path first = dir / ("est_" + c.name + "_holds");
-    std::vector<std::string> args = {"--model=" + (dir / "model.yaml").string(),
-                                     "--log=" + (dir / "holds_log.csv").string(),
-                                     "--out=" + first.string(), gamma, "--point=3:1",
-                                     "--plots=false",
-                                     "--calibration_log=" + (dir / "calibration_log.csv").string()};
-    args.insert(args.end(), c.flags.begin(), c.flags.end());
-    args.insert(args.end(), arm.common_flags.begin(), arm.common_flags.end());
-    RunJob(SOFTDOB_ESTIMATE_BIN, args, dir / ("est_" + c.name + "_holds.log"));
+    RunEstimate(arm, dir, c, "holds", "--calibration_log=" + (dir / "calibration_log.csv").string(),
+                false);
   }
   std::vector<std::pair<Config, std::string>> jobs;
   for (const Config& c : configs) {
@@ -108,15 +114,9 @@ void RunEstimates(const Arm& arm, const fs::path& dir, const Context& ctx,
   ParallelFor(static_cast<int>(jobs.size()), ctx.threads, [&](int i) {
     const auto& [c, r] = jobs[i];
     // One plot per arm (the learned observer on the pushes: README's held-out figures).
-    const bool plot = c.name == "learned" && r == "pushes";
-    std::vector<std::string> args = {
-        "--model=" + (dir / "model.yaml").string(), "--log=" + (dir / (r + "_log.csv")).string(),
-        "--out=" + (dir / ("est_" + c.name + "_" + r)).string(), gamma, "--point=3:1",
-        plot ? "--plots=true" : "--plots=false",
-        "--covariance=" + (dir / ("est_" + c.name + "_holds") / "covariance.json").string()};
-    args.insert(args.end(), c.flags.begin(), c.flags.end());
-    args.insert(args.end(), arm.common_flags.begin(), arm.common_flags.end());
-    RunJob(SOFTDOB_ESTIMATE_BIN, args, dir / ("est_" + c.name + "_" + r + ".log"));
+    RunEstimate(arm, dir, c, r,
+                "--covariance=" + (dir / ("est_" + c.name + "_holds") / "covariance.json").string(),
+                c.name == "learned" && r == "pushes");
   });
 }
 
