@@ -190,11 +190,12 @@ MujocoRun PoleRun(const MujocoTwin& twin, const MujocoProtocolOptions& o) {
   p.MoveTo(o.settle_time, u, o.rise_time);
   double t = o.settle_time + o.rise_time + o.settle_time;
   constexpr double kClearance = 0.02;  // [m] the pole starts this far from the surface
+  const MujocoTwin::Rest rest = twin.SettleAt(u, 2.0 * o.settle_time);
   for (int k = 0; k < o.pole_pushes; ++k) {
     const int seg = std::min(m.num_segments() - 1, static_cast<int>(U(rng) * m.num_segments()));
     const double s = 0.1 + 0.85 * U(rng);
     Eigen::Vector3d point, tangent;
-    twin.BodyPointAtRest(u, 2.0 * o.settle_time, seg, s, &point, &tangent);
+    twin.BodyPointAtRest(rest, seg, s, &point, &tangent);
     Eigen::Vector3d dir = RandomUnit(&rng);
     dir = (dir - dir.dot(tangent) * tangent).normalized();
     PoleMove pole;

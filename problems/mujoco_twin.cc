@@ -895,17 +895,23 @@ MujocoTwin::Rest MujocoTwin::SettleAt(const Eigen::VectorXd& u, double settle) c
   }
   rest.frame_rotations = R;
   rest.q = InvertFrames(nominal_, R, rest.frame_origins);
+  rest.qpos = Eigen::Map<const Eigen::VectorXd>(d->qpos, I.model->nq);
   return rest;
 }
 
-void MujocoTwin::BodyPointAtRest(const Eigen::VectorXd& u, double settle, int segment, double s,
-                                 Eigen::Vector3d* p, Eigen::Vector3d* tangent) const {
+void MujocoTwin::BodyPointAtRest(const Rest& rest, int segment, double s, Eigen::Vector3d* p,
+                                 Eigen::Vector3d* tangent) const {
   const Impl& I = *impl_;
-  const DataPtr data = Settle(I, u, settle, options_.timestep);
+  const mjModel* m = I.model;
+  CHECK_EQ(rest.qpos.size(), m->nq) << "rest: not from SettleAt of this twin";
+  DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  Eigen::Map<Eigen::VectorXd>(d->qpos, m->nq) = rest.qpos;
+  mj_kinematics(m, d);
   const ChainPoint cp = LocatePoint(I.links, options_.links_per_segment, segment, s);
   const int body = I.link_body[cp.link];
-  *tangent = BodyRot(data.get(), body).col(2);
-  *p = BodyPos(data.get(), body) + *tangent * cp.z;
+  *tangent = BodyRot(d, body).col(2);
+  *p = BodyPos(d, body) + *tangent * cp.z;
 }
 
 // ---------------------------------------------------------------------------------------

@@ -192,12 +192,14 @@ class MujocoTwin {
   struct Rest {
     std::vector<Eigen::Vector3d> frame_origins;    // S_0..S_n
     std::vector<Eigen::Matrix3d> frame_rotations;  // S_0..S_n
-    Eigen::VectorXd q;  // nominal q from the exact frames by the inverse map (least squares)
+    Eigen::VectorXd q;     // nominal q from the exact frames by the inverse map (least squares)
+    Eigen::VectorXd qpos;  // MuJoCo's joint positions (nq of the chain)
   };
   Rest SettleAt(const Eigen::VectorXd& u, double settle) const;
-  // World position and backbone tangent of body point (segment 0-based, s) at rest.
-  void BodyPointAtRest(const Eigen::VectorXd& u, double settle, int segment, double s,
-                       Eigen::Vector3d* p, Eigen::Vector3d* tangent) const;
+  // World position and backbone tangent of body point (segment 0-based, s) of a rest
+  // posture from SettleAt (one settle serves any number of points).
+  void BodyPointAtRest(const Rest& rest, int segment, double s, Eigen::Vector3d* p,
+                       Eigen::Vector3d* tangent) const;
 
   struct Impl;
 
