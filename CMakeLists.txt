@@ -66,6 +66,8 @@ function(softdob_add_library name)
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
     RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # The folder's public headers; those in ${name}/internal/ (implementation details, CLI
+  # helpers, Ceres cost functions) are not installed (scripts/test.sh checks the tree).
   file(GLOB _headers RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/${name}/*.h)
   foreach(h ${_headers})
     get_filename_component(_dir ${h} DIRECTORY)

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "problems/dynamics.h"
-#include "problems/dynamics_impl.h"  // CalcMassMatrix for ceres::Jet<double, 4> (Gradient)
+#include "problems/internal/dynamics_impl.h"  // CalcMassMatrix for ceres::Jet<double, 4> (Gradient)
 #include "problems/errors.h"
 
 namespace softdob {

@@ -11,7 +11,7 @@
 #include <type_traits>
 
 // The only translation unit that instantiates the kinematics for this Jet (slow to compile).
-#include "problems/kinematics_impl.h"
+#include "problems/internal/kinematics_impl.h"
 #include "estimation/contact_detector.h"  // ChiSquareQuantile
 
 namespace softdob {

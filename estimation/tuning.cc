@@ -1,4 +1,4 @@
-#include "estimation/tuning.h"
+#include "estimation/internal/tuning.h"
 
 #include <glog/logging.h>
 

@@ -1,4 +1,4 @@
-#include "estimation/twin_training.h"
+#include "estimation/internal/twin_training.h"
 
 namespace softdob {
 

@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "identification/residuals.h"
+#include "identification/internal/residuals.h"
 #include "problems/dynamics.h"
 #include "problems/errors.h"
 

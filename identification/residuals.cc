@@ -1,4 +1,4 @@
-#include "identification/residuals.h"
+#include "identification/internal/residuals.h"
 
 #include <glog/logging.h>
 

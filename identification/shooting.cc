@@ -10,9 +10,9 @@
 #include <limits>
 #include <vector>
 
-#include "identification/residuals.h"
-#include "identification/shooting_rk4.h"
-#include "problems/dynamics_impl.h"
+#include "identification/internal/residuals.h"
+#include "identification/internal/shooting_rk4.h"
+#include "problems/internal/dynamics_impl.h"
 
 namespace softdob {
 

@@ -8,8 +8,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "identification/residuals.h"
-#include "identification/shooting_rk4.h"
+#include "identification/internal/residuals.h"
+#include "identification/internal/shooting_rk4.h"
 #include "problems/dynamics.h"
 
 namespace softdob {

@@ -12,11 +12,11 @@
 #include <thread>
 #include <vector>
 
-#include "learning/dense_kernels.h"
+#include "learning/internal/dense_kernels.h"
 #include "learning/errors.h"
 
 #define SOFTDOB_DENSE_KERNELS_NAMESPACE kernels_generic
-#include "learning/dense_kernels.inc"
+#include "learning/internal/dense_kernels.inc"
 #undef SOFTDOB_DENSE_KERNELS_NAMESPACE
 
 namespace softdob::learning {

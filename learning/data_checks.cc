@@ -1,4 +1,4 @@
-#include "learning/data_checks.h"
+#include "learning/internal/data_checks.h"
 
 #include <cmath>
 #include <sstream>

@@ -22,7 +22,7 @@
 #include <thread>
 #include <vector>
 
-#include "learning/dense_kernels.h"
+#include "learning/internal/dense_kernels.h"
 
 #undef EIGEN_MALLOC_ALREADY_ALIGNED
 #undef EIGEN_MAX_ALIGN_BYTES
@@ -36,4 +36,4 @@
 #endif
 
 #define SOFTDOB_DENSE_KERNELS_NAMESPACE kernels_avx2
-#include "learning/dense_kernels.inc"
+#include "learning/internal/dense_kernels.inc"

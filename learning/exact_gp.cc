@@ -7,7 +7,7 @@
 #include <numbers>
 #include <string>
 
-#include "learning/data_checks.h"
+#include "learning/internal/data_checks.h"
 #include "learning/errors.h"
 #include "learning/marginal_likelihood.h"
 

@@ -3,7 +3,7 @@
 #include <glog/logging.h>
 
 #include "learning/cholesky.h"
-#include "learning/dense_kernels.h"
+#include "learning/internal/dense_kernels.h"
 
 namespace softdob::learning {
 

@@ -8,7 +8,7 @@
 #include <numbers>
 #include <vector>
 
-#include "learning/dense_kernels.h"
+#include "learning/internal/dense_kernels.h"
 
 namespace softdob::learning {
 

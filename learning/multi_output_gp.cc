@@ -9,7 +9,7 @@
 #include <sstream>
 #include <thread>
 
-#include "learning/data_checks.h"
+#include "learning/internal/data_checks.h"
 #include "learning/errors.h"
 
 namespace softdob::learning {

@@ -10,8 +10,8 @@
 #include <random>
 #include <string>
 
-#include "learning/data_checks.h"
-#include "learning/dense_kernels.h"
+#include "learning/internal/data_checks.h"
+#include "learning/internal/dense_kernels.h"
 #include "learning/errors.h"
 
 namespace softdob::learning {

@@ -5,7 +5,7 @@
 
 #include <Eigen/Cholesky>
 
-#include "problems/dynamics_impl.h"
+#include "problems/internal/dynamics_impl.h"
 
 namespace softdob {
 namespace {

@@ -1,4 +1,4 @@
-#include "problems/gnuplot.h"
+#include "problems/internal/gnuplot.h"
 
 #include <glog/logging.h>
 

@@ -2,7 +2,7 @@
 
 #include <ceres/jet.h>
 
-#include "problems/kinematics_impl.h"
+#include "problems/internal/kinematics_impl.h"
 
 namespace softdob {
 

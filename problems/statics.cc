@@ -3,7 +3,7 @@
 #include <ceres/ceres.h>
 #include <glog/logging.h>
 
-#include "problems/dynamics_impl.h"
+#include "problems/internal/dynamics_impl.h"
 
 namespace softdob {
 namespace {

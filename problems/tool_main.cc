@@ -1,4 +1,4 @@
-#include "problems/tool_main.h"
+#include "problems/internal/tool_main.h"
 
 #include <gflags/gflags.h>
 #include <glog/logging.h>

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "identification/identify.h"
-#include "identification/residuals.h"
+#include "identification/internal/residuals.h"
 #include "problems/scenarios.h"
 #include "problems/signals.h"
 #include "problems/simulator.h"

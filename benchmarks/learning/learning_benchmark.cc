@@ -11,7 +11,7 @@
 #include "learning/sparse_gp.h"
 #include "learning/marginal_likelihood.h"
 #include "learning/cholesky.h"
-#include "learning/dense_kernels.h"
+#include "learning/internal/dense_kernels.h"
 #include "learning/kernels.h"
 
 namespace softdob::learning {

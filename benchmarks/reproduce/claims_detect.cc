@@ -37,7 +37,7 @@
 #include "estimation/estimate_covariance.h"
 #include "estimation/localisation.h"
 #include "estimation/twin_scenarios.h"
-#include "estimation/twin_training.h"
+#include "estimation/internal/twin_training.h"
 #include "problems/csv_table.h"
 #include "problems/kinematics.h"
 #include "problems/twin.h"

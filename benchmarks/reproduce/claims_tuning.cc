@@ -9,7 +9,7 @@
 
 #include "benchmarks/reproduce/claims.h"
 #include "estimation/gains_io.h"
-#include "estimation/tuning.h"
+#include "estimation/internal/tuning.h"
 #include "problems/scenarios.h"
 
 namespace softdob::reproduce {

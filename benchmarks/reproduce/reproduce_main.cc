@@ -25,7 +25,7 @@
 #include "benchmarks/reproduce/claims.h"
 #include "problems/csv_table.h"
 #include "problems/errors.h"
-#include "problems/tool_main.h"
+#include "problems/internal/tool_main.h"
 
 DEFINE_string(out, "", "Output folder (created; must be writable). Required.");
 DEFINE_bool(quick, false, "10 runs per Monte Carlo instead of 100.");

@@ -41,8 +41,8 @@
 #include "learning/gp_io.h"
 #include "problems/csv_table.h"
 #include "problems/errors.h"
-#include "problems/tool_main.h"
-#include "problems/gnuplot.h"
+#include "problems/internal/tool_main.h"
+#include "problems/internal/gnuplot.h"
 #include "problems/model_io.h"
 
 DEFINE_string(model, "", "Model file (YAML, SI units; see problems/model_io.h). Required.");

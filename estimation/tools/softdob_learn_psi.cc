@@ -25,7 +25,7 @@
 #include "learning/gp_io.h"
 #include "problems/csv_table.h"
 #include "problems/errors.h"
-#include "problems/tool_main.h"
+#include "problems/internal/tool_main.h"
 #include "problems/model_io.h"
 
 DEFINE_string(model, "", "Nominal model file (YAML, SI). Required.");

@@ -20,10 +20,10 @@
 #include <sstream>
 
 #include "estimation/gains_io.h"
-#include "estimation/tuning.h"
+#include "estimation/internal/tuning.h"
 #include "problems/csv_table.h"
 #include "problems/errors.h"
-#include "problems/tool_main.h"
+#include "problems/internal/tool_main.h"
 #include "problems/model_io.h"
 
 DEFINE_string(model, "", "Model file (YAML, SI units; problems/model_io.h). Required.");

@@ -22,7 +22,7 @@
 #include "problems/csv_table.h"
 #include "problems/errors.h"
 #include "problems/model_io.h"
-#include "problems/tool_main.h"
+#include "problems/internal/tool_main.h"
 #include "problems/twin.h"
 
 DEFINE_string(experiments, "training,held_out,calibration,table,pole",

@@ -17,7 +17,7 @@
 #include "identification/priors.h"
 #include "problems/csv_table.h"
 #include "problems/errors.h"
-#include "problems/tool_main.h"
+#include "problems/internal/tool_main.h"
 #include "problems/model_io.h"
 
 DEFINE_string(model, "", "Initial model file (YAML, SI units; problems/model_io.h). Required. "

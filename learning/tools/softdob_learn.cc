@@ -26,7 +26,7 @@
 #include "learning/multi_output_gp.h"
 #include "problems/csv_table.h"
 #include "problems/errors.h"
-#include "problems/tool_main.h"
+#include "problems/internal/tool_main.h"
 
 DEFINE_string(data, "", "CSV file with a header line naming every column (required).");
 DEFINE_string(inputs, "", "Comma-separated input column names, e.g. q0,q1,q2 (required).");

@@ -16,7 +16,7 @@
 
 #include "problems/dynamics.h"
 #include "problems/errors.h"
-#include "problems/tool_main.h"
+#include "problems/internal/tool_main.h"
 #include "problems/kinematics.h"
 #include "problems/model_io.h"
 

@@ -25,7 +25,7 @@
 #include "problems/model_io.h"
 #include "problems/mujoco_protocol.h"
 #include "problems/mujoco_twin.h"
-#include "problems/tool_main.h"
+#include "problems/internal/tool_main.h"
 
 DEFINE_string(model, "", "Arm model file with its twin: (and evaluation:) sections. Required.");
 DEFINE_string(out, "", "Output folder (created; must be writable). Required.");

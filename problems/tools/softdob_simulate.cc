@@ -9,7 +9,7 @@
 
 #include <gflags/gflags.h>
 
-#include "problems/tool_main.h"
+#include "problems/internal/tool_main.h"
 #include <glog/logging.h>
 
 #include <filesystem>
@@ -17,7 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "problems/csv_table.h"
-#include "problems/gnuplot.h"
+#include "problems/internal/gnuplot.h"
 #include "problems/model_io.h"
 #include "problems/scenarios.h"
 #include "problems/simulator.h"

@@ -10,7 +10,7 @@
 
 #include "estimation/gain_schedule.h"
 #include "estimation/gains_io.h"
-#include "estimation/tuning.h"
+#include "estimation/internal/tuning.h"
 #include "problems/errors.h"
 #include "problems/scenarios.h"
 #include "problems/simulator.h"

@@ -15,7 +15,7 @@
 
 #include "identification/identify.h"
 #include "identification/priors.h"
-#include "identification/residuals.h"
+#include "identification/internal/residuals.h"
 #include "problems/dynamics.h"
 #include "problems/errors.h"
 #include "problems/scenarios.h"

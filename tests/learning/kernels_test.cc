@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "learning/cholesky.h"
-#include "learning/dense_kernels.h"
+#include "learning/internal/dense_kernels.h"
 #include "learning/errors.h"
 #include "tests/learning/test_util.h"
 

@@ -5,7 +5,7 @@
 #include <random>
 
 #include "problems/dynamics.h"
-#include "problems/dynamics_impl.h"
+#include "problems/internal/dynamics_impl.h"
 #include "problems/scenarios.h"
 #include "problems/twin.h"
 #include "tests/problems/test_models.h"

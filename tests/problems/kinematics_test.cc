@@ -5,7 +5,7 @@
 #include <random>
 
 #include "problems/kinematics.h"
-#include "problems/kinematics_impl.h"
+#include "problems/internal/kinematics_impl.h"
 #include "problems/pcc_segment.h"
 #include "tests/problems/test_models.h"
 

@@ -1,5 +1,5 @@
-#ifndef SOFTDOB_LEARNING_DATA_CHECKS_H_
-#define SOFTDOB_LEARNING_DATA_CHECKS_H_
+#ifndef SOFTDOB_LEARNING_INTERNAL_DATA_CHECKS_H_
+#define SOFTDOB_LEARNING_INTERNAL_DATA_CHECKS_H_
 
 #include <Eigen/Core>
 
@@ -23,4 +23,4 @@ void CheckQuery(const Eigen::Ref<const Eigen::VectorXd>& x, int p);
 
 }  // namespace softdob::learning
 
-#endif  // SOFTDOB_LEARNING_DATA_CHECKS_H_
+#endif  // SOFTDOB_LEARNING_INTERNAL_DATA_CHECKS_H_

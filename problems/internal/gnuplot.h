@@ -1,5 +1,5 @@
-#ifndef SOFTDOB_PROBLEMS_GNUPLOT_H_
-#define SOFTDOB_PROBLEMS_GNUPLOT_H_
+#ifndef SOFTDOB_PROBLEMS_INTERNAL_GNUPLOT_H_
+#define SOFTDOB_PROBLEMS_INTERNAL_GNUPLOT_H_
 
 // PNG plots through gnuplot, when it is installed (gnuplot-nox). Plots are a convenience:
 // their absence never fails a job; RunGnuplot says whether the PNG was written.
@@ -20,4 +20,4 @@ std::string GnuplotHeader(const std::string& png_path, int width = 1000, int hei
 
 }  // namespace softdob
 
-#endif  // SOFTDOB_PROBLEMS_GNUPLOT_H_
+#endif  // SOFTDOB_PROBLEMS_INTERNAL_GNUPLOT_H_

@@ -1,5 +1,5 @@
-#ifndef SOFTDOB_PROBLEMS_TOOL_MAIN_H_
-#define SOFTDOB_PROBLEMS_TOOL_MAIN_H_
+#ifndef SOFTDOB_PROBLEMS_INTERNAL_TOOL_MAIN_H_
+#define SOFTDOB_PROBLEMS_INTERNAL_TOOL_MAIN_H_
 
 // The shared main() of softdob's command-line jobs: sets the --help usage text, parses the
 // gflags, starts glog on stderr, runs the job, and turns an InputError into its message on
@@ -21,4 +21,4 @@ std::vector<std::string> SplitCommaList(const std::string& s);
 
 }  // namespace softdob
 
-#endif  // SOFTDOB_PROBLEMS_TOOL_MAIN_H_
+#endif  // SOFTDOB_PROBLEMS_INTERNAL_TOOL_MAIN_H_

@@ -1,5 +1,5 @@
-#ifndef SOFTDOB_PROBLEMS_KINEMATICS_IMPL_H_
-#define SOFTDOB_PROBLEMS_KINEMATICS_IMPL_H_
+#ifndef SOFTDOB_PROBLEMS_INTERNAL_KINEMATICS_IMPL_H_
+#define SOFTDOB_PROBLEMS_INTERNAL_KINEMATICS_IMPL_H_
 
 // Template definitions for kinematics.h. Include only from the .cc files that
 // instantiate them.
@@ -95,4 +95,4 @@ Eigen::Matrix<T, 2, 2> CalcBendingRateMap(const SegmentPose<T>& local) {
 
 }  // namespace softdob
 
-#endif  // SOFTDOB_PROBLEMS_KINEMATICS_IMPL_H_
+#endif  // SOFTDOB_PROBLEMS_INTERNAL_KINEMATICS_IMPL_H_

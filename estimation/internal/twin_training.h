@@ -1,5 +1,5 @@
-#ifndef SOFTDOB_ESTIMATION_TWIN_TRAINING_H_
-#define SOFTDOB_ESTIMATION_TWIN_TRAINING_H_
+#ifndef SOFTDOB_ESTIMATION_INTERNAL_TWIN_TRAINING_H_
+#define SOFTDOB_ESTIMATION_INTERNAL_TWIN_TRAINING_H_
 
 // The learned observer as set up for the digital twin of the paper's arm (shared by the
 // twin and detection claims of softdob_reproduce): gamma = 0.5 1/s (the paper's arm), the
@@ -38,4 +38,4 @@ std::unique_ptr<DisturbanceObserver> MakeTwinObserver(
 
 }  // namespace softdob
 
-#endif  // SOFTDOB_ESTIMATION_TWIN_TRAINING_H_
+#endif  // SOFTDOB_ESTIMATION_INTERNAL_TWIN_TRAINING_H_

@@ -1,5 +1,5 @@
-#ifndef SOFTDOB_IDENTIFICATION_RESIDUALS_H_
-#define SOFTDOB_IDENTIFICATION_RESIDUALS_H_
+#ifndef SOFTDOB_IDENTIFICATION_INTERNAL_RESIDUALS_H_
+#define SOFTDOB_IDENTIFICATION_INTERNAL_RESIDUALS_H_
 // Cost functors of the identification problems (templated, static Create(), measured data
 // as double members; the snavely_reprojection_error.h pattern).
 #include <ceres/ceres.h>
@@ -239,4 +239,4 @@ Eigen::VectorXd EquationErrorDamping(const Model& model, const std::vector<const
 
 }  // namespace softdob
 
-#endif  // SOFTDOB_IDENTIFICATION_RESIDUALS_H_
+#endif  // SOFTDOB_IDENTIFICATION_INTERNAL_RESIDUALS_H_

@@ -1,5 +1,5 @@
-#ifndef SOFTDOB_PROBLEMS_DYNAMICS_IMPL_H_
-#define SOFTDOB_PROBLEMS_DYNAMICS_IMPL_H_
+#ifndef SOFTDOB_PROBLEMS_INTERNAL_DYNAMICS_IMPL_H_
+#define SOFTDOB_PROBLEMS_INTERNAL_DYNAMICS_IMPL_H_
 
 // Template definitions for dynamics.h. Include only from the .cc files that instantiate
 // them. See dynamics.h for the method.
@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "problems/dynamics.h"
-#include "problems/kinematics_impl.h"
+#include "problems/internal/kinematics_impl.h"
 
 namespace softdob {
 namespace internal {
@@ -266,4 +266,4 @@ T CalcPotentialEnergy(const ModelTpl<P>& model, const VectorX<T>& q) {
 
 }  // namespace softdob
 
-#endif  // SOFTDOB_PROBLEMS_DYNAMICS_IMPL_H_
+#endif  // SOFTDOB_PROBLEMS_INTERNAL_DYNAMICS_IMPL_H_

@@ -1,5 +1,5 @@
-#ifndef SOFTDOB_LEARNING_DENSE_KERNELS_H_
-#define SOFTDOB_LEARNING_DENSE_KERNELS_H_
+#ifndef SOFTDOB_LEARNING_INTERNAL_DENSE_KERNELS_H_
+#define SOFTDOB_LEARNING_INTERNAL_DENSE_KERNELS_H_
 
 // Internal to softdob::learning (installed with the other headers, but not API): the O(n^3) dense kernels behind
 // CholeskyInPlace and InvertFromCholeskyInPlace (cholesky.h) and the O(n^2 p) loops, compiled
@@ -82,4 +82,4 @@ const DenseKernels& ActiveDenseKernels();
 
 }  // namespace softdob::learning
 
-#endif  // SOFTDOB_LEARNING_DENSE_KERNELS_H_
+#endif  // SOFTDOB_LEARNING_INTERNAL_DENSE_KERNELS_H_

@@ -1,5 +1,5 @@
-#ifndef SOFTDOB_ESTIMATION_TUNING_H_
-#define SOFTDOB_ESTIMATION_TUNING_H_
+#ifndef SOFTDOB_ESTIMATION_INTERNAL_TUNING_H_
+#define SOFTDOB_ESTIMATION_INTERNAL_TUNING_H_
 
 // Tuning of the gain schedule (gain_schedule.h) over a set of simulated scenarios with
 // NLopt: a bounded global stage (GN_DIRECT_L or GN_CRS2_LM) then a local derivative-free
@@ -213,4 +213,4 @@ TuneResult TuneGains(const TuningObjective& objective, const GainSpace& space,
 
 }  // namespace softdob
 
-#endif  // SOFTDOB_ESTIMATION_TUNING_H_
+#endif  // SOFTDOB_ESTIMATION_INTERNAL_TUNING_H_

@@ -1,10 +1,10 @@
-#ifndef SOFTDOB_IDENTIFICATION_SHOOTING_RK4_H_
-#define SOFTDOB_IDENTIFICATION_SHOOTING_RK4_H_
+#ifndef SOFTDOB_IDENTIFICATION_INTERNAL_SHOOTING_RK4_H_
+#define SOFTDOB_IDENTIFICATION_INTERNAL_SHOOTING_RK4_H_
 // The RK4 loop with forward sensitivities that ShootingResidual (shooting.cc) and
 // FullShootingResidual (shooting_full.cc) share; internal to identification/.
 #include <Eigen/Core>
 
-#include "identification/residuals.h"
+#include "identification/internal/residuals.h"
 
 namespace softdob::internal {
 
@@ -45,4 +45,4 @@ bool IntegrateShootingInterval(const ShootingData& data, bool want, Eigen::Vecto
 
 }  // namespace softdob::internal
 
-#endif  // SOFTDOB_IDENTIFICATION_SHOOTING_RK4_H_
+#endif  // SOFTDOB_IDENTIFICATION_INTERNAL_SHOOTING_RK4_H_
