@@ -17,3 +17,13 @@ softdob_add_test(estimation_detection_test SOURCES detection_test.cc DEPS softdo
 softdob_add_test(estimation_localisation_test SOURCES localisation_test.cc DEPS softdob::estimation)
 # Issue 16: the evaluation protocol (CLI events against ground truth).
 softdob_add_test(estimation_evaluation_test SOURCES evaluation_test.cc DEPS softdob::estimation)
+# Golden outputs of softdob_estimate (tests/data/estimate_golden, from the pre-refactor
+# binary of d37f858): 8 configurations, every field within 1e-12 relative.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME estimation_estimate_golden_test
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/estimate_golden_test.py
+                   $<TARGET_FILE:softdob_estimate> ${PROJECT_SOURCE_DIR}/tests/data/estimate_golden
+                   --work=${CMAKE_CURRENT_BINARY_DIR}/estimate_golden)
+  set_tests_properties(estimation_estimate_golden_test PROPERTIES TIMEOUT 300)
+endif()

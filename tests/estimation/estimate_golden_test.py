@@ -1,0 +1,375 @@
+#!/usr/bin/env python3
+"""Golden-output test of softdob_estimate: the CLI's outputs on fixed inputs are those the
+pre-refactor binary (commit d37f858) wrote.
+
+  estimate_golden_test.py SOFTDOB_ESTIMATE [DATA_DIR] [--work=DIR] [--update]
+
+DATA_DIR (default tests/data/estimate_golden next to this file) holds the inputs (cut from
+the demo's twin logs by make_inputs.py, see its docstring) and expected/<config>/ the
+golden outputs. Every configuration below is one softdob_estimate run (--plots=false) into
+a fresh folder; its events.csv, summary.json, covariance.json and estimate.csv are compared
+with the golden files:
+  - CSV: the same header, the same number of rows, every field equal: numbers within
+    REL_TOL relative, anything else as text. estimate.csv is stored thinned to keep the
+    repository small: every 10th data row (rows 0, 10, 20, ...) plus the last one; the fresh
+    file is thinned the same way, and its full row count is checked against summary.json's
+    "rows".
+  - JSON: the same keys, the same types, numbers within REL_TOL relative, the rest equal.
+    summary.json is stored without wall_seconds (timing) and without the fields that are
+    file paths (model, log, gp, gains_file, detection.covariance_file,
+    detection.calibration.log), which depend on where the repository is.
+Why a tolerance and not byte equality: the GP's dense kernels are chosen by CPU at run
+time (learning/, SSE2, AVX2 + FMA or AVX-512; SOFTDOB_DENSE_ISA), so another CPU may
+round the last bits differently. On the machine that wrote the goldens the test reports 0
+differing fields (it prints the count of fields that differ at all, and of those beyond the
+tolerance; only the latter fail). Not compared: the force columns (f_hat, f_residual,
+f_rank, f_cov) of rejected samples' rows, which are undefined (see rejected_row).
+
+Exit 0 when every configuration matches; 1 with the config, file, row and column of the
+first differences otherwise; 2 on bad usage.
+
+--update rewrites expected/ from the binary given. Use it only when a change of outputs is
+intended, and say so (and why) in the commit that changes the goldens.
+
+The configurations together take every path of the CLI's estimation loop: the learned,
+constant, variable and gain-schedule (+ GP) observers; detection from a calibration log and
+from a covariance file, and none; one contact point and every segment tip; foh and zoh;
+truncated and damped pseudo-inverse; localisation on and off; rejected samples (at the
+first row: Reset again; later: Update fails); the progress lines; a log with tau_ext ground
+truth (the error metrics of summary.json); an event still open at the end of the log.
+"""
+import csv
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+REL_TOL = 1e-12
+THIN = 10  # estimate.csv: every THIN-th row plus the last
+MAX_REPORTED = 10  # differences printed per file
+PATH_KEYS = {("model",), ("log",), ("gp",), ("gains_file",), ("wall_seconds",),
+             ("detection", "covariance_file"), ("detection", "calibration", "log")}
+
+# name -> arguments ({D}: data folder, {E}: expected folder). Order matters for --update:
+# constant_tips_cov reads learned_pole's golden covariance.json.
+CONFIGS = [
+    # (a) The demo's step 5 (learned observer, eq. 14) on the pole and table logs.
+    ("learned_pole",
+     "--model={D}/model.yaml --log={D}/pole.csv --observer=learned --gamma0=0.5 "
+     "--gp={D}/gp.yaml --gp_input=u --point=3:1 --calibration_log={D}/cal.csv"),
+    ("learned_table",
+     "--model={D}/model.yaml --log={D}/table.csv --observer=learned --gamma0=0.5 "
+     "--gp={D}/gp.yaml --gp_input=u --point=3:1 --calibration_log={D}/cal.csv"),
+    # (b) The demo's tuned run: the gain schedule of softdob_tune plus the GP correction.
+    ("tuned_gp_pole",
+     "--model={D}/model.yaml --log={D}/pole.csv --gains={D}/gains.yaml --gp={D}/gp.yaml "
+     "--gp_input=u --point=3:1 --calibration_log={D}/cal.csv"),
+    # (c) Constant gain, every segment tip, a covariance file, zoh, damped pseudo-inverse,
+    # non-default detector settings.
+    ("constant_tips_cov",
+     "--model={D}/model.yaml --log={D}/pole.csv --observer=constant --gamma0=2 "
+     "--covariance={E}/learned_pole/covariance.json --hold=zoh --pinv=damped "
+     "--pinv_damping=1e-2 --false_alarm_rate=0.001 --release_rate=0.3 --min_duration=0.1 "
+     "--min_off_duration=0.3"),
+    # (d) Variable gain (eq. 12) without detection, a mid-segment point, truncated pinv
+    # with a non-default cut-off.
+    ("variable_table",
+     "--model={D}/model.yaml --log={D}/table.csv --observer=variable --gamma0=5 --p=8 "
+     "--weight=3 --point=2:0.5 --pinv_tol=5e-2"),
+    # (e) The learned observer without localisation (events.csv without its columns),
+    # calibration with non-default settle time and u tolerance.
+    ("learned_nolocalise",
+     "--model={D}/model.yaml --log={D}/pole.csv --observer=learned --gamma0=0.5 "
+     "--gp={D}/gp.yaml --gp_input=u --point=3:1 --calibration_log={D}/cal.csv "
+     "--localise=false --calibration_settle=6 --calibration_u_tolerance=5"),
+    # Rejected samples (q0 = 1e200 at rows 0 and 50), every tip, progress lines.
+    ("variable_rejected",
+     "--model={D}/model.yaml --log={D}/rejected.csv --observer=variable --gamma0=2 "
+     "--progress_rows=30"),
+    # Ground truth (tau_ext, f_ext): summary.json's error metrics, on the paper's
+    # simulation 2 (6 DOF model).
+    ("variable_sim2_truth",
+     "--model={D}/sim2_model.yaml --log={D}/sim2.csv --observer=variable --point=2:0.5"),
+]
+FILES = ["estimate.csv", "events.csv", "summary.json", "covariance.json"]
+
+
+def numeric(s):
+    try:
+        v = float(s)
+    except ValueError:
+        return None
+    return v
+
+
+def close(a, b):
+    if a == b:
+        return True
+    if math.isnan(a) and math.isnan(b):
+        return True
+    return abs(a - b) <= REL_TOL * max(abs(a), abs(b))
+
+
+class Diffs:
+    """Counts compared fields, fields differing at all, fields beyond the tolerance."""
+
+    def __init__(self):
+        self.fields = 0
+        self.differing = 0
+        self.failing = 0
+        self.skipped = 0
+        self.messages = []
+
+    def fail(self, where, text):
+        self.failing += 1
+        self.messages.append(f"{where}: {text}")
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return rows[0], rows[1:]
+
+
+def thin(rows):
+    keep = [r for i, r in enumerate(rows) if i % THIN == 0]
+    if rows and (len(rows) - 1) % THIN != 0:
+        keep.append(rows[-1])
+    return keep
+
+
+def thinned_index(i, n):
+    """Row number in the full file of row i of its thinned copy (n rows in the full file)."""
+    return i * THIN if i * THIN < n else n - 1
+
+
+def force_column(col):
+    return any(k in col for k in ("f_hat", "f_residual", "f_rank", "f_cov"))
+
+
+def rejected_row(header, row):
+    """A row of a rejected sample (status != 0). Its posture is not finite (q0 = 1e200 in
+    rejected.csv) and the CLI still maps tau_hat to forces there: Eigen's SVD of the
+    non-finite Jacobian returns without setting its singular values, so f_rank, f_hat,
+    f_residual and f_cov of that row are uninitialised or stale memory (the same binary
+    wrote ranks 0, 1 and 2 in three runs). They are not compared; every other field of the
+    row is."""
+    return "status" in header and row[header.index("status")] not in ("0", "")
+
+
+def compare_csv(where, got_path, exp_path, diffs, full_rows=None):
+    gh, gr = read_csv(got_path)
+    eh, er = read_csv(exp_path)
+    if gh != eh:
+        missing = [c for c in eh if c not in gh]
+        extra = [c for c in gh if c not in eh]
+        diffs.fail(where, f"header differs: missing columns {missing}, extra {extra}"
+                   + ("" if missing or extra else f" (order: {gh} vs {eh})"))
+        return
+    if full_rows is not None:
+        gr = thin(gr)
+    if len(gr) != len(er):
+        diffs.fail(where, f"{len(gr)} data rows, expected {len(er)}")
+    for i, (g, e) in enumerate(zip(gr, er)):
+        row = f"data row {thinned_index(i, full_rows) if full_rows else i}"
+        if len(g) != len(e):
+            diffs.fail(where, f"{row}: {len(g)} fields, expected {len(e)}")
+            continue
+        skip_forces = rejected_row(eh, e)
+        for col, a, b in zip(eh, g, e):
+            if skip_forces and force_column(col):
+                diffs.skipped += 1
+                continue
+            diffs.fields += 1
+            if a == b:
+                continue
+            va, vb = numeric(a), numeric(b)
+            if va is not None and vb is not None and va == vb:
+                continue  # same number, other text
+            diffs.differing += 1
+            if va is None or vb is None or not close(va, vb):
+                diffs.fail(where, f"{row} (t = {g[0]}), column {col}: {a}, expected {b}")
+
+
+def strip_paths(j, prefix=()):
+    if isinstance(j, dict):
+        return {k: strip_paths(v, prefix + (k,)) for k, v in j.items()
+                if prefix + (k,) not in PATH_KEYS}
+    return j
+
+
+def kind(v):
+    if isinstance(v, bool):
+        return "boolean"
+    if isinstance(v, (int, float)):
+        return "number"
+    if v is None:
+        return "null"
+    return type(v).__name__
+
+
+def compare_json(where, got, exp, diffs, path="$"):
+    if kind(got) != kind(exp):
+        diffs.fail(where, f"{path}: {kind(got)} {json.dumps(got)[:80]}, expected {kind(exp)} "
+                   f"{json.dumps(exp)[:80]}")
+        return
+    if isinstance(exp, dict):
+        for k in sorted(set(exp) - set(got)):
+            diffs.fail(where, f"{path}.{k}: missing")
+        for k in sorted(set(got) - set(exp)):
+            diffs.fail(where, f"{path}.{k}: not expected")
+        for k in sorted(set(exp) & set(got)):
+            compare_json(where, got[k], exp[k], diffs, f"{path}.{k}")
+    elif isinstance(exp, list):
+        if len(got) != len(exp):
+            diffs.fail(where, f"{path}: {len(got)} elements, expected {len(exp)}")
+        for i, (g, e) in enumerate(zip(got, exp)):
+            compare_json(where, g, e, diffs, f"{path}[{i}]")
+    else:
+        diffs.fields += 1
+        if got == exp:
+            return
+        diffs.differing += 1
+        if kind(exp) != "number" or not close(float(got), float(exp)):
+            diffs.fail(where, f"{path}: {json.dumps(got)}, expected {json.dumps(exp)}")
+
+
+def run(binary, name, args, data, expected, out):
+    if os.path.exists(out):
+        shutil.rmtree(out)
+    cmd = [binary] + args.format(D=data, E=expected).split() + [f"--out={out}", "--plots=false"]
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    if p.returncode != 0:
+        sys.exit(f"FAIL {name}: exit {p.returncode}\n  {' '.join(cmd)}\n{p.stderr[-2000:]}")
+    return cmd
+
+
+def write_golden(name, out, dest):
+    os.makedirs(dest, exist_ok=True)
+    for f in os.listdir(dest):
+        os.remove(os.path.join(dest, f))
+    for f in FILES:
+        src = os.path.join(out, f)
+        if not os.path.exists(src):
+            continue
+        if f == "estimate.csv":
+            header, rows = read_csv(src)
+            with open(os.path.join(dest, f), "w", newline="") as o:
+                w = csv.writer(o, lineterminator="\n")
+                w.writerow(header)
+                w.writerows(thin(rows))
+        elif f == "summary.json":
+            with open(src) as i:
+                j = strip_paths(json.load(i))
+            with open(os.path.join(dest, f), "w") as o:
+                o.write(json.dumps(j, indent=2) + "\n")
+        else:
+            shutil.copyfile(src, os.path.join(dest, f))
+    print(f"updated {dest}: {sorted(os.listdir(dest))}")
+
+
+def check(name, out, dest):
+    diffs = Diffs()
+    for f in FILES:
+        got, exp = os.path.join(out, f), os.path.join(dest, f)
+        where = f"{name}/{f}"
+        if os.path.exists(exp) != os.path.exists(got):
+            diffs.fail(where, "written but not expected" if os.path.exists(got)
+                       else "expected but not written")
+            continue
+        if not os.path.exists(exp):
+            continue
+        if f.endswith(".csv"):
+            rows = None
+            if f == "estimate.csv":
+                with open(os.path.join(out, "summary.json")) as i:
+                    rows = json.load(i)["rows"]
+                with open(got) as i:
+                    n = sum(1 for _ in i) - 1
+                if n != rows:
+                    diffs.fail(where, f"{n} data rows, summary.json says {rows}")
+            compare_csv(where, got, exp, diffs, rows)
+        else:
+            with open(got) as i:
+                g = json.load(i)
+            with open(exp) as i:
+                e = json.load(i)
+            if f == "summary.json":
+                g = strip_paths(g)
+            compare_json(where, g, e, diffs)
+    return diffs
+
+
+def main(argv):
+    update = "--update" in argv
+    work = None
+    pos = []
+    for a in argv[1:]:
+        if a == "--update":
+            continue
+        if a.startswith("--work="):
+            work = a[len("--work="):]
+        elif a.startswith("--"):
+            sys.exit(f"usage: {argv[0]} SOFTDOB_ESTIMATE [DATA_DIR] [--work=DIR] [--update]"
+                     f" (unknown option {a})")
+        else:
+            pos.append(a)
+    if not 1 <= len(pos) <= 2:
+        print(__doc__, file=sys.stderr)
+        return 2
+    binary = os.path.abspath(pos[0])
+    here = os.path.dirname(os.path.abspath(__file__))
+    data = os.path.abspath(pos[1] if len(pos) > 1
+                           else os.path.join(here, "..", "data", "estimate_golden"))
+    expected = os.path.join(data, "expected")
+    tmp = None
+    if work is None:
+        tmp = tempfile.mkdtemp(prefix="softdob_estimate_golden_")
+        work = tmp
+    os.makedirs(work, exist_ok=True)
+    total = Diffs()
+    failed = []
+    try:
+        for name, args in CONFIGS:
+            out = os.path.join(work, name)
+            run(binary, name, args, data, expected, out)
+            if update:
+                write_golden(name, out, os.path.join(expected, name))
+                continue
+            d = check(name, out, os.path.join(expected, name))
+            total.fields += d.fields
+            total.differing += d.differing
+            total.failing += d.failing
+            total.skipped += d.skipped
+            status = "ok" if d.failing == 0 else "FAIL"
+            print(f"{status} {name}: {d.fields} fields compared, {d.differing} differ, "
+                  f"{d.failing} beyond {REL_TOL:g} relative or structural"
+                  + (f" ({d.skipped} force fields of rejected samples not compared)"
+                     if d.skipped else ""))
+            if d.failing:
+                failed.append(name)
+                for m in d.messages[:MAX_REPORTED]:
+                    print(f"  {m}")
+                if len(d.messages) > MAX_REPORTED:
+                    print(f"  ... and {len(d.messages) - MAX_REPORTED} more")
+    finally:
+        if tmp:
+            shutil.rmtree(tmp, ignore_errors=True)
+    if update:
+        print(f"updated the goldens of {len(CONFIGS)} configurations in {expected}")
+        return 0
+    print(f"estimate_golden: {len(CONFIGS)} configurations, {total.fields} fields compared, "
+          f"{total.differing} differing fields, {total.failing} beyond tolerance, "
+          f"{total.skipped} undefined force fields of rejected samples skipped")
+    if failed:
+        print(f"FAIL: outputs differ from the goldens in {', '.join(failed)} (if the change is "
+              "intended, rerun with --update and say so in the commit)")
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
