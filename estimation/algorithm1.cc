@@ -136,7 +136,7 @@ bool Algorithm1Trainer::Refit(learning::MultiOutputFitSummary* summary) {
     s = gp_->Fit(X, Y);
   }
   if (summary != nullptr) *summary = s;
-  return true;
+  return s.success();
 }
 
 TrainingResult RunAlgorithm1(Algorithm1Trainer* trainer, const Eigen::VectorXd& t,

@@ -79,7 +79,9 @@ class Algorithm1Trainer {
   void set_training(bool training) { training_ = training; }
   bool training() const { return training_; }
   // Refits the GP hyperparameters on all samples (first Fit if still buffering and there
-  // are >= 2 samples). Returns false when there is nothing to fit.
+  // are >= 2 samples). Returns false when there is nothing to fit or when the fit failed
+  // (some output had no usable start, MultiOutputFitSummary::success(); the GP then keeps
+  // that output's initial hyperparameters).
   bool Refit(learning::MultiOutputFitSummary* summary = nullptr);
 
   bool at_steady_state() const { return steady_; }

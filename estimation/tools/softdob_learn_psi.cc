@@ -10,7 +10,9 @@
 //
 // Writes DIR/gp.yaml (learning/gp_io.h; load with softdob_estimate --observer=learned
 // --gp=DIR/gp.yaml), DIR/samples.csv (t, x.., y..) and DIR/summary.json. Exit 0 on
-// success, 2 on bad input, 3 when fewer than 2 steady states were found.
+// success, 2 on bad input, 3 when the hyperparameter fit failed (some output had no usable
+// start; the outputs are still written, fit_success false), 4 when fewer than 2 steady
+// states were found (nothing written).
 
 #include <gflags/gflags.h>
 #include <glog/logging.h>
@@ -101,10 +103,10 @@ int Run() {
     std::cerr << "softdob_learn_psi: " << n
               << " steady states found (need >= 2); loosen --eps or --dwell, or hold the "
                  "inputs longer\n";
-    return 3;
+    return 4;
   }
   learning::MultiOutputFitSummary fit;
-  trainer.Refit(&fit);
+  const bool fitted = trainer.Refit(&fit);
   learning::SaveGp(*trainer.gp(), (out / "gp.yaml").string());
 
   std::vector<std::string> cols = {"t"};
@@ -140,6 +142,12 @@ int Run() {
   WriteFileAtomic((out / "summary.json").string(), j.dump(2) + "\n");
   std::cout << "softdob_learn_psi: " << n << " steady-state samples; wrote "
             << (out / "gp.yaml").string() << ", samples.csv, summary.json\n";
+  if (!fitted) {
+    std::cerr << "softdob_learn_psi: the GP hyperparameter fit failed (" << fit.BriefReport()
+              << "); " << (out / "gp.yaml").string()
+              << " keeps the failed outputs' initial hyperparameters\n";
+    return 3;
+  }
   return 0;
 }
 
@@ -154,7 +162,8 @@ int main(int argc, char** argv) {
       "  softdob_learn_psi --model=M.yaml --log=training.csv --out=DIR [--gamma0=0.5]\n"
       "      [--eps=1e-4 --dwell=2 --filter=0 --u_tol=1 --appends_per_hold=1 --gp_input=q|qu|u]\n"
       "Writes DIR/gp.yaml, DIR/samples.csv, DIR/summary.json. Exit: 0 ok, 2 bad input,\n"
-      "3 fewer than 2 steady states.",
+      "3 the hyperparameter fit failed (files written, fit_success false), 4 fewer than 2\n"
+      "steady states (nothing written).",
       [] {
         try {
           return softdob::Run();
