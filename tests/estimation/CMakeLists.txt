@@ -8,7 +8,7 @@ add_dependencies(estimation_cli_test softdob_estimate)
 softdob_add_test(estimation_learned_observer_test SOURCES learned_observer_test.cc DEPS softdob::estimation)
 softdob_add_test(estimation_tuning_test SOURCES tuning_test.cc DEPS softdob::estimation_tuning)
 softdob_add_test(estimation_robustness_test SOURCES robustness_test.cc DEPS softdob::estimation)
-softdob_add_test(estimation_tune_cli_test SOURCES tune_cli_test.cc DEPS softdob::estimation nlohmann_json::nlohmann_json)
+softdob_add_test(estimation_tune_cli_test SOURCES tune_cli_test.cc DEPS softdob::estimation softdob::estimation_tuning nlohmann_json::nlohmann_json)
 target_compile_definitions(estimation_tune_cli_test PRIVATE SOFTDOB_TUNE_BIN="$<TARGET_FILE:softdob_tune>"
   SOFTDOB_ESTIMATE_BIN="$<TARGET_FILE:softdob_estimate>" SOFTDOB_SIMULATE_BIN="$<TARGET_FILE:softdob_simulate>")
 add_dependencies(estimation_tune_cli_test softdob_tune softdob_estimate softdob_simulate)

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <vector>
 
 #include "estimation/gain_schedule.h"
 #include "estimation/gains_io.h"
@@ -358,10 +359,23 @@ TEST(Tuner, DivergingScenarioDoesNotAbortTheJob) {
   const std::string out = (std::filesystem::temp_directory_path() / "softdob_tuning_test").string();
   std::filesystem::remove_all(out);
   TunerOptions topt;
+  topt.global_algorithm = "GN_DIRECT_L";
   topt.max_evaluations = 12;
   GainScheduleParams base = PaperGains();
-  const TuneResult r = TuneGains(objective, DefaultGainSpace(base), base, topt, out);
-  EXPECT_LE(r.after.value, r.before.value);
+  const GainSpace space = DefaultGainSpace(base);
+  const TuneResult r = TuneGains(objective, space, base, topt, out);
+  // after <= before always holds (the start is evaluated first), so the search must beat
+  // a point it is known to visit: DIRECT's first point is the centre of the (log10) box,
+  // gamma0 = 10, p = 10, w = sqrt(0.1 * 100) = 3.16 (the start has w = 10), which on this
+  // case already scores 12 % below the start (less desensitisation: faster transients).
+  // A search that returns its start, or a point it did not evaluate, fails here.
+  std::vector<double> centre;
+  for (const auto& d : space.dims) centre.push_back(0.5 * (std::log10(d.lower) + std::log10(d.upper)));
+  const double centre_value = objective.Evaluate(space.FromVector(centre)).value;
+  EXPECT_NEAR(r.before.value, objective.Evaluate(base).value, 1e-12 * r.before.value);
+  ASSERT_LT(centre_value, 0.9 * r.before.value);  // the margin the search must find
+  EXPECT_LE(r.after.value, centre_value);
+  EXPECT_EQ(r.search.value, r.after.value);
   EXPECT_TRUE(std::filesystem::exists(out + "/gains.yaml"));
   EXPECT_TRUE(std::filesystem::exists(out + "/best.json"));
   const GainScheduleParams written = ReadGainsFile(out + "/gains.yaml");
