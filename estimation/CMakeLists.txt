@@ -10,6 +10,9 @@ softdob_add_library(estimation
     disturbance_observer.cc
     estimate_covariance.cc
     estimate_metrics.cc
+    estimator.cc
+    estimator_io.cc
+    internal/estimate_report.cc
     evaluation.cc
     filter.cc
     gain.cc
@@ -19,9 +22,11 @@ softdob_add_library(estimation
     localisation.cc
     quasi_static_plant.cc
     segment_blocks.cc
+    theorem3_monte_carlo.cc
     twin_scenarios.cc
     twin_training.cc
-  DEPS softdob::problems softdob::learning Ceres::ceres Eigen3::Eigen glog::glog)
+  DEPS softdob::problems softdob::learning Ceres::ceres Eigen3::Eigen glog::glog
+       nlohmann_json::nlohmann_json)
 
 softdob_add_tool(softdob_estimate tools/softdob_estimate.cc softdob::estimation)
 # Algorithm 1 over a twin/training log: writes the GP of Psi_hat (issue 5). Separate from

@@ -151,7 +151,7 @@ class DisturbanceObserver {
   bool is_reset() const { return is_reset_; }
   const Model& model() const { return model_; }
   const Filter& filter() const { return *filter_; }
-  GainFunction* gain() { return gain_.get(); }
+  const GainFunction& gain() const { return *gain_; }
   const ObserverOptions& options() const { return options_; }
   int nq() const { return nq_; }
   int nu() const { return nu_; }
@@ -159,12 +159,13 @@ class DisturbanceObserver {
   int64_t fallback_steps() const { return fallback_steps_; }
   int64_t accepted_steps() const { return accepted_steps_; }
 
-  // s = D^-1 r(q, u), r = -K q - G(q) + A(q) u [+ Psi_hat(q, u) with a model
-  // correction] (allocation-free; exposed for tests).
-  void CalcScaledResidual(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
-                          Eigen::VectorXd* s);
 
  private:
+  friend class DisturbanceObserverTestPeer;  // tests/estimation/observer_test.cc
+  // s = D^-1 r(q, u), r = -K q - G(q) + A(q) u [+ Psi_hat(q, u) with a model
+  // correction] (allocation-free).
+  void CalcScaledResidual(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
+                          Eigen::VectorXd* s);
   // gamma, gamma' and c at (eta, q, u) with u' = u_dot; false if invalid.
   bool EvalGain(const Eigen::VectorXd& eta, const Eigen::VectorXd& q, const Eigen::VectorXd& u,
                 const Eigen::VectorXd& u_dot, double* gamma, double* gamma_dot, double* c);

@@ -13,6 +13,7 @@
 // The only translation unit that instantiates the kinematics for this Jet (slow to compile).
 #include "problems/internal/kinematics_impl.h"
 #include "estimation/contact_detector.h"  // ChiSquareQuantile
+#include "problems/errors.h"
 
 namespace softdob {
 
@@ -144,10 +145,12 @@ ContactChi2Calibration CalibrateContactChi2Scale(const Model& model,
 
 ContactLocaliser::ContactLocaliser(const Model& model, const LocalisationOptions& options)
     : model_(model), options_(options) {
-  const std::string e = ValidateModel(model_);
-  CHECK(e.empty()) << "localiser model: " << e;
-  std::string error;
-  CHECK(options_.IsValid(&error)) << "localisation options: " << error;
+  if (const std::string e = ValidateModel(model_); !e.empty()) {
+    throw InputError("", 0, "model", "localiser model: " + e);
+  }
+  if (std::string e; !options_.IsValid(&e)) {
+    throw InputError("", 0, "localisation options", e);
+  }
 }
 
 Localisation ContactLocaliser::Localise(const Eigen::VectorXd& q, const Eigen::VectorXd& tau,

@@ -98,7 +98,7 @@ ContactChi2Calibration CalibrateContactChi2Scale(const Model& model,
 
 class ContactLocaliser {
  public:
-  // CHECKs the model (ValidateModel) and that the options are valid.
+  // Throws InputError when the model fails ValidateModel or the options are invalid.
   explicit ContactLocaliser(const Model& model, const LocalisationOptions& options = {});
   // q (nq) [m], tau (nq) [N], cov (nq x nq, SPD) [N^2]. Pass an identity cov for plain
   // least squares.

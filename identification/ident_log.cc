@@ -5,45 +5,22 @@
 #include <cmath>
 #include <sstream>
 
-#include "problems/csv_table.h"
+#include "problems/motion_log.h"
 #include "problems/errors.h"
 
 namespace softdob {
 
 IdentLog ReadIdentLog(const std::string& path, int nq, int nu, int min_samples,
                       double max_gap) {
-  CHECK_GT(nq, 0);
-  CHECK_GE(nu, 0);
-  const CsvTable table = ReadCsv(path, 1);
-  if (table.ColumnIndex("t") < 0) {
-    throw InputError(path, 1, "t", "missing time column 't' (layout: t, q0.., u0..)");
-  }
-  CheckStrictlyIncreasing(table, "t", max_gap, "--max_gap");
-  const int kq = table.CountColumns("q");
-  const int ku = table.CountColumns("u");
-  if (kq != nq) {
-    std::ostringstream s;
-    s << "q columns: expected " << nq << " (q0..q" << nq - 1 << ", from the model), got "
-      << kq;
-    throw InputError(path, 1, "q", s.str());
-  }
-  if (ku != nu) {
-    std::ostringstream s;
-    s << "u columns: expected " << nu << " (u0..u" << nu - 1 << ", from the model), got "
-      << ku;
-    throw InputError(path, 1, "u", s.str());
-  }
-  if (table.rows() < min_samples) {
-    std::ostringstream s;
-    s << "log too short: expected at least " << min_samples << " samples, got "
-      << table.rows();
-    throw InputError(path, 0, "", s.str());
-  }
+  MotionLogOptions options;
+  options.min_rows = min_samples;
+  options.max_gap = max_gap;
+  MotionLog m = ReadMotionLog(path, nq, nu, options);
   IdentLog log;
   log.name = path;
-  log.t = table.Column("t");
-  log.q = table.Columns("q");
-  log.u = table.Columns("u");
+  log.t = std::move(m.t);
+  log.q = std::move(m.q);
+  log.u = std::move(m.u);
   return log;
 }
 

@@ -26,6 +26,7 @@
 #include "learning/errors.h"
 #include "learning/gp_io.h"
 #include "problems/csv_table.h"
+#include "problems/motion_log.h"
 #include "problems/errors.h"
 #include "problems/internal/tool_main.h"
 #include "problems/model_io.h"
@@ -81,20 +82,14 @@ int Run() {
   const Model model = ReadModelFile(FLAGS_model);
   if (const std::string e = ValidateModel(model); !e.empty()) throw InputError(FLAGS_model, 0, "", e);
   const int nq = model.nq(), nu = model.nu();
-  const CsvTable table = ReadCsv(FLAGS_log, 2);
-  if (!(FLAGS_max_gap >= 0)) throw InputError("", 0, "--max_gap", "must be >= 0 [s]");
-  CheckStrictlyIncreasing(table, "t", FLAGS_max_gap, "--max_gap");
-  if (table.CountColumns("q") != nq) {
-    throw InputError(FLAGS_log, 1, "q0..", "expected " + std::to_string(nq) + " columns, got " +
-                                               std::to_string(table.CountColumns("q")));
-  }
-  if (nu > 0 && table.CountColumns("u") != nu) {
-    throw InputError(FLAGS_log, 1, "u0..", "expected " + std::to_string(nu) + " columns, got " +
-                                               std::to_string(table.CountColumns("u")));
-  }
-  const Eigen::VectorXd t = table.Column("t");
-  const Eigen::MatrixXd q = table.Columns("q");
-  const Eigen::MatrixXd u = nu > 0 ? table.Columns("u") : Eigen::MatrixXd::Zero(t.size(), 0);
+  MotionLogOptions log_options;
+  log_options.min_rows = 2;
+  log_options.max_gap = FLAGS_max_gap;
+  log_options.model_name = model.name;
+  const MotionLog log = ReadMotionLog(FLAGS_log, nq, nu, log_options);
+  const Eigen::VectorXd& t = log.t;
+  const Eigen::MatrixXd& q = log.q;
+  const Eigen::MatrixXd& u = log.u;
 
   Algorithm1Trainer trainer(model, FLAGS_gamma0, o);
   const TrainingResult r = RunAlgorithm1(&trainer, t, q, u);

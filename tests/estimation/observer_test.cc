@@ -15,6 +15,16 @@
 #include "tests/estimation/test_util.h"
 
 namespace softdob {
+
+// Test access to the observer's scaled residual s = D^-1 r(q, u).
+class DisturbanceObserverTestPeer {
+ public:
+  static void CalcScaledResidual(DisturbanceObserver* o, const Eigen::VectorXd& q,
+                                 const Eigen::VectorXd& u, Eigen::VectorXd* s) {
+    o->CalcScaledResidual(q, u, s);
+  }
+};
+
 namespace {
 
 using testing::MatricesNear;
@@ -382,7 +392,7 @@ TEST(Theorem1, DenseStiffnessAndDamping) {
     EXPECT_LT(MaxClosedFormError(est, plant.tau_ext), variable ? 2e-3 : 1e-4);
     // s = D^-1 r against a dense solve.
     Eigen::VectorXd q = plant.q.row(100).transpose(), s;
-    obs->CalcScaledResidual(q, u, &s);
+    DisturbanceObserverTestPeer::CalcScaledResidual(obs.get(), q, u, &s);
     Eigen::VectorXd g;
     Eigen::MatrixXd a;
     CalcGravityForces(model, q, &g);

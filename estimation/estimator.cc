@@ -1,0 +1,255 @@
+#include "estimation/estimator.h"
+
+#include <glog/logging.h>
+
+#include <cmath>
+#include <utility>
+
+#include "problems/errors.h"
+
+namespace softdob {
+
+const char* ObserverKindName(ObserverKind kind) {
+  switch (kind) {
+    case ObserverKind::kConstant: return "constant";
+    case ObserverKind::kVariable: return "variable";
+    case ObserverKind::kLearned: return "learned";
+    case ObserverKind::kSchedule: return "schedule";
+  }
+  return "?";
+}
+
+ObserverKind ParseObserverKind(const std::string& name) {
+  for (ObserverKind k : {ObserverKind::kConstant, ObserverKind::kVariable, ObserverKind::kLearned,
+                         ObserverKind::kSchedule}) {
+    if (name == ObserverKindName(k)) return k;
+  }
+  throw InputError("", 0, "observer",
+                   "expected constant, variable, learned or schedule, got '" + name + "'");
+}
+
+namespace {
+
+std::string ValidateObserver(const EstimatorOptions& o, int nq, int nu) {
+  std::string e;
+  if (!(o.gamma0 > 0) || !std::isfinite(o.gamma0)) {
+    return "gamma0: must be positive and finite, got " + std::to_string(o.gamma0);
+  }
+  if (o.observer == ObserverKind::kVariable &&
+      !VariableGainParams{o.gamma0, o.pole, o.weight}.IsValid(&e)) {
+    return "pole/weight: " + e;
+  }
+  if (o.observer == ObserverKind::kSchedule && !o.schedule.IsValid(&e)) return "schedule: " + e;
+  if (!o.observer_options.IsValid(&e)) return "observer_options: " + e;
+  const bool wants_gp = o.observer == ObserverKind::kLearned;
+  const bool takes_gp = wants_gp || o.observer == ObserverKind::kSchedule;
+  if (wants_gp && !o.gp) return "gp: the learned observer needs a GP of Psi_hat";
+  if (o.gp && !takes_gp) {
+    return std::string("gp: a GP correction needs the learned or schedule observer, not ") +
+           ObserverKindName(o.observer);
+  }
+  if (o.gp) {
+    if (o.gp->input_dim() != o.gp_inputs.InputDim(nq, nu)) {
+      return "gp: input dimension " + std::to_string(o.gp->input_dim()) + ", expected " +
+             std::to_string(o.gp_inputs.InputDim(nq, nu)) + " for gp_input " +
+             GpInputName(o.gp_inputs.input);
+    }
+    if (o.gp->output_dim() != nq) {
+      return "gp: output dimension " + std::to_string(o.gp->output_dim()) + ", expected nq = " +
+             std::to_string(nq);
+    }
+  }
+  return "";
+}
+
+std::string ValidateDetection(const EstimatorOptions& o, const Model& model) {
+  std::string e;
+  if (!o.map.IsValid(&e)) return "map: " + e;
+  for (size_t i = 0; i < o.points.size(); ++i) {
+    const BodyPoint& p = o.points[i];
+    if (p.segment < 0 || p.segment >= model.num_segments() || !(p.s >= 0.0 && p.s <= 1.0)) {
+      return "points[" + std::to_string(i) + "]: segment " + std::to_string(p.segment) +
+             " (0-based, < " + std::to_string(model.num_segments()) + "), s " +
+             std::to_string(p.s) + " (in [0, 1])";
+    }
+  }
+  if (!o.covariance) return "";
+  if (o.covariance->nq() != model.nq()) {
+    return "covariance: " + std::to_string(o.covariance->nq()) + " coordinates, the model has " +
+           std::to_string(model.nq());
+  }
+  if (!o.covariance->IsValid(&e)) return "covariance: " + e;
+  if (!o.detector.IsValid(&e)) return "detector: " + e;
+  if (o.localise && !o.localisation.IsValid(&e)) return "localisation: " + e;
+  return "";
+}
+
+std::vector<BodyPoint> ResolvePoints(const EstimatorOptions& o, const Model& model) {
+  if (!o.points.empty()) return o.points;
+  std::vector<BodyPoint> tips(model.num_segments());
+  for (int i = 0; i < model.num_segments(); ++i) tips[i] = {i, 1.0};
+  return tips;
+}
+
+}  // namespace
+
+std::string EstimatorOptions::Validate(const Model& model) const {
+  if (const std::string e = ValidateModel(model); !e.empty()) return "model: " + e;
+  if (std::string e = ValidateObserver(*this, model.nq(), model.nu()); !e.empty()) return e;
+  return ValidateDetection(*this, model);
+}
+
+std::unique_ptr<DisturbanceObserver> MakeEstimatorObserver(
+    const Model& model, const EstimatorOptions& o, std::shared_ptr<GpCorrection>* correction) {
+  CHECK(correction != nullptr);
+  correction->reset();
+  const int nq = model.nq(), nu = model.nu();
+  switch (o.observer) {
+    case ObserverKind::kSchedule: {
+      auto obs = MakeScheduleObserver(model, o.schedule, o.observer_options);
+      if (o.gp) {  // the tuned schedule with the learned correction of eq. (14)
+        *correction = std::make_shared<GpCorrection>(o.gp, nq, nu, o.gp_inputs);
+        obs->SetModelCorrection(*correction);
+      }
+      return obs;
+    }
+    case ObserverKind::kLearned:
+      *correction = std::make_shared<GpCorrection>(o.gp, nq, nu, o.gp_inputs);
+      return MakeLearnedConstantGainObserver(model, o.gamma0, *correction, o.observer_options);
+    case ObserverKind::kConstant:
+      return MakeConstantGainObserver(model, o.gamma0, o.observer_options);
+    case ObserverKind::kVariable:
+      return MakeVariableGainObserver(model, {o.gamma0, o.pole, o.weight}, o.observer_options);
+  }
+  LOG(FATAL) << "unknown observer kind";
+  return nullptr;
+}
+
+CovarianceCalibration CalibrateEstimatorCovariance(
+    const Model& model, const EstimatorOptions& options, const Eigen::VectorXd& t,
+    const Eigen::MatrixXd& q, const Eigen::MatrixXd& u,
+    const CovarianceCalibrationOptions& calibration, int64_t* rejected) {
+  if (std::string e = options.Validate(model); !e.empty()) throw InputError("", 0, "options", e);
+  CHECK_EQ(q.rows(), t.size());
+  CHECK_EQ(u.rows(), t.size());
+  std::shared_ptr<GpCorrection> corr;
+  const auto obs = MakeEstimatorObserver(model, options, &corr);
+  const EstimateLog est = RunObserver(obs.get(), t, q, u);
+  if (rejected) *rejected = est.rejected;
+  // The GP's predictive variance along the run (the learned observer), per sample.
+  Eigen::MatrixXd gp_var(t.size(), corr ? model.nq() : 0);
+  if (corr) {
+    Eigen::VectorXd mean, var;
+    for (Eigen::Index k = 0; k < t.size(); ++k) {
+      corr->CalcWithVariance(q.row(k).transpose(), u.row(k).transpose(), &mean, &var);
+      gp_var.row(k) = var.transpose();
+    }
+  }
+  // The noise term is gamma W / 2 at the calibration run's mean gain.
+  return CalibrateTauCovariance(t, u, est.tau_hat, gp_var, est.gamma.mean(), calibration);
+}
+
+Estimator::Estimator(const Model& model, const EstimatorOptions& options)
+    : model_(model), options_(options), mapper_(model, options.map) {
+  if (std::string e = options_.Validate(model_); !e.empty()) {
+    throw InputError("", 0, "estimator options", e);
+  }
+  points_ = ResolvePoints(options_, model_);
+  observer_ = MakeEstimatorObserver(model_, options_, &gp_correction_);
+  const int nq = model_.nq();
+  out_.forces.resize(points_.size());
+  if (options_.covariance) {
+    predictor_ = std::make_unique<TauCovariancePredictor>(*options_.covariance, gp_correction_);
+    detector_ = std::make_unique<ContactDetector>(nq, options_.detector);
+    if (options_.localise) {
+      localiser_ = std::make_unique<ContactLocaliser>(model_, options_.localisation);
+    }
+    out_.has_covariance = true;
+    out_.tau_cov.setZero(nq, nq);
+    out_.force_cov.assign(points_.size(), Eigen::Matrix3d::Zero());
+  }
+}
+
+Estimator::~Estimator() = default;
+
+void Estimator::Reset() {
+  first_ = true;
+  rejected_ = samples_ = 0;
+  events_.clear();
+  if (detector_) detector_->Reset();
+  out_.status = UpdateStatus::kNotReset;
+  out_.estimate = nullptr;
+  out_.detection = {};
+  out_.closed_event = -1;
+}
+
+void Estimator::MapForces(const Eigen::VectorXd& q, const Estimate& e) {
+  if (options_.points.empty()) {
+    mapper_.MapTips(q, e.tau_hat, &out_.forces);
+  } else {
+    for (size_t i = 0; i < points_.size(); ++i) {
+      out_.forces[i] = mapper_.Map(q, e.tau_hat, points_[i].segment, points_[i].s);
+    }
+  }
+}
+
+void Estimator::PredictCovariance(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
+                                  const Estimate& e) {
+  predictor_->Calc(q, u, e.gamma, &out_.tau_cov);
+  for (size_t i = 0; i < points_.size(); ++i) {
+    out_.force_cov[i] =
+        CalcForceCovariance(&mapper_, q, points_[i].segment, points_[i].s, out_.tau_cov);
+  }
+}
+
+// Localises every event the detector has closed since the last call (a split closes one
+// and opens the next at the same sample); returns the index of the last one, or -1.
+int Estimator::CollectClosedEvents() {
+  const std::vector<ContactEvent>& detected = detector_->events();
+  int closed = -1;
+  while (events_.size() < detected.size() && !detected[events_.size()].open) {
+    LocalisedEvent le;
+    le.event = detected[events_.size()];
+    if (localiser_) {
+      const TauCovarianceModel& m = *options_.covariance;
+      const double d = le.event.decay_to_peak;
+      le.contact_cov = (1.0 + d * d) * 0.5 * m.gamma * m.noise_intensity;
+      le.localisation = localiser_->Localise(le.event.peak_q, le.event.ContactTau(), le.contact_cov);
+      le.localised = true;
+    }
+    events_.push_back(std::move(le));
+    closed = static_cast<int>(events_.size()) - 1;
+  }
+  return closed;
+}
+
+const EstimatorOutput& Estimator::Update(double t, const Eigen::VectorXd& q,
+                                         const Eigen::VectorXd& u) {
+  CHECK_EQ(q.size(), model_.nq());
+  CHECK_EQ(u.size(), model_.nu());
+  const UpdateStatus st = (first_ || !observer_->is_reset()) ? observer_->Reset(t, q, u)
+                                                              : observer_->Update(t, q, u);
+  first_ = false;
+  ++samples_;
+  if (st != UpdateStatus::kOk) ++rejected_;
+  const Estimate& e = observer_->estimate();
+  out_.t = t;
+  out_.status = st;
+  out_.estimate = &e;
+  out_.closed_event = -1;
+  MapForces(q, e);
+  if (detector_) {
+    PredictCovariance(q, u, e);
+    out_.detection = detector_->Update(t, q, e.tau_hat, out_.tau_cov, e.gamma);
+    out_.closed_event = CollectClosedEvents();
+  }
+  return out_;
+}
+
+int Estimator::Finish() {
+  if (!detector_) return -1;
+  detector_->Finish();
+  return CollectClosedEvents();
+}
+
+}  // namespace softdob

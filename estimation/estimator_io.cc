@@ -1,0 +1,214 @@
+#include "estimation/estimator_io.h"
+
+#include <glog/logging.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <utility>
+
+#include "problems/errors.h"
+
+namespace softdob {
+namespace {
+
+nlohmann::json MatrixJson(const Eigen::MatrixXd& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    std::vector<double> row(m.cols());
+    for (Eigen::Index c = 0; c < m.cols(); ++c) row[c] = m(r, c);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+Eigen::MatrixXd JsonMatrix(const nlohmann::json& j, int n, const std::string& file,
+                           const std::string& field) {
+  if (!j.is_array() || static_cast<int>(j.size()) != n) {
+    throw InputError(file, 0, field, "expected " + std::to_string(n) + " rows");
+  }
+  Eigen::MatrixXd m(n, n);
+  for (int r = 0; r < n; ++r) {
+    if (!j[r].is_array() || static_cast<int>(j[r].size()) != n) {
+      throw InputError(file, 0, field + "[" + std::to_string(r) + "]",
+                       "expected " + std::to_string(n) + " numbers, got " +
+                           std::to_string(j[r].is_array() ? j[r].size() : 0));
+    }
+    for (int c = 0; c < n; ++c) {
+      if (!j[r][c].is_number()) {
+        throw InputError(file, 0, field + "[" + std::to_string(r) + "][" + std::to_string(c) + "]",
+                         "not a number");
+      }
+      m(r, c) = j[r][c].get<double>();
+    }
+  }
+  return m;
+}
+
+nlohmann::json ParseJsonFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "", "cannot open the covariance file");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, 0, "", std::string("not valid JSON: ") + e.what());
+  }
+}
+
+}  // namespace
+
+BodyPoint ParseBodyPoint(const std::string& text, int num_segments, const std::string& field) {
+  auto bad = [&](const std::string& why) {
+    return InputError("", 0, field, "expected SEG:S with SEG in 1.." +
+                                        std::to_string(num_segments) +
+                                        " and S in [0, 1], got '" + text + "': " + why);
+  };
+  const size_t colon = text.find(':');
+  if (colon == std::string::npos) throw bad("no ':'");
+  const std::string seg = text.substr(0, colon), s = text.substr(colon + 1);
+  size_t used_seg = 0, used_s = 0;
+  int segment = 0;
+  double frac = 0.0;
+  try {
+    segment = std::stoi(seg, &used_seg);
+    if (used_seg != seg.size()) throw bad("SEG is not an integer");
+    frac = std::stod(s, &used_s);
+  } catch (const std::invalid_argument&) {
+    throw bad("not a number");
+  } catch (const std::out_of_range&) {
+    throw bad("out of range");
+  }
+  if (used_s != s.size()) throw bad("S is not a number");
+  if (segment < 1 || segment > num_segments) throw bad("SEG out of range");
+  if (!(frac >= 0.0 && frac <= 1.0)) throw bad("S out of range");
+  return {segment - 1, frac};
+}
+
+TauCovarianceModel ReadCovarianceFile(const std::string& path, int nq) {
+  const nlohmann::json j = ParseJsonFile(path);
+  if (!j.is_object()) throw InputError(path, 0, "", "expected a JSON object");
+  for (const char* key : {"gamma_per_s", "noise_intensity_N2s", "model_error_N2"}) {
+    if (!j.contains(key)) throw InputError(path, 0, key, "missing");
+  }
+  if (!j["gamma_per_s"].is_number()) throw InputError(path, 0, "gamma_per_s", "not a number");
+  TauCovarianceModel m;
+  m.gamma = j["gamma_per_s"].get<double>();
+  m.noise_intensity = JsonMatrix(j["noise_intensity_N2s"], nq, path, "noise_intensity_N2s");
+  m.model_error = JsonMatrix(j["model_error_N2"], nq, path, "model_error_N2");
+  if (j.contains("use_gp_variance")) {
+    if (!j["use_gp_variance"].is_boolean()) {
+      throw InputError(path, 0, "use_gp_variance", "not a boolean");
+    }
+    m.use_gp_variance = j["use_gp_variance"].get<bool>();
+  }
+  if (j.contains("gp_variance_scale")) {
+    if (!j["gp_variance_scale"].is_number()) {
+      throw InputError(path, 0, "gp_variance_scale", "not a number");
+    }
+    m.gp_variance_scale = j["gp_variance_scale"].get<double>();
+  }
+  if (std::string e; !m.IsValid(&e)) throw InputError(path, 0, "", e);
+  return m;
+}
+
+std::string FormatCovarianceJson(const TauCovarianceModel& m) {
+  const nlohmann::json j = {{"gamma_per_s", m.gamma},
+                            {"noise_intensity_N2s", MatrixJson(m.noise_intensity)},
+                            {"model_error_N2", MatrixJson(m.model_error)},
+                            {"use_gp_variance", m.use_gp_variance},
+                            {"gp_variance_scale", m.gp_variance_scale}};
+  return j.dump(2) + "\n";
+}
+
+EstimateCsvLayout::EstimateCsvLayout(const Estimator& estimator)
+    : nq_(estimator.model().nq()), covariance_(estimator.options().covariance.has_value()) {
+  const bool tips = estimator.options().points.empty();
+  const int blocks = static_cast<int>(estimator.points().size());
+  auto prefix = [&](int b) { return tips ? "tip" + std::to_string(b + 1) + "_" : std::string(); };
+  std::vector<std::string>& cols = columns_;
+  cols = {"t"};
+  for (int a = 0; a < nq_; ++a) cols.push_back("tau_hat" + std::to_string(a));
+  first_force_column_ = static_cast<int>(cols.size()) + 1;
+  for (int b = 0; b < blocks; ++b) {
+    for (int c = 0; c < 3; ++c) cols.push_back(prefix(b) + "f_hat" + std::to_string(c));
+    cols.push_back(prefix(b) + "f_residual");
+    cols.push_back(prefix(b) + "f_rank");
+  }
+  for (int a = 0; a < nq_; ++a) cols.push_back("qhat" + std::to_string(a));
+  for (const char* c : {"gamma", "correction", "status"}) cols.push_back(c);
+  if (!covariance_) return;
+  for (int a = 0; a < nq_; ++a) cols.push_back("tau_hat_var" + std::to_string(a));
+  for (int b = 0; b < blocks; ++b) {
+    for (const char* e : {"xx", "xy", "xz", "yy", "yz", "zz"}) {
+      cols.push_back(prefix(b) + "f_cov_" + e);
+    }
+  }
+  for (const char* c : {"statistic", "above_on", "in_contact"}) cols.push_back(c);
+}
+
+void EstimateCsvLayout::Fill(const EstimatorOutput& out, double* row) const {
+  CHECK(out.estimate != nullptr) << "Fill before the first Update";
+  const Estimate& e = *out.estimate;
+  int c = 0;
+  row[c++] = out.t;
+  for (int a = 0; a < nq_; ++a) row[c++] = e.tau_hat[a];
+  for (const CartesianForce& f : out.forces) {
+    for (int i = 0; i < 3; ++i) row[c++] = f.force[i];
+    row[c++] = f.residual_norm;
+    row[c++] = f.rank;
+  }
+  for (int a = 0; a < nq_; ++a) row[c++] = e.qhat[a];
+  row[c++] = e.gamma;
+  row[c++] = e.correction;
+  row[c++] = static_cast<int>(out.status);
+  if (covariance_) {
+    for (int a = 0; a < nq_; ++a) row[c++] = out.tau_cov(a, a);
+    for (const Eigen::Matrix3d& cf : out.force_cov) {
+      for (const auto& [i, j] : {std::pair{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}}) {
+        row[c++] = cf(i, j);
+      }
+    }
+    row[c++] = out.detection.statistic;
+    row[c++] = out.detection.above_on;
+    row[c++] = out.detection.in_contact;
+  }
+  CHECK_EQ(c, static_cast<int>(columns_.size()));
+}
+
+std::vector<std::string> EventTableColumns(bool localised) {
+  std::vector<std::string> cols = {"event",  "t_start",        "t_detect",      "t_end",
+                                   "t_peak", "peak_statistic", "peak_tau_norm", "max_tau_norm"};
+  if (localised) {
+    for (const char* c : {"segment", "s", "p0", "p1", "p2", "f0", "f1", "f2", "f_norm", "chi2",
+                          "residual", "ambiguous", "runner_up_segment", "runner_up_s",
+                          "runner_up_chi2"}) {
+      cols.push_back(c);
+    }
+  }
+  return cols;
+}
+
+Eigen::MatrixXd EventTable(const std::vector<LocalisedEvent>& events, bool localised) {
+  const int ncols = static_cast<int>(EventTableColumns(localised).size());
+  Eigen::MatrixXd t(events.size(), ncols);
+  for (size_t i = 0; i < events.size(); ++i) {
+    const ContactEvent& ev = events[i].event;
+    int c = 0;
+    for (double v : {double(i + 1), ev.t_start, ev.t_detect, ev.t_end, ev.t_peak,
+                     ev.peak_statistic, ev.peak_tau_norm, ev.max_tau_norm}) {
+      t(i, c++) = v;
+    }
+    if (!localised) continue;
+    CHECK(events[i].localised) << "event " << i + 1 << " was not localised";
+    const Localisation& L = events[i].localisation;
+    const ContactCandidate& b = L.best;
+    for (double v : {double(b.segment + 1), b.s, b.point.x(), b.point.y(), b.point.z(),
+                     b.force.x(), b.force.y(), b.force.z(), b.force.norm(), b.chi2,
+                     b.residual_norm, double(L.ambiguous), double(L.runner_up.segment + 1),
+                     L.runner_up.s, L.runner_up.chi2}) {
+      t(i, c++) = v;
+    }
+  }
+  return t;
+}
+
+}  // namespace softdob

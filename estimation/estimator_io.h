@@ -1,0 +1,62 @@
+#ifndef SOFTDOB_ESTIMATION_ESTIMATOR_IO_H_
+#define SOFTDOB_ESTIMATION_ESTIMATOR_IO_H_
+
+// Files of the online estimator (estimator.h), as softdob_estimate writes them:
+//  - covariance.json: a TauCovarianceModel (estimate_covariance.h) in SI units,
+//      {"gamma_per_s": gamma, "noise_intensity_N2s": W (nq x nq rows),
+//       "model_error_N2": Sigma_model (nq x nq rows), "use_gp_variance": bool,
+//       "gp_variance_scale": kappa}
+//  - estimate.csv: one row per sample (EstimateCsvLayout below);
+//  - events.csv: one row per contact event (EventTableColumns / EventTableRow).
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "estimation/estimate_covariance.h"
+#include "estimation/estimator.h"
+
+namespace softdob {
+
+// A body point written SEG:S, SEG the 1-based segment (base to tip), S in [0, 1] the fraction
+// along it (e.g. "3:1", the tip of segment 3). Throws InputError naming `field` otherwise.
+BodyPoint ParseBodyPoint(const std::string& text, int num_segments, const std::string& field);
+
+// Reads covariance.json for a model with nq coordinates. Throws InputError (file, field)
+// when it is unreadable, not JSON, lacks a field, has a matrix of the wrong size or a
+// non-number, or the model is invalid (TauCovarianceModel::IsValid).
+TauCovarianceModel ReadCovarianceFile(const std::string& path, int nq);
+// The text of covariance.json (2-space indented JSON, full double precision).
+std::string FormatCovarianceJson(const TauCovarianceModel& model);
+
+// The columns of estimate.csv for an estimator:
+//   t, tau_hat0.., then per body point B (prefix "tipB_" for the default per-segment tips,
+//   B = 1..n, no prefix for one given point) f_hat0..2, f_residual, f_rank; qhat0..,
+//   gamma, correction, status (UpdateStatus as an integer);
+//   with a covariance model: tau_hat_var0.. (the diagonal of Sigma [N^2]), per body point
+//   f_cov_xx, _xy, _xz, _yy, _yz, _zz [N^2], statistic, above_on, in_contact.
+class EstimateCsvLayout {
+ public:
+  explicit EstimateCsvLayout(const Estimator& estimator);
+  const std::vector<std::string>& columns() const { return columns_; }
+  // 1-based index of the first f_hat column (for gnuplot).
+  int first_force_column() const { return first_force_column_; }
+  // Writes one sample into row (columns().size() entries).
+  void Fill(const EstimatorOutput& out, double* row) const;
+
+ private:
+  std::vector<std::string> columns_;
+  int first_force_column_ = 0;
+  int nq_ = 0;
+  bool covariance_ = false;
+};
+
+// events.csv: event, t_start, t_detect, t_end, t_peak, peak_statistic, peak_tau_norm,
+// max_tau_norm; with localisation also segment (1-based), s, p0..2 [m], f0..2 [N], f_norm,
+// chi2, residual [N], ambiguous, runner_up_segment, runner_up_s, runner_up_chi2.
+std::vector<std::string> EventTableColumns(bool localised);
+Eigen::MatrixXd EventTable(const std::vector<LocalisedEvent>& events, bool localised);
+
+}  // namespace softdob
+
+#endif  // SOFTDOB_ESTIMATION_ESTIMATOR_IO_H_
