@@ -27,3 +27,11 @@ if(Python3_Interpreter_FOUND)
                    --work=${CMAKE_CURRENT_BINARY_DIR}/estimate_golden)
   set_tests_properties(estimation_estimate_golden_test PROPERTIES TIMEOUT 300)
 endif()
+# softdob_estimate's flags by their behaviour (--observer=learned with a softdob_learn_psi
+# GP on a twin log, --gains + --gp, --hold, --pinv, --localise).
+softdob_add_test(estimation_estimate_flags_test SOURCES estimate_flags_test.cc
+                 DEPS softdob::estimation nlohmann_json::nlohmann_json)
+target_compile_definitions(estimation_estimate_flags_test PRIVATE
+  SOFTDOB_ESTIMATE_BIN="$<TARGET_FILE:softdob_estimate>"
+  SOFTDOB_LEARN_PSI_BIN="$<TARGET_FILE:softdob_learn_psi>" SOFTDOB_TWIN_BIN="$<TARGET_FILE:softdob_twin>")
+add_dependencies(estimation_estimate_flags_test softdob_estimate softdob_learn_psi softdob_twin)
