@@ -35,3 +35,10 @@ target_compile_definitions(estimation_estimate_flags_test PRIVATE
   SOFTDOB_ESTIMATE_BIN="$<TARGET_FILE:softdob_estimate>"
   SOFTDOB_LEARN_PSI_BIN="$<TARGET_FILE:softdob_learn_psi>" SOFTDOB_TWIN_BIN="$<TARGET_FILE:softdob_twin>")
 add_dependencies(estimation_estimate_flags_test softdob_estimate softdob_learn_psi softdob_twin)
+# softdob_learn_psi end to end: outputs, the GP at its samples, exit codes 2, 3 (fit failed), 4.
+softdob_add_test(estimation_learn_psi_cli_test SOURCES learn_psi_cli_test.cc
+                 DEPS softdob::estimation nlohmann_json::nlohmann_json)
+target_compile_definitions(estimation_learn_psi_cli_test PRIVATE
+  SOFTDOB_LEARN_PSI_BIN="$<TARGET_FILE:softdob_learn_psi>" SOFTDOB_TWIN_BIN="$<TARGET_FILE:softdob_twin>")
+add_dependencies(estimation_learn_psi_cli_test softdob_learn_psi softdob_twin)
+softdob_add_test(estimation_estimator_test SOURCES estimator_test.cc DEPS softdob::estimation)
