@@ -42,3 +42,8 @@ target_compile_definitions(estimation_learn_psi_cli_test PRIVATE
   SOFTDOB_LEARN_PSI_BIN="$<TARGET_FILE:softdob_learn_psi>" SOFTDOB_TWIN_BIN="$<TARGET_FILE:softdob_twin>")
 add_dependencies(estimation_learn_psi_cli_test softdob_learn_psi softdob_twin)
 softdob_add_test(estimation_estimator_test SOURCES estimator_test.cc DEPS softdob::estimation)
+# softdob_twin end to end: columns, numbers, seeds (reproducible, each changes only its part), bad flags.
+softdob_add_test(estimation_twin_cli_test SOURCES twin_cli_test.cc
+                 DEPS softdob::estimation nlohmann_json::nlohmann_json)
+target_compile_definitions(estimation_twin_cli_test PRIVATE SOFTDOB_TWIN_BIN="$<TARGET_FILE:softdob_twin>")
+add_dependencies(estimation_twin_cli_test softdob_twin)
