@@ -26,8 +26,8 @@
 //
 // The first Update after construction or Reset() initialises the observer at that sample
 // (qhat = q, tau_hat = 0). Update is allocation-free after the first call, except at a sample
-// where an event ends (the localisation solve and the stored event allocate); tested in
-// tests/estimation/allocation_test.cc. softdob_estimate (estimation/tools/) is this object
+// that declares an event (the detector's event list grows) or ends one (the localisation
+// solve and the stored event allocate); tested in tests/estimation/estimator_test.cc. softdob_estimate (estimation/tools/) is this object
 // over a log file; CalibrateEstimatorCovariance gives the covariance model from a
 // contact-free log run through the same observer.
 

@@ -1,0 +1,307 @@
+// The online Estimator (estimation/estimator.h): the same numbers as its parts composed by
+// hand, a known contact found, ended and localised, Reset and Finish, option errors, and
+// no allocation per Update (a counting global operator new, this binary only).
+
+#include "estimation/estimator.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <random>
+
+#include "problems/errors.h"
+#include "problems/kinematics.h"
+#include "tests/estimation/test_util.h"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace softdob {
+namespace {
+
+constexpr double kNoise = 2e-4;  // [m] motion-capture noise on q
+constexpr double kGamma = 2.0;   // [1/s]
+constexpr double kOn = 3.0, kOff = 9.0;  // [s] the contact
+constexpr int kSegment = 2;
+constexpr double kS = 0.6;
+
+Eigen::VectorXd TauOfForce(const Model& model, const Eigen::VectorXd& q, int segment, double s,
+                           const Eigen::Vector3d& f) {
+  Kinematics kin;
+  CalcKinematics(model, q, &kin);
+  Eigen::Matrix3Xd jv;
+  CalcBodyPoint(model, q, kin, segment, s, &jv);
+  return jv.transpose() * f;
+}
+
+QuasiStaticLog AddNoise(QuasiStaticLog log, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, kNoise);
+  for (Eigen::Index i = 0; i < log.q.size(); ++i) log.q.data()[i] += n(rng);
+  return log;
+}
+
+// The quasi-static arm of eq. (2) under constant u with a force f at (kSegment, kS) from kOn
+// to kOff. tau_ext = Jc(q_load)^T f at the loaded rest posture (two passes), so the stream
+// is consistent with a point force where the estimator sees it.
+QuasiStaticLog ContactStream(const Model& model, double duration, unsigned seed) {
+  const Eigen::VectorXd u = testing::PaperInput();
+  const Eigen::Vector3d f(0.04, -0.03, 0.02);  // [N]
+  QuasiStaticOptions o;
+  o.duration = 10.0;
+  o.step = 5e-3;  // RK4 on a smooth plant (time constant D / K = 1 s): error ~1e-10
+  const QuasiStaticLog rest = SimulateQuasiStatic(
+      model, Eigen::VectorXd::Zero(model.nq()), [u](double) { return u; },
+      [&](double) { return Eigen::VectorXd::Zero(model.nq()).eval(); }, o);
+  Eigen::VectorXd q_load = rest.q.bottomRows(1).transpose();
+  Eigen::VectorXd tau = TauOfForce(model, q_load, kSegment, kS, f);
+  for (int pass = 0; pass < 2; ++pass) {
+    const QuasiStaticLog loaded = SimulateQuasiStatic(
+        model, q_load, [u](double) { return u; }, [tau](double) { return tau; }, o);
+    q_load = loaded.q.bottomRows(1).transpose();
+    tau = TauOfForce(model, q_load, kSegment, kS, f);
+  }
+  o.duration = duration;
+  const Eigen::VectorXd q0 = rest.q.bottomRows(1).transpose();
+  return AddNoise(SimulateQuasiStatic(
+                      model, q0, [u](double) { return u; },
+                      [tau](double t) {
+                        return (t >= kOn && t < kOff ? tau : Eigen::VectorXd::Zero(tau.size()))
+                            .eval();
+                      },
+                      o),
+                  seed);
+}
+
+// Contact-free holds of three inputs, 8 s each, twice (the covariance calibration's log).
+QuasiStaticLog CalibrationStream(const Model& model, unsigned seed) {
+  const Eigen::VectorXd u0 = testing::PaperInput();
+  QuasiStaticOptions o;
+  o.duration = 48.0;
+  o.step = 5e-3;
+  return AddNoise(SimulateQuasiStatic(
+                      model, Eigen::VectorXd::Zero(model.nq()),
+                      [u0](double t) { return (u0 * (1.0 + 0.5 * (int(t / 8.0) % 3))).eval(); },
+                      [&](double) { return Eigen::VectorXd::Zero(model.nq()).eval(); }, o),
+                  seed);
+}
+
+EstimatorOptions DetectingOptions(const Model& model) {
+  EstimatorOptions o;
+  o.observer = ObserverKind::kConstant;
+  o.gamma0 = kGamma;
+  o.points = {{kSegment, kS}, {1, 1.0}};
+  // OFF at the 90 % quantile: with the default median the correlated contact-free
+  // statistic (correlation time 1 / gamma = min_off_duration) keeps crossing OFF and the
+  // event outlasts the release by many seconds.
+  o.detector.release_rate = 0.1;
+  const QuasiStaticLog cal = CalibrationStream(model, 7);
+  CovarianceCalibrationOptions co;
+  co.u_tolerance = 1e-9;
+  o.covariance = CalibrateEstimatorCovariance(model, o, cal.t, cal.q, cal.u, co).model;
+  return o;
+}
+
+// Every output of the Estimator equals the parts composed by hand in the order the header
+// gives (observer, map, covariance, detector, localiser). Catches a wrong gain, a point
+// mapped at the wrong place, a covariance at another gamma, the detector fed the wrong
+// sample, or a localisation with another covariance. Exact: the same operations.
+TEST(Estimator, EqualsItsPartsComposedByHand) {
+  const Model model = testing::PaperModel();
+  const EstimatorOptions o = DetectingOptions(model);
+  const QuasiStaticLog log = ContactStream(model, 14.0, 11);
+  Estimator est(model, o);
+  auto obs = MakeConstantGainObserver(model, kGamma);
+  CartesianForceMapper mapper(model);
+  TauCovariancePredictor predictor(*o.covariance, nullptr);
+  ContactDetector detector(model.nq(), o.detector);
+  Eigen::MatrixXd cov;
+  Eigen::VectorXd q, u;
+  for (Eigen::Index k = 0; k < log.t.size(); ++k) {
+    q = log.q.row(k).transpose();
+    u = log.u.row(k).transpose();
+    const EstimatorOutput& out = est.Update(log.t[k], q, u);
+    ASSERT_EQ(k == 0 ? obs->Reset(log.t[k], q, u) : obs->Update(log.t[k], q, u), out.status);
+    const Estimate& e = obs->estimate();
+    ASSERT_EQ(out.estimate->tau_hat, e.tau_hat) << "k " << k;
+    for (int p = 0; p < 2; ++p) {
+      const CartesianForce f = mapper.Map(q, e.tau_hat, o.points[p].segment, o.points[p].s);
+      ASSERT_EQ(out.forces[p].force, f.force) << "k " << k << " point " << p;
+    }
+    predictor.Calc(q, u, e.gamma, &cov);
+    ASSERT_EQ(out.tau_cov, cov) << "k " << k;
+    ASSERT_EQ(out.force_cov[0], CalcForceCovariance(&mapper, q, kSegment, kS, cov));
+    const DetectorSample d = detector.Update(log.t[k], q, e.tau_hat, cov, e.gamma);
+    ASSERT_EQ(out.detection.statistic, d.statistic) << "k " << k;
+    ASSERT_EQ(out.detection.in_contact, d.in_contact) << "k " << k;
+  }
+  est.Finish();
+  detector.Finish();
+  ASSERT_EQ(est.events().size(), detector.events().size());
+  ASSERT_GE(est.events().size(), 1u);
+  ContactLocaliser localiser(model);
+  for (size_t i = 0; i < est.events().size(); ++i) {
+    const ContactEvent& ev = detector.events()[i];
+    EXPECT_EQ(est.events()[i].event.t_start, ev.t_start);
+    EXPECT_EQ(est.events()[i].event.t_end, ev.t_end);
+    const double dk = ev.decay_to_peak;
+    const Eigen::MatrixXd cc =
+        (1.0 + dk * dk) * 0.5 * o.covariance->gamma * o.covariance->noise_intensity;
+    const Localisation L = localiser.Localise(ev.peak_q, ev.ContactTau(), cc);
+    EXPECT_EQ(est.events()[i].localisation.best.segment, L.best.segment);
+    EXPECT_EQ(est.events()[i].localisation.best.s, L.best.s);
+  }
+}
+
+// A known point force on segment 3 for 6 s: one event, declared within min_duration + a
+// few samples of the onset, reported closed at exactly one Update within 3 / gamma +
+// min_off_duration of the release (Theorem 1's decay), localised to the right segment and
+// fraction with the right force. Catches events never closed or closed twice, a closed
+// event not reported in the output, a localisation of the total rather than the contact's
+// part, and a detector fed a covariance it does not match (false events or a miss).
+TEST(Estimator, FindsEndsAndLocalisesAKnownContact) {
+  const Model model = testing::PaperModel();
+  Estimator est(model, DetectingOptions(model));
+  const QuasiStaticLog log = ContactStream(model, 14.0, 12);
+  int closed_at = -1, closed_reports = 0;
+  Eigen::VectorXd q, u;
+  for (Eigen::Index k = 0; k < log.t.size(); ++k) {
+    q = log.q.row(k).transpose();
+    u = log.u.row(k).transpose();
+    const EstimatorOutput& out = est.Update(log.t[k], q, u);
+    ASSERT_EQ(out.status, UpdateStatus::kOk);
+    if (out.closed_event >= 0) {
+      ++closed_reports;
+      closed_at = static_cast<int>(k);
+      EXPECT_EQ(out.closed_event, 0);
+    }
+  }
+  EXPECT_EQ(est.Finish(), -1);  // nothing left open
+  ASSERT_EQ(est.events().size(), 1u);
+  ASSERT_EQ(closed_reports, 1);
+  const LocalisedEvent& le = est.events()[0];
+  EXPECT_GE(le.event.t_detect, kOn);
+  EXPECT_LT(le.event.t_detect, kOn + est.options().detector.min_duration + 0.3);
+  // Theorem 1: after the release tau_hat decays as exp(-gamma t), so d2 falls from its peak
+  // to OFF in ln(peak / OFF) / (2 gamma); the event ends min_off_duration later, plus the
+  // time until the contact-free statistic (correlated over 1 / gamma) stays below OFF for
+  // that long: allowed 1.5 s (1.1-1.2 s on these seeds).
+  const double off = est.detector()->off_threshold();
+  EXPECT_GT(le.event.t_end, kOff);
+  EXPECT_LT(le.event.t_end, kOff + std::log(le.event.peak_statistic / off) / (2 * kGamma) +
+                                est.options().detector.min_off_duration + 1.5);
+  EXPECT_GE(log.t[closed_at], le.event.t_end);
+  ASSERT_TRUE(le.localised);
+  EXPECT_EQ(le.localisation.best.segment, kSegment);
+  EXPECT_NEAR(le.localisation.best.s, kS, 0.1);
+  EXPECT_NEAR(le.localisation.best.force.norm(), Eigen::Vector3d(0.04, -0.03, 0.02).norm(), 0.01);
+}
+
+// Reset forgets everything: a replay gives the same outputs and events bit for bit (catches
+// state that survives Reset: the observer's, the detector's, the event list). Finish closes
+// an event still open at the end of a stream and localises it.
+TEST(Estimator, ResetReplaysAndFinishClosesAnOpenEvent) {
+  const Model model = testing::PaperModel();
+  Estimator est(model, DetectingOptions(model));
+  const QuasiStaticLog log = ContactStream(model, 7.0, 13);  // ends during the contact
+  std::vector<Eigen::VectorXd> first;
+  Eigen::VectorXd q, u;
+  for (int pass = 0; pass < 2; ++pass) {
+    if (pass == 1) est.Reset();
+    for (Eigen::Index k = 0; k < log.t.size(); ++k) {
+      q = log.q.row(k).transpose();
+      u = log.u.row(k).transpose();
+      const EstimatorOutput& out = est.Update(log.t[k], q, u);
+      if (pass == 0) first.push_back(out.estimate->tau_hat);
+      if (pass == 1) ASSERT_EQ(out.estimate->tau_hat, first[k]) << "k " << k;
+      EXPECT_EQ(out.closed_event, -1);
+    }
+    ASSERT_TRUE(est.events().empty());
+    EXPECT_EQ(est.Finish(), 0);
+    ASSERT_EQ(est.events().size(), 1u);
+    EXPECT_FALSE(est.events()[0].event.open);
+    EXPECT_EQ(est.events()[0].event.t_end, log.t[log.t.size() - 1]);
+    EXPECT_TRUE(est.events()[0].localised);
+    EXPECT_EQ(est.events()[0].localisation.best.segment, kSegment);
+  }
+}
+
+// Bad options are InputError naming the field, before any sample.
+TEST(Estimator, RefusesInconsistentOptions) {
+  const Model model = testing::PaperModel();
+  auto message = [&](const EstimatorOptions& o) -> std::string {
+    try {
+      Estimator est(model, o);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EstimatorOptions o;
+  o.observer = ObserverKind::kLearned;
+  EXPECT_NE(message(o).find("gp"), std::string::npos) << message(o);
+  o = {};
+  o.gamma0 = -1.0;
+  EXPECT_NE(message(o).find("gamma0"), std::string::npos) << message(o);
+  o = {};
+  o.points = {{3, 0.5}};  // 0-based: segment 3 does not exist on a 3-segment arm
+  EXPECT_NE(message(o).find("points[0]"), std::string::npos) << message(o);
+  o = {};
+  o.points = {{1, 1.5}};
+  EXPECT_NE(message(o).find("points[0]"), std::string::npos) << message(o);
+  o = {};
+  TauCovarianceModel c;
+  c.gamma = 1.0;
+  c.noise_intensity = c.model_error = Eigen::MatrixXd::Identity(4, 4);
+  o.covariance = c;
+  EXPECT_NE(message(o).find("covariance"), std::string::npos) << message(o);
+  o.covariance->noise_intensity = o.covariance->model_error = Eigen::MatrixXd::Identity(6, 6);
+  EXPECT_EQ(message(o), "");
+}
+
+// Update allocates nothing after the first, contact-free and in contact (detector,
+// covariance and force covariance included), except at the sample that declares an event
+// (the detector's event list grows) and the one that ends it (the localisation solve and
+// the stored event), as the header says.
+TEST(Estimator, UpdateAllocatesNothingUnlessAnEventEnds) {
+  const Model model = testing::PaperModel();
+  Estimator est(model, DetectingOptions(model));
+  const QuasiStaticLog log = ContactStream(model, 14.0, 14);
+  Eigen::VectorXd q(model.nq()), u(model.nu());
+  long during = 0, at_end = 0, samples = 0;
+  for (Eigen::Index k = 0; k < log.t.size(); ++k) {
+    q = log.q.row(k).transpose();
+    u = log.u.row(k).transpose();
+    g_allocations = 0;
+    g_counting = k > 0;
+    const EstimatorOutput& out = est.Update(log.t[k], q, u);
+    g_counting = false;
+    if (out.closed_event >= 0 || out.detection.event_declared) {
+      at_end += g_allocations;
+    } else if (k > 0) {
+      during += g_allocations;
+      samples += out.detection.in_contact;
+    }
+  }
+  EXPECT_GT(samples, 500);  // the counted samples include the contact
+  EXPECT_EQ(during, 0);
+  EXPECT_GT(at_end, 0);  // the counter works: the localisation allocates
+}
+
+}  // namespace
+}  // namespace softdob
