@@ -5,3 +5,7 @@ softdob_add_test(problems_io_test SOURCES io_test.cc DEPS softdob::problems)
 softdob_add_test(problems_inverse_map_test SOURCES inverse_map_test.cc DEPS softdob::problems)
 softdob_add_test(problems_twin_test SOURCES twin_test.cc DEPS softdob::problems)
 softdob_add_test(problems_mujoco_twin_test SOURCES mujoco_twin_test.cc DEPS softdob::problems)
+# softdob_inspect end to end: keys, values from the model file, library and finite-difference agreement, bad input.
+softdob_add_test(problems_inspect_cli_test SOURCES inspect_cli_test.cc DEPS softdob::problems nlohmann_json::nlohmann_json)
+target_compile_definitions(problems_inspect_cli_test PRIVATE SOFTDOB_INSPECT_BIN="$<TARGET_FILE:softdob_inspect>")
+add_dependencies(problems_inspect_cli_test softdob_inspect)
