@@ -26,12 +26,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <numeric>
 #include <sstream>
 
+#include "benchmarks/reproduce/claim_util.h"
 #include "benchmarks/reproduce/claims.h"
 #include "estimation/contact_detector.h"
 #include "estimation/estimate_covariance.h"
@@ -49,24 +48,6 @@ constexpr double kAlpha = 0.01;          // nominal false-alarm rate
 constexpr double kNeesSpacing = 10.0;    // [s] = 5 / gamma: NEES samples ~independent
 constexpr double kOnsetForce = 0.01;     // [N] true ||f_ext|| marking contact onset
 constexpr double kWindow = 10.0;         // [s] decision windows for the event rate
-
-std::string Fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.3g", v);
-  return buf;
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-double Mean(const std::vector<double>& v) {
-  if (v.empty()) return std::nan("");
-  return std::accumulate(v.begin(), v.end(), 0.0) / v.size();
-}
 
 // A random-pressure hold program (the held-out protocol with another seed and hold time).
 HoldProgram RandomHolds(const TwinProtocolOptions& base, uint64_t seed, int holds,
@@ -124,11 +105,6 @@ Processed RunEstimator(const Model& nominal, const std::shared_ptr<learning::Mul
   det.Finish();
   p.events = det.events();
   return p;
-}
-
-Eigen::Index RowAt(const Eigen::VectorXd& t, double time) {
-  const auto it = std::lower_bound(t.data(), t.data() + t.size(), time - 1e-9);
-  return std::min<Eigen::Index>(it - t.data(), t.size() - 1);
 }
 
 // NEES samples every kNeesSpacing s from t0 on: e_k^T Sigma_k^-1 e_k.

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "benchmarks/reproduce/claim_util.h"
 #include "benchmarks/reproduce/claims.h"
 #include "estimation/evaluation.h"
 #include "problems/csv_table.h"
@@ -167,12 +168,6 @@ Scores ScoreConfig(const fs::path& dir, const std::string& config, const MujocoP
     if (r == "holds") s.resting = EvaluateContactFree(table, RestingWindows(o));
   }
   return s;
-}
-
-std::string Fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.3g", v);
-  return buf;
 }
 
 // The event-level claims of one configuration; infix "" (the learned observer, the full

@@ -3,11 +3,11 @@
 
 #include <Eigen/Core>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <sstream>
 
+#include "benchmarks/reproduce/claim_util.h"
 #include "benchmarks/reproduce/claims.h"
 #include "estimation/cartesian_force.h"
 #include "estimation/disturbance_observer.h"
@@ -22,12 +22,6 @@ namespace {
 
 constexpr double kContactTime = 15.0;  // [s]
 constexpr double kDuration = 30.0;     // [s]
-
-std::string Fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.3g", v);
-  return buf;
-}
 
 struct ObserverRun {
   EstimateErrors errors;
@@ -59,12 +53,6 @@ double Max(const std::vector<double>& v) {
   double m = 0.0;
   for (double x : v) m = std::isnan(x) ? x : std::max(m, x);
   return m;
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
 }
 
 // sim = 1: tau_ext ~ U(-0.3, 0.3) per component; sim = 2: force [a, 0, 0], a ~ U(-1, 1).

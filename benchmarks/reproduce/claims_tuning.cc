@@ -3,10 +3,10 @@
 // hand-picked eq. (12) gains (gamma0 = 10, p = 10, w = 10).
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <sstream>
 
+#include "benchmarks/reproduce/claim_util.h"
 #include "benchmarks/reproduce/claims.h"
 #include "estimation/gains_io.h"
 #include "estimation/internal/tuning.h"
@@ -14,12 +14,6 @@
 
 namespace softdob::reproduce {
 namespace {
-
-std::string Fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.3g", v);
-  return buf;
-}
 
 std::vector<TuningCase> Cases(const std::string& spec, uint64_t seed, const Context& ctx) {
   ScenarioSetOptions o;

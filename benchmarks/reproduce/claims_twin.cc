@@ -11,12 +11,12 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <random>
 #include <sstream>
 
+#include "benchmarks/reproduce/claim_util.h"
 #include "benchmarks/reproduce/claims.h"
 #include "estimation/algorithm1.h"
 #include "estimation/cartesian_force.h"
@@ -45,24 +45,9 @@ constexpr double kMinForce = 0.05;        // [N] alignment: smaller vectors disc
 // so Psi_hat(noisy q) falls back to the GP mean and the in-sample error barely drops.
 GpInputOptions Inputs() { return TwinGpInputs(); }  // estimation/twin_training.h
 
-std::string Fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.3g", v);
-  return buf;
-}
-
-std::string FmtVec(const Eigen::Vector3d& v) {
-  return "[" + Fmt(v.x()) + ", " + Fmt(v.y()) + ", " + Fmt(v.z()) + "]";
-}
-
 // Mean of rows [k0, k1] of M.
 Eigen::VectorXd MeanRows(const Eigen::MatrixXd& M, Eigen::Index k0, Eigen::Index k1) {
   return M.middleRows(k0, k1 - k0 + 1).colwise().mean().transpose();
-}
-
-Eigen::Index RowAt(const Eigen::VectorXd& t, double time) {
-  const auto it = std::lower_bound(t.data(), t.data() + t.size(), time - 1e-9);
-  return std::min<Eigen::Index>(it - t.data(), t.size() - 1);
 }
 
 // Mean ||f_hat|| at the tip (segment 3, s = 1) of the estimate averaged over the last second
@@ -247,20 +232,6 @@ void AnalysePole(const Model& nominal, const PoleExperiment& exp, const TwinLog&
       (exp.events[e].direction.y() > 0 ? st->align_pos : st->align_neg).push_back(a);
     }
   }
-}
-
-double Mean(const std::vector<double>& v) {
-  if (v.empty()) return std::nan("");
-  double s = 0;
-  for (double x : v) s += x;
-  return s / v.size();
-}
-double Std(const std::vector<double>& v) {
-  if (v.size() < 2) return std::nan("");
-  const double m = Mean(v);
-  double s = 0;
-  for (double x : v) s += (x - m) * (x - m);
-  return std::sqrt(s / (v.size() - 1));
 }
 
 // Theorem 3 on the paper's simulation robot (3 segments, K = D = 3 I) with an unmodelled
