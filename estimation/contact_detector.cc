@@ -121,6 +121,17 @@ void ContactDetector::Reset() {
   decay_since_before_ = 1.0;
 }
 
+// One Update's sample and what Update derived from it, for the phase steps below.
+struct ContactDetector::Sample {
+  double t;
+  const Eigen::VectorXd& q;
+  const Eigen::VectorXd& tau_hat;
+  const Eigen::MatrixXd& cov;
+  double step_decay;  // exp(-int gamma) over the last step (trapezoid)
+  bool above_off;
+  DetectorSample* out;
+};
+
 DetectorSample ContactDetector::Update(double t, const Eigen::VectorXd& q,
                                        const Eigen::VectorXd& tau_hat,
                                        const Eigen::MatrixXd& cov, double gamma) {
@@ -137,118 +148,17 @@ DetectorSample ContactDetector::Update(double t, const Eigen::VectorXd& q,
   DetectorSample out;
   out.statistic = white_.squaredNorm();
   out.above_on = out.statistic > d2_on_;
-  const bool above_off = out.statistic > d2_off_;
-  // exp(-int gamma) over the last step (trapezoid).
-  const double step_decay =
-      started_ ? std::exp(-0.5 * (gamma + gamma_last_) * (t - t_last_)) : 1.0;
-
-  auto update_peak = [&](ContactEvent* e) {
-    const double n = tau_hat.norm();
-    e->max_tau_norm = std::max(e->max_tau_norm, n);
-    if (out.statistic > e->peak_statistic) {
-      e->peak_statistic = out.statistic;
-      e->t_peak = t;
-      e->peak_tau = tau_hat;
-      e->peak_cov = cov;
-      e->peak_q = q;
-      e->peak_tau_norm = n;
-      e->decay_to_peak = decay_since_before_;
-    }
-  };
-
-  // The candidate becomes a contact event at this sample.
-  auto declare_candidate = [&] {
-    candidate_.t_detect = t;
-    events_.push_back(candidate_);
-    out.event_declared = true;
-    phase_ = Phase::kContact;
-    below_since_ = -1.0;
-    split_since_ = -1.0;
-    ResetMinimum(t, tau_hat, out.statistic);
-  };
-
+  const Sample s{t,
+                 q,
+                 tau_hat,
+                 cov,
+                 started_ ? std::exp(-0.5 * (gamma + gamma_last_) * (t - t_last_)) : 1.0,
+                 out.statistic > d2_off_,
+                 &out};
   switch (phase_) {
-    case Phase::kIdle:
-      if (out.above_on) {
-        candidate_ = ContactEvent();
-        candidate_.t_start = t;
-        candidate_.t_before = started_ ? t_last_ : t;
-        candidate_.tau_before = started_ ? tau_last_ : Eigen::VectorXd::Zero(nq_);
-        decay_since_before_ = step_decay;
-        update_peak(&candidate_);
-        phase_ = Phase::kCandidate;
-        if (options_.min_duration <= 0.0) declare_candidate();
-      }
-      break;
-    case Phase::kCandidate:
-      decay_since_before_ *= step_decay;
-      if (!above_off) {
-        phase_ = Phase::kIdle;
-        break;
-      }
-      update_peak(&candidate_);
-      if (t - candidate_.t_start >= options_.min_duration - 1e-9) declare_candidate();
-      break;
-    case Phase::kContact: {
-      decay_since_before_ *= step_decay;
-      decay_since_min_ *= step_decay;
-      // A new contact inside an open event (see the header): the part of tau_hat that free
-      // decay from the least-loaded sample since the peak does not explain.
-      // Armed only once d2 has fallen below split_drop of the peak (the load was released),
-      // so that a held contact is not split.
-      const bool armed = options_.split_drop > 0.0 &&
-                         d2_min_ < options_.split_drop * events_.back().peak_statistic;
-      double d2_rel = 0.0;
-      if (armed) {
-        white_ = llt_.matrixL().solve(tau_hat - decay_since_min_ * tau_min_);
-        d2_rel = white_.squaredNorm();
-      }
-      if (armed && d2_rel > d2_on_) {
-        if (split_since_ < 0) split_since_ = t;
-        if (t - split_since_ >= options_.min_duration - 1e-9) {
-          ContactEvent& old = events_.back();
-          old.t_end = t_min_;
-          old.open = false;
-          out.event_ended = true;
-          ContactEvent e;
-          e.t_start = split_since_;
-          e.t_detect = t;
-          e.t_before = t_min_;
-          e.tau_before = tau_min_;
-          decay_since_before_ = decay_since_min_;
-          update_peak(&e);
-          events_.push_back(e);
-          out.event_declared = true;
-          below_since_ = -1.0;
-          split_since_ = -1.0;
-          ResetMinimum(t, tau_hat, out.statistic);
-          break;
-        }
-      } else {
-        split_since_ = -1.0;
-      }
-      ContactEvent& e = events_.back();
-      if (above_off) {
-        below_since_ = -1.0;
-        // While a split is pending the samples belong to the new contact: were they this
-        // event's peak, the split would end it (at t_min_) before its own peak.
-        if (split_since_ < 0) {
-          const bool new_peak = out.statistic > e.peak_statistic;
-          update_peak(&e);
-          if (new_peak) ResetMinimum(t, tau_hat, out.statistic);
-        }
-      } else {
-        if (below_since_ < 0) below_since_ = t;
-        if (t - below_since_ >= options_.min_off_duration - 1e-9) {
-          e.t_end = below_since_;
-          e.open = false;
-          out.event_ended = true;
-          phase_ = Phase::kIdle;
-        }
-      }
-      if (out.statistic < d2_min_ && split_since_ < 0) ResetMinimum(t, tau_hat, out.statistic);
-      break;
-    }
+    case Phase::kIdle: StepIdle(s); break;
+    case Phase::kCandidate: StepCandidate(s); break;
+    case Phase::kContact: StepContact(s); break;
   }
   out.in_contact = phase_ == Phase::kContact;
   if (phase_ == Phase::kContact && !events_.empty()) events_.back().t_end = t;
@@ -257,6 +167,114 @@ DetectorSample ContactDetector::Update(double t, const Eigen::VectorXd& q,
   gamma_last_ = gamma;
   tau_last_ = tau_hat;
   return out;
+}
+
+void ContactDetector::UpdatePeak(const Sample& s, ContactEvent* e) const {
+  const double n = s.tau_hat.norm();
+  e->max_tau_norm = std::max(e->max_tau_norm, n);
+  if (s.out->statistic > e->peak_statistic) {
+    e->peak_statistic = s.out->statistic;
+    e->t_peak = s.t;
+    e->peak_tau = s.tau_hat;
+    e->peak_cov = s.cov;
+    e->peak_q = s.q;
+    e->peak_tau_norm = n;
+    e->decay_to_peak = decay_since_before_;
+  }
+}
+
+// The candidate becomes a contact event at this sample.
+void ContactDetector::DeclareCandidate(const Sample& s) {
+  candidate_.t_detect = s.t;
+  events_.push_back(candidate_);
+  s.out->event_declared = true;
+  phase_ = Phase::kContact;
+  below_since_ = -1.0;
+  split_since_ = -1.0;
+  ResetMinimum(s.t, s.tau_hat, s.out->statistic);
+}
+
+void ContactDetector::StepIdle(const Sample& s) {
+  if (!s.out->above_on) return;
+  candidate_ = ContactEvent();
+  candidate_.t_start = s.t;
+  candidate_.t_before = started_ ? t_last_ : s.t;
+  candidate_.tau_before = started_ ? tau_last_ : Eigen::VectorXd::Zero(nq_);
+  decay_since_before_ = s.step_decay;
+  UpdatePeak(s, &candidate_);
+  phase_ = Phase::kCandidate;
+  if (options_.min_duration <= 0.0) DeclareCandidate(s);
+}
+
+void ContactDetector::StepCandidate(const Sample& s) {
+  decay_since_before_ *= s.step_decay;
+  if (!s.above_off) {
+    phase_ = Phase::kIdle;
+    return;
+  }
+  UpdatePeak(s, &candidate_);
+  if (s.t - candidate_.t_start >= options_.min_duration - 1e-9) DeclareCandidate(s);
+}
+
+// A new contact inside an open event (see the header): the part of tau_hat that free decay
+// from the least-loaded sample since the peak does not explain. Armed only once d2 has
+// fallen below split_drop of the peak (the load was released), so that a held contact is
+// not split. Returns true when the open event ended and a new one started at this sample.
+bool ContactDetector::TrySplit(const Sample& s) {
+  const bool armed = options_.split_drop > 0.0 &&
+                     d2_min_ < options_.split_drop * events_.back().peak_statistic;
+  if (armed) white_ = llt_.matrixL().solve(s.tau_hat - decay_since_min_ * tau_min_);
+  if (!armed || !(white_.squaredNorm() > d2_on_)) {
+    split_since_ = -1.0;
+    return false;
+  }
+  if (split_since_ < 0) split_since_ = s.t;
+  if (s.t - split_since_ < options_.min_duration - 1e-9) return false;
+  ContactEvent& old = events_.back();
+  old.t_end = t_min_;
+  old.open = false;
+  s.out->event_ended = true;
+  ContactEvent e;
+  e.t_start = split_since_;
+  e.t_detect = s.t;
+  e.t_before = t_min_;
+  e.tau_before = tau_min_;
+  decay_since_before_ = decay_since_min_;
+  UpdatePeak(s, &e);
+  events_.push_back(e);
+  s.out->event_declared = true;
+  below_since_ = -1.0;
+  split_since_ = -1.0;
+  ResetMinimum(s.t, s.tau_hat, s.out->statistic);
+  return true;
+}
+
+void ContactDetector::StepContact(const Sample& s) {
+  decay_since_before_ *= s.step_decay;
+  decay_since_min_ *= s.step_decay;
+  if (TrySplit(s)) return;
+  ContactEvent& e = events_.back();
+  if (s.above_off) {
+    below_since_ = -1.0;
+    // While a split is pending the samples belong to the new contact: were they this
+    // event's peak, the split would end it (at t_min_) before its own peak.
+    if (split_since_ < 0) {
+      const bool new_peak = s.out->statistic > e.peak_statistic;
+      UpdatePeak(s, &e);
+      if (new_peak) ResetMinimum(s.t, s.tau_hat, s.out->statistic);
+    }
+  } else {
+    if (below_since_ < 0) below_since_ = s.t;
+    if (s.t - below_since_ >= options_.min_off_duration - 1e-9) {
+      e.t_end = below_since_;
+      e.open = false;
+      s.out->event_ended = true;
+      phase_ = Phase::kIdle;
+    }
+  }
+  if (s.out->statistic < d2_min_ && split_since_ < 0) {
+    ResetMinimum(s.t, s.tau_hat, s.out->statistic);
+  }
 }
 
 void ContactDetector::ResetMinimum(double t, const Eigen::VectorXd& tau_hat, double d2) {

@@ -144,6 +144,14 @@ class ContactDetector {
   // In kContact: the sample of least d2 since the event's last peak, exp(-int gamma) since
   // then, and when the split test began to hold (-1: not).
   void ResetMinimum(double t, const Eigen::VectorXd& tau_hat, double d2);
+  // The steps of Update, one per phase (contact_detector.cc).
+  struct Sample;
+  void UpdatePeak(const Sample& s, ContactEvent* e) const;
+  void DeclareCandidate(const Sample& s);
+  void StepIdle(const Sample& s);
+  void StepCandidate(const Sample& s);
+  void StepContact(const Sample& s);
+  bool TrySplit(const Sample& s);
   double t_min_ = 0.0, d2_min_ = 0.0, decay_since_min_ = 1.0, split_since_ = -1.0;
   Eigen::VectorXd tau_min_;
 };
