@@ -117,10 +117,19 @@ bool CovarianceCalibrationOptions::IsValid(std::string* error) const {
   return true;
 }
 
-CovarianceCalibration CalibrateTauCovariance(const Eigen::VectorXd& t, const Eigen::MatrixXd& u,
-                                             const Eigen::MatrixXd& tau_hat,
-                                             const Eigen::MatrixXd& gp_var, double gamma,
-                                             const CovarianceCalibrationOptions& options) {
+namespace {
+
+// The calibration's time scales [s]: the observer's correlation time 1 / gamma and the
+// options' settle times and shortest hold window (defaults from it where <= 0).
+struct CalibrationTimes {
+  double tau_c = 0, settle = 0, hold_settle = 0, min_window = 0;
+};
+
+// Throws InputError on invalid options or gamma, or sizes that disagree; the times.
+CalibrationTimes CheckCalibrationInputs(const Eigen::VectorXd& t, const Eigen::MatrixXd& u,
+                                        const Eigen::MatrixXd& tau_hat,
+                                        const Eigen::MatrixXd& gp_var, double gamma,
+                                        const CovarianceCalibrationOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw InputError("", 0, "covariance calibration", error);
   if (!(gamma > 0.0) || !std::isfinite(gamma)) {
@@ -142,129 +151,168 @@ CovarianceCalibration CalibrateTauCovariance(const Eigen::VectorXd& t, const Eig
                                           std::to_string(gp_var.cols()));
   }
   if (N < 2 || nq < 1) throw InputError("", 0, "calibration log", "fewer than 2 samples");
-  const double tau_c = 1.0 / gamma;
-  const double settle = options.settle_time > 0 ? options.settle_time : 5.0 * tau_c;
-  const double hold_settle = options.hold_settle_time > 0 ? options.hold_settle_time : 5.0 * tau_c;
-  const double min_window = options.min_window > 0 ? options.min_window : 4.0 * tau_c;
+  CalibrationTimes c;
+  c.tau_c = 1.0 / gamma;
+  c.settle = options.settle_time > 0 ? options.settle_time : 5.0 * c.tau_c;
+  c.hold_settle = options.hold_settle_time > 0 ? options.hold_settle_time : 5.0 * c.tau_c;
+  c.min_window = options.min_window > 0 ? options.min_window : 4.0 * c.tau_c;
+  return c;
+}
 
-  CovarianceCalibration out;
-  // M = mean tau tau^T after the settle time; mean GP covariance over the same samples.
-  out.second_moment = Eigen::MatrixXd::Zero(nq, nq);
-  out.mean_gp_cov = Eigen::MatrixXd::Zero(nq, nq);
-  for (Eigen::Index k = 0; k < N; ++k) {
+// M = mean tau tau^T after the settle time; the mean GP covariance over the same samples
+// (has_gp). Throws InputError when no sample is left.
+void CalcSecondMoment(const Eigen::VectorXd& t, const Eigen::MatrixXd& tau_hat,
+                      const Eigen::MatrixXd& gp_var, bool has_gp, double settle,
+                      CovarianceCalibration* out) {
+  const int nq = static_cast<int>(tau_hat.cols());
+  out->second_moment = Eigen::MatrixXd::Zero(nq, nq);
+  out->mean_gp_cov = Eigen::MatrixXd::Zero(nq, nq);
+  for (Eigen::Index k = 0; k < t.size(); ++k) {
     if (t[k] - t[0] < settle) continue;
     const Eigen::VectorXd e = tau_hat.row(k).transpose();
-    out.second_moment += e * e.transpose();
-    if (has_gp) out.mean_gp_cov.diagonal() += gp_var.row(k).transpose();
-    ++out.samples;
+    out->second_moment += e * e.transpose();
+    if (has_gp) out->mean_gp_cov.diagonal() += gp_var.row(k).transpose();
+    ++out->samples;
   }
-  if (out.samples == 0) {
+  if (out->samples == 0) {
     throw InputError("", 0, "calibration log",
                      "no samples after the settle time of " + std::to_string(settle) + " s");
   }
-  out.second_moment /= out.samples;
-  out.mean_gp_cov /= out.samples;
+  out->second_moment /= out->samples;
+  out->mean_gp_cov /= out->samples;
+}
 
-  // Noise: covariance about the mean within each hold window, corrected for the mean's
-  // share of an exponentially correlated signal, weighted by window length.
+// Noise: covariance about the mean within each hold window (u within u_tolerance of its
+// start), corrected for the mean's share of an exponentially correlated signal, weighted by
+// window length. Throws InputError when no window is long enough.
+void CalcNoiseCovariance(const Eigen::VectorXd& t, const Eigen::MatrixXd& u,
+                         const Eigen::MatrixXd& tau_hat, const CalibrationTimes& times,
+                         double u_tolerance, CovarianceCalibration* out) {
+  const Eigen::Index N = t.size();
+  const int nq = static_cast<int>(tau_hat.cols());
   Eigen::MatrixXd noise = Eigen::MatrixXd::Zero(nq, nq);
   Eigen::Index hold_start = 0;
   auto close_window = [&](Eigen::Index end) {  // samples [hold_start, end)
     Eigen::Index k0 = hold_start;
-    while (k0 < end && t[k0] - t[hold_start] < hold_settle) ++k0;
-    while (k0 < end && t[k0] - t[0] < settle) ++k0;
+    while (k0 < end && t[k0] - t[hold_start] < times.hold_settle) ++k0;
+    while (k0 < end && t[k0] - t[0] < times.settle) ++k0;
     if (end - k0 < 3) return;
     const double T = t[end - 1] - t[k0];
-    if (T < min_window) return;
+    if (T < times.min_window) return;
     const Eigen::MatrixXd block = tau_hat.middleRows(k0, end - k0);
     const Eigen::RowVectorXd mean = block.colwise().mean();
     const Eigen::MatrixXd d = block.rowwise() - mean;
     const Eigen::MatrixXd cov = d.transpose() * d / static_cast<double>(end - k0);
-    noise += T * cov / WindowVarianceFraction(T, tau_c);
-    out.window_time += T;
-    ++out.windows;
+    noise += T * cov / WindowVarianceFraction(T, times.tau_c);
+    out->window_time += T;
+    ++out->windows;
   };
   for (Eigen::Index k = 1; k < N; ++k) {
-    if ((u.row(k) - u.row(hold_start)).cwiseAbs().maxCoeff() > options.u_tolerance) {
+    if ((u.row(k) - u.row(hold_start)).cwiseAbs().maxCoeff() > u_tolerance) {
       close_window(k);
       hold_start = k;
     }
   }
   close_window(N);
-  if (out.windows == 0) {
+  if (out->windows == 0) {
     throw InputError("", 0, "calibration log",
-                     "no hold window of at least " + std::to_string(min_window) +
-                         " s with u constant (after " + std::to_string(hold_settle) +
+                     "no hold window of at least " + std::to_string(times.min_window) +
+                         " s with u constant (after " + std::to_string(times.hold_settle) +
                          " s of settling)");
   }
-  out.noise_cov = noise / out.window_time;
-  out.noise_cov = 0.5 * (out.noise_cov + out.noise_cov.transpose());
+  out->noise_cov = noise / out->window_time;
+  out->noise_cov = 0.5 * (out->noise_cov + out->noise_cov.transpose());
+}
 
-  // kappa: on a grid in [0, 1], the value of largest Gaussian likelihood of the samples
-  // under Sigma_k(kappa) = Sigma_noise + kappa diag(var_GP,k) + Sigma_model(kappa),
-  // Sigma_model(kappa) = PSD part of M - Sigma_noise - kappa mean GP covariance.
-  auto model_error_for = [&](double kappa, double* clipped) {
-    // Diagonal: the model error is a bias per posture, and a calibration run has few
-    // postures (a full nq x nq estimate from fewer than nq holds is rank deficient and
-    // far too confident in the directions those holds did not excite).
-    const Eigen::VectorXd rest =
-        (out.second_moment - out.noise_cov - kappa * out.mean_gp_cov).diagonal();
-    *clipped = 0.0;
-    Eigen::MatrixXd me = Eigen::MatrixXd::Zero(nq, nq);
-    for (int i = 0; i < nq; ++i) {
-      if (rest[i] < 0) *clipped += -rest[i];
-      me(i, i) = std::max(rest[i], 0.0);
+// Sigma_model(kappa) = PSD part of M - Sigma_noise - kappa mean GP covariance, and the
+// trace clipped off. Diagonal: the model error is a bias per posture, and a calibration
+// run has few postures (a full nq x nq estimate from fewer than nq holds is rank deficient
+// and far too confident in the directions those holds did not excite).
+Eigen::MatrixXd ModelErrorFor(const CovarianceCalibration& c, double kappa, double* clipped) {
+  const int nq = static_cast<int>(c.second_moment.rows());
+  const Eigen::VectorXd rest = (c.second_moment - c.noise_cov - kappa * c.mean_gp_cov).diagonal();
+  *clipped = 0.0;
+  Eigen::MatrixXd me = Eigen::MatrixXd::Zero(nq, nq);
+  for (int i = 0; i < nq; ++i) {
+    if (rest[i] < 0) *clipped += -rest[i];
+    me(i, i) = std::max(rest[i], 0.0);
+  }
+  return me;
+}
+
+// kappa: on a grid in [0, 1], the value of largest Gaussian likelihood of the samples
+// after the settle time under Sigma_k(kappa) = Sigma_noise + kappa diag(var_GP,k) +
+// Sigma_model(kappa), or (match_tail) of the closest chi-square tail rates (header); sets
+// out->tail_mismatch. Needs the GP variance (mean_gp_cov with a positive trace).
+double ChooseGpVarianceScale(const Eigen::VectorXd& t, const Eigen::MatrixXd& tau_hat,
+                             const Eigen::MatrixXd& gp_var, double settle, bool match_tail,
+                             CovarianceCalibration* out) {
+  const Eigen::Index N = t.size();
+  const int nq = static_cast<int>(tau_hat.cols());
+  // Tail levels p and their chi-square(nq) quantiles Q(1 - p).
+  constexpr double kLevels[3] = {0.10, 0.05, 0.01};
+  double quantile[3];
+  for (int j = 0; j < 3; ++j) quantile[j] = ChiSquareQuantile(1.0 - kLevels[j], nq);
+  double best_ll = -std::numeric_limits<double>::infinity();
+  double best_tail = std::numeric_limits<double>::infinity();
+  double kappa = 0.0;
+  Eigen::LLT<Eigen::MatrixXd> llt(nq);
+  for (int g = 0; g <= 20; ++g) {
+    const double k = g / 20.0;
+    double clipped;
+    const Eigen::MatrixXd base = out->noise_cov + ModelErrorFor(*out, k, &clipped);
+    double ll = 0.0;
+    int64_t above[3] = {0, 0, 0};
+    for (Eigen::Index i = 0; i < N; ++i) {
+      if (t[i] - t[0] < settle) continue;
+      Eigen::MatrixXd S = base;
+      S.diagonal() += k * gp_var.row(i).transpose();
+      llt.compute(S);
+      if (llt.info() != Eigen::Success) {
+        ll = -std::numeric_limits<double>::infinity();
+        break;
+      }
+      const Eigen::VectorXd e = tau_hat.row(i).transpose();
+      const double d2 = llt.matrixL().solve(e).squaredNorm();
+      for (int j = 0; j < 3; ++j) above[j] += d2 > quantile[j];
+      ll -= 0.5 * (2.0 * llt.matrixLLT().diagonal().array().log().sum() + d2);
     }
-    return me;
-  };
+    if (!std::isfinite(ll)) continue;
+    // Tail mismatch: sum_p log^2(rate_p / p), rates floored at half a sample.
+    double tail = 0.0;
+    for (int j = 0; j < 3; ++j) {
+      const double rate = std::max(double(above[j]), 0.5) / out->samples;
+      tail += std::pow(std::log(rate / kLevels[j]), 2);
+    }
+    const bool better = match_tail
+                            ? (tail < best_tail - 1e-12 || (tail <= best_tail + 1e-12 && ll > best_ll))
+                            : ll > best_ll;
+    if (better) {
+      best_ll = ll;
+      best_tail = tail;
+      kappa = k;
+    }
+  }
+  out->tail_mismatch = best_tail;
+  return kappa;
+}
+
+}  // namespace
+
+CovarianceCalibration CalibrateTauCovariance(const Eigen::VectorXd& t, const Eigen::MatrixXd& u,
+                                             const Eigen::MatrixXd& tau_hat,
+                                             const Eigen::MatrixXd& gp_var, double gamma,
+                                             const CovarianceCalibrationOptions& options) {
+  const CalibrationTimes times = CheckCalibrationInputs(t, u, tau_hat, gp_var, gamma, options);
+  const bool has_gp = gp_var.cols() > 0;
+  CovarianceCalibration out;
+  CalcSecondMoment(t, tau_hat, gp_var, has_gp, times.settle, &out);
+  CalcNoiseCovariance(t, u, tau_hat, times, options.u_tolerance, &out);
   double kappa = 0.0;
   if (has_gp && out.mean_gp_cov.trace() > 0.0) {
-    // Tail levels p and their chi-square(nq) quantiles Q(1 - p).
-    constexpr double kLevels[3] = {0.10, 0.05, 0.01};
-    double quantile[3];
-    for (int j = 0; j < 3; ++j) quantile[j] = ChiSquareQuantile(1.0 - kLevels[j], nq);
-    double best_ll = -std::numeric_limits<double>::infinity();
-    double best_tail = std::numeric_limits<double>::infinity();
-    Eigen::LLT<Eigen::MatrixXd> llt(nq);
-    for (int g = 0; g <= 20; ++g) {
-      const double k = g / 20.0;
-      double clipped;
-      const Eigen::MatrixXd base = out.noise_cov + model_error_for(k, &clipped);
-      double ll = 0.0;
-      int64_t above[3] = {0, 0, 0};
-      for (Eigen::Index i = 0; i < N; ++i) {
-        if (t[i] - t[0] < settle) continue;
-        Eigen::MatrixXd S = base;
-        S.diagonal() += k * gp_var.row(i).transpose();
-        llt.compute(S);
-        if (llt.info() != Eigen::Success) {
-          ll = -std::numeric_limits<double>::infinity();
-          break;
-        }
-        const Eigen::VectorXd e = tau_hat.row(i).transpose();
-        const double d2 = llt.matrixL().solve(e).squaredNorm();
-        for (int j = 0; j < 3; ++j) above[j] += d2 > quantile[j];
-        ll -= 0.5 * (2.0 * llt.matrixLLT().diagonal().array().log().sum() + d2);
-      }
-      if (!std::isfinite(ll)) continue;
-      // Tail mismatch: sum_p log^2(rate_p / p), rates floored at half a sample.
-      double tail = 0.0;
-      for (int j = 0; j < 3; ++j) {
-        const double rate = std::max(double(above[j]), 0.5) / out.samples;
-        tail += std::pow(std::log(rate / kLevels[j]), 2);
-      }
-      const bool better = options.match_tail
-                              ? (tail < best_tail - 1e-12 || (tail <= best_tail + 1e-12 && ll > best_ll))
-                              : ll > best_ll;
-      if (better) {
-        best_ll = ll;
-        best_tail = tail;
-        kappa = k;
-      }
-    }
-    out.tail_mismatch = best_tail;
+    kappa = ChooseGpVarianceScale(t, tau_hat, gp_var, times.settle, options.match_tail, &out);
   }
-  out.model.model_error = model_error_for(kappa, &out.clipped_trace);
+  out.model.model_error = ModelErrorFor(out, kappa, &out.clipped_trace);
   out.model.gamma = gamma;
   out.model.noise_intensity = 2.0 * out.noise_cov / gamma;
   out.model.use_gp_variance = has_gp;
