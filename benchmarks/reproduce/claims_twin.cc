@@ -8,12 +8,10 @@
 // use only the nominal model, q and u. Figures: DIR/figures/twin_fig5.png (Fig. 5 layout)
 // and twin_fig8_set*.png (Fig. 8 layout); data in DIR/twin/*.csv.
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <memory>
-#include <random>
 #include <sstream>
 
 #include "benchmarks/reproduce/claim_util.h"
@@ -21,6 +19,7 @@
 #include "estimation/algorithm1.h"
 #include "estimation/cartesian_force.h"
 #include "estimation/learned_observer.h"
+#include "estimation/theorem3_monte_carlo.h"
 #include "estimation/twin_scenarios.h"
 #include "estimation/internal/twin_training.h"
 #include "identification/identify.h"
@@ -236,8 +235,9 @@ void AnalysePole(const Model& nominal, const PoleExperiment& exp, const TwinLog&
 
 // Theorem 3 on the paper's simulation robot (3 segments, K = D = 3 I) with an unmodelled
 // Psi(q) = -0.4 q + 0.02 and Psi_hat = Psi: model (13) with white noise W of intensity
-// sigma^2, Euler-Maruyama at h (every step sampled), learned observer gamma = 10.
-double Theorem3Ratio(double duration, double* expected_out, double* var_out) {
+// sigma^2, Euler-Maruyama at h (every step sampled), learned observer gamma = 10
+// (estimation/theorem3_monte_carlo.h, as the Theorem 3 test).
+Theorem3Result Theorem3OnPaperRobot(double duration) {
   Model m;
   m.name = "paper_simulation";
   for (int i = 0; i < 3; ++i) m.segments.push_back({0.1, 0.1, 0.1, false});
@@ -245,45 +245,16 @@ double Theorem3Ratio(double duration, double* expected_out, double* var_out) {
   m.damping = 3.0 * Eigen::MatrixXd::Identity(6, 6);
   m.gravity = Eigen::Vector3d(0, 0, 9.81);
   ChooseQuadrature(&m);
-  const double sigma = 0.1, gamma = 10.0, h = 2e-3;
-  auto psi_fn = [](const Eigen::VectorXd& q, Eigen::VectorXd* psi) {
-    *psi = -0.4 * q + Eigen::VectorXd::Constant(q.size(), 0.02);
-  };
   Eigen::VectorXd u(6);
   u << 0.05, -0.05, 0.05, -0.05, 0.05, -0.05;
-  const long steps = std::lround(duration / h);
-  Eigen::VectorXd t(steps + 1);
-  Eigen::MatrixXd Q(steps + 1, 6), U(steps + 1, 6);
-  std::mt19937_64 rng(42);
-  std::normal_distribution<double> N01(0.0, 1.0);
-  const Eigen::LLT<Eigen::MatrixXd> D(m.damping);
-  DynamicsWorkspace ws;
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(6), G, psi, xi(6);
-  Eigen::MatrixXd A;
-  for (long k = 0; k <= steps; ++k) {
-    t[k] = k * h;
-    Q.row(k) = q.transpose();
-    U.row(k) = u.transpose();
-    CalcGravityForces(m, q, &ws, &G);
-    CalcActuationMatrix(m, q, &ws, &A);
-    psi_fn(q, &psi);
-    for (int i = 0; i < 6; ++i) xi[i] = N01(rng);
-    q += D.solve(h * (-m.stiffness * q - G + A * u + psi) + sigma * std::sqrt(h) * xi);
-  }
-  auto obs = MakeLearnedConstantGainObserver(
-      m, gamma,
-      std::make_shared<FunctionCorrection>(
-          6, 6, [psi_fn](const Eigen::VectorXd& qq, const Eigen::VectorXd&, Eigen::VectorXd* p) {
-            psi_fn(qq, p);
-          }));
-  const EstimateLog e = RunObserver(obs.get(), t, Q, U);
-  const Eigen::Index skip = static_cast<Eigen::Index>(2.0 / h);
-  const Eigen::MatrixXd tail = e.tau_hat.bottomRows(t.size() - skip);
-  const Eigen::RowVectorXd mean = tail.colwise().mean();
-  const double var = (tail.rowwise() - mean).array().square().colwise().mean().mean();
-  *expected_out = gamma * sigma * sigma / 2.0;
-  *var_out = var;
-  return var / *expected_out;
+  Theorem3Options o;  // sigma = 0.1, gamma = 10, h = 2 ms, the first 2 s skipped, seed 42
+  o.duration = duration;
+  return RunTheorem3MonteCarlo(
+      m, u,
+      [](const Eigen::VectorXd& q, Eigen::VectorXd* psi) {
+        *psi = -0.4 * q + Eigen::VectorXd::Constant(q.size(), 0.02);
+      },
+      o);
 }
 
 std::vector<Claim> TwinClaims(const Context& ctx) {
@@ -564,10 +535,10 @@ std::vector<Claim> TwinClaims(const Context& ctx) {
   claims.push_back({"twin.pole.alignment_neg.std", "0.08", Std(ps.align_neg), "1", align_note + "(+x,-y)."});
 
   // Theorem 3.
-  double expected = 0, var = 0;
   const double duration = ctx.quick ? 200.0 : 1000.0;
-  const double ratio = Theorem3Ratio(duration, &expected, &var);
-  claims.push_back({"theorem3.variance_ratio", "Var(tau_hat) -> gamma sigma^2 / 2 (Theorem 3)", ratio, "1",
+  const Theorem3Result t3 = Theorem3OnPaperRobot(duration);
+  const double expected = t3.expected, var = t3.variance.mean();
+  claims.push_back({"theorem3.variance_ratio", "Var(tau_hat) -> gamma sigma^2 / 2 (Theorem 3)", t3.ratio, "1",
                     "Model (13) on the paper's simulation robot with white noise of intensity "
                     "sigma^2 = 0.01 N^2 s, Euler-Maruyama h = 2 ms, " + Fmt(duration) +
                         " s, learned observer gamma = 10 with Psi_hat = Psi; mean over the 6 "

@@ -1,8 +1,9 @@
-// Links an installed softdob::estimation: the online observer loop of eq. (11) on a
-// constant configuration-space load, fed by the quasi-static model (2) at rest.
+// Links an installed softdob: the online Estimator (estimation/estimator.h) streaming a
+// constant configuration-space load on the quasi-static model (2) at rest, as a user would
+// stream motion capture, and the Cartesian force it maps at the tip.
 #include <iostream>
 
-#include "estimation/disturbance_observer.h"
+#include "estimation/estimator.h"
 #include "problems/dynamics.h"
 #include "problems/scenarios.h"
 #include "problems/statics.h"
@@ -13,11 +14,15 @@ int main() {
   const Eigen::VectorXd tau = Eigen::VectorXd::Constant(model.nq(), 0.1);
   // The arm at rest under the load: q solves K q + G(q) = A u + tau.
   const softdob::StaticSolution rest = softdob::SolveStaticEquilibrium(model, u, tau);
-  auto observer = softdob::MakeConstantGainObserver(model, 10.0);
-  observer->Reset(0.0, rest.q, u);
-  for (int k = 1; k <= 500; ++k) observer->Update(0.01 * k, rest.q, u);  // 5 s at 100 Hz
-  const double err = (observer->estimate().tau_hat - tau).norm();
+  softdob::EstimatorOptions options;
+  options.observer = softdob::ObserverKind::kConstant;
+  options.gamma0 = 10.0;
+  options.points = {{model.num_segments() - 1, 1.0}};  // the tip
+  softdob::Estimator estimator(model, options);
+  const softdob::EstimatorOutput* out = nullptr;
+  for (int k = 0; k <= 500; ++k) out = &estimator.Update(0.01 * k, rest.q, u);  // 5 s, 100 Hz
+  const double err = (out->estimate->tau_hat - tau).norm();
   std::cout << "downstream: softdob::estimation linked; |tau_hat - tau_ext| after 5 s = " << err
-            << " N\n";
+            << " N, tip force " << out->forces[0].force.transpose() << " N\n";
   return err < 1e-6 ? 0 : 1;
 }

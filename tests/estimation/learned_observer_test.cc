@@ -5,10 +5,10 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <memory>
-#include <random>
 
 #include "estimation/algorithm1.h"
 #include "estimation/learned_observer.h"
+#include "estimation/theorem3_monte_carlo.h"
 #include "problems/dynamics.h"
 #include "tests/estimation/test_util.h"
 
@@ -29,14 +29,11 @@ void TruePsi(const Eigen::VectorXd& q, Eigen::VectorXd* psi) {
   }
 }
 
-// Model (13): D q' = -K q - G(q) + A(q) u + Psi(q) + tau_ext + W, by RK4 (sigma = 0) or
-// Euler-Maruyama (sigma > 0: q += h D^-1 f + D^-1 sigma sqrt(h) N(0, I)) with step h,
-// sampled every `every` steps.
+// Model (13) without noise: D q' = -K q - G(q) + A(q) u + Psi(q) + tau_ext, by RK4 with
+// step h, sampled every `every` steps (with white noise W: estimation/theorem3_monte_carlo.h).
 struct Plant13 {
   const Model& model;
   std::function<Eigen::VectorXd(double)> u, tau_ext;
-  double sigma = 0.0;
-  uint64_t seed = 1;
 
   Eigen::VectorXd Rate(const Eigen::VectorXd& q, double t, DynamicsWorkspace* ws) const {
     Eigen::VectorXd G, psi, elastic;
@@ -58,10 +55,6 @@ struct Plant13 {
     u_out->resize(n, model.nu());
     DynamicsWorkspace ws;
     Eigen::VectorXd q = Eigen::VectorXd::Zero(nq);
-    std::mt19937_64 rng(seed);
-    std::normal_distribution<double> N01(0.0, 1.0);
-    const Eigen::LLT<Eigen::MatrixXd> D(model.damping);
-    Eigen::VectorXd xi(nq);
     long row = 0;
     for (long k = 0; k <= steps; ++k) {
       const double t = k * h;
@@ -72,18 +65,13 @@ struct Plant13 {
         ++row;
       }
       if (k == steps) break;
-      if (sigma > 0) {
-        for (int i = 0; i < nq; ++i) xi[i] = N01(rng);
-        q += h * Rate(q, t, &ws) + D.solve(sigma * std::sqrt(h) * xi);
-      } else {
-        // Inputs evaluated just inside the step (steps in u at sample times).
-        const double ti = t + 1e-9;
-        const Eigen::VectorXd k1 = Rate(q, ti, &ws);
-        const Eigen::VectorXd k2 = Rate(q + 0.5 * h * k1, ti + 0.5 * h, &ws);
-        const Eigen::VectorXd k3 = Rate(q + 0.5 * h * k2, ti + 0.5 * h, &ws);
-        const Eigen::VectorXd k4 = Rate(q + h * k3, t + h - 1e-9, &ws);
-        q += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
-      }
+      // Inputs evaluated just inside the step (steps in u at sample times).
+      const double ti = t + 1e-9;
+      const Eigen::VectorXd k1 = Rate(q, ti, &ws);
+      const Eigen::VectorXd k2 = Rate(q + 0.5 * h * k1, ti + 0.5 * h, &ws);
+      const Eigen::VectorXd k3 = Rate(q + 0.5 * h * k2, ti + 0.5 * h, &ws);
+      const Eigen::VectorXd k4 = Rate(q + h * k3, t + h - 1e-9, &ws);
+      q += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
     }
   }
 };
@@ -278,32 +266,27 @@ TEST(Algorithm1, TrainedGpReducesTheBiasAtTheTrainingStates) {
 TEST(Theorem3, VarianceOfTauHatIsGammaSigmaSquaredOverTwo) {
   // White noise W of intensity sigma^2 in model (13) (Euler-Maruyama, h = 2e-3 s, every
   // step sampled), the learned observer with Psi_hat = Psi: tau_hat' = gamma (W - tau_hat),
-  // an Ornstein-Uhlenbeck process with stationary variance gamma sigma^2 / 2. The observer's
-  // exact first-order-hold step gives, per component,
-  //   Var = gamma^2 phi1(x)^2 sigma^2 h / (1 - e^{-2x}),  x = gamma h,
-  // = gamma sigma^2 / 2 (1 + O(x^2)): 1.0000 at x = 0.02 (to 1e-4).
+  // an Ornstein-Uhlenbeck process with stationary variance gamma sigma^2 / 2 (to 1e-4 for
+  // the exact first-order-hold step at gamma h = 0.02; estimation/theorem3_monte_carlo.h,
+  // which the theorem3.variance_ratio claim runs too).
   const Model m = PaperModel();
-  const double sigma = 0.1, gamma = 10.0, h = 2e-3, duration = 1000.0;
-  Plant13 plant{m, [](double) { return PaperInput(); },
-                [](double) { return Eigen::VectorXd::Zero(6).eval(); }, sigma, 42};
-  Eigen::VectorXd t;
-  Eigen::MatrixXd q, u;
-  plant.Run(duration, h, 1, &t, &q, &u);
-  auto obs = MakeLearnedConstantGainObserver(m, gamma, ExactPsi(m));
-  const EstimateLog e = RunObserver(obs.get(), t, q, u);
-  ASSERT_EQ(e.rejected, 0);
-  const Eigen::Index skip = static_cast<Eigen::Index>(2.0 / h);  // 20 time constants
-  const Eigen::MatrixXd tail = e.tau_hat.bottomRows(t.size() - skip);
-  const Eigen::RowVectorXd mean = tail.colwise().mean();
-  const Eigen::RowVectorXd var =
-      (tail.rowwise() - mean).array().square().colwise().mean();
-  const double expected = gamma * sigma * sigma / 2.0;
-  const double ratio = var.mean() / expected;
+  Theorem3Options o;
+  o.sigma = 0.1;
+  o.gamma = 10.0;
+  o.step = 2e-3;
+  o.duration = 1000.0;
+  o.skip = 2.0;  // 20 time constants
+  o.seed = 42;
+  const Theorem3Result r = RunTheorem3MonteCarlo(m, PaperInput(), TruePsi, o);
+  ASSERT_EQ(r.rejected, 0);
+  const double expected = o.gamma * o.sigma * o.sigma / 2.0;
+  EXPECT_DOUBLE_EQ(r.expected, expected);
   // Sampling error: ~sqrt(2 / (gamma T)) / sqrt(6) ~ 0.6 % per mean of the six outputs.
-  EXPECT_NEAR(ratio, 1.0, 0.03) << "variances " << var;
-  for (int i = 0; i < 6; ++i) EXPECT_NEAR(var[i] / expected, 1.0, 0.06) << "output " << i;
+  EXPECT_NEAR(r.ratio, 1.0, 0.03) << "variances " << r.variance.transpose();
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(r.variance[i] / expected, 1.0, 0.06) << "output " << i;
   // The mean error is bounded by the GP's error, here zero: |mean| ~ sqrt(var / (gamma T)).
-  EXPECT_LT(mean.cwiseAbs().maxCoeff(), 5.0 * std::sqrt(expected / (gamma * duration)) * 3.0);
+  EXPECT_LT(r.mean.cwiseAbs().maxCoeff(),
+            5.0 * std::sqrt(expected / (o.gamma * o.duration)) * 3.0);
 }
 
 }  // namespace
