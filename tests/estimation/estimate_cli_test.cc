@@ -3,14 +3,20 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <Eigen/SVD>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "estimation/cartesian_force.h"
+#include "estimation/contact_detector.h"
+#include "estimation/estimate_covariance.h"
 #include "estimation/quasi_static_plant.h"
 #include "problems/csv_table.h"
+#include "problems/kinematics.h"
 #include "problems/model_io.h"
 #include "tests/estimation/test_util.h"
 
@@ -78,25 +84,66 @@ TEST_F(EstimateCliTest, WritesEstimateAndSummary) {
   }
 }
 
-// Detection (issue 8): a contact-free calibration log and a log with a load step at 2 s,
+// Detection (issue 8): a contact-free calibration log and a log with a contact from 2 s,
 // both with 0.1 mm measurement noise on q (a noise-free log gives a zero covariance, which
-// is rejected). The covariance is calibrated on the first only; on the second the tool
-// writes the covariance columns, events.csv with one event after the step (0.25 N per
-// coordinate is ~100 sigma, detected within ~0.3 s) and its localisation, covariance.json.
+// is rejected), both starting at rest under u (so the contact log moves only under the
+// contact). The contact is a KNOWN point force f = (0.3, -0.2, 0) N held at the middle of
+// segment 2: tau_ext(t) = Jc(q(t))^T f. The covariance is calibrated on the first log
+// only; on the second the tool writes the covariance columns, events.csv with one event
+// after the contact (~0.36 N on the coordinates of segments 1-2 is ~100 sigma, detected
+// within ~0.3 s), localised on segment 2 (segment 3 fits as well with 2 more free
+// coordinates, whose tau is zero: the likelihood-ratio test prefers 2; segment 1 cannot
+// explain segment 2's coordinates), and covariance.json.
 TEST_F(EstimateCliTest, DetectsContactWithCalibratedCovariance) {
   const Model model = testing::PaperModel();
-  const Eigen::VectorXd u = testing::PaperInput(), tau = testing::PaperLoad();
+  const Eigen::VectorXd u = testing::PaperInput();
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
+  const Eigen::Vector3d f(0.3, -0.2, 0.0);
+  const int contact_segment = 1;  // 0-based: the events file says 2
+  const double contact_s = 0.5, t_contact = 2.0;
+  auto input = [u](double) { return u; };
+  QuasiStaticOptions rest_options;
+  rest_options.duration = 30.0;  // 30 time constants of the slowest mode (K / D = 1 1/s)
+  rest_options.sample_period = 1.0;
+  rest_options.step = 0.01;
+  const Eigen::VectorXd q_rest =
+      SimulateQuasiStatic(model, zero, input, {}, rest_options).q.bottomRows(1).transpose();
+  auto contact_tau = [&](const Eigen::VectorXd& q) {
+    Kinematics kin;
+    CalcKinematics(model, q, &kin);
+    Eigen::Matrix3Xd jv;
+    CalcBodyPoint(model, q, kin, contact_segment, contact_s, &jv);
+    return Eigen::VectorXd(jv.transpose() * f);
+  };
+  // tau_ext(t) = Jc(q(t))^T f, q(t) from the previous pass (linear between samples): the
+  // contact moves q by ~K^-1 tau and Jc by ~7 %, so the passes converge by a factor ~0.07
+  // each (4 passes: ~2e-5 of tau).
+  QuasiStaticOptions contact_options;
+  contact_options.duration = 5.0;
+  const double h = contact_options.sample_period;
+  Eigen::MatrixXd tau_path = Eigen::MatrixXd::Zero(std::lround(5.0 / h) + 1, 6);
+  QuasiStaticLog contact_log;
+  for (int pass = 0; pass < 4; ++pass) {
+    auto load = [&tau_path, h, t_contact](double t) -> Eigen::VectorXd {
+      if (t < t_contact - 1e-12) return Eigen::VectorXd::Zero(6);
+      const Eigen::Index k = std::min<Eigen::Index>(static_cast<Eigen::Index>(t / h + 1e-9),
+                                                    tau_path.rows() - 2);
+      const double a = t / h - k;
+      return ((1 - a) * tau_path.row(k) + a * tau_path.row(k + 1)).transpose();
+    };
+    contact_log = SimulateQuasiStatic(model, q_rest, input, load, contact_options);
+    for (Eigen::Index k = 0; k < contact_log.t.size(); ++k) {
+      if (contact_log.t[k] >= t_contact - 1e-12) {
+        tau_path.row(k) = contact_tau(contact_log.q.row(k).transpose()).transpose();
+      }
+    }
+  }
+  const Eigen::Index last = contact_log.t.size() - 1;
+  EXPECT_LT((contact_log.tau_ext.row(last) - tau_path.row(last)).norm(), 1e-4 * f.norm());
+  ASSERT_EQ(tau_path.rightCols(2).norm(), 0.0);  // Jc has no columns beyond the segment
   std::mt19937_64 rng(3);
   std::normal_distribution<double> n01;
-  auto write_noisy = [&](const std::string& name, double duration, bool load) {
-    QuasiStaticOptions o;
-    o.duration = duration;
-    const QuasiStaticLog log = SimulateQuasiStatic(
-        model, Eigen::VectorXd::Zero(6), [u](double) { return u; },
-        [tau, load](double t) {
-          return load && t >= 2.0 - 1e-12 ? tau : Eigen::VectorXd::Zero(6).eval();
-        },
-        o);
+  auto write_noisy = [&](const std::string& name, const QuasiStaticLog& log) {
     std::vector<std::string> cols = {"t"};
     for (const char* p : {"q", "u"}) {
       for (int a = 0; a < 6; ++a) cols.push_back(p + std::to_string(a));
@@ -106,27 +153,94 @@ TEST_F(EstimateCliTest, DetectsContactWithCalibratedCovariance) {
     for (Eigen::Index i = 0; i < q.size(); ++i) q(i) += 1e-4 * n01(rng);
     data << log.t, q, log.u;
     WriteCsv((dir_ / name).string(), cols, data);
+    return data;
   };
-  write_noisy("calib.csv", 10.0, false);
-  write_noisy("contact.csv", 5.0, true);
+  QuasiStaticOptions calib_options;
+  calib_options.duration = 10.0;
+  write_noisy("calib.csv", SimulateQuasiStatic(model, q_rest, input, {}, calib_options));
+  const Eigen::MatrixXd contact = write_noisy("contact.csv", contact_log);
   const fs::path out = dir_ / "out_detect";
   ASSERT_EQ(RunTool(Args("contact.csv", "--observer=constant --calibration_log=" +
                                             (dir_ / "calib.csv").string() + " --out=" +
                                             out.string())),
             0);
   const CsvTable est = ReadCsv((out / "estimate.csv").string());
-  EXPECT_EQ(est.CountColumns("tau_hat_var"), 6);
-  for (const char* c : {"tip3_f_cov_xx", "tip3_f_cov_yz", "statistic", "in_contact"}) {
-    EXPECT_EQ(est.Column(c).size(), est.rows()) << c;
-  }
-  // Variances are positive.
-  EXPECT_GT(est.Column("tau_hat_var0").minCoeff(), 0.0);
+  ASSERT_EQ(est.rows(), contact.rows());
   const CsvTable ev = ReadCsv((out / "events.csv").string());
   ASSERT_EQ(ev.rows(), 1);
+  const double t_detect = ev.Column("t_detect")[0];
   EXPECT_GT(ev.Column("t_start")[0], 2.0);
-  EXPECT_LT(ev.Column("t_detect")[0], 2.5);
-  EXPECT_GE(ev.Column("segment")[0], 1);
-  EXPECT_TRUE(fs::exists(out / "covariance.json"));
+  EXPECT_LT(t_detect, 2.5);
+  // Localised where the force was applied, with that force, up to its component along the
+  // direction v3 that Jc (3 x 4 at the peak) hardly sees: the arm hangs nearly straight, so
+  // a force along ~z barely loads the coordinates (singular values 1.0, 1.0, 0.012) and
+  // that component is noise (0.1 N here). The rest is the noise of the peak sample, biased
+  // outwards by picking the largest statistic: measured 2.8 % of |f|.
+  EXPECT_EQ(ev.Column("segment")[0], contact_segment + 1);
+  EXPECT_NEAR(ev.Column("s")[0], contact_s, 0.05);
+  {
+    const Eigen::Index peak = std::lround(ev.Column("t_peak")[0] / h);
+    ASSERT_GE(contact_log.t[peak], t_contact);
+    const Eigen::VectorXd q_peak = contact_log.q.row(peak).transpose();
+    Kinematics kin;
+    CalcKinematics(model, q_peak, &kin);
+    Eigen::Matrix3Xd jv;
+    CalcBodyPoint(model, q_peak, kin, contact_segment, contact_s, &jv);
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(jv, Eigen::ComputeFullU);
+    ASSERT_LT(svd.singularValues()[2], 0.05 * svd.singularValues()[1]);
+    const Eigen::Vector3d v3 = svd.matrixU().col(2);
+    const Eigen::Vector3d f_hat(ev.Column("f0")[0], ev.Column("f1")[0], ev.Column("f2")[0]);
+    const Eigen::Vector3d e = f_hat - f;
+    EXPECT_LT((e - v3 * v3.dot(e)).norm(), 0.1 * f.norm()) << "f_hat " << f_hat.transpose();
+  }
+  // The covariance columns are those of the calibrated model in covariance.json: at the
+  // constant gain gamma = 10 1/s, Sigma = gamma W / 2 + Sigma_model on every row; the
+  // statistic is tau_hat^T Sigma^-1 tau_hat, above_on its test against the chi-square(6)
+  // 99 % quantile, in_contact true from the detection to the end of the log (the force is
+  // held); tip3_f_cov is P Sigma P^T at the tip of segment 3 and the measured q.
+  ASSERT_TRUE(fs::exists(out / "covariance.json"));
+  std::ifstream cov_in(out / "covariance.json");
+  const nlohmann::json cj = nlohmann::json::parse(cov_in);
+  auto matrix = [](const nlohmann::json& rows) {
+    Eigen::MatrixXd m(rows.size(), rows.size());
+    for (size_t r = 0; r < rows.size(); ++r) {
+      for (size_t c = 0; c < rows.size(); ++c) m(r, c) = rows[r][c].get<double>();
+    }
+    return m;
+  };
+  TauCovarianceModel cm;
+  cm.gamma = cj["gamma_per_s"].get<double>();
+  cm.noise_intensity = matrix(cj["noise_intensity_N2s"]);
+  cm.model_error = matrix(cj["model_error_N2"]);
+  EXPECT_EQ(cm.gamma, 10.0);
+  Eigen::MatrixXd sigma;
+  CalcTauCovariance(cm, 10.0, Eigen::VectorXd(), &sigma);
+  ASSERT_GT(sigma.diagonal().minCoeff(), 0.0);
+  const double on = ChiSquareQuantile(0.99, 6);
+  CartesianForceMapper mapper(model);
+  Eigen::MatrixXd tau_hat(est.rows(), 6), var(est.rows(), 6);
+  for (int a = 0; a < 6; ++a) {
+    tau_hat.col(a) = est.Column("tau_hat" + std::to_string(a));
+    var.col(a) = est.Column("tau_hat_var" + std::to_string(a));
+  }
+  const Eigen::VectorXd t = est.Column("t"), statistic = est.Column("statistic"),
+                        above_on = est.Column("above_on"), in_contact = est.Column("in_contact");
+  for (Eigen::Index k = 0; k < est.rows(); ++k) {
+    ASSERT_TRUE(testing::MatricesNear(Eigen::VectorXd(var.row(k).transpose()),
+                                      Eigen::VectorXd(sigma.diagonal()),
+                                      1e-12 * sigma.diagonal().maxCoeff()))
+        << "row " << k;
+    const double d2 = CalcNees(tau_hat.row(k).transpose(), sigma);
+    ASSERT_NEAR(statistic[k], d2, 1e-9 * (1 + d2)) << "row " << k;
+    ASSERT_EQ(above_on[k], d2 > on ? 1 : 0) << "row " << k;
+    ASSERT_EQ(in_contact[k], t[k] >= t_detect - 1e-9 ? 1 : 0) << "row " << k;
+  }
+  for (Eigen::Index k : {Eigen::Index(100), Eigen::Index(est.rows() - 1)}) {
+    const Eigen::VectorXd q = contact.row(k).segment(1, 6).transpose();
+    const Eigen::Matrix3d want = CalcForceCovariance(&mapper, q, 2, 1.0, sigma);
+    EXPECT_NEAR(est.Column("tip3_f_cov_xx")[k], want(0, 0), 1e-9 * want.norm()) << k;
+    EXPECT_NEAR(est.Column("tip3_f_cov_yz")[k], want(1, 2), 1e-9 * want.norm()) << k;
+  }
   // The covariance file written by the first run reproduces the same events.
   const fs::path out2 = dir_ / "out_detect2";
   ASSERT_EQ(RunTool(Args("contact.csv", "--observer=constant --covariance=" +
