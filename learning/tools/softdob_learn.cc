@@ -93,36 +93,36 @@ void ValidateFlags() {
   if (FLAGS_max_iterations < 1) throw InputError("", 0, "--max_iterations", "expected >= 1");
 }
 
-int Run() {
-  const auto t0 = std::chrono::steady_clock::now();
-  ValidateFlags();
-  const std::vector<std::string> input_names = SplitNames(FLAGS_inputs, "inputs");
-  const std::vector<std::string> output_names = SplitNames(FLAGS_outputs, "outputs");
-  softdob::EnsureWritableDir(FLAGS_out);
-  const softdob::CsvTable table = softdob::ReadCsv(FLAGS_data, 2);
-  const Eigen::MatrixXd X = SelectColumns(table, input_names);
-  const Eigen::MatrixXd Y = SelectColumns(table, output_names);
-
-  // Seeded split (Fisher-Yates with 53-bit uniforms: the same on every platform).
-  std::vector<int> order(table.rows());
+// The seeded held-out split (Fisher-Yates with 53-bit uniforms: the same on every
+// platform), each part in row order. Throws InputError when fewer than 2 training rows are
+// left.
+struct RowSplit {
+  std::vector<int> train, test;
+};
+RowSplit SplitRows(int rows) {
+  std::vector<int> order(rows);
   std::iota(order.begin(), order.end(), 0);
-  const int n_holdout = static_cast<int>(std::lround(FLAGS_holdout * table.rows()));
+  const int n_holdout = static_cast<int>(std::lround(FLAGS_holdout * rows));
   if (n_holdout > 0) {
     std::mt19937_64 rng(FLAGS_seed ^ 0x5eedf00dULL);
-    for (int i = table.rows() - 1; i > 0; --i) {
+    for (int i = rows - 1; i > 0; --i) {
       const int j = static_cast<int>(static_cast<double>(rng() >> 11) * 0x1.0p-53 * (i + 1));
       std::swap(order[i], order[std::min(j, i)]);
     }
   }
-  std::vector<int> train(order.begin() + n_holdout, order.end());
-  std::vector<int> test(order.begin(), order.begin() + n_holdout);
-  std::sort(train.begin(), train.end());
-  std::sort(test.begin(), test.end());
-  if (train.size() < 2) {
-    throw InputError(FLAGS_data, 0, "--holdout", "leaves " + std::to_string(train.size()) +
+  RowSplit split;
+  split.train.assign(order.begin() + n_holdout, order.end());
+  split.test.assign(order.begin(), order.begin() + n_holdout);
+  std::sort(split.train.begin(), split.train.end());
+  std::sort(split.test.begin(), split.test.end());
+  if (split.train.size() < 2) {
+    throw InputError(FLAGS_data, 0, "--holdout", "leaves " + std::to_string(split.train.size()) +
                                                      " training rows, expected at least 2");
   }
+  return split;
+}
 
+learning::GpOptions GpOptionsFromFlags() {
   learning::GpOptions options;
   options.kernel = *learning::ParseKernelType(FLAGS_kernel);
   options.mean = *learning::ParseMeanType(FLAGS_mean);
@@ -133,22 +133,60 @@ int Run() {
   options.fit.num_threads = FLAGS_threads;
   options.fit.max_iterations = FLAGS_max_iterations;
   options.fit.log_progress = true;
-  LOG(INFO) << "fitting " << output_names.size() << " output(s) on " << train.size() << " rows, "
-            << input_names.size() << " inputs, kernel " << FLAGS_kernel << ", mean " << FLAGS_mean
-            << (FLAGS_sparse > 0 ? ", sparse M = " + std::to_string(FLAGS_sparse) : ", exact");
-  learning::MultiOutputGp gp(options);
-  learning::MultiOutputFitSummary fit;
+  return options;
+}
+
+// Fits on the training rows; data and numerical errors become InputError (a bad row named
+// by its line in the CSV).
+learning::MultiOutputFitSummary FitTrainingRows(learning::MultiOutputGp* gp,
+                                                const softdob::CsvTable& table,
+                                                const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y,
+                                                const std::vector<int>& train) {
   try {
-    fit = gp.Fit(Rows(X, train), Rows(Y, train));
+    return gp->Fit(Rows(X, train), Rows(Y, train));
   } catch (const learning::DataError& e) {
     const int line = e.row() >= 0 ? table.lines[train[e.row()]] : 0;
     throw InputError(FLAGS_data, line, "", e.what());
   } catch (const learning::NumericalError& e) {
     throw InputError(FLAGS_data, 0, "", std::string("cannot fit: ") + e.what());
   }
-  const double fit_seconds = fit.seconds;
-  LOG(INFO) << fit.BriefReport();
+}
 
+// One output's hyperparameters, likelihood and restarts.
+nlohmann::json OutputFitJson(const std::string& output, const learning::Hyperparameters& hyper,
+                             double lml, const learning::FitSummary& s) {
+  nlohmann::json o;
+  o["output"] = output;
+  o["signal_variance"] = hyper.signal_variance();
+  o["length_scales"] = ToJson(hyper.length_scales());
+  o["noise_variance"] = hyper.noise_variance();
+  o["theta"] = ToJson(hyper.Pack());
+  o["theta_order"] = "log signal variance, log length scales (inputs order), log noise variance";
+  o[FLAGS_sparse > 0 ? "vfe_bound" : "log_marginal_likelihood"] = lml;
+  o["best_restart"] = s.best;
+  o["fit_seconds"] = s.seconds;
+  o["restarts"] = nlohmann::json::array();
+  for (const learning::RestartSummary& r : s.restarts) {
+    nlohmann::json rj;
+    rj["initial_theta"] = ToJson(r.initial_theta);
+    rj["theta"] = ToJson(r.theta);
+    rj["log_marginal_likelihood"] = r.usable ? nlohmann::json(r.log_marginal_likelihood) : nlohmann::json(nullptr);
+    rj["usable"] = r.usable;
+    rj["iterations"] = r.iterations;
+    rj["evaluations"] = r.evaluations;
+    rj["seconds"] = r.seconds;
+    rj["message"] = r.message;
+    o["restarts"].push_back(rj);
+  }
+  return o;
+}
+
+// summary.json but the held-out scores, the prediction time and the total time.
+nlohmann::json FitSummaryJson(const learning::MultiOutputGp& gp,
+                              const learning::MultiOutputFitSummary& fit,
+                              const std::vector<std::string>& input_names,
+                              const std::vector<std::string>& output_names,
+                              const RowSplit& split) {
   nlohmann::json summary;
   summary["data"] = FLAGS_data;
   summary["inputs"] = input_names;
@@ -157,86 +195,94 @@ int Run() {
   summary["mean"] = FLAGS_mean;
   summary["model"] = FLAGS_sparse > 0 ? "sparse_vfe" : "exact";
   summary["num_inducing"] = FLAGS_sparse > 0 ? gp.sparse_output(0).num_inducing() : 0;
-  summary["rows_train"] = train.size();
-  summary["rows_holdout"] = test.size();
+  summary["rows_train"] = split.train.size();
+  summary["rows_holdout"] = split.test.size();
   summary["restarts"] = FLAGS_restarts;
   summary["seed"] = FLAGS_seed;
   summary["threads"] = FLAGS_threads;
-  summary["fit_seconds"] = fit_seconds;
+  summary["fit_seconds"] = fit.seconds;
   summary["success"] = fit.success();
   summary["fits"] = nlohmann::json::array();
   const std::vector<learning::Hyperparameters> hyper = gp.hyperparameters();
   const Eigen::VectorXd lml = gp.log_marginal_likelihoods();
   for (size_t j = 0; j < output_names.size(); ++j) {
-    const learning::FitSummary& s = fit.outputs[j];
-    nlohmann::json o;
-    o["output"] = output_names[j];
-    o["signal_variance"] = hyper[j].signal_variance();
-    o["length_scales"] = ToJson(hyper[j].length_scales());
-    o["noise_variance"] = hyper[j].noise_variance();
-    o["theta"] = ToJson(hyper[j].Pack());
-    o["theta_order"] = "log signal variance, log length scales (inputs order), log noise variance";
-    o[FLAGS_sparse > 0 ? "vfe_bound" : "log_marginal_likelihood"] = lml[j];
-    o["best_restart"] = s.best;
-    o["fit_seconds"] = s.seconds;
-    o["restarts"] = nlohmann::json::array();
-    for (const learning::RestartSummary& r : s.restarts) {
-      nlohmann::json rj;
-      rj["initial_theta"] = ToJson(r.initial_theta);
-      rj["theta"] = ToJson(r.theta);
-      rj["log_marginal_likelihood"] = r.usable ? nlohmann::json(r.log_marginal_likelihood) : nlohmann::json(nullptr);
-      rj["usable"] = r.usable;
-      rj["iterations"] = r.iterations;
-      rj["evaluations"] = r.evaluations;
-      rj["seconds"] = r.seconds;
-      rj["message"] = r.message;
-      o["restarts"].push_back(rj);
-    }
-    summary["fits"].push_back(o);
+    summary["fits"].push_back(OutputFitJson(output_names[j], hyper[j], lml[j], fit.outputs[j]));
   }
+  return summary;
+}
 
-  learning::PredictWorkspace ws;
+// Held-out RMSE and coverage of the 95 % interval of a new observation (noise included).
+nlohmann::json HoldoutJson(const learning::MultiOutputGp& gp, const Eigen::MatrixXd& X,
+                           const Eigen::MatrixXd& Y, const std::vector<int>& test,
+                           learning::PredictWorkspace* ws) {
   Eigen::VectorXd mean, var;
-  if (!test.empty()) {
-    // Held-out RMSE and coverage of the 95 % interval of a new observation (noise included).
-    const int r = static_cast<int>(output_names.size());
-    Eigen::VectorXd se = Eigen::VectorXd::Zero(r), inside = Eigen::VectorXd::Zero(r);
-    for (int i : test) {
-      gp.Predict(X.row(i).transpose(), &mean, &var, &ws, true);
-      for (int j = 0; j < r; ++j) {
-        const double e = Y(i, j) - mean[j];
-        se[j] += e * e;
-        inside[j] += std::abs(e) <= 1.959964 * std::sqrt(var[j]) ? 1.0 : 0.0;
-      }
+  const int r = static_cast<int>(Y.cols());
+  Eigen::VectorXd se = Eigen::VectorXd::Zero(r), inside = Eigen::VectorXd::Zero(r);
+  for (int i : test) {
+    gp.Predict(X.row(i).transpose(), &mean, &var, ws, true);
+    for (int j = 0; j < r; ++j) {
+      const double e = Y(i, j) - mean[j];
+      se[j] += e * e;
+      inside[j] += std::abs(e) <= 1.959964 * std::sqrt(var[j]) ? 1.0 : 0.0;
     }
-    nlohmann::json h;
-    h["rmse"] = ToJson((se / test.size()).array().sqrt().matrix());
-    h["coverage95"] = ToJson(inside / test.size());
-    summary["holdout"] = h;
-    LOG(INFO) << "held-out RMSE " << (se / test.size()).array().sqrt().transpose();
   }
+  nlohmann::json h;
+  h["rmse"] = ToJson((se / test.size()).array().sqrt().matrix());
+  h["coverage95"] = ToJson(inside / test.size());
+  LOG(INFO) << "held-out RMSE " << (se / test.size()).array().sqrt().transpose();
+  return h;
+}
 
-  if (!FLAGS_predict.empty()) {
-    const softdob::CsvTable query = softdob::ReadCsv(FLAGS_predict, 1);
-    const Eigen::MatrixXd Q = SelectColumns(query, input_names);
-    std::vector<std::string> columns;
-    for (const std::string& name : output_names) {
-      columns.push_back(name + "_mean");
-      columns.push_back(name + "_var");
-    }
-    Eigen::MatrixXd P(Q.rows(), 2 * output_names.size());
-    const auto tp = std::chrono::steady_clock::now();
-    for (Eigen::Index i = 0; i < Q.rows(); ++i) {
-      gp.Predict(Q.row(i).transpose(), &mean, &var, &ws);
-      for (size_t j = 0; j < output_names.size(); ++j) {
-        P(i, 2 * j) = mean[j];
-        P(i, 2 * j + 1) = var[j];
-      }
-    }
-    summary["predict_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - tp).count();
-    softdob::WriteCsv(FLAGS_out + "/predictions.csv", columns, P);
+// DIR/predictions.csv at the rows of --predict; its time into summary["predict_seconds"].
+void WritePredictions(const learning::MultiOutputGp& gp,
+                      const std::vector<std::string>& input_names,
+                      const std::vector<std::string>& output_names,
+                      learning::PredictWorkspace* ws, nlohmann::json* summary) {
+  const softdob::CsvTable query = softdob::ReadCsv(FLAGS_predict, 1);
+  const Eigen::MatrixXd Q = SelectColumns(query, input_names);
+  std::vector<std::string> columns;
+  for (const std::string& name : output_names) {
+    columns.push_back(name + "_mean");
+    columns.push_back(name + "_var");
   }
+  Eigen::MatrixXd P(Q.rows(), 2 * output_names.size());
+  Eigen::VectorXd mean, var;
+  const auto tp = std::chrono::steady_clock::now();
+  for (Eigen::Index i = 0; i < Q.rows(); ++i) {
+    gp.Predict(Q.row(i).transpose(), &mean, &var, ws);
+    for (size_t j = 0; j < output_names.size(); ++j) {
+      P(i, 2 * j) = mean[j];
+      P(i, 2 * j + 1) = var[j];
+    }
+  }
+  (*summary)["predict_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - tp).count();
+  softdob::WriteCsv(FLAGS_out + "/predictions.csv", columns, P);
+}
 
+int Run() {
+  const auto t0 = std::chrono::steady_clock::now();
+  ValidateFlags();
+  const std::vector<std::string> input_names = SplitNames(FLAGS_inputs, "inputs");
+  const std::vector<std::string> output_names = SplitNames(FLAGS_outputs, "outputs");
+  softdob::EnsureWritableDir(FLAGS_out);
+  const softdob::CsvTable table = softdob::ReadCsv(FLAGS_data, 2);
+  const Eigen::MatrixXd X = SelectColumns(table, input_names);
+  const Eigen::MatrixXd Y = SelectColumns(table, output_names);
+  const RowSplit split = SplitRows(table.rows());
+
+  const learning::GpOptions options = GpOptionsFromFlags();
+  LOG(INFO) << "fitting " << output_names.size() << " output(s) on " << split.train.size()
+            << " rows, " << input_names.size() << " inputs, kernel " << FLAGS_kernel << ", mean "
+            << FLAGS_mean
+            << (FLAGS_sparse > 0 ? ", sparse M = " + std::to_string(FLAGS_sparse) : ", exact");
+  learning::MultiOutputGp gp(options);
+  const learning::MultiOutputFitSummary fit = FitTrainingRows(&gp, table, X, Y, split.train);
+  LOG(INFO) << fit.BriefReport();
+
+  nlohmann::json summary = FitSummaryJson(gp, fit, input_names, output_names, split);
+  learning::PredictWorkspace ws;
+  if (!split.test.empty()) summary["holdout"] = HoldoutJson(gp, X, Y, split.test, &ws);
+  if (!FLAGS_predict.empty()) WritePredictions(gp, input_names, output_names, &ws, &summary);
   learning::SaveGp(gp, FLAGS_out + "/gp.yaml");
   summary["total_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   softdob::WriteFileAtomic(FLAGS_out + "/summary.json", summary.dump(2) + "\n");
