@@ -237,6 +237,9 @@ const EstimatorOutput& Estimator::Update(double t, const Eigen::VectorXd& q,
   out_.status = st;
   out_.estimate = &e;
   out_.closed_event = -1;
+  // A rejected sample (non-finite, non-increasing t, ...) holds every output: the map, the
+  // covariance and the detector see only accepted samples.
+  if (st != UpdateStatus::kOk) return out_;
   MapForces(q, e);
   if (detector_) {
     PredictCovariance(q, u, e);

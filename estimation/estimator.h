@@ -126,8 +126,10 @@ class Estimator {
   // Forgets every sample and event; the next Update initialises the observer.
   void Reset();
   // One sample: t [s] increasing, q (nq) [m], u (nu). Sizes are CHECKed; a sample the
-  // observer rejects (NaN, non-increasing t, ...) leaves the estimate held and is reported
-  // in status (the detector and the map still see the held estimate).
+  // observer rejects (NaN, non-increasing t, ...) is reported in status and holds every
+  // output (estimate, forces, covariance, detection): the map, the covariance and the
+  // detector see accepted samples only. Before the first accepted sample the forces are
+  // zero with rank 0.
   const EstimatorOutput& Update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& u);
   // End of the stream: closes an open event at the last sample and localises it. Returns
   // the index of the event it closed, or -1.

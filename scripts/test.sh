@@ -56,9 +56,16 @@ if [ "${SOFTDOB_SKIP_SANITIZERS:-0}" != 1 ]; then
   cmake --build "$asan_build" -j "$jobs"
   stage "running the test suite under ASan + UBSan"
   # Leaks are errors; any UB report stops the test (-fno-sanitize-recover in CMakeLists).
+  # Five statistical / recovery tests are left to the Release stage: each repeats, at
+  # Monte Carlo or long-log scale, code that shorter tests run under the sanitizers
+  # (GradientCheck.FullShootingResidual and Recovery.ExactStiffnessFromNoiseFreeLog the
+  # shooting residuals, Priors.UndeterminedParametersTakeTheirPriors the priors,
+  # observer_test the observer), and together they took 368 s of the 489 s under ASan.
+  asan_skip='Recovery\.FullDynamicsDampingWhereInertiaMatters|Recovery\.ExactStiffnessAndDampingFromModelTwo'
+  asan_skip+='|Theorem3\.VarianceOfTauHat|Priors\.NoisyUnexcited|Priors\.EqualPrecision'
   (cd "$asan_build" && \
    ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:check_initialization_order=1" \
    UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
-   ctest --output-on-failure -j "$jobs" --timeout 900)
+   ctest --output-on-failure -j "$jobs" --timeout 900 -E "$asan_skip")
 fi
 stage "all done"

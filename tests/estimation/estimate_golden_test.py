@@ -22,8 +22,9 @@ Why a tolerance and not byte equality: the GP's dense kernels are chosen by CPU 
 time (learning/, SSE2, AVX2 + FMA or AVX-512; SOFTDOB_DENSE_ISA), so another CPU may
 round the last bits differently. On the machine that wrote the goldens the test reports 0
 differing fields (it prints the count of fields that differ at all, and of those beyond the
-tolerance; only the latter fail). Not compared: the force columns (f_hat, f_residual,
-f_rank, f_cov) of rejected samples' rows, which are undefined (see rejected_row).
+tolerance; only the latter fail). Every field is compared, rejected samples' rows included
+(they hold the last accepted sample's forces; before the Estimator they were mapped at the
+non-finite posture, undefined, and the goldens of variable_rejected were rewritten then).
 
 Exit 0 when every configuration matches; 1 with the config, file, row and column of the
 first differences otherwise; 2 on bad usage.
@@ -120,7 +121,6 @@ class Diffs:
         self.fields = 0
         self.differing = 0
         self.failing = 0
-        self.skipped = 0
         self.messages = []
 
     def fail(self, where, text):
@@ -146,20 +146,6 @@ def thinned_index(i, n):
     return i * THIN if i * THIN < n else n - 1
 
 
-def force_column(col):
-    return any(k in col for k in ("f_hat", "f_residual", "f_rank", "f_cov"))
-
-
-def rejected_row(header, row):
-    """A row of a rejected sample (status != 0). Its posture is not finite (q0 = 1e200 in
-    rejected.csv) and the CLI still maps tau_hat to forces there: Eigen's SVD of the
-    non-finite Jacobian returns without setting its singular values, so f_rank, f_hat,
-    f_residual and f_cov of that row are uninitialised or stale memory (the same binary
-    wrote ranks 0, 1 and 2 in three runs). They are not compared; every other field of the
-    row is."""
-    return "status" in header and row[header.index("status")] not in ("0", "")
-
-
 def compare_csv(where, got_path, exp_path, diffs, full_rows=None):
     gh, gr = read_csv(got_path)
     eh, er = read_csv(exp_path)
@@ -178,11 +164,7 @@ def compare_csv(where, got_path, exp_path, diffs, full_rows=None):
         if len(g) != len(e):
             diffs.fail(where, f"{row}: {len(g)} fields, expected {len(e)}")
             continue
-        skip_forces = rejected_row(eh, e)
         for col, a, b in zip(eh, g, e):
-            if skip_forces and force_column(col):
-                diffs.skipped += 1
-                continue
             diffs.fields += 1
             if a == b:
                 continue
@@ -343,12 +325,9 @@ def main(argv):
             total.fields += d.fields
             total.differing += d.differing
             total.failing += d.failing
-            total.skipped += d.skipped
             status = "ok" if d.failing == 0 else "FAIL"
             print(f"{status} {name}: {d.fields} fields compared, {d.differing} differ, "
-                  f"{d.failing} beyond {REL_TOL:g} relative or structural"
-                  + (f" ({d.skipped} force fields of rejected samples not compared)"
-                     if d.skipped else ""))
+                  f"{d.failing} beyond {REL_TOL:g} relative or structural")
             if d.failing:
                 failed.append(name)
                 for m in d.messages[:MAX_REPORTED]:
@@ -362,8 +341,7 @@ def main(argv):
         print(f"updated the goldens of {len(CONFIGS)} configurations in {expected}")
         return 0
     print(f"estimate_golden: {len(CONFIGS)} configurations, {total.fields} fields compared, "
-          f"{total.differing} differing fields, {total.failing} beyond tolerance, "
-          f"{total.skipped} undefined force fields of rejected samples skipped")
+          f"{total.differing} differing fields, {total.failing} beyond tolerance")
     if failed:
         print(f"FAIL: outputs differ from the goldens in {', '.join(failed)} (if the change is "
               "intended, rerun with --update and say so in the commit)")
