@@ -1,7 +1,7 @@
 #ifndef SOFTDOB_ESTIMATION_CARTESIAN_FORCE_H_
 #define SOFTDOB_ESTIMATION_CARTESIAN_FORCE_H_
 
-// Cartesian contact forces from configuration-space estimates (DESIGN.md sec. 2):
+// Cartesian contact forces from configuration-space estimates (docs/paper.md, Cartesian forces):
 //     f = pinv(Jc^T) tau_hat,
 // Jc (3 x nq) the translational Jacobian of an assumed contact point (segment, s) in S_0,
 // i.e. the least-squares solution of Jc^T f = tau_hat (which holds exactly when the load

@@ -1,7 +1,7 @@
 #ifndef SOFTDOB_ESTIMATION_EVALUATION_H_
 #define SOFTDOB_ESTIMATION_EVALUATION_H_
 
-// The evaluation protocol (issue 16, item 3; /work/shared/DESIGN.md section 7): softdob is
+// The evaluation protocol (issue 16, item 3; docs/evaluation.md): softdob is
 // scored only from what its CLI softdob_estimate writes (events.csv, estimate.csv), matched
 // to the simulator's ground truth (contacts.csv and the log's per-sample true force) by
 // time overlap. The definitions below ARE the protocol; tests/estimation/evaluation_test.cc

@@ -30,8 +30,8 @@
 // the filtered configuration): the C qd term is left out, because C(eta1, eta2) eta2 would
 // need a second-order Jet pass inside the autodiff gain; on the paper's robot it is
 // quadratic in the (small, filtered) velocity and much smaller than B qdd during the
-// transients that matter. gamma depends on eta and u only (q' is not measured, DESIGN.md
-// sec. 2), and gamma' (the correction of eq. (3)) is computed by AutoDiffGain.
+// transients that matter. gamma depends on eta and u only (q' is not measured, docs/paper.md,
+// departure 2), and gamma' (the correction of eq. (3)) is computed by AutoDiffGain.
 //
 // Eq. (11): all three off (gamma = gamma0). Eq. (12) with the paper's values:
 // PaperGains() (gamma0 = 10, p = 10, w = 10, desensitize on).

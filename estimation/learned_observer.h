@@ -6,7 +6,7 @@
 //     tau_hat = gamma D (q - qhat).
 // SIGN: eq. (14) prints tau_hat = gamma D (qhat - q); with that sign the estimate
 // diverges (tau_hat' = -gamma (tau_ext - tau_hat) has its pole at +gamma). The correct
-// sign, (q - qhat), is the one of eq. (11) and is used here (DESIGN.md sec. 2).
+// sign, (q - qhat), is the one of eq. (11) and is used here (docs/paper.md, departure 3).
 // On the model with an unmodelled term Psi, eq. (13) D qd = -K q - G + A u + Psi(q) +
 // tau_ext, Theorem 1 then gives tau_hat' = gamma (tau_ext + Psi - Psi_hat - tau_hat):
 // with Psi_hat = Psi the bias vanishes; the mean error is bounded by the GP's error

@@ -47,7 +47,7 @@ Vector3<T> CalcBodyPoint(const ModelTpl<P>& model, const VectorX<T>& q,
 
 // Relative angular-velocity map of segment i: J (2 x 2) with (w_x, w_y) of S_{i+1}
 // relative to S_i, about S_i's x, y axes, = J (dx_i', dy_i'). A_i = J^T for paired
-// torques (DESIGN.md sec. 6).
+// torques (docs/model.md, Actuation; docs/paper.md, departure 7).
 template <typename T>
 Eigen::Matrix<T, 2, 2> CalcBendingRateMap(const SegmentPose<T>& local);
 

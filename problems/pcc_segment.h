@@ -2,7 +2,7 @@
 #define SOFTDOB_PROBLEMS_PCC_SEGMENT_H_
 
 // Kinematics of one piecewise-constant-curvature (PCC) segment, the paper's Sec. II
-// (formulas in DESIGN.md sec. 1), templated on the scalar type T (double or ceres::Jet).
+// (formulas in docs/model.md, Kinematics), templated on the scalar type T (double or ceres::Jet).
 //
 // With a = dx/d, b = dy/d (bending angle components, d the cross-section radius),
 // u = a^2 + b^2 = (D/d)^2 and the two smooth functions
@@ -19,7 +19,7 @@
 // and finite at q = 0 and at |q| = 1e-12. Other soft-robot codes clamp D at 1e-4 instead
 // and are wrong near straight.
 //
-// Sign convention (kept as printed, see DESIGN.md sec. 6): dx > 0 bends the segment
+// Sign convention (kept as printed, see docs/model.md, Sign conventions): dx > 0 bends the segment
 // toward -x of its base frame.
 //
 // A point at fraction s in [0, 1] of the segment uses (s dx, s dy) and length s L.

@@ -1,7 +1,7 @@
 #ifndef SOFTDOB_PROBLEMS_ROBOT_MODEL_H_
 #define SOFTDOB_PROBLEMS_ROBOT_MODEL_H_
 
-// Parameters of a serial PCC soft robot (DESIGN.md sec. 1), templated on the scalar type
+// Parameters of a serial PCC soft robot (docs/model.md), templated on the scalar type
 // (pinocchio's ModelTpl<Scalar> pattern) so that identification can make any parameter a
 // ceres::Jet. Physics only: no measurements, no observer state. SI units throughout.
 //

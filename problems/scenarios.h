@@ -9,7 +9,7 @@
 // u = [0.05, -0.05] N m per segment this gives bending up to about 2 rad and a lightly
 // damped transient, so there is cross-talk from dynamic forces for eq. (12) to reject.
 // d <= 0.05 m gives bending of tens of radians, d >= 0.2 m an overdamped, nearly static
-// response (DESIGN.md sec. 6).
+// response (docs/model.md, The paper's simulated robot).
 
 #include <string>
 #include <vector>

@@ -212,7 +212,7 @@ bool AdvanceRk4(Dynamics* f, double step, double* t, double t_end, Eigen::Vector
 }
 
 // SUNDIALS CVODE, BDF with a dense direct linear solver and its difference-quotient
-// Jacobian: the stiff integrator (DESIGN.md sec. 6). Each sample time is a stop time, so
+// Jacobian: the stiff integrator (docs/model.md, Integrators). Each sample time is a stop time, so
 // input and load steps placed on sample times are never stepped across.
 class CvodeIntegrator {
  public:

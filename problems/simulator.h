@@ -4,7 +4,7 @@
 // Simulator of the full dynamics (1) with inputs and external loads given as functions of
 // time, sampled at a fixed rate like motion capture.
 //
-// Integrators (chosen by measurement, see DESIGN.md sec. 6): fixed-step classical RK4, the
+// Integrators (chosen by measurement, docs/model.md, Integrators): fixed-step classical RK4, the
 // embedded Dormand-Prince 5(4) pair with PI step-size control (Hairer, Norsett, Wanner,
 // "Solving ODEs I", II.4), and SUNDIALS CVODE's variable-order BDF (the default). The problem
 // is stiff (fastest mode ~ 4e3 1/s at d = 0.1 m): the explicit methods are stability-limited

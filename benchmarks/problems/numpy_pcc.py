@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """A straightforward NumPy implementation of softdob's PCC dynamics, used as a peer.
 
-This is what a researcher would write from DESIGN.md sec. 1 without softdob's
+This is what a researcher would write from docs/model.md (Kinematics, Dynamics) without softdob's
 composite-inertia tricks: per quadrature point, forward kinematics by chaining 4x4
 homogeneous transforms, the translational Jacobian Jv column by column from the analytic
 derivative of each segment transform, and then
@@ -18,7 +18,7 @@ Only the no-elongation, paired-torque case (the paper's simulation robot) is cov
 Segment transform (alpha(u) = sin(sqrt u)/sqrt u, beta(u) = (1 - cos sqrt u)/u,
 a = s dx/d, b = s dy/d, u = a^2 + b^2, K = [[0, 0, -a], [0, 0, -b], [a, b, 0]]):
 
-    R = I + alpha K + beta K^2        (= DESIGN.md's printed R, since K^2 = the beta block)
+    R = I + alpha K + beta K^2        (= the paper's printed R, since K^2 = the beta block)
     t = s L [-beta a, -beta b, alpha]
 
 Usage:

@@ -202,7 +202,7 @@ void CalcActuationMatrix(const ModelTpl<P>& model, const VectorX<T>& q, MatrixX<
       SegmentPose<T> local;
       CalcSegmentPose<T>(q[a0], q[a0 + 1], T(seg.rest_length) + dL, T(seg.radius), T(1), true,
                          &local);
-      // A_i = J_i^T (DESIGN.md sec. 6)
+      // A_i = J_i^T (docs/model.md, Actuation)
       A->template block<2, 2>(a0, 2 * i) = CalcBendingRateMap(local).transpose();
     }
     return;

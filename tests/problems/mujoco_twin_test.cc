@@ -47,7 +47,7 @@ double BendAngle(const MujocoTwin& twin, const Eigen::VectorXd& u, double settle
 }
 
 // A constant internal moment M on a segment of a weightless chain bends it by M L / EI:
-// the PCC arc of the beam formula, curvature M / EI (DESIGN.md sec. 7), whatever the link
+// the PCC arc of the beam formula, curvature M / EI (docs/twins.md), whatever the link
 // count, and with a stiffness gradient too (the series compliance is kept). 1 %: the bound
 // the issue sets; the chain's total angle is exact up to the settling residual.
 TEST(MujocoTwin, ConstantMomentGivesTheBeamFormulasArc) {
