@@ -241,6 +241,40 @@ TEST(Estimator, ResetReplaysAndFinishClosesAnOpenEvent) {
   }
 }
 
+// A rejected sample (NaN in q, or a repeated time) inside a contact holds every output and
+// reaches neither the map nor the detector (whose Cholesky and increasing-time CHECKs would
+// abort); the event is still found once, and the next sample goes on. Catches forces mapped
+// at a non-finite posture and a detector fed a held sample.
+TEST(Estimator, RejectedSampleHoldsEveryOutput) {
+  const Model model = testing::PaperModel();
+  Estimator est(model, DetectingOptions(model));
+  const QuasiStaticLog log = ContactStream(model, 14.0, 12);
+  Eigen::VectorXd q, u;
+  double statistic = 0.0;
+  Eigen::Vector3d force;
+  for (Eigen::Index k = 0; k < log.t.size(); ++k) {
+    q = log.q.row(k).transpose();
+    u = log.u.row(k).transpose();
+    const bool nan = k == 500, repeat = k == 600;
+    if (nan) q[0] = std::nan("");
+    const EstimatorOutput& out = est.Update(repeat ? log.t[k - 1] : log.t[k], q, u);
+    if (nan || repeat) {
+      EXPECT_NE(out.status, UpdateStatus::kOk) << "k " << k;
+      EXPECT_EQ(out.detection.statistic, statistic) << "k " << k;
+      EXPECT_EQ(out.forces[0].force, force) << "k " << k;
+      EXPECT_TRUE(out.detection.in_contact);
+    } else {
+      ASSERT_EQ(out.status, UpdateStatus::kOk) << "k " << k;
+    }
+    statistic = out.detection.statistic;
+    force = out.forces[0].force;
+  }
+  est.Finish();
+  EXPECT_EQ(est.rejected_samples(), 2);
+  ASSERT_EQ(est.events().size(), 1u);
+  EXPECT_EQ(est.events()[0].localisation.best.segment, kSegment);
+}
+
 // Bad options are InputError naming the field, before any sample.
 TEST(Estimator, RefusesInconsistentOptions) {
   const Model model = testing::PaperModel();
