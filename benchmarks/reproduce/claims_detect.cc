@@ -364,126 +364,155 @@ void AppendPoleClaims(const PoleData& d, std::vector<Claim>* claims) {
        "first-order observer can have reached by then. " + loc_note});
 }
 
-std::vector<Claim> DetectClaims(const Context& ctx) {
-  std::vector<Claim> claims;
-  const std::filesystem::path data = std::filesystem::path(ctx.out) / "detect";
-  std::filesystem::create_directories(data);
+// A known constant point load of a constant_force run.
+struct ForceCase {
+  int segment;  // 1..3
+  Eigen::Vector3d f;
+};
 
-  const Twin twin = MakeTwin(TwinOptions());
-  const Model& nominal = twin.nominal;
-  const int nq = nominal.nq();
-  TwinProtocolOptions po;
-  const uint64_t s0 = ctx.seed;
+// The detection experiments (see the top of this file) and their simulated logs: runs are
+// training, calibration, the contact-free evaluation runs, the constant-force runs, the
+// evaluation pole sets and the localisation calibration set, in that order.
+struct DetectRuns {
   // Sizes: quick / full.
-  const int calib_holds = ctx.quick ? 5 : 20;
-  const double calib_hold_time = 24.0;  // [s] long holds: the noise term's windows (5/gamma settling + 14 s)
-  const int eval_runs = ctx.quick ? 1 : 3;
-  const int eval_holds = ctx.quick ? 6 : 10;
-  const int pole_sets = ctx.quick ? 1 : 3;
-  const int force_runs = ctx.quick ? 3 : 6;  // segments 1..3, (twice in full)
-  const double force_hold_time = 16.0;
-  const int force_holds = 2;
-
-  std::vector<TwinRun> runs;
-  runs.push_back(MakeHoldRun("training", TrainingProgram(po), po, 1));
-  runs.push_back(MakeHoldRun("calibration", RandomHolds(po, 1000 + s0, calib_holds, calib_hold_time), po, 3));
-  for (int r = 0; r < eval_runs; ++r) {
-    runs.push_back(MakeHoldRun("contact_free_" + std::to_string(r),
-                               RandomHolds(po, 2000 + s0 + r, eval_holds, po.hold_time), po, 20 + r));
-  }
-  // Constant known forces: 0.3 N horizontal at the middle of physical segment k (truth
-  // sub-segment N/2 of it, s = 0), on from t = 0, over random-pressure holds.
-  struct ForceCase {
-    int segment;  // 1..3
-    Eigen::Vector3d f;
-  };
+  int calib_holds = 0;
+  double calib_hold_time = 24.0;  // [s] long holds: the noise term's windows (5/gamma settling + 14 s)
+  int eval_runs = 0, eval_holds = 0, pole_sets = 0;
+  int force_runs = 0;  // segments 1..3, (twice in full)
+  double force_hold_time = 16.0;
+  int force_holds = 2;
+  uint64_t s0 = 0;  // the run's seed
   std::vector<ForceCase> force_cases;
+  std::vector<PoleExperiment> poles;
+  int loc_calib_set = 0;
+  PoleExperiment loc_calib;
+  std::vector<TwinRun> runs;
+  std::vector<TwinLog> logs;  // one per run
+  int i_calib() const { return 1; }
+  int i_eval() const { return 2; }
+  int i_force() const { return i_eval() + eval_runs; }
+  int i_pole() const { return i_force() + force_runs; }
+  int i_loc_calib() const { return i_pole() + pole_sets; }
+};
+
+// Constant known forces: 0.3 N horizontal at the middle of physical segment k (truth
+// sub-segment N/2 of it, s = 0), on from t = 0, over random-pressure holds.
+void AddConstantForceRuns(const Twin& twin, const TwinProtocolOptions& po, DetectRuns* d) {
   const int N_sub = twin.options.subsegments;
-  for (int r = 0; r < force_runs; ++r) {
+  for (int r = 0; r < d->force_runs; ++r) {
     const int seg = 1 + r % 3;
     const double ang = 0.5 + 1.7 * r;  // direction in the horizontal plane
     const Eigen::Vector3d f = 0.3 * Eigen::Vector3d(std::cos(ang), std::sin(ang), 0.0);
-    force_cases.push_back({seg, f});
+    d->force_cases.push_back({seg, f});
     TwinRun run = MakeHoldRun("constant_force_" + std::to_string(r),
-                              RandomHolds(po, 3000 + s0 + r, force_holds, force_hold_time), po, 40 + r);
+                              RandomHolds(po, 3000 + d->s0 + r, d->force_holds, d->force_hold_time),
+                              po, 40 + r);
     PointLoad load;
     load.segment = (seg - 1) * N_sub + N_sub / 2;
     load.s = N_sub % 2 == 0 ? 0.0 : 0.5;
     load.force = [f](double) { return f; };
     run.point_loads.push_back(load);
-    runs.push_back(run);
+    d->runs.push_back(run);
   }
-  std::vector<PoleExperiment> poles;
-  for (int s = 0; s < pole_sets; ++s) {
-    poles.push_back(MakePoleExperiment(twin, po, s));
-    runs.push_back(poles.back().run);
+}
+
+// The pole sets: the evaluated ones, then a separate set with known contact points (another
+// chamber pair and push order) that calibrates the localiser's chi-square scale near a
+// junction (localisation.h), never evaluated.
+void AddPoleRuns(const Twin& twin, const TwinProtocolOptions& po, bool quick, DetectRuns* d) {
+  for (int s = 0; s < d->pole_sets; ++s) {
+    d->poles.push_back(MakePoleExperiment(twin, po, s));
+    d->runs.push_back(d->poles.back().run);
   }
-  // A separate pole set with known contact points (another chamber pair and push order):
-  // calibrates the localiser's chi-square scale near a junction (localisation.h), never
-  // evaluated.
-  const int loc_calib_set = 100 + static_cast<int>(s0);
-  PoleExperiment loc_calib = MakePoleExperiment(twin, po, loc_calib_set);
-  if (ctx.quick) {  // its first 6 pushes
+  d->loc_calib_set = 100 + static_cast<int>(d->s0);
+  d->loc_calib = MakePoleExperiment(twin, po, d->loc_calib_set);
+  PoleExperiment& loc_calib = d->loc_calib;
+  if (quick) {  // its first 6 pushes
     loc_calib.events.resize(std::min<size_t>(6, loc_calib.events.size()));
     const double t_stop = loc_calib.events.back().t_end + 1.0;
     loc_calib.run.options.duration = t_stop;
     std::erase_if(loc_calib.run.breakpoints, [t_stop](double b) { return b >= t_stop; });
   }
-  runs.push_back(loc_calib.run);
-  runs.back().name = "localisation_calibration";
-  std::vector<TwinLog> logs(runs.size());
-  ParallelFor(static_cast<int>(runs.size()), ctx.threads,
-              [&](int i) { logs[i] = SimulateTwin(twin, runs[i]); });
-  for (size_t i = 0; i < logs.size(); ++i) {
-    if (!logs[i].ok) {
-      claims.push_back({"detect.simulation_failed", "", 1.0, "1", runs[i].name + ": " + logs[i].error});
-      return claims;
+  d->runs.push_back(loc_calib.run);
+  d->runs.back().name = "localisation_calibration";
+}
+
+DetectRuns MakeDetectRuns(const Twin& twin, const TwinProtocolOptions& po, const Context& ctx) {
+  DetectRuns d;
+  d.s0 = ctx.seed;
+  d.calib_holds = ctx.quick ? 5 : 20;
+  d.eval_runs = ctx.quick ? 1 : 3;
+  d.eval_holds = ctx.quick ? 6 : 10;
+  d.pole_sets = ctx.quick ? 1 : 3;
+  d.force_runs = ctx.quick ? 3 : 6;
+  d.runs.push_back(MakeHoldRun("training", TrainingProgram(po), po, 1));
+  d.runs.push_back(MakeHoldRun("calibration", RandomHolds(po, 1000 + d.s0, d.calib_holds, d.calib_hold_time), po, 3));
+  for (int r = 0; r < d.eval_runs; ++r) {
+    d.runs.push_back(MakeHoldRun("contact_free_" + std::to_string(r),
+                                 RandomHolds(po, 2000 + d.s0 + r, d.eval_holds, po.hold_time), po, 20 + r));
+  }
+  AddConstantForceRuns(twin, po, &d);
+  AddPoleRuns(twin, po, ctx.quick, &d);
+  return d;
+}
+
+// All runs in parallel. False (with a detect.simulation_failed claim) when a run failed.
+bool SimulateDetectRuns(const Twin& twin, int threads, DetectRuns* d, std::vector<Claim>* claims) {
+  d->logs.assign(d->runs.size(), TwinLog());
+  ParallelFor(static_cast<int>(d->runs.size()), threads,
+              [&](int i) { d->logs[i] = SimulateTwin(twin, d->runs[i]); });
+  for (size_t i = 0; i < d->logs.size(); ++i) {
+    if (!d->logs[i].ok) {
+      claims->push_back({"detect.simulation_failed", "", 1.0, "1", d->runs[i].name + ": " + d->logs[i].error});
+      return false;
     }
   }
-  const int i_calib = 1, i_eval = 2, i_force = i_eval + eval_runs, i_pole = i_force + force_runs,
-            i_loc_calib = i_pole + pole_sets;
+  return true;
+}
 
-  // The GP (Algorithm 1 on the training log), then the covariance from the calibration run.
-  const TwinPsi psi = TrainTwinPsi(nominal, logs[0]);
-  if (!psi.gp) {
-    claims.push_back({"detect.training_failed", "", 1.0, "1", "fewer than 2 steady states"});
-    return claims;
-  }
-  const Processed calib = RunEstimator(nominal, psi.gp, logs[i_calib], nullptr);
-  const CovarianceCalibration cal = CalibrateTauCovariance(
-      logs[i_calib].t, logs[i_calib].u, calib.est.tau_hat, calib.gp_var, kTwinGamma);
+std::string CalibrationNote(const DetectRuns& d, const CovarianceCalibration& cal) {
   const TauCovarianceModel& cm = cal.model;
-  const std::string cal_note =
-      "Covariance (estimate_covariance.h) from the calibration run only (" +
-      std::to_string(calib_holds) + " random-pressure holds of " + Fmt(calib_hold_time) +
-      " s, seed " + std::to_string(1000 + s0) + "): trace of gamma W/2 " + Fmt(cal.noise_cov.trace()) +
+  return "Covariance (estimate_covariance.h) from the calibration run only (" +
+      std::to_string(d.calib_holds) + " random-pressure holds of " + Fmt(d.calib_hold_time) +
+      " s, seed " + std::to_string(1000 + d.s0) + "): trace of gamma W/2 " + Fmt(cal.noise_cov.trace()) +
       " N^2 (Theorem 3 term, " + std::to_string(cal.windows) + " hold windows), mean GP variance " +
       Fmt(cal.mean_gp_cov.trace()) + " N^2 scaled by kappa = " + Fmt(cm.gp_variance_scale) + " (by the calibration samples' tail: "
       "exceedance rates of the chi2(9) 90/95/99 % quantiles nearest 10/5/1 %, mismatch sum "
       "log^2(rate/p) " + Fmt(cal.tail_mismatch) + "), model error " + Fmt(cm.model_error.trace()) +
       " N^2 (clipped " + Fmt(cal.clipped_trace) + "), second moment " + Fmt(cal.second_moment.trace()) + " N^2.";
+}
 
-  // Contact-free evaluation: false alarms and NEES.
+// The tallies of the contact-free evaluation runs.
+struct ContactFreeTally {
   int64_t samples = 0, above = 0, in_contact = 0, events = 0, windows = 0, windows_flagged = 0;
   double duration = 0.0;
-  std::vector<double> nees_free, nees_free_all;
-  for (int r = 0; r < eval_runs; ++r) {
-    const TwinLog& log = logs[i_eval + r];
-    const Processed p = RunEstimator(nominal, psi.gp, log, &cm);
+  std::vector<double> nees, nees_all;  // spaced kNeesSpacing apart; every sample
+};
+
+// The detector over the contact-free evaluation runs: false alarms, events, decision
+// windows and NEES; each run's statistic into DIR/detect/NAME_statistic.csv.
+ContactFreeTally EvaluateContactFreeRuns(const Model& nominal,
+                                         const std::shared_ptr<learning::MultiOutputGp>& gp,
+                                         const TauCovarianceModel& cm, const DetectRuns& d,
+                                         const std::filesystem::path& data) {
+  ContactFreeTally c;
+  for (int r = 0; r < d.eval_runs; ++r) {
+    const TwinLog& log = d.logs[d.i_eval() + r];
+    const Processed p = RunEstimator(nominal, gp, log, &cm);
     for (size_t k = 0; k < p.d2.size(); ++k) {
-      ++samples;
-      above += p.above[k];
-      in_contact += p.in_contact[k];
+      ++c.samples;
+      c.above += p.above[k];
+      c.in_contact += p.in_contact[k];
     }
-    events += p.events.size();
-    duration += log.t[log.t.size() - 1] - log.t[0];
+    c.events += p.events.size();
+    c.duration += log.t[log.t.size() - 1] - log.t[0];
     for (double w = log.t[0]; w + kWindow <= log.t[log.t.size() - 1] + 1e-9; w += kWindow) {
-      ++windows;
+      ++c.windows;
       bool hit = false;
       for (const ContactEvent& e : p.events) hit = hit || (e.t_detect >= w && e.t_detect < w + kWindow);
-      windows_flagged += hit;
+      c.windows_flagged += hit;
     }
-    CollectNees(p, log.t, p.est.tau_hat, log.t[0] + 5.0 / kTwinGamma, &nees_free, &nees_free_all);
+    CollectNees(p, log.t, p.est.tau_hat, log.t[0] + 5.0 / kTwinGamma, &c.nees, &c.nees_all);
     Eigen::MatrixXd out(log.t.size(), 4);
     out.col(0) = log.t;
     out.col(1) = Eigen::Map<const Eigen::VectorXd>(p.d2.data(), p.d2.size());
@@ -491,16 +520,25 @@ std::vector<Claim> DetectClaims(const Context& ctx) {
       out(k, 2) = p.above[k];
       out(k, 3) = p.in_contact[k];
     }
-    WriteCsv((data / (runs[i_eval + r].name + "_statistic.csv")).string(),
+    WriteCsv((data / (d.runs[d.i_eval() + r].name + "_statistic.csv")).string(),
              {"t", "statistic", "above_on", "in_contact"}, out);
   }
-  const double rate = samples ? double(above) / samples : std::nan("");
+  return c;
+}
+
+// detect.false_alarm_rate, detect.false_events_per_min, detect.nees_mean.contact_free.
+void AppendContactFreeClaims(const ContactFreeTally& c, const DetectRuns& d,
+                             const TwinProtocolOptions& po, int nq, const std::string& cal_note,
+                             std::vector<Claim>* claims) {
+  const int64_t samples = c.samples, events = c.events;
+  const double duration = c.duration;
+  const double rate = samples ? double(c.above) / samples : std::nan("");
   const std::string eval_note =
-      std::to_string(eval_runs) + " contact-free twin run(s) of " + std::to_string(eval_holds) +
+      std::to_string(d.eval_runs) + " contact-free twin run(s) of " + std::to_string(d.eval_holds) +
       " random-pressure holds (" + Fmt(po.hold_time) + " s each, ramps included), " +
       Fmt(duration) + " s, " + std::to_string(samples) + " samples at 100 Hz, seeds " +
-      std::to_string(2000 + s0) + "..";
-  claims.push_back(
+      std::to_string(2000 + d.s0) + "..";
+  claims->push_back(
       {"detect.false_alarm_rate", "(not in the paper; issue 8: near the nominal 1 %)", rate, "1",
        "DEFINITION: the fraction of contact-free samples whose statistic d2 = tau_hat^T Sigma^-1 "
        "tau_hat exceeds the ON threshold chi2_{0.99}(9) = " + Fmt(ChiSquareQuantile(1 - kAlpha, nq)) +
@@ -509,81 +547,124 @@ std::vector<Claim> DetectClaims(const Context& ctx) {
        "filtered (correlation time 1/gamma = 2 s), exceedances come in runs, and the minimum "
        "duration (0.2 s) and hysteresis (OFF at the chi2 median) act on those runs. Measured on "
        "the same data: " + std::to_string(events) + " declared false contact events (" +
-       Fmt(events / (duration / 60.0)) + " per minute), " + Fmt(double(in_contact) / samples) +
-       " of samples inside a declared event, " + std::to_string(windows_flagged) + "/" +
-       std::to_string(windows) + " decision windows of " + Fmt(kWindow) +
+       Fmt(events / (duration / 60.0)) + " per minute), " + Fmt(double(c.in_contact) / samples) +
+       " of samples inside a declared event, " + std::to_string(c.windows_flagged) + "/" +
+       std::to_string(c.windows) + " decision windows of " + Fmt(kWindow) +
        " s with a declared event. " + eval_note + ". " + cal_note});
-  claims.push_back({"detect.false_events_per_min", "(not in the paper)",
-                    events / (duration / 60.0), "1/min",
-                    "Declared contact events (hysteresis + minimum duration) per minute on the "
-                    "contact-free evaluation runs; measured, not set by alpha (see "
-                    "detect.false_alarm_rate). " + eval_note + "."});
-  {
-    double lo, hi;
-    ChiSquareMeanBand(nq, static_cast<int>(nees_free.size()), 0.05, &lo, &hi);
-    claims.push_back(
-        {"detect.nees_mean.contact_free", "(not in the paper; inside the chi-square 95 % band)",
-         Mean(nees_free), "1",
-         "Mean NEES of tau_hat (true tau_ext = 0) over " + std::to_string(nees_free.size()) +
-             " samples spaced " + Fmt(kNeesSpacing) + " s = 5/gamma apart (correlation e^-5: "
-             "~independent), from 10 s on. 95 % band for the mean of " +
-             std::to_string(nees_free.size()) + " independent chi2(9) values: [" + Fmt(lo) +
-             ", " + Fmt(hi) + "] (chi2(" + std::to_string(nq * nees_free.size()) + ") / " +
-             std::to_string(nees_free.size()) + "); " + (Mean(nees_free) >= lo && Mean(nees_free) <= hi ? "inside" : "OUTSIDE") +
-             ". Mean over all " + std::to_string(nees_free_all.size()) + " samples: " +
-             Fmt(Mean(nees_free_all)) + ". " + eval_note + "."});
-  }
+  claims->push_back({"detect.false_events_per_min", "(not in the paper)",
+                     events / (duration / 60.0), "1/min",
+                     "Declared contact events (hysteresis + minimum duration) per minute on the "
+                     "contact-free evaluation runs; measured, not set by alpha (see "
+                     "detect.false_alarm_rate). " + eval_note + "."});
+  const std::vector<double>& nees_free = c.nees;
+  double lo, hi;
+  ChiSquareMeanBand(nq, static_cast<int>(nees_free.size()), 0.05, &lo, &hi);
+  claims->push_back(
+      {"detect.nees_mean.contact_free", "(not in the paper; inside the chi-square 95 % band)",
+       Mean(nees_free), "1",
+       "Mean NEES of tau_hat (true tau_ext = 0) over " + std::to_string(nees_free.size()) +
+           " samples spaced " + Fmt(kNeesSpacing) + " s = 5/gamma apart (correlation e^-5: "
+           "~independent), from 10 s on. 95 % band for the mean of " +
+           std::to_string(nees_free.size()) + " independent chi2(9) values: [" + Fmt(lo) +
+           ", " + Fmt(hi) + "] (chi2(" + std::to_string(nq * nees_free.size()) + ") / " +
+           std::to_string(nees_free.size()) + "); " + (Mean(nees_free) >= lo && Mean(nees_free) <= hi ? "inside" : "OUTSIDE") +
+           ". Mean over all " + std::to_string(c.nees_all.size()) + " samples: " +
+           Fmt(Mean(c.nees_all)) + ". " + eval_note + "."});
+}
 
-  // Known constant forces: NEES of tau_hat - Jc(q)^T f, nominal Jacobian at (segment, 0.5).
-  {
-    std::vector<double> spaced, all;
-    Kinematics kin;
-    Eigen::Matrix3Xd jv;
-    for (int r = 0; r < force_runs; ++r) {
-      const TwinLog& log = logs[i_force + r];
-      const Processed p = RunEstimator(nominal, psi.gp, log, &cm);
-      Eigen::MatrixXd err = p.est.tau_hat;
-      for (Eigen::Index k = 0; k < log.t.size(); ++k) {
-        const Eigen::VectorXd q = log.q.row(k).transpose();
-        CalcKinematics(nominal, q, &kin);
-        CalcBodyPoint(nominal, q, kin, force_cases[r].segment - 1, 0.5, &jv);
-        err.row(k) -= (jv.transpose() * force_cases[r].f).transpose();
+// NEES of tau_hat - Jc(q)^T f over the constant-force runs (nominal Jacobian at (segment,
+// 0.5)), after each hold's ramp and 5/gamma of settling: spaced samples and every sample.
+void CollectConstantForceNees(const Model& nominal,
+                              const std::shared_ptr<learning::MultiOutputGp>& gp,
+                              const TauCovarianceModel& cm, const DetectRuns& d,
+                              std::vector<double>* spaced, std::vector<double>* all) {
+  Kinematics kin;
+  Eigen::Matrix3Xd jv;
+  for (int r = 0; r < d.force_runs; ++r) {
+    const TwinLog& log = d.logs[d.i_force() + r];
+    const Processed p = RunEstimator(nominal, gp, log, &cm);
+    Eigen::MatrixXd err = p.est.tau_hat;
+    for (Eigen::Index k = 0; k < log.t.size(); ++k) {
+      const Eigen::VectorXd q = log.q.row(k).transpose();
+      CalcKinematics(nominal, q, &kin);
+      CalcBodyPoint(nominal, q, kin, d.force_cases[r].segment - 1, 0.5, &jv);
+      err.row(k) -= (jv.transpose() * d.force_cases[r].f).transpose();
+    }
+    // After each hold's ramp, 5/gamma of settling (tau_ext steps in at t = 0).
+    for (int h = 0; h < d.force_holds; ++h) {
+      const double t0 = h * d.force_hold_time + 5.0 / kTwinGamma;
+      std::vector<double> s_h, a_h;
+      CollectNees(p, log.t, err, t0, &s_h, &a_h);
+      const Eigen::Index k_end = RowAt(log.t, (h + 1) * d.force_hold_time);
+      for (size_t i = 0; i < s_h.size(); ++i) {
+        if (t0 + i * kNeesSpacing < log.t[k_end]) spaced->push_back(s_h[i]);
       }
-      // After each hold's ramp, 5/gamma of settling (tau_ext steps in at t = 0).
-      for (int h = 0; h < force_holds; ++h) {
-        const double t0 = h * force_hold_time + 5.0 / kTwinGamma;
-        std::vector<double> s_h, a_h;
-        CollectNees(p, log.t, err, t0, &s_h, &a_h);
-        const Eigen::Index k_end = RowAt(log.t, (h + 1) * force_hold_time);
-        for (size_t i = 0; i < s_h.size(); ++i) {
-          if (t0 + i * kNeesSpacing < log.t[k_end]) spaced.push_back(s_h[i]);
-        }
-        for (size_t i = 0; i < a_h.size() && RowAt(log.t, t0) + Eigen::Index(i) < k_end; ++i) {
-          all.push_back(a_h[i]);
-        }
+      for (size_t i = 0; i < a_h.size() && RowAt(log.t, t0) + Eigen::Index(i) < k_end; ++i) {
+        all->push_back(a_h[i]);
       }
     }
-    double lo, hi;
-    ChiSquareMeanBand(nq, std::max<int>(1, spaced.size()), 0.05, &lo, &hi);
-    claims.push_back(
-        {"detect.nees_mean.constant_force", "(not in the paper; inside the chi-square 95 % band)",
-         Mean(spaced), "1",
-         "Mean NEES of tau_hat - Jc(q)^T f (f: a known constant 0.3 N horizontal point load on "
-         "the truth body at the middle of segment 1, 2, 3; Jc the nominal Jacobian of the "
-         "middle of that segment) over " + std::to_string(spaced.size()) + " samples, one per " +
-         Fmt(kNeesSpacing) + " s after 5/gamma of settling in each of " +
-         std::to_string(force_holds) + " random-pressure holds of " + Fmt(force_hold_time) +
-         " s per run, " + std::to_string(force_runs) + " runs. 95 % band: [" + Fmt(lo) + ", " +
-         Fmt(hi) + "]; " + (Mean(spaced) >= lo && Mean(spaced) <= hi ? "inside" : "OUTSIDE") +
-         ". Mean over all " + std::to_string(all.size()) + " settled samples: " + Fmt(Mean(all)) +
-         ". The error includes the nominal-vs-truth Jacobian mismatch at the load point."});
   }
+}
+
+// detect.nees_mean.constant_force.
+void AppendConstantForceClaim(const std::vector<double>& spaced, const std::vector<double>& all,
+                              const DetectRuns& d, int nq, std::vector<Claim>* claims) {
+  double lo, hi;
+  ChiSquareMeanBand(nq, std::max<int>(1, spaced.size()), 0.05, &lo, &hi);
+  claims->push_back(
+      {"detect.nees_mean.constant_force", "(not in the paper; inside the chi-square 95 % band)",
+       Mean(spaced), "1",
+       "Mean NEES of tau_hat - Jc(q)^T f (f: a known constant 0.3 N horizontal point load on "
+       "the truth body at the middle of segment 1, 2, 3; Jc the nominal Jacobian of the "
+       "middle of that segment) over " + std::to_string(spaced.size()) + " samples, one per " +
+       Fmt(kNeesSpacing) + " s after 5/gamma of settling in each of " +
+       std::to_string(d.force_holds) + " random-pressure holds of " + Fmt(d.force_hold_time) +
+       " s per run, " + std::to_string(d.force_runs) + " runs. 95 % band: [" + Fmt(lo) + ", " +
+       Fmt(hi) + "]; " + (Mean(spaced) >= lo && Mean(spaced) <= hi ? "inside" : "OUTSIDE") +
+       ". Mean over all " + std::to_string(all.size()) + " settled samples: " + Fmt(Mean(all)) +
+       ". The error includes the nominal-vs-truth Jacobian mismatch at the load point."});
+}
+
+std::vector<Claim> DetectClaims(const Context& ctx) {
+  std::vector<Claim> claims;
+  const std::filesystem::path data = std::filesystem::path(ctx.out) / "detect";
+  std::filesystem::create_directories(data);
+
+  // Every twin run, simulated in parallel.
+  const Twin twin = MakeTwin(TwinOptions());
+  const Model& nominal = twin.nominal;
+  const int nq = nominal.nq();
+  TwinProtocolOptions po;
+  DetectRuns d = MakeDetectRuns(twin, po, ctx);
+  if (!SimulateDetectRuns(twin, ctx.threads, &d, &claims)) return claims;
+
+  // The GP (Algorithm 1 on the training log), then the covariance from the calibration run.
+  const TwinPsi psi = TrainTwinPsi(nominal, d.logs[0]);
+  if (!psi.gp) {
+    claims.push_back({"detect.training_failed", "", 1.0, "1", "fewer than 2 steady states"});
+    return claims;
+  }
+  const TwinLog& calib_log = d.logs[d.i_calib()];
+  const Processed calib = RunEstimator(nominal, psi.gp, calib_log, nullptr);
+  const CovarianceCalibration cal = CalibrateTauCovariance(
+      calib_log.t, calib_log.u, calib.est.tau_hat, calib.gp_var, kTwinGamma);
+  const TauCovarianceModel& cm = cal.model;
+
+  // Contact-free evaluation: false alarms and NEES.
+  const ContactFreeTally free = EvaluateContactFreeRuns(nominal, psi.gp, cm, d, data);
+  AppendContactFreeClaims(free, d, po, nq, CalibrationNote(d, cal), &claims);
+
+  // Known constant forces: NEES of tau_hat - Jc(q)^T f.
+  std::vector<double> spaced, all;
+  CollectConstantForceNees(nominal, psi.gp, cm, d, &spaced, &all);
+  AppendConstantForceClaim(spaced, all, d, nq, &claims);
 
   // The pole: detection delay and localisation, from the detector's own events.
-  PoleData pd{&nominal, psi.gp, &cm, {}, {}, {}, &logs[i_loc_calib], &loc_calib, loc_calib_set, data};
-  for (int s = 0; s < pole_sets; ++s) {
-    pd.logs.push_back(&logs[i_pole + s]);
-    pd.sets.push_back(&poles[s]);
+  PoleData pd{&nominal, psi.gp, &cm, {}, {}, {}, &d.logs[d.i_loc_calib()], &d.loc_calib,
+              d.loc_calib_set, data};
+  for (int s = 0; s < d.pole_sets; ++s) {
+    pd.logs.push_back(&d.logs[d.i_pole() + s]);
+    pd.sets.push_back(&d.poles[s]);
     pd.set_seeds.push_back(s);
   }
   AppendPoleClaims(pd, &claims);

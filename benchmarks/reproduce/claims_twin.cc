@@ -257,6 +257,347 @@ Theorem3Result Theorem3OnPaperRobot(double duration) {
       o);
 }
 
+// The twin's experiments (Sec. IV-B protocol) and their simulated logs, one per run.
+struct TwinRuns {
+  TwinProtocolOptions po;
+  HoldProgram training, held_out;
+  TableExperiment table;
+  std::vector<PoleExperiment> poles;
+  std::vector<TwinRun> runs;  // training, held_out, table (no contact, contact), poles
+  std::vector<TwinLog> logs;  // one per run
+  const TwinLog& train_log() const { return logs[0]; }
+  const TwinLog& held_log() const { return logs[1]; }
+  const TwinLog& table50() const { return logs[2]; }
+  const TwinLog& table75() const { return logs[3]; }
+  const TwinLog& pole_log(size_t s) const { return logs[4 + s]; }
+};
+
+TwinRuns MakeTwinRuns(const Twin& twin, bool quick) {
+  TwinRuns r;
+  if (quick) r.po.held_out_holds = 4;
+  r.training = TrainingProgram(r.po);
+  r.held_out = HeldOutProgram(r.po);
+  r.table = MakeTableExperiment(twin, r.po);
+  const int pole_sets = quick ? 1 : 2;
+  for (int s = 0; s < pole_sets; ++s) r.poles.push_back(MakePoleExperiment(twin, r.po, s));
+  r.runs = {MakeHoldRun("training", r.training, r.po, 1),
+            MakeHoldRun("held_out", r.held_out, r.po, 2), r.table.no_contact, r.table.contact};
+  for (const auto& p : r.poles) r.runs.push_back(p.run);
+  return r;
+}
+
+// All twin runs, in parallel; each log into DIR/twin/NAME_log.csv. False (with a
+// twin.simulation_failed claim) when a run failed.
+bool SimulateTwinRuns(const Twin& twin, int threads, const std::filesystem::path& data,
+                      TwinRuns* r, std::vector<Claim>* claims) {
+  r->logs.assign(r->runs.size(), TwinLog());
+  ParallelFor(static_cast<int>(r->runs.size()), threads,
+              [&](int i) { r->logs[i] = SimulateTwin(twin, r->runs[i]); });
+  for (size_t i = 0; i < r->logs.size(); ++i) {
+    if (!r->logs[i].ok) {
+      claims->push_back({"twin.simulation_failed", "", 1.0, "1", r->runs[i].name + ": " + r->logs[i].error});
+      return false;
+    }
+    WriteCsv((data / (r->runs[i].name + "_log.csv")).string(), TwinLogColumns(), TwinLogTable(r->logs[i]));
+  }
+  return true;
+}
+
+// Psi_hat: Algorithm 1 over the training log, the GP (null when the fit failed) saved to
+// DIR/twin/gp.yaml.
+struct TrainedGp {
+  TrainingResult tr;
+  std::shared_ptr<learning::MultiOutputGp> gp;
+  double fit_residual = 0.0;  // the GP at its own samples: max |Psi_hat(x_i) - y_i| [N]
+};
+
+TrainedGp TrainGp(const Model& nominal, const TwinLog& train_log, const std::filesystem::path& data) {
+  // Mocap noise makes ||qhat'|| ~ 3e-3 m/s (K q noise through D^-1): low-pass 0.5 s, eps
+  // 3e-3 m/s; the dwell (8 s = 4 / gamma) covers the observer's settling (algorithm1.h).
+  // Shared with the detection claims: estimation/twin_training.h.
+  Algorithm1Trainer trainer(nominal, kGamma, TwinAlgorithm1Options());
+  TrainedGp g;
+  g.tr = RunAlgorithm1(&trainer, train_log.t, train_log.q, train_log.u);
+  learning::MultiOutputFitSummary fit;
+  if (!trainer.Refit(&fit)) return g;
+  learning::SaveGp(*trainer.gp(), (data / "gp.yaml").string());
+  g.gp = trainer.gp();
+  learning::PredictWorkspace ws;
+  Eigen::VectorXd mean;
+  for (const TrainingSample& smp : g.tr.samples) {
+    g.gp->Predict(smp.x, &mean, nullptr, &ws);
+    g.fit_residual = std::max(g.fit_residual, (mean - smp.y).cwiseAbs().maxCoeff());
+  }
+  return g;
+}
+
+// The hold-error claims' common note (followed by the configuration-space ||tau_hat||).
+const std::string kHoldErrorNote =
+    " Mean over holds of ||f_hat|| at the tip of segment 3 (truncated pinv of Jc^T), tau_hat "
+    "averaged over each hold's last second; contact-free, so f_hat is the error. "
+    "Configuration space mean ||tau_hat||: ";
+
+// twin.gp_error_*: contact-free errors with / without the GP, held-out and in-sample.
+void AppendGpErrorClaims(const Model& nominal, const TwinRuns& r, const TrainedGp& g,
+                         std::vector<Claim>* claims) {
+  const TwinLog &train_log = r.train_log(), &held_log = r.held_log();
+  const HoldErrors in_without = CalcHoldErrors(nominal, train_log, RunLearned(nominal, nullptr, train_log), r.training);
+  const HoldErrors in_with = CalcHoldErrors(nominal, train_log, RunLearned(nominal, g.gp, train_log), r.training);
+  const HoldErrors out_without = CalcHoldErrors(nominal, held_log, RunLearned(nominal, nullptr, held_log), r.held_out);
+  const HoldErrors out_with = CalcHoldErrors(nominal, held_log, RunLearned(nominal, g.gp, held_log), r.held_out);
+  const std::string train_note = std::to_string(g.tr.samples.size()) +
+                                 " steady-state samples appended by Algorithm 1 (gamma 0.5, "
+                                 "||qhat'|| low-passed 0.5 s < 3e-3 m/s with u held for 8 s, "
+                                 "one per hold, 9 holds of " +
+                                 Fmt(r.po.hold_time) + " s); GP input u [bar] (with q or (q, u) the fitted q length scales, ~45 um, fall below the "
+                                 "0.2 mm mocap noise and the in-sample error stays ~0.65 N in configuration space), SE-ARD kernel.";
+  const std::string& err_note = kHoldErrorNote;
+  claims->push_back({"twin.gp_error_without", "1.27 N (paper, in-sample)", out_without.force, "N",
+                     "Held-out: " + std::to_string(r.held_out.start.size()) +
+                         " seeded holds, the four chamber pressures U(0, 100 kPa), equal in all "
+                         "segments." + err_note + Fmt(out_without.tau) + " N."});
+  claims->push_back({"twin.gp_error_with", "0.07 N (paper, in-sample)", out_with.force, "N",
+                     "Held-out, learned observer (eq. 14)." + err_note + Fmt(out_with.tau) +
+                         " N. " + train_note});
+  claims->push_back({"twin.gp_error_without_insample", "1.27 N", in_without.force, "N",
+                     "The 9 training holds." + err_note + Fmt(in_without.tau) + " N."});
+  claims->push_back({"twin.gp_error_with_insample", "0.07 N", in_with.force, "N",
+                     "The 9 training holds, learned observer." + err_note + Fmt(in_with.tau) +
+                         " N. The GP at its own samples: max |Psi_hat(x_i) - y_i| = " +
+                         Fmt(g.fit_residual) + " N."});
+}
+
+// Issue 6: softdob_identify's statics (stiffness per segment, actuation fixed) and damping
+// (shooting on model (2) after each hold change) on the training log itself, from a start
+// 50 % off; a second statics fit with a free global moment slope gives the actuation claim.
+// Model and summary into DIR/twin/identified_model.yaml, identified_summary.json.
+struct IdentifiedTwin {
+  IdentificationResult ir;        // per-segment stiffness, fixed slope, damping
+  IdentificationResult ir_slope;  // statics with one global moment slope free
+  double k_slope_mean = 0.0;      // mean bending stiffness of ir_slope [N/m]
+};
+
+IdentifiedTwin IdentifyTwin(const Model& nominal, const TwinLog& train_log, int threads,
+                            const std::filesystem::path& data) {
+  IdentLog il;
+  il.name = "twin training log";
+  il.t = train_log.t;
+  il.q = train_log.q;
+  il.u = train_log.u;
+  Model start = nominal;
+  start.stiffness *= 0.5;
+  start.damping = 250.0 * Eigen::MatrixXd::Identity(nominal.nq(), nominal.nq());
+  // Actuation fixed at the nominal slope for the model the pipeline uses: with a free
+  // slope, stiffness and slope trade off (only gravity separates them, see the
+  // actuation claim), which the learned observer pays for.
+  IdentificationOptions io;
+  io.stiffness = StiffnessParametrisation::kPerSegment;
+  io.actuation = ActuationParametrisation::kFixed;
+  io.rest.q_threshold = 2e-3;  // 0.2 mm mocap noise through the inverse map: ~10 sigma
+  io.num_threads = threads;
+  IdentifiedTwin id;
+  id.ir = Identify(start, {il}, io);
+  IdentificationOptions io_slope = io;
+  io_slope.actuation = ActuationParametrisation::kGlobalSlope;
+  Model start_slope = start;
+  start_slope.chamber_moment_slope *= 1.5;
+  id.ir_slope = IdentifyStatics(start_slope, {il}, io_slope);
+  for (int s = 0; s < 3; ++s) id.k_slope_mean += id.ir_slope.model.stiffness(3 * s, 3 * s) / 3;
+  WriteFileAtomic((data / "identified_summary.json").string(), FormatSummaryJson(id.ir, io));
+  WriteModelFile((data / "identified_model.yaml").string(), id.ir.model);
+  return id;
+}
+
+// ident.*: the identified parameters against the nominal ones.
+void AppendIdentificationClaims(const Model& nominal, const IdentifiedTwin& id,
+                                std::vector<Claim>* claims) {
+  const IdentificationResult& ir = id.ir;
+  double k_err = 0, d_err = 0, a_err = 0, d_bend_err = 0;
+  int d_used = 0;
+  std::ostringstream kv, dv;
+  for (const ParameterEstimate& p : ir.parameters) {
+    if (p.unit == "N/m") {
+      k_err = std::max(k_err, std::abs(p.value / nominal.stiffness(0, 0) - 1));
+      kv << " " << Fmt(p.value) << " (se " << Fmt(p.std_error) << ")";
+    }
+  }
+  for (int i = 0; i < nominal.nq(); ++i) {
+    const ParameterEstimate& p = ir.parameters[ir.parameters.size() - nominal.nq() + i];
+    dv << " " << Fmt(p.value) << (p.identifiable ? "" : "*");
+    if (!p.identifiable) continue;
+    d_err = std::max(d_err, std::abs(p.value / nominal.damping(i, i) - 1));
+    if (i % 3 != 2 && i >= 3) {
+      d_bend_err = std::max(d_bend_err, std::abs(p.value / nominal.damping(i, i) - 1));
+    }
+    ++d_used;
+  }
+  a_err = std::abs(id.ir_slope.model.chamber_moment_slope / nominal.chamber_moment_slope - 1);
+  const std::string truth_note =
+      " 'True' is the paper's nominal value: the twin's truth has 4 sub-segments per "
+      "segment whose series stiffness and damping equal the nominal ones, +-20 % along the "
+      "segment, stiffening, and chamber gains 1 + 4 % N(0,1), so a 3-segment PCC model "
+      "has no exact true value; the nominal one is what an ideal identification would "
+      "approach. From a start at 0.5 K, D = 250 N s/m (nominal slope, fixed); training "
+      "log (9 holds, 0.2 mm mocap noise); model and summary in twin/identified_model.yaml, identified_summary.json (" +
+      std::to_string(ir.warnings.size()) + " warnings), " + Fmt(ir.seconds) + " s.";
+  claims->push_back({"ident.stiffness_rel_error", "(issue 6; the paper took K from its ref. [4])",
+                     k_err, "1",
+                     "max |k / 4241 N/m - 1| over the 6 per-segment stiffnesses (bending, "
+                     "elongation):" + kv.str() + " N/m." + truth_note});
+  claims->push_back({"ident.actuation_rel_error", "(issue 6)", a_err, "1",
+                     "|slope / 1.80682e-6 N m/Pa - 1|: statics with one global moment slope "
+                     "free (start 1.5 x) beside the per-segment stiffness: slope " +
+                         Fmt(id.ir_slope.model.chamber_moment_slope) +
+                         " N m/Pa with mean bending stiffness " + Fmt(id.k_slope_mean) +
+                         " N/m: their ratio is " +
+                         Fmt(id.ir_slope.model.chamber_moment_slope / id.k_slope_mean /
+                             (nominal.chamber_moment_slope / nominal.stiffness(0, 0))) +
+                         " x the nominal one. On these holds only gravity separates slope "
+                         "from stiffness, so they trade off (correlation in the summary)." +
+                         truth_note});
+  claims->push_back({"ident.damping_rel_error", "(issue 6)", d_err, "1",
+                     "max |d_i / d_i,nominal - 1| over the " + std::to_string(d_used) +
+                         " identifiable damping coordinates (values [N s/m], * = flagged not "
+                         "identifiable, excluded):" + dv.str() + ". Bending of segments 2 "
+                         "and 3 alone: " + Fmt(d_bend_err) + ". Fitted over each hold "
+                         "change (the 0.5 s pressure ramp is one input-change episode) and up "
+                         "to 5 time constants after it (" +
+                         std::to_string(ir.stages.back().rk4_substeps) +
+                         " RK4 substep(s)); output error RMS " +
+                         Fmt(ir.stages.back().rms_before) + " -> " +
+                         Fmt(ir.stages.back().rms_after) + " m against 0.2 mm mocap noise: "
+                         "the 9 hold changes are this log's only transients." + truth_note});
+}
+
+// twin.gp_error_*_identified: Algorithm 1 and the held-out errors again with the identified
+// model in place of the nominal one.
+void AppendIdentifiedGpClaims(const Model& identified, const TwinRuns& r,
+                              std::vector<Claim>* claims) {
+  const std::string& err_note = kHoldErrorNote;
+  const TwinLog &train_log = r.train_log(), &held_log = r.held_log();
+  Algorithm1Trainer trainer_id(identified, kGamma, TwinAlgorithm1Options());
+  const TrainingResult tr_id = RunAlgorithm1(&trainer_id, train_log.t, train_log.q, train_log.u);
+  learning::MultiOutputFitSummary fit_id;
+  if (!trainer_id.Refit(&fit_id)) {
+    claims->push_back({"twin.gp_error_with_identified", "0.07 N", std::nan(""), "N",
+                       "Algorithm 1 found fewer than 2 steady states with the identified model"});
+    return;
+  }
+  const std::shared_ptr<learning::MultiOutputGp> gp_id = trainer_id.gp();
+  const HoldErrors id_without =
+      CalcHoldErrors(identified, held_log, RunLearned(identified, nullptr, held_log), r.held_out);
+  const HoldErrors id_with =
+      CalcHoldErrors(identified, held_log, RunLearned(identified, gp_id, held_log), r.held_out);
+  claims->push_back({"twin.gp_error_without_identified", "1.27 N (paper, nominal model)",
+                     id_without.force, "N",
+                     "As twin.gp_error_without (held-out), on the identified model." +
+                         err_note + Fmt(id_without.tau) + " N."});
+  claims->push_back({"twin.gp_error_with_identified", "0.07 N (paper, nominal model)",
+                     id_with.force, "N",
+                     "As twin.gp_error_with (held-out, learned observer), with the "
+                     "identified model and a GP trained on it (" +
+                         std::to_string(tr_id.samples.size()) + " steady states)." +
+                         err_note + Fmt(id_with.tau) + " N."});
+}
+
+// f_hat at the tip of segment 3 along a log.
+Eigen::MatrixXd TipForces(const Model& nominal, const TwinLog& log, const EstimateLog& est) {
+  CartesianForceMapper mapper(nominal);
+  Eigen::MatrixXd f(log.t.size(), 3);
+  for (Eigen::Index k = 0; k < log.t.size(); ++k) {
+    f.row(k) = mapper.Map(log.q.row(k).transpose(), est.tau_hat.row(k).transpose(), 2, 1.0).force.transpose();
+  }
+  return f;
+}
+
+// Experiment 1, the table edge (twin.table.*): DIR/twin/table_*.csv, DIR/figures/twin_fig5.png.
+void AppendTableClaims(const Model& nominal, const std::shared_ptr<learning::MultiOutputGp>& gp,
+                       const TwinRuns& r, const std::filesystem::path& data,
+                       const std::filesystem::path& figures, std::vector<Claim>* claims) {
+  const TwinLog &t50 = r.table50(), &t75 = r.table75();
+  const EstimateLog e50 = RunLearned(nominal, gp, t50), e75 = RunLearned(nominal, gp, t75);
+  const Eigen::MatrixXd f50 = TipForces(nominal, t50, e50), f75 = TipForces(nominal, t75, e75);
+  WriteSeries(data / "table_50kPa.csv", t50, e50, f50);
+  WriteSeries(data / "table_75kPa.csv", t75, e75, f75);
+  PlotFig5(figures / "twin_fig5.png", data / "table_50kPa.csv", data / "table_75kPa.csv");
+  const Eigen::Index k50 = t50.t.size() - 1, k75 = t75.t.size() - 1;
+  const Eigen::Vector3d fa = MeanRows(f50, RowAt(t50.t, t50.t[k50] - kSettleWindow), k50);
+  const Eigen::Vector3d fb = MeanRows(f75, RowAt(t75.t, t75.t[k75] - kSettleWindow), k75);
+  const Eigen::Vector3d true50 = t50.f_ext.row(k50).transpose(), true75 = t75.f_ext.row(k75).transpose();
+  const Eigen::Vector3d dir = fb.normalized();
+  const std::string geo = " Edge along x through " + FmtVec(r.table.edge_point) +
+                          " m (radius 5 mm, penalty 2000 N/m), placed from the truth's "
+                          "static equilibria at 50/75 kPa; f_hat at the tip of segment 3, "
+                          "mean of the last second of a 20 s run (ramp at 1 s).";
+  claims->push_back({"twin.table.force_no_contact", "converges to ~0 (Fig. 5)", fa.norm(), "N",
+                     "50 kPa, no contact (true ||f_ext|| = " + Fmt(true50.norm()) + " N); f_hat = " +
+                         FmtVec(fa) + " N." + geo});
+  claims->push_back({"twin.table.force_contact", "clearly non-zero (Fig. 5)", fb.norm(), "N",
+                     "75 kPa, edge contact: f_hat = " + FmtVec(fb) + " N, true f_ext = " +
+                         FmtVec(true75) + " N at " + FmtVec(t75.p_ext.row(k75).transpose()) + " m." + geo});
+  claims->push_back({"twin.table.direction", "-y (paper)", dir.y(), "1",
+                     "y component of the unit direction of f_hat with contact: " + FmtVec(dir) +
+                         "; cosine with the true force direction " +
+                         Fmt(dir.dot(true75.normalized())) +
+                         ". Sign: chamber 2 (+y side, robot_model.h) lengthens the +y side, "
+                         "so with T as printed (DESIGN.md sec. 6) the arm bends toward -y and "
+                         "the edge on that side pushes toward +y; the paper's -y is the same "
+                         "physics in its mirrored frame convention."});
+}
+
+// Experiment 2, the pole (twin.pole.*): DIR/twin/pole_set*.csv, DIR/figures/twin_fig8_set*.png.
+void AppendPoleClaims(const Model& nominal, const std::shared_ptr<learning::MultiOutputGp>& gp,
+                      const TwinRuns& r, const std::filesystem::path& data,
+                      const std::filesystem::path& figures, std::vector<Claim>* claims) {
+  const TwinProtocolOptions& po = r.po;
+  PoleStats ps;
+  for (size_t s = 0; s < r.poles.size(); ++s) {
+    const TwinLog& log = r.pole_log(s);
+    const EstimateLog est = RunLearned(nominal, gp, log);
+    Eigen::MatrixXd f_hat;
+    AnalysePole(nominal, r.poles[s], log, est, &ps, &f_hat);
+    const std::string name = "pole_set" + std::to_string(s);
+    WriteSeries(data / (name + ".csv"), log, est, f_hat);
+    PlotFig8(figures / ("twin_fig8_set" + std::to_string(s) + ".png"), data / (name + ".csv"),
+             r.poles[s].events);
+  }
+  const std::string pole_note =
+      std::to_string(r.poles.size()) + " set(s) of 12 pushes (segments 1..3, twice toward (+x,+y), "
+      "twice toward (+x,-y)), pole r = 1 cm, horizontal, indenting " + Fmt(po.pole_indentation * 1e3) +
+      " mm past first touch, " + Fmt(po.pole_hold) + " s hold, " + Fmt(po.pole_gap) +
+      " s gaps, 2000 N/m; chambers inflated at 0.205 s, first push at 0.405 s while tau_hat is "
+      "still converging. Detection: ||tau_hat|| > " + Fmt(kDetectThreshold) + " N for " +
+      Fmt(kDetectDwell) + " s, an episode starting in [push start, push end + 2 s] detects that "
+      "push (a simple threshold rule; issue 8 calibrates the detector).";
+  claims->push_back({"twin.pole.detection_rate", "100 %", ps.events ? double(ps.detected) / ps.events : 0.0,
+                     "1", std::to_string(ps.detected) + "/" + std::to_string(ps.events) + " detected. " + pole_note});
+  claims->push_back({"twin.pole.false_alarms", "(not reported)", double(ps.false_alarms), "1",
+                     "Episodes above the threshold starting outside every push window. " + pole_note});
+  const std::string align_note =
+      "Normalised dot product of f_hat (pinv(Jc^T) tau_hat at the middle of the pushed segment) "
+      "with the push direction, over every sample of the contact holds with ||f_hat|| >= 0.05 N; ";
+  claims->push_back({"twin.pole.alignment_pos.mean", "0.95", Mean(ps.align_pos), "1",
+                     align_note + std::to_string(ps.align_pos.size()) + " samples, (+x,+y)."});
+  claims->push_back({"twin.pole.alignment_pos.std", "0.12", Std(ps.align_pos), "1", align_note + "(+x,+y)."});
+  claims->push_back({"twin.pole.alignment_neg.mean", "0.92", Mean(ps.align_neg), "1",
+                     align_note + std::to_string(ps.align_neg.size()) + " samples, (+x,-y)."});
+  claims->push_back({"twin.pole.alignment_neg.std", "0.08", Std(ps.align_neg), "1", align_note + "(+x,-y)."});
+}
+
+// theorem3.variance_ratio.
+void AppendTheorem3Claim(bool quick, std::vector<Claim>* claims) {
+  const double duration = quick ? 200.0 : 1000.0;
+  const Theorem3Result t3 = Theorem3OnPaperRobot(duration);
+  const double expected = t3.expected, var = t3.variance.mean();
+  claims->push_back({"theorem3.variance_ratio", "Var(tau_hat) -> gamma sigma^2 / 2 (Theorem 3)", t3.ratio, "1",
+                     "Model (13) on the paper's simulation robot with white noise of intensity "
+                     "sigma^2 = 0.01 N^2 s, Euler-Maruyama h = 2 ms, " + Fmt(duration) +
+                         " s, learned observer gamma = 10 with Psi_hat = Psi; mean over the 6 "
+                         "outputs of the empirical variance (" + Fmt(var) + " N^2) over gamma "
+                         "sigma^2 / 2 = " + Fmt(expected) + " N^2. The exact-hold step's discrete "
+                         "variance differs from it by O((gamma h)^2) = 4e-4."});
+}
+
 std::vector<Claim> TwinClaims(const Context& ctx) {
   std::vector<Claim> claims;
   const std::filesystem::path out(ctx.out);
@@ -264,287 +605,30 @@ std::vector<Claim> TwinClaims(const Context& ctx) {
   std::filesystem::create_directories(data);
   std::filesystem::create_directories(figures);
 
+  // The twin's experiments, all simulated in parallel.
   const Twin twin = MakeTwin(TwinOptions());
   const Model& nominal = twin.nominal;
-  TwinProtocolOptions po;
-  if (ctx.quick) po.held_out_holds = 4;
-  const HoldProgram training = TrainingProgram(po), held_out = HeldOutProgram(po);
-  const TableExperiment table = MakeTableExperiment(twin, po);
-  const int pole_sets = ctx.quick ? 1 : 2;
-  std::vector<PoleExperiment> poles;
-  for (int s = 0; s < pole_sets; ++s) poles.push_back(MakePoleExperiment(twin, po, s));
+  TwinRuns runs = MakeTwinRuns(twin, ctx.quick);
+  if (!SimulateTwinRuns(twin, ctx.threads, data, &runs, &claims)) return claims;
 
-  // All twin runs, in parallel.
-  std::vector<TwinRun> runs = {MakeHoldRun("training", training, po, 1),
-                               MakeHoldRun("held_out", held_out, po, 2), table.no_contact,
-                               table.contact};
-  for (const auto& p : poles) runs.push_back(p.run);
-  std::vector<TwinLog> logs(runs.size());
-  ParallelFor(static_cast<int>(runs.size()), ctx.threads,
-              [&](int i) { logs[i] = SimulateTwin(twin, runs[i]); });
-  for (size_t i = 0; i < logs.size(); ++i) {
-    if (!logs[i].ok) {
-      claims.push_back({"twin.simulation_failed", "", 1.0, "1", runs[i].name + ": " + logs[i].error});
-      return claims;
-    }
-    WriteCsv((data / (runs[i].name + "_log.csv")).string(), TwinLogColumns(), TwinLogTable(logs[i]));
-  }
-  const TwinLog &train_log = logs[0], &held_log = logs[1], &t50 = logs[2], &t75 = logs[3];
-
-  // Algorithm 1 over the training log.
-  // Mocap noise makes ||qhat'|| ~ 3e-3 m/s (K q noise through D^-1): low-pass 0.5 s, eps
-  // 3e-3 m/s; the dwell (8 s = 4 / gamma) covers the observer's settling (algorithm1.h).
-  // Shared with the detection claims: estimation/twin_training.h.
-  const Algorithm1Options ao = TwinAlgorithm1Options();
-  Algorithm1Trainer trainer(nominal, kGamma, ao);
-  const TrainingResult tr = RunAlgorithm1(&trainer, train_log.t, train_log.q, train_log.u);
-  learning::MultiOutputFitSummary fit;
-  const bool fitted = trainer.Refit(&fit);
-  if (!fitted) {
-    claims.push_back({"twin.training_failed", "", static_cast<double>(tr.samples.size()), "1",
+  // Psi_hat by Algorithm 1 over the training log.
+  const TrainedGp trained = TrainGp(nominal, runs.train_log(), data);
+  if (!trained.gp) {
+    claims.push_back({"twin.training_failed", "", static_cast<double>(trained.tr.samples.size()), "1",
                       "fewer than 2 steady states"});
     return claims;
   }
-  learning::SaveGp(*trainer.gp(), (data / "gp.yaml").string());
-  const std::shared_ptr<learning::MultiOutputGp> gp = trainer.gp();
-  // The GP at its own samples: max |Psi_hat(x_i) - y_i|.
-  double gp_fit_residual = 0.0;
-  {
-    learning::PredictWorkspace ws;
-    Eigen::VectorXd mean;
-    for (const TrainingSample& smp : tr.samples) {
-      gp->Predict(smp.x, &mean, nullptr, &ws);
-      gp_fit_residual = std::max(gp_fit_residual, (mean - smp.y).cwiseAbs().maxCoeff());
-    }
-  }
-  const std::string train_note = std::to_string(tr.samples.size()) +
-                                 " steady-state samples appended by Algorithm 1 (gamma 0.5, "
-                                 "||qhat'|| low-passed 0.5 s < 3e-3 m/s with u held for 8 s, "
-                                 "one per hold, 9 holds of " +
-                                 Fmt(po.hold_time) + " s); GP input u [bar] (with q or (q, u) the fitted q length scales, ~45 um, fall below the "
-                                 "0.2 mm mocap noise and the in-sample error stays ~0.65 N in configuration space), SE-ARD kernel.";
+  AppendGpErrorClaims(nominal, runs, trained, &claims);
 
-  // Contact-free errors with / without the GP.
-  const HoldErrors in_without = CalcHoldErrors(nominal, train_log, RunLearned(nominal, nullptr, train_log), training);
-  const HoldErrors in_with = CalcHoldErrors(nominal, train_log, RunLearned(nominal, gp, train_log), training);
-  const HoldErrors out_without = CalcHoldErrors(nominal, held_log, RunLearned(nominal, nullptr, held_log), held_out);
-  const HoldErrors out_with = CalcHoldErrors(nominal, held_log, RunLearned(nominal, gp, held_log), held_out);
-  const std::string err_note =
-      " Mean over holds of ||f_hat|| at the tip of segment 3 (truncated pinv of Jc^T), tau_hat "
-      "averaged over each hold's last second; contact-free, so f_hat is the error. "
-      "Configuration space mean ||tau_hat||: ";
-  claims.push_back({"twin.gp_error_without", "1.27 N (paper, in-sample)", out_without.force, "N",
-                    "Held-out: " + std::to_string(held_out.start.size()) +
-                        " seeded holds, the four chamber pressures U(0, 100 kPa), equal in all "
-                        "segments." + err_note + Fmt(out_without.tau) + " N."});
-  claims.push_back({"twin.gp_error_with", "0.07 N (paper, in-sample)", out_with.force, "N",
-                    "Held-out, learned observer (eq. 14)." + err_note + Fmt(out_with.tau) +
-                        " N. " + train_note});
-  claims.push_back({"twin.gp_error_without_insample", "1.27 N", in_without.force, "N",
-                    "The 9 training holds." + err_note + Fmt(in_without.tau) + " N."});
-  claims.push_back({"twin.gp_error_with_insample", "0.07 N", in_with.force, "N",
-                    "The 9 training holds, learned observer." + err_note + Fmt(in_with.tau) +
-                        " N. The GP at its own samples: max |Psi_hat(x_i) - y_i| = " +
-                        Fmt(gp_fit_residual) + " N."});
+  // Issue 6: the same pipeline on an identified model.
+  const IdentifiedTwin identified = IdentifyTwin(nominal, runs.train_log(), ctx.threads, data);
+  AppendIdentificationClaims(nominal, identified, &claims);
+  AppendIdentifiedGpClaims(identified.ir.model, runs, &claims);
 
-  // Issue 6: the same pipeline on an IDENTIFIED model. softdob_identify's statics (stiffness
-  // per segment, actuation fixed) and damping (shooting on model (2) after each hold
-  // change) on the training log itself, from a start 50 % off; then Algorithm 1 and the
-  // held-out errors again with that model in place of the nominal one. A second statics
-  // fit with a free global moment slope gives the actuation claim.
-  {
-    IdentLog il;
-    il.name = "twin training log";
-    il.t = train_log.t;
-    il.q = train_log.q;
-    il.u = train_log.u;
-    Model start = nominal;
-    start.stiffness *= 0.5;
-    start.damping = 250.0 * Eigen::MatrixXd::Identity(nominal.nq(), nominal.nq());
-    // Actuation fixed at the nominal slope for the model the pipeline uses: with a free
-    // slope, stiffness and slope trade off (only gravity separates them, see the
-    // actuation claim), which the learned observer pays for.
-    IdentificationOptions io;
-    io.stiffness = StiffnessParametrisation::kPerSegment;
-    io.actuation = ActuationParametrisation::kFixed;
-    io.rest.q_threshold = 2e-3;  // 0.2 mm mocap noise through the inverse map: ~10 sigma
-    io.num_threads = ctx.threads;
-    const IdentificationResult ir = Identify(start, {il}, io);
-    IdentificationOptions io_slope = io;
-    io_slope.actuation = ActuationParametrisation::kGlobalSlope;
-    Model start_slope = start;
-    start_slope.chamber_moment_slope *= 1.5;
-    const IdentificationResult ir_slope = IdentifyStatics(start_slope, {il}, io_slope);
-    double k_slope_mean = 0;
-    for (int s = 0; s < 3; ++s) k_slope_mean += ir_slope.model.stiffness(3 * s, 3 * s) / 3;
-    WriteFileAtomic((data / "identified_summary.json").string(), FormatSummaryJson(ir, io));
-    WriteModelFile((data / "identified_model.yaml").string(), ir.model);
-    const Model& identified = ir.model;
-    double k_err = 0, d_err = 0, a_err = 0, d_bend_err = 0;
-    int d_used = 0;
-    std::ostringstream kv, dv;
-    for (const ParameterEstimate& p : ir.parameters) {
-      if (p.unit == "N/m") {
-        k_err = std::max(k_err, std::abs(p.value / nominal.stiffness(0, 0) - 1));
-        kv << " " << Fmt(p.value) << " (se " << Fmt(p.std_error) << ")";
-      }
-    }
-    for (int i = 0; i < nominal.nq(); ++i) {
-      const ParameterEstimate& p = ir.parameters[ir.parameters.size() - nominal.nq() + i];
-      dv << " " << Fmt(p.value) << (p.identifiable ? "" : "*");
-      if (!p.identifiable) continue;
-      d_err = std::max(d_err, std::abs(p.value / nominal.damping(i, i) - 1));
-      if (i % 3 != 2 && i >= 3) {
-        d_bend_err = std::max(d_bend_err, std::abs(p.value / nominal.damping(i, i) - 1));
-      }
-      ++d_used;
-    }
-    a_err = std::abs(ir_slope.model.chamber_moment_slope / nominal.chamber_moment_slope - 1);
-    const std::string truth_note =
-        " 'True' is the paper's nominal value: the twin's truth has 4 sub-segments per "
-        "segment whose series stiffness and damping equal the nominal ones, +-20 % along the "
-        "segment, stiffening, and chamber gains 1 + 4 % N(0,1), so a 3-segment PCC model "
-        "has no exact true value; the nominal one is what an ideal identification would "
-        "approach. From a start at 0.5 K, D = 250 N s/m (nominal slope, fixed); training "
-        "log (9 holds, 0.2 mm mocap noise); model and summary in twin/identified_model.yaml, identified_summary.json (" +
-        std::to_string(ir.warnings.size()) + " warnings), " + Fmt(ir.seconds) + " s.";
-    claims.push_back({"ident.stiffness_rel_error", "(issue 6; the paper took K from its ref. [4])",
-                      k_err, "1",
-                      "max |k / 4241 N/m - 1| over the 6 per-segment stiffnesses (bending, "
-                      "elongation):" + kv.str() + " N/m." + truth_note});
-    claims.push_back({"ident.actuation_rel_error", "(issue 6)", a_err, "1",
-                      "|slope / 1.80682e-6 N m/Pa - 1|: statics with one global moment slope "
-                      "free (start 1.5 x) beside the per-segment stiffness: slope " +
-                          Fmt(ir_slope.model.chamber_moment_slope) +
-                          " N m/Pa with mean bending stiffness " + Fmt(k_slope_mean) +
-                          " N/m: their ratio is " +
-                          Fmt(ir_slope.model.chamber_moment_slope / k_slope_mean /
-                              (nominal.chamber_moment_slope / nominal.stiffness(0, 0))) +
-                          " x the nominal one. On these holds only gravity separates slope "
-                          "from stiffness, so they trade off (correlation in the summary)." +
-                          truth_note});
-    claims.push_back({"ident.damping_rel_error", "(issue 6)", d_err, "1",
-                      "max |d_i / d_i,nominal - 1| over the " + std::to_string(d_used) +
-                          " identifiable damping coordinates (values [N s/m], * = flagged not "
-                          "identifiable, excluded):" + dv.str() + ". Bending of segments 2 "
-                          "and 3 alone: " + Fmt(d_bend_err) + ". Fitted over each hold "
-                          "change (the 0.5 s pressure ramp is one input-change episode) and up "
-                          "to 5 time constants after it (" +
-                          std::to_string(ir.stages.back().rk4_substeps) +
-                          " RK4 substep(s)); output error RMS " +
-                          Fmt(ir.stages.back().rms_before) + " -> " +
-                          Fmt(ir.stages.back().rms_after) + " m against 0.2 mm mocap noise: "
-                          "the 9 hold changes are this log's only transients." + truth_note});
-
-    Algorithm1Trainer trainer_id(identified, kGamma, ao);
-    const TrainingResult tr_id = RunAlgorithm1(&trainer_id, train_log.t, train_log.q, train_log.u);
-    learning::MultiOutputFitSummary fit_id;
-    if (trainer_id.Refit(&fit_id)) {
-      const std::shared_ptr<learning::MultiOutputGp> gp_id = trainer_id.gp();
-      const HoldErrors id_without =
-          CalcHoldErrors(identified, held_log, RunLearned(identified, nullptr, held_log), held_out);
-      const HoldErrors id_with =
-          CalcHoldErrors(identified, held_log, RunLearned(identified, gp_id, held_log), held_out);
-      claims.push_back({"twin.gp_error_without_identified", "1.27 N (paper, nominal model)",
-                        id_without.force, "N",
-                        "As twin.gp_error_without (held-out), on the identified model." +
-                            err_note + Fmt(id_without.tau) + " N."});
-      claims.push_back({"twin.gp_error_with_identified", "0.07 N (paper, nominal model)",
-                        id_with.force, "N",
-                        "As twin.gp_error_with (held-out, learned observer), with the "
-                        "identified model and a GP trained on it (" +
-                            std::to_string(tr_id.samples.size()) + " steady states)." +
-                            err_note + Fmt(id_with.tau) + " N."});
-    } else {
-      claims.push_back({"twin.gp_error_with_identified", "0.07 N", std::nan(""), "N",
-                        "Algorithm 1 found fewer than 2 steady states with the identified model"});
-    }
-  }
-
-  // Experiment 1: the table edge.
-  {
-    CartesianForceMapper mapper(nominal);
-    const EstimateLog e50 = RunLearned(nominal, gp, t50), e75 = RunLearned(nominal, gp, t75);
-    Eigen::MatrixXd f50(t50.t.size(), 3), f75(t75.t.size(), 3);
-    for (Eigen::Index k = 0; k < t50.t.size(); ++k) {
-      f50.row(k) = mapper.Map(t50.q.row(k).transpose(), e50.tau_hat.row(k).transpose(), 2, 1.0).force.transpose();
-    }
-    for (Eigen::Index k = 0; k < t75.t.size(); ++k) {
-      f75.row(k) = mapper.Map(t75.q.row(k).transpose(), e75.tau_hat.row(k).transpose(), 2, 1.0).force.transpose();
-    }
-    WriteSeries(data / "table_50kPa.csv", t50, e50, f50);
-    WriteSeries(data / "table_75kPa.csv", t75, e75, f75);
-    PlotFig5(figures / "twin_fig5.png", data / "table_50kPa.csv", data / "table_75kPa.csv");
-    const Eigen::Index k50 = t50.t.size() - 1, k75 = t75.t.size() - 1;
-    const Eigen::Vector3d fa = MeanRows(f50, RowAt(t50.t, t50.t[k50] - kSettleWindow), k50);
-    const Eigen::Vector3d fb = MeanRows(f75, RowAt(t75.t, t75.t[k75] - kSettleWindow), k75);
-    const Eigen::Vector3d true50 = t50.f_ext.row(k50).transpose(), true75 = t75.f_ext.row(k75).transpose();
-    const Eigen::Vector3d dir = fb.normalized();
-    const std::string geo = " Edge along x through " + FmtVec(table.edge_point) +
-                            " m (radius 5 mm, penalty 2000 N/m), placed from the truth's "
-                            "static equilibria at 50/75 kPa; f_hat at the tip of segment 3, "
-                            "mean of the last second of a 20 s run (ramp at 1 s).";
-    claims.push_back({"twin.table.force_no_contact", "converges to ~0 (Fig. 5)", fa.norm(), "N",
-                      "50 kPa, no contact (true ||f_ext|| = " + Fmt(true50.norm()) + " N); f_hat = " +
-                          FmtVec(fa) + " N." + geo});
-    claims.push_back({"twin.table.force_contact", "clearly non-zero (Fig. 5)", fb.norm(), "N",
-                      "75 kPa, edge contact: f_hat = " + FmtVec(fb) + " N, true f_ext = " +
-                          FmtVec(true75) + " N at " + FmtVec(t75.p_ext.row(k75).transpose()) + " m." + geo});
-    claims.push_back({"twin.table.direction", "-y (paper)", dir.y(), "1",
-                      "y component of the unit direction of f_hat with contact: " + FmtVec(dir) +
-                          "; cosine with the true force direction " +
-                          Fmt(dir.dot(true75.normalized())) +
-                          ". Sign: chamber 2 (+y side, robot_model.h) lengthens the +y side, "
-                          "so with T as printed (DESIGN.md sec. 6) the arm bends toward -y and "
-                          "the edge on that side pushes toward +y; the paper's -y is the same "
-                          "physics in its mirrored frame convention."});
-  }
-
-  // Experiment 2: the pole.
-  PoleStats ps;
-  for (size_t s = 0; s < poles.size(); ++s) {
-    const TwinLog& log = logs[4 + s];
-    const EstimateLog est = RunLearned(nominal, gp, log);
-    Eigen::MatrixXd f_hat;
-    AnalysePole(nominal, poles[s], log, est, &ps, &f_hat);
-    const std::string name = "pole_set" + std::to_string(s);
-    WriteSeries(data / (name + ".csv"), log, est, f_hat);
-    PlotFig8(figures / ("twin_fig8_set" + std::to_string(s) + ".png"), data / (name + ".csv"),
-             poles[s].events);
-  }
-  const std::string pole_note =
-      std::to_string(poles.size()) + " set(s) of 12 pushes (segments 1..3, twice toward (+x,+y), "
-      "twice toward (+x,-y)), pole r = 1 cm, horizontal, indenting " + Fmt(po.pole_indentation * 1e3) +
-      " mm past first touch, " + Fmt(po.pole_hold) + " s hold, " + Fmt(po.pole_gap) +
-      " s gaps, 2000 N/m; chambers inflated at 0.205 s, first push at 0.405 s while tau_hat is "
-      "still converging. Detection: ||tau_hat|| > " + Fmt(kDetectThreshold) + " N for " +
-      Fmt(kDetectDwell) + " s, an episode starting in [push start, push end + 2 s] detects that "
-      "push (a simple threshold rule; issue 8 calibrates the detector).";
-  claims.push_back({"twin.pole.detection_rate", "100 %", ps.events ? double(ps.detected) / ps.events : 0.0,
-                    "1", std::to_string(ps.detected) + "/" + std::to_string(ps.events) + " detected. " + pole_note});
-  claims.push_back({"twin.pole.false_alarms", "(not reported)", double(ps.false_alarms), "1",
-                    "Episodes above the threshold starting outside every push window. " + pole_note});
-  const std::string align_note =
-      "Normalised dot product of f_hat (pinv(Jc^T) tau_hat at the middle of the pushed segment) "
-      "with the push direction, over every sample of the contact holds with ||f_hat|| >= 0.05 N; ";
-  claims.push_back({"twin.pole.alignment_pos.mean", "0.95", Mean(ps.align_pos), "1",
-                    align_note + std::to_string(ps.align_pos.size()) + " samples, (+x,+y)."});
-  claims.push_back({"twin.pole.alignment_pos.std", "0.12", Std(ps.align_pos), "1", align_note + "(+x,+y)."});
-  claims.push_back({"twin.pole.alignment_neg.mean", "0.92", Mean(ps.align_neg), "1",
-                    align_note + std::to_string(ps.align_neg.size()) + " samples, (+x,-y)."});
-  claims.push_back({"twin.pole.alignment_neg.std", "0.08", Std(ps.align_neg), "1", align_note + "(+x,-y)."});
-
-  // Theorem 3.
-  const double duration = ctx.quick ? 200.0 : 1000.0;
-  const Theorem3Result t3 = Theorem3OnPaperRobot(duration);
-  const double expected = t3.expected, var = t3.variance.mean();
-  claims.push_back({"theorem3.variance_ratio", "Var(tau_hat) -> gamma sigma^2 / 2 (Theorem 3)", t3.ratio, "1",
-                    "Model (13) on the paper's simulation robot with white noise of intensity "
-                    "sigma^2 = 0.01 N^2 s, Euler-Maruyama h = 2 ms, " + Fmt(duration) +
-                        " s, learned observer gamma = 10 with Psi_hat = Psi; mean over the 6 "
-                        "outputs of the empirical variance (" + Fmt(var) + " N^2) over gamma "
-                        "sigma^2 / 2 = " + Fmt(expected) + " N^2. The exact-hold step's discrete "
-                        "variance differs from it by O((gamma h)^2) = 4e-4."});
+  // The paper's two contact experiments with the learned observer, and Theorem 3.
+  AppendTableClaims(nominal, trained.gp, runs, data, figures, &claims);
+  AppendPoleClaims(nominal, trained.gp, runs, data, figures, &claims);
+  AppendTheorem3Claim(ctx.quick, &claims);
   return claims;
 }
 
