@@ -53,7 +53,7 @@ namespace {
 
 nlohmann::json VecJson(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-int Run() {
+void ValidateFlags() {
   if (FLAGS_out.empty()) throw InputError("", 0, "--out", "an output folder is required");
   if (FLAGS_pole_sets < 1) throw InputError("", 0, "--pole_sets", "must be >= 1");
   if (!(FLAGS_hold_time > 0)) throw InputError("", 0, "--hold_time", "must be positive [s]");
@@ -66,6 +66,10 @@ int Run() {
   if (FLAGS_calibration_seed == FLAGS_held_out_seed) {
     throw InputError("", 0, "--calibration_seed", "must differ from --held_out_seed");
   }
+}
+
+// --experiments, each checked.
+std::vector<std::string> Experiments() {
   const std::vector<std::string> experiments = SplitCommaList(FLAGS_experiments);
   if (experiments.empty()) throw InputError("", 0, "--experiments", "no experiment given");
   for (const std::string& e : experiments) {
@@ -75,59 +79,62 @@ int Run() {
                            "' (expected training, held_out, calibration, table, pole)");
     }
   }
-  EnsureWritableDir(FLAGS_out);
-  const std::filesystem::path out(FLAGS_out);
+  return experiments;
+}
 
-  TwinOptions to = FLAGS_nominal_truth ? TwinOptions::Nominal() : TwinOptions();
-  to.seed = FLAGS_twin_seed;
-  const Twin twin = MakeTwin(to);
-  TwinProtocolOptions po;
-  po.hold_time = FLAGS_hold_time;
-  po.held_out_holds = FLAGS_held_out_holds;
-  po.held_out_seed = FLAGS_held_out_seed;
-
+// The runs of the experiments in their order (mocap seeds counted from --mocap_seed), and
+// the pole experiments among them.
+struct Plan {
   std::vector<TwinRun> runs;
   std::vector<PoleExperiment> poles;
+};
+Plan PlanRuns(const Twin& twin, const TwinProtocolOptions& po,
+              const std::vector<std::string>& experiments) {
+  Plan plan;
   uint64_t mocap = FLAGS_mocap_seed;
   for (const std::string& e : experiments) {
-    if (e == "training") runs.push_back(MakeHoldRun("training", TrainingProgram(po), po, mocap++));
-    if (e == "held_out") runs.push_back(MakeHoldRun("held_out", HeldOutProgram(po), po, mocap++));
+    if (e == "training") plan.runs.push_back(MakeHoldRun("training", TrainingProgram(po), po, mocap++));
+    if (e == "held_out") plan.runs.push_back(MakeHoldRun("held_out", HeldOutProgram(po), po, mocap++));
     if (e == "calibration") {
       TwinProtocolOptions pc = po;
       pc.hold_time = FLAGS_calibration_hold_time;
       pc.held_out_holds = FLAGS_calibration_holds;
       pc.held_out_seed = FLAGS_calibration_seed;
-      runs.push_back(MakeHoldRun("calibration", HeldOutProgram(pc), pc, mocap++));
+      plan.runs.push_back(MakeHoldRun("calibration", HeldOutProgram(pc), pc, mocap++));
     }
     if (e == "table") {
       const TableExperiment table = MakeTableExperiment(twin, po);
-      runs.push_back(table.no_contact);
-      runs.push_back(table.contact);
+      plan.runs.push_back(table.no_contact);
+      plan.runs.push_back(table.contact);
     }
     if (e == "pole") {
       for (int s = 0; s < FLAGS_pole_sets; ++s) {
-        poles.push_back(MakePoleExperiment(twin, po, static_cast<uint64_t>(s)));
-        runs.push_back(poles.back().run);
+        plan.poles.push_back(MakePoleExperiment(twin, po, static_cast<uint64_t>(s)));
+        plan.runs.push_back(plan.poles.back().run);
       }
     }
   }
+  return plan;
+}
 
-  // Simulate in parallel; progress lines as runs finish.
+// Simulates the runs on --threads threads, a progress line as each finishes; the logs and
+// each run's wall time [s].
+std::vector<TwinLog> SimulateRuns(const Twin& twin, const std::vector<TwinRun>& runs,
+                                  std::vector<double>* seconds) {
   std::vector<TwinLog> logs(runs.size());
-  std::vector<double> seconds(runs.size(), 0.0);
+  seconds->assign(runs.size(), 0.0);
   std::atomic<int> next{0};
   std::mutex print;
   int done = 0;
-  const auto t_start = std::chrono::steady_clock::now();
   auto worker = [&] {
     for (int i = next.fetch_add(1); i < static_cast<int>(runs.size()); i = next.fetch_add(1)) {
       const auto t0 = std::chrono::steady_clock::now();
       logs[i] = SimulateTwin(twin, runs[i]);
-      seconds[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      (*seconds)[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::lock_guard<std::mutex> lock(print);
       ++done;
       std::cerr << "softdob_twin: [" << done << "/" << runs.size() << "] " << runs[i].name << " ("
-                << runs[i].options.duration << " s simulated) in " << seconds[i] << " s"
+                << runs[i].options.duration << " s simulated) in " << (*seconds)[i] << " s"
                 << (logs[i].ok ? "" : " FAILED: " + logs[i].error) << "\n";
     }
   };
@@ -136,15 +143,23 @@ int Run() {
   std::vector<std::thread> pool;
   for (int k = 0; k < std::min<int>(FLAGS_threads, runs.size()); ++k) pool.emplace_back(worker);
   for (auto& th : pool) th.join();
+  return logs;
+}
 
-  nlohmann::json j;
-  j["twin"] = {{"subsegments", to.subsegments},
-               {"stiffness_variation", to.stiffness_variation},
-               {"stiffening", to.stiffening},
-               {"gain_spread", to.gain_spread},
-               {"mocap_position_noise_m", to.mocap_position_noise},
-               {"mocap_rotation_noise_rad", to.mocap_rotation_noise},
-               {"seed", to.seed}};
+nlohmann::json TwinJson(const TwinOptions& to) {
+  return {{"subsegments", to.subsegments},
+          {"stiffness_variation", to.stiffness_variation},
+          {"stiffening", to.stiffening},
+          {"gain_spread", to.gain_spread},
+          {"mocap_position_noise_m", to.mocap_position_noise},
+          {"mocap_rotation_noise_rad", to.mocap_rotation_noise},
+          {"seed", to.seed}};
+}
+
+// OUT/<run>_log.csv of every run that succeeded, each run into j["runs"]; whether all did.
+bool WriteRunLogs(const std::vector<TwinRun>& runs, const std::vector<TwinLog>& logs,
+                  const std::vector<double>& seconds, const std::filesystem::path& out,
+                  nlohmann::json* j) {
   bool all_ok = true;
   for (size_t i = 0; i < runs.size(); ++i) {
     nlohmann::json r;
@@ -161,9 +176,14 @@ int Run() {
       WriteCsv((out / (runs[i].name + "_log.csv")).string(), TwinLogColumns(),
                TwinLogTable(logs[i]));
     }
-    j["runs"].push_back(r);
+    (*j)["runs"].push_back(r);
   }
-  // True pole events, one CSV per set (and in summary.json).
+  return all_ok;
+}
+
+// True pole events, one CSV per set (and in j["pole_events"]).
+void WritePoleEvents(const std::vector<PoleExperiment>& poles, const std::filesystem::path& out,
+                     nlohmann::json* j) {
   for (const PoleExperiment& p : poles) {
     Eigen::MatrixXd ev(p.events.size(), 13);
     nlohmann::json je;
@@ -180,15 +200,39 @@ int Run() {
              {"segment", "t_start", "t_touch", "t_release", "t_end", "dir_x", "dir_y", "dir_z",
               "target_x", "target_y", "target_z", "chamber_a", "chamber_b"},
              ev);
-    j["pole_events"][p.run.name] = je;
+    (*j)["pole_events"][p.run.name] = je;
   }
+}
+
+int Run() {
+  ValidateFlags();
+  const std::vector<std::string> experiments = Experiments();
+  EnsureWritableDir(FLAGS_out);
+  const std::filesystem::path out(FLAGS_out);
+
+  TwinOptions to = FLAGS_nominal_truth ? TwinOptions::Nominal() : TwinOptions();
+  to.seed = FLAGS_twin_seed;
+  const Twin twin = MakeTwin(to);
+  TwinProtocolOptions po;
+  po.hold_time = FLAGS_hold_time;
+  po.held_out_holds = FLAGS_held_out_holds;
+  po.held_out_seed = FLAGS_held_out_seed;
+  const Plan plan = PlanRuns(twin, po, experiments);
+
+  const auto t_start = std::chrono::steady_clock::now();
+  std::vector<double> seconds;
+  const std::vector<TwinLog> logs = SimulateRuns(twin, plan.runs, &seconds);
+  nlohmann::json j;
+  j["twin"] = TwinJson(to);
+  const bool all_ok = WriteRunLogs(plan.runs, logs, seconds, out, &j);
+  WritePoleEvents(plan.poles, out, &j);
   WriteModelFile((out / "model.yaml").string(), twin.nominal);
   j["model"] = "model.yaml";
   j["wall_seconds"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   WriteFileAtomic((out / "summary.json").string(), j.dump(2) + "\n");
-  std::cout << "wrote " << runs.size() << " log(s), model.yaml (the nominal 3-segment model), "
-            << (poles.empty() ? "" : "pole events, ") << "summary.json in " << out.string()
+  std::cout << "wrote " << plan.runs.size() << " log(s), model.yaml (the nominal 3-segment model), "
+            << (plan.poles.empty() ? "" : "pole events, ") << "summary.json in " << out.string()
             << "\n";
   return all_ok ? 0 : 1;
 }
