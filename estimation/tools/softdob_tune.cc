@@ -121,36 +121,39 @@ std::vector<TuningCase> Cases(const Model& model, const ScenarioSetOptions& o,
   return cases;
 }
 
-int Run() {
-  const auto start = std::chrono::steady_clock::now();
+void ValidateFlags() {
   if (FLAGS_model.empty()) throw InputError("", 0, "--model", "a model file is required");
   if (FLAGS_out.empty()) throw InputError("", 0, "--out", "an output folder is required");
   if (FLAGS_threads < 1) throw InputError("", 0, "--threads", "must be >= 1");
   if (!FLAGS_heldout.empty() && FLAGS_heldout_seed == FLAGS_seed) {
     throw InputError("", 0, "--heldout_seed", "must differ from --seed (a held-out set)");
   }
-  GainScheduleParams base = FLAGS_start.empty() ? PaperGains() : ReadGainsFile(FLAGS_start);
-  const GainScheduleParams reference = base;
-  {
-    std::stringstream ss(FLAGS_schedules);
-    std::string item;
-    base.desensitize = base.dynamic_force = base.quiet_input = base.motion_boost = false;
-    while (std::getline(ss, item, ',')) {
-      if (item == "desensitize") {
-        base.desensitize = true;
-      } else if (item == "dynamic_force") {
-        base.dynamic_force = true;
-      } else if (item == "quiet_input") {
-        base.quiet_input = true;
-      } else if (item == "motion_boost") {
-        base.motion_boost = true;
-      } else if (!item.empty()) {
-        throw InputError("", 0, "--schedules",
-                         "unknown schedule '" + item +
-                             "' (known: desensitize, dynamic_force, quiet_input, motion_boost)");
-      }
+}
+
+// `base` with exactly the schedules of --schedules switched on.
+GainScheduleParams WithSchedules(GainScheduleParams base) {
+  std::stringstream ss(FLAGS_schedules);
+  std::string item;
+  base.desensitize = base.dynamic_force = base.quiet_input = base.motion_boost = false;
+  while (std::getline(ss, item, ',')) {
+    if (item == "desensitize") {
+      base.desensitize = true;
+    } else if (item == "dynamic_force") {
+      base.dynamic_force = true;
+    } else if (item == "quiet_input") {
+      base.quiet_input = true;
+    } else if (item == "motion_boost") {
+      base.motion_boost = true;
+    } else if (!item.empty()) {
+      throw InputError("", 0, "--schedules",
+                       "unknown schedule '" + item +
+                           "' (known: desensitize, dynamic_force, quiet_input, motion_boost)");
     }
   }
+  return base;
+}
+
+ObjectiveConfig ObjectiveFromFlags() {
   ObjectiveConfig config;
   config.w_error = FLAGS_w_error;
   config.w_false_alarm = FLAGS_w_false;
@@ -161,6 +164,10 @@ int Run() {
   config.steady_window = FLAGS_steady_window;
   config.threads = FLAGS_threads;
   if (std::string e; !config.IsValid(&e)) throw InputError("", 0, "--w_*/--threshold", e);
+  return config;
+}
+
+TunerOptions TunerFromFlags() {
   TunerOptions topt;
   topt.global_algorithm = FLAGS_global;
   topt.local_algorithm = FLAGS_local;
@@ -171,30 +178,23 @@ int Run() {
   topt.progress_every = FLAGS_progress_every;
   topt.progress = [](const std::string& line) { std::cerr << line << "\n"; };
   if (std::string e; !topt.IsValid(&e)) throw InputError("", 0, "--global/--local/--max_*", e);
-  const ScenarioSetOptions train_set = SetOptions(FLAGS_scenarios, "--scenarios", FLAGS_seed);
-  ScenarioSetOptions heldout_set;
-  if (!FLAGS_heldout.empty()) heldout_set = SetOptions(FLAGS_heldout, "--heldout", FLAGS_heldout_seed);
-  EnsureWritableDir(FLAGS_out);
-  const std::filesystem::path out(FLAGS_out);
+  return topt;
+}
 
-  const Model model = ReadModelFile(FLAGS_model);
-  if (const std::string e = ValidateModel(model); !e.empty()) throw InputError(FLAGS_model, 0, "", e);
-
-  // The start point: the reference gains with the searched extra schedules switched on at
-  // neutral values (g_dyn ~ 1, g_quiet ~ 1), so that it scores like the reference.
-  const GainSpace space = DefaultGainSpace(base, FLAGS_u_max / 0.08);
+// The start point: the reference gains with the searched extra schedules switched on at
+// neutral values (g_dyn ~ 1, g_quiet ~ 1), so that it scores like the reference.
+GainScheduleParams NeutralStart(const GainScheduleParams& base,
+                                const GainScheduleParams& reference) {
   GainScheduleParams start_params = base;
   if (base.dynamic_force && !reference.dynamic_force) start_params.force_scale = 10.0;
   if (base.quiet_input && !reference.quiet_input) start_params.raise = 0.01;
   if (base.motion_boost && !reference.motion_boost) start_params.boost = 0.01;
+  return start_params;
+}
 
-  std::cerr << "softdob_tune: simulating the tuning set\n";
-  TuningObjective objective(Cases(model, train_set, "--scenarios"), config, reference);
-  std::cerr << "softdob_tune: " << objective.cases().size() << " cases; reference objective "
-            << objective.reference().value << "\n";
-  const TuneResult r = TuneGains(objective, space, start_params, topt, FLAGS_out);
-  WriteGainsFile((out / "gains.yaml").string(), r.best);
-
+// summary.json but the held-out set and the wall time.
+nlohmann::json TuneSummaryJson(const GainScheduleParams& reference, const TuningObjective& objective,
+                               const TuneResult& r) {
   nlohmann::json j;
   j["model"] = FLAGS_model;
   j["scenarios"] = FLAGS_scenarios;
@@ -219,19 +219,51 @@ int Run() {
   j["reference"] = ValueJson(objective.reference());
   j["before"] = ValueJson(r.before);
   j["after"] = ValueJson(r.after);
-  if (!FLAGS_heldout.empty()) {
-    std::cerr << "softdob_tune: simulating the held-out set\n";
-    TuningObjective held(Cases(model, heldout_set, "--heldout"), config, reference);
-    const ObjectiveValue tuned = held.Evaluate(r.best);
-    j["heldout"] = {{"scenarios", FLAGS_heldout},
-                    {"seed", FLAGS_heldout_seed},
-                    {"reference", ValueJson(held.reference())},
-                    {"tuned", ValueJson(tuned)},
-                    {"transient_error_ratio",
-                     tuned.transient_error / held.reference().transient_error}};
-    std::cerr << "softdob_tune: held-out transient error ratio (tuned / reference) "
-              << tuned.transient_error / held.reference().transient_error << "\n";
-  }
+  return j;
+}
+
+// The tuned gains against the reference on the held-out set.
+nlohmann::json HeldOutJson(const Model& model, const ScenarioSetOptions& heldout_set,
+                           const ObjectiveConfig& config, const GainScheduleParams& reference,
+                           const GainScheduleParams& tuned_gains) {
+  std::cerr << "softdob_tune: simulating the held-out set\n";
+  TuningObjective held(Cases(model, heldout_set, "--heldout"), config, reference);
+  const ObjectiveValue tuned = held.Evaluate(tuned_gains);
+  std::cerr << "softdob_tune: held-out transient error ratio (tuned / reference) "
+            << tuned.transient_error / held.reference().transient_error << "\n";
+  return {{"scenarios", FLAGS_heldout},
+          {"seed", FLAGS_heldout_seed},
+          {"reference", ValueJson(held.reference())},
+          {"tuned", ValueJson(tuned)},
+          {"transient_error_ratio", tuned.transient_error / held.reference().transient_error}};
+}
+
+int Run() {
+  const auto start = std::chrono::steady_clock::now();
+  ValidateFlags();
+  const GainScheduleParams reference =
+      FLAGS_start.empty() ? PaperGains() : ReadGainsFile(FLAGS_start);
+  const GainScheduleParams base = WithSchedules(reference);
+  const ObjectiveConfig config = ObjectiveFromFlags();
+  const TunerOptions topt = TunerFromFlags();
+  const ScenarioSetOptions train_set = SetOptions(FLAGS_scenarios, "--scenarios", FLAGS_seed);
+  ScenarioSetOptions heldout_set;
+  if (!FLAGS_heldout.empty()) heldout_set = SetOptions(FLAGS_heldout, "--heldout", FLAGS_heldout_seed);
+  EnsureWritableDir(FLAGS_out);
+  const std::filesystem::path out(FLAGS_out);
+  const Model model = ReadModelFile(FLAGS_model);
+  if (const std::string e = ValidateModel(model); !e.empty()) throw InputError(FLAGS_model, 0, "", e);
+
+  const GainSpace space = DefaultGainSpace(base, FLAGS_u_max / 0.08);
+  std::cerr << "softdob_tune: simulating the tuning set\n";
+  TuningObjective objective(Cases(model, train_set, "--scenarios"), config, reference);
+  std::cerr << "softdob_tune: " << objective.cases().size() << " cases; reference objective "
+            << objective.reference().value << "\n";
+  const TuneResult r = TuneGains(objective, space, NeutralStart(base, reference), topt, FLAGS_out);
+  WriteGainsFile((out / "gains.yaml").string(), r.best);
+
+  nlohmann::json j = TuneSummaryJson(reference, objective, r);
+  if (!FLAGS_heldout.empty()) j["heldout"] = HeldOutJson(model, heldout_set, config, reference, r.best);
   j["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   WriteFileAtomic((out / "summary.json").string(), j.dump(2) + "\n");
   std::cout << "softdob_tune: objective " << r.before.value << " -> " << r.after.value << " in "
