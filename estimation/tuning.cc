@@ -126,7 +126,7 @@ std::vector<ScenarioSetOptions::Entry> ParseScenarioSpec(const std::string& spec
 }
 
 std::vector<Scenario> MakeTuningScenarios(const Model& model, const ScenarioSetOptions& options) {
-  CHECK_EQ(ValidateModel(model), "");
+  if (const std::string e = ValidateModel(model); !e.empty()) throw InputError("", 0, "model", e);
   std::string error;
   if (!options.IsValid(&error)) throw InputError("", 0, "scenario set", error);
   const int nq = model.nq(), nu = model.nu();
@@ -242,8 +242,10 @@ TuningObjective::TuningObjective(std::vector<TuningCase> cases, const ObjectiveC
                                  const GainScheduleParams& reference)
     : cases_(std::move(cases)), config_(config) {
   std::string error;
-  CHECK(config.IsValid(&error)) << error;
-  CHECK(!cases_.empty()) << "TuningObjective: no cases";
+  if (!config.IsValid(&error)) throw InputError("", 0, "objective config", error);
+  if (cases_.empty()) {
+    throw InputError("", 0, "cases", "no tuning cases (did every scenario fail to simulate?)");
+  }
   reference_ss_.assign(cases_.size(), kInf);  // no steady-state penalty for the reference
   reference_ = Evaluate(reference);
   for (size_t c = 0; c < cases_.size(); ++c) {
@@ -515,8 +517,33 @@ double* Field(GainScheduleParams* p, const std::string& name) {
   if (name == "raise") return &p->raise;
   if (name == "velocity_scale") return &p->velocity_scale;
   if (name == "boost") return &p->boost;
-  LOG(FATAL) << "unknown gain parameter " << name;
   return nullptr;
+}
+
+// The field of `name`; CHECKs that it is one (TuneGains checks a space's names first).
+double* KnownField(GainScheduleParams* p, const std::string& name) {
+  double* f = Field(p, name);
+  CHECK(f != nullptr) << "unknown gain parameter " << name;
+  return f;
+}
+
+// Throws InputError (field "gain space NAME") on a dimension with an unknown name or bounds
+// that are not 0 < lower < upper < inf, or (field "gain space") on a space without any.
+void CheckGainSpace(const GainSpace& space) {
+  if (space.dims.empty()) throw InputError("", 0, "gain space", "no dimension to search");
+  for (const auto& d : space.dims) {
+    GainScheduleParams p;
+    if (Field(&p, d.name) == nullptr) {
+      throw InputError("", 0, "gain space " + d.name,
+                       "unknown gain parameter (known: gamma0, pole, weight, force_scale, "
+                       "input_pole, input_scale, raise, velocity_scale, boost)");
+    }
+    if (!(d.lower > 0 && d.lower < d.upper && std::isfinite(d.upper))) {
+      throw InputError("", 0, "gain space " + d.name,
+                       "bounds must satisfy 0 < lower < upper < inf, got [" +
+                           std::to_string(d.lower) + ", " + std::to_string(d.upper) + "]");
+    }
+  }
 }
 
 }  // namespace
@@ -524,7 +551,7 @@ double* Field(GainScheduleParams* p, const std::string& name) {
 GainScheduleParams GainSpace::FromVector(const std::vector<double>& x) const {
   CHECK_EQ(x.size(), dims.size());
   GainScheduleParams p = base;
-  for (size_t i = 0; i < dims.size(); ++i) *Field(&p, dims[i].name) = std::pow(10.0, x[i]);
+  for (size_t i = 0; i < dims.size(); ++i) *KnownField(&p, dims[i].name) = std::pow(10.0, x[i]);
   return p;
 }
 
@@ -532,14 +559,16 @@ std::vector<double> GainSpace::ToVector(const GainScheduleParams& p) const {
   std::vector<double> x(dims.size());
   GainScheduleParams q = p;
   for (size_t i = 0; i < dims.size(); ++i) {
-    const double v = std::clamp(*Field(&q, dims[i].name), dims[i].lower, dims[i].upper);
+    const double v = std::clamp(*KnownField(&q, dims[i].name), dims[i].lower, dims[i].upper);
     x[i] = std::log10(v);
   }
   return x;
 }
 
 GainSpace DefaultGainSpace(const GainScheduleParams& base, double u_unit) {
-  CHECK_GT(u_unit, 0.0);
+  if (!(u_unit > 0 && std::isfinite(u_unit))) {
+    throw InputError("", 0, "u_unit", "must be positive and finite, got " + std::to_string(u_unit));
+  }
   GainSpace s;
   s.base = base;
   s.dims.push_back({"gamma0", 1.0, 100.0});
@@ -561,11 +590,11 @@ GainSpace DefaultGainSpace(const GainScheduleParams& base, double u_unit) {
 TuneResult TuneGains(const TuningObjective& objective, const GainSpace& space,
                      const GainScheduleParams& start, const TunerOptions& options,
                      const std::string& out_dir) {
+  CheckGainSpace(space);
   TuneResult result;
   result.start = space.FromVector(space.ToVector(start));
   std::vector<double> lower, upper;
   for (const auto& d : space.dims) {
-    CHECK(d.lower > 0 && d.lower < d.upper) << d.name;
     lower.push_back(std::log10(d.lower));
     upper.push_back(std::log10(d.upper));
   }

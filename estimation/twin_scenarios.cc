@@ -5,8 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <sstream>
+#include <string>
 
 #include "problems/contact.h"
+#include "problems/errors.h"
 #include "problems/kinematics.h"
 #include "problems/signals.h"
 #include "problems/statics.h"
@@ -15,11 +18,17 @@ namespace softdob {
 namespace {
 
 // Body point of the truth at its static equilibrium for the 12 pressures p: the frame at
-// the end of physical segment `segment` (1..3), or halfway along it when `middle`.
+// the end of physical segment `segment` (1..3), or halfway along it when `middle`. Throws
+// InputError (field `field`, the option that set p) when the equilibrium is not found.
 Eigen::Vector3d TruthEquilibriumPoint(const Twin& twin, const Eigen::VectorXd& p, int segment,
-                                      bool middle) {
+                                      bool middle, const std::string& field) {
   const StaticSolution sol = SolveStaticEquilibrium(twin.truth, twin.input_map * p);
-  CHECK(sol.converged) << "truth equilibrium: " << sol.message;
+  if (!sol.converged) {
+    std::ostringstream s;
+    s << "no static equilibrium of the twin's truth at " << p.maxCoeff() << " Pa: "
+      << sol.message;
+    throw InputError("", 0, field, s.str());
+  }
   Kinematics kin;
   CalcKinematics(twin.truth, sol.q, &kin);
   const int end = twin.truth_frame_of(segment);
@@ -93,13 +102,18 @@ TwinRun MakeHoldRun(const std::string& name, const HoldProgram& program,
 TableExperiment MakeTableExperiment(const Twin& twin, const TwinProtocolOptions& o) {
   const Eigen::VectorXd p50 = ChamberPressures({2}, 0.5 * o.pressure);
   const Eigen::VectorXd p75 = ChamberPressures({2}, 0.75 * o.pressure);
-  const Eigen::Vector3d a = TruthEquilibriumPoint(twin, p50, 3, false);
-  const Eigen::Vector3d b = TruthEquilibriumPoint(twin, p75, 3, false);
+  const Eigen::Vector3d a = TruthEquilibriumPoint(twin, p50, 3, false, "pressure");
+  const Eigen::Vector3d b = TruthEquilibriumPoint(twin, p75, 3, false, "pressure");
   TableExperiment e;
   e.edge_direction = Eigen::Vector3d::UnitX();
   Eigen::Vector3d n = b - a;
   n.x() = 0.0;
-  CHECK_GT(n.norm(), 1e-6) << "50 and 75 kPa postures coincide";
+  if (!(n.norm() > 1e-6)) {
+    std::ostringstream s;
+    s << "the twin's postures with chamber 2 at 50 % and 75 % of " << o.pressure
+      << " Pa coincide (no table edge between them): raise it";
+    throw InputError("", 0, "pressure", s.str());
+  }
   n.normalize();
   PenaltyContact c;
   c.stiffness = o.table_stiffness;
@@ -149,7 +163,7 @@ PoleExperiment MakePoleExperiment(const Twin& twin, const TwinProtocolOptions& o
     PoleEvent& ev = k.ev;
     ev.segment = seg;
     ev.direction = Eigen::Vector3d(s2, sign * s2, 0.0);
-    ev.target = TruthEquilibriumPoint(twin, p, seg, true);
+    ev.target = TruthEquilibriumPoint(twin, p, seg, true, "pole_pressure");
     ev.t_start = t;
     ev.t_touch = t + o.pole_approach;
     ev.t_release = ev.t_touch + o.pole_hold;

@@ -52,7 +52,7 @@ struct TwinProtocolOptions {
   double sample_period = 0.01;      // [s] mocap 100 Hz
 };
 
-// 12 pressures with the given chambers (1..4) at p in every segment.
+// 12 pressures with the given chambers (1..4, CHECKed) at p in every segment.
 Eigen::VectorXd ChamberPressures(const std::vector<int>& chambers, double p);
 
 // A piecewise-constant pressure program (holds with ramps) and its hold windows.
@@ -74,6 +74,8 @@ struct TableExperiment {
   TwinRun contact;     // chamber 2 at 75 kPa
   Eigen::Vector3d edge_point, edge_direction;
 };
+// Throws InputError (field "pressure") when the truth has no static equilibrium at 50 or
+// 75 % of o.pressure, or its two postures coincide (no edge can separate them).
 TableExperiment MakeTableExperiment(const Twin& twin, const TwinProtocolOptions& o);
 
 // Experiment 2.
@@ -92,7 +94,8 @@ struct PoleExperiment {
   std::vector<int> chambers;     // the two inflated chambers (1..4)
 };
 // set_seed picks the chamber pair and the order of the 12 pushes (seed 0: chambers 1,2 and
-// the order segment 1..3, (+,+,-,-) each).
+// the order segment 1..3, (+,+,-,-) each). Throws InputError (field "pole_pressure") when
+// the truth has no static equilibrium at o.pole_pressure.
 PoleExperiment MakePoleExperiment(const Twin& twin, const TwinProtocolOptions& o,
                                   uint64_t set_seed);
 

@@ -62,10 +62,11 @@ struct ScenarioSetOptions {
 // integer, empty.
 std::vector<ScenarioSetOptions::Entry> ParseScenarioSpec(const std::string& spec,
                                                          const std::string& field = "--scenarios");
-// The scenarios, with `model` (must pass ValidateModel; CHECKed). sim1 and sim2 use the
-// paper's input pattern on any model: +-0.625 u_max alternating over the inputs (the
-// paper's [0.05, -0.05] per segment at the default u_max = 0.08 N m). Throws InputError
-// when options are invalid (or sim2 on a model without segments).
+// The scenarios, with `model`. sim1 and sim2 use the paper's input pattern on any model:
+// +-0.625 u_max alternating over the inputs (the paper's [0.05, -0.05] per segment at the
+// default u_max = 0.08 N m). Throws InputError when `model` fails ValidateModel (field
+// "model"), when options are invalid (field "scenario set"), or sim2 on a model without
+// segments.
 std::vector<Scenario> MakeTuningScenarios(const Model& model, const ScenarioSetOptions& options);
 
 struct TuningCase {
@@ -121,7 +122,8 @@ struct ObjectiveValue {
 
 class TuningObjective {
  public:
-  // Evaluates `reference` once for e_ss,ref. CHECKs config.IsValid and a non-empty case set.
+  // Evaluates `reference` once for e_ss,ref. Throws InputError on an invalid config (field
+  // "objective config", the message naming the member) or an empty case set (field "cases").
   TuningObjective(std::vector<TuningCase> cases, const ObjectiveConfig& config,
                   const GainScheduleParams& reference);
   // Thread-safe (const, no shared mutable state). Invalid params give +inf.
@@ -184,19 +186,22 @@ MinimizeResult MinimizeBounded(const std::function<double(const std::vector<doub
 // disabled parts are not searched.
 struct GainSpace {
   struct Dimension {
-    std::string name;  // gamma0, pole, weight, force_scale, input_pole, input_scale, raise
+    std::string name;  // gamma0, pole, weight, force_scale, input_pole, input_scale, raise,
+                       // velocity_scale, boost
     double lower = 0.0, upper = 0.0;  // in the parameter's units, 0 < lower < upper
   };
   GainScheduleParams base;
   std::vector<Dimension> dims;
-  // x (log10 values, size dims) -> params; ToVector clamps into the bounds.
+  // x (log10 values, size dims) -> params; ToVector clamps into the bounds. Both CHECK
+  // that every dimension names a parameter (TuneGains throws InputError first).
   GainScheduleParams FromVector(const std::vector<double>& x) const;
   std::vector<double> ToVector(const GainScheduleParams& p) const;
 };
 // The default space for `base`'s enabled parts: gamma0 [1, 100] 1/s, pole [2, 50] 1/s,
 // weight [0.1, 100] s^2/m, force_scale [1e-3, 10] N, input_pole [0.1, 20] 1/s,
 // input_scale [1e-3, 1] * u_unit (these two when quiet_input or motion_boost is on), raise
-// [0.01, 30], velocity_scale [1e-4, 1] m/s, boost [0.01, 30].
+// [0.01, 30], velocity_scale [1e-4, 1] m/s, boost [0.01, 30]. Throws InputError (field
+// "u_unit") unless u_unit is positive and finite.
 GainSpace DefaultGainSpace(const GainScheduleParams& base, double u_unit = 1.0);
 
 struct TuneResult {
@@ -206,7 +211,9 @@ struct TuneResult {
 };
 // Minimises objective.Evaluate over `space` from `start`. With out_dir non-empty, every
 // improvement writes out_dir/gains.yaml and out_dir/best.json (atomically) so that an
-// interrupted job leaves its best point.
+// interrupted job leaves its best point. Throws InputError on a space without dimensions,
+// with an unknown parameter name or bounds not 0 < lower < upper < inf (field
+// "gain space NAME"), or on invalid options (MinimizeBounded).
 TuneResult TuneGains(const TuningObjective& objective, const GainSpace& space,
                      const GainScheduleParams& start, const TunerOptions& options,
                      const std::string& out_dir = "");
