@@ -355,153 +355,192 @@ std::string IdentificationOptions::Validate() const {
   return "";
 }
 
-IdentificationResult IdentifyStatics(const Model& initial, const std::vector<IdentLog>& logs,
-                                     const IdentificationOptions& options) {
-  const std::string invalid = options.Validate();
-  CHECK(invalid.empty()) << invalid;
-  CHECK(!logs.empty()) << "IdentifyStatics: no logs";
-  const auto t0 = std::chrono::steady_clock::now();
-  IdentificationResult result;
-  const int nq = initial.nq();
+namespace {
+
+// --- Statics stage (IdentifyStatics), its steps in order --------------------------------
+
+// The rest phases of every log into result->rest_phases (a warning for a log without one),
+// the logs CHECKed against the model. Throws InputError when no log has a rest phase.
+void DetectAllRestPhases(const Model& initial, const std::vector<IdentLog>& logs,
+                         const RestDetectorOptions& rest, IdentificationResult* result) {
   for (size_t l = 0; l < logs.size(); ++l) {
     CheckIdentLog(logs[l]);
-    CHECK_EQ(logs[l].q.cols(), nq) << logs[l].name;
+    CHECK_EQ(logs[l].q.cols(), initial.nq()) << logs[l].name;
     CHECK_EQ(logs[l].u.cols(), initial.nu()) << logs[l].name;
-    const auto phases = DetectRestPhases(logs[l], static_cast<int>(l), options.rest);
+    const auto phases = DetectRestPhases(logs[l], static_cast<int>(l), rest);
     if (phases.empty()) {
-      result.warnings.push_back(logs[l].name + ": no rest phase detected");
+      result->warnings.push_back(logs[l].name + ": no rest phase detected");
     }
-    result.rest_phases.insert(result.rest_phases.end(), phases.begin(), phases.end());
+    result->rest_phases.insert(result->rest_phases.end(), phases.begin(), phases.end());
   }
-  if (result.rest_phases.empty()) {
+  if (result->rest_phases.empty()) {
     std::ostringstream s;
     s << "no rest phase detected in " << logs.size()
       << " log(s): a rest phase needs the input held constant and every q within "
-      << options.rest.q_threshold << " m for at least " << options.rest.dwell
+      << rest.q_threshold << " m for at least " << rest.dwell
       << " s; hold the inputs longer than the settling time or raise the threshold";
     throw InputError(logs[0].name, 0, "", s.str());
   }
+}
+
+// The statics parametrisation (its note as a warning), after checking that every prior
+// names a parameter of this identification (statics or damping).
+ParameterMap MakeCheckedParameterMap(const Model& initial, const IdentificationOptions& options,
+                                     std::vector<std::string>* warnings) {
   std::string note;
-  const ParameterMap map =
-      MakeParameterMap(initial, options.stiffness, options.actuation, &note);
-  if (!note.empty()) result.warnings.push_back(note);
-  {  // every prior must name a parameter of this identification (statics or damping)
-    std::vector<std::string> all = map.k_names;
-    all.insert(all.end(), map.a_names.begin(), map.a_names.end());
-    all.insert(all.end(), map.d_names.begin(), map.d_names.end());
-    CheckPriorNames(options.priors, all);
-  }
-  const int np = map.num_k() + map.num_a();
-  const int m = nq * static_cast<int>(result.rest_phases.size());
-  if (m <= np) {
-    std::ostringstream s;
-    s << "too few rest phases: " << result.rest_phases.size() << " phase(s) give " << m
-      << " residuals for " << np << " parameters; hold more distinct inputs";
-    throw InputError(logs[0].name, 0, "", s.str());
-  }
-  // Unexcited coordinates (a data-level hint; the rank test below decides).
+  ParameterMap map = MakeParameterMap(initial, options.stiffness, options.actuation, &note);
+  if (!note.empty()) warnings->push_back(note);
+  std::vector<std::string> all = map.k_names;
+  all.insert(all.end(), map.a_names.begin(), map.a_names.end());
+  all.insert(all.end(), map.d_names.begin(), map.d_names.end());
+  CheckPriorNames(options.priors, all);
+  return map;
+}
+
+// Throws InputError (file = the first log's name) unless the m rest residuals outnumber
+// the np parameters.
+void CheckEnoughRestResiduals(int m, int np, size_t phases, const std::string& file) {
+  if (m > np) return;
+  std::ostringstream s;
+  s << "too few rest phases: " << phases << " phase(s) give " << m << " residuals for " << np
+    << " parameters; hold more distinct inputs";
+  throw InputError(file, 0, "", s.str());
+}
+
+// Unexcited coordinates (a data-level hint; the rank test of Analyze decides).
+void WarnUnexcitedCoordinates(const std::vector<RestPhase>& phases, int nq, double q_threshold,
+                              std::vector<std::string>* warnings) {
   for (int i = 0; i < nq; ++i) {
     double qmax = 0;
-    for (const auto& p : result.rest_phases) qmax = std::max(qmax, std::abs(p.q[i]));
-    if (qmax <= options.rest.q_threshold) {
+    for (const auto& p : phases) qmax = std::max(qmax, std::abs(p.q[i]));
+    if (qmax <= q_threshold) {
       std::ostringstream w;
       w << "coordinate q" << i << " is not excited in any rest phase (max |q" << i
         << "| = " << qmax << " m)";
-      result.warnings.push_back(w.str());
+      warnings->push_back(w.str());
     }
   }
+}
 
-  Eigen::VectorXd theta_k = InitialLogStiffness(initial, map);
-  Eigen::VectorXd theta_a = Eigen::VectorXd::Zero(map.num_a());
-  const Eigen::VectorXd theta_k0 = theta_k;
-  // Unwhitened, unweighted residual RMS [N] at (theta_k, theta_a).
-  auto force_rms = [&]() {
-    double ss = 0;
-    for (const auto& p : result.rest_phases) {
-      const StaticRestResidual f(initial, map, p.q, p.u, 1.0);
-      Eigen::VectorXd r(nq);
-      const double* params[] = {theta_k.data(), theta_a.data()};
-      f(params, r.data());
-      ss += r.squaredNorm();
-    }
-    return std::sqrt(ss / m);
-  };
-  StageReport stage;
-  stage.name = "statics";
-  stage.residuals = m;
-  stage.rms_before = force_rms();
-  auto problem = std::make_unique<ceres::Problem>();
+// The statics fit: its parameter blocks (theta_k log-stiffness, theta_a log-actuation
+// scales; stable addresses for the problem), the rest residuals, and the parameters'
+// names and initial values (DescribeStaticsParameters).
+struct StaticsFit {
+  StaticsFit(const Model& initial_model, const ParameterMap& parameter_map)
+      : initial(initial_model),
+        map(parameter_map),
+        theta_k(InitialLogStiffness(initial_model, parameter_map)),
+        theta_a(Eigen::VectorXd::Zero(parameter_map.num_a())),
+        theta_k0(theta_k) {}
+  int np() const { return map.num_k() + map.num_a(); }
+
+  const Model& initial;
+  const ParameterMap& map;
+  Eigen::VectorXd theta_k, theta_a;
+  const Eigen::VectorXd theta_k0;
+  ceres::Problem problem;
   std::vector<ceres::ResidualBlockId> blocks;
-  for (const auto& p : result.rest_phases) {
+  std::vector<std::string> names;     // np: stiffness, then actuation
+  std::vector<double*> interest;      // theta_k (and theta_a when num_a > 0)
+  std::vector<int> sizes;             // of the interest blocks
+  std::vector<double> initial_values;  // np, in the parameters' units
+  Eigen::VectorXd theta0;             // np, theta at the initial values
+};
+
+// Unwhitened, unweighted residual RMS [N] at the fit's (theta_k, theta_a).
+double RestForceRms(const StaticsFit& fit, const std::vector<RestPhase>& phases) {
+  const int nq = fit.initial.nq();
+  const int m = nq * static_cast<int>(phases.size());
+  double ss = 0;
+  for (const auto& p : phases) {
+    const StaticRestResidual f(fit.initial, fit.map, p.q, p.u, 1.0);
+    Eigen::VectorXd r(nq);
+    const double* params[] = {fit.theta_k.data(), fit.theta_a.data()};
+    f(params, r.data());
+    ss += r.squaredNorm();
+  }
+  return std::sqrt(ss / m);
+}
+
+// One residual block per rest phase, weighted by sqrt(samples), whitened per
+// options.whiten, under the robust loss of options.loss.
+void AddRestResiduals(const std::vector<RestPhase>& phases, const IdentificationOptions& options,
+                      StaticsFit* fit) {
+  for (const auto& p : phases) {
     const double w = std::sqrt(static_cast<double>(p.samples()));
     ceres::CostFunction* f =
-        StaticRestResidual::Create(initial, map, p.q, p.u, w, options.whiten);
-    std::vector<double*> params = {theta_k.data()};
-    if (map.num_a() > 0) params.push_back(theta_a.data());
-    blocks.push_back(problem->AddResidualBlock(f, MakeLoss(options), params));
+        StaticRestResidual::Create(fit->initial, fit->map, p.q, p.u, w, options.whiten);
+    std::vector<double*> params = {fit->theta_k.data()};
+    if (fit->map.num_a() > 0) params.push_back(fit->theta_a.data());
+    fit->blocks.push_back(fit->problem.AddResidualBlock(f, MakeLoss(options), params));
   }
-  const ceres::Solver::Options so = MakeSolverOptions(options, ceres::DENSE_QR);
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, problem.get(), &summary);
-  FillSolverReport(summary, &stage);
-  const double sigma2 = EvalResiduals(problem.get(), blocks).squaredNorm() / (m - np);
+}
 
-  std::vector<std::string> names = map.k_names;
-  names.insert(names.end(), map.a_names.begin(), map.a_names.end());
-  std::vector<double*> interest = {theta_k.data()};
-  std::vector<int> sizes = {map.num_k()};
+// Names, interest blocks and their sizes, and the initial values in the parameters' units
+// with theta there.
+void DescribeStaticsParameters(StaticsFit* fit) {
+  const ParameterMap& map = fit->map;
+  const Model& initial = fit->initial;
+  const int np = fit->np();
+  fit->names = map.k_names;
+  fit->names.insert(fit->names.end(), map.a_names.begin(), map.a_names.end());
+  fit->interest = {fit->theta_k.data()};
+  fit->sizes = {map.num_k()};
   if (map.num_a() > 0) {
-    interest.push_back(theta_a.data());
-    sizes.push_back(map.num_a());
+    fit->interest.push_back(fit->theta_a.data());
+    fit->sizes.push_back(map.num_a());
   }
-  // Initial values in the parameters' units, and theta there.
-  std::vector<double> initial_values(np);
-  Eigen::VectorXd theta0(np);
+  fit->initial_values.resize(np);
+  fit->theta0.resize(np);
   for (int i = 0; i < np; ++i) {
     if (i < map.num_k()) {
-      initial_values[i] = std::exp(theta_k0[i]);
-      theta0[i] = theta_k0[i];
+      fit->initial_values[i] = std::exp(fit->theta_k0[i]);
+      fit->theta0[i] = fit->theta_k0[i];
     } else {
       const int a = i - map.num_k();
-      initial_values[i] = map.num_a() == 1 ? initial.chamber_moment_slope
-                          : initial.chamber_gain.empty() ? 1.0
-                                                         : initial.chamber_gain[a];
-      theta0[i] = 0;
+      fit->initial_values[i] = map.num_a() == 1 ? initial.chamber_moment_slope
+                               : initial.chamber_gain.empty() ? 1.0
+                                                              : initial.chamber_gain[a];
+      fit->theta0[i] = 0;
     }
   }
-  const BlockPriors bp = MakeBlockPriors(options.priors, names, initial_values, theta0);
-  Uncertainty unc = Analyze(problem.get(), interest, sizes, {}, blocks, names, sigma2,
-                            options.rank_tolerance, &result.warnings, bp.has);
-  stage.min_relative_singular_value = unc.min_relative_singular_value;
-  if (bp.any()) {
-    // Second solve with the priors, from the data-only fit; parameters the data do not
-    // determine start at their prior's value (the data-only fit leaves them anywhere).
-    for (int i = 0; i < np; ++i) {
-      if (unc.identifiable[i] || !bp.has[i]) continue;
-      (i < map.num_k() ? theta_k[i] : theta_a[i - map.num_k()]) = bp.theta_mean[i];
-    }
-    const double s = std::sqrt(std::max(sigma2, kVarianceFloor));
-    AddPriorBlock(problem.get(), theta_k.data(), 0, map.num_k(), bp, s);
-    if (map.num_a() > 0) {
-      AddPriorBlock(problem.get(), theta_a.data(), map.num_k(), map.num_a(), bp, s);
-    }
-    SolveWithPriors(so, problem.get(), &stage);
-    unc.cov = PosteriorCovariance(Information(problem.get(), interest, np, {}, blocks), sigma2,
-                                  unc.identifiable, bp);
+}
+
+// The second solve with the priors (identify.h), from the data-only fit: parameters the
+// data do not determine start at their prior's value (the data-only fit leaves them
+// anywhere); unc->cov becomes the posterior covariance.
+void RefitStaticsWithPriors(const ceres::Solver::Options& so, double sigma2,
+                            const BlockPriors& bp, StaticsFit* fit, Uncertainty* unc,
+                            StageReport* stage) {
+  const int nk = fit->map.num_k(), na = fit->map.num_a();
+  for (int i = 0; i < fit->np(); ++i) {
+    if (unc->identifiable[i] || !bp.has[i]) continue;
+    (i < nk ? fit->theta_k[i] : fit->theta_a[i - nk]) = bp.theta_mean[i];
   }
-  stage.rms_after = force_rms();
-  result.model = ApplyStatics(initial, map, theta_k, theta_a);
-  for (int i = 0; i < np; ++i) {
+  const double s = std::sqrt(std::max(sigma2, kVarianceFloor));
+  AddPriorBlock(&fit->problem, fit->theta_k.data(), 0, nk, bp, s);
+  if (na > 0) AddPriorBlock(&fit->problem, fit->theta_a.data(), nk, na, bp, s);
+  SolveWithPriors(so, &fit->problem, stage);
+  unc->cov = PosteriorCovariance(
+      Information(&fit->problem, fit->interest, fit->np(), {}, fit->blocks), sigma2,
+      unc->identifiable, bp);
+}
+
+// The statics parameters' estimates, standard errors by the delta method.
+void AppendStaticsEstimates(const StaticsFit& fit, const BlockPriors& bp, const Uncertainty& unc,
+                            IdentificationResult* result) {
+  const ParameterMap& map = fit.map;
+  for (int i = 0; i < fit.np(); ++i) {
     ParameterEstimate e;
-    e.name = names[i];
+    e.name = fit.names[i];
     e.identifiable = unc.identifiable[i];
-    e.initial = initial_values[i];
+    e.initial = fit.initial_values[i];
     if (i < map.num_k()) {
       e.unit = "N/m";
-      e.value = std::exp(theta_k[i]);
+      e.value = std::exp(fit.theta_k[i]);
     } else {
       e.unit = map.num_a() == 1 ? "N m/Pa" : "1";
-      e.value = e.initial * std::exp(theta_a[i - map.num_k()]);
+      e.value = e.initial * std::exp(fit.theta_a[i - map.num_k()]);
     }
     if (bp.has[i]) {
       e.prior_value = bp.prior[i].value;
@@ -509,8 +548,49 @@ IdentificationResult IdentifyStatics(const Model& initial, const std::vector<Ide
     }
     // Delta method: se(v) = v se(ln v)
     e.std_error = e.identifiable || bp.has[i] ? e.value * std::sqrt(unc.cov(i, i)) : kNaN;
-    result.parameters.push_back(e);
+    result->parameters.push_back(e);
   }
+}
+
+}  // namespace
+
+IdentificationResult IdentifyStatics(const Model& initial, const std::vector<IdentLog>& logs,
+                                     const IdentificationOptions& options) {
+  const std::string invalid = options.Validate();
+  CHECK(invalid.empty()) << invalid;
+  CHECK(!logs.empty()) << "IdentifyStatics: no logs";
+  const auto t0 = std::chrono::steady_clock::now();
+  IdentificationResult result;
+  DetectAllRestPhases(initial, logs, options.rest, &result);
+  const ParameterMap map = MakeCheckedParameterMap(initial, options, &result.warnings);
+  const int nq = initial.nq();
+  const int np = map.num_k() + map.num_a();
+  const int m = nq * static_cast<int>(result.rest_phases.size());
+  CheckEnoughRestResiduals(m, np, result.rest_phases.size(), logs[0].name);
+  WarnUnexcitedCoordinates(result.rest_phases, nq, options.rest.q_threshold, &result.warnings);
+
+  StaticsFit fit(initial, map);
+  StageReport stage;
+  stage.name = "statics";
+  stage.residuals = m;
+  stage.rms_before = RestForceRms(fit, result.rest_phases);
+  AddRestResiduals(result.rest_phases, options, &fit);
+  const ceres::Solver::Options so = MakeSolverOptions(options, ceres::DENSE_QR);
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &fit.problem, &summary);
+  FillSolverReport(summary, &stage);
+  const double sigma2 = EvalResiduals(&fit.problem, fit.blocks).squaredNorm() / (m - np);
+
+  DescribeStaticsParameters(&fit);
+  const BlockPriors bp =
+      MakeBlockPriors(options.priors, fit.names, fit.initial_values, fit.theta0);
+  Uncertainty unc = Analyze(&fit.problem, fit.interest, fit.sizes, {}, fit.blocks, fit.names,
+                            sigma2, options.rank_tolerance, &result.warnings, bp.has);
+  stage.min_relative_singular_value = unc.min_relative_singular_value;
+  if (bp.any()) RefitStaticsWithPriors(so, sigma2, bp, &fit, &unc, &stage);
+  stage.rms_after = RestForceRms(fit, result.rest_phases);
+  result.model = ApplyStatics(initial, map, fit.theta_k, fit.theta_a);
+  AppendStaticsEstimates(fit, bp, unc, &result);
   result.correlation.resize(0, 0);
   AppendCorrelation(unc.cov, &result);
   stage.seconds = Seconds(t0);
@@ -519,325 +599,375 @@ IdentificationResult IdentifyStatics(const Model& initial, const std::vector<Ide
   return result;
 }
 
-void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOptions& options,
-                     IdentificationResult* result) {
-  const std::string invalid = options.Validate();
-  CHECK(invalid.empty()) << invalid;
-  const auto t0 = std::chrono::steady_clock::now();
-  const Model& model = result->model;
-  const int nq = model.nq();
-  // 0: one shooting interval per window (single shooting of each window).
-  const int mlen = options.shooting_interval > 0 ? options.shooting_interval
-                                                 : std::numeric_limits<int>::max() / 2;
-  Eigen::VectorXd theta_d(nq);
-  for (int i = 0; i < nq; ++i) {
+namespace {
+
+// --- Damping stage (IdentifyDamping), its steps in order --------------------------------
+
+// The fitted windows of the logs the damping stage uses.
+struct TransientWindows {
+  std::vector<const IdentLog*> logs;
+  std::vector<std::vector<std::pair<int, int>>> windows;  // per log, [start, end) samples
+  std::vector<std::vector<int>> last;  // per log, each window's last input change
+};
+
+// ln D_ii of the model (1 N s/m where it has none): the start and the reference values.
+Eigen::VectorXd InitialLogDamping(const Model& model) {
+  Eigen::VectorXd theta_d(model.nq());
+  for (int i = 0; i < model.nq(); ++i) {
     theta_d[i] = std::log(model.damping(i, i) > 0 ? model.damping(i, i) : 1.0);
   }
-  const Eigen::VectorXd theta_d0 = theta_d;
-  // Node states: one nq block per shooting node, stable addresses.
-  std::vector<std::unique_ptr<Eigen::VectorXd>> nodes;
-  std::vector<double*> nuisance;
-  ceres::Problem::Options po;
-  ceres::Problem problem(po);
-  std::vector<ceres::ResidualBlockId> blocks;
-  std::vector<int> meas_rows;  // measurement rows of each block (then nq continuity rows)
-  int logs_used = 0;
-  int n_meas = 0;
-  std::vector<ceres::CostFunction*> block_funcs;  // owned by the problem
-  std::vector<Eigen::VectorXd*> block_next;       // next node of each block, or null
-  std::vector<const IdentLog*> used_logs;
-  std::vector<std::vector<std::pair<int, int>>> used_windows;
-  std::vector<std::vector<int>> used_last;  // each window's last input change
+  return theta_d;
+}
+
+// Windows [start, end) of one log (n >= 2 samples): one per input-change episode, a
+// maximal run of samples whose input differs from the previous one (a pressure ramp is one
+// episode, a step one sample), plus the log's start; each runs from the episode's first
+// change to transient_window after its last change, or to the next episode. <= 0: the
+// whole log.
+void EpisodeWindows(const IdentLog& log, double transient_window,
+                    std::vector<std::pair<int, int>>* windows, std::vector<int>* lasts) {
+  const int n = log.samples();
+  auto changed = [&](int k) {
+    return (log.u.row(k) - log.u.row(k - 1)).cwiseAbs().maxCoeff() > 0;
+  };
+  std::vector<std::pair<int, int>> episodes = {{0, 0}};  // first, last change
+  for (int k = 1; k < n; ++k) {
+    if (!changed(k)) continue;
+    if (episodes.size() > 1 && episodes.back().second == k - 1) {
+      episodes.back().second = k;
+    } else {
+      episodes.emplace_back(k, k);
+    }
+  }
+  for (size_t w = 0; w < episodes.size(); ++w) {
+    const int begin = episodes[w].first, last = episodes[w].second;
+    int end = w + 1 < episodes.size() ? episodes[w + 1].first : n;
+    if (transient_window > 0) {
+      while (end - 1 > last && log.t[end - 1] - log.t[last] > transient_window) --end;
+    }
+    if (end - begin >= 2) {
+      windows->emplace_back(begin, end);
+      lasts->push_back(last);
+    }
+  }
+  if (transient_window <= 0) {
+    *windows = {{0, n}};
+    *lasts = {episodes.back().second};
+  }
+}
+
+// The windows of every log (logs shorter than 2 samples skipped with a warning), the logs
+// CHECKed against nq.
+TransientWindows SelectTransientWindows(const std::vector<IdentLog>& logs, int nq,
+                                        double transient_window,
+                                        std::vector<std::string>* warnings) {
+  TransientWindows tw;
   for (const auto& log : logs) {
     CheckIdentLog(log);
     CHECK_EQ(log.q.cols(), nq);
-    const int n = log.samples();
-    if (n < 2) {
-      result->warnings.push_back(log.name + ": shorter than 2 samples, skipped by the damping "
-                                            "stage");
+    if (log.samples() < 2) {
+      warnings->push_back(log.name + ": shorter than 2 samples, skipped by the damping "
+                                     "stage");
       continue;
-    }
-    // Windows [start, end): one per input-change episode, a maximal run of samples whose
-    // input differs from the previous one (a pressure ramp is one episode, a step one
-    // sample), plus the log's start; each runs from the episode's first change to
-    // transient_window after its last change, or to the next episode.
-    auto changed = [&](int k) {
-      return (log.u.row(k) - log.u.row(k - 1)).cwiseAbs().maxCoeff() > 0;
-    };
-    std::vector<std::pair<int, int>> episodes = {{0, 0}};  // first, last change
-    for (int k = 1; k < n; ++k) {
-      if (!changed(k)) continue;
-      if (episodes.size() > 1 && episodes.back().second == k - 1) {
-        episodes.back().second = k;
-      } else {
-        episodes.emplace_back(k, k);
-      }
     }
     std::vector<std::pair<int, int>> windows;
     std::vector<int> lasts;
-    for (size_t w = 0; w < episodes.size(); ++w) {
-      const int begin = episodes[w].first, last = episodes[w].second;
-      int end = w + 1 < episodes.size() ? episodes[w + 1].first : n;
-      if (options.transient_window > 0) {
-        while (end - 1 > last && log.t[end - 1] - log.t[last] > options.transient_window) --end;
-      }
-      if (end - begin >= 2) {
-        windows.emplace_back(begin, end);
-        lasts.push_back(last);
-      }
-    }
-    if (options.transient_window <= 0) {
-      windows = {{0, n}};
-      lasts = {episodes.back().second};
-    }
-    used_logs.push_back(&log);
-    used_windows.push_back(windows);
-    used_last.push_back(lasts);
+    EpisodeWindows(log, transient_window, &windows, &lasts);
+    tw.logs.push_back(&log);
+    tw.windows.push_back(windows);
+    tw.last.push_back(lasts);
   }
-  // Start from the equation-error estimate (linear, residuals.h) over the whole windows
-  // (increments much larger than the posture noise; short intervals near rest bias it low,
-  // errors in variables): the output-error fit then needs a few iterations. Coordinates it
-  // cannot estimate (not excited, or a non-positive value from noise) keep the model's
-  // value.
-  const Eigen::VectorXd d_ee =
-      EquationErrorDamping(model, used_logs, used_windows, std::numeric_limits<int>::max() / 2,
-                           options.full_dynamics);
-  for (int i = 0; i < nq; ++i) {
-    if (std::isfinite(d_ee[i]) && d_ee[i] > 0) theta_d[i] = std::log(d_ee[i]);
+  return tw;
+}
+
+// Start from the equation-error estimate (linear, residuals.h) over the whole windows
+// (increments much larger than the posture noise; short intervals near rest bias it low,
+// errors in variables): the output-error fit then needs a few iterations. Coordinates it
+// cannot estimate (not excited, or a non-positive value from noise) keep the model's
+// value.
+void StartAtEquationErrorDamping(const Model& model, const TransientWindows& tw,
+                                 bool full_dynamics, Eigen::VectorXd* theta_d) {
+  const Eigen::VectorXd d_ee = EquationErrorDamping(
+      model, tw.logs, tw.windows, std::numeric_limits<int>::max() / 2, full_dynamics);
+  for (int i = 0; i < model.nq(); ++i) {
+    if (std::isfinite(d_ee[i]) && d_ee[i] > 0) (*theta_d)[i] = std::log(d_ee[i]);
   }
-  // Slowest time constant [s]: D_ii / K_ii of model (2); with full_dynamics also the
-  // slowest decay 1 / |Re lambda| of the full model's linearisation. Whether model (2)
-  // holds: its modes mu = eig(-D^-1 J) against the full model's lambda =
-  // eig([0 I; -B^-1 J, -B^-1 D]) (J = d(f + G - A u)/dq) at the first window's start
-  // (qd = 0): each mu should have a lambda within kMaxQuasiStaticMismatch of it (for one
-  // coordinate, lambda_slow = mu (1 + 1 / (4 zeta^2) + ...)).
-  double tau_max = 0;
-  for (int i = 0; i < nq; ++i) {
-    if (model.stiffness(i, i) > 0) tau_max = std::max(tau_max, std::exp(theta_d[i]) / model.stiffness(i, i));
-  }
-  // Longest sample interval in the windows [s] (the RK4 substeps below).
+}
+
+// Longest sample interval in the windows [s] (the RK4 substeps).
+double LongestSampleInterval(const TransientWindows& tw) {
   double h = 0;
-  for (size_t l = 0; l < used_logs.size(); ++l) {
-    for (const auto& [w0, w1] : used_windows[l]) {
-      for (int k = w0 + 1; k < w1; ++k) h = std::max(h, used_logs[l]->t[k] - used_logs[l]->t[k - 1]);
+  for (size_t l = 0; l < tw.logs.size(); ++l) {
+    for (const auto& [w0, w1] : tw.windows[l]) {
+      for (int k = w0 + 1; k < w1; ++k) h = std::max(h, tw.logs[l]->t[k] - tw.logs[l]->t[k - 1]);
     }
   }
-  // RK4 steps per sample: the fewest with h_sub |lambda| <= kMaxRk4Step (see below).
-  constexpr double kMaxRk4Step = 0.25;
-  auto substeps_for = [&](double rate) {
-    return std::min(1000, std::max(1, static_cast<int>(std::ceil(rate * h / kMaxRk4Step - 1e-12))));
-  };
-  double mismatch = 0;
+  return h;
+}
+
+// RK4 steps per sample: the fewest with h_sub |lambda| <= kMaxRk4Step for the fastest
+// eigenvalue `rate` = |lambda| (ChooseSubsteps), h the longest sample interval.
+constexpr double kMaxRk4Step = 0.25;
+int SubstepsForRate(double rate, double h) {
+  return std::min(1000, std::max(1, static_cast<int>(std::ceil(rate * h / kMaxRk4Step - 1e-12))));
+}
+
+// The two models compared at the start values (see CompareModels).
+struct ModelComparison {
+  double tau_max = 0;     // slowest time constant [s]
+  double mismatch = 0;    // largest relative distance of a mode of (2) to one of (1)
   int full_substeps = 0;  // what the full model would need at the first window's start
-  if (!used_logs.empty() && !used_windows[0].empty()) {
-    const int k = used_windows[0][0].first;
-    const Eigen::VectorXd q0 = used_logs[0]->q.row(k).transpose();
-    const Eigen::VectorXd u0 = used_logs[0]->u.row(k).transpose();
-    const Eigen::VectorXd d = theta_d.array().exp();
-    Eigen::VectorXd x0 = Eigen::VectorXd::Zero(2 * nq), xdot;
-    x0.head(nq) = q0;
-    Eigen::MatrixXd fx;
-    if (CalcFullModelRate(model, x0, u0, d, &xdot, &fx)) {
-      const Eigen::VectorXcd lambda = fx.eigenvalues();
-      full_substeps = substeps_for(lambda.cwiseAbs().maxCoeff());
-      const Eigen::VectorXcd mu =
-          (-(d.cwiseInverse().asDiagonal() * CalcStaticForceJacobian(model, q0, u0))).eigenvalues();
-      for (int i = 0; i < mu.size(); ++i) {
-        double best = std::numeric_limits<double>::infinity();
-        for (int j = 0; j < lambda.size(); ++j) best = std::min(best, std::abs(lambda[j] - mu[i]));
-        if (std::abs(mu[i]) > 0) mismatch = std::max(mismatch, best / std::abs(mu[i]));
-      }
-      if (options.full_dynamics) {
-        double slowest = std::numeric_limits<double>::infinity();
-        for (int j = 0; j < lambda.size(); ++j) {
-          if (std::abs(lambda[j].real()) > 0) slowest = std::min(slowest, std::abs(lambda[j].real()));
-        }
-        if (std::isfinite(slowest)) tau_max = std::max(tau_max, 1.0 / slowest);
-      }
+};
+
+// Slowest time constant [s]: D_ii / K_ii of model (2); with full_dynamics also the
+// slowest decay 1 / |Re lambda| of the full model's linearisation. Whether model (2)
+// holds: its modes mu = eig(-D^-1 J) against the full model's lambda =
+// eig([0 I; -B^-1 J, -B^-1 D]) (J = d(f + G - A u)/dq) at the first window's start
+// (qd = 0): each mu should have a lambda within kMaxQuasiStaticMismatch of it (for one
+// coordinate, lambda_slow = mu (1 + 1 / (4 zeta^2) + ...)).
+ModelComparison CompareModels(const Model& model, const TransientWindows& tw,
+                              const Eigen::VectorXd& theta_d, bool full_dynamics, double h) {
+  const int nq = model.nq();
+  ModelComparison c;
+  for (int i = 0; i < nq; ++i) {
+    if (model.stiffness(i, i) > 0) c.tau_max = std::max(c.tau_max, std::exp(theta_d[i]) / model.stiffness(i, i));
+  }
+  if (tw.logs.empty() || tw.windows[0].empty()) return c;
+  const int k = tw.windows[0][0].first;
+  const Eigen::VectorXd q0 = tw.logs[0]->q.row(k).transpose();
+  const Eigen::VectorXd u0 = tw.logs[0]->u.row(k).transpose();
+  const Eigen::VectorXd d = theta_d.array().exp();
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(2 * nq), xdot;
+  x0.head(nq) = q0;
+  Eigen::MatrixXd fx;
+  if (!CalcFullModelRate(model, x0, u0, d, &xdot, &fx)) return c;
+  const Eigen::VectorXcd lambda = fx.eigenvalues();
+  c.full_substeps = SubstepsForRate(lambda.cwiseAbs().maxCoeff(), h);
+  const Eigen::VectorXcd mu =
+      (-(d.cwiseInverse().asDiagonal() * CalcStaticForceJacobian(model, q0, u0))).eigenvalues();
+  for (int i = 0; i < mu.size(); ++i) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < lambda.size(); ++j) best = std::min(best, std::abs(lambda[j] - mu[i]));
+    if (std::abs(mu[i]) > 0) c.mismatch = std::max(c.mismatch, best / std::abs(mu[i]));
+  }
+  if (full_dynamics) {
+    double slowest = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < lambda.size(); ++j) {
+      if (std::abs(lambda[j].real()) > 0) slowest = std::min(slowest, std::abs(lambda[j].real()));
     }
+    if (std::isfinite(slowest)) c.tau_max = std::max(c.tau_max, 1.0 / slowest);
   }
-  if (!options.full_dynamics && mismatch > kMaxQuasiStaticMismatch) {
-    std::ostringstream w;
-    w << "inertia matters: a mode of the quasi-static model (2) is " << 100 * mismatch
-      << " % away from the nearest mode of the full model (1) at the start values (> "
-      << 100 * kMaxQuasiStaticMismatch << " %): model (2) may misfit transients that excite "
-         "that mode and bias the damping; compare with the full model (full_dynamics, "
-         "--full_dynamics), which needs about "
-      << full_substeps << " RK4 substep(s) per sample here (its fast inertial modes)";
-    result->warnings.push_back(w.str());
-  }
-  // The shooting windows end transient_time_constants slowest time constants after the
-  // window's last input change (the rest of the response says next to nothing about D),
-  // or at transient_window, whichever is first.
-  const double cut = options.transient_time_constants * tau_max;
-  for (size_t l = 0; l < used_logs.size() && cut > 0; ++l) {
-    const IdentLog& log = *used_logs[l];
-    for (size_t w = 0; w < used_windows[l].size(); ++w) {
-      auto& [w0, w1] = used_windows[l][w];
-      const int last = used_last[l][w];
+  return c;
+}
+
+// The warnings of the model comparison: on model (2), when inertia matters; on the full
+// model (1), when model (2) would do.
+std::string InertiaMattersWarning(const ModelComparison& c) {
+  std::ostringstream w;
+  w << "inertia matters: a mode of the quasi-static model (2) is " << 100 * c.mismatch
+    << " % away from the nearest mode of the full model (1) at the start values (> "
+    << 100 * kMaxQuasiStaticMismatch << " %): model (2) may misfit transients that excite "
+       "that mode and bias the damping; compare with the full model (full_dynamics, "
+       "--full_dynamics), which needs about "
+    << c.full_substeps << " RK4 substep(s) per sample here (its fast inertial modes)";
+  return w.str();
+}
+
+std::string QuasiStaticSufficesWarning(double mismatch, int substeps) {
+  std::ostringstream w;
+  w << "the quasi-static model (2)'s modes are within " << 100 * mismatch
+    << " % of the full model's: model (2) fits about as well at a fraction of the cost; the "
+       "full model's fast inertial modes need "
+    << substeps << " RK4 substep(s) per sample here";
+  return w.str();
+}
+
+// The shooting windows end `cut` [s] (transient_time_constants slowest time constants)
+// after the window's last input change (the rest of the response says next to nothing
+// about D), or at transient_window, whichever is first; cut <= 0: no such cut.
+void CutWindows(double cut, TransientWindows* tw) {
+  for (size_t l = 0; l < tw->logs.size() && cut > 0; ++l) {
+    const IdentLog& log = *tw->logs[l];
+    for (size_t w = 0; w < tw->windows[l].size(); ++w) {
+      auto& [w0, w1] = tw->windows[l][w];
+      const int last = tw->last[l][w];
       while (w1 - 1 > std::max(w0 + 1, last) && log.t[w1 - 1] - log.t[last] > cut) --w1;
     }
   }
-  // RK4 substeps: given, or (0) the fewest with z = h_sub |lambda| <= kMaxRk4Step for the
-  // fastest eigenvalue lambda of the rate's state Jacobian -D^-1 d(f + G - A u)/dq at the
-  // start values (elastic, gravity and actuation terms), evaluated at the first and last
-  // sample of every window, h the longest sample interval in the windows. For a mode
-  // x' = -x / tau, RK4 makes a relative error ~z^4 / 120 in the response (3e-5 at
-  // z = 0.25), far below posture noise on any step worth fitting, and is stable up to
-  // z = 2.78; the paper's arm at 100 Hz gets 1.
-  int substeps = options.substeps;
-  if (substeps == 0) {
-    const Eigen::VectorXd d_inv = (-theta_d.array()).exp();
-    double rate = 0;
-    for (size_t l = 0; l < used_logs.size(); ++l) {
-      const IdentLog& log = *used_logs[l];
-      for (const auto& [w0, w1] : used_windows[l]) {
-        for (int k : {w0, w1 - 1}) {
-          Eigen::MatrixXd jac;
-          if (options.full_dynamics) {
-            Eigen::VectorXd xdot;
-            if (!CalcFullModelRate(model, FullState(log, k), log.u.row(k).transpose(),
-                                   theta_d.array().exp(), &xdot, &jac)) {
-              continue;  // not finite at a logged state: nothing to learn about the rate
-            }
-          } else {
-            jac = d_inv.asDiagonal() * CalcStaticForceJacobian(model, log.q.row(k).transpose(),
-                                                               log.u.row(k).transpose());
+}
+
+// RK4 substeps when not given: the fewest with z = h_sub |lambda| <= kMaxRk4Step for the
+// fastest eigenvalue lambda of the rate's state Jacobian -D^-1 d(f + G - A u)/dq at the
+// start values (elastic, gravity and actuation terms), evaluated at the first and last
+// sample of every window, h the longest sample interval in the windows. For a mode
+// x' = -x / tau, RK4 makes a relative error ~z^4 / 120 in the response (3e-5 at
+// z = 0.25), far below posture noise on any step worth fitting, and is stable up to
+// z = 2.78; the paper's arm at 100 Hz gets 1.
+int ChooseSubsteps(const Model& model, const TransientWindows& tw, const Eigen::VectorXd& theta_d,
+                   bool full_dynamics, double h) {
+  const Eigen::VectorXd d_inv = (-theta_d.array()).exp();
+  double rate = 0;
+  for (size_t l = 0; l < tw.logs.size(); ++l) {
+    const IdentLog& log = *tw.logs[l];
+    for (const auto& [w0, w1] : tw.windows[l]) {
+      for (int k : {w0, w1 - 1}) {
+        Eigen::MatrixXd jac;
+        if (full_dynamics) {
+          Eigen::VectorXd xdot;
+          if (!CalcFullModelRate(model, FullState(log, k), log.u.row(k).transpose(),
+                                 theta_d.array().exp(), &xdot, &jac)) {
+            continue;  // not finite at a logged state: nothing to learn about the rate
           }
-          rate = std::max(rate, jac.eigenvalues().cwiseAbs().maxCoeff());
+        } else {
+          jac = d_inv.asDiagonal() * CalcStaticForceJacobian(model, log.q.row(k).transpose(),
+                                                             log.u.row(k).transpose());
         }
+        rate = std::max(rate, jac.eigenvalues().cwiseAbs().maxCoeff());
       }
     }
-    substeps = substeps_for(rate);
   }
-  if (options.full_dynamics && mismatch <= kMaxQuasiStaticMismatch) {
-    std::ostringstream w;
-    w << "the quasi-static model (2)'s modes are within " << 100 * mismatch
-      << " % of the full model's: model (2) fits about as well at a fraction of the cost; the "
-         "full model's fast inertial modes need "
-      << substeps << " RK4 substep(s) per sample here";
-    result->warnings.push_back(w.str());
+  return SubstepsForRate(rate, h);
+}
+
+// The output-error problem: one shooting chain per window, each interval a residual block
+// on its start node, theta_d and (but the last) the next node.
+struct ShootingProblem {
+  // Node states: one block per shooting node, stable addresses (declared before the
+  // problem, which refers to them).
+  std::vector<std::unique_ptr<Eigen::VectorXd>> nodes;
+  ceres::Problem problem;
+  std::vector<ceres::ResidualBlockId> blocks;
+  std::vector<int> meas_rows;  // measurement rows of each block (then the continuity rows)
+  std::vector<ceres::CostFunction*> block_funcs;  // owned by the problem
+  std::vector<Eigen::VectorXd*> block_next;       // next node of each block, or null
+  std::vector<double*> nuisance;                  // the nodes' data
+  int chains = 0;  // windows
+  int n_meas = 0;  // measurement residuals
+};
+
+// The chain of window [w0, w1) of `log`: intervals of mlen samples.
+void AddShootingChain(const Model& model, const IdentLog& log, int w0, int w1, int mlen,
+                      const IdentificationOptions& options, int substeps, double* theta_d,
+                      ShootingProblem* sp) {
+  const int nq = model.nq();
+  const int n = log.samples();
+  const int first_node = static_cast<int>(sp->nodes.size());
+  for (int k0 = w0; k0 < w1; k0 += mlen) {
+    sp->nodes.push_back(std::make_unique<Eigen::VectorXd>(
+        options.full_dynamics ? FullState(log, k0) : Eigen::VectorXd(log.q.row(k0).transpose())));
   }
-  for (size_t l = 0; l < used_logs.size(); ++l) {
-    const IdentLog& log = *used_logs[l];
-    const int n = log.samples();
-    const auto& windows = used_windows[l];
-    for (const auto& [w0, w1] : windows) {
-      const int first_node = static_cast<int>(nodes.size());
-      for (int k0 = w0; k0 < w1; k0 += mlen) {
-        nodes.push_back(std::make_unique<Eigen::VectorXd>(
-            options.full_dynamics ? FullState(log, k0) : Eigen::VectorXd(log.q.row(k0).transpose())));
-      }
-      ++logs_used;
-      int j = first_node;
-      for (int k0 = w0; k0 < w1; k0 += mlen, ++j) {
-        const bool has_next = k0 + mlen < w1;
-        const int len = std::min(mlen, w1 - k0);
-        Eigen::VectorXd tt(len + 1);
-        const int avail = std::min(len + 1, n - k0);
-        tt.head(avail) = log.t.segment(k0, avail);
-        if (avail < len + 1) tt[len] = tt[len - 1];  // unused: no step after the last sample
-        ceres::CostFunction* f =
-            options.full_dynamics
-                ? FullShootingResidual::Create(model, tt, log.q.middleRows(k0, len),
-                                               log.u.middleRows(k0, len), substeps, has_next,
-                                               options.continuity_weight,
-                                               options.sensitivity_refresh)
-                : ShootingResidual::Create(model, tt, log.q.middleRows(k0, len),
+  ++sp->chains;
+  int j = first_node;
+  for (int k0 = w0; k0 < w1; k0 += mlen, ++j) {
+    const bool has_next = k0 + mlen < w1;
+    const int len = std::min(mlen, w1 - k0);
+    Eigen::VectorXd tt(len + 1);
+    const int avail = std::min(len + 1, n - k0);
+    tt.head(avail) = log.t.segment(k0, avail);
+    if (avail < len + 1) tt[len] = tt[len - 1];  // unused: no step after the last sample
+    ceres::CostFunction* f =
+        options.full_dynamics
+            ? FullShootingResidual::Create(model, tt, log.q.middleRows(k0, len),
                                            log.u.middleRows(k0, len), substeps, has_next,
                                            options.continuity_weight,
-                                           options.sensitivity_refresh);
-        std::vector<double*> params = {nodes[j]->data(), theta_d.data()};
-        if (has_next) params.push_back(nodes[j + 1]->data());
-        blocks.push_back(problem.AddResidualBlock(f, nullptr, params));
-        block_funcs.push_back(f);
-        block_next.push_back(has_next ? nodes[j + 1].get() : nullptr);
-        meas_rows.push_back(len * nq);
-        n_meas += len * nq;
-      }
+                                           options.sensitivity_refresh)
+            : ShootingResidual::Create(model, tt, log.q.middleRows(k0, len),
+                                       log.u.middleRows(k0, len), substeps, has_next,
+                                       options.continuity_weight, options.sensitivity_refresh);
+    std::vector<double*> params = {sp->nodes[j]->data(), theta_d};
+    if (has_next) params.push_back(sp->nodes[j + 1]->data());
+    sp->blocks.push_back(sp->problem.AddResidualBlock(f, nullptr, params));
+    sp->block_funcs.push_back(f);
+    sp->block_next.push_back(has_next ? sp->nodes[j + 1].get() : nullptr);
+    sp->meas_rows.push_back(len * nq);
+    sp->n_meas += len * nq;
+  }
+}
+
+// Every window's chain; shooting_interval 0: one interval per window (single shooting of
+// each window).
+void AddShootingChains(const Model& model, const TransientWindows& tw,
+                       const IdentificationOptions& options, int substeps, double* theta_d,
+                       ShootingProblem* sp) {
+  const int mlen = options.shooting_interval > 0 ? options.shooting_interval
+                                                 : std::numeric_limits<int>::max() / 2;
+  for (size_t l = 0; l < tw.logs.size(); ++l) {
+    for (const auto& [w0, w1] : tw.windows[l]) {
+      AddShootingChain(model, *tw.logs[l], w0, w1, mlen, options, substeps, theta_d, sp);
     }
   }
-  for (auto& n : nodes) nuisance.push_back(n->data());
-  StageReport stage;
-  stage.name = "damping";
-  stage.residuals = n_meas;
-  stage.rk4_substeps = substeps;
-  if (logs_used == 0) {
-    result->warnings.push_back("damping not identified: no usable log");
-    return;
+  for (auto& n : sp->nodes) sp->nuisance.push_back(n->data());
+}
+
+// RMS of the measurement residuals (output error [m]) at the current parameters.
+double OutputRms(ShootingProblem* sp) {
+  const Eigen::VectorXd r = EvalResiduals(&sp->problem, sp->blocks);
+  double ss = 0;
+  int row = 0;
+  for (size_t b = 0; b < sp->blocks.size(); ++b) {
+    ss += r.segment(row, sp->meas_rows[b]).squaredNorm();
+    row += sp->problem.GetCostFunctionForResidualBlock(sp->blocks[b])->num_residuals();
   }
-  auto output_rms = [&]() {
-    const Eigen::VectorXd r = EvalResiduals(&problem, blocks);
-    double ss = 0;
-    int row = 0;
-    for (size_t b = 0; b < blocks.size(); ++b) {
-      ss += r.segment(row, meas_rows[b]).squaredNorm();
-      row += problem.GetCostFunctionForResidualBlock(blocks[b])->num_residuals();
-    }
-    return std::sqrt(ss / n_meas);
-  };
-  {  // RMS at the initial model's damping (the fit starts from the equation-error one)
-    const Eigen::VectorXd start = theta_d;
-    theta_d = theta_d0;
-    stage.rms_before = output_rms();
-    theta_d = start;
-  }
-  // Nodes after the first of each chain start on the simulated trajectory from it (zero
-  // continuity residuals), not on the noisy samples: with the continuity weight the
-  // noisy start would dominate the cost and make Gauss-Newton crawl along the constraint.
-  for (size_t b = 0; b < blocks.size(); ++b) {
-    if (block_next[b] == nullptr) continue;
-    const ceres::CostFunction* f = block_funcs[b];
+  return std::sqrt(ss / sp->n_meas);
+}
+
+// Nodes after the first of each chain start on the simulated trajectory from it (zero
+// continuity residuals), not on the noisy samples: with the continuity weight the
+// noisy start would dominate the cost and make Gauss-Newton crawl along the constraint.
+void StartNodesOnTrajectory(double continuity_weight, ShootingProblem* sp) {
+  for (size_t b = 0; b < sp->blocks.size(); ++b) {
+    if (sp->block_next[b] == nullptr) continue;
+    const ceres::CostFunction* f = sp->block_funcs[b];
     std::vector<double*> params;
-    problem.GetParameterBlocksForResidualBlock(blocks[b], &params);
+    sp->problem.GetParameterBlocksForResidualBlock(sp->blocks[b], &params);
     Eigen::VectorXd r(f->num_residuals());
     f->Evaluate(params.data(), r.data(), nullptr);
-    *block_next[b] += r.tail(block_next[b]->size()) / options.continuity_weight;
+    *sp->block_next[b] += r.tail(sp->block_next[b]->size()) / continuity_weight;
   }
-  const ceres::Solver::Options so = MakeSolverOptions(options, ceres::SPARSE_NORMAL_CHOLESKY);
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  FillSolverReport(summary, &stage);
-  stage.rms_after = output_rms();
-  // Free parameters: the damping plus one initial state per chain (continuity pins the rest).
-  const int free = nq + (options.full_dynamics ? 2 * nq : nq) * logs_used;
-  const double sigma2 =
-      EvalResiduals(&problem, blocks).squaredNorm() / std::max(1, n_meas - free);
-  const ParameterMap map = MakeParameterMap(model, StiffnessParametrisation::kPerCoordinate,
-                                            ActuationParametrisation::kFixed, nullptr);
-  std::vector<double> initial_values(nq);
-  for (int i = 0; i < nq; ++i) initial_values[i] = std::exp(theta_d0[i]);
-  const BlockPriors bp = MakeBlockPriors(options.priors, map.d_names, initial_values, theta_d0);
-  Uncertainty unc = Analyze(&problem, {theta_d.data()}, {nq}, nuisance, blocks, map.d_names,
-                            sigma2, options.rank_tolerance, &result->warnings, bp.has);
-  stage.min_relative_singular_value = unc.min_relative_singular_value;
-  // A damping the logs do not determine drifts along its flat direction (to 1e164 N s/m
-  // seen on the twin's elongations), which would break every model that uses it: it keeps
-  // the initial model's value (said in a warning), or starts the fit with priors at its
-  // prior's value.
+}
+
+// A damping the logs do not determine drifts along its flat direction (to 1e164 N s/m
+// seen on the twin's elongations), which would break every model that uses it: it keeps
+// the initial model's value (said in a warning, AppendDampingEstimates), or starts the fit
+// with priors at its prior's value. With priors, the second solve (identify.h); those
+// without a prior stay at the initial value, and unc->cov becomes the posterior covariance.
+void ResolveUndeterminedDamping(const ceres::Solver::Options& so, double sigma2,
+                                const BlockPriors& bp, const Eigen::VectorXd& theta_d0,
+                                ShootingProblem* sp, Eigen::VectorXd* theta_d, Uncertainty* unc,
+                                StageReport* stage) {
+  const int nq = static_cast<int>(theta_d->size());
   for (int i = 0; i < nq; ++i) {
-    if (!unc.identifiable[i]) theta_d[i] = bp.has[i] ? bp.theta_mean[i] : theta_d0[i];
+    if (!unc->identifiable[i]) (*theta_d)[i] = bp.has[i] ? bp.theta_mean[i] : theta_d0[i];
   }
-  if (bp.any()) {
-    AddPriorBlock(&problem, theta_d.data(), 0, nq, bp, std::sqrt(std::max(sigma2, kVarianceFloor)));
-    SolveWithPriors(so, &problem, &stage);
-    for (int i = 0; i < nq; ++i) {  // those without a prior stay at the initial value
-      if (!unc.identifiable[i] && !bp.has[i]) theta_d[i] = theta_d0[i];
-    }
-    unc.cov = PosteriorCovariance(Information(&problem, {theta_d.data()}, nq, nuisance, blocks),
-                                  sigma2, unc.identifiable, bp);
-    stage.rms_after = output_rms();
+  if (!bp.any()) return;
+  AddPriorBlock(&sp->problem, theta_d->data(), 0, nq, bp, std::sqrt(std::max(sigma2, kVarianceFloor)));
+  SolveWithPriors(so, &sp->problem, stage);
+  for (int i = 0; i < nq; ++i) {  // those without a prior stay at the initial value
+    if (!unc->identifiable[i] && !bp.has[i]) (*theta_d)[i] = theta_d0[i];
   }
+  unc->cov = PosteriorCovariance(
+      Information(&sp->problem, {theta_d->data()}, nq, sp->nuisance, sp->blocks), sigma2,
+      unc->identifiable, bp);
+  stage->rms_after = OutputRms(sp);
+}
+
+// The damping estimates (a warning for each kept at its initial value), standard errors by
+// the delta method.
+void AppendDampingEstimates(const std::vector<std::string>& names,
+                            const Eigen::VectorXd& theta_d0, const Eigen::VectorXd& theta_d,
+                            const BlockPriors& bp, const Uncertainty& unc,
+                            IdentificationResult* result) {
+  const int nq = static_cast<int>(theta_d.size());
   for (int i = 0; i < nq; ++i) {
     if (!unc.identifiable[i] && !bp.has[i]) {
-      result->warnings.push_back(map.d_names[i] + " kept at its initial value " +
+      result->warnings.push_back(names[i] + " kept at its initial value " +
                                  std::to_string(std::exp(theta_d0[i])) +
                                  " N s/m (not identifiable from these logs)");
     }
   }
   for (int i = 0; i < nq; ++i) {
     ParameterEstimate e;
-    e.name = map.d_names[i];
+    e.name = names[i];
     e.unit = "N s/m";
     e.initial = std::exp(theta_d0[i]);
     e.value = std::exp(theta_d[i]);
@@ -849,6 +979,77 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
     e.std_error = e.identifiable || bp.has[i] ? e.value * std::sqrt(unc.cov(i, i)) : kNaN;
     result->parameters.push_back(e);
   }
+}
+
+}  // namespace
+
+void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOptions& options,
+                     IdentificationResult* result) {
+  const std::string invalid = options.Validate();
+  CHECK(invalid.empty()) << invalid;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Model& model = result->model;
+  const int nq = model.nq();
+  Eigen::VectorXd theta_d = InitialLogDamping(model);
+  const Eigen::VectorXd theta_d0 = theta_d;
+
+  // Windows, start values, the model check, the windows' cut and the RK4 substeps.
+  TransientWindows tw =
+      SelectTransientWindows(logs, nq, options.transient_window, &result->warnings);
+  StartAtEquationErrorDamping(model, tw, options.full_dynamics, &theta_d);
+  const double h = LongestSampleInterval(tw);
+  const ModelComparison models = CompareModels(model, tw, theta_d, options.full_dynamics, h);
+  if (!options.full_dynamics && models.mismatch > kMaxQuasiStaticMismatch) {
+    result->warnings.push_back(InertiaMattersWarning(models));
+  }
+  CutWindows(options.transient_time_constants * models.tau_max, &tw);
+  const int substeps = options.substeps > 0
+                           ? options.substeps
+                           : ChooseSubsteps(model, tw, theta_d, options.full_dynamics, h);
+  if (options.full_dynamics && models.mismatch <= kMaxQuasiStaticMismatch) {
+    result->warnings.push_back(QuasiStaticSufficesWarning(models.mismatch, substeps));
+  }
+
+  // The output-error fit.
+  ShootingProblem sp;
+  AddShootingChains(model, tw, options, substeps, theta_d.data(), &sp);
+  StageReport stage;
+  stage.name = "damping";
+  stage.residuals = sp.n_meas;
+  stage.rk4_substeps = substeps;
+  if (sp.chains == 0) {
+    result->warnings.push_back("damping not identified: no usable log");
+    return;
+  }
+  {  // RMS at the initial model's damping (the fit starts from the equation-error one)
+    const Eigen::VectorXd start = theta_d;
+    theta_d = theta_d0;
+    stage.rms_before = OutputRms(&sp);
+    theta_d = start;
+  }
+  StartNodesOnTrajectory(options.continuity_weight, &sp);
+  const ceres::Solver::Options so = MakeSolverOptions(options, ceres::SPARSE_NORMAL_CHOLESKY);
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &sp.problem, &summary);
+  FillSolverReport(summary, &stage);
+  stage.rms_after = OutputRms(&sp);
+
+  // Uncertainty, undetermined dampings and priors, the estimates.
+  // Free parameters: the damping plus one initial state per chain (continuity pins the rest).
+  const int free = nq + (options.full_dynamics ? 2 * nq : nq) * sp.chains;
+  const double sigma2 =
+      EvalResiduals(&sp.problem, sp.blocks).squaredNorm() / std::max(1, sp.n_meas - free);
+  const ParameterMap map = MakeParameterMap(model, StiffnessParametrisation::kPerCoordinate,
+                                            ActuationParametrisation::kFixed, nullptr);
+  std::vector<double> initial_values(nq);
+  for (int i = 0; i < nq; ++i) initial_values[i] = std::exp(theta_d0[i]);
+  const BlockPriors bp = MakeBlockPriors(options.priors, map.d_names, initial_values, theta_d0);
+  Uncertainty unc = Analyze(&sp.problem, {theta_d.data()}, {nq}, sp.nuisance, sp.blocks,
+                            map.d_names, sigma2, options.rank_tolerance, &result->warnings,
+                            bp.has);
+  stage.min_relative_singular_value = unc.min_relative_singular_value;
+  ResolveUndeterminedDamping(so, sigma2, bp, theta_d0, &sp, &theta_d, &unc, &stage);
+  AppendDampingEstimates(map.d_names, theta_d0, theta_d, bp, unc, result);
   AppendCorrelation(unc.cov, result);
   result->model = ApplyDamping(model, theta_d);
   stage.seconds = Seconds(t0);

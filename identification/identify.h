@@ -14,13 +14,17 @@
 //    equation-error estimate (residuals.h). Nuisance parameters: one state per node.
 // 3. Uncertainty: ceres::Covariance of the log-parameters (statics; for the damping, with
 //    nuisance states, the inverse of the Schur complement below, the same matrix), scaled
-//    by the residual variance
-//    s^2 = sum r^2 / (m - p) (the residuals are not whitened), mapped to the parameters by
-//    the delta method (se(v) = v se(theta)). Identifiability: the eigenvalues of the
-//    information matrix of the parameters (nuisance states eliminated by a Schur
-//    complement); an eigenvalue below rank_tolerance^2 times the largest marks the
-//    parameters in its eigenvector as not identifiable: they get a warning, identifiable =
-//    false and a NaN standard error, never a silent value.
+//    by the residual variance s^2 = sum r^2 / (m - p) over the stage's residuals as fitted
+//    (without the robust loss): statics, the whitened output error r = w J_q^-1 f [m] of
+//    each rest phase (w = sqrt(samples); the force w f [N] with whiten = false); damping,
+//    the output error [m] (and the continuity rows of multiple shooting), p the dampings
+//    plus one initial state per shooting chain. No noise level is given, so s^2 estimates
+//    it. Mapped to the parameters by the delta method (se(v) = v se(theta)).
+//    Identifiability: the eigenvalues of the information matrix of the parameters
+//    (nuisance states eliminated by a Schur complement); an eigenvalue below
+//    rank_tolerance^2 times the largest marks the parameters in its eigenvector as not
+//    identifiable: they get a warning, identifiable = false and a NaN standard error,
+//    never a silent value.
 #include <string>
 #include <vector>
 
