@@ -341,7 +341,7 @@ std::string IdentificationOptions::Validate() const {
   if (loss != "none" && loss != "huber" && loss != "cauchy") {
     return "loss must be none, huber or cauchy, got '" + loss + "'";
   }
-  if (!(loss_scale > 0)) return "loss_scale must be > 0 [N]";
+  if (!(loss_scale > 0)) return "loss_scale must be > 0 [m] ([N] without whiten)";
   if (shooting_interval < 0) return "shooting_interval must be >= 0 samples (0: whole windows)";
   if (substeps < 0) return "substeps must be >= 0 (0: chosen from the time constants)";
   if (!(continuity_weight > 0)) return "continuity_weight must be > 0";

@@ -41,8 +41,13 @@ struct IdentificationOptions {
   StiffnessParametrisation stiffness = StiffnessParametrisation::kPerCoordinate;
   ActuationParametrisation actuation = ActuationParametrisation::kFixed;
   RestDetectorOptions rest;
-  std::string loss = "none";  // "none", "huber" or "cauchy" (statics residuals)
-  double loss_scale = 1e-2;   // [N], robust loss scale
+  // Robust loss on the statics residual blocks (ceres::HuberLoss / CauchyLoss): "none",
+  // "huber" or "cauchy". Its scale a is compared with the norm of a rest phase's residual
+  // (whiten below): |r| = w |J_q^-1 f| [m] with w = sqrt(samples in the phase), so the loss
+  // is quadratic up to a posture error of a / w (1e-2: 1 mm for a phase of 100 samples);
+  // with whiten = false, |r| = w |f| [N].
+  std::string loss = "none";
+  double loss_scale = 1e-2;   // a [m] (with whiten; [N] without), > 0
   // Statics residual J_q(theta)^-1 f [m], the first-order output error (residuals.h),
   // instead of the force f [N].
   bool whiten = true;

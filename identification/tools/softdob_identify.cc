@@ -35,8 +35,13 @@ DEFINE_string(actuation, "",
               "(overrides the model file; default fixed; chambers models only).");
 DEFINE_double(rest_threshold, 1e-4, "Rest detector: max change of q over a rest phase [m], > 0.");
 DEFINE_double(rest_dwell, 1.0, "Rest detector: minimum rest duration [s], >= 0.");
-DEFINE_string(loss, "none", "Robust loss on the statics residuals: none, huber or cauchy.");
-DEFINE_double(loss_scale, 1e-2, "Robust loss scale [N], > 0.");
+DEFINE_string(loss, "none",
+              "Robust loss on the statics residuals (a block per rest phase): none, huber or cauchy.");
+DEFINE_double(loss_scale, 1e-2,
+              "Robust loss scale [m], > 0: compared with a rest phase's whitened residual "
+              "sqrt(samples) |J_q^-1 f|, its posture error from the model's equilibrium "
+              "weighted by the square root of its samples (1e-2: quadratic up to 1 mm for "
+              "100 samples).");
 DEFINE_bool(transients, true,
             "Also identify the damping: output error (shooting) on model (2) over the first "
             "--transient_window seconds after each input change or ramp, started from the linear "

@@ -4,3 +4,4 @@ softdob_add_test(identification_cli_test SOURCES identify_cli_test.cc
 target_compile_definitions(identification_cli_test PRIVATE
   SOFTDOB_IDENTIFY_BIN="$<TARGET_FILE:softdob_identify>")
 add_dependencies(identification_cli_test softdob_identify)
+softdob_add_test(identification_robust_loss_test SOURCES robust_loss_test.cc DEPS softdob::identification)
