@@ -62,7 +62,7 @@ std::string ValidateObserver(const EstimatorOptions& o, int nq, int nu) {
   return "";
 }
 
-std::string ValidateDetection(const EstimatorOptions& o, const Model& model) {
+std::string ValidateMapAndDetection(const EstimatorOptions& o, const Model& model) {
   std::string e;
   if (!o.map.IsValid(&e)) return "map: " + e;
   for (size_t i = 0; i < o.points.size(); ++i) {
@@ -96,7 +96,7 @@ std::vector<BodyPoint> ResolvePoints(const EstimatorOptions& o, const Model& mod
 std::string EstimatorOptions::Validate(const Model& model) const {
   if (const std::string e = ValidateModel(model); !e.empty()) return "model: " + e;
   if (std::string e = ValidateObserver(*this, model.nq(), model.nu()); !e.empty()) return e;
-  return ValidateDetection(*this, model);
+  return ValidateMapAndDetection(*this, model);
 }
 
 std::unique_ptr<DisturbanceObserver> MakeEstimatorObserver(
