@@ -122,17 +122,33 @@ TEST(LearnedObserver, ExactPsiRemovesTheBiasToIntegratorTolerance) {
 TEST(LearnedObserver, CorrectedSignConvergesToTheLoad) {
   // Eq. (14) as printed, tau_hat = gamma D (qhat - q), is the observer with gamma -> -gamma,
   // whose error grows like e^{+gamma t}. The factories use (q - qhat): after 3 s (30 time
-  // constants) tau_hat has converged to tau_ext, with its sign.
+  // constants) tau_hat has converged to tau_ext, with its sign, up to what the sampling
+  // leaves. Eq. (7) leaves e^{-gamma t} |tau_ext| = 1e-13 |tau_ext|; the observer sees q
+  // through its first-order hold, whose error q_lin - q has the mean -q'' h^2 / 12 over a
+  // sample (h = 0.01 s), and tau_hat = gamma D (q - qhat) turns that into an error of
+  // ~gamma D |q''| h^2 / 12 (the plant still moves: q'' ~ 2.5e-3 m/s^2 at 3 s, ~6e-7 N;
+  // measured equal to it within 0.1 %). Allowed: 1.5 times that (the model's own
+  // stiffness enters at K / (gamma D) = 10 %), not 10 % of the load.
   const Model m = PaperModel();
+  const double gamma = 10.0;
   Plant13 plant{m, [](double) { return Eigen::VectorXd::Zero(6).eval(); },
                 [](double) { return PaperLoad(); }};
   Eigen::VectorXd t;
   Eigen::MatrixXd q, u;
   plant.Run(3.0, 1e-3, 10, &t, &q, &u);
-  auto obs = MakeLearnedConstantGainObserver(m, 10.0, ExactPsi(m));
+  auto obs = MakeLearnedConstantGainObserver(m, gamma, ExactPsi(m));
   const EstimateLog e = RunObserver(obs.get(), t, q, u);
-  const Eigen::VectorXd last = e.tau_hat.row(t.size() - 1).transpose();
-  EXPECT_GT(last.dot(PaperLoad()), 0.9 * PaperLoad().squaredNorm());
+  ASSERT_EQ(e.rejected, 0);
+  const Eigen::Index n = t.size() - 1;
+  const double h = t[1] - t[0];
+  const Eigen::VectorXd last = e.tau_hat.row(n).transpose();
+  const double q_dd = (q.row(n) - 2 * q.row(n - 1) + q.row(n - 2)).norm() / (h * h);
+  const double D = m.damping.norm() / std::sqrt(6.0);  // 3 I: its one value
+  ASSERT_NEAR(D, m.damping(0, 0), 1e-12);
+  const double bound = 1.5 * gamma * D * q_dd * h * h / 12 +
+                       std::exp(-gamma * t[n]) * PaperLoad().norm();
+  EXPECT_LT((last - PaperLoad()).norm(), bound) << "q'' " << q_dd;
+  EXPECT_GT(bound, 1e-8);  // the bound is the hold error's, not a roundoff's
 }
 
 // A program of input holds [0, 10), [10, 20), ... on the paper robot with model (13).
@@ -255,11 +271,20 @@ TEST(Algorithm1, TrainedGpReducesTheBiasAtTheTrainingStates) {
       m, 10.0, std::make_shared<GpCorrection>(trainer.gp(), m.nq(), m.nu(), o.inputs));
   const EstimateLog el = RunObserver(obs.get(), log.t, log.q, log.u);
   for (int k = 0; k < 4; ++k) {
-    // Nominal observer: tau_hat -> Psi(q) (the bias); learned: Psi(q) - Psi_hat(q).
+    // Nominal observer: tau_hat -> Psi(q) (the bias, here 0.05 - 0.09 N); learned:
+    // Psi(q) - Psi_hat(q) at the hold's end, a training state up to the motion after its
+    // last sample. What is left: (a) the targets are Psi at the sample states up to the
+    // observer's lag there, |dPsi/dq| |q'| / gamma <= 0.55 N/m x 1e-4 m/s / 10 1/s =
+    // 5.5e-6 N (qhat' under the steady-state threshold); (b) the GP reproduces its targets
+    // up to its fitted noise (measured < 4e-8 N); (c) after the last sample q still moves by
+    // <= |q'| / lambda = 1e-4 / 1.4 = 7e-5 m (the slowest mode, 1.4 1/s), changing
+    // Psi - Psi_hat by <= (0.55 + |dPsi_hat/dq|) 7e-5 N, ~1e-4 N for a GP slope ~1 N/m.
+    // Measured: 6e-8 N (holds with a sample near their end) to 7e-6 N.
     const Eigen::Index row = (k + 1) * 1000 - 1;
     Eigen::VectorXd psi;
     TruePsi(log.q.row(row).transpose(), &psi);
-    EXPECT_LT(el.tau_hat.row(row).norm(), 0.1 * psi.norm()) << "hold " << k;
+    EXPECT_GT(psi.norm(), 0.04) << "hold " << k;
+    EXPECT_LT(el.tau_hat.row(row).norm(), 1.5e-4) << "hold " << k;
   }
 }
 
