@@ -35,6 +35,13 @@ struct Uncertainty {
   double min_relative_singular_value = 0;
 };
 
+// A problem that cannot be evaluated after the solve (Ceres reports the failure; its
+// outputs are then unset and must not be read).
+constexpr char kEvaluationFailed[] =
+    "the residuals could not be evaluated at the fitted parameters (a simulated transient "
+        "diverged or went non-finite): with --full_dynamics raise --substeps or shorten "
+        "--transient_window";
+
 // Information of the interest blocks (np parameters) from the residual blocks `blocks`,
 // with the nuisance blocks eliminated: the Schur complement S = H_pp - H_ps H_ss^-1 H_sp
 // of H = J^T J.
@@ -46,7 +53,9 @@ Eigen::MatrixXd Information(ceres::Problem* problem, const std::vector<double*>&
   eo.parameter_blocks.insert(eo.parameter_blocks.end(), nuisance.begin(), nuisance.end());
   eo.residual_blocks = blocks;
   ceres::CRSMatrix crs;
-  problem->Evaluate(eo, nullptr, nullptr, nullptr, &crs);
+  if (!problem->Evaluate(eo, nullptr, nullptr, nullptr, &crs)) {
+    throw InputError("", 0, "", kEvaluationFailed);
+  }
   std::vector<Eigen::Triplet<double>> trip;
   trip.reserve(crs.values.size());
   for (int r = 0; r < crs.num_rows; ++r) {
@@ -184,7 +193,9 @@ Eigen::VectorXd EvalResiduals(ceres::Problem* problem,
   eo.residual_blocks = blocks;
   eo.apply_loss_function = false;
   std::vector<double> r;
-  problem->Evaluate(eo, nullptr, &r, nullptr, nullptr);
+  if (!problem->Evaluate(eo, nullptr, &r, nullptr, nullptr)) {
+    throw InputError("", 0, "", kEvaluationFailed);
+  }
   return Eigen::Map<Eigen::VectorXd>(r.data(), r.size());
 }
 

@@ -72,6 +72,36 @@ TEST(IdentifyCli, WritesModelAndSummary) {
   EXPECT_DOUBLE_EQ(j2["parameters"][0]["prior"]["value"].get<double>(), init.stiffness(0, 0));
 }
 
+// A full-dynamics damping fit whose simulated transients diverge (2 RK4 substeps per
+// sample where the paper robot's fastest mode needs hundreds): Ceres cannot evaluate the
+// problem after the solve; the tool exits 2 naming --substeps (it segfaulted reading the
+// Jacobian Ceres had not filled).
+TEST(IdentifyCli, DivergedFullDynamicsIsBadInputNotACrash) {
+  Model truth = MakePaperSimulationModel();
+  Scenario sc;
+  sc.model = truth;
+  std::vector<double> times = {0.0, 3.0};
+  std::vector<Eigen::VectorXd> values = {Eigen::VectorXd::Constant(6, 0.01),
+                                         Eigen::VectorXd::Constant(6, -0.01)};
+  sc.input = SequenceSignal(times, values);
+  sc.breakpoints = times;
+  sc.options.duration = 6.0;
+  const SimulationLog log = Simulate(sc);
+  ASSERT_TRUE(log.ok);
+  const std::string csv = ::testing::TempDir() + "/ident_cli_diverge.csv";
+  WriteCsv(csv, LogColumns(6, 6), LogTable(log));
+  const std::string model = ::testing::TempDir() + "/ident_cli_diverge.yaml";
+  WriteModelFile(model, truth);
+  EXPECT_EQ(RunTool("--model=" + model + " --logs=" + csv + " --out=" + ::testing::TempDir() +
+                    "/ident_cli_diverge --full_dynamics --substeps=2 --transient_window=1 "
+                    "--rest_threshold=5e-2"),
+            2);
+  std::ifstream out(::testing::TempDir() + "/ident_cli.out");
+  std::stringstream ss;
+  ss << out.rdbuf();
+  EXPECT_NE(ss.str().find("--substeps"), std::string::npos) << ss.str();
+}
+
 TEST(IdentifyCli, BadInputExitsWithTwo) {
   const std::string model = std::string(SOFTDOB_SOURCE_DIR) + "/data/models/paper_simulation.yaml";
   const std::string dir = ::testing::TempDir() + "/ident_cli_bad";
