@@ -7,11 +7,18 @@
 #   scripts/reproduce.sh            full run into out/reproduce/, updates README.md + figures
 #   scripts/reproduce.sh --quick    quick run into out/reproduce-quick/; only checks that
 #                                   README.md's table has the run's ids (what CI does)
+#   scripts/reproduce.sh --benchmarks
+#                                   the full run, then the Google Benchmark suites
+#                                   (scripts/benchmark_tables.py run, a few minutes more):
+#                                   docs/benchmarks.md and README.md's benchmark tables
+# Every mode ends by checking that README.md's benchmark tables equal docs/benchmarks.md's.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${SOFTDOB_BUILD_DIR:-$root/build}"
 quick=0
+benchmarks=0
 [ "${1:-}" = "--quick" ] && quick=1
+[ "${1:-}" = "--benchmarks" ] && benchmarks=1
 "$root/scripts/install_deps.sh"
 "$root/scripts/build.sh" softdob_reproduce softdob_simulate softdob_estimate
 rep="$build/benchmarks/estimation/reproduce/softdob_reproduce"
@@ -19,6 +26,7 @@ if [ $quick = 1 ]; then
   out="$root/out/reproduce-quick"
   "$rep" --quick --out="$out"
   python3 "$root/scripts/results_table.py" check "$root/README.md" "$out/results.json"
+  python3 "$root/scripts/benchmark_tables.py" check
   exit 0
 fi
 out="$root/out/reproduce"
@@ -45,3 +53,8 @@ for s in sim1 sim2; do
   done
 done
 echo "reproduce.sh: README.md's table and $(ls "$figs"/*.png | wc -l) figures in $figs updated"
+if [ $benchmarks = 1 ]; then
+  "$root/scripts/build.sh" estimation_benchmark problems_benchmark identification_benchmark learning_benchmark
+  python3 "$root/scripts/benchmark_tables.py" run --build="$build" --json="$out/benchmarks"
+fi
+python3 "$root/scripts/benchmark_tables.py" check

@@ -35,5 +35,9 @@ if(BUILD_TESTING)
                      $<TARGET_FILE:softdob_reproduce> ${CMAKE_CURRENT_SOURCE_DIR}/bands.yaml
                      observers ${CMAKE_CURRENT_BINARY_DIR}/bands_test)
     set_tests_properties(softdob_reproduce_bands_test PROPERTIES TIMEOUT 300)
+    # README.md's benchmark tables equal docs/benchmarks.md's (scripts/benchmark_tables.py
+    # check: compares the two files, runs no benchmark).
+    add_test(NAME readme_benchmark_tables_check
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/benchmark_tables.py check)
   endif()
 endif()
