@@ -248,13 +248,14 @@ TEST(EstimateCovariance, CalibrationRecoversTheorem3NoiseAndTotal) {
   EXPECT_TRUE(testing::MatricesNear(c.noise_cov, S, 0.25 * S.maxCoeff()));
   EXPECT_TRUE(testing::MatricesNear(c.model.noise_intensity, W, 0.25 * W.maxCoeff()));
   // The predicted variances = those of the data after the settle time (exact by
-  // construction unless clipping was needed; the model-error term is diagonal).
+  // construction when no clipping was needed; the model-error term is diagonal).
   Eigen::MatrixXd total;
   CalcTauCovariance(c.model, gamma, Eigen::VectorXd(), &total);
-  if (c.clipped_trace == 0.0) {
-    EXPECT_TRUE(testing::MatricesNear(Eigen::VectorXd(total.diagonal()),
-                                      Eigen::VectorXd(c.second_moment.diagonal()), 1e-12));
-  }
+  // Nothing needs clipping here: diag(M) - diag(Sigma_noise) is the bias variance, ~2.5e-3
+  // and 9e-4 N^2, far from 0. So the identity must hold, not only when clipped_trace is 0.
+  EXPECT_EQ(c.clipped_trace, 0.0);
+  EXPECT_TRUE(testing::MatricesNear(Eigen::VectorXd(total.diagonal()),
+                                    Eigen::VectorXd(c.second_moment.diagonal()), 1e-12));
   // Model error ~ the bias covariance diag(0.05^2, 0.03^2) (40 holds: ~22 % sd).
   EXPECT_NEAR(c.model.model_error(0, 0), 0.0025, 0.0015);
   EXPECT_NEAR(c.model.model_error(1, 1), 0.0009, 0.0006);
@@ -270,12 +271,16 @@ TEST(EstimateCovariance, CalibrationRecoversTheorem3NoiseAndTotal) {
 // kappa by the tail: the bias of each hold is N(0, v_h I) with v_h spread over two decades,
 // and the "GP variance" reported is 2 v_h, so kappa = 0.5 makes the normalised error
 // Gaussian (and Sigma_model ~ 0), while a constant Sigma (kappa = 0) has the right second
-// moment but a heavy tail. 200 holds (the tail rates are per hold, not per sample): the
-// chosen kappa is within 0.2 of 0.5 and the 1 % rate within a factor 2 of 1 %.
+// moment but a heavy tail. 400 holds (the tail rates are per hold, not per sample; with 200
+// the calibration chose kappa = 0.4 and Sigma_model ~5e-4 N^2, and new data then had a
+// 0.57 % rate): the chosen kappa is within 0.2 of 0.5, and on HELD-OUT data of the same
+// process (new holds, never seen by the calibration) the 1 % rate is within a factor 2 of
+// 1 % (for Gaussian biases, noise neglected, the rate is exp(-kappa q99): a factor 2 is
+// kappa off by ln 2 / q99 = 0.075).
 TEST(EstimateCovariance, KappaMatchesTheTail) {
   const int nq = 2;
   const double h = 0.1, gamma = 0.5, hold = 30.0;
-  const int holds = 200, per_hold = static_cast<int>(hold / h);
+  const int holds = 400, per_hold = static_cast<int>(hold / h);
   const int N = holds * per_hold;
   std::mt19937_64 rng(29);
   std::normal_distribution<double> n01;
@@ -299,16 +304,27 @@ TEST(EstimateCovariance, KappaMatchesTheTail) {
   }
   const CovarianceCalibration c = CalibrateTauCovariance(t, u, tau, gp_var, gamma);
   EXPECT_NEAR(c.model.gp_variance_scale, 0.5, 0.2) << "tail mismatch " << c.tail_mismatch;
-  int64_t above = 0, n = 0;
+  // Held-out: 20000 new holds (seed 31), one sample each, the OU part drawn from its
+  // stationary law N(0, 1e-5 I) (the calibration data's samples after the settle time):
+  // one sample per hold because a hold's bias is constant, so its samples are one draw of
+  // the tail, not many. Binomial sd of a 1 % rate over 20000 holds: 0.07 %; the factor 2
+  // leaves room for the calibration's own error (measured: kappa 0.5, Sigma_model 0,
+  // held-out rate 1.015 %).
+  std::mt19937_64 heldout_rng(31);
+  const int heldout_holds = 20000;
+  int64_t above = 0;
   Eigen::MatrixXd cov;
   const double q99 = ChiSquareQuantile(0.99, nq);
-  for (int k = 0; k < N; ++k) {
-    if (t[k] < 10.0) continue;
-    CalcTauCovariance(c.model, gamma, gp_var.row(k).transpose(), &cov);
-    above += CalcNees(tau.row(k).transpose(), cov) > q99;
-    ++n;
+  for (int k = 0; k < heldout_holds; ++k) {
+    const double vh = 1e-4 * std::pow(100.0, u01(heldout_rng));
+    const double b0 = n01(heldout_rng), b1 = n01(heldout_rng);
+    const double x0 = n01(heldout_rng), x1 = n01(heldout_rng);
+    const Eigen::Vector2d b = std::sqrt(vh) * Eigen::Vector2d(b0, b1);
+    const Eigen::Vector2d ou = std::sqrt(1e-5) * Eigen::Vector2d(x0, x1);
+    CalcTauCovariance(c.model, gamma, Eigen::Vector2d::Constant(2.0 * vh), &cov);
+    above += CalcNees(b + ou, cov) > q99;
   }
-  const double rate = double(above) / n;
+  const double rate = double(above) / heldout_holds;
   EXPECT_GT(rate, 0.005);
   EXPECT_LT(rate, 0.02);
   // With a constant Sigma (kappa = 0) the same data has a heavy tail: the likelihood
