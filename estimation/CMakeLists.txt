@@ -19,6 +19,7 @@ softdob_add_library(estimation
     gain_schedule.cc
     gains_io.cc
     learned_observer.cc
+    momentum_observer.cc
     localisation.cc
     quasi_static_plant.cc
     segment_blocks.cc

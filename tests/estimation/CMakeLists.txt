@@ -48,3 +48,4 @@ softdob_add_test(estimation_twin_cli_test SOURCES twin_cli_test.cc
 target_compile_definitions(estimation_twin_cli_test PRIVATE SOFTDOB_TWIN_BIN="$<TARGET_FILE:softdob_twin>")
 add_dependencies(estimation_twin_cli_test softdob_twin)
 softdob_add_test(estimation_input_errors_test SOURCES input_errors_test.cc DEPS softdob::estimation_tuning)
+softdob_add_test(estimation_momentum_observer_test SOURCES momentum_observer_test.cc DEPS softdob::estimation)
