@@ -10,6 +10,7 @@
 #include "estimation/quasi_static_plant.h"
 #include "problems/dynamics.h"
 #include "problems/robot_model.h"
+#include "tests/test_matchers.h"  // MatricesNear
 
 namespace softdob::testing {
 
@@ -36,19 +37,6 @@ inline Eigen::VectorXd PaperLoad() {
   Eigen::VectorXd tau(6);
   tau << -0.25, 0.25, -0.25, 0.25, -0.25, 0.25;
   return tau;
-}
-
-// Matrix comparison printing both matrices on failure (drake's CompareMatrices).
-template <typename A, typename B>
-::testing::AssertionResult MatricesNear(const A& a, const B& b, double tol) {
-  if (a.rows() != b.rows() || a.cols() != b.cols()) {
-    return ::testing::AssertionFailure() << "size mismatch: " << a.rows() << "x" << a.cols()
-                                         << " vs " << b.rows() << "x" << b.cols();
-  }
-  const double err = (a - b).template lpNorm<Eigen::Infinity>();
-  if (err <= tol) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "max |a - b| = " << err << " > " << tol << "\na =\n"
-                                       << a << "\nb =\n" << b;
 }
 
 // Eq. (7) along a log: tau_hat(t) = e^{-int gamma} tau_hat(ts) + (1 - e^{-int gamma}) tau_ext,

@@ -7,23 +7,14 @@
 #include <cmath>
 #include <random>
 
+#include "tests/test_matchers.h"
+
 namespace softdob::learning::testing {
 
-// Matrix comparison that prints both matrices on failure (drake's CompareMatrices).
+// The shared matrix comparison (tests/test_matchers.h) under this folder's name.
 inline ::testing::AssertionResult CompareMatrices(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
                                                   double tolerance) {
-  if (a.rows() != b.rows() || a.cols() != b.cols()) {
-    return ::testing::AssertionFailure() << "sizes differ: " << a.rows() << "x" << a.cols()
-                                         << " vs " << b.rows() << "x" << b.cols();
-  }
-  if (a.size() == 0) return ::testing::AssertionSuccess();
-  const double err = (a - b).cwiseAbs().maxCoeff();
-  if (!(err <= tolerance)) {
-    Eigen::IOFormat fmt(Eigen::FullPrecision);
-    return ::testing::AssertionFailure() << "max abs difference " << err << " > " << tolerance
-                                         << "\na =\n" << a.format(fmt) << "\nb =\n" << b.format(fmt);
-  }
-  return ::testing::AssertionSuccess();
+  return softdob::testing::MatricesNear(a, b, tolerance);
 }
 
 // Synthetic data: x ~ U(-1, 1)^p, y = sum_d sin(2 x_d + d) + noise_sd * N(0, 1), seeded.

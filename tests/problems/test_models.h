@@ -4,10 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <random>
-#include <sstream>
 
 #include "problems/dynamics.h"
 #include "problems/robot_model.h"
+#include "tests/test_matchers.h"  // MatricesNear
 
 namespace softdob::testing {
 
@@ -47,20 +47,6 @@ inline Eigen::VectorXd RandomConfiguration(const Model& m, std::mt19937_64* rng,
     if (m.dofs(i) == 3) q[a + 2] = 0.01 * uni(*rng);
   }
   return q;
-}
-
-// Matrix comparison that prints both matrices on failure (drake's CompareMatrices).
-template <typename A, typename B>
-::testing::AssertionResult MatricesNear(const A& a, const B& b, double tol) {
-  if (a.rows() != b.rows() || a.cols() != b.cols()) {
-    return ::testing::AssertionFailure() << "size mismatch: " << a.rows() << "x" << a.cols()
-                                         << " vs " << b.rows() << "x" << b.cols();
-  }
-  const double err = (a - b).template lpNorm<Eigen::Infinity>();
-  if (err <= tol) return ::testing::AssertionSuccess();
-  std::ostringstream os;
-  os << "max |a - b| = " << err << " > " << tol << "\na =\n" << a << "\nb =\n" << b;
-  return ::testing::AssertionFailure() << os.str();
 }
 
 }  // namespace softdob::testing
