@@ -24,7 +24,6 @@ softdob_add_library(estimation
     quasi_static_plant.cc
     segment_blocks.cc
     theorem3_monte_carlo.cc
-    theorem3_monte_carlo.cc
     twin_scenarios.cc
     twin_training.cc
   DEPS softdob::problems softdob::learning Ceres::ceres Eigen3::Eigen glog::glog
