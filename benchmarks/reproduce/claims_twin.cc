@@ -540,7 +540,7 @@ void AppendTableClaims(const Model& nominal, const std::shared_ptr<learning::Mul
                          "; cosine with the true force direction " +
                          Fmt(dir.dot(true75.normalized())) +
                          ". Sign: chamber 2 (+y side, robot_model.h) lengthens the +y side, "
-                         "so with T as printed (DESIGN.md sec. 6) the arm bends toward -y and "
+                         "so with T as printed (docs/model.md, Sign conventions) the arm bends toward -y and "
                          "the edge on that side pushes toward +y; the paper's -y is the same "
                          "physics in its mirrored frame convention."});
 }
