@@ -7,7 +7,7 @@ endforeach()
 if(SOFTDOB_FUZZ)
   add_subdirectory(fuzz)
 endif()
-add_test(NAME softdob_citations_test COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_citations.py ${PROJECT_SOURCE_DIR})
+add_test(NAME softdob_citations_test COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_citations.py --strict ${PROJECT_SOURCE_DIR})
 # The project's rule: no function longer than 150 lines, tests and benchmarks included
 # (scripts/function_lengths.py lists the longest and exits 1 past the limit).
 add_test(NAME softdob_function_length_test

@@ -2,7 +2,7 @@
 # Side-by-side comparison of softdob's PCC dynamics (B, C qd, G) with a straightforward
 # NumPy implementation of the same model (numpy_pcc.py), issue 2 "Benchmarks".
 #
-#   benchmarks/problems/compare_numpy.sh [BUILD_DIR]     (default /work/main/build)
+#   benchmarks/problems/compare_numpy.sh [BUILD_DIR]     (default build/ of this checkout)
 #
 # Builds nothing: BUILD_DIR must already hold problems/softdob_inspect and
 # benchmarks/problems/problems_benchmark (Release). Steps, all in this one script:
@@ -17,8 +17,8 @@
 # Everything runs single-threaded (BLAS threads pinned to 1).
 set -euo pipefail
 
-BUILD=$(cd "${1:-/work/main/build}" && pwd)
 HERE=$(cd "$(dirname "$0")" && pwd)
+BUILD=$(cd "${1:-$HERE/../../build}" && pwd)
 PY=/usr/bin/python3
 INSPECT="$BUILD/problems/softdob_inspect"
 BENCH="$BUILD/benchmarks/problems/problems_benchmark"

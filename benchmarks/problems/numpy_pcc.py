@@ -394,7 +394,9 @@ def run_time(sizes, repeat, min_time):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("mode", choices=["check", "time", "points"])
-    ap.add_argument("--inspect", default="/work/main/build/problems/softdob_inspect")
+    ap.add_argument("--inspect", default=os.path.join(
+        os.path.dirname(os.path.abspath(__file__)), "..", "..", "build", "problems",
+        "softdob_inspect"))
     ap.add_argument("--model", default=os.path.join(
         os.path.dirname(os.path.abspath(__file__)), "..", "..", "data", "models",
         "paper_simulation.yaml"))
