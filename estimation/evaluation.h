@@ -204,7 +204,7 @@ SampleStats EvaluateContactFreeMasked(const CsvTable& estimate, const std::vecto
 std::vector<bool> WindowMask(const Eigen::VectorXd& t, const TimeWindows& windows);
 
 // The median (mean of the two middle values for an even count); NaN for an empty list.
-// The one library copy (benchmarks/reproduce keeps its own two).
+// The one copy: benchmarks/reproduce/claim_util.h uses it too.
 double Median(std::vector<double> values);
 
 // events.csv. Header only (no events) is valid. Throws InputError (file, line, column)
