@@ -1,30 +1,98 @@
-// Update() allocates nothing: a counting global operator new (this binary only).
+// Allocations of the online calls after their warm-up: none in DisturbanceObserver::Update
+// (the nominal and the learned observers, exact and sparse GP corrections) and in GP
+// Predict with a PredictWorkspace (exact and sparse); CartesianForceMapper::Map and
+// ContactDetector::Update do allocate (measured counts asserted as upper bounds, with
+// where they come from, at their tests).
+//
+// How allocations are counted (this binary only): Eigen allocates with std::malloc
+// (Memory.h: aligned_malloc), not operator new, so counting operator new alone sees none
+// of Eigen's heap buffers. Counted here at the malloc level instead:
+//  - without ASan: this binary defines malloc, calloc, realloc, free and the aligned
+//    allocators (glibc supports replacing them), forwarding to glibc's own __libc_*;
+//    libstdc++'s operator new calls malloc, so it is counted too;
+//  - under ASan (which intercepts malloc itself): the sanitizer's allocation hook
+//    (__sanitizer_install_malloc_and_free_hooks), called for malloc and operator new.
 
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cmath>
 #include <cstdlib>
+#include <memory>
 #include <new>
+#include <random>
 
 #include "estimation/cartesian_force.h"
+#include "estimation/contact_detector.h"
 #include "estimation/disturbance_observer.h"
+#include "estimation/learned_observer.h"
+#include "learning/multi_output_gp.h"
+#include "learning/predict_workspace.h"
 #include "tests/estimation/test_util.h"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define SOFTDOB_COUNT_BY_ASAN_HOOK 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SOFTDOB_COUNT_BY_ASAN_HOOK 1
+#endif
+#endif
 
 namespace {
 std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
+inline void CountOne() {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+}
 }  // namespace
 
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
+#ifdef SOFTDOB_COUNT_BY_ASAN_HOOK
+// sanitizer/allocator_interface.h (clang's; GCC 12 exports the function but ships no header).
+extern "C" int __sanitizer_install_malloc_and_free_hooks(
+    void (*malloc_hook)(const volatile void*, size_t), void (*free_hook)(const volatile void*));
+namespace {
+void OnMalloc(const volatile void*, size_t) { CountOne(); }
+void OnFree(const volatile void*) {}
+const int g_hooks_installed = __sanitizer_install_malloc_and_free_hooks(OnMalloc, OnFree);
+}  // namespace
+#else
+extern "C" {
+void* __libc_malloc(size_t size);
+void* __libc_calloc(size_t n, size_t size);
+void* __libc_realloc(void* p, size_t size);
+void* __libc_memalign(size_t alignment, size_t size);
+void __libc_free(void* p);
+void* malloc(size_t size) noexcept {
+  CountOne();
+  return __libc_malloc(size);
 }
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void* calloc(size_t n, size_t size) noexcept {
+  CountOne();
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, size_t size) noexcept {
+  CountOne();
+  return __libc_realloc(p, size);
+}
+void free(void* p) noexcept { __libc_free(p); }
+void* memalign(size_t alignment, size_t size) noexcept {
+  CountOne();
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(size_t alignment, size_t size) noexcept {
+  CountOne();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, size_t alignment, size_t size) noexcept {
+  CountOne();
+  void* p = __libc_memalign(alignment, size);
+  if (p == nullptr) return ENOMEM;
+  *out = p;
+  return 0;
+}
+}  // extern "C"
+#endif
 
 namespace softdob {
 namespace {
@@ -38,6 +106,27 @@ class CountAllocations {
   ~CountAllocations() { g_counting = false; }
   long count() const { return g_allocations.load(); }
 };
+
+// The counter itself: it sees an Eigen heap buffer (std::malloc) and operator new.
+volatile double g_sink = 0.0;
+TEST(Allocation, TheCounterSeesEigenBuffersAndOperatorNew) {
+  long eigen = 0, plain_new = 0;
+  {
+    CountAllocations counter;
+    Eigen::VectorXd v = Eigen::VectorXd::Constant(1000, 1.0);
+    g_sink = g_sink + v.sum();
+    eigen = counter.count();
+  }
+  {
+    CountAllocations counter;
+    auto p = std::make_unique<double[]>(100);
+    p[0] = g_sink;
+    g_sink = p[0] + 1.0;
+    plain_new = counter.count();
+  }
+  EXPECT_EQ(eigen, 1);
+  EXPECT_EQ(plain_new, 1);
+}
 
 void RunSteps(DisturbanceObserver* obs, bool irregular) {
   const Eigen::VectorXd u = testing::PaperInput();
@@ -89,20 +178,228 @@ TEST(Allocation, DenseDampingAllocatesNothing) {
   RunSteps(obs.get(), false);
 }
 
-TEST(Allocation, CartesianMapAllocatesNothing) {
+// NOT allocation-free (the header says "allocation-free after the first call"): Eigen's
+// JacobiSVD of the 3 x nq Jc runs its ColPivHouseholderQR preconditioner on Jc^T, whose
+// applyHouseholderOnTheLeft evaluates a strided row block into a heap temporary: measured
+// 1 allocation per call at segment 0 and 3 at segments 1 and 2, every call, after a
+// warm-up call on each segment (the old operator-new counter saw none of these). The
+// bound below is that measurement (4 calls at segment 0, 6 at segments 1-2: 22), so the
+// test documents the fact and fails if it gets worse; lower it to 0 when Map is fixed.
+TEST(Allocation, CartesianMapAllocationsPerCallAreBounded) {
   const Model model = testing::PaperModel();
   CartesianForceMapper mapper(model);
   Eigen::VectorXd q(6), tau(6);
   q << 0.05, -0.02, 0.03, 0.04, -0.06, 0.01;
   tau << 0.1, 0.2, -0.1, 0.05, 0.0, 0.0;
-  mapper.Map(q, tau, 1, 0.5);
+  for (int segment = 0; segment < 3; ++segment) mapper.Map(q, tau, segment, 0.5);
   long allocations = 0;
   {
     CountAllocations counter;
     for (int k = 0; k < 10; ++k) mapper.Map(q, tau, k % 3, 0.5);
     allocations = counter.count();
   }
+  EXPECT_LE(allocations, 22);
+  RecordProperty("allocations_per_10_maps", static_cast<int>(allocations));
+}
+
+// --- Learning: GP Predict with a PredictWorkspace ---------------------------------------
+
+// A 6-input, 6-output GP conditioned (fixed hyperparameters, no fit) on N points of a
+// smooth function; num_inducing > 0: the VFE sparse model.
+std::unique_ptr<learning::MultiOutputGp> MakeGp(int n, int num_inducing) {
+  learning::GpOptions o;
+  o.num_inducing = num_inducing;
+  auto gp = std::make_unique<learning::MultiOutputGp>(o);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  Eigen::MatrixXd X(n, 6), Y(n, 6);
+  for (int i = 0; i < n; ++i) {
+    for (int d = 0; d < 6; ++d) X(i, d) = u(rng);
+    for (int j = 0; j < 6; ++j) Y(i, j) = std::sin(30 * X(i, j)) + 0.1 * X(i, (j + 1) % 6);
+  }
+  std::vector<learning::Hyperparameters> h(6);
+  for (auto& hj : h) {
+    hj.log_signal_variance = 0.0;
+    hj.log_length_scales = Eigen::VectorXd::Constant(6, std::log(0.03));
+    hj.log_noise_variance = std::log(1e-4);
+  }
+  gp->Compute(X, Y, h);
+  return gp;
+}
+
+// k Predict calls at different queries after one warm-up call; returns the allocations.
+long CountPredictAllocations(const learning::MultiOutputGp& gp, bool variance, int k) {
+  learning::PredictWorkspace ws;
+  Eigen::VectorXd x = Eigen::VectorXd::Constant(6, 0.01), mean, var;
+  gp.Predict(x, &mean, variance ? &var : nullptr, &ws);
+  double sum = 0.0;
+  long allocations = 0;
+  {
+    CountAllocations counter;
+    for (int i = 0; i < k; ++i) {
+      for (int d = 0; d < 6; ++d) x[d] = 0.04 * std::sin(0.7 * i + d);
+      gp.Predict(x, &mean, variance ? &var : nullptr, &ws, /*include_noise=*/i % 2 == 1);
+      sum += mean[0] + (variance ? var[5] : 0.0);
+    }
+    allocations = counter.count();
+  }
+  EXPECT_TRUE(std::isfinite(sum));
+  return allocations;
+}
+
+TEST(Allocation, ExactGpPredictAllocatesNothing) {
+  const auto gp = MakeGp(300, 0);
+  ASSERT_FALSE(gp->is_sparse());
+  EXPECT_EQ(CountPredictAllocations(*gp, true, 50), 0);
+  EXPECT_EQ(CountPredictAllocations(*gp, false, 50), 0);
+  // The single-output entry point with its raw pointers, too.
+  const learning::ExactGp& one = gp->exact_output(2);
+  learning::PredictWorkspace ws;
+  const Eigen::VectorXd x = Eigen::VectorXd::Constant(6, -0.02);
+  double mean = 0.0, var = 0.0;
+  one.Predict(x.data(), &mean, &var, &ws);
+  long allocations = 0;
+  {
+    CountAllocations counter;
+    for (int i = 0; i < 20; ++i) one.Predict(x.data(), &mean, &var, &ws);
+    allocations = counter.count();
+  }
   EXPECT_EQ(allocations, 0);
+  EXPECT_GT(var, 0.0);
+}
+
+TEST(Allocation, SparseGpPredictAllocatesNothing) {
+  const auto gp = MakeGp(300, 40);
+  ASSERT_TRUE(gp->is_sparse());
+  ASSERT_EQ(gp->sparse_output(0).num_inducing(), 40);
+  EXPECT_EQ(CountPredictAllocations(*gp, true, 50), 0);
+  EXPECT_EQ(CountPredictAllocations(*gp, false, 50), 0);
+}
+
+// --- The learned observer: Update with a GP correction --------------------------------
+
+TEST(Allocation, LearnedObserverUpdateAllocatesNothing) {
+  const Model model = testing::PaperModel();
+  for (int num_inducing : {0, 20}) {
+    std::shared_ptr<learning::MultiOutputGp> gp = MakeGp(60, num_inducing);
+    auto c = MakeLearnedConstantGainObserver(
+        model, 10.0, std::make_shared<GpCorrection>(gp, model.nq(), model.nu()));
+    RunSteps(c.get(), false);
+    auto v = MakeLearnedVariableGainObserver(
+        model, VariableGainParams{}, std::make_shared<GpCorrection>(gp, model.nq(), model.nu()));
+    RunSteps(v.get(), true);
+    // The GP input [q; u_scale u].
+    GpInputOptions qu;
+    qu.input = GpInput::kQU;
+    learning::GpOptions o;
+    auto gp12 = std::make_shared<learning::MultiOutputGp>(o);
+    Eigen::MatrixXd X = Eigen::MatrixXd::Random(30, 12) * 0.05, Y = Eigen::MatrixXd::Random(30, 6) * 0.01;
+    std::vector<learning::Hyperparameters> h(6);
+    for (auto& hj : h) {
+      hj.log_length_scales = Eigen::VectorXd::Constant(12, std::log(0.05));
+      hj.log_noise_variance = std::log(1e-4);
+    }
+    gp12->Compute(X, Y, h);
+    auto l = MakeLearnedConstantGainObserver(
+        model, 10.0, std::make_shared<GpCorrection>(gp12, model.nq(), model.nu(), qu));
+    RunSteps(l.get(), false);
+  }
+}
+
+// --- ContactDetector::Update ----------------------------------------------------------
+
+// A scripted tau_hat through a first-order observer (gamma = 5 1/s, h = 0.01 s, sampled
+// exactly, as in detection_test.cc), 6 coordinates, sd ~0.1 N, |f| = 0.71 N (d2 ~ 50 under
+// load; ON 16.8, OFF 5.3): contact 1 on [1, 3), a 0.05 s blip of 3 f at 7 s (d2 peaks at
+// ~22 and is back under OFF within ~0.19 s: a candidate, discarded before min_duration =
+// 0.3 s), contact 2 on [9, 11), idle to 15 s.
+struct DetectorScript {
+  static constexpr int nq = 6;
+  static constexpr double h = 0.01, gamma = 5.0;
+  Eigen::MatrixXd cov = 1e-2 * Eigen::MatrixXd::Identity(nq, nq);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(nq), tau = Eigen::VectorXd::Zero(nq);
+  Eigen::VectorXd f = Eigen::VectorXd::LinSpaced(nq, 0.5, -0.3);
+  DetectorScript() {
+    for (int i = 0; i + 1 < nq; ++i) cov(i, i + 1) = cov(i + 1, i) = 2e-3;
+  }
+  static DetectorOptions Options() {
+    DetectorOptions o;
+    o.min_duration = 0.3;
+    return o;
+  }
+  static double Load(double t) {
+    if (t >= 1.0 && t < 3.0) return 1.0;
+    if (t >= 7.0 && t < 7.05) return 3.0;
+    if (t >= 9.0 && t < 11.0) return 1.0;
+    return 0.0;
+  }
+  // Advances tau to sample k (k = 0: rest; the load held over each step) and updates d.
+  DetectorSample Step(ContactDetector* d, int k) {
+    const double t = k * h, a = std::exp(-gamma * h);
+    if (k > 0) tau = a * tau + (1 - a) * Load(t - h + 1e-9) * f;
+    return d->Update(t, q, tau, cov, gamma);
+  }
+};
+
+// NOT allocation-free after the first event (the header says "allocation-free after the
+// first event; the events vector grows"). Measured, per Update after the first event:
+//  - 4 allocations at every candidate start, including a false alarm that never becomes an
+//    event (StepIdle: candidate_ = ContactEvent() frees its four Eigen members, then
+//    tau_before, peak_tau, peak_cov and peak_q are assigned: 4 buffers);
+//  - 5 at a declaration (DeclareCandidate: events_.push_back(candidate_) copies those four
+//    members, plus the events vector's growth from 1 to 2);
+//  - 0 at every other sample: idle, inside the candidate, inside the event, its end.
+// The bounds below are those measurements (the test documents the fact and fails if it
+// gets worse); lower them to 0 (and the declaration's to the vector's growth) when the
+// detector reuses the candidate's buffers.
+TEST(Allocation, ContactDetectorUpdateAllocationsAfterTheFirstEventAreBounded) {
+  DetectorScript s;
+  ContactDetector d(s.nq, DetectorScript::Options());
+  int k = 0;
+  // Warm-up: to 6 s, the first event declared and ended.
+  for (; k * s.h < 6.0 - 1e-9; ++k) s.Step(&d, k);
+  ASSERT_EQ(d.events().size(), 1u);
+  ASSERT_FALSE(d.events()[0].open);
+  // Then sample by sample to 15 s, each sample classified from the detector's outputs: a
+  // candidate starts at an above-ON sample outside a candidate or an event; the candidate
+  // ends when it is declared or d2 falls below OFF.
+  bool in_candidate = false;
+  int starts = 0, declarations = 0;
+  long total = 0;
+  for (; k * s.h < 15.0; ++k) {
+    long n = 0;
+    DetectorSample r;
+    {
+      CountAllocations counter;
+      r = s.Step(&d, k);
+      n = counter.count();
+    }
+    total += n;
+    const double t = k * s.h;
+    if (r.event_declared) {
+      ++declarations;
+      in_candidate = false;
+      EXPECT_LE(n, 5) << "declaration at t = " << t;
+      RecordProperty("allocations_declaring_second_event", static_cast<int>(n));
+    } else if (!in_candidate && !r.in_contact && r.above_on) {
+      ++starts;
+      in_candidate = true;
+      EXPECT_LE(n, 4) << "candidate start at t = " << t;
+      if (starts == 1) RecordProperty("allocations_starting_a_candidate", static_cast<int>(n));
+    } else {
+      if (in_candidate && r.statistic <= d.off_threshold()) in_candidate = false;
+      EXPECT_EQ(n, 0) << "t = " << t;
+    }
+  }
+  EXPECT_EQ(starts, 2);  // the blip at 7 s and contact 2 at ~9.2 s
+  EXPECT_EQ(declarations, 1);
+  EXPECT_LE(total, 13);
+  RecordProperty("allocations_6_to_15_s", static_cast<int>(total));
+  d.Finish();
+  ASSERT_EQ(d.events().size(), 2u);
+  EXPECT_FALSE(d.events()[1].open);
+  EXPECT_GT(d.events()[1].t_start, 9.0);
+  EXPECT_LT(d.events()[1].t_start, 9.3);
 }
 
 }  // namespace
