@@ -1,5 +1,7 @@
 #include "estimation/cartesian_force.h"
 
+#include <type_traits>
+
 #include <glog/logging.h>
 
 #include <algorithm>
@@ -25,7 +27,10 @@ CartesianForceMapper::CartesianForceMapper(const Model& model, const CartesianMa
     : model_(model),
       options_(options),
       jv_(3, model.nq()),
-      svd_(3, model.nq(), Eigen::ComputeThinU | Eigen::ComputeThinV),
+      jv_bounded_(3, model.nq() <= kMaxBoundedCoordinates ? model.nq() : 0),
+      svd_bounded_(3, jv_bounded_.cols(), Eigen::ComputeThinU | Eigen::ComputeThinV),
+      svd_(3, model.nq() <= kMaxBoundedCoordinates ? 0 : model.nq(),
+           Eigen::ComputeThinU | Eigen::ComputeThinV),
       vt_tau_(std::min(3, model.nq())),
       residual_(model.nq()) {
   std::string error;
@@ -47,6 +52,35 @@ void CartesianForceMapper::MapTips(const Eigen::VectorXd& q, const Eigen::Vector
   for (int i = 0; i < model_.num_segments(); ++i) (*forces)[i] = MapWithKinematics(q, tau_hat, i, 1.0);
 }
 
+template <typename Svd>
+void CartesianForceMapper::MapWithSvd(Svd* svd, const Eigen::VectorXd& tau_hat,
+                                      CartesianForce* out) {
+  // Jc = U S V^T  =>  pinv(Jc^T) = U S^+ V^T
+  if constexpr (std::is_same_v<Svd, Eigen::JacobiSVD<BoundedJacobian>>) {
+    svd->compute(jv_bounded_);
+  } else {
+    svd->compute(jv_);
+  }
+  // min(3, nq) singular values, descending (nq = 2 for a single two-coordinate segment).
+  const int r = static_cast<int>(svd->singularValues().size());
+  out->singular_values.head(r) = svd->singularValues();
+  const double smax = out->singular_values[0];
+  vt_tau_.noalias() = svd->matrixV().transpose() * tau_hat;
+  Eigen::Vector3d w = Eigen::Vector3d::Zero();
+  const double l2 = options_.damping * options_.damping;
+  for (int i = 0; i < r; ++i) {
+    const double si = out->singular_values[i];
+    const bool kept = smax > 0 && si > options_.rel_tol * smax;
+    if (kept) ++out->rank;
+    if (options_.method == CartesianMapOptions::Method::kTruncated) {
+      if (kept) w[i] = vt_tau_[i] / si;
+    } else if (si > 0) {
+      w[i] = si * vt_tau_[i] / (si * si + l2);
+    }
+  }
+  out->force = svd->matrixU() * w.head(r);
+}
+
 CartesianForce CartesianForceMapper::MapWithKinematics(const Eigen::VectorXd& q,
                                                        const Eigen::VectorXd& tau_hat,
                                                        int segment, double s) {
@@ -57,26 +91,12 @@ CartesianForce CartesianForceMapper::MapWithKinematics(const Eigen::VectorXd& q,
                                         << tau_hat.size();
   CartesianForce out;
   out.point = CalcBodyPoint(model_, q, kin_, segment, s, &jv_);
-  // Jc = U S V^T  =>  pinv(Jc^T) = U S^+ V^T
-  svd_.compute(jv_);
-  // min(3, nq) singular values, descending (nq = 2 for a single two-coordinate segment).
-  const int r = static_cast<int>(svd_.singularValues().size());
-  out.singular_values.head(r) = svd_.singularValues();
-  const double smax = out.singular_values[0];
-  vt_tau_.noalias() = svd_.matrixV().transpose() * tau_hat;
-  Eigen::Vector3d w = Eigen::Vector3d::Zero();
-  const double l2 = options_.damping * options_.damping;
-  for (int i = 0; i < r; ++i) {
-    const double si = out.singular_values[i];
-    const bool kept = smax > 0 && si > options_.rel_tol * smax;
-    if (kept) ++out.rank;
-    if (options_.method == CartesianMapOptions::Method::kTruncated) {
-      if (kept) w[i] = vt_tau_[i] / si;
-    } else if (si > 0) {
-      w[i] = si * vt_tau_[i] / (si * si + l2);
-    }
+  if (model_.nq() <= kMaxBoundedCoordinates) {
+    jv_bounded_ = jv_;
+    MapWithSvd(&svd_bounded_, tau_hat, &out);
+  } else {
+    MapWithSvd(&svd_, tau_hat, &out);
   }
-  out.force = svd_.matrixU() * w.head(r);
   // residual = Jc^T f - tau_hat
   residual_.noalias() = jv_.transpose() * out.force;
   residual_ -= tau_hat;

@@ -62,7 +62,18 @@ class CartesianForceMapper {
   Model model_;
   CartesianMapOptions options_;
   Kinematics kin_;
+  // The SVD of Jc: on a 3 x nq matrix whose column count is bounded at compile time for
+  // models of up to kMaxBoundedCoordinates coordinates, so that Eigen's JacobiSVD (its QR
+  // preconditioner) keeps its temporaries on the stack: Map allocates nothing (tested in
+  // tests/estimation/allocation_test.cc); the same algorithm, the same numbers. Larger
+  // models use the dynamic SVD, which allocates per call.
+  static constexpr int kMaxBoundedCoordinates = 96;
+  using BoundedJacobian = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxBoundedCoordinates>;
+  template <typename Svd>
+  void MapWithSvd(Svd* svd, const Eigen::VectorXd& tau_hat, CartesianForce* out);
   Eigen::Matrix3Xd jv_;
+  BoundedJacobian jv_bounded_;
+  Eigen::JacobiSVD<BoundedJacobian> svd_bounded_;
   Eigen::JacobiSVD<Eigen::Matrix3Xd> svd_;
   Eigen::VectorXd vt_tau_, residual_;
 };

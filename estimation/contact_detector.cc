@@ -109,6 +109,11 @@ ContactDetector::ContactDetector(int nq, const DetectorOptions& options)
   if (!options_.IsValid(&error)) throw InputError("", 0, "detector options", error);
   d2_on_ = ChiSquareQuantile(1.0 - options_.false_alarm_rate, nq_);
   d2_off_ = ChiSquareQuantile(1.0 - options_.release_rate, nq_);
+  // The candidate's buffers, reused by every candidate (Update allocates only to declare).
+  candidate_.peak_tau.setZero(nq_);
+  candidate_.peak_q.setZero(nq_);
+  candidate_.tau_before.setZero(nq_);
+  candidate_.peak_cov.setZero(nq_, nq_);
   Reset();
 }
 
@@ -196,10 +201,23 @@ void ContactDetector::DeclareCandidate(const Sample& s) {
 
 void ContactDetector::StepIdle(const Sample& s) {
   if (!s.out->above_on) return;
+  // A fresh candidate, keeping its vectors' buffers (allocation-free after the first):
+  // every vector is assigned below or by UpdatePeak before it is read.
+  Eigen::VectorXd peak_tau = std::move(candidate_.peak_tau), peak_q = std::move(candidate_.peak_q);
+  Eigen::VectorXd tau_before = std::move(candidate_.tau_before);
+  Eigen::MatrixXd peak_cov = std::move(candidate_.peak_cov);
   candidate_ = ContactEvent();
+  candidate_.peak_tau = std::move(peak_tau);
+  candidate_.peak_q = std::move(peak_q);
+  candidate_.tau_before = std::move(tau_before);
+  candidate_.peak_cov = std::move(peak_cov);
   candidate_.t_start = s.t;
   candidate_.t_before = started_ ? t_last_ : s.t;
-  candidate_.tau_before = started_ ? tau_last_ : Eigen::VectorXd::Zero(nq_);
+  if (started_) {
+    candidate_.tau_before = tau_last_;
+  } else {
+    candidate_.tau_before.setZero(nq_);
+  }
   decay_since_before_ = s.step_decay;
   UpdatePeak(s, &candidate_);
   phase_ = Phase::kCandidate;

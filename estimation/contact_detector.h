@@ -44,8 +44,9 @@
 // contact's own part at the peak is tau_hat(t_peak) - exp(-int gamma) tau_hat(t_before)
 // (Theorem 1: without contact tau_hat relaxes to the bias at rate gamma).
 //
-// Online use: construct, Update per sample (allocation-free after the first event; the
-// events vector grows). CHECKs sizes; options throw InputError when invalid.
+// Online use: construct, Update per sample: it allocates only at the sample that declares
+// an event (the stored event's vectors and the events vector's growth; tested in
+// tests/estimation/allocation_test.cc). CHECKs sizes; options throw InputError when invalid.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>

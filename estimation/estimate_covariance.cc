@@ -322,17 +322,26 @@ CovarianceCalibration CalibrateTauCovariance(const Eigen::VectorXd& t, const Eig
 
 Eigen::Matrix3d CalcForceCovariance(CartesianForceMapper* mapper, const Eigen::VectorXd& q,
                                     int segment, double s, const Eigen::MatrixXd& cov_tau) {
+  ForceCovarianceWorkspace ws;
+  return CalcForceCovariance(mapper, q, segment, s, cov_tau, &ws);
+}
+
+Eigen::Matrix3d CalcForceCovariance(CartesianForceMapper* mapper, const Eigen::VectorXd& q,
+                                    int segment, double s, const Eigen::MatrixXd& cov_tau,
+                                    ForceCovarianceWorkspace* ws) {
   const Eigen::Index nq = q.size();
   CHECK(cov_tau.rows() == nq && cov_tau.cols() == nq) << "cov_tau: expected " << nq << "x" << nq;
-  Eigen::Matrix3Xd P(3, nq);
-  Eigen::VectorXd e = Eigen::VectorXd::Zero(nq);
+  ws->P.resize(3, nq);
+  ws->e.setZero(nq);
   for (Eigen::Index j = 0; j < nq; ++j) {
-    e[j] = 1.0;
-    P.col(j) = mapper->Map(q, e, segment, s).force;
-    e[j] = 0.0;
+    ws->e[j] = 1.0;
+    ws->P.col(j) = mapper->Map(q, ws->e, segment, s).force;
+    ws->e[j] = 0.0;
   }
   // Sigma_f = P Sigma_tau P^T
-  const Eigen::Matrix3d cov = P * cov_tau * P.transpose();
+  ws->P_cov.noalias() = ws->P * cov_tau;
+  Eigen::Matrix3d cov;
+  cov.noalias() = ws->P_cov * ws->P.transpose();
   return 0.5 * (cov + cov.transpose());
 }
 

@@ -126,6 +126,14 @@ CovarianceCalibration CalibrateTauCovariance(const Eigen::VectorXd& t, const Eig
 // truncated or damped pseudo-inverse as the force itself.
 Eigen::Matrix3d CalcForceCovariance(CartesianForceMapper* mapper, const Eigen::VectorXd& q,
                                     int segment, double s, const Eigen::MatrixXd& cov_tau);
+// The same with caller-kept scratch: allocation-free after the first call.
+struct ForceCovarianceWorkspace {
+  Eigen::Matrix3Xd P, P_cov;
+  Eigen::VectorXd e;
+};
+Eigen::Matrix3d CalcForceCovariance(CartesianForceMapper* mapper, const Eigen::VectorXd& q,
+                                    int segment, double s, const Eigen::MatrixXd& cov_tau,
+                                    ForceCovarianceWorkspace* ws);
 
 // The NEES of an error e (nq) [N] under cov: e^T cov^-1 e (Cholesky; CHECKs PD).
 double CalcNees(const Eigen::VectorXd& error, const Eigen::MatrixXd& cov);

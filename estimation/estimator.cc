@@ -198,7 +198,7 @@ void Estimator::PredictCovariance(const Eigen::VectorXd& q, const Eigen::VectorX
   predictor_->Calc(q, u, e.gamma, &out_.tau_cov);
   for (size_t i = 0; i < points_.size(); ++i) {
     out_.force_cov[i] =
-        CalcForceCovariance(&mapper_, q, points_[i].segment, points_[i].s, out_.tau_cov);
+        CalcForceCovariance(&mapper_, q, points_[i].segment, points_[i].s, out_.tau_cov, &force_ws_);
   }
 }
 

@@ -27,7 +27,7 @@
 // The first Update after construction or Reset() initialises the observer at that sample
 // (qhat = q, tau_hat = 0). Update is allocation-free after the first call, except at a sample
 // that declares an event (the detector's event list grows) or ends one (the localisation
-// solve and the stored event allocate); tested in tests/estimation/estimator_test.cc. softdob_estimate (estimation/tools/) is this object
+// solve and the stored event allocate); tested in tests/estimation/allocation_test.cc. softdob_estimate (estimation/tools/) is this object
 // over a log file; CalibrateEstimatorCovariance gives the covariance model from a
 // contact-free log run through the same observer.
 
@@ -155,6 +155,7 @@ class Estimator {
   std::unique_ptr<DisturbanceObserver> observer_;
   std::shared_ptr<GpCorrection> gp_correction_;
   CartesianForceMapper mapper_;
+  ForceCovarianceWorkspace force_ws_;
   std::unique_ptr<TauCovariancePredictor> predictor_;
   std::unique_ptr<ContactDetector> detector_;
   std::unique_ptr<ContactLocaliser> localiser_;

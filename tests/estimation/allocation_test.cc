@@ -1,8 +1,8 @@
 // Allocations of the online calls after their warm-up: none in DisturbanceObserver::Update
-// (the nominal and the learned observers, exact and sparse GP corrections) and in GP
-// Predict with a PredictWorkspace (exact and sparse); CartesianForceMapper::Map and
-// ContactDetector::Update do allocate (measured counts asserted as upper bounds, with
-// where they come from, at their tests).
+// (the nominal and the learned observers, exact and sparse GP corrections), GP Predict with
+// a PredictWorkspace (exact and sparse), CartesianForceMapper::Map, and Estimator::Update
+// (with covariance and detection); ContactDetector::Update and Estimator::Update allocate
+// only at the samples that declare or end an event.
 //
 // How allocations are counted (this binary only): Eigen allocates with std::malloc
 // (Memory.h: aligned_malloc), not operator new, so counting operator new alone sees none
@@ -26,6 +26,7 @@
 #include "estimation/cartesian_force.h"
 #include "estimation/contact_detector.h"
 #include "estimation/disturbance_observer.h"
+#include "estimation/estimator.h"
 #include "estimation/learned_observer.h"
 #include "learning/multi_output_gp.h"
 #include "learning/predict_workspace.h"
@@ -178,14 +179,12 @@ TEST(Allocation, DenseDampingAllocatesNothing) {
   RunSteps(obs.get(), false);
 }
 
-// NOT allocation-free (the header says "allocation-free after the first call"): Eigen's
-// JacobiSVD of the 3 x nq Jc runs its ColPivHouseholderQR preconditioner on Jc^T, whose
-// applyHouseholderOnTheLeft evaluates a strided row block into a heap temporary: measured
-// 1 allocation per call at segment 0 and 3 at segments 1 and 2, every call, after a
-// warm-up call on each segment (the old operator-new counter saw none of these). The
-// bound below is that measurement (4 calls at segment 0, 6 at segments 1-2: 22), so the
-// test documents the fact and fails if it gets worse; lower it to 0 when Map is fixed.
-TEST(Allocation, CartesianMapAllocationsPerCallAreBounded) {
+// Map and MapTips allocate nothing after a warm-up call on each segment. Eigen's JacobiSVD of
+// a dynamic 3 x nq Jc allocates in its QR preconditioner (1 allocation per call at segment
+// 0, 3 at segments 1 and 2, measured before the fix); the mapper now runs it on a matrix
+// whose column count is bounded at compile time (cartesian_force.h). Catches the dynamic
+// SVD back in the path, and any per-call temporary.
+TEST(Allocation, CartesianMapAllocatesNothing) {
   const Model model = testing::PaperModel();
   CartesianForceMapper mapper(model);
   Eigen::VectorXd q(6), tau(6);
@@ -198,8 +197,15 @@ TEST(Allocation, CartesianMapAllocationsPerCallAreBounded) {
     for (int k = 0; k < 10; ++k) mapper.Map(q, tau, k % 3, 0.5);
     allocations = counter.count();
   }
-  EXPECT_LE(allocations, 22);
-  RecordProperty("allocations_per_10_maps", static_cast<int>(allocations));
+  EXPECT_EQ(allocations, 0);
+  std::vector<CartesianForce> tips;
+  mapper.MapTips(q, tau, &tips);
+  {
+    CountAllocations counter;
+    for (int k = 0; k < 10; ++k) mapper.MapTips(q, tau, &tips);
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0);
 }
 
 // --- Learning: GP Predict with a PredictWorkspace ---------------------------------------
@@ -341,18 +347,12 @@ struct DetectorScript {
   }
 };
 
-// NOT allocation-free after the first event (the header says "allocation-free after the
-// first event; the events vector grows"). Measured, per Update after the first event:
-//  - 4 allocations at every candidate start, including a false alarm that never becomes an
-//    event (StepIdle: candidate_ = ContactEvent() frees its four Eigen members, then
-//    tau_before, peak_tau, peak_cov and peak_q are assigned: 4 buffers);
-//  - 5 at a declaration (DeclareCandidate: events_.push_back(candidate_) copies those four
-//    members, plus the events vector's growth from 1 to 2);
-//  - 0 at every other sample: idle, inside the candidate, inside the event, its end.
-// The bounds below are those measurements (the test documents the fact and fails if it
-// gets worse); lower them to 0 (and the declaration's to the vector's growth) when the
-// detector reuses the candidate's buffers.
-TEST(Allocation, ContactDetectorUpdateAllocationsAfterTheFirstEventAreBounded) {
+// After the first event, ContactDetector::Update allocates only where an event is declared
+// (events_.push_back copies the candidate's four vectors, plus the events vector's growth:
+// at most 5); a candidate start, including a false alarm that never becomes an event, reuses
+// the candidate's buffers (measured 4 allocations per start before the fix), and every
+// other sample (idle, inside a candidate or an event, its end) allocates nothing.
+TEST(Allocation, ContactDetectorAllocatesOnlyToDeclareAnEvent) {
   DetectorScript s;
   ContactDetector d(s.nq, DetectorScript::Options());
   int k = 0;
@@ -384,8 +384,7 @@ TEST(Allocation, ContactDetectorUpdateAllocationsAfterTheFirstEventAreBounded) {
     } else if (!in_candidate && !r.in_contact && r.above_on) {
       ++starts;
       in_candidate = true;
-      EXPECT_LE(n, 4) << "candidate start at t = " << t;
-      if (starts == 1) RecordProperty("allocations_starting_a_candidate", static_cast<int>(n));
+      EXPECT_EQ(n, 0) << "candidate start at t = " << t;
     } else {
       if (in_candidate && r.statistic <= d.off_threshold()) in_candidate = false;
       EXPECT_EQ(n, 0) << "t = " << t;
@@ -393,13 +392,72 @@ TEST(Allocation, ContactDetectorUpdateAllocationsAfterTheFirstEventAreBounded) {
   }
   EXPECT_EQ(starts, 2);  // the blip at 7 s and contact 2 at ~9.2 s
   EXPECT_EQ(declarations, 1);
-  EXPECT_LE(total, 13);
-  RecordProperty("allocations_6_to_15_s", static_cast<int>(total));
+  EXPECT_LE(total, 5);
   d.Finish();
   ASSERT_EQ(d.events().size(), 2u);
   EXPECT_FALSE(d.events()[1].open);
   EXPECT_GT(d.events()[1].t_start, 9.0);
   EXPECT_LT(d.events()[1].t_start, 9.3);
+}
+
+}  // namespace
+}  // namespace softdob
+
+namespace softdob {
+namespace {
+
+// The Estimator streaming a noisy quasi-static arm (eq. 2) with a 4 s load: with a
+// covariance model, two body points, detection and localisation, Update allocates nothing
+// after the first call except at the sample that declares the event (the detector's list)
+// and the one that ends it (the localisation solve, the stored event). Catches a per-sample
+// temporary anywhere in the composition (map, covariance, force covariance, detector).
+TEST(Allocation, EstimatorUpdateAllocatesNothingOutsideEventBoundaries) {
+  const Model model = testing::PaperModel();
+  const Eigen::VectorXd u = testing::PaperInput(), load = testing::PaperLoad();
+  QuasiStaticOptions qo;
+  qo.duration = 10.0;
+  qo.step = 5e-3;
+  QuasiStaticLog log = SimulateQuasiStatic(
+      model, Eigen::VectorXd::Zero(model.nq()), [u](double) { return u; },
+      [load](double t) { return (t >= 3.0 && t < 7.0 ? 0.2 * load : 0.0 * load).eval(); }, qo);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 2e-4);
+  for (Eigen::Index i = 0; i < log.q.size(); ++i) log.q.data()[i] += noise(rng);
+  EstimatorOptions o;
+  o.gamma0 = 2.0;
+  o.points = {{2, 0.6}, {1, 1.0}};
+  TauCovarianceModel c;
+  c.gamma = 2.0;
+  c.noise_intensity = 1e-6 * Eigen::MatrixXd::Identity(6, 6);
+  c.model_error = 1e-6 * Eigen::MatrixXd::Identity(6, 6);
+  o.covariance = c;
+  o.detector.release_rate = 0.1;
+  Estimator est(model, o);
+  Eigen::VectorXd q(6), uk(6);
+  long outside = 0, boundaries = 0, in_contact = 0;
+  for (Eigen::Index k = 0; k < log.t.size(); ++k) {
+    q = log.q.row(k).transpose();
+    uk = log.u.row(k).transpose();
+    long n = 0;
+    const EstimatorOutput* out = nullptr;
+    {
+      CountAllocations counter;
+      out = &est.Update(log.t[k], q, uk);
+      n = counter.count();
+    }
+    ASSERT_EQ(out->status, UpdateStatus::kOk);
+    if (k == 0) continue;
+    if (out->detection.event_declared || out->closed_event >= 0) {
+      boundaries += n;
+    } else {
+      outside += n;
+      in_contact += out->detection.in_contact;
+    }
+  }
+  EXPECT_EQ(outside, 0);
+  EXPECT_GT(in_contact, 300);        // the counted samples include the contact
+  EXPECT_GT(boundaries, 0);          // the counter sees the localisation's allocations
+  ASSERT_EQ(est.events().size(), 1u);
 }
 
 }  // namespace

@@ -1,35 +1,16 @@
 // The online Estimator (estimation/estimator.h): the same numbers as its parts composed by
-// hand, a known contact found, ended and localised, Reset and Finish, option errors, and
-// no allocation per Update (a counting global operator new, this binary only).
+// hand, a known contact found, ended and localised, Reset and Finish, rejected samples and
+// option errors. Its allocations: tests/estimation/allocation_test.cc.
 
 #include "estimation/estimator.h"
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <random>
 
 #include "problems/errors.h"
 #include "problems/kinematics.h"
 #include "tests/estimation/test_util.h"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace softdob {
 namespace {
@@ -306,35 +287,6 @@ TEST(Estimator, RefusesInconsistentOptions) {
   EXPECT_NE(message(o).find("covariance"), std::string::npos) << message(o);
   o.covariance->noise_intensity = o.covariance->model_error = Eigen::MatrixXd::Identity(6, 6);
   EXPECT_EQ(message(o), "");
-}
-
-// Update allocates nothing after the first, contact-free and in contact (detector,
-// covariance and force covariance included), except at the sample that declares an event
-// (the detector's event list grows) and the one that ends it (the localisation solve and
-// the stored event), as the header says.
-TEST(Estimator, UpdateAllocatesNothingUnlessAnEventEnds) {
-  const Model model = testing::PaperModel();
-  Estimator est(model, DetectingOptions(model));
-  const QuasiStaticLog log = ContactStream(model, 14.0, 14);
-  Eigen::VectorXd q(model.nq()), u(model.nu());
-  long during = 0, at_end = 0, samples = 0;
-  for (Eigen::Index k = 0; k < log.t.size(); ++k) {
-    q = log.q.row(k).transpose();
-    u = log.u.row(k).transpose();
-    g_allocations = 0;
-    g_counting = k > 0;
-    const EstimatorOutput& out = est.Update(log.t[k], q, u);
-    g_counting = false;
-    if (out.closed_event >= 0 || out.detection.event_declared) {
-      at_end += g_allocations;
-    } else if (k > 0) {
-      during += g_allocations;
-      samples += out.detection.in_contact;
-    }
-  }
-  EXPECT_GT(samples, 500);  // the counted samples include the contact
-  EXPECT_EQ(during, 0);
-  EXPECT_GT(at_end, 0);  // the counter works: the localisation allocates
 }
 
 }  // namespace
