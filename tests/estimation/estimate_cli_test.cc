@@ -94,13 +94,14 @@ TEST_F(EstimateCliTest, WritesEstimateAndSummary) {
 // within ~0.3 s), localised on segment 2 (segment 3 fits as well with 2 more free
 // coordinates, whose tau is zero: the likelihood-ratio test prefers 2; segment 1 cannot
 // explain segment 2's coordinates), and covariance.json.
-TEST_F(EstimateCliTest, DetectsContactWithCalibratedCovariance) {
-  const Model model = testing::PaperModel();
-  const Eigen::VectorXd u = testing::PaperInput();
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
-  const Eigen::Vector3d f(0.3, -0.2, 0.0);
-  const int contact_segment = 1;  // 0-based: the events file says 2
-  const double contact_s = 0.5, t_contact = 2.0;
+// The quasi-static arm (eq. 2) at rest under u (*q_rest), then from t_contact a point force
+// f at (segment, s): tau_ext(t) = Jc(q(t))^T f, q(t) from the previous pass (linear between
+// samples): the contact moves q by ~K^-1 tau and Jc by ~7 %, so the passes converge by a
+// factor ~0.07 each (4 passes: ~2e-5 of tau). 5 s at the default sample period.
+QuasiStaticLog KnownContactLog(const Model& model, const Eigen::VectorXd& u,
+                               const Eigen::Vector3d& f, int contact_segment, double contact_s,
+                               double t_contact, Eigen::VectorXd* q_rest_out) {
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.nq());
   auto input = [u](double) { return u; };
   QuasiStaticOptions rest_options;
   rest_options.duration = 30.0;  // 30 time constants of the slowest mode (K / D = 1 1/s)
@@ -115,9 +116,6 @@ TEST_F(EstimateCliTest, DetectsContactWithCalibratedCovariance) {
     CalcBodyPoint(model, q, kin, contact_segment, contact_s, &jv);
     return Eigen::VectorXd(jv.transpose() * f);
   };
-  // tau_ext(t) = Jc(q(t))^T f, q(t) from the previous pass (linear between samples): the
-  // contact moves q by ~K^-1 tau and Jc by ~7 %, so the passes converge by a factor ~0.07
-  // each (4 passes: ~2e-5 of tau).
   QuasiStaticOptions contact_options;
   contact_options.duration = 5.0;
   const double h = contact_options.sample_period;
@@ -140,7 +138,22 @@ TEST_F(EstimateCliTest, DetectsContactWithCalibratedCovariance) {
   }
   const Eigen::Index last = contact_log.t.size() - 1;
   EXPECT_LT((contact_log.tau_ext.row(last) - tau_path.row(last)).norm(), 1e-4 * f.norm());
-  ASSERT_EQ(tau_path.rightCols(2).norm(), 0.0);  // Jc has no columns beyond the segment
+  EXPECT_EQ(tau_path.rightCols(2).norm(), 0.0);  // Jc has no columns beyond the segment
+  *q_rest_out = q_rest;
+  return contact_log;
+}
+
+TEST_F(EstimateCliTest, DetectsContactWithCalibratedCovariance) {
+  const Model model = testing::PaperModel();
+  const Eigen::VectorXd u = testing::PaperInput();
+  const Eigen::Vector3d f(0.3, -0.2, 0.0);
+  const int contact_segment = 1;  // 0-based: the events file says 2
+  const double contact_s = 0.5, t_contact = 2.0;
+  Eigen::VectorXd q_rest;
+  const QuasiStaticLog contact_log =
+      KnownContactLog(model, u, f, contact_segment, contact_s, t_contact, &q_rest);
+  const double h = QuasiStaticOptions().sample_period;
+  auto input = [u](double) { return u; };
   std::mt19937_64 rng(3);
   std::normal_distribution<double> n01;
   auto write_noisy = [&](const std::string& name, const QuasiStaticLog& log) {
