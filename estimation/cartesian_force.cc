@@ -27,10 +27,17 @@ CartesianForceMapper::CartesianForceMapper(const Model& model, const CartesianMa
     : model_(model),
       options_(options),
       jv_(3, model.nq()),
-      jv_bounded_(3, model.nq() <= kMaxBoundedCoordinates ? model.nq() : 0),
-      svd_bounded_(3, jv_bounded_.cols(), Eigen::ComputeThinU | Eigen::ComputeThinV),
-      svd_(3, model.nq() <= kMaxBoundedCoordinates ? 0 : model.nq(),
-           Eigen::ComputeThinU | Eigen::ComputeThinV),
+      jv_bounded_(3, UseBoundedSvd(model.nq()) ? model.nq() : 0),
+      // Only the SVD in use is sized: JacobiSVD(3, cols) with cols < 3 trips Eigen's
+      // fixed-size workspace assertion, so the other one stays default-constructed.
+      svd_bounded_(UseBoundedSvd(model.nq())
+                       ? Eigen::JacobiSVD<BoundedJacobian>(3, model.nq(),
+                                                           Eigen::ComputeThinU | Eigen::ComputeThinV)
+                       : Eigen::JacobiSVD<BoundedJacobian>()),
+      svd_(UseBoundedSvd(model.nq())
+               ? Eigen::JacobiSVD<Eigen::Matrix3Xd>()
+               : Eigen::JacobiSVD<Eigen::Matrix3Xd>(3, model.nq(),
+                                                    Eigen::ComputeThinU | Eigen::ComputeThinV)),
       vt_tau_(std::min(3, model.nq())),
       residual_(model.nq()) {
   std::string error;
@@ -91,7 +98,7 @@ CartesianForce CartesianForceMapper::MapWithKinematics(const Eigen::VectorXd& q,
                                         << tau_hat.size();
   CartesianForce out;
   out.point = CalcBodyPoint(model_, q, kin_, segment, s, &jv_);
-  if (model_.nq() <= kMaxBoundedCoordinates) {
+  if (UseBoundedSvd(model_.nq())) {
     jv_bounded_ = jv_;
     MapWithSvd(&svd_bounded_, tau_hat, &out);
   } else {

@@ -66,8 +66,10 @@ class CartesianForceMapper {
   // models of up to kMaxBoundedCoordinates coordinates, so that Eigen's JacobiSVD (its QR
   // preconditioner) keeps its temporaries on the stack: Map allocates nothing (tested in
   // tests/estimation/allocation_test.cc); the same algorithm, the same numbers. Larger
-  // models use the dynamic SVD, which allocates per call.
+  // models, and those with fewer than 3 coordinates (a 3 x 2 Jc, where the bounded SVD's
+  // preconditioner has no fixed-size workspace), use the dynamic SVD, which allocates.
   static constexpr int kMaxBoundedCoordinates = 96;
+  static constexpr bool UseBoundedSvd(int nq) { return nq >= 3 && nq <= kMaxBoundedCoordinates; }
   using BoundedJacobian = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxBoundedCoordinates>;
   template <typename Svd>
   void MapWithSvd(Svd* svd, const Eigen::VectorXd& tau_hat, CartesianForce* out);
