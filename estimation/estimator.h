@@ -27,9 +27,10 @@
 // The first Update after construction or Reset() initialises the observer at that sample
 // (qhat = q, tau_hat = 0). Update is allocation-free after the first call, except at a sample
 // that declares an event (the detector's event list grows) or ends one (the localisation
-// solve and the stored event allocate); tested in tests/estimation/allocation_test.cc. softdob_estimate (estimation/tools/) is this object
-// over a log file; CalibrateEstimatorCovariance gives the covariance model from a
-// contact-free log run through the same observer.
+// solve and the stored event allocate); tested in tests/estimation/allocation_test.cc.
+// softdob_estimate (estimation/tools/) is this object over a log file;
+// CalibrateEstimatorCovariance gives the covariance model from a contact-free log run
+// through the same observer.
 
 #include <Eigen/Core>
 #include <memory>
