@@ -14,6 +14,9 @@ option(BUILD_TESTING "Build the GoogleTest suite" ON)
 option(BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
 option(SOFTDOB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SOFTDOB_FUZZ "Build the libFuzzer targets (clang; implies ASan + UBSan)" OFF)
+# OFF: leave out the command-line tools that no test runs (softdob_mujoco_twin; the
+# sanitizer stage of scripts/test.sh). Their library code is tested either way.
+option(SOFTDOB_UNTESTED_TOOLS "Build the tools no test runs" ON)
 
 if(SOFTDOB_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

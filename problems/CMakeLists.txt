@@ -7,4 +7,6 @@ softdob_add_library(problems
        mujoco::mujoco)
 softdob_add_tool(softdob_simulate tools/softdob_simulate.cc softdob::problems)
 softdob_add_tool(softdob_inspect tools/softdob_inspect.cc softdob::problems)
-softdob_add_tool(softdob_mujoco_twin tools/softdob_mujoco_twin.cc softdob::problems)
+if(SOFTDOB_UNTESTED_TOOLS)
+  softdob_add_tool(softdob_mujoco_twin tools/softdob_mujoco_twin.cc softdob::problems)
+endif()

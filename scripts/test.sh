@@ -49,9 +49,11 @@ if [ "${SOFTDOB_SKIP_SANITIZERS:-0}" != 1 ]; then
   # The AVX2 / AVX-512 copies of learning/'s dense kernels are the generic copy's source
   # (dense_kernels.inc) compiled with other -m flags: under the sanitizers the generic copy
   # checks that source, and the two extra Eigen-heavy translation units are not built.
+  # Nor are the tools that no test runs (SOFTDOB_UNTESTED_TOOLS, CMakeLists.txt): their
+  # library code is compiled and run here by the tests (softdob_mujoco_twin: mujoco_twin_test).
   cmake -S "$root" -B "$asan_build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
     -DSOFTDOB_SANITIZE=ON -DBUILD_BENCHMARKS=OFF -DSOFTDOB_AVX2_KERNELS=OFF \
-    -DSOFTDOB_AVX512_KERNELS=OFF > "$asan_build/configure.log" 2>&1 \
+    -DSOFTDOB_AVX512_KERNELS=OFF -DSOFTDOB_UNTESTED_TOOLS=OFF > "$asan_build/configure.log" 2>&1 \
     || { cat "$asan_build/configure.log"; exit 1; }
   cmake --build "$asan_build" -j "$jobs"
   stage "running the test suite under ASan + UBSan"
@@ -63,6 +65,27 @@ if [ "${SOFTDOB_SKIP_SANITIZERS:-0}" != 1 ]; then
   # observer_test the observer), and together they took 368 s of the 489 s under ASan.
   asan_skip='Recovery\.FullDynamicsDampingWhereInertiaMatters|Recovery\.ExactStiffnessAndDampingFromModelTwo'
   asan_skip+='|Theorem3\.VarianceOfTauHat|Priors\.NoisyUnexcited|Priors\.EqualPrecision'
+  # Four more, 178 of the 784 test-seconds left under ASan (CTestCostData of a clean-clone
+  # rehearsal; ~390 s of wall time at -j 2), each a long run of code that a shorter test
+  # still checks here:
+  # - EstimateFlagsTest.LearnedObserverBeatsConstantOnItsTrainingLog (60 s: twin, then
+  #   learn_psi, then estimate --observer=learned): LearnPsiCliTest.OutputsCarryTheSteady...
+  #   runs softdob_twin and softdob_learn_psi, estimation_estimate_golden_test's learned_pole
+  #   softdob_estimate --observer=learned, EstimateFlagsTest.GainsWithGpShifts... --gp;
+  # - Twin.TheTruthIsNotPccButSettlesNearTheNominalPrediction (43 s, 3 s of the 12-segment
+  #   truth): TwinCliTest.LogHasTheDocumentedColumnsAndNumbers simulates that truth
+  #   (softdob_twin), Twin.WithoutItsExtraEffects... SimulateTwin, problems_inverse_map_test
+  #   InvertFrames;
+  # - Objective.DeterministicAndIndependentOfThreads (41 s, six objective evaluations; its
+  #   claim is bit-for-bit determinism, which the sanitizers do not check):
+  #   Tuner.DivergingScenarioDoesNotAbortTheJob evaluates TuningObjective on 2 threads and
+  #   TuneCli.TinyJobWritesGainsAndSummary runs a whole tuning job;
+  # - Recovery.EquationErrorDampingIsAGoodStart (34 s, mostly simulating ModelTwoLog):
+  #   Identify's damping stage starts from EquationErrorDamping (identify.cc), run here by
+  #   Recovery.NoisyDampingMonteCarlo (3 runs under ASan) on the same log.
+  asan_skip+='|EstimateFlagsTest\.LearnedObserverBeatsConstantOnItsTrainingLog'
+  asan_skip+='|Twin\.TheTruthIsNotPccButSettlesNearTheNominalPrediction'
+  asan_skip+='|Objective\.DeterministicAndIndependentOfThreads|Recovery\.EquationErrorDampingIsAGoodStart'
   (cd "$asan_build" && \
    ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:check_initialization_order=1" \
    UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
