@@ -2,6 +2,7 @@
 
 #include <glog/logging.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -99,6 +100,24 @@ bool DetectorOptions::IsValid(std::string* error) const {
              std::to_string(min_off_duration);
     return false;
   }
+  if (!(load_window > 0.0) || !std::isfinite(load_window)) {
+    *error = "load_window: must be > 0 (units of 1/gamma) and finite, got " +
+             std::to_string(load_window);
+    return false;
+  }
+  if (!(load_window_blocks >= 2 && load_window_blocks <= 1000)) {
+    *error = "load_window_blocks: must be in [2, 1000], got " + std::to_string(load_window_blocks);
+    return false;
+  }
+  if (!(load_end_level > 0.0 && load_end_level <= 0.5)) {
+    *error = "load_end_level: must be in (0, 0.5], got " + std::to_string(load_end_level);
+    return false;
+  }
+  if (!(baseline_guard >= 0.0) || !std::isfinite(baseline_guard)) {
+    *error = "baseline_guard: must be >= 0 (units of 1/gamma) and finite, got " +
+             std::to_string(baseline_guard);
+    return false;
+  }
   return true;
 }
 
@@ -107,8 +126,23 @@ ContactDetector::ContactDetector(int nq, const DetectorOptions& options)
   CHECK_GE(nq, 1);
   std::string error;
   if (!options_.IsValid(&error)) throw InputError("", 0, "detector options", error);
+  // The load ring: two windows (the end test's and the held load's before it) or a window
+  // and the baseline's guard, and the block being filled.
+  win_blocks_ = options_.load_window_blocks;
+  guard_blocks_ = static_cast<int>(
+      std::ceil(options_.baseline_guard / options_.load_window * win_blocks_ - 1e-9));
+  ring_ = win_blocks_ + std::max(guard_blocks_, win_blocks_) + 1;
+  blk_sum_.setZero(nq_, ring_);
+  for (Eigen::VectorXd* v : {&blk_t0_, &blk_dur_, &blk_g_}) v->setZero(ring_);
+  noise_llt_ = Eigen::LLT<Eigen::MatrixXd>(nq_);
+  gate_llt_ = Eigen::LLT<Eigen::MatrixXd>(nq_);
+  gate_cov_.setZero(nq_, nq_);
+  for (Eigen::VectorXd* v : {&base_, &rest_ref_, &load_, &load_held_, &diff_, &white_noise_}) {
+    v->setZero(nq_);
+  }
   d2_on_ = ChiSquareQuantile(1.0 - options_.false_alarm_rate, nq_);
   d2_off_ = ChiSquareQuantile(1.0 - options_.release_rate, nq_);
+  d2_end_ = ChiSquareQuantile(1.0 - options_.load_end_level, nq_);
   // The candidate's buffers, reused by every candidate (Update allocates only to declare).
   candidate_.peak_tau.setZero(nq_);
   candidate_.peak_q.setZero(nq_);
@@ -124,6 +158,9 @@ void ContactDetector::Reset() {
   below_since_ = -1.0;
   tau_last_.setZero();
   decay_since_before_ = 1.0;
+  blk_cur_ = blk_done_ = 0;
+  block_closed_ = false;
+  rest_ = candidate_from_rest_ = false;
 }
 
 // One Update's sample and what Update derived from it, for the phase steps below.
@@ -133,6 +170,7 @@ struct ContactDetector::Sample {
   const Eigen::VectorXd& tau_hat;
   const Eigen::MatrixXd& cov;
   double step_decay;  // exp(-int gamma) over the last step (trapezoid)
+  const Eigen::MatrixXd* noise_cov;
   bool above_off;
   DetectorSample* out;
 };
@@ -140,26 +178,40 @@ struct ContactDetector::Sample {
 DetectorSample ContactDetector::Update(double t, const Eigen::VectorXd& q,
                                        const Eigen::VectorXd& tau_hat,
                                        const Eigen::MatrixXd& cov, double gamma) {
+  return Update(t, q, tau_hat, cov, cov, gamma);
+}
+
+DetectorSample ContactDetector::Update(double t, const Eigen::VectorXd& q,
+                                       const Eigen::VectorXd& tau_hat,
+                                       const Eigen::MatrixXd& cov,
+                                       const Eigen::MatrixXd& noise_cov, double gamma) {
   CHECK_EQ(q.size(), nq_) << "q: expected " << nq_ << ", got " << q.size();
   CHECK_EQ(tau_hat.size(), nq_) << "tau_hat: expected " << nq_ << ", got " << tau_hat.size();
   CHECK(cov.rows() == nq_ && cov.cols() == nq_)
       << "cov: expected " << nq_ << "x" << nq_ << ", got " << cov.rows() << "x" << cov.cols();
+  CHECK(noise_cov.rows() == nq_ && noise_cov.cols() == nq_)
+      << "noise_cov: expected " << nq_ << "x" << nq_ << ", got " << noise_cov.rows() << "x"
+      << noise_cov.cols();
   CHECK(!started_ || t > t_last_) << "detector: time must increase (" << t << " after "
                                   << t_last_ << ")";
+  CHECK(gamma > 0.0 && std::isfinite(gamma)) << "detector: gamma must be positive, got " << gamma;
   llt_.compute(cov);
   CHECK(llt_.info() == Eigen::Success) << "detector: covariance not positive definite";
+  noise_ = &llt_;
+  if (options_.end_by_load && &noise_cov != &cov) {
+    noise_llt_.compute(noise_cov);
+    CHECK(noise_llt_.info() == Eigen::Success) << "detector: noise_cov not positive definite";
+    noise_ = &noise_llt_;
+  }
+  gamma_now_ = gamma;
   // d2 = tau^T Sigma^-1 tau = ||L^-1 tau||^2
   white_ = llt_.matrixL().solve(tau_hat);
   DetectorSample out;
   out.statistic = white_.squaredNorm();
   out.above_on = out.statistic > d2_on_;
-  const Sample s{t,
-                 q,
-                 tau_hat,
-                 cov,
-                 started_ ? std::exp(-0.5 * (gamma + gamma_last_) * (t - t_last_)) : 1.0,
-                 out.statistic > d2_off_,
-                 &out};
+  const double step_decay = started_ ? std::exp(-0.5 * (gamma + gamma_last_) * (t - t_last_)) : 1.0;
+  if (options_.end_by_load) AdvanceLoad(t, tau_hat, gamma, step_decay);
+  const Sample s{t, q, tau_hat, cov, step_decay, &noise_cov, out.statistic > d2_off_, &out};
   switch (phase_) {
     case Phase::kIdle: StepIdle(s); break;
     case Phase::kCandidate: StepCandidate(s); break;
@@ -172,6 +224,146 @@ DetectorSample ContactDetector::Update(double t, const Eigen::VectorXd& q,
   gamma_last_ = gamma;
   tau_last_ = tau_hat;
   return out;
+}
+
+// The load estimate l = (tau_hat - a tau_last) / (1 - a) of the last step (a = step_decay)
+// into the block being filled; the block closes once it is Tw / blocks long at the
+// current gain (then block_closed_ for this sample) and the next one starts here.
+void ContactDetector::AdvanceLoad(double t, const Eigen::VectorXd& tau_hat, double gamma,
+                                  double step_decay) {
+  block_closed_ = false;
+  if (!started_) {
+    blk_cur_ = blk_done_ = 0;
+  } else {
+    // 1 - a from the exponent (accurate for small gamma h; h / (1 - a) -> 1 / gamma).
+    const double h = t - t_last_, gamma_mid = 0.5 * (gamma + gamma_last_);
+    const double one_minus_a = std::max(-std::expm1(-gamma_mid * h), 1e-300);
+    const int c = blk_cur_;
+    blk_sum_.col(c) += (h / one_minus_a) * (tau_hat - step_decay * tau_last_);
+    blk_g_[c] += h * h * (1.0 + step_decay) / one_minus_a * gamma_mid;
+    blk_dur_[c] += h;
+    if (blk_dur_[c] < options_.load_window / (gamma * win_blocks_) - 1e-12) return;
+    block_closed_ = true;
+    blk_done_ = std::min(blk_done_ + 1, ring_ - 1);
+    blk_cur_ = (blk_cur_ + 1) % ring_;
+  }
+  const int c = blk_cur_;
+  blk_sum_.col(c).setZero();
+  blk_t0_[c] = t;
+  blk_dur_[c] = blk_g_[c] = 0.0;
+}
+
+// The mean load over up to max_blocks completed blocks, the newest `skip` completed ones
+// left out, none starting before t_from. Returns the number of blocks used (0: mean and
+// the rest untouched); w: the mean's covariance is w W / 2; t0 the first block's start,
+// oldest its index.
+int ContactDetector::WindowLoad(int skip, int max_blocks, double t_from, Eigen::VectorXd* mean,
+                                double* w, double* t0, int* oldest) const {
+  double T = 0.0, g = 0.0;
+  int n = 0;
+  for (int j = 1 + skip; j <= blk_done_ && n < max_blocks; ++j) {
+    const int i = (blk_cur_ - j + ring_) % ring_;
+    if (blk_t0_[i] < t_from - 1e-12) break;
+    if (n == 0) mean->setZero();
+    *mean += blk_sum_.col(i);
+    T += blk_dur_[i];
+    g += blk_g_[i];
+    *t0 = blk_t0_[i];
+    *oldest = i;
+    ++n;
+  }
+  if (n == 0) return 0;
+  *mean /= T;
+  *w = g / (T * T);
+  return n;
+}
+
+// v^T (scale x noise_cov)^-1 v.
+double ContactDetector::NoiseD2(const Eigen::VectorXd& v, double scale) {
+  white_noise_ = noise_->matrixL().solve(v);
+  return white_noise_.squaredNorm() / scale;
+}
+
+// The candidate's load baseline (see the header): the window ending baseline_guard before
+// the candidate, after the previous event; without one, tau_hat before (cov gamma W / 2).
+void ContactDetector::SetBaseline() {
+  if (!options_.end_by_load) return;
+  const double t_from = events_.empty() ? -std::numeric_limits<double>::infinity()
+                                        : events_.back().t_end;
+  double t0;
+  int oldest;
+  if (WindowLoad(guard_blocks_, win_blocks_, t_from, &base_, &base_w_, &t0, &oldest) > 0) return;
+  base_ = candidate_.tau_before;
+  base_w_ = started_ ? gamma_last_ : gamma_now_;
+}
+
+// At a completed block in an open event: is the load over the last Tw (starting at or
+// after the event's start and peak) back at the baseline? Then the event ends at the
+// release estimated inside the window and the detector rests on that level (header).
+bool ContactDetector::TryEndByLoad(const Sample& s) {
+  if (!options_.end_by_load || !block_closed_) return false;
+  ContactEvent& e = events_.back();
+  double w, t0;
+  int oldest;
+  if (WindowLoad(0, win_blocks_, e.t_start, &load_, &w, &t0, &oldest) < win_blocks_) return false;
+  if (t0 < e.t_peak - 1e-12) return false;
+  diff_ = load_ - base_;
+  if (!(NoiseD2(diff_, (w + base_w_) / gamma_now_) < d2_end_)) return false;
+  e.t_end = t0 + ReleaseFraction(e.t_start, w) * (s.t - t0);
+  e.open = false;
+  e.end_reason = EventEnd::kLoad;
+  s.out->event_ended = true;
+  phase_ = Phase::kIdle;
+  below_since_ = -1.0;
+  rest_ = true;
+  rest_ref_ = load_;
+  rest_w_ = w;
+  rest_from_ = e.t_end;
+  UpdateRestGate(s.cov, *s.noise_cov);
+  return true;
+}
+
+// Where in the end window (its mean load_ - base_ in diff_, weight w) the load was
+// released, as a fraction of the window: the projection on l_held - base_, l_held the
+// mean load of the completed blocks before the window (up to win_blocks_, from t_start);
+// 0 without them or when l_held - base_ is within the window's noise (d2 < d2_end_).
+double ContactDetector::ReleaseFraction(double t_start, double w) {
+  double w_held, t0;
+  int oldest;
+  if (WindowLoad(win_blocks_, win_blocks_, t_start, &load_held_, &w_held, &t0, &oldest) == 0) {
+    return 0.0;
+  }
+  load_held_ -= base_;
+  if (!(NoiseD2(load_held_, (w + w_held) / gamma_now_) > d2_end_)) return 0.0;
+  // phi = <diff, d> / <d, d> in the noise metric (S^-1).
+  noise_->matrixL().solveInPlace(load_held_);
+  noise_->matrixL().solveInPlace(diff_);
+  return std::clamp(diff_.dot(load_held_) / load_held_.squaredNorm(), 0.0, 1.0);
+}
+
+// At rest: has the load over the last Tw / 4 of completed blocks after t_end moved away
+// from the rest level? d2 > d2_on under the noise of both means plus 2 (Sigma - noise
+// cov), a change of posture's bias (see the header). Once per block (and at rest start).
+void ContactDetector::UpdateRestGate(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& noise_cov) {
+  double w, t0;
+  int oldest;
+  const int n = WindowLoad(0, std::max(1, win_blocks_ / 4), rest_from_, &load_, &w, &t0, &oldest);
+  if (n == 0) {
+    rest_changed_ = false;
+    return;
+  }
+  diff_ = load_ - rest_ref_;
+  gate_cov_ = 2.0 * cov;
+  gate_cov_ += ((w + rest_w_) / gamma_now_ - 2.0) * noise_cov;
+  gate_llt_.compute(gate_cov_);
+  // Not positive definite only if noise_cov > cov in some direction (inconsistent input):
+  // then the noise alone.
+  if (gate_llt_.info() != Eigen::Success) {
+    rest_changed_ = NoiseD2(diff_, (w + rest_w_) / gamma_now_) > d2_on_;
+    return;
+  }
+  white_noise_ = gate_llt_.matrixL().solve(diff_);
+  rest_changed_ = white_noise_.squaredNorm() > d2_on_;
 }
 
 void ContactDetector::UpdatePeak(const Sample& s, ContactEvent* e) const {
@@ -196,11 +388,29 @@ void ContactDetector::DeclareCandidate(const Sample& s) {
   phase_ = Phase::kContact;
   below_since_ = -1.0;
   split_since_ = -1.0;
+  rest_ = candidate_from_rest_ = false;
   ResetMinimum(s.t, s.tau_hat, s.out->statistic);
 }
 
 void ContactDetector::StepIdle(const Sample& s) {
+  if (rest_) {
+    if (block_closed_) UpdateRestGate(s.cov, *s.noise_cov);
+    // Back near zero as long as the OFF test would have ended the event: the zero test
+    // alone again (so no excursion the old logic merged into one event becomes two).
+    if (s.above_off) {
+      below_since_ = -1.0;
+    } else if (below_since_ < 0) {
+      below_since_ = s.t;
+    }
+    if (below_since_ >= 0 && s.t - below_since_ >= options_.min_off_duration - 1e-9) {
+      rest_ = false;
+    }
+  }
   if (!s.out->above_on) return;
+  // At rest, the decay toward the level and the level itself are no new load.
+  if (rest_ && !rest_changed_) return;
+  candidate_from_rest_ = rest_;
+  gate_confirmed_ = false;
   // A fresh candidate, keeping its vectors' buffers (allocation-free after the first):
   // every vector is assigned below or by UpdatePeak before it is read.
   Eigen::VectorXd peak_tau = std::move(candidate_.peak_tau), peak_q = std::move(candidate_.peak_q);
@@ -219,6 +429,7 @@ void ContactDetector::StepIdle(const Sample& s) {
     candidate_.tau_before.setZero(nq_);
   }
   decay_since_before_ = s.step_decay;
+  SetBaseline();
   UpdatePeak(s, &candidate_);
   phase_ = Phase::kCandidate;
   if (options_.min_duration <= 0.0) DeclareCandidate(s);
@@ -226,12 +437,23 @@ void ContactDetector::StepIdle(const Sample& s) {
 
 void ContactDetector::StepCandidate(const Sample& s) {
   decay_since_before_ *= s.step_decay;
-  if (!s.above_off) {
+  bool holds = s.above_off;
+  // From rest: and the load stays away from the rest level, confirmed by a later block.
+  bool confirmed = true;
+  if (candidate_from_rest_) {
+    if (block_closed_) {
+      UpdateRestGate(s.cov, *s.noise_cov);
+      gate_confirmed_ = gate_confirmed_ || rest_changed_;
+    }
+    holds = holds && rest_changed_;
+    confirmed = gate_confirmed_;
+  }
+  if (!holds) {
     phase_ = Phase::kIdle;
     return;
   }
   UpdatePeak(s, &candidate_);
-  if (s.t - candidate_.t_start >= options_.min_duration - 1e-9) DeclareCandidate(s);
+  if (confirmed && s.t - candidate_.t_start >= options_.min_duration - 1e-9) DeclareCandidate(s);
 }
 
 // A new contact inside an open event (see the header): the part of tau_hat that free decay
@@ -241,7 +463,10 @@ void ContactDetector::StepCandidate(const Sample& s) {
 bool ContactDetector::TrySplit(const Sample& s) {
   const bool armed = options_.split_drop > 0.0 &&
                      d2_min_ < options_.split_drop * events_.back().peak_statistic;
-  if (armed) white_ = llt_.matrixL().solve(s.tau_hat - decay_since_min_ * tau_min_);
+  if (armed) {
+    diff_ = s.tau_hat - decay_since_min_ * tau_min_;
+    white_ = llt_.matrixL().solve(diff_);
+  }
   if (!armed || !(white_.squaredNorm() > d2_on_)) {
     split_since_ = -1.0;
     return false;
@@ -251,6 +476,7 @@ bool ContactDetector::TrySplit(const Sample& s) {
   ContactEvent& old = events_.back();
   old.t_end = t_min_;
   old.open = false;
+  old.end_reason = EventEnd::kSplit;
   s.out->event_ended = true;
   ContactEvent e;
   e.t_start = split_since_;
@@ -271,6 +497,7 @@ void ContactDetector::StepContact(const Sample& s) {
   decay_since_before_ *= s.step_decay;
   decay_since_min_ *= s.step_decay;
   if (TrySplit(s)) return;
+  if (split_since_ < 0 && TryEndByLoad(s)) return;
   ContactEvent& e = events_.back();
   if (s.above_off) {
     below_since_ = -1.0;
@@ -286,6 +513,7 @@ void ContactDetector::StepContact(const Sample& s) {
     if (s.t - below_since_ >= options_.min_off_duration - 1e-9) {
       e.t_end = below_since_;
       e.open = false;
+      e.end_reason = EventEnd::kBelowOff;
       s.out->event_ended = true;
       phase_ = Phase::kIdle;
     }
@@ -306,6 +534,7 @@ void ContactDetector::Finish() {
   if (phase_ == Phase::kContact && !events_.empty()) {
     events_.back().t_end = below_since_ >= 0 ? below_since_ : t_last_;
     events_.back().open = false;
+    events_.back().end_reason = EventEnd::kLogEnd;
   }
   phase_ = Phase::kIdle;
 }

@@ -37,7 +37,61 @@
 //    t_m and a new one starts (baseline tau_m at t_m). The test is armed only once d2 has
 //    fallen below split_drop (0.25) of the event's peak, i.e. after a release: under a
 //    HELD load tau_hat stays near its peak and free decay from any sample would not
-//    explain it, which must not count as a new contact;
+//    explain it, which must not count as a new contact (free decay toward zero: toward
+//    the noisy load baseline below, it split pure-noise events the old logic did not);
+//  - with end_by_load (default), an event also ends when the LOAD ends (issue 18, below).
+//
+// ENDING AN EVENT WHEN THE CONTACT ENDS (issue 18). The OFF test above waits for tau_hat
+// itself to come back near zero: after a release tau_hat decays with time constant 1/gamma
+// (Theorem 1), so with gamma = 0.5 the event outlasted the release by > 5 s, and at a
+// posture whose model bias b keeps tau_hat above OFF without contact the event never
+// ended and swallowed the next contact. The load itself is not delayed: Theorem 1,
+// tau_hat' = gamma (tau_ext + b - tau_hat), inverts to tau_ext + b = tau_hat + tau_hat' /
+// gamma, per sample (exact for a load held over the step, a = exp(-gamma h))
+//     l_k = (tau_hat_k - a tau_hat_{k-1}) / (1 - a),
+// a fast but noisy load estimate: on the OU noise of Theorem 3 (intensity W, stationary
+// covariance gamma W / 2) its mean over a window of length T has covariance ~W / T (the
+// exact discrete sum is kept: sum h^2 (1 + a) / (1 - a) gamma / T^2 x W / 2), so over
+// Tw = load_window / gamma (2 / gamma: 4 s at gamma = 0.5, 0.2 s at 10) it is as noisy
+// as tau_hat itself (gamma W / 2) but responds within Tw instead of ~5 / gamma.
+//  - The means of l over blocks of Tw / load_window_blocks are kept in a ring (fixed
+//    size, allocated in the constructor; block lengths follow the current gamma);
+//  - baseline: when a candidate starts, the mean load over the Tw before it, ending
+//    baseline_guard / gamma before t_start (the load's onset precedes the first sample
+//    above ON) and starting no earlier than the previous event's end: the pre-contact
+//    level, which carries the posture's bias b (without history: tau_hat before);
+//  - END: at each completed block while an event is open, the mean load over the last
+//    Tw, if that window starts at or after the event's start and peak, is tested
+//    against the baseline with the NOISE covariance only (the bias cancels in the
+//    difference; Update's noise_cov, gamma W / 2 at the current gain):
+//        d2_load = (l_Tw - l_base)^T (C_Tw + C_base)^-1 (l_Tw - l_base) < d2_end,
+//    d2_end = ChiSquareQuantile(1 - load_end_level, nq) (a window entirely after the
+//    release fails with probability load_end_level: the baseline's own error is common
+//    to all of an event's windows, so a median threshold stalled for seconds). The
+//    release is then inside this window or at its start: with l_held the mean load over
+//    up to Tw of completed blocks before the window (after t_start), the window's mean is
+//    l_base + phi (l_held - l_base) for a release at t0 + phi Tw, so
+//        t_end = t0 + clamp(phi_hat, 0, 1) T,   phi_hat the projection of l_Tw - l_base
+//    on l_held - l_base (t0 when l_held is not farther from the baseline than the
+//    window's noise). The decision comes ~Tw after the release. A held load keeps l at
+//    tau_ext + b, far from the baseline, so it does not end; the OFF test still ends an
+//    event too (whichever comes first);
+//  - REST: after an end by load tau_hat is still decaying toward the baseline (for
+//    ~3 / gamma), and at a biased posture stays above OFF or ON. Until d2 has stayed
+//    below OFF for min_off_duration (when the OFF test would have ended the event), a new
+//    candidate then needs, besides d2 > d2_on, the mean load over the last Tw / 4 of
+//    completed blocks after t_end to differ from the rest level l_ref (the end window's
+//    load): d2 > d2_on under (w + w_ref) gamma W / 2 + 2 (Sigma - gamma W / 2), tested
+//    at each block; and it must keep differing (with d2 > d2_off) for min_duration and
+//    at the next block's test (a second, later window: noise rarely passes twice). The
+//    second term is what a change of posture does to the level without contact (the
+//    difference of two contact-free biases, each of covariance Sigma - gamma W / 2): a
+//    new load at rest must be as significant against that as a contact is against zero.
+//    So the decay and the bias start no event, a new load does (within a block or two),
+//    and a mere change of posture at rest no more often than the old logic (which kept
+//    the event open over it).
+// The raw per-sample test (above_on, alpha) is unchanged; end_by_load = false restores
+// the previous logic exactly.
 // Each event records its start, detection and end times, the sample of largest d2 (its
 // tau_hat, Sigma, q and ||tau_hat||), and the baseline: tau_hat at the last sample before
 // the candidate started, with the observer's decay exp(-int gamma) since then, so that the
@@ -66,6 +120,9 @@ double ChiSquareQuantile(double p, int dof);
 // [Q(level/2, n dof) / n, Q(1 - level/2, n dof) / n] (level 0.05: the 95 % band).
 void ChiSquareMeanBand(int dof, int n, double level, double* lo, double* hi);
 
+// How an event ended.
+enum class EventEnd { kOpen, kBelowOff, kLoad, kSplit, kLogEnd };
+
 struct DetectorOptions {
   double false_alarm_rate = 0.01;  // alpha in (0, 0.5): per-sample exceedance probability
   double release_rate = 0.5;       // in [alpha, 1): d2_off quantile (0.5: the median)
@@ -74,14 +131,25 @@ struct DetectorOptions {
   // In [0, 1): the split test is armed once d2 has fallen below split_drop x the event's
   // peak (0: never split).
   double split_drop = 0.25;
+  // Ending on the load (see the header). The times are in units of 1/gamma (the gain at
+  // the sample), so they suit any gain.
+  bool end_by_load = true;
+  double load_window = 2.0;       // > 0 and finite: Tw = load_window / gamma [s]
+  int load_window_blocks = 20;    // in [2, 1000]: t_end's resolution is Tw / blocks
+  double baseline_guard = 0.5;    // >= 0 and finite: baseline ends this / gamma before t_start
+  double load_end_level = 0.01;   // in (0, 0.5]: d2_end = ChiSquareQuantile(1 - this, nq)
   bool IsValid(std::string* error) const;
 };
 
 struct ContactEvent {
   double t_start = 0.0;   // [s] first sample above d2_on
   double t_detect = 0.0;  // [s] declared (t_start + min_duration or later)
-  double t_end = 0.0;     // [s] first sample of the final run below d2_off (last sample if open)
+  // [s] kBelowOff: first sample of the final run below d2_off; kLoad: start of the first
+  // load window back at the baseline; kSplit: the least-d2 sample before the new contact;
+  // kLogEnd / open: the last sample (or the run below OFF in progress).
+  double t_end = 0.0;
   bool open = true;       // not ended yet
+  EventEnd end_reason = EventEnd::kOpen;
   double t_peak = 0.0;    // [s] sample of largest d2
   double peak_statistic = 0.0;   // d2 at t_peak
   double peak_tau_norm = 0.0;    // ||tau_hat(t_peak)|| [N]
@@ -114,13 +182,21 @@ class ContactDetector {
   // One sample: time t [s] (increasing, CHECKed), q (nq) [m], tau_hat (nq) [N], its
   // predicted covariance cov (nq x nq, symmetric positive definite; CHECKed by Cholesky)
   // [N^2], the observer's gain gamma [1/s] at this sample (for the baseline's decay).
+  // The noise covariance is taken to be cov (use the overload below when it is known).
   DetectorSample Update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& tau_hat,
                         const Eigen::MatrixXd& cov, double gamma);
+  // The same with noise_cov (nq x nq, positive definite, CHECKed) [N^2]: the noise-only
+  // part of cov, Theorem 3's gamma W / 2 at this sample's gamma (no GP or model term),
+  // used by the load tests (end, rest, see the header) where the bias cancels.
+  DetectorSample Update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& tau_hat,
+                        const Eigen::MatrixXd& cov, const Eigen::MatrixXd& noise_cov,
+                        double gamma);
   // Closes an open event at the last sample (end of a log).
   void Finish();
   void Reset();
 
   double on_threshold() const { return d2_on_; }
+  double load_end_threshold() const { return d2_end_; }
   double off_threshold() const { return d2_off_; }
   const DetectorOptions& options() const { return options_; }
   // Declared events, in order (the last one may be open).
@@ -130,7 +206,7 @@ class ContactDetector {
  private:
   int nq_;
   DetectorOptions options_;
-  double d2_on_, d2_off_;
+  double d2_on_, d2_off_, d2_end_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
   Eigen::VectorXd white_;
   std::vector<ContactEvent> events_;
@@ -155,6 +231,35 @@ class ContactDetector {
   bool TrySplit(const Sample& s);
   double t_min_ = 0.0, d2_min_ = 0.0, decay_since_min_ = 1.0, split_since_ = -1.0;
   Eigen::VectorXd tau_min_;
+  // Load estimate (end_by_load; see the header): a ring of blocks, each with the integral
+  // of l dt, its length, its noise weight sum h^2 (1 + a) / (1 - a) gamma and its start
+  // time. blk_cur_ is the block being filled.
+  void AdvanceLoad(double t, const Eigen::VectorXd& tau_hat, double gamma, double step_decay);
+  int WindowLoad(int skip, int max_blocks, double t_from, Eigen::VectorXd* mean, double* w,
+                 double* t0, int* oldest) const;
+  double NoiseD2(const Eigen::VectorXd& v, double scale);
+  void SetBaseline();
+  bool TryEndByLoad(const Sample& s);
+  double ReleaseFraction(double t_start, double w);
+  void UpdateRestGate(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& noise_cov);
+  int win_blocks_ = 0, guard_blocks_ = 0, ring_ = 0, blk_cur_ = 0, blk_done_ = 0;
+  bool block_closed_ = false;
+  Eigen::MatrixXd blk_sum_;
+  Eigen::VectorXd blk_t0_, blk_dur_, blk_g_;
+  double gamma_now_ = 0.0;
+  Eigen::LLT<Eigen::MatrixXd> noise_llt_;
+  const Eigen::LLT<Eigen::MatrixXd>* noise_ = nullptr;  // noise_llt_ or llt_ (this sample)
+  // The open event's load baseline and its covariance weight (cov = base_w_ W / 2).
+  Eigen::VectorXd base_;
+  double base_w_ = 0.0;
+  // Rest after an end by load: the level (the end window's load) and its weight, from
+  // when (t_end), and whether the recent load has left it (updated per block).
+  bool rest_ = false, candidate_from_rest_ = false, rest_changed_ = false, gate_confirmed_ = false;
+  Eigen::VectorXd rest_ref_;
+  double rest_w_ = 0.0, rest_from_ = 0.0;
+  Eigen::MatrixXd gate_cov_;
+  Eigen::LLT<Eigen::MatrixXd> gate_llt_;
+  Eigen::VectorXd load_, load_held_, diff_, white_noise_;  // scratch
 };
 
 }  // namespace softdob

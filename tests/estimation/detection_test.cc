@@ -1,8 +1,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <functional>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "estimation/cartesian_force.h"
 #include "estimation/contact_detector.h"
@@ -209,6 +214,316 @@ TEST(ContactDetector, PendingSplitSamplesDoNotBecomeTheOldEventsPeak) {
   EXPECT_LT(d.events()[0].t_peak, 2.01);
   EXPECT_GT(d.events()[1].t_peak, 2.4);
   EXPECT_NEAR(d.events()[1].peak_tau_norm, f2.norm(), 0.01 * f2.norm());
+}
+
+
+// --- Events that end when the contact ends (issue 18) ------------------------------------
+//
+// tau_hat simulated from Theorem 1 with Theorem 3's noise, sampled exactly (h = 0.01 s):
+// tau_hat = y + n, y' = gamma (tau_ext + b - y) with the load held over each step, n an
+// Ornstein-Uhlenbeck process of stationary covariance S = gamma W / 2 (started from its
+// stationary law), b the posture's model bias. The detector gets Sigma = S + B (B the
+// model-error term, diagonal) and, through the new overload, the noise covariance S.
+struct ReleaseSim {
+  static constexpr int nq = 6;
+  static constexpr double h = 0.01;
+  double gamma;
+  Eigen::MatrixXd S, Sigma, Ls;
+  Eigen::VectorXd y, n, q = Eigen::VectorXd::Zero(nq);
+  std::mt19937_64 rng;
+  std::normal_distribution<double> n01;
+  // noise_sd: sd of S's diagonal at gamma = 2 (W fixed, S grows with gamma); bias_sd: B's.
+  ReleaseSim(double g, uint64_t seed, double noise_sd = 0.01, double bias_sd = 0.01)
+      : gamma(g), y(Eigen::VectorXd::Zero(nq)), n(nq), rng(seed) {
+    std::mt19937_64 shape(5);  // the same W for every seed
+    Eigen::MatrixXd a(nq, nq);
+    for (int i = 0; i < nq * nq; ++i) a(i) = n01(shape);
+    Eigen::MatrixXd W = a * a.transpose() / nq + Eigen::MatrixXd::Identity(nq, nq);
+    W *= noise_sd * noise_sd / W.diagonal().mean();  // S = W at gamma = 2
+    S = 0.5 * gamma * W;
+    Sigma = S + bias_sd * bias_sd * Eigen::MatrixXd::Identity(nq, nq);
+    Ls = S.llt().matrixL();
+    n = Ls * Gaussian();
+  }
+  Eigen::VectorXd Gaussian() {
+    Eigen::VectorXd z(nq);
+    for (int i = 0; i < nq; ++i) z[i] = n01(rng);
+    return z;
+  }
+  // A load of norm `norm` in a random direction.
+  Eigen::VectorXd Load(double norm) { return norm * Gaussian().normalized(); }
+  // Advances from sample k - 1 to k with load + bias held over the step.
+  const Eigen::VectorXd& Tau(int k, const Eigen::VectorXd& load_and_bias) {
+    const double a = std::exp(-gamma * h);
+    if (k > 0) {
+      y = a * y + (1 - a) * load_and_bias;
+      n = a * n + std::sqrt(1 - a * a) * (Ls * Gaussian());
+    }
+    tau = y + n;
+    return tau;
+  }
+  Eigen::VectorXd tau;
+};
+
+// Runs a detector over `duration` s of the simulation with the load+bias given by `input`;
+// the online end times (the sample at which event_ended was reported) go to ended_at.
+struct ReleaseRun {
+  std::vector<ContactEvent> events;
+  std::vector<double> ended_at;
+  long samples = 0, above_on = 0, in_contact = 0;
+};
+ReleaseRun RunRelease(ReleaseSim* sim, const DetectorOptions& o, double duration,
+                      const std::function<Eigen::VectorXd(double)>& input) {
+  ContactDetector d(ReleaseSim::nq, o);
+  ReleaseRun r;
+  for (int k = 0; k * ReleaseSim::h <= duration + 1e-9; ++k) {
+    const double t = k * ReleaseSim::h;
+    const Eigen::VectorXd& tau = sim->Tau(k, input(t - ReleaseSim::h));
+    const DetectorSample s = d.Update(t, sim->q, tau, sim->Sigma, sim->S, sim->gamma);
+    if (s.event_ended) r.ended_at.push_back(t);
+    r.above_on += s.above_on;
+    r.in_contact += s.in_contact;
+    ++r.samples;
+  }
+  d.Finish();
+  r.events = d.events();
+  return r;
+}
+
+std::string DescribeEvents(const ReleaseRun& r) {
+  std::string out;
+  for (const ContactEvent& e : r.events) {
+    out += "\n  event [" + std::to_string(e.t_start) + ", " + std::to_string(e.t_end) +
+           "] peak " + std::to_string(e.t_peak) + " end " +
+           std::to_string(static_cast<int>(e.end_reason));
+  }
+  return out;
+}
+
+// The events that overlap [t0, t1].
+std::vector<const ContactEvent*> Overlapping(const ReleaseRun& r, double t0, double t1) {
+  std::vector<const ContactEvent*> out;
+  for (const ContactEvent& e : r.events) {
+    if (e.t_start <= t1 && e.t_end >= t0) out.push_back(&e);
+  }
+  return out;
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? std::nan("") : v[v.size() / 2];
+}
+
+DetectorOptions OldLogic() {
+  DetectorOptions o;
+  o.end_by_load = false;
+  return o;
+}
+
+// (1) A push held 1-4 s, then released, 40 seeded pushes per gain (|f| 0.2-1 N in a random
+// direction; noise sd 0.005-0.022 N as gamma goes 0.5-10, model-error sd 0.01 N): one
+// event per push that ends within 3 / gamma + 0.5 s of the release, both its t_end (what
+// the evaluation scores) and the sample at which the end was reported online. The old
+// logic's end is reported beside it (the decay of tau_hat below OFF plus min_off_duration).
+TEST(ContactDetectorRelease, EventEndsWithinThreeTimeConstantsOfTheRelease) {
+  for (double gamma : {0.5, 2.0, 10.0}) {
+    std::vector<double> err_new, online_new, err_old;
+    int others = 0;
+    for (int seed = 0; seed < 40; ++seed) {
+      for (const bool old : {false, true}) {
+        ReleaseSim sim(gamma, 1000 + seed);
+        std::uniform_real_distribution<double> u01;
+        const double t_on = 4 / gamma + 1 + u01(sim.rng), t_off = t_on + 1 + 3 * u01(sim.rng);
+        const Eigen::VectorXd f = sim.Load(0.2 + 0.8 * u01(sim.rng));
+        const Eigen::VectorXd zero = Eigen::VectorXd::Zero(ReleaseSim::nq);
+        auto input = [&](double t) { return t >= t_on - 1e-9 && t < t_off - 1e-9 ? f : zero; };
+        const ReleaseRun r = RunRelease(&sim, old ? OldLogic() : DetectorOptions(),
+                                        t_off + 8 / gamma + 2, input);
+        if (old) {  // the old logic's event that overlaps the push
+          for (const ContactEvent& e : r.events) {
+            if (e.t_start <= t_off && e.t_end >= t_on) err_old.push_back(e.t_end - t_off);
+          }
+          continue;
+        }
+        // One event over the push and none starting in the 5 / gamma after it ends: a split,
+        // or an early end followed by a re-detection of the decay (the rest gate failing),
+        // would give two. A false alarm before the push (noise) is counted, not failed.
+        const std::vector<const ContactEvent*> on = Overlapping(r, t_on, t_off);
+        ASSERT_EQ(on.size(), 1u) << "gamma " << gamma << " seed " << seed << DescribeEvents(r);
+        const ContactEvent& e = *on[0];
+        EXPECT_TRUE(Overlapping(r, e.t_end + 1e-9, e.t_end + 5 / gamma).empty())
+            << "gamma " << gamma << " seed " << seed << DescribeEvents(r);
+        others += static_cast<int>(r.events.size()) - 1;
+        EXPECT_GE(e.t_start, t_on);
+        // The target: ends within 3 / gamma + 0.5 s. The old logic fails it at gamma = 0.5
+        // for the larger pushes (tau_hat needs ln(SNR) / gamma to fall below OFF).
+        EXPECT_LE(e.t_end - t_off, 3 / gamma + 0.5) << "gamma " << gamma << " seed " << seed;
+        // The sample at which this event's end was reported.
+        const double reported =
+            *std::lower_bound(r.ended_at.begin(), r.ended_at.end(), e.t_end - 1e-9);
+        EXPECT_LE(reported - t_off, 3 / gamma + 0.5) << "gamma " << gamma << " seed " << seed;
+        // Not before the release (a window test that passed with the load still in the
+        // window, or a wrong noise weight, would end it early): at most one block early.
+        EXPECT_GE(e.t_end - t_off, -0.2 / gamma - ReleaseSim::h) << "gamma " << gamma << " seed " << seed;
+        err_new.push_back(e.t_end - t_off);
+        online_new.push_back(reported - t_off);
+      }
+    }
+    std::printf("gamma %4.1f: t_end - t_release median %.3f s [min %.3f, max %.3f], reported "
+                "online after %.3f s (max %.3f); old logic %.3f s (max %.3f); %d other events\n",
+                gamma, Median(err_new), *std::min_element(err_new.begin(), err_new.end()),
+                *std::max_element(err_new.begin(), err_new.end()), Median(online_new),
+                *std::max_element(online_new.begin(), online_new.end()), Median(err_old),
+                *std::max_element(err_old.begin(), err_old.end()), others);
+  }
+}
+
+// (2) A posture's bias: at t_b the arm moves (no contact) to a posture where the model is
+// wrong by b, d2(b; Sigma) = 10 (between OFF 5.35 and ON 16.8 for 6 coordinates, so the
+// step itself is no detection but keeps d2 above OFF); tau_hat relaxes to b. A push
+// starts 3 / gamma later (tau_hat 95 % of the way: the bias is in the pre-contact level),
+// held 2 s; a second push 4 / gamma after the first release, held 2 s. Both pushes are
+// separate events, each ending within 3 / gamma + 0.5 s of its release, the second too
+// (not open to the end of the log). The old logic keeps the first event open past the
+// release (d2 of the bias stays above OFF); 10 seeds per gain (noise sd 0.001-0.0067 N,
+// model-error sd 0.02 N: the bias dominates the noise, as on the arm).
+TEST(ContactDetectorRelease, PostureBiasNeitherKeepsAnEventOpenNorMasksTheNextContact) {
+  for (double gamma : {0.5, 2.0, 10.0}) {
+    int old_failures = 0;
+    std::vector<double> err;
+    for (int seed = 0; seed < 10; ++seed) {
+      for (const bool old : {false, true}) {
+        ReleaseSim sim(gamma, 2000 + seed, 0.003, 0.02);
+        std::uniform_real_distribution<double> u01;
+        Eigen::VectorXd b = sim.Load(1.0);
+        b *= std::sqrt(10.0 / b.dot(sim.Sigma.llt().solve(b)));
+        const Eigen::VectorXd f1 = sim.Load(0.2 + 0.8 * u01(sim.rng));
+        const Eigen::VectorXd f2 = sim.Load(0.2 + 0.8 * u01(sim.rng));
+        const double t_b = 4 / gamma + 1, t1 = t_b + 3 / gamma, r1 = t1 + 2;
+        const double t2 = r1 + 4 / gamma, r2 = t2 + 2;
+        auto input = [&](double t) {
+          Eigen::VectorXd v = Eigen::VectorXd::Zero(ReleaseSim::nq);
+          if (t >= t_b - 1e-9) v += b;
+          if (t >= t1 - 1e-9 && t < r1 - 1e-9) v += f1;
+          if (t >= t2 - 1e-9 && t < r2 - 1e-9) v += f2;
+          return v;
+        };
+        const ReleaseRun r =
+            RunRelease(&sim, old ? OldLogic() : DetectorOptions(), r2 + 8 / gamma + 2, input);
+        const bool ok = r.events.size() == 2 && r.events[0].t_end - r1 <= 3 / gamma + 0.5 &&
+                        r.events[1].end_reason != EventEnd::kLogEnd;
+        if (old) {
+          old_failures += !ok;
+          continue;
+        }
+        // Two events: one would mean the bias kept the first open over the second push
+        // (or the second was not detected); three, that the bias or the decay toward it
+        // started an event of its own after the release (the rest test not working).
+        ASSERT_EQ(r.events.size(), 2u) << "gamma " << gamma << " seed " << seed << DescribeEvents(r);
+        const ContactEvent &e1 = r.events[0], &e2 = r.events[1];
+        EXPECT_GE(e1.t_start, t1);
+        EXPECT_LT(e1.t_start, r1);
+        EXPECT_GE(e2.t_start, t2);
+        EXPECT_LT(e2.t_start, r2);
+        // Ends near the releases: with the baseline at zero instead of the pre-contact
+        // level (or the Sigma test instead of the noise test) the first would not end
+        // before the second push and the second not at all (kLogEnd).
+        for (const auto& [e, release] : {std::pair{&e1, r1}, std::pair{&e2, r2}}) {
+          EXPECT_EQ(e->end_reason, EventEnd::kLoad) << "gamma " << gamma << " seed " << seed;
+          EXPECT_LE(e->t_end - release, 3 / gamma + 0.5) << "gamma " << gamma << " seed " << seed;
+          EXPECT_GE(e->t_end - release, -0.2 / gamma - ReleaseSim::h) << "gamma " << gamma;
+          err.push_back(e->t_end - release);
+        }
+      }
+    }
+    std::printf("gamma %4.1f, biased posture: t_end - t_release median %.3f s; old logic "
+                "failed %d of 10 runs\n", gamma, Median(err), old_failures);
+  }
+}
+
+// (3) A load held 10 s (|f| 0.2-1 N) at a posture with a bias b ~ N(0, B), 10 seeds per
+// gain: one event, which is not reported ended before the release, and whose t_end is at
+// the release. A test on the change of tau_hat, or a window test with the wrong
+// baseline, would end a held load once tau_hat stopped moving (after ~3 / gamma).
+TEST(ContactDetectorRelease, HeldLoadIsOneEventUntilItsRelease) {
+  for (double gamma : {0.5, 2.0, 10.0}) {
+    int others = 0;
+    for (int seed = 0; seed < 10; ++seed) {
+      ReleaseSim sim(gamma, 3000 + seed);
+      std::uniform_real_distribution<double> u01;
+      const Eigen::VectorXd b = 0.01 * sim.Gaussian();
+      const Eigen::VectorXd f = sim.Load(0.2 + 0.8 * u01(sim.rng));
+      const double t_on = 4 / gamma + 1, t_off = t_on + 10;
+      auto input = [&](double t) -> Eigen::VectorXd {
+        return t >= t_on - 1e-9 && t < t_off - 1e-9 ? (b + f).eval() : b;
+      };
+      const ReleaseRun r = RunRelease(&sim, DetectorOptions(), t_off + 8 / gamma + 2, input);
+      // One event over the hold (an early end and a re-detection would give two) ...
+      const std::vector<const ContactEvent*> on = Overlapping(r, t_on, t_off);
+      ASSERT_EQ(on.size(), 1u) << "gamma " << gamma << " seed " << seed << DescribeEvents(r);
+      const ContactEvent& e = *on[0];
+      // ... reported ended only after the release (no end of any kind during the hold) ...
+      for (double t : r.ended_at) {
+        if (t >= e.t_start && t <= e.t_end + 5 / gamma) {
+          EXPECT_GE(t, t_off) << "gamma " << gamma << " seed " << seed;
+        }
+      }
+      // ... with t_end at the release.
+      EXPECT_GE(e.t_end, t_off - 0.3 / gamma - ReleaseSim::h) << "gamma " << gamma << " seed " << seed;
+      EXPECT_LE(e.t_end, t_off + 3 / gamma + 0.5) << "gamma " << gamma << " seed " << seed;
+      others += static_cast<int>(r.events.size()) - 1;
+    }
+    std::printf("gamma %4.1f, held 10 s: %d other (false) events in 10 runs\n", gamma, others);
+  }
+}
+
+// (4) Contact-free data, old and new logic on the same seeds: (a) Theorem 3's OU noise
+// alone with Sigma = S (the detector's model exact); (b) the OU noise plus a bias that
+// changes every 10 / gamma s ("postures"), b ~ N(0, B), Sigma = S + B. The raw per-sample
+// test is the same (above_on counts equal) and, on (a), at alpha (1 %); the new logic
+// declares no more events than the old (an end by load followed by a re-detection of the
+// same excursion would add events: the rest test must stop it).
+TEST(ContactDetectorRelease, ContactFreeFalseAlarmsDoNotRise) {
+  for (double gamma : {0.5, 2.0, 10.0}) {
+    for (const bool biased : {false, true}) {
+      long events_new = 0, events_old = 0, above_new = 0, above_old = 0, samples = 0;
+      long contact_new = 0, contact_old = 0;
+      for (int seed = 0; seed < 3; ++seed) {
+        for (const bool old : {false, true}) {
+          ReleaseSim sim(gamma, 4000 + seed, 0.01, biased ? 0.01 : 0.0);
+          if (!biased) sim.Sigma = sim.S;
+          const double hold = 10 / gamma;
+          std::vector<Eigen::VectorXd> biases;
+          for (int i = 0; i < 2000; ++i) biases.push_back((biased ? 0.01 : 0.0) * sim.Gaussian());
+          auto input = [&](double t) -> Eigen::VectorXd {
+            return biases[std::min<size_t>(static_cast<size_t>(std::max(t, 0.0) / hold), 1999)];
+          };
+          const ReleaseRun r = RunRelease(&sim, old ? OldLogic() : DetectorOptions(), 900, input);
+          (old ? events_old : events_new) += r.events.size();
+          (old ? above_old : above_new) += r.above_on;
+          (old ? contact_old : contact_new) += r.in_contact;
+          if (!old) samples += r.samples;
+        }
+      }
+      // The raw test is untouched by the event logic (a change to above_on fails this).
+      EXPECT_EQ(above_new, above_old);
+      const double rate = double(above_new) / samples;
+      // (a): 2700 s of OU noise, correlation time 1 / gamma: the rate's sampling error is
+      // ~sqrt(alpha / (gamma T)) ~ 0.3 % at gamma = 0.5; tolerance a factor 1.6.
+      if (!biased) {
+        EXPECT_GT(rate, 0.01 / 1.6) << gamma;
+        EXPECT_LT(rate, 0.01 * 1.6) << gamma;
+      }
+      // No more false events than the old logic, and no more samples in a (false) event.
+      EXPECT_LE(events_new, events_old) << "gamma " << gamma << " biased " << biased;
+      EXPECT_LE(contact_new, contact_old) << "gamma " << gamma << " biased " << biased;
+      std::printf("gamma %4.1f %s: per-sample rate %.4f, events new %ld old %ld, in_contact "
+                  "fraction new %.4f old %.4f (%.0f s)\n",
+                  gamma, biased ? "OU + posture biases" : "OU noise           ", rate,
+                  events_new, events_old, double(contact_new) / samples,
+                  double(contact_old) / samples, samples * ReleaseSim::h);
+    }
+  }
 }
 
 // Calibration on synthetic contact-free data with the structure of the observer's output:
