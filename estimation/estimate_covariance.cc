@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "estimation/contact_detector.h"  // ChiSquareQuantile
 #include "problems/errors.h"
@@ -64,6 +66,20 @@ bool TauCovarianceModel::IsValid(std::string* error) const {
   }
   if (!CheckSymmetricPsd(noise_intensity, n, "noise_intensity", error)) return false;
   if (!CheckSymmetricPsd(model_error, n, "model_error", error)) return false;
+  if (has_motion_term()) {
+    if (motion_gain.rows() != n || motion_gain.cols() != 2) {
+      *error = "motion_gain: expected " + std::to_string(n) + "x2";
+      return false;
+    }
+    if (!motion_gain.allFinite() || motion_gain.minCoeff() < 0.0) {
+      *error = "motion_gain: entries must be finite and >= 0";
+      return false;
+    }
+    if (!motion_filter.IsValid(error)) {
+      *error = "motion_filter: " + *error;
+      return false;
+    }
+  }
   const Eigen::MatrixXd total = 0.5 * gamma * noise_intensity + model_error;
   Eigen::LLT<Eigen::MatrixXd> llt(total);
   if (llt.info() != Eigen::Success) {
@@ -71,6 +87,46 @@ bool TauCovarianceModel::IsValid(std::string* error) const {
     return false;
   }
   return true;
+}
+
+void CalcTauCovariance(const TauCovarianceModel& model, double gamma,
+                       const Eigen::VectorXd& gp_var, const Eigen::Vector2d& motion,
+                       Eigen::MatrixXd* cov) {
+  CalcTauCovariance(model, gamma, gp_var, cov);
+  if (model.has_motion_term()) {
+    cov->diagonal() += model.motion_gain * motion;
+  }
+}
+
+MotionFeatures::MotionFeatures(int nq, const FilteredDerivativeOptions& filter)
+    : filter_(nq, filter) {}
+
+const Eigen::Vector2d& MotionFeatures::Update(double t, const Eigen::VectorXd& q, double gamma) {
+  if (!started_) {
+    filter_.Reset(t, q);
+    started_ = true;
+    t_ = t;
+    h_.setZero();
+    return h_;
+  }
+  CHECK_GT(t, t_) << "MotionFeatures: time must increase";
+  const double dt = t - t_;
+  t_ = t;
+  filter_.Update(t, q);
+  const FilteredDerivativeOptions& o = filter_.options();
+  const double w2 = o.bandwidth * o.bandwidth, zw2 = 2.0 * o.zeta * o.bandwidth;
+  const Eigen::VectorXd& v = filter_.qd();
+  const Eigen::VectorXd& y = filter_.y();
+  double v2 = 0.0, a2 = 0.0;
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    const double a = w2 * (q[i] - y[i]) - zw2 * v[i];  // y'' of the filter: qdd_f
+    v2 += v[i] * v[i];
+    a2 += a * a;
+  }
+  const double alpha = 1.0 - std::exp(-gamma * dt);  // LP_gamma, input held over the step
+  h_[0] += alpha * (v2 - h_[0]);
+  h_[1] += alpha * (a2 - h_[1]);
+  return h_;
 }
 
 void CalcTauCovariance(const TauCovarianceModel& model, double gamma,
@@ -104,10 +160,21 @@ void TauCovariancePredictor::Calc(const Eigen::VectorXd& q, const Eigen::VectorX
   CalcTauCovariance(model_, gamma, gp_var_, cov);
 }
 
+void TauCovariancePredictor::Calc(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
+                                  double gamma, const Eigen::Vector2d& motion,
+                                  Eigen::MatrixXd* cov) {
+  Calc(q, u, gamma, cov);
+  if (model_.has_motion_term()) cov->diagonal() += model_.motion_gain * motion;
+}
+
 bool CovarianceCalibrationOptions::IsValid(std::string* error) const {
   if (!std::isfinite(settle_time) || !std::isfinite(hold_settle_time) ||
       !std::isfinite(min_window)) {
     *error = "settle_time, hold_settle_time, min_window: must be finite";
+    return false;
+  }
+  if (!std::isfinite(min_motion_time)) {
+    *error = "min_motion_time: must be finite";
     return false;
   }
   if (!(u_tolerance >= 0.0) || !std::isfinite(u_tolerance)) {
@@ -187,8 +254,10 @@ void CalcSecondMoment(const Eigen::VectorXd& t, const Eigen::MatrixXd& tau_hat,
 // window length. Throws InputError when no window is long enough.
 void CalcNoiseCovariance(const Eigen::VectorXd& t, const Eigen::MatrixXd& u,
                          const Eigen::MatrixXd& tau_hat, const CalibrationTimes& times,
-                         double u_tolerance, CovarianceCalibration* out) {
+                         double u_tolerance, CovarianceCalibration* out,
+                         std::vector<bool>* in_hold) {
   const Eigen::Index N = t.size();
+  in_hold->assign(N, false);
   const int nq = static_cast<int>(tau_hat.cols());
   Eigen::MatrixXd noise = Eigen::MatrixXd::Zero(nq, nq);
   Eigen::Index hold_start = 0;
@@ -204,6 +273,7 @@ void CalcNoiseCovariance(const Eigen::VectorXd& t, const Eigen::MatrixXd& u,
     const Eigen::MatrixXd d = block.rowwise() - mean;
     const Eigen::MatrixXd cov = d.transpose() * d / static_cast<double>(end - k0);
     noise += T * cov / WindowVarianceFraction(T, times.tau_c);
+    for (Eigen::Index k = k0; k < end; ++k) (*in_hold)[k] = true;
     out->window_time += T;
     ++out->windows;
   };
@@ -240,13 +310,122 @@ Eigen::MatrixXd ModelErrorFor(const CovarianceCalibration& c, double kappa, doub
   return me;
 }
 
+// Sigma_model's diagonal at kappa and, with motion features, the motion gains: per
+// coordinate the non-negative least-squares fit of y_i = tau_i^2 - Sigma_noise,ii -
+// kappa var_GP,i on (1, h_v, h_a) over the samples after the settle time (header). Without
+// features, ModelErrorFor.
+struct ErrorFit {
+  Eigen::MatrixXd model_error, motion_gain;
+  double clipped = 0.0;
+};
+
+// argmin_{b >= 0} ||X b - y||^2 from X^T X (3 x 3), X^T y, y^T y: the best feasible
+// solution over the 8 sets of free variables.
+Eigen::Vector3d NonNegativeLeastSquares3(const Eigen::Matrix3d& XtX, const Eigen::Vector3d& Xty,
+                                         double yty) {
+  Eigen::Vector3d best = Eigen::Vector3d::Zero();
+  double best_sse = yty;
+  for (int mask = 1; mask < 8; ++mask) {
+    int idx[3], n = 0;
+    for (int j = 0; j < 3; ++j) {
+      if (mask & (1 << j)) idx[n++] = j;
+    }
+    Eigen::MatrixXd A(n, n);
+    Eigen::VectorXd r(n);
+    for (int a = 0; a < n; ++a) {
+      r[a] = Xty[idx[a]];
+      for (int c = 0; c < n; ++c) A(a, c) = XtX(idx[a], idx[c]);
+    }
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(A);
+    if (ldlt.info() != Eigen::Success) continue;
+    const Eigen::VectorXd x = ldlt.solve(r);
+    if (!x.allFinite() || x.minCoeff() < 0.0) continue;
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    for (int a = 0; a < n; ++a) b[idx[a]] = x[a];
+    const double sse = yty - 2.0 * b.dot(Xty) + b.dot(XtX * b);
+    if (sse < best_sse) {
+      best_sse = sse;
+      best = b;
+    }
+  }
+  return best;
+}
+
+ErrorFit FitModelError(const Eigen::VectorXd& t, const Eigen::MatrixXd& tau_hat,
+                       const Eigen::MatrixXd& gp_var, const Eigen::MatrixXd& motion,
+                       double settle, double kappa, const CovarianceCalibration& c) {
+  ErrorFit f;
+  if (motion.cols() == 0) {
+    f.model_error = ModelErrorFor(c, kappa, &f.clipped);
+    return f;
+  }
+  const int nq = static_cast<int>(tau_hat.cols());
+  const bool has_gp = gp_var.cols() > 0;
+  // Regressors (1, h_v / s_v, h_a / s_a), s the features' RMS (conditioning).
+  Eigen::Vector2d rms = Eigen::Vector2d::Zero();
+  int64_t n = 0;
+  for (Eigen::Index k = 0; k < t.size(); ++k) {
+    if (t[k] - t[0] < settle) continue;
+    rms += motion.row(k).transpose().cwiseAbs2();
+    ++n;
+  }
+  rms = (rms / std::max<int64_t>(n, 1)).cwiseSqrt();
+  for (int j = 0; j < 2; ++j) rms[j] = rms[j] > 0.0 ? rms[j] : 1.0;
+  Eigen::Matrix3d XtX = Eigen::Matrix3d::Zero();
+  Eigen::MatrixXd Xty = Eigen::MatrixXd::Zero(3, nq);
+  Eigen::VectorXd yty = Eigen::VectorXd::Zero(nq);
+  for (Eigen::Index k = 0; k < t.size(); ++k) {
+    if (t[k] - t[0] < settle) continue;
+    const Eigen::Vector3d x(1.0, motion(k, 0) / rms[0], motion(k, 1) / rms[1]);
+    XtX += x * x.transpose();
+    for (int i = 0; i < nq; ++i) {
+      const double y = tau_hat(k, i) * tau_hat(k, i) - c.noise_cov(i, i) -
+                       (has_gp ? kappa * gp_var(k, i) : 0.0);
+      Xty.col(i) += y * x;
+      yty[i] += y * y;
+    }
+  }
+  f.model_error = Eigen::MatrixXd::Zero(nq, nq);
+  f.motion_gain = Eigen::MatrixXd::Zero(nq, 2);
+  for (int i = 0; i < nq; ++i) {
+    const Eigen::Vector3d b = NonNegativeLeastSquares3(XtX, Xty.col(i), yty[i]);
+    f.model_error(i, i) = b[0];
+    f.motion_gain(i, 0) = b[1] / rms[0];
+    f.motion_gain(i, 1) = b[2] / rms[1];
+    const Eigen::Vector3d free = XtX.ldlt().solve(Eigen::Vector3d(Xty.col(i)));
+    if (free[0] < 0.0) f.clipped += -free[0];
+  }
+  return f;
+}
+
+// The motion the log holds: seconds after the settle time outside the settled hold
+// windows. Throws InputError below the minimum.
+void CheckMotion(const Eigen::VectorXd& t, const std::vector<bool>& in_hold,
+                 const CalibrationTimes& times, const CovarianceCalibrationOptions& o,
+                 CovarianceCalibration* out) {
+  double moving = 0.0;
+  for (Eigen::Index k = 1; k < t.size(); ++k) {
+    if (t[k] - t[0] >= times.settle && !in_hold[k]) moving += t[k] - t[k - 1];
+  }
+  out->motion_time = moving;
+  out->required_motion_time = o.min_motion_time > 0 ? o.min_motion_time : 20.0 * times.tau_c;
+  if (moving < out->required_motion_time) {
+    throw InputError("", 0, "calibration log",
+                     "the motion term needs " + std::to_string(out->required_motion_time) +
+                         " s of contact-free motion (steps and ramps of u, outside holds of at "
+                         "least " + std::to_string(times.hold_settle + times.min_window) +
+                         " s); the log has " + std::to_string(moving) +
+                         " s. Record more motion, or calibrate without the motion term");
+  }
+}
+
 // kappa: on a grid in [0, 1], the value of largest Gaussian likelihood of the samples
 // after the settle time under Sigma_k(kappa) = Sigma_noise + kappa diag(var_GP,k) +
 // Sigma_model(kappa), or (match_tail) of the closest chi-square tail rates (header); sets
 // out->tail_mismatch. Needs the GP variance (mean_gp_cov with a positive trace).
 double ChooseGpVarianceScale(const Eigen::VectorXd& t, const Eigen::MatrixXd& tau_hat,
-                             const Eigen::MatrixXd& gp_var, double settle, bool match_tail,
-                             CovarianceCalibration* out) {
+                             const Eigen::MatrixXd& gp_var, const Eigen::MatrixXd& motion,
+                             double settle, bool match_tail, CovarianceCalibration* out) {
   const Eigen::Index N = t.size();
   const int nq = static_cast<int>(tau_hat.cols());
   // Tail levels p and their chi-square(nq) quantiles Q(1 - p).
@@ -259,14 +438,15 @@ double ChooseGpVarianceScale(const Eigen::VectorXd& t, const Eigen::MatrixXd& ta
   Eigen::LLT<Eigen::MatrixXd> llt(nq);
   for (int g = 0; g <= 20; ++g) {
     const double k = g / 20.0;
-    double clipped;
-    const Eigen::MatrixXd base = out->noise_cov + ModelErrorFor(*out, k, &clipped);
+    const ErrorFit fit = FitModelError(t, tau_hat, gp_var, motion, settle, k, *out);
+    const Eigen::MatrixXd base = out->noise_cov + fit.model_error;
     double ll = 0.0;
     int64_t above[3] = {0, 0, 0};
     for (Eigen::Index i = 0; i < N; ++i) {
       if (t[i] - t[0] < settle) continue;
       Eigen::MatrixXd S = base;
       S.diagonal() += k * gp_var.row(i).transpose();
+      if (motion.cols() > 0) S.diagonal() += fit.motion_gain * motion.row(i).transpose();
       llt.compute(S);
       if (llt.info() != Eigen::Success) {
         ll = -std::numeric_limits<double>::infinity();
@@ -302,17 +482,27 @@ double ChooseGpVarianceScale(const Eigen::VectorXd& t, const Eigen::MatrixXd& ta
 CovarianceCalibration CalibrateTauCovariance(const Eigen::VectorXd& t, const Eigen::MatrixXd& u,
                                              const Eigen::MatrixXd& tau_hat,
                                              const Eigen::MatrixXd& gp_var, double gamma,
-                                             const CovarianceCalibrationOptions& options) {
+                                             const CovarianceCalibrationOptions& options,
+                                             const Eigen::MatrixXd& motion) {
   const CalibrationTimes times = CheckCalibrationInputs(t, u, tau_hat, gp_var, gamma, options);
+  if (motion.cols() > 0 && (motion.cols() != 2 || motion.rows() != t.size())) {
+    throw InputError("", 0, "motion", "expected " + std::to_string(t.size()) + "x2 features");
+  }
   const bool has_gp = gp_var.cols() > 0;
   CovarianceCalibration out;
   CalcSecondMoment(t, tau_hat, gp_var, has_gp, times.settle, &out);
-  CalcNoiseCovariance(t, u, tau_hat, times, options.u_tolerance, &out);
+  std::vector<bool> in_hold;
+  CalcNoiseCovariance(t, u, tau_hat, times, options.u_tolerance, &out, &in_hold);
+  if (motion.cols() > 0) CheckMotion(t, in_hold, times, options, &out);
   double kappa = 0.0;
   if (has_gp && out.mean_gp_cov.trace() > 0.0) {
-    kappa = ChooseGpVarianceScale(t, tau_hat, gp_var, times.settle, options.match_tail, &out);
+    kappa = ChooseGpVarianceScale(t, tau_hat, gp_var, motion, times.settle, options.match_tail,
+                                  &out);
   }
-  out.model.model_error = ModelErrorFor(out, kappa, &out.clipped_trace);
+  const ErrorFit fit = FitModelError(t, tau_hat, gp_var, motion, times.settle, kappa, out);
+  out.model.model_error = fit.model_error;
+  out.model.motion_gain = fit.motion_gain;
+  out.clipped_trace = fit.clipped;
   out.model.gamma = gamma;
   out.model.noise_intensity = 2.0 * out.noise_cov / gamma;
   out.model.use_gp_variance = has_gp;

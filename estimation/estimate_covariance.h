@@ -1,8 +1,9 @@
 #ifndef SOFTDOB_ESTIMATION_ESTIMATE_COVARIANCE_H_
 #define SOFTDOB_ESTIMATION_ESTIMATE_COVARIANCE_H_
 
-// The predicted covariance of the observer's estimate without contact (issue 8):
-//     Sigma(q, u) = gamma W / 2  +  kappa diag(var_GP(q, u))  +  Sigma_model        [N^2]
+// The predicted covariance of the observer's estimate without contact (issues 8, 18):
+//     Sigma(q, u) = gamma W / 2  +  kappa diag(var_GP(q, u))  +  Sigma_model
+//                   + diag(c_v) h_v(t) + diag(c_a) h_a(t)                          [N^2]
 //  - gamma W / 2: Theorem 3, the stationary variance of tau_hat for white noise of
 //    intensity W (nq x nq, N^2 s) in the model (13), at the observer's gain gamma;
 //  - var_GP: the GP's predictive variance of Psi_hat at the current input (the latent
@@ -12,7 +13,17 @@
 //    there several times; kappa is fitted on the contact-free data (below);
 //  - Sigma_model: what is left of the contact-free error: Psi - Psi_hat beyond the GP's
 //    own variance, and the quasi-static model's transient cross-talk (eq. 2 neglects
-//    inertia), a constant diagonal matrix.
+//    inertia), a constant diagonal matrix: what is left AT REST;
+//  - the motion term (issue 18): the part of tau_hat that motion produces and the model
+//    does not explain: the quasi-static observers' dynamic cross-talk (eq. 2 neglects
+//    B qdd + C qd, which the observer passes through its filter), the damping's error, and
+//    for any observer the arm's unmodelled dynamics. Two features of the measured posture
+//    only (no velocity sensor; MotionFeatures below): the filtered speed and acceleration,
+//        h_v = LP_gamma(||qd_f||^2) [m^2/s^2],  h_a = LP_gamma(||qdd_f||^2) [m^2/s^4],
+//    qd_f, qdd_f from the FilteredDerivative of q (momentum_observer.h: qdd_f = w^2 (q - y)
+//    - 2 zeta w qd_f) and LP_gamma the first-order low-pass at the observer's gain (the
+//    observer's memory: cross-talk lingers ~1/gamma after the motion stops). c_v, c_a >= 0
+//    per coordinate, fitted on contact-free MOTION of the calibration log (below).
 // All three come from contact-free data (CalibrateTauCovariance): a calibration log run
 // through the same observer, never the log that is then evaluated.
 // The Cartesian force f = P tau_hat, P = pinv(Jc^T) (cartesian_force.h, 3 x nq, linear in
@@ -24,6 +35,7 @@
 
 #include "estimation/cartesian_force.h"
 #include "estimation/learned_observer.h"
+#include "estimation/momentum_observer.h"  // FilteredDerivative
 
 namespace softdob {
 
@@ -33,15 +45,42 @@ struct TauCovarianceModel {
   Eigen::MatrixXd model_error;       // Sigma_model, nq x nq [N^2]
   bool use_gp_variance = true;       // add var_GP when a GP is given
   double gp_variance_scale = 1.0;    // kappa in [0, 1]
+  // The motion term: nq x 2 (columns c_v [N^2 s^2/m^2], c_a [N^2 s^4/m^2]), or empty (none),
+  // and the velocity filter its features were computed with.
+  Eigen::MatrixXd motion_gain;
+  FilteredDerivativeOptions motion_filter;
+  bool has_motion_term() const { return motion_gain.size() > 0; }
   int nq() const { return static_cast<int>(model_error.rows()); }
   // Sizes, symmetry (1e-9 relative), finiteness, PSD of W and Sigma_model (eigenvalues >=
   // -1e-12 relative), and gamma W / 2 + Sigma_model positive definite.
   bool IsValid(std::string* error) const;
 };
 
-// Sigma at gain gamma [1/s] with GP variance gp_var (nq, or empty for none) into cov.
+// Sigma at gain gamma [1/s] with GP variance gp_var (nq, or empty for none) into cov;
+// motion (2: h_v, h_a) adds the motion term when the model has one (empty: at rest).
 void CalcTauCovariance(const TauCovarianceModel& model, double gamma,
                        const Eigen::VectorXd& gp_var, Eigen::MatrixXd* cov);
+void CalcTauCovariance(const TauCovarianceModel& model, double gamma,
+                       const Eigen::VectorXd& gp_var, const Eigen::Vector2d& motion,
+                       Eigen::MatrixXd* cov);
+
+// The motion features (h_v, h_a) above, online from q alone. Allocation-free after
+// construction; the first Update starts the filter at rest on q (h = 0).
+class MotionFeatures {
+ public:
+  MotionFeatures(int nq, const FilteredDerivativeOptions& filter);
+  void Reset() { started_ = false; h_.setZero(); }
+  // Sample (t, q) with the observer's gain gamma [1/s] at it; t increasing (CHECKed).
+  const Eigen::Vector2d& Update(double t, const Eigen::VectorXd& q, double gamma);
+  const Eigen::Vector2d& features() const { return h_; }
+  const Eigen::VectorXd& velocity() const { return filter_.qd(); }
+
+ private:
+  FilteredDerivative filter_;
+  bool started_ = false;
+  double t_ = 0.0;
+  Eigen::Vector2d h_ = Eigen::Vector2d::Zero();
+};
 
 // Online: Sigma(q, u) for each sample, next to DisturbanceObserver::estimate().
 // Allocation-free after the first call. gp may be null (then var_GP = 0).
@@ -52,6 +91,9 @@ class TauCovariancePredictor {
   // cov (nq x nq) at (q, u) and the observer's current gain [1/s].
   void Calc(const Eigen::VectorXd& q, const Eigen::VectorXd& u, double gamma,
             Eigen::MatrixXd* cov);
+  // With the motion features (h_v, h_a) of the sample (MotionFeatures).
+  void Calc(const Eigen::VectorXd& q, const Eigen::VectorXd& u, double gamma,
+            const Eigen::Vector2d& motion, Eigen::MatrixXd* cov);
   // The GP's variance at the last Calc (zeros without a GP).
   const Eigen::VectorXd& gp_variance() const { return gp_var_; }
   const TauCovarianceModel& model() const { return model_; }
@@ -75,6 +117,16 @@ struct CovarianceCalibrationOptions {
   // How kappa is chosen (CalibrateTauCovariance): true, by the calibration samples' tail
   // against chi-square(nq); false, by their Gaussian likelihood.
   bool match_tail = true;
+  // The motion term (needs the features, CalibrateTauCovariance's `motion`): the log must
+  // hold at least min_motion_time of motion (<= 0: 20 / gamma), counted as the time after
+  // settle_time outside the settled hold windows (u moving, and the response to it); else
+  // the calibration refuses the log. (Counted by the input, not by the filtered speed: on a
+  // stiff, heavily damped arm the speed of a step stays near the velocity filter's noise
+  // floor, and the fitted motion gains are then near zero, which is the right answer.)
+  double min_motion_time = -1.0;
+  // Fit the motion term (CalibrateEstimatorCovariance computes the features; false: the
+  // covariance at rest only, as before issue 18, for a log of holds).
+  bool motion_term = true;
   bool IsValid(std::string* error) const;
 };
 
@@ -90,6 +142,8 @@ struct CovarianceCalibration {
   double clipped_trace = 0.0;
   // sum_p log^2(rate_p / p) at the chosen kappa (match_tail; 0 without a GP).
   double tail_mismatch = 0.0;
+  // The motion term: seconds of motion found (above motion_level) and required.
+  double motion_time = 0.0, required_motion_time = 0.0;
 };
 
 // Calibrates the model from a contact-free run of the observer: t (N), u (N x nu),
@@ -106,6 +160,13 @@ struct CovarianceCalibration {
 //    posture and a calibration run has few postures: a full nq x nq estimate from fewer
 //    than nq holds is rank deficient (on the twin it made the contact-free NEES twice its
 //    expectation on new postures);
+//  - with motion features (N x 2: h_v, h_a per sample, MotionFeatures along the same run;
+//    0 columns: no motion term, and Sigma_model as above): per coordinate i the
+//    non-negative least-squares fit over the samples after settle_time of
+//        tau_i^2 - Sigma_noise,ii - kappa var_GP,i = Sigma_model,ii + c_v,i h_v + c_a,i h_a,
+//    the second moment as a function of the motion: at rest it is the diagonal above, in
+//    motion it grows with the speed and acceleration the model does not account for.
+//    Throws InputError when the log has less motion than min_motion_time;
 //  - kappa in {0, 0.05, ..., 1}: the value whose calibration samples' statistic
 //    d2 = tau_hat^T Sigma^-1 tau_hat exceeds the chi-square(nq) (1 - p)-quantiles at the
 //    rates closest to p for p = 10 %, 5 %, 1 % (least sum_p log^2(rate_p / p); ties: the
@@ -119,7 +180,8 @@ struct CovarianceCalibration {
 CovarianceCalibration CalibrateTauCovariance(const Eigen::VectorXd& t, const Eigen::MatrixXd& u,
                                              const Eigen::MatrixXd& tau_hat,
                                              const Eigen::MatrixXd& gp_var, double gamma,
-                                             const CovarianceCalibrationOptions& options = {});
+                                             const CovarianceCalibrationOptions& options = {},
+                                             const Eigen::MatrixXd& motion = {});
 
 // Sigma_f = P cov_tau P^T (3 x 3) [N^2] for the force the mapper gives at (segment, s),
 // P found column by column through the mapper (f is linear in tau_hat), so it is the same

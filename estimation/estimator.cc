@@ -15,17 +15,18 @@ const char* ObserverKindName(ObserverKind kind) {
     case ObserverKind::kVariable: return "variable";
     case ObserverKind::kLearned: return "learned";
     case ObserverKind::kSchedule: return "schedule";
+    case ObserverKind::kMomentum: return "momentum";
   }
   return "?";
 }
 
 ObserverKind ParseObserverKind(const std::string& name) {
   for (ObserverKind k : {ObserverKind::kConstant, ObserverKind::kVariable, ObserverKind::kLearned,
-                         ObserverKind::kSchedule}) {
+                         ObserverKind::kSchedule, ObserverKind::kMomentum}) {
     if (name == ObserverKindName(k)) return k;
   }
   throw InputError("", 0, "observer",
-                   "expected constant, variable, learned or schedule, got '" + name + "'");
+                   "expected constant, variable, learned, schedule or momentum, got '" + name + "'");
 }
 
 namespace {
@@ -41,11 +42,15 @@ std::string ValidateObserver(const EstimatorOptions& o, int nq, int nu) {
   }
   if (o.observer == ObserverKind::kSchedule && !o.schedule.IsValid(&e)) return "schedule: " + e;
   if (!o.observer_options.IsValid(&e)) return "observer_options: " + e;
+  if (o.observer == ObserverKind::kMomentum && !o.velocity_filter.IsValid(&e)) {
+    return "velocity_filter: " + e;
+  }
   const bool wants_gp = o.observer == ObserverKind::kLearned;
-  const bool takes_gp = wants_gp || o.observer == ObserverKind::kSchedule;
+  const bool takes_gp =
+      wants_gp || o.observer == ObserverKind::kSchedule || o.observer == ObserverKind::kMomentum;
   if (wants_gp && !o.gp) return "gp: the learned observer needs a GP of Psi_hat";
   if (o.gp && !takes_gp) {
-    return std::string("gp: a GP correction needs the learned or schedule observer, not ") +
+    return std::string("gp: a GP correction needs the learned, schedule or momentum observer, not ") +
            ObserverKindName(o.observer);
   }
   if (o.gp) {
@@ -120,9 +125,27 @@ std::unique_ptr<DisturbanceObserver> MakeEstimatorObserver(
       return MakeConstantGainObserver(model, o.gamma0, o.observer_options);
     case ObserverKind::kVariable:
       return MakeVariableGainObserver(model, {o.gamma0, o.pole, o.weight}, o.observer_options);
+    case ObserverKind::kMomentum:
+      break;
   }
-  LOG(FATAL) << "unknown observer kind";
+  LOG(FATAL) << "MakeEstimatorObserver: " << ObserverKindName(o.observer)
+             << " is made by MakeEstimatorMomentumObserver";
   return nullptr;
+}
+
+std::unique_ptr<MomentumObserver> MakeEstimatorMomentumObserver(
+    const Model& model, const EstimatorOptions& o, std::shared_ptr<GpCorrection>* correction) {
+  CHECK(correction != nullptr);
+  CHECK(o.observer == ObserverKind::kMomentum);
+  correction->reset();
+  MomentumObserverOptions mo;
+  mo.velocity_filter = o.velocity_filter;
+  auto obs = std::make_unique<MomentumObserver>(model, o.gamma0, mo);
+  if (o.gp) {
+    *correction = std::make_shared<GpCorrection>(o.gp, model.nq(), model.nu(), o.gp_inputs);
+    obs->SetModelCorrection(*correction);
+  }
+  return obs;
 }
 
 CovarianceCalibration CalibrateEstimatorCovariance(
@@ -132,21 +155,46 @@ CovarianceCalibration CalibrateEstimatorCovariance(
   if (std::string e = options.Validate(model); !e.empty()) throw InputError("", 0, "options", e);
   CHECK_EQ(q.rows(), t.size());
   CHECK_EQ(u.rows(), t.size());
-  std::shared_ptr<GpCorrection> corr;
-  const auto obs = MakeEstimatorObserver(model, options, &corr);
-  const EstimateLog est = RunObserver(obs.get(), t, q, u);
-  if (rejected) *rejected = est.rejected;
-  // The GP's predictive variance along the run (the learned observer), per sample.
-  Eigen::MatrixXd gp_var(t.size(), corr ? model.nq() : 0);
-  if (corr) {
+  // The same observer as the estimator's (without covariance: nothing to detect yet).
+  EstimatorOptions bare = options;
+  bare.covariance.reset();
+  bare.points = {BodyPoint{0, 1.0}};
+  Estimator est(model, bare);
+  Eigen::MatrixXd tau_hat(t.size(), model.nq());
+  // The motion features along the run (accepted samples; a rejected one repeats the last).
+  const bool fit_motion = calibration.motion_term;
+  Eigen::MatrixXd motion(fit_motion ? t.size() : 0, fit_motion ? 2 : 0);
+  MotionFeatures features(model.nq(), options.velocity_filter);
+  double gamma_sum = 0.0;
+  int64_t gamma_n = 0;
+  for (Eigen::Index k = 0; k < t.size(); ++k) {
+    const EstimatorOutput& out = est.Update(t[k], q.row(k).transpose(), u.row(k).transpose());
+    tau_hat.row(k) = out.estimate->tau_hat.transpose();
+    if (out.status == UpdateStatus::kOk) {
+      gamma_sum += out.estimate->gamma;
+      ++gamma_n;
+      if (calibration.motion_term) features.Update(t[k], q.row(k).transpose(), out.estimate->gamma);
+    }
+    if (calibration.motion_term) motion.row(k) = features.features().transpose();
+  }
+  if (rejected) *rejected = est.rejected_samples();
+  if (gamma_n == 0) throw InputError("", 0, "calibration log", "the observer accepted no sample");
+  // The GP's predictive variance along the run (a GP-corrected observer), per sample.
+  const bool has_gp = options.gp != nullptr;
+  Eigen::MatrixXd gp_var(t.size(), has_gp ? model.nq() : 0);
+  if (has_gp) {
+    GpCorrection corr(options.gp, model.nq(), model.nu(), options.gp_inputs);
     Eigen::VectorXd mean, var;
     for (Eigen::Index k = 0; k < t.size(); ++k) {
-      corr->CalcWithVariance(q.row(k).transpose(), u.row(k).transpose(), &mean, &var);
+      corr.CalcWithVariance(q.row(k).transpose(), u.row(k).transpose(), &mean, &var);
       gp_var.row(k) = var.transpose();
     }
   }
   // The noise term is gamma W / 2 at the calibration run's mean gain.
-  return CalibrateTauCovariance(t, u, est.tau_hat, gp_var, est.gamma.mean(), calibration);
+  CovarianceCalibration c =
+      CalibrateTauCovariance(t, u, tau_hat, gp_var, gamma_sum / gamma_n, calibration, motion);
+  c.model.motion_filter = options.velocity_filter;
+  return c;
 }
 
 Estimator::Estimator(const Model& model, const EstimatorOptions& options)
@@ -155,28 +203,71 @@ Estimator::Estimator(const Model& model, const EstimatorOptions& options)
     throw InputError("", 0, "estimator options", e);
   }
   points_ = ResolvePoints(options_, model_);
-  observer_ = MakeEstimatorObserver(model_, options_, &gp_correction_);
+  if (options_.observer == ObserverKind::kMomentum) {
+    momentum_ = MakeEstimatorMomentumObserver(model_, options_, &gp_correction_);
+  } else {
+    observer_ = MakeEstimatorObserver(model_, options_, &gp_correction_);
+  }
   const int nq = model_.nq();
   out_.forces.resize(points_.size());
   if (options_.covariance) {
     predictor_ = std::make_unique<TauCovariancePredictor>(*options_.covariance, gp_correction_);
+    if (options_.covariance->has_motion_term()) {
+      motion_ = std::make_unique<MotionFeatures>(nq, options_.covariance->motion_filter);
+    }
     detector_ = std::make_unique<ContactDetector>(nq, options_.detector);
     if (options_.localise) {
       localiser_ = std::make_unique<ContactLocaliser>(model_, options_.localisation);
     }
     out_.has_covariance = true;
     out_.tau_cov.setZero(nq, nq);
+    noise_cov_.setZero(nq, nq);
     out_.force_cov.assign(points_.size(), Eigen::Matrix3d::Zero());
   }
 }
 
 Estimator::~Estimator() = default;
 
+std::string Estimator::DescribeObserver() const {
+  if (observer_) return observer_->gain().Describe();
+  const FilteredDerivativeOptions& f = options_.velocity_filter;
+  return "momentum observer on model (1), gamma = " + std::to_string(options_.gamma0) +
+         " 1/s, qd from a filtered derivative of q (bandwidth " + std::to_string(f.bandwidth) +
+         " rad/s, zeta " + std::to_string(f.zeta) + ", delay " + std::to_string(f.GroupDelay()) +
+         " s)" + (gp_correction_ ? " + Psi_hat" : "");
+}
+
+UpdateStatus Estimator::StepObserver(double t, const Eigen::VectorXd& q,
+                                     const Eigen::VectorXd& u) {
+  if (observer_) {
+    return (first_ || !observer_->is_reset()) ? observer_->Reset(t, q, u)
+                                              : observer_->Update(t, q, u);
+  }
+  const UpdateStatus st = (first_ || !momentum_->is_reset()) ? momentum_->Reset(t, q, u)
+                                                              : momentum_->Update(t, q, u);
+  if (st == UpdateStatus::kOk) {
+    Estimate& e = momentum_estimate_;
+    e.t = t;
+    e.tau_hat = momentum_->tau_hat();
+    e.qhat = q;  // no model state: the observer integrates the measured posture's momentum
+    e.qhat_dot = momentum_->velocity_filter().qd();
+    e.gamma = e.step_gain = momentum_->gamma();
+    e.gamma_dot = 0.0;
+    e.correction = 1.0;
+  }
+  return st;
+}
+
+const Estimate& Estimator::CurrentEstimate() const {
+  return observer_ ? observer_->estimate() : momentum_estimate_;
+}
+
 void Estimator::Reset() {
   first_ = true;
   rejected_ = samples_ = 0;
   events_.clear();
   if (detector_) detector_->Reset();
+  if (motion_) motion_->Reset();
   out_.status = UpdateStatus::kNotReset;
   out_.estimate = nullptr;
   out_.detection = {};
@@ -195,7 +286,11 @@ void Estimator::MapForces(const Eigen::VectorXd& q, const Estimate& e) {
 
 void Estimator::PredictCovariance(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
                                   const Estimate& e) {
-  predictor_->Calc(q, u, e.gamma, &out_.tau_cov);
+  if (motion_) {
+    predictor_->Calc(q, u, e.gamma, motion_->Update(e.t, q, e.gamma), &out_.tau_cov);
+  } else {
+    predictor_->Calc(q, u, e.gamma, &out_.tau_cov);
+  }
   for (size_t i = 0; i < points_.size(); ++i) {
     out_.force_cov[i] =
         CalcForceCovariance(&mapper_, q, points_[i].segment, points_[i].s, out_.tau_cov, &force_ws_);
@@ -227,12 +322,11 @@ const EstimatorOutput& Estimator::Update(double t, const Eigen::VectorXd& q,
                                          const Eigen::VectorXd& u) {
   CHECK_EQ(q.size(), model_.nq());
   CHECK_EQ(u.size(), model_.nu());
-  const UpdateStatus st = (first_ || !observer_->is_reset()) ? observer_->Reset(t, q, u)
-                                                              : observer_->Update(t, q, u);
+  const UpdateStatus st = StepObserver(t, q, u);
   first_ = false;
   ++samples_;
   if (st != UpdateStatus::kOk) ++rejected_;
-  const Estimate& e = observer_->estimate();
+  const Estimate& e = CurrentEstimate();
   out_.t = t;
   out_.status = st;
   out_.estimate = &e;
@@ -243,7 +337,8 @@ const EstimatorOutput& Estimator::Update(double t, const Eigen::VectorXd& q,
   MapForces(q, e);
   if (detector_) {
     PredictCovariance(q, u, e);
-    out_.detection = detector_->Update(t, q, e.tau_hat, out_.tau_cov, e.gamma);
+    noise_cov_.noalias() = (0.5 * e.gamma) * options_.covariance->noise_intensity;
+    out_.detection = detector_->Update(t, q, e.tau_hat, out_.tau_cov, noise_cov_, e.gamma);
     out_.closed_event = CollectClosedEvents();
   }
   return out_;

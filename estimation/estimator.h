@@ -5,11 +5,15 @@
 // Per sample (t, q, u) it runs
 //   1. a disturbance observer (disturbance_observer.h): eq. (11) constant gain, eq. (12)
 //      variable gain, eq. (14) learned (constant gain with the GP correction Psi_hat), or
-//      the gain schedule of eq. (3) from a gains file, optionally with Psi_hat added;
+//      the gain schedule of eq. (3) from a gains file, optionally with Psi_hat added; or
+//      the full-dynamics momentum observer on model (1) (momentum_observer.h, velocity
+//      from a filtered derivative of q), optionally with Psi_hat added;
 //   2. the Cartesian map f = pinv(Jc^T) tau_hat at each body point (cartesian_force.h);
 //   3. with a covariance model (estimate_covariance.h): the predicted covariance of tau_hat
 //      (Theorem 3's gamma W / 2 + the GP's variance + a model-error term) and of each f_hat;
-//   4. the contact detector (contact_detector.h) on tau_hat and that covariance;
+//   4. the contact detector (contact_detector.h) on tau_hat and that covariance (its end
+//      test on the noise part gamma W / 2 alone: a posture's bias cancels in the change of
+//      the load against its pre-contact level);
 //   5. when an event ends, its localisation (localisation.h): the segment, point and force
 //      that explain the contact's own part of tau_hat at the event's peak.
 //
@@ -45,6 +49,7 @@
 #include "estimation/gain_schedule.h"
 #include "estimation/learned_observer.h"
 #include "estimation/localisation.h"
+#include "estimation/momentum_observer.h"
 #include "learning/multi_output_gp.h"
 #include "problems/robot_model.h"
 
@@ -55,6 +60,10 @@ enum class ObserverKind {
   kVariable,  // eq. (12): third-order filter of q, gamma = gamma0 / (2 (1 + ||w eta3||^2))
   kLearned,   // eq. (14) (sign corrected): constant gain gamma0 with Psi_hat from `gp`
   kSchedule,  // eq. (3) with the gains `schedule` (softdob_tune's gains.yaml); + Psi_hat with `gp`
+  // The generalised-momentum observer on model (1) (momentum_observer.h): gain gamma0,
+  // qd from the filtered derivative `velocity_filter` of q; + Psi_hat with `gp`. Needs the
+  // segment masses; for arms whose inertial forces matter (softdob_identify says when).
+  kMomentum,
 };
 const char* ObserverKindName(ObserverKind kind);
 // "constant", "variable", "learned", "schedule"; throws InputError (field "observer") else.
@@ -73,8 +82,9 @@ struct EstimatorOptions {
   double pole = 10.0;        // kVariable: p [1/s] > 0
   double weight = 10.0;      // kVariable: w [s^2/m] >= 0
   GainScheduleParams schedule;  // kSchedule
+  FilteredDerivativeOptions velocity_filter;  // kMomentum: qd from q
   // The GP of Psi_hat (softdob_learn_psi's gp.yaml, learning/gp_io.h): required for
-  // kLearned, optional for kSchedule, not used otherwise (an error).
+  // kLearned, optional for kSchedule and kMomentum, not used otherwise (an error).
   std::shared_ptr<learning::MultiOutputGp> gp;
   GpInputOptions gp_inputs;
   ObserverOptions observer_options;  // sample hold between samples
@@ -137,7 +147,12 @@ class Estimator {
   int Finish();
 
   const std::vector<LocalisedEvent>& events() const { return events_; }
-  const DisturbanceObserver& observer() const { return *observer_; }
+  // The observer of eqs. (3)/(11)/(12)/(14); nullptr for kMomentum.
+  const DisturbanceObserver* observer() const { return observer_.get(); }
+  // The momentum observer (kMomentum), else nullptr.
+  const MomentumObserver* momentum_observer() const { return momentum_.get(); }
+  // What the observer is, in words (gain, filter, correction).
+  std::string DescribeObserver() const;
   const ContactDetector* detector() const { return detector_.get(); }
   const EstimatorOptions& options() const { return options_; }
   const std::vector<BodyPoint>& points() const { return points_; }
@@ -153,11 +168,19 @@ class Estimator {
   Model model_;
   EstimatorOptions options_;
   std::vector<BodyPoint> points_;  // resolved: the tips when options_.points is empty
-  std::unique_ptr<DisturbanceObserver> observer_;
+  // The observer's step on one sample (whichever kind), and its estimate.
+  UpdateStatus StepObserver(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& u);
+  const Estimate& CurrentEstimate() const;
+
+  std::unique_ptr<DisturbanceObserver> observer_;  // or
+  std::unique_ptr<MomentumObserver> momentum_;
+  Estimate momentum_estimate_;  // momentum_'s output as an Estimate (qhat = q, qhat_dot = qd_f)
   std::shared_ptr<GpCorrection> gp_correction_;
   CartesianForceMapper mapper_;
   ForceCovarianceWorkspace force_ws_;
   std::unique_ptr<TauCovariancePredictor> predictor_;
+  std::unique_ptr<MotionFeatures> motion_;  // the covariance's motion term, when it has one
+  Eigen::MatrixXd noise_cov_;  // gamma W / 2 at the sample's gain: the detector's end test
   std::unique_ptr<ContactDetector> detector_;
   std::unique_ptr<ContactLocaliser> localiser_;
   std::vector<LocalisedEvent> events_;
@@ -168,13 +191,19 @@ class Estimator {
 
 // The observer of EstimatorOptions (a fresh instance); *correction gets the GP correction
 // of a learned observer (nullptr otherwise), whose variance the covariance model uses.
+// CHECKs that the kind is not kMomentum (MakeEstimatorMomentumObserver).
 std::unique_ptr<DisturbanceObserver> MakeEstimatorObserver(
+    const Model& model, const EstimatorOptions& options,
+    std::shared_ptr<GpCorrection>* correction);
+// The same for kMomentum (CHECKed).
+std::unique_ptr<MomentumObserver> MakeEstimatorMomentumObserver(
     const Model& model, const EstimatorOptions& options,
     std::shared_ptr<GpCorrection>* correction);
 
 // Calibrates the covariance model on a contact-free log (t, q, u: rows) run through the
 // estimator's observer: Theorem 3's noise term at the run's mean gain, the GP's variance
-// along the run and the model-error term (estimate_covariance.h). *rejected (optional) gets
+// along the run, the model-error term and (calibration.motion_term) the motion term, its
+// features from options.velocity_filter (estimate_covariance.h). *rejected (optional) gets
 // the samples the observer rejected. Throws InputError when the log cannot calibrate.
 CovarianceCalibration CalibrateEstimatorCovariance(
     const Model& model, const EstimatorOptions& options, const Eigen::VectorXd& t,

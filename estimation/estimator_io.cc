@@ -106,16 +106,47 @@ TauCovarianceModel ReadCovarianceFile(const std::string& path, int nq) {
     }
     m.gp_variance_scale = j["gp_variance_scale"].get<double>();
   }
+  if (j.contains("motion_gain")) {  // nq x 2: [c_v N^2 s^2/m^2, c_a N^2 s^4/m^2]
+    const nlohmann::json& g = j["motion_gain"];
+    if (!g.is_array() || g.size() != static_cast<size_t>(nq)) {
+      throw InputError(path, 0, "motion_gain", "expected " + std::to_string(nq) + " rows of 2");
+    }
+    m.motion_gain.resize(nq, 2);
+    for (int i = 0; i < nq; ++i) {
+      if (!g[i].is_array() || g[i].size() != 2 || !g[i][0].is_number() || !g[i][1].is_number()) {
+        throw InputError(path, 0, "motion_gain", "row " + std::to_string(i) + ": expected 2 numbers");
+      }
+      m.motion_gain(i, 0) = g[i][0].get<double>();
+      m.motion_gain(i, 1) = g[i][1].get<double>();
+    }
+    for (const char* key : {"motion_filter_bandwidth_rad_per_s", "motion_filter_zeta"}) {
+      if (!j.contains(key) || !j[key].is_number()) {
+        throw InputError(path, 0, key, "missing or not a number (needed with motion_gain)");
+      }
+    }
+    m.motion_filter.bandwidth = j["motion_filter_bandwidth_rad_per_s"].get<double>();
+    m.motion_filter.zeta = j["motion_filter_zeta"].get<double>();
+  }
   if (std::string e; !m.IsValid(&e)) throw InputError(path, 0, "", e);
   return m;
 }
 
 std::string FormatCovarianceJson(const TauCovarianceModel& m) {
-  const nlohmann::json j = {{"gamma_per_s", m.gamma},
+  nlohmann::json j = {{"gamma_per_s", m.gamma},
                             {"noise_intensity_N2s", MatrixJson(m.noise_intensity)},
                             {"model_error_N2", MatrixJson(m.model_error)},
                             {"use_gp_variance", m.use_gp_variance},
                             {"gp_variance_scale", m.gp_variance_scale}};
+  if (m.has_motion_term()) {
+    nlohmann::json g = nlohmann::json::array();
+    for (Eigen::Index i = 0; i < m.motion_gain.rows(); ++i) {
+      g.push_back({m.motion_gain(i, 0), m.motion_gain(i, 1)});
+    }
+    j["motion_gain"] = g;
+    j["motion_gain_units"] = "per coordinate [c_v N^2 s^2/m^2, c_a N^2 s^4/m^2]";
+    j["motion_filter_bandwidth_rad_per_s"] = m.motion_filter.bandwidth;
+    j["motion_filter_zeta"] = m.motion_filter.zeta;
+  }
   return j.dump(2) + "\n";
 }
 

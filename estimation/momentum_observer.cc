@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "problems/errors.h"
 // The templated mass-matrix pass, instantiated here for ceres::Jet<double, 1> with this
@@ -164,6 +165,15 @@ MomentumObserver::MomentumObserver(const Model& model, double gamma,
 
 MomentumObserver::~MomentumObserver() = default;
 
+void MomentumObserver::SetModelCorrection(std::shared_ptr<ModelCorrection> correction) {
+  if (correction) {
+    CHECK_EQ(correction->nq(), nq_) << "model correction";
+    CHECK_EQ(correction->nu(), nu_) << "model correction";
+  }
+  correction_ = std::move(correction);
+  psi_.setZero(nq_);
+}
+
 void MomentumObserver::CalcCoriolisTransposeTerm(const Eigen::VectorXd& q,
                                                  const Eigen::VectorXd& qd,
                                                  Eigen::VectorXd* ctqd) {
@@ -204,6 +214,10 @@ bool MomentumObserver::Evaluate(const Eigen::VectorXd& q, const Eigen::VectorXd&
   beta_new_.noalias() = terms_.A * u;
   tmp_.noalias() = model_.damping * qd;
   beta_new_ += ctqd_ - elastic_ - tmp_ - terms_.G;
+  if (correction_) {
+    correction_->Calc(q, u, &psi_);
+    beta_new_ += psi_;
+  }
   p_new_.noalias() = terms_.B * qd;
   return AllFinite(beta_new_) && AllFinite(p_new_);
 }

@@ -66,6 +66,7 @@
 // Update before Reset returns kNotReset.
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -139,6 +140,13 @@ class MomentumObserver {
   UpdateStatus Reset(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& u);
   UpdateStatus Update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& u);
 
+  // Adds Psi_hat(q, u) to beta (the learned term of model (13), disturbance_observer.h's
+  // ModelCorrection: the model's residual -K q - G + A u is off by Psi at steady state, a
+  // static correction that carries over to model (1) unchanged), from the next sample on.
+  // null removes it. CHECKs sizes (nq, nu).
+  void SetModelCorrection(std::shared_ptr<ModelCorrection> correction);
+  ModelCorrection* model_correction() const { return correction_.get(); }
+
   const Eigen::VectorXd& tau_hat() const { return r_; }  // [N], nq
   const Eigen::VectorXd& momentum() const { return p_; }  // p = B qd at the last sample
   // beta = A u - K q - D qd - G + C^T qd at the last sample [N].
@@ -182,6 +190,8 @@ class MomentumObserver {
   int64_t accepted_steps_ = 0;
   // State: p0, the integral S, last beta and r.
   Eigen::VectorXd p0_, S_, beta_, r_, p_;
+  std::shared_ptr<ModelCorrection> correction_;
+  Eigen::VectorXd psi_;
   // Scratch.
   Eigen::VectorXd beta_new_, p_new_, r_new_, S_new_, ctqd_, elastic_, tmp_, yf_, vf_;
 };

@@ -133,21 +133,49 @@ MujocoRun RandomHoldRun(const Model& m, const MujocoProtocolOptions& o, const st
   return HoldRun(m, o, name, inputs, hold_time, mocap_seed);
 }
 
+// Random steps and ramps over the full input range from t0 for `duration` s: each
+// segment a step (rise_time / 5) or a ramp of 0.5-2 s, then 1-4 s at its input. Returns
+// the end time.
+double AppendRandomMotion(const Model& m, const MujocoProtocolOptions& o, double t0,
+                          double duration, std::mt19937_64* rng, Program* p) {
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  double t = t0;
+  const double end = t0 + duration;
+  while (t < end) {
+    const bool step = U(*rng) < 0.5;
+    const double ramp = step ? o.rise_time / 5.0 : 0.5 + 1.5 * U(*rng);
+    p->MoveTo(t, RandomInput(m, o.input_max, rng), ramp);
+    t += ramp + 1.0 + 3.0 * U(*rng);
+  }
+  return end;
+}
+
 MujocoRun MotionRun(const Model& m, const MujocoProtocolOptions& o) {
   std::mt19937_64 rng = Rng(o.eval_seed, kMotion);
-  std::uniform_real_distribution<double> U(0.0, 1.0);
   Program p(m);
-  double t = o.settle_time;
-  const double end = o.settle_time + o.motion_duration;
-  while (t < end) {
-    const bool step = U(rng) < 0.5;
-    const double ramp = step ? o.rise_time / 5.0 : 0.5 + 1.5 * U(rng);
-    p.MoveTo(t, RandomInput(m, o.input_max, &rng), ramp);
-    t += ramp + 1.0 + 3.0 * U(rng);
-  }
+  const double end = AppendRandomMotion(m, o, o.settle_time, o.motion_duration, &rng, &p);
   MujocoRun run = NewRun("motion", o, 14);
   run.inputs = p.signal();
   run.duration = end;
+  return run;
+}
+
+// The calibration run: calibration_holds random holds (the noise term needs holds of
+// 5 / gamma + 4 / gamma), then calibration_motion_duration s of random steps and ramps
+// (the motion term of the covariance, estimate_covariance.h), all from calibration_seed.
+MujocoRun CalibrationRun(const Model& m, const MujocoProtocolOptions& o) {
+  std::mt19937_64 rng = Rng(o.calibration_seed, 0);
+  Program p(m);
+  double t = o.settle_time;
+  for (int k = 0; k < o.calibration_holds; ++k) {
+    p.MoveTo(t, RandomInput(m, o.input_max, &rng), o.rise_time);
+    t += o.calibration_hold_time;
+  }
+  std::mt19937_64 motion_rng = Rng(o.calibration_seed, kMotion);
+  t = AppendRandomMotion(m, o, t, o.calibration_motion_duration, &motion_rng, &p);
+  MujocoRun run = NewRun("calibration", o, 12);
+  run.inputs = p.signal();
+  run.duration = t;
   return run;
 }
 
@@ -250,7 +278,7 @@ std::string MujocoProtocolOptions::Validate() const {
   }
   if (!(pole_indentation > 0)) return "pole_indentation must be positive";
   if (!(settle_time > 0 && hold_time > 0 && rise_time >= 0 && calibration_hold_time > 0 &&
-        eval_hold_time > 0 && motion_duration > 0)) {
+        eval_hold_time > 0 && motion_duration > 0 && calibration_motion_duration >= 0)) {
     return "times must be positive";
   }
   if (eval_pushes < 1 || push_postures < 1 || pole_pushes < 1 || eval_holds < 1 ||
@@ -272,6 +300,7 @@ MujocoProtocolOptions MujocoProtocolOptions::Quick() const {
   q.eval_holds = 4;
   q.calibration_holds = 6;
   q.motion_duration = 60.0;
+  q.calibration_motion_duration = 40.0;
   return q;
 }
 
@@ -326,8 +355,7 @@ MujocoRun MakeMujocoExperiment(const MujocoTwin& twin, const MujocoProtocolOptio
   const Model& m = twin.nominal();
   if (name == "training") return TrainingRun(m, o);
   if (name == "calibration") {
-    return RandomHoldRun(m, o, name, o.calibration_seed, 0, o.calibration_holds,
-                         o.calibration_hold_time, 12);
+    return CalibrationRun(m, o);
   }
   if (name == "holds") {
     return RandomHoldRun(m, o, name, o.eval_seed, kHolds, o.eval_holds, o.eval_hold_time, 13);

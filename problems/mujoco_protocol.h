@@ -16,8 +16,10 @@
 //  - training: the paper's 9 holds (rest, directions 1..4, pairs 1..4) of hold_time, ramps
 //    of rise_time; optionally followed by training_random_holds random holds (the richer
 //    set), seed training_seed.
-//  - calibration: calibration_holds random holds of calibration_hold_time (seed
-//    calibration_seed), for softdob_estimate --calibration_log.
+//  - calibration: calibration_holds random holds of calibration_hold_time, then
+//    calibration_motion_duration s of random steps and ramps as in `motion` (seed
+//    calibration_seed), for softdob_estimate --calibration_log: the holds calibrate the
+//    noise and model-error terms of the covariance, the motion its motion term.
 //  - holds: eval_holds random holds of eval_hold_time (seed eval_seed, stream 1).
 //  - motion: motion_duration s of random steps and ramps over the full input range, each
 //    segment 1-4 s long, a step (rise_time / 5) or a ramp of 0.5-2 s (stream 2).
@@ -54,6 +56,7 @@ struct MujocoProtocolOptions {
   uint64_t training_seed = 101;
   int calibration_holds = 8;
   double calibration_hold_time = 24.0;  // softdob_estimate needs 4 / gamma after 5 / gamma
+  double calibration_motion_duration = 80.0;  // [s] >= 0, after the holds
   uint64_t calibration_seed = 202;
   uint64_t eval_seed = 303;
   int eval_holds = 8;

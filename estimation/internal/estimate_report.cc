@@ -43,13 +43,19 @@ nlohmann::json EstimateSummaryJson(const EstimateRunInfo& info, const Estimator&
                       {"observer", info.observer}, {"gamma0_per_s", info.gamma0},
                       {"hold", info.hold},         {"rows", rows}};
   if (!info.gains_file.empty()) j["gains_file"] = info.gains_file;
-  j["observer_description"] = est.observer().gain().Describe();
+  j["observer_description"] = est.DescribeObserver();
   if (!info.gp_file.empty()) j.update({{"gp", info.gp_file}, {"gp_input", info.gp_input}});
   if (est.options().observer == ObserverKind::kVariable) {
     j.update({{"pole_per_s", info.pole}, {"weight_s2_per_m", info.weight}});
   }
   j["rejected_samples"] = est.rejected_samples();
-  j["gain_fallback_steps"] = est.observer().fallback_steps();
+  if (est.options().observer == ObserverKind::kMomentum) {
+    j["velocity_filter"] = {{"bandwidth_rad_per_s", est.options().velocity_filter.bandwidth},
+                            {"zeta", est.options().velocity_filter.zeta},
+                            {"group_delay_s", est.options().velocity_filter.GroupDelay()}};
+  } else {
+    j["gain_fallback_steps"] = est.observer()->fallback_steps();
+  }
   j["t_final_s"] = log.t[last];
   j["tau_hat_final_N"] = ToVector(tau_hat.row(last).transpose());
   const std::vector<BodyPoint>& points = est.options().points;
@@ -85,7 +91,10 @@ nlohmann::json CalibrationJson(const CovarianceCalibration& c, const std::string
           {"trace_mean_gp_N2", c.mean_gp_cov.trace()},
           {"trace_model_error_N2", c.model.model_error.trace()},
           {"trace_second_moment_N2", c.second_moment.trace()},
-          {"clipped_trace_N2", c.clipped_trace}};
+          {"clipped_trace_N2", c.clipped_trace},
+          {"motion_term", c.model.has_motion_term()},
+          {"motion_time_s", c.motion_time},
+          {"required_motion_time_s", c.required_motion_time}};
 }
 
 nlohmann::json DetectionJson(const Estimator& est, const std::string& covariance_file,

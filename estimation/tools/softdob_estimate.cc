@@ -40,7 +40,10 @@ DEFINE_string(observer, "constant",
               "constant: eq. (11), gamma = gamma0; variable: eq. (12), third-order filter of q "
               "with pole p and gamma = gamma0 / (2 (1 + ||weight * eta3||^2)); learned: eq. (14) "
               "(sign corrected, tau_hat = gamma0 D (q - qhat)) with Psi_hat from --gp, "
-              "constant gain gamma0 (the paper's arm: 0.5).");
+              "constant gain gamma0 (the paper's arm: 0.5); momentum: the full-dynamics "
+              "generalised-momentum observer on model (1) (needs the segment masses; qd from a "
+              "filtered derivative of q, --velocity_bandwidth), gain gamma0, + Psi_hat with --gp. "
+              "Use momentum when softdob_identify warns that inertia matters.");
 DEFINE_string(gp, "",
               "GP model file of Psi_hat (softdob_learn_psi's gp.yaml), with --observer=learned or "
               "--gains.");
@@ -57,6 +60,11 @@ DEFINE_double(max_gap, 1.0,
 DEFINE_double(gamma0, 10.0, "gamma0 [1/s], > 0 (paper: 10).");
 DEFINE_double(p, 10.0, "Pole p of the eq. (12) filter [1/s], > 0 (paper: 10).");
 DEFINE_double(weight, 10.0, "Desensitisation weight w of eq. (12) [s^2/m], >= 0 (paper: 10).");
+DEFINE_double(velocity_bandwidth, 50.0,
+              "--observer=momentum: bandwidth w [rad/s] of the filtered derivative "
+              "s w^2 / (s^2 + 2 zeta w s + w^2) that gives qd from q (delay 2 zeta / w; keep w well "
+              "below the Nyquist rate pi / dt).");
+DEFINE_double(velocity_zeta, 1.0, "--observer=momentum: damping ratio zeta of that filter.");
 DEFINE_string(hold, "foh",
               "Inputs between samples: foh (linear, default) or zoh (held at the new sample).");
 DEFINE_string(point, "",
@@ -86,6 +94,11 @@ DEFINE_double(min_off_duration, 0.5, "Detector: seconds below OFF before a conta
 DEFINE_double(calibration_settle, -1.0,
               "Covariance calibration: seconds skipped at the start of the calibration log and "
               "after each change of u before a hold window [s]; <= 0: 5 / gamma.");
+DEFINE_bool(calibration_motion, true,
+            "Covariance calibration: fit the motion term (the covariance grows with the filtered "
+            "speed and acceleration of q; estimate_covariance.h). The calibration log must then "
+            "hold contact-free steps and ramps (>= 20 / gamma0 s of motion) besides its holds; "
+            "false: holds only, a covariance that holds at rest.");
 DEFINE_double(calibration_u_tolerance, 1.0,
               "Covariance calibration: largest change of u within a hold [units of u: N m or Pa], >= 0.");
 DEFINE_bool(localise, true,
@@ -116,12 +129,17 @@ EstimatorOptions OptionsFromFlags(const Model& model) {
   o.observer = ParseChoice<ObserverKind>("--observer", FLAGS_observer,
                                          {{"constant", ObserverKind::kConstant},
                                           {"variable", ObserverKind::kVariable},
-                                          {"learned", ObserverKind::kLearned}});
+                                          {"learned", ObserverKind::kLearned},
+                                          {"momentum", ObserverKind::kMomentum}});
   if (o.observer == ObserverKind::kLearned && FLAGS_gp.empty()) {
     throw InputError("", 0, "--gp", "--observer=learned needs a GP file (--gp=FILE)");
   }
-  if (!FLAGS_gp.empty() && FLAGS_gains.empty() && o.observer != ObserverKind::kLearned) {
-    throw InputError("", 0, "--gp", "a GP file needs --observer=learned or --gains");
+  if (!FLAGS_gp.empty() && FLAGS_gains.empty() && o.observer != ObserverKind::kLearned &&
+      o.observer != ObserverKind::kMomentum) {
+    throw InputError("", 0, "--gp", "a GP file needs --observer=learned, --observer=momentum or --gains");
+  }
+  if (!FLAGS_gains.empty() && o.observer == ObserverKind::kMomentum) {
+    throw InputError("", 0, "--gains", "a gains file is for the observers of eq. (3), not --observer=momentum");
   }
   if (!FLAGS_gains.empty()) {
     o.observer = ObserverKind::kSchedule;
@@ -129,6 +147,7 @@ EstimatorOptions OptionsFromFlags(const Model& model) {
   }
   o.gamma0 = FLAGS_gamma0;
   o.pole = FLAGS_p;
+  o.velocity_filter = {FLAGS_velocity_bandwidth, FLAGS_velocity_zeta};
   o.weight = FLAGS_weight;
   o.gp_inputs = {ParseGpInput(FLAGS_gp_input), FLAGS_gp_u_scale};
   o.observer_options.hold = ParseChoice<SampleHold>(
@@ -174,6 +193,7 @@ nlohmann::json SetCovariance(const Model& model, const std::filesystem::path& ou
   CovarianceCalibrationOptions co;
   co.settle_time = co.hold_settle_time = FLAGS_calibration_settle;
   co.u_tolerance = FLAGS_calibration_u_tolerance;
+  co.motion_term = FLAGS_calibration_motion;
   if (std::string e; !co.IsValid(&e)) throw InputError("", 0, "--calibration_*", e);
   const MotionLog cal = ReadLog(FLAGS_calibration_log, model);
   CovarianceCalibration c;

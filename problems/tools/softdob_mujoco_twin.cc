@@ -38,6 +38,10 @@ DEFINE_int32(links, 0, "Links per segment (0: the model file's twin: section).")
 DEFINE_int32(training_random_holds, 0,
              "Random holds (training seed) appended to the paper's 9 training holds, >= 0: "
              "the richer training set.");
+DEFINE_uint64(eval_seed, 303,
+              "Seed of the evaluation runs (holds, motion, pushes, pole). 303 is the held-out "
+              "evaluation set of docs/evaluation.md; draw another (e.g. 404, the tuning set) "
+              "to design or tune anything, and never tune on 303.");
 
 namespace softdob {
 namespace {
@@ -56,6 +60,8 @@ int Run() {
   MujocoProtocolOptions protocol = ReadMujocoProtocolOptions(FLAGS_model);
   if (FLAGS_quick) protocol = protocol.Quick();
   protocol.training_random_holds = FLAGS_training_random_holds;
+  protocol.eval_seed = FLAGS_eval_seed;
+  if (std::string e = protocol.Validate(); !e.empty()) throw InputError("", 0, "--eval_seed", e);
   std::vector<std::string> names = SplitCommaList(FLAGS_experiments);
   const std::vector<std::string> all = MujocoExperimentNames();
   if (names.empty()) names = all;

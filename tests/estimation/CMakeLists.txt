@@ -17,8 +17,9 @@ softdob_add_test(estimation_detection_test SOURCES detection_test.cc DEPS softdo
 softdob_add_test(estimation_localisation_test SOURCES localisation_test.cc DEPS softdob::estimation)
 # Issue 16: the evaluation protocol (CLI events against ground truth).
 softdob_add_test(estimation_evaluation_test SOURCES evaluation_test.cc DEPS softdob::estimation)
-# Golden outputs of softdob_estimate (tests/data/estimate_golden, from the pre-refactor
-# binary of d37f858): 8 configurations, every field within 1e-12 relative.
+# Golden outputs of softdob_estimate (tests/data/estimate_golden; first from the pre-refactor
+# binary of d37f858, regenerated for issue 18's calibration fields): 8 configurations, every
+# field within 1e-12 relative.
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME estimation_estimate_golden_test

@@ -173,7 +173,8 @@ TEST_F(EstimateCliTest, DetectsContactWithCalibratedCovariance) {
   write_noisy("calib.csv", SimulateQuasiStatic(model, q_rest, input, {}, calib_options));
   const Eigen::MatrixXd contact = write_noisy("contact.csv", contact_log);
   const fs::path out = dir_ / "out_detect";
-  ASSERT_EQ(RunTool(Args("contact.csv", "--observer=constant --calibration_log=" +
+  // A 10 s hold: a calibration at rest (no motion term).
+  ASSERT_EQ(RunTool(Args("contact.csv", "--observer=constant --calibration_motion=false --calibration_log=" +
                                             (dir_ / "calib.csv").string() + " --out=" +
                                             out.string())),
             0);
@@ -267,10 +268,11 @@ TEST_F(EstimateCliTest, DetectsContactWithCalibratedCovariance) {
   EXPECT_EQ(RunTool(Args("contact.csv", "--covariance=" + (dir_ / "log.csv").string() + o)), 2);
   EXPECT_EQ(RunTool(Args("contact.csv", "--calibration_log=" + (dir_ / "bad_log.csv").string() + o)), 2);
   EXPECT_EQ(RunTool(Args("contact.csv", "--calibration_log=" + (dir_ / "calib.csv").string() +
-                                            " --false_alarm_rate=0.7" + o)),
+                                            " --calibration_motion=false --false_alarm_rate=0.7" + o)),
             2);
   EXPECT_EQ(RunTool(Args("contact.csv", "--calibration_log=" + (dir_ / "calib.csv").string() +
-                                            " --covariance=" + (out / "covariance.json").string() + o)),
+                                            " --calibration_motion=false --covariance=" +
+                                            (out / "covariance.json").string() + o)),
             2);
 }
 

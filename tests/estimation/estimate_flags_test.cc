@@ -288,7 +288,8 @@ TEST_F(EstimateFlagsTest, DampedPinvGivesSmallerForceNearSingularJacobian) {
 TEST_F(EstimateFlagsTest, LocaliseFalseDropsLocalisationColumnsKeepsEvents) {
   const std::string common = "--model=" + kGolden + "/model.yaml --log=" + kGolden +
                              "/pole.csv --observer=learned --gamma0=0.5 --gp=" + kGolden +
-                             "/gp.yaml --gp_input=u --point=3:1 --calibration_log=" + kGolden + "/cal.csv";
+                             "/gp.yaml --gp_input=u --point=3:1 --calibration_motion=false --calibration_log=" +
+                             kGolden + "/cal.csv";
   Estimate("on", common);
   Estimate("off", common + " --localise=false");
   const CsvTable on = ReadCsv(Path("on/events.csv"), 0), off = ReadCsv(Path("off/events.csv"), 0);

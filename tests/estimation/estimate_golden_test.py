@@ -60,14 +60,14 @@ CONFIGS = [
     # (a) The demo's step 5 (learned observer, eq. 14) on the pole and table logs.
     ("learned_pole",
      "--model={D}/model.yaml --log={D}/pole.csv --observer=learned --gamma0=0.5 "
-     "--gp={D}/gp.yaml --gp_input=u --point=3:1 --calibration_log={D}/cal.csv"),
+     "--gp={D}/gp.yaml --gp_input=u --point=3:1 --calibration_log={D}/cal.csv --calibration_motion=false"),
     ("learned_table",
      "--model={D}/model.yaml --log={D}/table.csv --observer=learned --gamma0=0.5 "
-     "--gp={D}/gp.yaml --gp_input=u --point=3:1 --calibration_log={D}/cal.csv"),
+     "--gp={D}/gp.yaml --gp_input=u --point=3:1 --calibration_log={D}/cal.csv --calibration_motion=false"),
     # (b) The demo's tuned run: the gain schedule of softdob_tune plus the GP correction.
     ("tuned_gp_pole",
      "--model={D}/model.yaml --log={D}/pole.csv --gains={D}/gains.yaml --gp={D}/gp.yaml "
-     "--gp_input=u --point=3:1 --calibration_log={D}/cal.csv"),
+     "--gp_input=u --point=3:1 --calibration_log={D}/cal.csv --calibration_motion=false"),
     # (c) Constant gain, every segment tip, a covariance file, zoh, damped pseudo-inverse,
     # non-default detector settings.
     ("constant_tips_cov",
@@ -84,7 +84,7 @@ CONFIGS = [
     # calibration with non-default settle time and u tolerance.
     ("learned_nolocalise",
      "--model={D}/model.yaml --log={D}/pole.csv --observer=learned --gamma0=0.5 "
-     "--gp={D}/gp.yaml --gp_input=u --point=3:1 --calibration_log={D}/cal.csv "
+     "--gp={D}/gp.yaml --gp_input=u --point=3:1 --calibration_log={D}/cal.csv --calibration_motion=false "
      "--localise=false --calibration_settle=6 --calibration_u_tolerance=5"),
     # Rejected samples (q0 = 1e200 at rows 0 and 50), every tip, progress lines.
     ("variable_rejected",

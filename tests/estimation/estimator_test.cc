@@ -110,6 +110,8 @@ TEST(Estimator, EqualsItsPartsComposedByHand) {
   auto obs = MakeConstantGainObserver(model, kGamma);
   CartesianForceMapper mapper(model);
   TauCovariancePredictor predictor(*o.covariance, nullptr);
+  ASSERT_TRUE(o.covariance->has_motion_term());  // the calibration's steps give it one
+  MotionFeatures motion(model.nq(), o.covariance->motion_filter);
   ContactDetector detector(model.nq(), o.detector);
   Eigen::MatrixXd cov;
   Eigen::VectorXd q, u;
@@ -124,10 +126,11 @@ TEST(Estimator, EqualsItsPartsComposedByHand) {
       const CartesianForce f = mapper.Map(q, e.tau_hat, o.points[p].segment, o.points[p].s);
       ASSERT_EQ(out.forces[p].force, f.force) << "k " << k << " point " << p;
     }
-    predictor.Calc(q, u, e.gamma, &cov);
+    predictor.Calc(q, u, e.gamma, motion.Update(log.t[k], q, e.gamma), &cov);
     ASSERT_EQ(out.tau_cov, cov) << "k " << k;
     ASSERT_EQ(out.force_cov[0], CalcForceCovariance(&mapper, q, kSegment, kS, cov));
-    const DetectorSample d = detector.Update(log.t[k], q, e.tau_hat, cov, e.gamma);
+    const Eigen::MatrixXd noise = 0.5 * e.gamma * o.covariance->noise_intensity;
+    const DetectorSample d = detector.Update(log.t[k], q, e.tau_hat, cov, noise, e.gamma);
     ASSERT_EQ(out.detection.statistic, d.statistic) << "k " << k;
     ASSERT_EQ(out.detection.in_contact, d.in_contact) << "k " << k;
   }
