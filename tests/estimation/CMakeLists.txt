@@ -43,6 +43,8 @@ target_compile_definitions(estimation_learn_psi_cli_test PRIVATE
   SOFTDOB_LEARN_PSI_BIN="$<TARGET_FILE:softdob_learn_psi>" SOFTDOB_TWIN_BIN="$<TARGET_FILE:softdob_twin>")
 add_dependencies(estimation_learn_psi_cli_test softdob_learn_psi softdob_twin)
 softdob_add_test(estimation_estimator_test SOURCES estimator_test.cc DEPS softdob::estimation)
+# Issue 18: the covariance's motion term (NEES in motion on model (1)), the momentum observer in the Estimator.
+softdob_add_test(estimation_motion_covariance_test SOURCES motion_covariance_test.cc DEPS softdob::estimation)
 # softdob_twin end to end: columns, numbers, seeds (reproducible, each changes only its part), bad flags.
 softdob_add_test(estimation_twin_cli_test SOURCES twin_cli_test.cc
                  DEPS softdob::estimation nlohmann_json::nlohmann_json)
