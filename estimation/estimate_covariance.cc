@@ -75,6 +75,10 @@ bool TauCovarianceModel::IsValid(std::string* error) const {
       *error = "motion_gain: entries must be finite and >= 0";
       return false;
     }
+    if (!motion_floor.allFinite() || motion_floor.minCoeff() < 0.0) {
+      *error = "motion_floor: entries must be finite and >= 0";
+      return false;
+    }
     if (!motion_filter.IsValid(error)) {
       *error = "motion_filter: " + *error;
       return false;
@@ -94,7 +98,7 @@ void CalcTauCovariance(const TauCovarianceModel& model, double gamma,
                        Eigen::MatrixXd* cov) {
   CalcTauCovariance(model, gamma, gp_var, cov);
   if (model.has_motion_term()) {
-    cov->diagonal() += model.motion_gain * motion;
+    cov->diagonal() += model.motion_gain * (motion - model.motion_floor).cwiseMax(0.0);
   }
 }
 
@@ -164,7 +168,9 @@ void TauCovariancePredictor::Calc(const Eigen::VectorXd& q, const Eigen::VectorX
                                   double gamma, const Eigen::Vector2d& motion,
                                   Eigen::MatrixXd* cov) {
   Calc(q, u, gamma, cov);
-  if (model_.has_motion_term()) cov->diagonal() += model_.motion_gain * motion;
+  if (model_.has_motion_term()) {
+    cov->diagonal() += model_.motion_gain * (motion - model_.motion_floor).cwiseMax(0.0);
+  }
 }
 
 bool CovarianceCalibrationOptions::IsValid(std::string* error) const {
@@ -310,38 +316,43 @@ Eigen::MatrixXd ModelErrorFor(const CovarianceCalibration& c, double kappa, doub
   return me;
 }
 
-// Sigma_model's diagonal at kappa and, with motion features, the motion gains: per
-// coordinate the non-negative least-squares fit of y_i = tau_i^2 - Sigma_noise,ii -
-// kappa var_GP,i on (1, h_v, h_a) over the samples after the settle time (header). Without
-// features, ModelErrorFor.
+// Sigma_model's diagonal at kappa and, with motion features, the motion gains (header):
+// Sigma_model from the settled hold samples alone (at rest), then per coordinate the
+// non-negative least-squares fit of y_i = tau_i^2 - Sigma_noise,ii - kappa var_GP,i -
+// Sigma_model,ii on the features above their rest floor, over the samples after the settle
+// time outside the holds. Without features, ModelErrorFor (the second moment over every
+// sample after the settle time, as before the motion term).
 struct ErrorFit {
   Eigen::MatrixXd model_error, motion_gain;
+  Eigen::Vector2d motion_floor = Eigen::Vector2d::Zero();
   double clipped = 0.0;
 };
 
-// argmin_{b >= 0} ||X b - y||^2 from X^T X (3 x 3), X^T y, y^T y: the best feasible
-// solution over the 8 sets of free variables.
-Eigen::Vector3d NonNegativeLeastSquares3(const Eigen::Matrix3d& XtX, const Eigen::Vector3d& Xty,
-                                         double yty) {
-  Eigen::Vector3d best = Eigen::Vector3d::Zero();
+// argmin_{b >= 0} ||X b - y||^2 from X^T X (n x n, n <= 3), X^T y, y^T y: the best
+// feasible solution over the 2^n sets of free variables.
+Eigen::VectorXd NonNegativeLeastSquares(const Eigen::MatrixXd& XtX, const Eigen::VectorXd& Xty,
+                                        double yty) {
+  const int n = static_cast<int>(Xty.size());
+  CHECK(n >= 1 && n <= 3);
+  Eigen::VectorXd best = Eigen::VectorXd::Zero(n);
   double best_sse = yty;
-  for (int mask = 1; mask < 8; ++mask) {
-    int idx[3], n = 0;
-    for (int j = 0; j < 3; ++j) {
-      if (mask & (1 << j)) idx[n++] = j;
+  for (int mask = 1; mask < (1 << n); ++mask) {
+    int idx[3], m = 0;
+    for (int j = 0; j < n; ++j) {
+      if (mask & (1 << j)) idx[m++] = j;
     }
-    Eigen::MatrixXd A(n, n);
-    Eigen::VectorXd r(n);
-    for (int a = 0; a < n; ++a) {
+    Eigen::MatrixXd A(m, m);
+    Eigen::VectorXd r(m);
+    for (int a = 0; a < m; ++a) {
       r[a] = Xty[idx[a]];
-      for (int c = 0; c < n; ++c) A(a, c) = XtX(idx[a], idx[c]);
+      for (int c = 0; c < m; ++c) A(a, c) = XtX(idx[a], idx[c]);
     }
     const Eigen::LDLT<Eigen::MatrixXd> ldlt(A);
     if (ldlt.info() != Eigen::Success) continue;
     const Eigen::VectorXd x = ldlt.solve(r);
     if (!x.allFinite() || x.minCoeff() < 0.0) continue;
-    Eigen::Vector3d b = Eigen::Vector3d::Zero();
-    for (int a = 0; a < n; ++a) b[idx[a]] = x[a];
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
+    for (int a = 0; a < m; ++a) b[idx[a]] = x[a];
     const double sse = yty - 2.0 * b.dot(Xty) + b.dot(XtX * b);
     if (sse < best_sse) {
       best_sse = sse;
@@ -351,9 +362,53 @@ Eigen::Vector3d NonNegativeLeastSquares3(const Eigen::Matrix3d& XtX, const Eigen
   return best;
 }
 
+// The median of each feature over the settled hold samples: the velocity filter's noise
+// floor at rest (q noise alone gives a filtered speed and acceleration).
+Eigen::Vector2d RestFloor(const Eigen::MatrixXd& motion, const std::vector<bool>& in_hold) {
+  Eigen::Vector2d floor = Eigen::Vector2d::Zero();
+  for (int j = 0; j < 2; ++j) {
+    std::vector<double> v;
+    for (Eigen::Index k = 0; k < motion.rows(); ++k) {
+      if (in_hold[k]) v.push_back(motion(k, j));
+    }
+    if (v.empty()) continue;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    floor[j] = v[v.size() / 2];
+  }
+  return floor;
+}
+
+// Sigma_model at rest: diag(mean over the settled holds of tau^2 - noise - kappa var_GP),
+// clipped at 0 (the clipped trace into *clipped).
+Eigen::MatrixXd RestModelError(const Eigen::MatrixXd& tau_hat, const Eigen::MatrixXd& gp_var,
+                               const std::vector<bool>& in_hold, double kappa,
+                               const CovarianceCalibration& c, double* clipped) {
+  const int nq = static_cast<int>(tau_hat.cols());
+  const bool has_gp = gp_var.cols() > 0;
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(nq);
+  int64_t n = 0;
+  for (Eigen::Index k = 0; k < tau_hat.rows(); ++k) {
+    if (!in_hold[k]) continue;
+    for (int i = 0; i < nq; ++i) {
+      sum[i] += tau_hat(k, i) * tau_hat(k, i) - (has_gp ? kappa * gp_var(k, i) : 0.0);
+    }
+    ++n;
+  }
+  CHECK_GT(n, 0) << "no settled hold sample (CalcNoiseCovariance throws first)";
+  Eigen::MatrixXd me = Eigen::MatrixXd::Zero(nq, nq);
+  *clipped = 0.0;
+  for (int i = 0; i < nq; ++i) {
+    const double rest = sum[i] / n - c.noise_cov(i, i);
+    if (rest < 0) *clipped += -rest;
+    me(i, i) = std::max(rest, 0.0);
+  }
+  return me;
+}
+
 ErrorFit FitModelError(const Eigen::VectorXd& t, const Eigen::MatrixXd& tau_hat,
                        const Eigen::MatrixXd& gp_var, const Eigen::MatrixXd& motion,
-                       double settle, double kappa, const CovarianceCalibration& c) {
+                       const std::vector<bool>& in_hold, double settle, double kappa,
+                       const CovarianceCalibration& c) {
   ErrorFit f;
   if (motion.cols() == 0) {
     f.model_error = ModelErrorFor(c, kappa, &f.clipped);
@@ -361,39 +416,39 @@ ErrorFit FitModelError(const Eigen::VectorXd& t, const Eigen::MatrixXd& tau_hat,
   }
   const int nq = static_cast<int>(tau_hat.cols());
   const bool has_gp = gp_var.cols() > 0;
-  // Regressors (1, h_v / s_v, h_a / s_a), s the features' RMS (conditioning).
+  f.model_error = RestModelError(tau_hat, gp_var, in_hold, kappa, c, &f.clipped);
+  f.motion_floor = RestFloor(motion, in_hold);
+  // Regressors max(0, h - floor) / s, s their RMS over the motion samples (conditioning).
+  auto excess = [&](Eigen::Index k) {
+    return (motion.row(k).transpose() - f.motion_floor).cwiseMax(0.0).eval();
+  };
   Eigen::Vector2d rms = Eigen::Vector2d::Zero();
   int64_t n = 0;
   for (Eigen::Index k = 0; k < t.size(); ++k) {
-    if (t[k] - t[0] < settle) continue;
-    rms += motion.row(k).transpose().cwiseAbs2();
+    if (t[k] - t[0] < settle || in_hold[k]) continue;
+    rms += excess(k).cwiseAbs2();
     ++n;
   }
   rms = (rms / std::max<int64_t>(n, 1)).cwiseSqrt();
   for (int j = 0; j < 2; ++j) rms[j] = rms[j] > 0.0 ? rms[j] : 1.0;
-  Eigen::Matrix3d XtX = Eigen::Matrix3d::Zero();
-  Eigen::MatrixXd Xty = Eigen::MatrixXd::Zero(3, nq);
+  Eigen::MatrixXd XtX = Eigen::MatrixXd::Zero(2, 2), Xty = Eigen::MatrixXd::Zero(2, nq);
   Eigen::VectorXd yty = Eigen::VectorXd::Zero(nq);
   for (Eigen::Index k = 0; k < t.size(); ++k) {
-    if (t[k] - t[0] < settle) continue;
-    const Eigen::Vector3d x(1.0, motion(k, 0) / rms[0], motion(k, 1) / rms[1]);
+    if (t[k] - t[0] < settle || in_hold[k]) continue;
+    const Eigen::Vector2d x = excess(k).cwiseQuotient(rms);
     XtX += x * x.transpose();
     for (int i = 0; i < nq; ++i) {
       const double y = tau_hat(k, i) * tau_hat(k, i) - c.noise_cov(i, i) -
-                       (has_gp ? kappa * gp_var(k, i) : 0.0);
+                       (has_gp ? kappa * gp_var(k, i) : 0.0) - f.model_error(i, i);
       Xty.col(i) += y * x;
       yty[i] += y * y;
     }
   }
-  f.model_error = Eigen::MatrixXd::Zero(nq, nq);
   f.motion_gain = Eigen::MatrixXd::Zero(nq, 2);
   for (int i = 0; i < nq; ++i) {
-    const Eigen::Vector3d b = NonNegativeLeastSquares3(XtX, Xty.col(i), yty[i]);
-    f.model_error(i, i) = b[0];
-    f.motion_gain(i, 0) = b[1] / rms[0];
-    f.motion_gain(i, 1) = b[2] / rms[1];
-    const Eigen::Vector3d free = XtX.ldlt().solve(Eigen::Vector3d(Xty.col(i)));
-    if (free[0] < 0.0) f.clipped += -free[0];
+    const Eigen::VectorXd b = NonNegativeLeastSquares(XtX, Xty.col(i), yty[i]);
+    f.motion_gain(i, 0) = b[0] / rms[0];
+    f.motion_gain(i, 1) = b[1] / rms[1];
   }
   return f;
 }
@@ -425,7 +480,8 @@ void CheckMotion(const Eigen::VectorXd& t, const std::vector<bool>& in_hold,
 // out->tail_mismatch. Needs the GP variance (mean_gp_cov with a positive trace).
 double ChooseGpVarianceScale(const Eigen::VectorXd& t, const Eigen::MatrixXd& tau_hat,
                              const Eigen::MatrixXd& gp_var, const Eigen::MatrixXd& motion,
-                             double settle, bool match_tail, CovarianceCalibration* out) {
+                             const std::vector<bool>& in_hold, double settle, bool match_tail,
+                             CovarianceCalibration* out) {
   const Eigen::Index N = t.size();
   const int nq = static_cast<int>(tau_hat.cols());
   // Tail levels p and their chi-square(nq) quantiles Q(1 - p).
@@ -438,7 +494,7 @@ double ChooseGpVarianceScale(const Eigen::VectorXd& t, const Eigen::MatrixXd& ta
   Eigen::LLT<Eigen::MatrixXd> llt(nq);
   for (int g = 0; g <= 20; ++g) {
     const double k = g / 20.0;
-    const ErrorFit fit = FitModelError(t, tau_hat, gp_var, motion, settle, k, *out);
+    const ErrorFit fit = FitModelError(t, tau_hat, gp_var, motion, in_hold, settle, k, *out);
     const Eigen::MatrixXd base = out->noise_cov + fit.model_error;
     double ll = 0.0;
     int64_t above[3] = {0, 0, 0};
@@ -446,7 +502,10 @@ double ChooseGpVarianceScale(const Eigen::VectorXd& t, const Eigen::MatrixXd& ta
       if (t[i] - t[0] < settle) continue;
       Eigen::MatrixXd S = base;
       S.diagonal() += k * gp_var.row(i).transpose();
-      if (motion.cols() > 0) S.diagonal() += fit.motion_gain * motion.row(i).transpose();
+      if (motion.cols() > 0) {
+        S.diagonal() += fit.motion_gain *
+                        (motion.row(i).transpose() - fit.motion_floor).cwiseMax(0.0);
+      }
       llt.compute(S);
       if (llt.info() != Eigen::Success) {
         ll = -std::numeric_limits<double>::infinity();
@@ -496,12 +555,14 @@ CovarianceCalibration CalibrateTauCovariance(const Eigen::VectorXd& t, const Eig
   if (motion.cols() > 0) CheckMotion(t, in_hold, times, options, &out);
   double kappa = 0.0;
   if (has_gp && out.mean_gp_cov.trace() > 0.0) {
-    kappa = ChooseGpVarianceScale(t, tau_hat, gp_var, motion, times.settle, options.match_tail,
-                                  &out);
+    kappa = ChooseGpVarianceScale(t, tau_hat, gp_var, motion, in_hold, times.settle,
+                                  options.match_tail, &out);
   }
-  const ErrorFit fit = FitModelError(t, tau_hat, gp_var, motion, times.settle, kappa, out);
+  const ErrorFit fit =
+      FitModelError(t, tau_hat, gp_var, motion, in_hold, times.settle, kappa, out);
   out.model.model_error = fit.model_error;
   out.model.motion_gain = fit.motion_gain;
+  out.model.motion_floor = fit.motion_floor;
   out.clipped_trace = fit.clipped;
   out.model.gamma = gamma;
   out.model.noise_intensity = 2.0 * out.noise_cov / gamma;

@@ -3,7 +3,7 @@
 
 // The predicted covariance of the observer's estimate without contact (issues 8, 18):
 //     Sigma(q, u) = gamma W / 2  +  kappa diag(var_GP(q, u))  +  Sigma_model
-//                   + diag(c_v) h_v(t) + diag(c_a) h_a(t)                          [N^2]
+//                   + diag(c_v) (h_v - f_v)+ + diag(c_a) (h_a - f_a)+               [N^2]
 //  - gamma W / 2: Theorem 3, the stationary variance of tau_hat for white noise of
 //    intensity W (nq x nq, N^2 s) in the model (13), at the observer's gain gamma;
 //  - var_GP: the GP's predictive variance of Psi_hat at the current input (the latent
@@ -22,8 +22,10 @@
 //        h_v = LP_gamma(||qd_f||^2) [m^2/s^2],  h_a = LP_gamma(||qdd_f||^2) [m^2/s^4],
 //    qd_f, qdd_f from the FilteredDerivative of q (momentum_observer.h: qdd_f = w^2 (q - y)
 //    - 2 zeta w qd_f) and LP_gamma the first-order low-pass at the observer's gain (the
-//    observer's memory: cross-talk lingers ~1/gamma after the motion stops). c_v, c_a >= 0
-//    per coordinate, fitted on contact-free MOTION of the calibration log (below).
+//    observer's memory: cross-talk lingers ~1/gamma after the motion stops); (.)+ the part
+//    above the features' floor at rest f (q noise alone gives a filtered speed and
+//    acceleration: their median over the calibration's settled holds). c_v, c_a >= 0 per
+//    coordinate, fitted on contact-free MOTION of the calibration log (below).
 // All three come from contact-free data (CalibrateTauCovariance): a calibration log run
 // through the same observer, never the log that is then evaluated.
 // The Cartesian force f = P tau_hat, P = pinv(Jc^T) (cartesian_force.h, 3 x nq, linear in
@@ -48,6 +50,7 @@ struct TauCovarianceModel {
   // The motion term: nq x 2 (columns c_v [N^2 s^2/m^2], c_a [N^2 s^4/m^2]), or empty (none),
   // and the velocity filter its features were computed with.
   Eigen::MatrixXd motion_gain;
+  Eigen::Vector2d motion_floor = Eigen::Vector2d::Zero();  // (f_v, f_a) [m^2/s^2, m^2/s^4]
   FilteredDerivativeOptions motion_filter;
   bool has_motion_term() const { return motion_gain.size() > 0; }
   int nq() const { return static_cast<int>(model_error.rows()); }
@@ -142,7 +145,7 @@ struct CovarianceCalibration {
   double clipped_trace = 0.0;
   // sum_p log^2(rate_p / p) at the chosen kappa (match_tail; 0 without a GP).
   double tail_mismatch = 0.0;
-  // The motion term: seconds of motion found (above motion_level) and required.
+  // The motion term: seconds of motion found (outside the settled holds) and required.
   double motion_time = 0.0, required_motion_time = 0.0;
 };
 
@@ -161,12 +164,17 @@ struct CovarianceCalibration {
 //    than nq holds is rank deficient (on the twin it made the contact-free NEES twice its
 //    expectation on new postures);
 //  - with motion features (N x 2: h_v, h_a per sample, MotionFeatures along the same run;
-//    0 columns: no motion term, and Sigma_model as above): per coordinate i the
-//    non-negative least-squares fit over the samples after settle_time of
-//        tau_i^2 - Sigma_noise,ii - kappa var_GP,i = Sigma_model,ii + c_v,i h_v + c_a,i h_a,
-//    the second moment as a function of the motion: at rest it is the diagonal above, in
-//    motion it grows with the speed and acceleration the model does not account for.
-//    Throws InputError when the log has less motion than min_motion_time;
+//    0 columns: no motion term, and Sigma_model as above): Sigma_model from the settled
+//    hold samples only (M at rest), the floor f = the features' median there, and per
+//    coordinate i the non-negative least-squares fit over the other samples after
+//    settle_time (the motion) of
+//        tau_i^2 - Sigma_noise,ii - kappa var_GP,i - Sigma_model,ii = c_v,i (h_v - f_v)+
+//                                                                    + c_a,i (h_a - f_a)+,
+//    so at rest the prediction is the rest diagonal and in motion it grows with the speed
+//    and acceleration the model does not account for. (A joint fit with the intercept free
+//    let the intercept absorb the mean motion level: Sigma at rest 6x the rest moment on
+//    model (1), tests/estimation/motion_covariance_test.cc.) Throws InputError when the log
+//    has less motion than min_motion_time;
 //  - kappa in {0, 0.05, ..., 1}: the value whose calibration samples' statistic
 //    d2 = tau_hat^T Sigma^-1 tau_hat exceeds the chi-square(nq) (1 - p)-quantiles at the
 //    rates closest to p for p = 10 %, 5 %, 1 % (least sum_p log^2(rate_p / p); ties: the

@@ -66,7 +66,7 @@ enum class ObserverKind {
   kMomentum,
 };
 const char* ObserverKindName(ObserverKind kind);
-// "constant", "variable", "learned", "schedule"; throws InputError (field "observer") else.
+// "constant", "variable", "learned", "schedule", "momentum"; throws InputError (field "observer") else.
 ObserverKind ParseObserverKind(const std::string& name);
 
 // A point on the body where the force is mapped: segment (0-based, base to tip) and the

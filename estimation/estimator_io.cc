@@ -124,10 +124,20 @@ TauCovarianceModel ReadCovarianceFile(const std::string& path, int nq) {
         throw InputError(path, 0, key, "missing or not a number (needed with motion_gain)");
       }
     }
+    if (j.contains("motion_floor")) {
+      const nlohmann::json& f = j["motion_floor"];
+      if (!f.is_array() || f.size() != 2 || !f[0].is_number() || !f[1].is_number()) {
+        throw InputError(path, 0, "motion_floor", "expected 2 numbers [m^2/s^2, m^2/s^4]");
+      }
+      m.motion_floor = Eigen::Vector2d(f[0].get<double>(), f[1].get<double>());
+    }
     m.motion_filter.bandwidth = j["motion_filter_bandwidth_rad_per_s"].get<double>();
     m.motion_filter.zeta = j["motion_filter_zeta"].get<double>();
   }
-  if (std::string e; !m.IsValid(&e)) throw InputError(path, 0, "", e);
+  if (std::string e; !m.IsValid(&e)) {
+    const std::string field = e.substr(0, e.find(':'));  // IsValid names the field first
+    throw InputError(path, 0, field, e);
+  }
   return m;
 }
 
@@ -144,6 +154,7 @@ std::string FormatCovarianceJson(const TauCovarianceModel& m) {
     }
     j["motion_gain"] = g;
     j["motion_gain_units"] = "per coordinate [c_v N^2 s^2/m^2, c_a N^2 s^4/m^2]";
+    j["motion_floor"] = {m.motion_floor[0], m.motion_floor[1]};
     j["motion_filter_bandwidth_rad_per_s"] = m.motion_filter.bandwidth;
     j["motion_filter_zeta"] = m.motion_filter.zeta;
   }

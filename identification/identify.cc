@@ -780,7 +780,10 @@ std::string InertiaMattersWarning(const ModelComparison& c) {
     << 100 * kMaxQuasiStaticMismatch << " %): model (2) may misfit transients that excite "
        "that mode and bias the damping; compare with the full model (full_dynamics, "
        "--full_dynamics), which needs about "
-    << c.full_substeps << " RK4 substep(s) per sample here (its fast inertial modes)";
+    << c.full_substeps << " RK4 substep(s) per sample here (its fast inertial modes); "
+       "to estimate contacts on this arm use the full-dynamics observer "
+       "(softdob_estimate --observer=momentum) and calibrate its covariance on a log with "
+       "motion (README, which observer when)";
   return w.str();
 }
 

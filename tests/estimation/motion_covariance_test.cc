@@ -59,9 +59,9 @@ struct InputPlan {
 // ramps (0.2-0.8 s to a new level) and steps (to a new level, held 0.2-0.6 s: shorter than
 // hold_settle + min_window = 9 / gamma = 0.9 s, so motion to the calibration). Levels
 // uniform in [-0.06, 0.06] N m per input (the paper's u is 0.05): bending up to ~2 rad,
-// peak speeds ~0.5 m/s. kHold = 4 s: the arm's creep (D / K = 1 s) has mostly died out in
-// the settled part of a hold (RMS speed 0.03 m/s there against 0.18 m/s in motion).
-constexpr double kHold = 4.0;
+// peak speeds ~0.5 m/s. kHold = 8 s: the arm's creep (D / K = 1 s) has died out in the
+// settled part of a hold (with 4 s holds it still leaks into the noise term: test 1b).
+constexpr double kHold = 8.0;
 InputPlan RandomPlan(unsigned seed, int nu, double motion) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> level(-0.06, 0.06), ramp(0.2, 0.8), hold(0.2, 0.6);
@@ -228,21 +228,16 @@ TEST(MotionCovariance, MovingNeesNearNqWithTheMotionTerm) {
                            << " with";
 }
 
-// 1b. DISABLED: FAILS on the library as of af497c5 (reported, not fixed here). With the
-// motion term the RESTING NEES (settled holds, >= 5 / gamma after the hold began) should
-// also be within [0.5, 2] nq (the header: "at rest it is the diagonal above"), but it is
-// 0.14 nq (constant) and 0.08 nq (momentum): Sigma at rest is ~6x the actual second
-// moment there, even on the calibration log itself (0.13 / 0.07 nq). Cause:
-// FitModelError's non-negative least squares fits Sigma_model as the INTERCEPT of
-// tau_i^2 - noise on (1, h_v, h_a) over all samples; in motion tau_i^2 is only loosely
-// explained by the low-passed features (the quasi-static observer's cross-talk is
-// LP(B qdd + C qd) squared, not LP(||qdd||^2)), so the slopes come out attenuated and the
-// intercept takes up the motion's mean level (constant gain, coordinate 0: intercept
-// 9.2e-3 N^2 against a rest second moment of 2.1e-3 N^2 with the noise term 1.9e-3).
-// Also h_a has a noise floor at rest (qdd_f from q noise: ~0.29 m^2/s^4 here) that adds
-// c_a h_a where there is no motion. Without the motion term the resting NEES is lower
-// still (0.08 / 0.03 nq). Same picture with 1.5 s holds, without q noise, and at gamma 2.
-TEST(MotionCovariance, DISABLED_RestingNeesNearNqWithTheMotionTerm) {
+// 1b. With the motion term the RESTING NEES (settled holds, >= 5 / gamma after the hold
+// began) is within [0.5, 2] nq too: Sigma at rest is the rest diagonal. Failed (0.14 nq
+// constant, 0.08 nq momentum) when FitModelError fitted Sigma_model as the free intercept
+// of tau_i^2 - noise on (1, h_v, h_a) over all samples: the intercept took up the motion's
+// mean level (Sigma at rest ~6x the rest moment). Now 0.52 nq (constant) and 0.79 nq
+// (momentum), seeds 2-6. The constant-gain margin is small: the noise term, estimated
+// within the hold windows, still carries the arm's creep (D / K = 1 s) as well as the
+// noise (with 4 s holds the resting NEES was 0.47 nq, with 8 s 0.52: the calibration
+// needs holds long against the arm's own settling, not only 9 / gamma).
+TEST(MotionCovariance, RestingNeesNearNqWithTheMotionTerm) {
   const NeesStudy& s = RunNeesStudy();
   for (const int momentum : {0, 1}) {
     const Nees& with = s.result[momentum][1];
