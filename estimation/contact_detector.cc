@@ -122,7 +122,8 @@ bool DetectorOptions::IsValid(std::string* error) const {
 }
 
 ContactDetector::ContactDetector(int nq, const DetectorOptions& options)
-    : nq_(nq), options_(options), llt_(nq), white_(nq), tau_last_(nq), tau_min_(nq) {
+    : nq_(nq), options_(options), llt_(nq), white_(nq), tau_last_(nq), tau_min_(nq),
+      run_tau_before_(Eigen::VectorXd::Zero(nq)) {
   CHECK_GE(nq, 1);
   std::string error;
   if (!options_.IsValid(&error)) throw InputError("", 0, "detector options", error);
@@ -161,6 +162,7 @@ void ContactDetector::Reset() {
   blk_cur_ = blk_done_ = 0;
   block_closed_ = false;
   rest_ = candidate_from_rest_ = false;
+  run_open_ = false;
 }
 
 // One Update's sample and what Update derived from it, for the phase steps below.
@@ -212,6 +214,7 @@ DetectorSample ContactDetector::Update(double t, const Eigen::VectorXd& q,
   const double step_decay = started_ ? std::exp(-0.5 * (gamma + gamma_last_) * (t - t_last_)) : 1.0;
   if (options_.end_by_load) AdvanceLoad(t, tau_hat, gamma, step_decay);
   const Sample s{t, q, tau_hat, cov, step_decay, &noise_cov, out.statistic > d2_off_, &out};
+  TrackRunAboveOn(s);
   switch (phase_) {
     case Phase::kIdle: StepIdle(s); break;
     case Phase::kCandidate: StepCandidate(s); break;
@@ -392,6 +395,29 @@ void ContactDetector::DeclareCandidate(const Sample& s) {
   ResetMinimum(s.t, s.tau_hat, s.out->statistic);
 }
 
+// The last sample before the current run of samples above ON, and the decay since: the
+// baseline of a candidate the rest gate lets start later in the run (the candidate would
+// otherwise take its baseline from a sample the new load already moved: on the PCC twin's
+// pole pushes that shrank the localised force by 8 %).
+void ContactDetector::TrackRunAboveOn(const Sample& s) {
+  if (!s.out->above_on) {
+    run_open_ = false;
+    return;
+  }
+  if (run_open_) {
+    run_decay_ *= s.step_decay;
+    return;
+  }
+  run_open_ = true;
+  run_t_before_ = started_ ? t_last_ : s.t;
+  if (started_) {
+    run_tau_before_ = tau_last_;
+  } else {
+    run_tau_before_.setZero(nq_);
+  }
+  run_decay_ = s.step_decay;
+}
+
 void ContactDetector::StepIdle(const Sample& s) {
   if (rest_) {
     if (block_closed_) UpdateRestGate(s.cov, *s.noise_cov);
@@ -422,13 +448,19 @@ void ContactDetector::StepIdle(const Sample& s) {
   candidate_.tau_before = std::move(tau_before);
   candidate_.peak_cov = std::move(peak_cov);
   candidate_.t_start = s.t;
-  candidate_.t_before = started_ ? t_last_ : s.t;
-  if (started_) {
-    candidate_.tau_before = tau_last_;
+  if (candidate_from_rest_ && run_open_) {  // started late in the run by the rest gate
+    candidate_.t_before = run_t_before_;
+    candidate_.tau_before = run_tau_before_;
+    decay_since_before_ = run_decay_;
   } else {
-    candidate_.tau_before.setZero(nq_);
+    candidate_.t_before = started_ ? t_last_ : s.t;
+    if (started_) {
+      candidate_.tau_before = tau_last_;
+    } else {
+      candidate_.tau_before.setZero(nq_);
+    }
+    decay_since_before_ = s.step_decay;
   }
-  decay_since_before_ = s.step_decay;
   SetBaseline();
   UpdatePeak(s, &candidate_);
   phase_ = Phase::kCandidate;

@@ -231,6 +231,11 @@ class ContactDetector {
   bool TrySplit(const Sample& s);
   double t_min_ = 0.0, d2_min_ = 0.0, decay_since_min_ = 1.0, split_since_ = -1.0;
   Eigen::VectorXd tau_min_;
+  // The current run above ON (TrackRunAboveOn).
+  void TrackRunAboveOn(const Sample& s);
+  bool run_open_ = false;
+  double run_t_before_ = 0.0, run_decay_ = 1.0;
+  Eigen::VectorXd run_tau_before_;
   // Load estimate (end_by_load; see the header): a ring of blocks, each with the integral
   // of l dt, its length, its noise weight sum h^2 (1 + a) / (1 - a) gamma and its start
   // time. blk_cur_ is the block being filled.

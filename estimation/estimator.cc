@@ -309,6 +309,9 @@ int Estimator::CollectClosedEvents() {
       const TauCovarianceModel& m = *options_.covariance;
       const double d = le.event.decay_to_peak;
       le.contact_cov = (1.0 + d * d) * 0.5 * m.gamma * m.noise_intensity;
+      // The posture's bias differs between the baseline's posture and the peak's (the
+      // contact moved the arm): two independent draws of Sigma_model at most.
+      if (options_.localise_with_model_error) le.contact_cov += 2.0 * m.model_error;
       le.localisation = localiser_->Localise(le.event.peak_q, le.event.ContactTau(), le.contact_cov);
       le.localised = true;
     }

@@ -95,6 +95,11 @@ struct EstimatorOptions {
   std::optional<TauCovarianceModel> covariance;
   DetectorOptions detector;
   bool localise = true;              // localise each event when it ends
+  // The localisation's covariance of the contact's own part of tau_hat: the noise of the
+  // peak and the baseline, (1 + decay^2) gamma W / 2, plus (true) 2 Sigma_model, the
+  // posture's bias at the two postures (the contact moves the arm), so that segment
+  // hypotheses are compared with the predicted model error and not with the noise alone.
+  bool localise_with_model_error = false;
   LocalisationOptions localisation;
   // Empty when valid for `model` (sizes of the GP and the covariance, ranges), else what is
   // wrong, naming the field.
@@ -108,7 +113,8 @@ struct LocalisedEvent {
   Localisation localisation;
   // The covariance the localisation used: the contact's own part of tau_hat is the peak
   // minus the decayed baseline, so the posture's bias cancels and the noise of the two
-  // samples stays, (1 + decay^2) gamma W / 2 [N^2].
+  // samples stays, (1 + decay^2) gamma W / 2 [N^2] (+ 2 Sigma_model with
+  // EstimatorOptions::localise_with_model_error).
   Eigen::MatrixXd contact_cov;
 };
 

@@ -238,12 +238,16 @@ std::vector<Claim> ArmClaims(const Arm& arm, const Context& ctx) {
   for (const std::string& f : arm.learn_flags) {
     if (f.rfind("--gp_input", 0) == 0) gp_flags.push_back(f);
   }
-  const std::vector<Config> configs = {{"nominal", {"--observer=constant"}}, {"learned", gp_flags}};
+  // The full-dynamics momentum observer (issue 18) with its default velocity filter (50 rad/s).
+  const std::vector<Config> configs = {{"nominal", {"--observer=constant"}},
+                                       {"learned", gp_flags},
+                                       {"momentum", {"--observer=momentum"}}};
   RunEstimates(arm, dir, ctx, configs);
   EvaluationOptions eo;
   eo.min_true_force = 0.5 * o.push_force_min;
   const Scores nominal = ScoreConfig(dir, "nominal", o, eo);
   const Scores learned = ScoreConfig(dir, "learned", o, eo);
+  const Scores momentum = ScoreConfig(dir, "momentum", o, eo);
   std::string flags;
   for (const std::string& f : arm.common_flags) flags += " " + f;
   const std::string gamma = "--gamma0=" + Fmt(arm.gamma0);
@@ -252,6 +256,10 @@ std::vector<Claim> ArmClaims(const Arm& arm, const Context& ctx) {
                  learned, &claims);
   AddEventClaims(arm.name, ".nominal", "Nominal observer (softdob_estimate --observer=constant " + gamma + flags + ", calibrated):",
                  nominal, &claims);
+  AddEventClaims(arm.name, ".momentum",
+                 "Full-dynamics momentum observer on model (1) (softdob_estimate --observer=momentum " +
+                     gamma + flags + ", qd from the filtered derivative of q at 50 rad/s, calibrated):",
+                 momentum, &claims);
   claims.push_back({"heldout." + arm.name + ".gp_error_without", "1.27 N (paper, in-sample)",
                     nominal.resting.mean_force_error, "N",
                     "Mean ||f_hat|| at the tip (--point=3:1) over the second half of " + std::to_string(o.eval_holds) +

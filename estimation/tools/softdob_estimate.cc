@@ -104,6 +104,10 @@ DEFINE_double(calibration_u_tolerance, 1.0,
 DEFINE_bool(localise, true,
             "With detection: localise each event (segment, fraction, force) by Ceres, "
             "min ||L^-1 (Jc(q; i, s)^T f - tau)|| (localisation.h).");
+DEFINE_bool(localise_with_model_error, false,
+            "With detection: localise with the contact part's noise covariance plus twice the "
+            "calibrated model-error term (the bias at the baseline's and the peak's postures); "
+            "false: the noise alone.");
 DEFINE_string(out, "", "Output folder (created; must be writable). Required.");
 DEFINE_bool(plots, true, "Write PNG plots when gnuplot is installed.");
 DEFINE_int32(progress_rows, 20000,
@@ -162,6 +166,7 @@ EstimatorOptions OptionsFromFlags(const Model& model) {
   o.detector.min_duration = FLAGS_min_duration;
   o.detector.min_off_duration = FLAGS_min_off_duration;
   o.localise = FLAGS_localise;
+  o.localise_with_model_error = FLAGS_localise_with_model_error;
   if (!FLAGS_point.empty()) {
     o.points = {ParseBodyPoint(FLAGS_point, model.num_segments(), "--point")};
   }
