@@ -135,8 +135,11 @@ ContactDetector::ContactDetector(int nq, const DetectorOptions& options)
   ring_ = win_blocks_ + std::max(guard_blocks_, win_blocks_) + 1;
   blk_sum_.setZero(nq_, ring_);
   for (Eigen::VectorXd* v : {&blk_t0_, &blk_dur_, &blk_g_}) v->setZero(ring_);
-  noise_llt_ = Eigen::LLT<Eigen::MatrixXd>(nq_);
-  gate_llt_ = Eigen::LLT<Eigen::MatrixXd>(nq_);
+  // Sized by factorising the identity (not by move-assigning LLT(nq), whose uninitialised
+  // info field UBSan reports as an invalid enum load).
+  const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(nq_, nq_);
+  noise_llt_.compute(identity);
+  gate_llt_.compute(identity);
   gate_cov_.setZero(nq_, nq_);
   for (Eigen::VectorXd* v : {&base_, &rest_ref_, &load_, &load_held_, &diff_, &white_noise_}) {
     v->setZero(nq_);
