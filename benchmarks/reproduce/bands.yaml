@@ -178,223 +178,320 @@ theorem3.variance_ratio:
   quick: [0.95, 1.05]
   why: "Theorem 3: ratio 1; the sample variance of the OU output over T s has relative sd sqrt(2 / (gamma T)) per output, ~0.6 % (full, 1000 s) / 1.3 % (quick, 200 s) over 6 outputs: band ~5 / 4 sd (measured 1.010 / 1.007)"
 
-# --- heldout (claims_heldout.cc): the MuJoCo twins through the held-out protocol ---------
 # docs/evaluation.md. Not yet good (issues 18, 19 move them): measured with this code, seed
 # 1, full and --quick runs of `softdob_reproduce --only=heldout`; margins for the discrete
 # counts of 16-44 contacts and the per-posture biases; the real-time factor has the goal.
-heldout.paper_arm.detection_rate:
-  full: [0.7182, 0.9182]
-  quick: [0.5375, 0.8375]
-  why: "measured 0.8182 (full) / 0.6875 (quick), not a goal: +-0.1 (2-4 contacts) full; the quick band has wider rate margins (fewer contacts)"
-heldout.paper_arm.masked_contacts:
-  full: [4, 10]
-  quick: [1, 7]
-  why: "measured 7 (full) / 4 (quick), not a goal: +-3 contacts full; the quick band has wider rate margins (fewer contacts)"
+
+# --- heldout (claims_heldout.cc): the MuJoCo twins, issue 18's targets where met (generated from the full and --quick runs by the session's bands script; see each why) ---
+heldout.paper_arm.arc_error:
+  full: [0.1293, 0.24]
+  quick: [0.1203, 0.3171]
+  why: "measured 0.1846 (full) / 0.2187 (quick), not a goal; margins as for issue 16's bands"
 heldout.paper_arm.delay_s:
-  full: [0.3605, 0.6695]
-  quick: [0.378, 0.702]
-  why: "measured 0.515 (full) / 0.54 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+  full: [0.4025, 0.7475]
+  quick: [0.3135, 0.8265]
+  why: "measured 0.575 (full) / 0.57 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
+heldout.paper_arm.detection_rate:
+  full: [0.6727, 0.8727]
+  quick: [0.5375, 0.8375]
+  why: "measured 0.7727 (full) / 0.6875 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+heldout.paper_arm.direction_cosine_median:
+  full: [0.95, 1.0]
+  quick: [0.95, 1.0]
+  why: "goal (issue 18: >= 0.95); met: 0.9817 (full) / 0.9562 (quick)"
 heldout.paper_arm.duration_error_s:
-  full: [6.464, 12.01]
-  quick: [7.0, 13.0]
-  why: "measured 9.235 (full) / 10 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+  full: [0.0, 0.5]
+  quick: [0.0, 0.5]
+  why: "goal (issue 18: median <= 0.5 s); met: 0.05281 (full) / 0.0454 (quick)"
+heldout.paper_arm.false_alarm_rate:
+  full: [0.0105, 0.0195]
+  quick: [0.01178, 0.03107]
+  why: "measured 0.015 (full) / 0.02143 (quick), not a goal; the goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %) is not met; margins as for issue 16's bands"
 heldout.paper_arm.false_events_per_min:
   full: [0.8898, 1.653]
-  quick: [0.9844, 1.828]
-  why: "measured 1.271 (full) / 1.406 (quick), not a goal: +-30 % (at least 0.3 per minute) full; the quick band has wider rate margins (fewer contacts)"
-heldout.paper_arm.false_alarm_rate:
-  full: [0.02262, 0.04202]
-  quick: [0.03266, 0.06066]
-  why: "measured 0.03232 (full) / 0.04666 (quick), not a goal: +-30 % (at least 0.002) full; the quick band has wider rate margins (fewer contacts)"
-heldout.paper_arm.nees_moving:
-  full: [7.21, 10.81]
-  quick: [7.274, 10.91]
-  why: "measured 9.012 (full) / 9.092 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
-heldout.paper_arm.nees_resting:
-  full: [11.07, 16.6]
-  quick: [10.4, 15.6]
-  why: "measured 13.84 (full) / 13 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
-heldout.paper_arm.segment_accuracy:
-  full: [0.6778, 0.8778]
-  quick: [0.5773, 0.8773]
-  why: "measured 0.7778 (full) / 0.7273 (quick), not a goal: +-0.1 (2-4 contacts) full; the quick band has wider rate margins (fewer contacts)"
-heldout.paper_arm.arc_error:
-  full: [0.1439, 0.2673]
-  quick: [0.1611, 0.2991]
-  why: "measured 0.2056 (full) / 0.2301 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+  quick: [0.7734, 2.039]
+  why: "measured 1.271 (full) / 1.406 (quick), not a goal; the goal (issue 18: <= 1 false event per minute) is not met; margins as for issue 16's bands"
 heldout.paper_arm.force_ratio_median:
-  full: [0.6372, 1.183]
-  quick: [0.6108, 1.134]
-  why: "measured 0.9103 (full) / 0.8726 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
-heldout.paper_arm.direction_cosine_median:
-  full: [0.8802, 1.0]
-  quick: [0.8507, 1.0]
-  why: "measured 0.9802 (full) / 0.9507 (quick), not a goal: +-0.1 full; the quick band has wider rate margins (fewer contacts)"
+  full: [0.85, 1.15]
+  quick: [0.85, 1.15]
+  why: "goal (issue 18: within [0.85, 1.15]); met: 0.9312 (full) / 0.9002 (quick)"
+heldout.paper_arm.gp_error_with:
+  full: [0.05304, 0.07956]
+  quick: [0.03581, 0.06651]
+  why: "measured 0.0663 (full) / 0.05116 (quick), not a goal; margins as for issue 16's bands"
+heldout.paper_arm.gp_error_without:
+  full: [0.05416, 0.08124]
+  quick: [0.03845, 0.0714]
+  why: "measured 0.0677 (full) / 0.05492 (quick), not a goal; margins as for issue 16's bands"
+heldout.paper_arm.masked_contacts:
+  full: [0.0, 4.0]
+  quick: [0.0, 4.0]
+  why: "measured 1 (full) / 1 (quick), not a goal; the goal (issue 18: no masked contact) is not met; margins as for issue 16's bands"
+heldout.paper_arm.momentum.arc_error:
+  full: [0.1348, 0.2504]
+  quick: [0.06187, 0.1631]
+  why: "measured 0.1926 (full) / 0.1125 (quick), not a goal; margins as for issue 16's bands"
+heldout.paper_arm.momentum.delay_s:
+  full: [0.427, 0.793]
+  quick: [0.363, 0.957]
+  why: "measured 0.61 (full) / 0.66 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
+heldout.paper_arm.momentum.detection_rate:
+  full: [0.65, 0.85]
+  quick: [0.5375, 0.8375]
+  why: "measured 0.75 (full) / 0.6875 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+heldout.paper_arm.momentum.direction_cosine_median:
+  full: [0.95, 1.0]
+  quick: [0.95, 1.0]
+  why: "goal (issue 18: >= 0.95); met: 0.9873 (full) / 0.9775 (quick)"
+heldout.paper_arm.momentum.duration_error_s:
+  full: [0.0, 0.5]
+  quick: [0.0, 0.5]
+  why: "goal (issue 18: median <= 0.5 s); met: 0.06 (full) / 0.06 (quick)"
+heldout.paper_arm.momentum.false_alarm_rate:
+  full: [0.0, 0.003845]
+  quick: [0.0, 0.002]
+  why: "measured 0.001845 (full) / 0 (quick), not a goal; the goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %) is not met; margins as for issue 16's bands"
+heldout.paper_arm.momentum.false_events_per_min:
+  full: [0.0, 1.0]
+  quick: [0.0, 1.0]
+  why: "goal (issue 18: <= 1 false event per minute); met: 0.2542 (full) / 0 (quick)"
+heldout.paper_arm.momentum.force_ratio_median:
+  full: [0.4432, 0.8232]
+  quick: [0.711, 1.875]
+  why: "measured 0.6332 (full) / 1.293 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
+heldout.paper_arm.momentum.masked_contacts:
+  full: [0.0, 0.0]
+  quick: [0.0, 0.0]
+  why: "goal (issue 18: no masked contact); met: 0 (full) / 0 (quick)"
+heldout.paper_arm.momentum.nees_moving:
+  full: [4.5, 18.0]
+  quick: [4.5, 18.0]
+  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 7.815 (full) / 7.978 (quick)"
+heldout.paper_arm.momentum.nees_resting:
+  full: [4.5, 18.0]
+  quick: [4.5, 18.0]
+  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 9.242 (full) / 9.663 (quick)"
+heldout.paper_arm.momentum.segment_accuracy:
+  full: [0.597, 0.797]
+  quick: [0.4864, 0.7864]
+  why: "measured 0.697 (full) / 0.6364 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"
+heldout.paper_arm.nees_moving:
+  full: [4.5, 18.0]
+  quick: [4.5, 18.0]
+  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 7.985 (full) / 8.063 (quick)"
+heldout.paper_arm.nees_resting:
+  full: [4.5, 18.0]
+  quick: [4.5, 18.0]
+  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 12.71 (full) / 11.98 (quick)"
+heldout.paper_arm.nominal.arc_error:
+  full: [0.09287, 0.1725]
+  quick: [0.05011, 0.1321]
+  why: "measured 0.1327 (full) / 0.09112 (quick), not a goal; margins as for issue 16's bands"
+heldout.paper_arm.nominal.delay_s:
+  full: [0.441, 0.819]
+  quick: [0.3547, 0.9352]
+  why: "measured 0.63 (full) / 0.645 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
 heldout.paper_arm.nominal.detection_rate:
   full: [0.65, 0.85]
   quick: [0.475, 0.775]
-  why: "measured 0.75 (full) / 0.625 (quick), not a goal: +-0.1 (2-4 contacts) full; the quick band has wider rate margins (fewer contacts)"
-heldout.paper_arm.nominal.masked_contacts:
-  full: [5, 11]
-  quick: [1, 7]
-  why: "measured 8 (full) / 4 (quick), not a goal: +-3 contacts full; the quick band has wider rate margins (fewer contacts)"
-heldout.paper_arm.nominal.delay_s:
-  full: [0.413, 0.767]
-  quick: [0.441, 0.819]
-  why: "measured 0.59 (full) / 0.63 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
-heldout.paper_arm.nominal.duration_error_s:
-  full: [5.698, 10.58]
-  quick: [6.255, 11.62]
-  why: "measured 8.14 (full) / 8.935 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
-heldout.paper_arm.nominal.false_events_per_min:
-  full: [0.2085, 0.8085]
-  quick: [0.1688, 0.7688]
-  why: "measured 0.5085 (full) / 0.4688 (quick), not a goal: +-30 % (at least 0.3 per minute) full; the quick band has wider rate margins (fewer contacts)"
-heldout.paper_arm.nominal.false_alarm_rate:
-  full: [8.321e-05, 0.004083]
-  quick: [0.0, 0.002833]
-  why: "measured 0.002083 (full) / 0.0008332 (quick), not a goal: +-30 % (at least 0.002) full; the quick band has wider rate margins (fewer contacts)"
-heldout.paper_arm.nominal.nees_moving:
-  full: [6.633, 9.949]
-  quick: [6.955, 10.43]
-  why: "measured 8.291 (full) / 8.694 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
-heldout.paper_arm.nominal.nees_resting:
-  full: [7.691, 11.54]
-  quick: [8.054, 12.08]
-  why: "measured 9.614 (full) / 10.07 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
-heldout.paper_arm.nominal.segment_accuracy:
-  full: [0.6576, 0.8576]
-  quick: [0.45, 0.75]
-  why: "measured 0.7576 (full) / 0.6 (quick), not a goal: +-0.1 (2-4 contacts) full; the quick band has wider rate margins (fewer contacts)"
-heldout.paper_arm.nominal.arc_error:
-  full: [0.1022, 0.1898]
-  quick: [0.09358, 0.1738]
-  why: "measured 0.146 (full) / 0.1337 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
-heldout.paper_arm.nominal.force_ratio_median:
-  full: [0.5382, 0.9994]
-  quick: [0.5936, 1.102]
-  why: "measured 0.7688 (full) / 0.8481 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+  why: "measured 0.75 (full) / 0.625 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
 heldout.paper_arm.nominal.direction_cosine_median:
-  full: [0.8833, 1.0]
-  quick: [0.8489, 1.0]
-  why: "measured 0.9833 (full) / 0.9489 (quick), not a goal: +-0.1 full; the quick band has wider rate margins (fewer contacts)"
-heldout.paper_arm.gp_error_without:
-  full: [0.05416, 0.08124]
-  quick: [0.04394, 0.06591]
-  why: "measured 0.0677 (full) / 0.05492 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
-heldout.paper_arm.gp_error_with:
-  full: [0.05304, 0.07956]
-  quick: [0.04093, 0.0614]
-  why: "measured 0.0663 (full) / 0.05116 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
+  full: [0.95, 1.0]
+  quick: [0.95, 1.0]
+  why: "goal (issue 18: >= 0.95); met: 0.9821 (full) / 0.9549 (quick)"
+heldout.paper_arm.nominal.duration_error_s:
+  full: [0.0, 0.5]
+  quick: [0.0, 0.5]
+  why: "goal (issue 18: median <= 0.5 s); met: 0.06 (full) / 0.05269 (quick)"
+heldout.paper_arm.nominal.false_alarm_rate:
+  full: [0.0, 0.00325]
+  quick: [0.0, 0.002357]
+  why: "measured 0.00125 (full) / 0.0003571 (quick), not a goal; the goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %) is not met; margins as for issue 16's bands"
+heldout.paper_arm.nominal.false_events_per_min:
+  full: [0.0, 1.0]
+  quick: [0.0, 1.0]
+  why: "goal (issue 18: <= 1 false event per minute); met: 0.5085 (full) / 0.4688 (quick)"
+heldout.paper_arm.nominal.force_ratio_median:
+  full: [0.4573, 0.8492]
+  quick: [0.4665, 1.23]
+  why: "measured 0.6533 (full) / 0.8481 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
+heldout.paper_arm.nominal.masked_contacts:
+  full: [0.0, 4.0]
+  quick: [0.0, 4.0]
+  why: "measured 1 (full) / 1 (quick), not a goal; the goal (issue 18: no masked contact) is not met; margins as for issue 16's bands"
+heldout.paper_arm.nominal.nees_moving:
+  full: [4.5, 18.0]
+  quick: [4.5, 18.0]
+  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 7.731 (full) / 7.918 (quick)"
+heldout.paper_arm.nominal.nees_resting:
+  full: [4.5, 18.0]
+  quick: [4.5, 18.0]
+  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 9.275 (full) / 9.688 (quick)"
+heldout.paper_arm.nominal.segment_accuracy:
+  full: [0.7182, 0.9182]
+  quick: [0.65, 0.95]
+  why: "measured 0.8182 (full) / 0.8 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"
 heldout.paper_arm.realtime_factor:
   full: [10, .inf]
   quick: [10, .inf]
-  why: "goal: at least 10x real time per CPU second (issue 16); met: 18.9 (full) / 19.5 (quick) on a loaded 2-core VM"
-heldout.soft_arm.detection_rate:
-  full: [0.6273, 0.8273]
-  quick: [0.475, 0.775]
-  why: "measured 0.7273 (full) / 0.625 (quick), not a goal: +-0.1 (2-4 contacts) full; the quick band has wider rate margins (fewer contacts)"
-heldout.soft_arm.masked_contacts:
-  full: [1, 7]
-  quick: [1, 7]
-  why: "measured 4 (full) / 4 (quick), not a goal: +-3 contacts full; the quick band has wider rate margins (fewer contacts)"
-heldout.soft_arm.delay_s:
-  full: [0.3675, 0.6825]
-  quick: [0.4515, 0.8385]
-  why: "measured 0.525 (full) / 0.645 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
-heldout.soft_arm.duration_error_s:
-  full: [1.155, 2.145]
-  quick: [0.7245, 1.345]
-  why: "measured 1.65 (full) / 1.035 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
-heldout.soft_arm.false_events_per_min:
-  full: [10.32, 19.17]
-  quick: [8.531, 15.84]
-  why: "measured 14.75 (full) / 12.19 (quick), not a goal: +-30 % (at least 0.3 per minute) full; the quick band has wider rate margins (fewer contacts)"
-heldout.soft_arm.false_alarm_rate:
-  full: [0.1348, 0.2503]
-  quick: [0.1385, 0.2572]
-  why: "measured 0.1925 (full) / 0.1978 (quick), not a goal: +-30 % (at least 0.002) full; the quick band has wider rate margins (fewer contacts)"
-heldout.soft_arm.nees_moving:
-  full: [24.48, 36.72]
-  quick: [20.1, 30.16]
-  why: "measured 30.6 (full) / 25.13 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
-heldout.soft_arm.nees_resting:
-  full: [5.838, 8.756]
-  quick: [6.51, 9.766]
-  why: "measured 7.297 (full) / 8.138 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
-heldout.soft_arm.segment_accuracy:
-  full: [0.525, 0.725]
-  quick: [0.55, 0.85]
-  why: "measured 0.625 (full) / 0.7 (quick), not a goal: +-0.1 (2-4 contacts) full; the quick band has wider rate margins (fewer contacts)"
+  why: "goal: at least 10x real time per CPU second (issue 16); met: 15.5 (full) / 17.4 (quick) on a loaded 2-core VM"
+heldout.paper_arm.segment_accuracy:
+  full: [0.7235, 0.9235]
+  quick: [0.5773, 0.8773]
+  why: "measured 0.8235 (full) / 0.7273 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"
 heldout.soft_arm.arc_error:
-  full: [0.1045, 0.1941]
-  quick: [0.1219, 0.2263]
-  why: "measured 0.1493 (full) / 0.1741 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
-heldout.soft_arm.force_ratio_median:
-  full: [1.858, 3.45]
-  quick: [0.6781, 1.259]
-  why: "measured 2.654 (full) / 0.9687 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
+  full: [0.09851, 0.1829]
+  quick: [0.05437, 0.1433]
+  why: "measured 0.1407 (full) / 0.09886 (quick), not a goal; margins as for issue 16's bands"
+heldout.soft_arm.delay_s:
+  full: [0.385, 0.715]
+  quick: [0.374, 0.986]
+  why: "measured 0.55 (full) / 0.68 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
+heldout.soft_arm.detection_rate:
+  full: [0.6045, 0.8045]
+  quick: [0.5375, 0.8375]
+  why: "measured 0.7045 (full) / 0.6875 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
 heldout.soft_arm.direction_cosine_median:
-  full: [0.2066, 0.4066]
-  quick: [0.7894, 0.9894]
-  why: "measured 0.3066 (full) / 0.8894 (quick), not a goal: +-0.1 full; the quick band has wider rate margins (fewer contacts)"
-heldout.soft_arm.nominal.detection_rate:
-  full: [0.5591, 0.7591]
-  quick: [0.475, 0.775]
-  why: "measured 0.6591 (full) / 0.625 (quick), not a goal: +-0.1 (2-4 contacts) full; the quick band has wider rate margins (fewer contacts)"
-heldout.soft_arm.nominal.masked_contacts:
-  full: [7, 13]
-  quick: [1, 7]
-  why: "measured 10 (full) / 4 (quick), not a goal: +-3 contacts full; the quick band has wider rate margins (fewer contacts)"
-heldout.soft_arm.nominal.delay_s:
-  full: [0.434, 0.806]
-  quick: [0.4795, 0.8905]
-  why: "measured 0.62 (full) / 0.685 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
-heldout.soft_arm.nominal.duration_error_s:
-  full: [1.197, 2.223]
-  quick: [0.945, 1.755]
-  why: "measured 1.71 (full) / 1.35 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
-heldout.soft_arm.nominal.false_events_per_min:
-  full: [10.86, 20.16]
-  quick: [8.531, 15.84]
-  why: "measured 15.51 (full) / 12.19 (quick), not a goal: +-30 % (at least 0.3 per minute) full; the quick band has wider rate margins (fewer contacts)"
-heldout.soft_arm.nominal.false_alarm_rate:
-  full: [0.1392, 0.2586]
-  quick: [0.1453, 0.2699]
-  why: "measured 0.1989 (full) / 0.2076 (quick), not a goal: +-30 % (at least 0.002) full; the quick band has wider rate margins (fewer contacts)"
-heldout.soft_arm.nominal.nees_moving:
-  full: [23.9, 35.85]
-  quick: [20.23, 30.34]
-  why: "measured 29.87 (full) / 25.28 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
-heldout.soft_arm.nominal.nees_resting:
-  full: [6.156, 9.234]
-  quick: [6.317, 9.476]
-  why: "measured 7.695 (full) / 7.897 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
-heldout.soft_arm.nominal.segment_accuracy:
-  full: [0.6241, 0.8241]
-  quick: [0.65, 0.95]
-  why: "measured 0.7241 (full) / 0.8 (quick), not a goal: +-0.1 (2-4 contacts) full; the quick band has wider rate margins (fewer contacts)"
-heldout.soft_arm.nominal.arc_error:
-  full: [0.08085, 0.1501]
-  quick: [0.1276, 0.237]
-  why: "measured 0.1155 (full) / 0.1823 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
-heldout.soft_arm.nominal.force_ratio_median:
-  full: [2.063, 3.83]
-  quick: [0.8593, 1.596]
-  why: "measured 2.946 (full) / 1.228 (quick), not a goal: +-30 % full; the quick band has wider rate margins (fewer contacts)"
-heldout.soft_arm.nominal.direction_cosine_median:
-  full: [0.139, 0.339]
-  quick: [0.7251, 0.9251]
-  why: "measured 0.239 (full) / 0.8251 (quick), not a goal: +-0.1 full; the quick band has wider rate margins (fewer contacts)"
-heldout.soft_arm.gp_error_without:
-  full: [0.06029, 0.09043]
-  quick: [0.08257, 0.1239]
-  why: "measured 0.07536 (full) / 0.1032 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
+  full: [0.5044, 0.7044]
+  quick: [0.5933, 0.8933]
+  why: "measured 0.6044 (full) / 0.7433 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+heldout.soft_arm.duration_error_s:
+  full: [0.0, 0.5]
+  quick: [0.0, 0.5]
+  why: "goal (issue 18: median <= 0.5 s); met: 0.1105 (full) / 0.31 (quick)"
+heldout.soft_arm.false_alarm_rate:
+  full: [0.03416, 0.06345]
+  quick: [0.02861, 0.07543]
+  why: "measured 0.04881 (full) / 0.05202 (quick), not a goal; the goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %) is not met; margins as for issue 16's bands"
+heldout.soft_arm.false_events_per_min:
+  full: [2.492, 4.627]
+  quick: [1.031, 2.719]
+  why: "measured 3.559 (full) / 1.875 (quick), not a goal; the goal (issue 18: <= 1 false event per minute) is not met; margins as for issue 16's bands"
+heldout.soft_arm.force_ratio_median:
+  full: [1.6, 2.971]
+  quick: [0.5328, 1.405]
+  why: "measured 2.286 (full) / 0.9687 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
 heldout.soft_arm.gp_error_with:
   full: [0.05687, 0.08531]
-  quick: [0.07412, 0.1112]
-  why: "measured 0.07109 (full) / 0.09265 (quick), not a goal: +-20 % full; the quick band has wider rate margins (fewer contacts)"
+  quick: [0.06485, 0.1204]
+  why: "measured 0.07109 (full) / 0.09265 (quick), not a goal; margins as for issue 16's bands"
+heldout.soft_arm.gp_error_without:
+  full: [0.06029, 0.09043]
+  quick: [0.07225, 0.1342]
+  why: "measured 0.07536 (full) / 0.1032 (quick), not a goal; margins as for issue 16's bands"
+heldout.soft_arm.masked_contacts:
+  full: [0.0, 6.0]
+  quick: [0.0, 3.0]
+  why: "measured 3 (full) / 0 (quick), not a goal; the goal (issue 18: no masked contact) is not met; margins as for issue 16's bands"
+heldout.soft_arm.momentum.arc_error:
+  full: [0.0456, 0.08469]
+  quick: [0.05889, 0.1553]
+  why: "measured 0.06515 (full) / 0.1071 (quick), not a goal; margins as for issue 16's bands"
+heldout.soft_arm.momentum.delay_s:
+  full: [0.427, 0.793]
+  quick: [0.374, 0.986]
+  why: "measured 0.61 (full) / 0.68 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
+heldout.soft_arm.momentum.detection_rate:
+  full: [0.5818, 0.7818]
+  quick: [0.5375, 0.8375]
+  why: "measured 0.6818 (full) / 0.6875 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+heldout.soft_arm.momentum.direction_cosine_median:
+  full: [0.2939, 0.4939]
+  quick: [0.7168, 1.0]
+  why: "measured 0.3939 (full) / 0.8668 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+heldout.soft_arm.momentum.duration_error_s:
+  full: [0.0, 0.5]
+  quick: [0.0, 0.5]
+  why: "goal (issue 18: median <= 0.5 s); met: 0.09091 (full) / 0.1075 (quick)"
+heldout.soft_arm.momentum.false_alarm_rate:
+  full: [0.0385, 0.0715]
+  quick: [0.04465, 0.1177]
+  why: "measured 0.055 (full) / 0.08118 (quick), not a goal; the goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %) is not met; margins as for issue 16's bands"
+heldout.soft_arm.momentum.false_events_per_min:
+  full: [0.7119, 1.322]
+  quick: [0.1688, 0.7688]
+  why: "measured 1.017 (full) / 0.4688 (quick), not a goal; the goal (issue 18: <= 1 false event per minute) is not met; margins as for issue 16's bands"
+heldout.soft_arm.momentum.force_ratio_median:
+  full: [2.687, 4.991]
+  quick: [0.9772, 2.576]
+  why: "measured 3.839 (full) / 1.777 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
+heldout.soft_arm.momentum.masked_contacts:
+  full: [0.0, 6.0]
+  quick: [0.0, 3.0]
+  why: "measured 3 (full) / 0 (quick), not a goal; the goal (issue 18: no masked contact) is not met; margins as for issue 16's bands"
+heldout.soft_arm.momentum.nees_moving:
+  full: [3.0, 12.0]
+  quick: [3.0, 12.0]
+  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 6.831 (full) / 5.271 (quick)"
+heldout.soft_arm.momentum.nees_resting:
+  full: [3.0, 12.0]
+  quick: [3.0, 12.0]
+  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 7.747 (full) / 7.98 (quick)"
+heldout.soft_arm.momentum.segment_accuracy:
+  full: [0.6667, 0.8667]
+  quick: [0.6682, 0.9682]
+  why: "measured 0.7667 (full) / 0.8182 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"
+heldout.soft_arm.nees_moving:
+  full: [3.0, 12.0]
+  quick: [3.0, 12.0]
+  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 5.443 (full) / 3.924 (quick)"
+heldout.soft_arm.nees_resting:
+  full: [3.0, 12.0]
+  quick: [3.0, 12.0]
+  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 7.065 (full) / 7.337 (quick)"
+heldout.soft_arm.nominal.arc_error:
+  full: [0.08913, 0.1655]
+  quick: [0.1359, 0.3582]
+  why: "measured 0.1273 (full) / 0.247 (quick), not a goal; margins as for issue 16's bands"
+heldout.soft_arm.nominal.delay_s:
+  full: [0.448, 0.832]
+  quick: [0.396, 1.044]
+  why: "measured 0.64 (full) / 0.72 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
+heldout.soft_arm.nominal.detection_rate:
+  full: [0.5591, 0.7591]
+  quick: [0.5375, 0.8375]
+  why: "measured 0.6591 (full) / 0.6875 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+heldout.soft_arm.nominal.direction_cosine_median:
+  full: [0.261, 0.461]
+  quick: [0.7002, 1.0]
+  why: "measured 0.361 (full) / 0.8502 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+heldout.soft_arm.nominal.duration_error_s:
+  full: [0.0, 0.5]
+  quick: [0.0, 0.5]
+  why: "goal (issue 18: median <= 0.5 s); met: 0.24 (full) / 0.29 (quick)"
+heldout.soft_arm.nominal.false_alarm_rate:
+  full: [0.03171, 0.05888]
+  quick: [0.02979, 0.07853]
+  why: "measured 0.04529 (full) / 0.05416 (quick), not a goal; the goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %) is not met; margins as for issue 16's bands"
+heldout.soft_arm.nominal.false_events_per_min:
+  full: [2.314, 4.297]
+  quick: [1.031, 2.719]
+  why: "measured 3.305 (full) / 1.875 (quick), not a goal; the goal (issue 18: <= 1 false event per minute) is not met; margins as for issue 16's bands"
+heldout.soft_arm.nominal.force_ratio_median:
+  full: [1.642, 3.049]
+  quick: [1.384, 3.648]
+  why: "measured 2.345 (full) / 2.516 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
+heldout.soft_arm.nominal.masked_contacts:
+  full: [0.0, 4.0]
+  quick: [0.0, 3.0]
+  why: "measured 1 (full) / 0 (quick), not a goal; the goal (issue 18: no masked contact) is not met; margins as for issue 16's bands"
+heldout.soft_arm.nominal.nees_moving:
+  full: [3.0, 12.0]
+  quick: [3.0, 12.0]
+  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 5.976 (full) / 4.365 (quick)"
+heldout.soft_arm.nominal.nees_resting:
+  full: [3.0, 12.0]
+  quick: [3.0, 12.0]
+  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 7.462 (full) / 7.175 (quick)"
+heldout.soft_arm.nominal.segment_accuracy:
+  full: [0.6931, 0.8931]
+  quick: [0.5773, 0.8773]
+  why: "measured 0.7931 (full) / 0.7273 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"
 heldout.soft_arm.realtime_factor:
   full: [10, .inf]
   quick: [10, .inf]
-  why: "goal: at least 10x real time per CPU second (issue 16); met: 38.2 (full) / 37.9 (quick) on a loaded 2-core VM"
+  why: "goal: at least 10x real time per CPU second (issue 16); met: 31.4 (full) / 33.2 (quick) on a loaded 2-core VM"
+heldout.soft_arm.segment_accuracy:
+  full: [0.5774, 0.7774]
+  quick: [0.4864, 0.7864]
+  why: "measured 0.6774 (full) / 0.6364 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"
