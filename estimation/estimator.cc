@@ -205,6 +205,11 @@ Estimator::Estimator(const Model& model, const EstimatorOptions& options)
   points_ = ResolvePoints(options_, model_);
   if (options_.observer == ObserverKind::kMomentum) {
     momentum_ = MakeEstimatorMomentumObserver(model_, options_, &gp_correction_);
+    // Sized before the first accepted sample (a rejected first sample reports it).
+    momentum_estimate_.tau_hat.setZero(model_.nq());
+    momentum_estimate_.qhat.setZero(model_.nq());
+    momentum_estimate_.qhat_dot.setZero(model_.nq());
+    momentum_estimate_.gamma = options_.gamma0;
   } else {
     observer_ = MakeEstimatorObserver(model_, options_, &gp_correction_);
   }
