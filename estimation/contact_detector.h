@@ -94,7 +94,8 @@
 // the previous logic exactly.
 // Each event records its start, detection and end times, the sample of largest d2 (its
 // tau_hat, Sigma, q and ||tau_hat||), and the baseline: tau_hat at the last sample before
-// the candidate started, with the observer's decay exp(-int gamma) since then, so that the
+// the candidate started (for a candidate the rest gate let start later in a run above ON:
+// the last sample before that run), with the observer's decay exp(-int gamma) since then, so that the
 // contact's own part at the peak is tau_hat(t_peak) - exp(-int gamma) tau_hat(t_before)
 // (Theorem 1: without contact tau_hat relaxes to the bias at rate gamma).
 //
