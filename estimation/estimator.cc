@@ -173,9 +173,9 @@ CovarianceCalibration CalibrateEstimatorCovariance(
     if (out.status == UpdateStatus::kOk) {
       gamma_sum += out.estimate->gamma;
       ++gamma_n;
-      if (calibration.motion_term) features.Update(t[k], q.row(k).transpose(), out.estimate->gamma);
+      if (fit_motion) features.Update(t[k], q.row(k).transpose(), out.estimate->gamma);
     }
-    if (calibration.motion_term) motion.row(k) = features.features().transpose();
+    if (fit_motion) motion.row(k) = features.features().transpose();
   }
   if (rejected) *rejected = est.rejected_samples();
   if (gamma_n == 0) throw InputError("", 0, "calibration log", "the observer accepted no sample");

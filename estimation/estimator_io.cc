@@ -21,19 +21,20 @@ nlohmann::json MatrixJson(const Eigen::MatrixXd& m) {
   return rows;
 }
 
-Eigen::MatrixXd JsonMatrix(const nlohmann::json& j, int n, const std::string& file,
+// A rows x cols matrix from an array of rows (InputError naming field[r][c] otherwise).
+Eigen::MatrixXd JsonMatrix(const nlohmann::json& j, int rows, int cols, const std::string& file,
                            const std::string& field) {
-  if (!j.is_array() || static_cast<int>(j.size()) != n) {
-    throw InputError(file, 0, field, "expected " + std::to_string(n) + " rows");
+  if (!j.is_array() || static_cast<int>(j.size()) != rows) {
+    throw InputError(file, 0, field, "expected " + std::to_string(rows) + " rows");
   }
-  Eigen::MatrixXd m(n, n);
-  for (int r = 0; r < n; ++r) {
-    if (!j[r].is_array() || static_cast<int>(j[r].size()) != n) {
+  Eigen::MatrixXd m(rows, cols);
+  for (int r = 0; r < rows; ++r) {
+    if (!j[r].is_array() || static_cast<int>(j[r].size()) != cols) {
       throw InputError(file, 0, field + "[" + std::to_string(r) + "]",
-                       "expected " + std::to_string(n) + " numbers, got " +
+                       "expected " + std::to_string(cols) + " numbers, got " +
                            std::to_string(j[r].is_array() ? j[r].size() : 0));
     }
-    for (int c = 0; c < n; ++c) {
+    for (int c = 0; c < cols; ++c) {
       if (!j[r][c].is_number()) {
         throw InputError(file, 0, field + "[" + std::to_string(r) + "][" + std::to_string(c) + "]",
                          "not a number");
@@ -92,8 +93,8 @@ TauCovarianceModel ReadCovarianceFile(const std::string& path, int nq) {
   if (!j["gamma_per_s"].is_number()) throw InputError(path, 0, "gamma_per_s", "not a number");
   TauCovarianceModel m;
   m.gamma = j["gamma_per_s"].get<double>();
-  m.noise_intensity = JsonMatrix(j["noise_intensity_N2s"], nq, path, "noise_intensity_N2s");
-  m.model_error = JsonMatrix(j["model_error_N2"], nq, path, "model_error_N2");
+  m.noise_intensity = JsonMatrix(j["noise_intensity_N2s"], nq, nq, path, "noise_intensity_N2s");
+  m.model_error = JsonMatrix(j["model_error_N2"], nq, nq, path, "model_error_N2");
   if (j.contains("use_gp_variance")) {
     if (!j["use_gp_variance"].is_boolean()) {
       throw InputError(path, 0, "use_gp_variance", "not a boolean");
@@ -107,18 +108,7 @@ TauCovarianceModel ReadCovarianceFile(const std::string& path, int nq) {
     m.gp_variance_scale = j["gp_variance_scale"].get<double>();
   }
   if (j.contains("motion_gain")) {  // nq x 2: [c_v N^2 s^2/m^2, c_a N^2 s^4/m^2]
-    const nlohmann::json& g = j["motion_gain"];
-    if (!g.is_array() || g.size() != static_cast<size_t>(nq)) {
-      throw InputError(path, 0, "motion_gain", "expected " + std::to_string(nq) + " rows of 2");
-    }
-    m.motion_gain.resize(nq, 2);
-    for (int i = 0; i < nq; ++i) {
-      if (!g[i].is_array() || g[i].size() != 2 || !g[i][0].is_number() || !g[i][1].is_number()) {
-        throw InputError(path, 0, "motion_gain", "row " + std::to_string(i) + ": expected 2 numbers");
-      }
-      m.motion_gain(i, 0) = g[i][0].get<double>();
-      m.motion_gain(i, 1) = g[i][1].get<double>();
-    }
+    m.motion_gain = JsonMatrix(j["motion_gain"], nq, 2, path, "motion_gain");
     for (const char* key : {"motion_filter_bandwidth_rad_per_s", "motion_filter_zeta"}) {
       if (!j.contains(key) || !j[key].is_number()) {
         throw InputError(path, 0, key, "missing or not a number (needed with motion_gain)");
@@ -148,11 +138,7 @@ std::string FormatCovarianceJson(const TauCovarianceModel& m) {
                             {"use_gp_variance", m.use_gp_variance},
                             {"gp_variance_scale", m.gp_variance_scale}};
   if (m.has_motion_term()) {
-    nlohmann::json g = nlohmann::json::array();
-    for (Eigen::Index i = 0; i < m.motion_gain.rows(); ++i) {
-      g.push_back({m.motion_gain(i, 0), m.motion_gain(i, 1)});
-    }
-    j["motion_gain"] = g;
+    j["motion_gain"] = MatrixJson(m.motion_gain);
     j["motion_gain_units"] = "per coordinate [c_v N^2 s^2/m^2, c_a N^2 s^4/m^2]";
     j["motion_floor"] = {m.motion_floor[0], m.motion_floor[1]};
     j["motion_filter_bandwidth_rad_per_s"] = m.motion_filter.bandwidth;

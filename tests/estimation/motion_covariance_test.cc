@@ -211,9 +211,10 @@ const NeesStudy& RunNeesStudy() {
 // (Estimator without MotionFeatures: Sigma in motion = the rest value, NEES >> 2 nq), when
 // the features differ between calibration and estimator (another filter or gain), or when
 // the fit's gains are wrong by a large factor. The band [0.5, 2] is the brief's: wide
-// enough for seed-to-seed spread of postures and motions (0.84..1.28 nq between seeds
-// here), narrow enough that a factor-2 error in Sigma fails. Measured (Release): constant
-// 1.03 with the term, 1.76 without; momentum 0.88 with, 2.30 without.
+// enough for seed-to-seed spread of postures and motions (1.14..1.54 nq between seeds
+// here, constant gain), narrow enough that a factor-2 error in Sigma fails. Measured
+// (Release, 8 s holds): constant 1.33 with the term, 2.88 without; momentum 1.63 with,
+// 3.81 without.
 TEST(MotionCovariance, MovingNeesNearNqWithTheMotionTerm) {
   const NeesStudy& s = RunNeesStudy();
   for (const int momentum : {0, 1}) {
