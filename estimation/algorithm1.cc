@@ -34,10 +34,7 @@ bool Algorithm1Options::IsValid(std::string* error) const {
     *error = "initial_fit_samples must be >= 2";
     return false;
   }
-  if (!(inputs.u_scale > 0) || !std::isfinite(inputs.u_scale)) {
-    *error = "inputs.u_scale must be positive and finite";
-    return false;
-  }
+  if (!inputs.IsValid(error)) return false;
   return gp.IsValid(error);
 }
 

@@ -54,6 +54,7 @@ std::string ValidateObserver(const EstimatorOptions& o, int nq, int nu) {
            ObserverKindName(o.observer);
   }
   if (o.gp) {
+    if (!o.gp_inputs.IsValid(&e)) return "gp_inputs: " + e;
     if (o.gp->input_dim() != o.gp_inputs.InputDim(nq, nu)) {
       return "gp: input dimension " + std::to_string(o.gp->input_dim()) + ", expected " +
              std::to_string(o.gp_inputs.InputDim(nq, nu)) + " for gp_input " +

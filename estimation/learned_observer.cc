@@ -2,6 +2,11 @@
 
 #include <glog/logging.h>
 
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+#include <string>
 #include <utility>
 
 #include "problems/errors.h"
@@ -34,6 +39,68 @@ void GpInputOptions::MakeInput(const Eigen::VectorXd& q, const Eigen::VectorXd& 
   x->tail(u.size()) = u_scale * u;
 }
 
+double GpInputOptions::Gate(double var, double prior) const {
+  if (!gate) return 1.0;
+  const double certainty = prior > 0.0 ? 1.0 - var / prior : 0.0;
+  return std::clamp((certainty - gate_lower) / (gate_upper - gate_lower), 0.0, 1.0);
+}
+
+bool GpInputOptions::IsValid(std::string* error) const {
+  if (!(u_scale > 0) || !std::isfinite(u_scale)) {
+    *error = "inputs.u_scale must be positive and finite";
+    return false;
+  }
+  if (gate && !(gate_lower >= 0.0 && gate_lower < gate_upper && gate_upper <= 1.0)) {
+    *error = "inputs.gate_lower, gate_upper: need 0 <= lower < upper <= 1, got " +
+             std::to_string(gate_lower) + ", " + std::to_string(gate_upper);
+    return false;
+  }
+  return true;
+}
+
+learning::GpInputRecord MakeGpInputRecord(const GpInputOptions& inputs, int nq, int nu) {
+  learning::GpInputRecord r;
+  r.kind = GpInputName(inputs.input);
+  if (inputs.input != GpInput::kU) r.scale.assign(nq, 1.0);
+  if (inputs.input != GpInput::kQ) r.scale.insert(r.scale.end(), nu, inputs.u_scale);
+  return r;
+}
+
+void ApplyGpInputRecord(const learning::GpInputRecord& record, const std::string& file, int nq,
+                        int nu, bool kind_given, bool scale_given, GpInputOptions* inputs) {
+  if (!record.recorded()) return;
+  GpInput kind;
+  try {
+    kind = ParseGpInput(record.kind);
+  } catch (const InputError&) {
+    throw InputError(file, 0, "input.kind", "unknown GP input '" + record.kind + "' (q, qu or u)");
+  }
+  if (kind_given && kind != inputs->input) {
+    throw InputError(file, 0, "input.kind",
+                     "the GP was trained with input " + record.kind + ", but --gp_input=" +
+                         GpInputName(inputs->input) + " was given (omit --gp_input to use the file's)");
+  }
+  GpInputOptions from_file = *inputs;
+  from_file.input = kind;
+  if (kind != GpInput::kQ) from_file.u_scale = record.scale.back();
+  const learning::GpInputRecord expected = MakeGpInputRecord(from_file, nq, nu);
+  if (expected.scale != record.scale) {
+    throw InputError(file, 0, "input.scale",
+                     "not the scales of input " + record.kind + " for nq = " + std::to_string(nq) +
+                         ", nu = " + std::to_string(nu) + " (1 per q, one u_scale per u)");
+  }
+  if (scale_given && kind != GpInput::kQ &&
+      std::abs(from_file.u_scale - inputs->u_scale) > 1e-9 * from_file.u_scale) {
+    std::ostringstream msg;
+    msg << std::setprecision(6) << "the GP was trained with u scaled by " << from_file.u_scale
+        << ", but --gp_u_scale=" << inputs->u_scale
+        << " was given (omit --gp_u_scale to use the file's)";
+    throw InputError(file, 0, "input.scale", msg.str());
+  }
+  inputs->input = kind;
+  inputs->u_scale = from_file.u_scale;
+}
+
 GpCorrection::GpCorrection(std::shared_ptr<learning::MultiOutputGp> gp, int nq, int nu,
                            const GpInputOptions& inputs)
     : gp_(std::move(gp)), nq_(nq), nu_(nu), inputs_(inputs) {
@@ -57,7 +124,23 @@ void GpCorrection::Calc(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
     return;
   }
   inputs_.MakeInput(q, u, &x_);
-  gp_->Predict(x_, psi, nullptr, &ws_);
+  if (!inputs_.gate) {
+    gp_->Predict(x_, psi, nullptr, &ws_);
+    return;
+  }
+  gp_->Predict(x_, psi, &var_, &ws_);
+  ApplyGate(psi, nullptr);
+}
+
+void GpCorrection::ApplyGate(Eigen::VectorXd* mean, Eigen::VectorXd* variance) {
+  if (!inputs_.gate) return;
+  const Eigen::VectorXd& var = variance != nullptr ? *variance : var_;
+  for (int j = 0; j < nq_; ++j) {
+    const double g = inputs_.Gate(var[j], gp_->prior_variance(j));
+    const double left = (1.0 - g) * (*mean)[j];
+    (*mean)[j] *= g;
+    if (variance != nullptr) (*variance)[j] += left * left;
+  }
 }
 
 void GpCorrection::CalcWithVariance(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
@@ -70,6 +153,7 @@ void GpCorrection::CalcWithVariance(const Eigen::VectorXd& q, const Eigen::Vecto
   CheckGp();
   inputs_.MakeInput(q, u, &x_);
   gp_->Predict(x_, mean, variance, &ws_);
+  ApplyGate(mean, variance);
 }
 
 std::unique_ptr<DisturbanceObserver> MakeLearnedConstantGainObserver(

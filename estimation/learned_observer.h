@@ -24,6 +24,7 @@
 #include <string>
 
 #include "estimation/disturbance_observer.h"
+#include "learning/gp_io.h"
 #include "learning/multi_output_gp.h"
 #include "learning/predict_workspace.h"
 
@@ -43,18 +44,50 @@ const char* GpInputName(GpInput input);
 // "q", "qu" or "u"; throws InputError otherwise.
 GpInput ParseGpInput(const std::string& name);
 
+// Confidence gating (issue 19). Away from its training data a GP's mean reverts to its
+// mean function (a constant fitted to 9 holds, say), which is no better than the nominal
+// model and often worse. So the correction applied is, per output j,
+//     Psi_hat_j = g_j mu_j,   g_j = clamp((c_j - gate_lower) / (gate_upper - gate_lower), 0, 1),
+//     c_j = 1 - var_j / sigma_f,j^2   (the certainty: posterior against prior variance),
+// so Psi_hat = 0 EXACTLY (the nominal observer) where c_j <= gate_lower, and the full mean
+// where c_j >= gate_upper. The defaults come from the squared-exponential kernel's geometry,
+// not from any evaluation set: one training input at distance d gives c ~ exp(-d^2 / l^2), so
+// 0.5 is d ~ 0.8 length scales and 0.05 is d ~ 1.7 length scales. The error left,
+// Psi - g mu, has posterior mean (1 - g) mu and variance var: its second moment
+// var + ((1 - g) mu)^2 is the variance GpCorrection::CalcWithVariance reports for the
+// predicted covariance (far from the data, sigma_f^2 + mu^2: the prior model error).
+// gate = false: the paper's Psi_hat = mu everywhere.
 struct GpInputOptions {
   GpInput input = GpInput::kQ;
-  // Scale of u inside the GP input for kQU (the twin's pressures in Pa: 1e-5 gives bar).
+  // Scale of u inside the GP input for kQU / kU (the twin's pressures in Pa: 1e-5 gives
+  // bar). softdob_learn_psi's default chooses it from the data (1 / the largest range of a
+  // u coordinate) and records it in gp.yaml.
   double u_scale = 1e-5;
+  bool gate = true;
+  double gate_lower = 0.05;
+  double gate_upper = 0.5;
   int InputDim(int nq, int nu) const {
     return input == GpInput::kQ ? nq : input == GpInput::kU ? nu : nq + nu;
   }
   // Writes the GP input x (resized) for (q, u).
   void MakeInput(const Eigen::VectorXd& q, const Eigen::VectorXd& u, Eigen::VectorXd* x) const;
+  // The gate g in [0, 1] for a predictive variance var of an output of prior variance prior.
+  double Gate(double var, double prior) const;
+  bool IsValid(std::string* error) const;
 };
 
-// Psi_hat(q, u) = the GP's predictive mean. The GP is shared (Algorithm 1 appends to it
+// gp.yaml's record of the input (learning/gp_io.h): kind GpInputName(input), scale 1 for
+// each q and u_scale for each u coordinate of x.
+learning::GpInputRecord MakeGpInputRecord(const GpInputOptions& inputs, int nq, int nu);
+// Applies a file's record to inputs: its kind and u_scale replace inputs' unless the caller
+// set them itself (kind_given / scale_given), in which case a mismatch throws InputError
+// naming the file and the field (input.kind, input.scale), so that a GP trained on one input
+// is never fed another. A file without a record leaves inputs as they are. Also refuses a
+// record whose kind is unknown or whose scales are not of this kind's form.
+void ApplyGpInputRecord(const learning::GpInputRecord& record, const std::string& file, int nq,
+                        int nu, bool kind_given, bool scale_given, GpInputOptions* inputs);
+
+// Psi_hat(q, u) = the GP's predictive mean, gated by its certainty (above). The GP is shared (Algorithm 1 appends to it
 // between samples); while it is not conditioned (no data yet) Psi_hat = 0. Throws
 // learning::DataError from Predict for a non-finite input. CHECKs: when conditioned, the
 // GP's input dimension is inputs.InputDim(nq, nu) and its output dimension nq.
@@ -65,7 +98,8 @@ class GpCorrection final : public ModelCorrection {
   int nq() const override { return nq_; }
   int nu() const override { return nu_; }
   void Calc(const Eigen::VectorXd& q, const Eigen::VectorXd& u, Eigen::VectorXd* psi) override;
-  // Predictive mean and variance (nq each) of Psi at (q, u); variance 0 when unconditioned.
+  // Psi_hat (the gated mean, as Calc) and the second moment of Psi - Psi_hat (var +
+  // ((1 - g) mu)^2, above; var alone with gate = false), nq each; 0 when unconditioned.
   void CalcWithVariance(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
                         Eigen::VectorXd* mean, Eigen::VectorXd* variance);
   const learning::MultiOutputGp& gp() const { return *gp_; }
@@ -77,8 +111,11 @@ class GpCorrection final : public ModelCorrection {
   std::shared_ptr<learning::MultiOutputGp> gp_;
   int nq_, nu_;
   GpInputOptions inputs_;
+  // Applies the gate to mean (and, when variance is non-null, turns var into the error's
+  // second moment).
+  void ApplyGate(Eigen::VectorXd* mean, Eigen::VectorXd* variance);
   learning::PredictWorkspace ws_;
-  Eigen::VectorXd x_;
+  Eigen::VectorXd x_, var_;
 };
 
 // Psi_hat given by a function (tests: Psi_hat = Psi exact). fn(q, u, psi) writes nq values.

@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <bit>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -168,10 +169,32 @@ Hyperparameters ReadHyperparameters(const Reader& rd, const YAML::Node& node, co
   return h;
 }
 
+// The optional `input` map (gp_io.h): kind a non-empty string, scale p finite values.
+GpInputRecord ReadInputRecord(const Reader& rd, const YAML::Node& root, int p) {
+  GpInputRecord record;
+  if (!root["input"]) return record;
+  const YAML::Node node = rd.Child(root, "input", "");
+  record.kind = rd.Get<std::string>(node, "kind", "input.");
+  if (record.kind.empty()) rd.Fail("input.kind", "empty");
+  record.scale = rd.Get<std::vector<double>>(node, "scale", "input.");
+  if (static_cast<int>(record.scale.size()) != p) {
+    rd.Fail("input.scale", "expected " + std::to_string(p) + " values (input_dim), got " +
+                               std::to_string(record.scale.size()));
+  }
+  for (size_t d = 0; d < record.scale.size(); ++d) {
+    if (!std::isfinite(record.scale[d]) || record.scale[d] <= 0.0) {
+      rd.Fail("input.scale[" + std::to_string(d) + "]", "expected a positive finite value");
+    }
+  }
+  return record;
+}
+
 }  // namespace
 
-void SaveGp(const MultiOutputGp& gp, const std::string& path) {
+void SaveGp(const MultiOutputGp& gp, const std::string& path, const GpInputRecord& input) {
   CHECK(gp.conditioned()) << "SaveGp of a model that was never fitted";
+  CHECK(!input.recorded() || static_cast<int>(input.scale.size()) == gp.input_dim())
+      << "input record: " << input.scale.size() << " scales for input dimension " << gp.input_dim();
   static_assert(std::endian::native == std::endian::little, "model files are little-endian");
   const int p = gp.input_dim();
   YAML::Emitter out;
@@ -185,6 +208,13 @@ void SaveGp(const MultiOutputGp& gp, const std::string& path) {
   out << YAML::Key << "output_dim" << YAML::Value << gp.output_dim();
   out << YAML::Key << "num_samples" << YAML::Value << gp.num_samples();
   EmitOptions(out, gp.options());
+  if (input.recorded()) {
+    out << YAML::Key << "input" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "kind" << YAML::Value << input.kind;
+    out << YAML::Key << "scale" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (double v : input.scale) out << v;
+    out << YAML::EndSeq << YAML::EndMap;
+  }
   out << YAML::Key << "outputs" << YAML::Value << YAML::BeginSeq;
   for (int j = 0; j < gp.output_dim(); ++j) {
     out << YAML::BeginMap;
@@ -241,17 +271,18 @@ void SaveGp(const MultiOutputGp& gp, const std::string& path) {
   }
 }
 
-MultiOutputGp LoadGp(const std::string& path, int expected_input_dim, int expected_output_dim) {
+MultiOutputGp LoadGp(const std::string& path, int expected_input_dim, int expected_output_dim,
+                     GpInputRecord* input) {
   std::ifstream file(path, std::ios::binary);
   if (!file) throw DataError(path + ": cannot open model file");
   std::ostringstream text;
   text << file.rdbuf();
   if (file.bad()) throw DataError(path + ": read failed");
-  return ParseGp(text.str(), path, expected_input_dim, expected_output_dim);
+  return ParseGp(text.str(), path, expected_input_dim, expected_output_dim, input);
 }
 
 MultiOutputGp ParseGp(const std::string& text, const std::string& path, int expected_input_dim,
-                      int expected_output_dim) {
+                      int expected_output_dim, GpInputRecord* input) {
   const Reader rd(path);
   YAML::Node root;
   try {
@@ -279,6 +310,8 @@ MultiOutputGp ParseGp(const std::string& text, const std::string& path, int expe
                               std::to_string(expected_output_dim));
   }
   const GpOptions options = ReadOptions(rd, root);
+  const GpInputRecord record = ReadInputRecord(rd, root, p);
+  if (input != nullptr) *input = record;
   const std::string kind = rd.Get<std::string>(root, "kind", "");
   if (kind != "exact" && kind != "sparse") rd.Fail("kind", "expected exact or sparse");
   if ((kind == "sparse") != (options.num_inducing > 0)) rd.Fail("kind", "does not match num_inducing");

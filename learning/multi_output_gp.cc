@@ -53,6 +53,12 @@ std::vector<Hyperparameters> MultiOutputGp::hyperparameters() const {
   return h;
 }
 
+double MultiOutputGp::prior_variance(int j) const {
+  CHECK(j >= 0 && j < r_) << "output " << j << " of " << r_;
+  return is_sparse() ? sparse_[j].hyperparameters().signal_variance()
+                     : exact_[j].hyperparameters().signal_variance();
+}
+
 Eigen::VectorXd MultiOutputGp::log_marginal_likelihoods() const {
   Eigen::VectorXd v(r_);
   for (int j = 0; j < r_; ++j) {

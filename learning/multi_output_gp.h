@@ -92,6 +92,9 @@ class MultiOutputGp {
   int num_samples() const;
   const GpOptions& options() const { return options_; }
   std::vector<Hyperparameters> hyperparameters() const;
+  // Output j's prior (latent) variance k(x, x) = sigma_f^2: its predictive variance far
+  // from every training input. No allocation. CHECKs 0 <= j < output_dim().
+  double prior_variance(int j) const;
   Eigen::VectorXd log_marginal_likelihoods() const;  // exact LML or VFE bound, per output
   Eigen::VectorXd noise_variances() const;
   const ExactGp& exact_output(int j) const { return exact_.at(j); }

@@ -13,10 +13,14 @@
 //    contact-free NEES;
 //  - constant forces: a known constant point load on the truth body at the middle of
 //    segment 1, 2 or 3, over random-pressure holds: NEES of tau_hat - Jc^T f;
-//  - pole: the paper's experiment 2 (twin_scenarios.h): detection delay, localisation;
+//  - pole: the paper's experiment 2 (twin_scenarios.h): detection delay, localisation,
+//    on the evaluation pole sets 200 + 10 seed + k (k = 0, 1, 2; 210, 211, 212 for seed 1;
+//    one set in --quick). Until issue 18 the evaluated sets were 0, 1, 2; the junction rule
+//    (below) and the detector's baseline fix (contact_detector.h) were designed after looking
+//    at their misses, so 0, 1, 2 are a tuning set now and are never scored here;
 //  - localisation calibration: another pole set (set 100 + seed; its first 6 pushes in
 //    --quick) with known contact points: the localiser's chi-square scale near a junction
-//    (the junction rule), never one of the evaluated pole sets 0, 1, 2.
+//    (the junction rule), never one of the evaluated pole sets.
 // The pole pushes are scored from the detector's own events: an event is matched to a push
 // by the overlap of its [t_start, t_end] with the push's true contact interval and
 // localised at its own peak (as softdob_estimate does); the truth matches and scores only.
@@ -297,7 +301,10 @@ PoleScores ScorePoles(const PoleData& d, const ContactLocaliser& localiser) {
 void AppendPoleClaims(const PoleData& d, std::vector<Claim>* claims) {
   // The calibration set must be none of the evaluation sets (its chamber pair and push
   // order come from its set seed, its mocap noise from 100 + that seed).
-  for (int s : d.set_seeds) CHECK_NE(s, d.calib_seed) << "calibration pole set is evaluated";
+  for (int s : d.set_seeds) {
+    CHECK_NE(s, d.calib_seed) << "calibration pole set is evaluated";
+    CHECK(s > 2) << "pole sets 0, 1, 2 are the detector's tuning sets (top of this file)";
+  }
   const ContactChi2Calibration rel = CalibrateJunctionScale(d);
   LocalisationOptions loc_options;
   loc_options.junction_chi2_scale = rel.scale;
@@ -336,7 +343,7 @@ void AppendPoleClaims(const PoleData& d, std::vector<Claim>* claims) {
       "difference; the posture's bias cancels in it); nested-model preference for the proximal "
       "segment at 5 %, its threshold scaled by " + Fmt(rel.scale) + " when the distal point is "
       "within 0.25 of the junction. That junction rule was designed after looking at the "
-      "evaluation sets' misses; its scale is calibrated ONLY on a separate pole set (set " +
+      "misses of pole sets 0, 1, 2 (a tuning set since, never scored); its scale is calibrated ONLY on a separate pole set (set " +
       std::to_string(d.calib_seed) + ", mocap noise seed " + std::to_string(100 + d.calib_seed) +
       "; the evaluation sets are " + eval_sets + "): the mean chi2 at the known point (middle of "
       "the pushed segment) of its " + std::to_string(rel.contacts) + " pushes detected by an "
@@ -393,6 +400,8 @@ struct DetectRuns {
   int i_force() const { return i_eval() + eval_runs; }
   int i_pole() const { return i_force() + force_runs; }
   int i_loc_calib() const { return i_pole() + pole_sets; }
+  // The evaluated pole sets (see the top of this file; never 0, 1, 2, the tuning sets).
+  int pole_set_seed(int k) const { return 200 + 10 * static_cast<int>(s0) + k; }
 };
 
 // Constant known forces: 0.3 N horizontal at the middle of physical segment k (truth
@@ -421,7 +430,7 @@ void AddConstantForceRuns(const Twin& twin, const TwinProtocolOptions& po, Detec
 // junction (localisation.h), never evaluated.
 void AddPoleRuns(const Twin& twin, const TwinProtocolOptions& po, bool quick, DetectRuns* d) {
   for (int s = 0; s < d->pole_sets; ++s) {
-    d->poles.push_back(MakePoleExperiment(twin, po, s));
+    d->poles.push_back(MakePoleExperiment(twin, po, d->pole_set_seed(s)));
     d->runs.push_back(d->poles.back().run);
   }
   d->loc_calib_set = 100 + static_cast<int>(d->s0);
@@ -665,7 +674,7 @@ std::vector<Claim> DetectClaims(const Context& ctx) {
   for (int s = 0; s < d.pole_sets; ++s) {
     pd.logs.push_back(&d.logs[d.i_pole() + s]);
     pd.sets.push_back(&d.poles[s]);
-    pd.set_seeds.push_back(s);
+    pd.set_seeds.push_back(d.pole_set_seed(s));
   }
   AppendPoleClaims(pd, &claims);
   return claims;

@@ -47,8 +47,17 @@ DEFINE_string(observer, "constant",
 DEFINE_string(gp, "",
               "GP model file of Psi_hat (softdob_learn_psi's gp.yaml), with --observer=learned or "
               "--gains.");
-DEFINE_string(gp_input, "q", "--observer=learned: GP input, q, qu ([q; gp_u_scale u]) or u (gp_u_scale u).");
-DEFINE_double(gp_u_scale, 1e-5, "--observer=learned with --gp_input=qu: scale of u in the GP input.");
+DEFINE_string(gp_input, "q",
+              "--observer=learned: GP input, q, qu ([q; gp_u_scale u]) or u (gp_u_scale u). Default: "
+              "the one gp.yaml records (a different one given here is refused).");
+DEFINE_double(gp_u_scale, 1e-5,
+              "Scale of u in the GP input (qu, u). Default: the one gp.yaml records (a different "
+              "one given here is refused).");
+DEFINE_bool(gp_gate, true,
+            "Apply Psi_hat in proportion to the GP's certainty 1 - var / sigma_f^2 (learned_observer.h): "
+            "the nominal observer far from the training data. false: the paper's Psi_hat = GP mean.");
+DEFINE_double(gp_gate_lower, 0.05, "Certainty at or below which Psi_hat = 0 (--gp_gate).");
+DEFINE_double(gp_gate_upper, 0.5, "Certainty at or above which Psi_hat = the GP mean (--gp_gate).");
 DEFINE_string(gains, "",
               "Gains file (YAML, estimation/gains_io.h; softdob_tune writes it): the gain-schedule "
               "observer of eq. (3) with those gains. Overrides --observer, --gamma0, --p, --weight; "
@@ -153,7 +162,11 @@ EstimatorOptions OptionsFromFlags(const Model& model) {
   o.pole = FLAGS_p;
   o.velocity_filter = {FLAGS_velocity_bandwidth, FLAGS_velocity_zeta};
   o.weight = FLAGS_weight;
-  o.gp_inputs = {ParseGpInput(FLAGS_gp_input), FLAGS_gp_u_scale};
+  o.gp_inputs.input = ParseGpInput(FLAGS_gp_input);
+  o.gp_inputs.u_scale = FLAGS_gp_u_scale;
+  o.gp_inputs.gate = FLAGS_gp_gate;
+  o.gp_inputs.gate_lower = FLAGS_gp_gate_lower;
+  o.gp_inputs.gate_upper = FLAGS_gp_gate_upper;
   o.observer_options.hold = ParseChoice<SampleHold>(
       "--hold", FLAGS_hold, {{"foh", SampleHold::kFirstOrder}, {"zoh", SampleHold::kZeroOrder}});
   o.map.method = ParseChoice<CartesianMapOptions::Method>(
@@ -171,11 +184,26 @@ EstimatorOptions OptionsFromFlags(const Model& model) {
     o.points = {ParseBodyPoint(FLAGS_point, model.num_segments(), "--point")};
   }
   if (!FLAGS_gp.empty()) {
+    // gp.yaml's input record (issue 19) sets --gp_input and --gp_u_scale unless they are
+    // given, and a given one that differs is refused.
+    learning::GpInputRecord record;
     try {
-      o.gp = std::make_shared<learning::MultiOutputGp>(
-          learning::LoadGp(FLAGS_gp, o.gp_inputs.InputDim(model.nq(), model.nu()), model.nq()));
+      o.gp = std::make_shared<learning::MultiOutputGp>(learning::LoadGp(FLAGS_gp, -1, model.nq(), &record));
     } catch (const learning::DataError& e) {
       throw InputError(FLAGS_gp, 0, "--gp", e.what());
+    }
+    ApplyGpInputRecord(record, FLAGS_gp, model.nq(), model.nu(),
+                       !gflags::GetCommandLineFlagInfoOrDie("gp_input").is_default,
+                       !gflags::GetCommandLineFlagInfoOrDie("gp_u_scale").is_default, &o.gp_inputs);
+    if (!record.recorded()) {
+      LOG(WARNING) << FLAGS_gp << ": no input record (a file from before issue 19): using --gp_input="
+                   << GpInputName(o.gp_inputs.input) << " and --gp_u_scale=" << o.gp_inputs.u_scale;
+    }
+    const int p = o.gp_inputs.InputDim(model.nq(), model.nu());
+    if (o.gp->input_dim() != p) {
+      throw InputError(FLAGS_gp, 0, "input_dim",
+                       "model saved for input dimension " + std::to_string(o.gp->input_dim()) +
+                           ", expected " + std::to_string(p) + " for --gp_input=" + GpInputName(o.gp_inputs.input));
     }
   }
   if (std::string e = o.Validate(model); !e.empty()) throw InputError("", 0, "flags", e);

@@ -17,6 +17,7 @@
 #include <gflags/gflags.h>
 #include <glog/logging.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -41,7 +42,10 @@ DEFINE_double(filter, 0.0, "Low-pass time constant [s] of qhat' before the test 
 DEFINE_double(u_tol, 1.0, "Largest |u - u_hold| (units of u, Pa on the arm) of a constant input.");
 DEFINE_int32(appends_per_hold, 1, "Samples appended per constant-input hold (>= 1).");
 DEFINE_string(gp_input, "q", "GP input: q, qu ([q; gp_u_scale u]) or u (gp_u_scale u).");
-DEFINE_double(gp_u_scale, 1e-5, "Scale of u in the GP input for --gp_input=qu.");
+DEFINE_double(gp_u_scale, 0,
+              "Scale of u in the GP input for --gp_input=qu or u; 0 (default): 1 / the largest "
+              "range of a u coordinate over the log, so that Pa and N m inputs both come out O(1). "
+              "Recorded in gp.yaml, which softdob_estimate then uses.");
 DEFINE_string(kernel, "se", "GP kernel: se or matern52.");
 DEFINE_int32(restarts, 3, "Hyperparameter fit starts (>= 1).");
 DEFINE_uint64(seed, 1, "Seed of the fit restarts.");
@@ -51,6 +55,14 @@ DEFINE_double(max_gap, 1.0,
 
 namespace softdob {
 namespace {
+
+// --gp_u_scale=0: 1 / the largest range (max - min) of a u coordinate over the log (1 when u
+// is constant), so that the GP's inputs are O(1) whatever u's unit.
+double AutoUScale(const Eigen::MatrixXd& u) {
+  double range = 0.0;
+  for (int j = 0; j < u.cols(); ++j) range = std::max(range, u.col(j).maxCoeff() - u.col(j).minCoeff());
+  return range > 0.0 ? 1.0 / range : 1.0;
+}
 
 int Run() {
   const auto start = std::chrono::steady_clock::now();
@@ -65,7 +77,8 @@ int Run() {
   o.u_tolerance = FLAGS_u_tol;
   o.max_appends_per_hold = FLAGS_appends_per_hold;
   o.inputs.input = ParseGpInput(FLAGS_gp_input);
-  o.inputs.u_scale = FLAGS_gp_u_scale;
+  o.inputs.u_scale = FLAGS_gp_u_scale > 0 ? FLAGS_gp_u_scale : 1.0;  // auto: set from the log below
+  if (FLAGS_gp_u_scale < 0) throw InputError("", 0, "--gp_u_scale", "must be >= 0 (0: from the data)");
   if (FLAGS_kernel == "se") {
     o.gp.kernel = learning::KernelType::kSquaredExponential;
   } else if (FLAGS_kernel == "matern52") {
@@ -91,6 +104,7 @@ int Run() {
   const Eigen::MatrixXd& q = log.q;
   const Eigen::MatrixXd& u = log.u;
 
+  if (FLAGS_gp_u_scale == 0) o.inputs.u_scale = AutoUScale(u);
   Algorithm1Trainer trainer(model, FLAGS_gamma0, o);
   const TrainingResult r = RunAlgorithm1(&trainer, t, q, u);
   const int n = static_cast<int>(r.samples.size());
@@ -102,7 +116,7 @@ int Run() {
   }
   learning::MultiOutputFitSummary fit;
   const bool fitted = trainer.Refit(&fit);
-  learning::SaveGp(*trainer.gp(), (out / "gp.yaml").string());
+  learning::SaveGp(*trainer.gp(), (out / "gp.yaml").string(), MakeGpInputRecord(o.inputs, nq, nu));
 
   std::vector<std::string> cols = {"t"};
   const int p = static_cast<int>(r.samples[0].x.size());
@@ -125,6 +139,8 @@ int Run() {
   j["qhat_dot_filter_s"] = FLAGS_filter;
   j["u_tolerance"] = FLAGS_u_tol;
   j["gp_input"] = FLAGS_gp_input;
+  j["gp_u_scale"] = o.inputs.u_scale;
+  j["gp_u_scale_from_data"] = FLAGS_gp_u_scale == 0;
   j["samples"] = n;
   std::vector<double> times;
   for (const auto& s : r.samples) times.push_back(s.t);

@@ -136,12 +136,16 @@ TEST_F(EstimateFlagsTest, GainsWithGpShiftsTauHatByTheGpMean) {
   const std::string common = "--model=" + kGolden + "/model.yaml --log=" + kGolden +
                              "/cal.csv --gains=" + kGolden + "/gains.yaml";
   const CsvTable plain = Estimate("gains", common);
-  const CsvTable with_gp = Estimate("gains_gp", common + " --gp=" + kGolden + "/gp.yaml --gp_input=u");
+  // Ungated (--gp_gate=false): cal.csv's holds are not the GP's training states, where the
+  // gate would switch Psi_hat off; this test is about --gains and --gp together.
+  const CsvTable with_gp =
+      Estimate("gains_gp", common + " --gp=" + kGolden + "/gp.yaml --gp_input=u --gp_gate=false");
   const CsvTable log = ReadCsv(kGolden + "/cal.csv");
   const Eigen::MatrixXd q = log.Columns("q"), u = log.Columns("u");
   auto gp = std::make_shared<learning::MultiOutputGp>(learning::LoadGp(kGolden + "/gp.yaml", 12, 9));
   GpInputOptions inputs;
   inputs.input = GpInput::kU;
+  inputs.gate = false;
   GpCorrection corr(gp, 9, 12, inputs);
   // The last sample of each hold longer than 10 s (cal.csv: two 24 s holds at 10 Hz; the
   // 0.5 s ramp between them changes u at every sample).

@@ -70,16 +70,29 @@ TEST_F(LearnPsiCliTest, OutputsCarryTheSteadyStatesAndTheGpReproducesThem) {
   std::set<std::string> keys;
   for (const auto& [k, v] : j.items()) keys.insert(k);
   EXPECT_EQ(keys, (std::set<std::string>{"model", "log", "gamma0_per_s", "eps_m_per_s", "dwell_s",
-                                         "qhat_dot_filter_s", "u_tolerance", "gp_input", "samples",
-                                         "sample_times_s", "rejected_rows", "fit", "fit_success",
-                                         "wall_seconds"}));
+                                         "qhat_dot_filter_s", "u_tolerance", "gp_input", "gp_u_scale",
+                                         "gp_u_scale_from_data", "samples", "sample_times_s",
+                                         "rejected_rows", "fit", "fit_success", "wall_seconds"}));
   EXPECT_EQ(j["gamma0_per_s"], 1.0);
   EXPECT_EQ(j["eps_m_per_s"], 1e-3);
   EXPECT_EQ(j["dwell_s"], 1.0);
   EXPECT_EQ(j["gp_input"], "u");
   EXPECT_EQ(j["fit_success"], true);
   EXPECT_EQ(j["rejected_rows"], 0);
-  // samples.csv: t, x0..x11 (the GP input, 1e-5 u), y0..y8 (tau_hat + Psi_hat).
+  // The u scale from the data (--gp_u_scale unset): 1 / the largest range of a u
+  // coordinate over the log, recorded in summary.json and gp.yaml.
+  const CsvTable in = ReadCsv(log);
+  const Eigen::MatrixXd u = in.Columns("u");
+  const double range = (u.colwise().maxCoeff() - u.colwise().minCoeff()).maxCoeff();
+  ASSERT_GT(range, 0.0);
+  const double u_scale = j["gp_u_scale"].get<double>();
+  EXPECT_DOUBLE_EQ(u_scale, 1.0 / range);
+  EXPECT_EQ(j["gp_u_scale_from_data"], true);
+  learning::GpInputRecord record;
+  learning::LoadGp(Path("psi/gp.yaml"), 12, 9, &record);
+  EXPECT_EQ(record.kind, "u");
+  EXPECT_EQ(record.scale, std::vector<double>(12, u_scale));
+  // samples.csv: t, x0..x11 (the GP input, u_scale u), y0..y8 (tau_hat + Psi_hat).
   const CsvTable s = ReadCsv(Path("psi/samples.csv"));
   std::vector<std::string> cols = {"t"};
   for (int i = 0; i < 12; ++i) cols.push_back("x" + std::to_string(i));
@@ -91,12 +104,10 @@ TEST_F(LearnPsiCliTest, OutputsCarryTheSteadyStatesAndTheGpReproducesThem) {
   EXPECT_EQ(n, 3);
   EXPECT_EQ(j["samples"], n);
   ASSERT_EQ(j["sample_times_s"].size(), static_cast<size_t>(n));
-  // Each sample is a log row: its time is sample_times_s[i] and x = 1e-5 u of that row,
+  // Each sample is a log row: its time is sample_times_s[i] and x = u_scale u of that row,
   // taken after the dwell (>= 1 s into its hold). Catches samples.csv and summary.json
-  // disagreeing, a stale u in x, or the wrong --gp_u_scale.
-  const CsvTable in = ReadCsv(log);
+  // disagreeing, a stale u in x, or a scale other than the recorded one.
   const Eigen::VectorXd t = in.Column("t");
-  const Eigen::MatrixXd u = in.Columns("u");
   for (int i = 0; i < n; ++i) {
     EXPECT_EQ(s.data(i, 0), j["sample_times_s"][i].get<double>());
     int k = 0;
@@ -104,7 +115,7 @@ TEST_F(LearnPsiCliTest, OutputsCarryTheSteadyStatesAndTheGpReproducesThem) {
     ASSERT_LT(k, t.size());
     ASSERT_EQ(t[k], s.data(i, 0)) << "sample " << i << " is not at a log time";
     const Eigen::VectorXd x = s.data.row(i).segment(1, 12).transpose();
-    EXPECT_LT((x - 1e-5 * u.row(k).transpose()).norm(), 1e-12 * x.norm()) << "sample " << i;
+    EXPECT_LT((x - u_scale * u.row(k).transpose()).norm(), 1e-12 * x.norm()) << "sample " << i;
     EXPECT_GE(std::fmod(t[k], 6.0), 1.0 - 1e-9) << "sample " << i << " before its dwell";
   }
   // gp.yaml reproduces its training targets within its noise: |mean(x_i) - y_i| <=

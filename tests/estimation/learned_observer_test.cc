@@ -3,13 +3,17 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 #include <memory>
 
 #include "estimation/algorithm1.h"
 #include "estimation/learned_observer.h"
 #include "estimation/theorem3_monte_carlo.h"
 #include "problems/dynamics.h"
+#include "problems/errors.h"
 #include "tests/estimation/test_util.h"
 
 namespace softdob {
@@ -286,6 +290,166 @@ TEST(Algorithm1, TrainedGpReducesTheBiasAtTheTrainingStates) {
     EXPECT_GT(psi.norm(), 0.04) << "hold " << k;
     EXPECT_LT(el.tau_hat.row(row).norm(), 1.5e-4) << "hold " << k;
   }
+}
+
+// Confidence gating (learned_observer.h). A GP with known hyperparameters (sigma_f^2 =
+// 0.04, length scales l = 2 mm, zero mean) on 4 training inputs near `center`, 1-4 mm apart
+// (X_k = center + 1e-3 (k .. k + 1 spread over the coordinates)).
+struct GatedGp {
+  std::shared_ptr<learning::MultiOutputGp> gp;
+  Eigen::VectorXd center;
+  double l = 2e-3;
+};
+
+GatedGp MakeGatedGp(const Eigen::VectorXd& center, int outputs) {
+  GatedGp g;
+  g.center = center;
+  const int p = static_cast<int>(center.size());
+  Eigen::MatrixXd X(4, p), Y(4, outputs);
+  for (int k = 0; k < 4; ++k) {
+    X.row(k) = center.transpose() + 1e-3 * Eigen::RowVectorXd::LinSpaced(p, k, k + 1);
+    for (int j = 0; j < outputs; ++j) Y(k, j) = 0.1 + 0.01 * k + 0.001 * j;
+  }
+  learning::Hyperparameters h;
+  h.log_signal_variance = std::log(0.04);
+  h.log_length_scales = Eigen::VectorXd::Constant(p, std::log(g.l));
+  h.log_noise_variance = std::log(1e-8);
+  learning::GpOptions o;
+  o.mean = learning::MeanType::kZero;
+  g.gp = std::make_shared<learning::MultiOutputGp>(o);
+  g.gp->Compute(X, Y, std::vector<learning::Hyperparameters>(outputs, h));
+  return g;
+}
+
+// 2.5 length scales from the nearest training input in coordinate 0 (d^2 ~ 7 l^2 in all):
+// certainty ~ exp(-d^2 / l^2) ~ 1e-3 < gate_lower = 0.05, yet the ungated mean
+// ~ exp(-d^2 / 2 l^2) 0.1 ~ 3e-3 is not 0 (the kernel has not underflowed), so a zero
+// there is the gate's, not round-off's.
+Eigen::VectorXd FarPoint(const GatedGp& g) {
+  Eigen::VectorXd x = g.center;
+  x[0] -= 2.5 * g.l;
+  return x;
+}
+
+TEST(GpGating, FarFromTheDataTheCorrectionIsExactlyZeroAndTheObserverTheNominalOne) {
+  const Model m = PaperModel();
+  const int nq = m.nq(), nu = m.nu();
+  GpInputOptions off;
+  off.gate = false;
+  {  // Input q, at one posture.
+    const GatedGp g = MakeGatedGp(Eigen::VectorXd::Constant(nq, 0.02), nq);
+    GpCorrection gated(g.gp, nq, nu), ungated(g.gp, nq, nu, off);
+    const Eigen::VectorXd q = FarPoint(g), u = Eigen::VectorXd::Zero(nu);
+    Eigen::VectorXd psi_gated, psi_raw, mean, var, raw_var;
+    gated.Calc(q, u, &psi_gated);
+    ungated.Calc(q, u, &psi_raw);
+    EXPECT_GT(psi_raw.cwiseAbs().minCoeff(), 1e-4);
+    EXPECT_EQ(psi_gated, Eigen::VectorXd::Zero(nq));
+    // Its error's second moment is then var + mu^2 (Psi - 0 under the posterior).
+    gated.CalcWithVariance(q, u, &mean, &var);
+    ungated.CalcWithVariance(q, u, &psi_raw, &raw_var);
+    EXPECT_EQ(mean, Eigen::VectorXd::Zero(nq));
+    for (int j = 0; j < nq; ++j) {
+      EXPECT_DOUBLE_EQ(var[j], raw_var[j] + psi_raw[j] * psi_raw[j]) << j;
+      EXPECT_GT(raw_var[j], 0.9 * 0.04) << j;  // nearly the prior: certainty < 0.1
+    }
+  }
+  // Input u (scale 1), a whole log under the constant input PaperInput(), which is the far
+  // point of a GP trained 2.5 length scales away: the gated learned observer IS the nominal
+  // eq. (11), bit for bit, and the ungated one is not (its tails still correct).
+  Eigen::VectorXd c = PaperInput();
+  c[0] += 2.5 * 2e-3;
+  const GatedGp g = MakeGatedGp(c, nq);
+  ASSERT_TRUE(FarPoint(g).isApprox(PaperInput()));
+  GpInputOptions u_in;
+  u_in.input = GpInput::kU;
+  u_in.u_scale = 1.0;
+  GpInputOptions u_off = u_in;
+  u_off.gate = false;
+  Plant13 plant{m, [](double) { return PaperInput(); }, [](double) { return Eigen::VectorXd::Zero(6); }};
+  Eigen::VectorXd t;
+  Eigen::MatrixXd Q, U;
+  plant.Run(2.0, 1e-3, 10, &t, &Q, &U);
+  auto learned = MakeLearnedConstantGainObserver(m, 5.0, std::make_shared<GpCorrection>(g.gp, nq, nu, u_in));
+  auto nominal = MakeConstantGainObserver(m, 5.0);
+  auto raw = MakeLearnedConstantGainObserver(m, 5.0, std::make_shared<GpCorrection>(g.gp, nq, nu, u_off));
+  const EstimateLog b = RunObserver(nominal.get(), t, Q, U);
+  EXPECT_EQ(RunObserver(learned.get(), t, Q, U).tau_hat, b.tau_hat);
+  EXPECT_GT((RunObserver(raw.get(), t, Q, U).tau_hat - b.tau_hat).cwiseAbs().maxCoeff(), 1e-4);
+}
+
+TEST(GpGating, AtTheDataTheFullMeanAndInBetweenInProportionToTheCertainty) {
+  const Model m = PaperModel();
+  const int nq = m.nq();
+  const GatedGp g = MakeGatedGp(Eigen::VectorXd::Constant(nq, 0.02), nq);
+  GpCorrection gated(g.gp, nq, m.nu());
+  GpInputOptions off;
+  off.gate = false;
+  GpCorrection ungated(g.gp, nq, m.nu(), off);
+  const Eigen::VectorXd u = Eigen::VectorXd::Zero(m.nu());
+  Eigen::VectorXd psi_gated, psi_raw, var;
+  // At a training input: certainty 1 - 1e-8 / 0.04 > gate_upper: the mean itself.
+  const Eigen::VectorXd q0 = g.gp->exact_output(0).Inputs().row(1).transpose();
+  gated.Calc(q0, u, &psi_gated);
+  ungated.Calc(q0, u, &psi_raw);
+  EXPECT_EQ(psi_gated, psi_raw);
+  // Between: the gate is the ramp of the certainty, g = (c - 0.05) / (0.5 - 0.05).
+  Eigen::VectorXd q = g.center;
+  q[0] -= 1.1 * g.l;
+  gated.Calc(q, u, &psi_gated);
+  ungated.CalcWithVariance(q, u, &psi_raw, &var);
+  int between = 0;
+  for (int j = 0; j < nq; ++j) {
+    const double c = 1.0 - var[j] / 0.04;
+    const double expected = std::clamp((c - 0.05) / 0.45, 0.0, 1.0);
+    EXPECT_NEAR(psi_gated[j], expected * psi_raw[j], 1e-12 * std::abs(psi_raw[j])) << j;
+    between += expected > 0.0 && expected < 1.0;
+  }
+  EXPECT_EQ(between, nq);  // the point was chosen inside the ramp for every output
+}
+
+TEST(GpGating, InvalidGateOptionsAreRefused) {
+  GpInputOptions o;
+  std::string e;
+  EXPECT_TRUE(o.IsValid(&e));
+  o.gate_lower = 0.6;  // above gate_upper
+  EXPECT_FALSE(o.IsValid(&e));
+  EXPECT_NE(e.find("gate_lower"), std::string::npos) << e;
+  o.gate = false;  // ignored when off
+  EXPECT_TRUE(o.IsValid(&e));
+}
+
+// gp.yaml's input record (issue 19): written as the inputs are, and a GP trained on one
+// input is refused for another.
+TEST(GpInputRecord, RoundTripAndMismatchesAreRefusedNamingTheField) {
+  GpInputOptions u_in;
+  u_in.input = GpInput::kU;
+  u_in.u_scale = 2.5e-5;
+  const learning::GpInputRecord r = MakeGpInputRecord(u_in, 3, 2);
+  EXPECT_EQ(r.kind, "u");
+  EXPECT_EQ(r.scale, (std::vector<double>{2.5e-5, 2.5e-5}));
+  GpInputOptions got;  // defaults (q, 1e-5), nothing given: the file's values win
+  ApplyGpInputRecord(r, "gp.yaml", 3, 2, false, false, &got);
+  EXPECT_EQ(got.input, GpInput::kU);
+  EXPECT_EQ(got.u_scale, 2.5e-5);
+  GpInputOptions q_given;  // --gp_input=q given explicitly
+  try {
+    ApplyGpInputRecord(r, "gp.yaml", 3, 2, true, false, &q_given);
+    ADD_FAILURE() << "a q input accepted for a GP trained on u";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("gp.yaml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("input.kind"), std::string::npos) << e.what();
+  }
+  GpInputOptions scale_given;
+  scale_given.input = GpInput::kU;
+  scale_given.u_scale = 1e-5;
+  EXPECT_THROW(ApplyGpInputRecord(r, "gp.yaml", 3, 2, true, true, &scale_given), InputError);
+  // A record whose scales are not of its kind's form (2 u scales for nu = 3).
+  EXPECT_THROW(ApplyGpInputRecord(r, "gp.yaml", 3, 3, false, false, &got), InputError);
+  // No record: the options stay.
+  GpInputOptions keep;
+  ApplyGpInputRecord(learning::GpInputRecord{}, "gp.yaml", 3, 2, false, false, &keep);
+  EXPECT_EQ(keep.input, GpInput::kQ);
 }
 
 TEST(Theorem3, VarianceOfTauHatIsGammaSigmaSquaredOverTwo) {
