@@ -2,8 +2,10 @@
 
 #include <glog/logging.h>
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
+#include <vector>
 
 #include "problems/errors.h"
 
@@ -35,7 +37,55 @@ bool Algorithm1Options::IsValid(std::string* error) const {
     return false;
   }
   if (!inputs.IsValid(error)) return false;
+  for (double sd : q_noise_sd) {
+    if (!(sd >= 0.0) || !std::isfinite(sd)) {
+      *error = "q_noise_sd must be >= 0 and finite";
+      return false;
+    }
+  }
+  if (!(length_scale_noise_factor > 0.0) || !std::isfinite(length_scale_noise_factor)) {
+    *error = "length_scale_noise_factor must be positive and finite";
+    return false;
+  }
   return gp.IsValid(error);
+}
+
+namespace {
+
+// options.gp with the floors of Algorithm1Options::q_noise_sd (algorithm1.h).
+learning::GpOptions WithNoisePriors(const Model& model, double gamma0, const Algorithm1Options& o) {
+  learning::GpOptions gp = o.gp;
+  if (o.q_noise_sd.empty()) return gp;
+  const int nq = model.nq(), nu = model.nu();
+  const Eigen::Map<const Eigen::VectorXd> sd(o.q_noise_sd.data(), nq);
+  if (o.inputs.input != GpInput::kU) {
+    gp.fit.min_length_scales.assign(o.inputs.InputDim(nq, nu), 0.0);
+    for (int i = 0; i < nq; ++i) gp.fit.min_length_scales[i] = o.length_scale_noise_factor * sd[i];
+  }
+  const Eigen::MatrixXd S = gamma0 * gamma0 * model.damping * sd.array().square().matrix().asDiagonal() *
+                            model.damping.transpose();
+  gp.min_noise_variances.assign(S.diagonal().data(), S.diagonal().data() + nq);
+  return gp;
+}
+
+}  // namespace
+
+std::vector<double> EstimateWhiteNoiseSd(const Eigen::MatrixXd& x) {
+  CHECK_GE(x.rows(), 3) << "EstimateWhiteNoiseSd needs >= 3 samples";
+  std::vector<double> sd(x.cols());
+  std::vector<double> d(x.rows() - 2);
+  for (Eigen::Index j = 0; j < x.cols(); ++j) {
+    for (Eigen::Index k = 1; k + 1 < x.rows(); ++k) {
+      d[k - 1] = x(k + 1, j) - 2.0 * x(k, j) + x(k - 1, j);
+    }
+    auto mid = d.begin() + d.size() / 2;
+    std::nth_element(d.begin(), mid, d.end());
+    const double med = *mid;
+    for (double& v : d) v = std::abs(v - med);
+    std::nth_element(d.begin(), mid, d.end());
+    sd[j] = 1.4826 * *mid / std::sqrt(6.0);
+  }
+  return sd;
 }
 
 Algorithm1Trainer::Algorithm1Trainer(const Model& model, double gamma0,
@@ -44,7 +94,12 @@ Algorithm1Trainer::Algorithm1Trainer(const Model& model, double gamma0,
     : model_(model), options_(options), gp_(std::move(gp)) {
   std::string error;
   if (!options_.IsValid(&error)) throw InputError("", 0, "algorithm 1 options", error);
-  if (gp_ == nullptr) gp_ = std::make_shared<learning::MultiOutputGp>(options_.gp);
+  if (!options_.q_noise_sd.empty() && static_cast<int>(options_.q_noise_sd.size()) != model.nq()) {
+    throw InputError("", 0, "algorithm 1 options",
+                     "q_noise_sd: " + std::to_string(options_.q_noise_sd.size()) + " values, expected nq = " +
+                         std::to_string(model.nq()));
+  }
+  if (gp_ == nullptr) gp_ = std::make_shared<learning::MultiOutputGp>(WithNoisePriors(model, gamma0, options_));
   correction_ = std::make_shared<GpCorrection>(gp_, model.nq(), model.nu(), options_.inputs);
   observer_ = MakeLearnedConstantGainObserver(model, gamma0, correction_);
   u_hold_.setZero(model.nu());

@@ -46,6 +46,15 @@ struct Algorithm1Options {
   double u_tolerance = 1.0;          // [units of u] (Pa on the twin)
   int max_appends_per_hold = 1;      // >= 1
   int initial_fit_samples = 2;       // >= 2: first Fit after this many samples
+  // Priors of the GP fit from the measurement noise of q (issue 19; empty: none). With
+  // q_noise_sd (nq values [m], e.g. EstimateWhiteNoiseSd of the log's q) the length scales
+  // of q inputs are floored at length_scale_noise_factor x q_noise_sd (an ARD fit on a few
+  // noisy steady states otherwise can pick length scales below the noise, and Psi_hat(noisy
+  // q) then jumps between samples), and output j's noise variance at the part of the
+  // target's noise that q's noise alone puts there, (gamma0 D diag(sd^2) D gamma0)_jj
+  // (tau_hat = gamma0 D (q - qhat) passes q's noise through unfiltered).
+  std::vector<double> q_noise_sd;
+  double length_scale_noise_factor = 3.0;  // > 0
   GpInputOptions inputs;
   learning::GpOptions gp;
   bool IsValid(std::string* error) const;
@@ -111,6 +120,12 @@ class Algorithm1Trainer {
   Eigen::VectorXd qhat_dot_filtered_;
   double t_last_ = 0.0;
 };
+
+// Per column of x (N x n, N >= 3, a log's q at a steady sample rate): the standard deviation
+// of its white measurement noise, 1.4826 MAD(second differences) / sqrt(6). The second
+// difference of white noise has variance 6 sd^2, that of smooth motion is O(h^2 q''), and
+// the median ignores the steps of a hold program.
+std::vector<double> EstimateWhiteNoiseSd(const Eigen::MatrixXd& x);
 
 // Runs Algorithm 1 over a whole log (t N, q N x nq, u N x nu) in the training phase.
 struct TrainingResult {

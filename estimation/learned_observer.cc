@@ -132,15 +132,10 @@ void GpCorrection::Calc(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
   ApplyGate(psi, nullptr);
 }
 
-void GpCorrection::ApplyGate(Eigen::VectorXd* mean, Eigen::VectorXd* variance) {
+void GpCorrection::ApplyGate(Eigen::VectorXd* mean, const Eigen::VectorXd* variance) {
   if (!inputs_.gate) return;
   const Eigen::VectorXd& var = variance != nullptr ? *variance : var_;
-  for (int j = 0; j < nq_; ++j) {
-    const double g = inputs_.Gate(var[j], gp_->prior_variance(j));
-    const double left = (1.0 - g) * (*mean)[j];
-    (*mean)[j] *= g;
-    if (variance != nullptr) (*variance)[j] += left * left;
-  }
+  for (int j = 0; j < nq_; ++j) (*mean)[j] *= inputs_.Gate(var[j], gp_->prior_variance(j));
 }
 
 void GpCorrection::CalcWithVariance(const Eigen::VectorXd& q, const Eigen::VectorXd& u,

@@ -52,10 +52,15 @@ GpInput ParseGpInput(const std::string& name);
 // so Psi_hat = 0 EXACTLY (the nominal observer) where c_j <= gate_lower, and the full mean
 // where c_j >= gate_upper. The defaults come from the squared-exponential kernel's geometry,
 // not from any evaluation set: one training input at distance d gives c ~ exp(-d^2 / l^2), so
-// 0.5 is d ~ 0.8 length scales and 0.05 is d ~ 1.7 length scales. The error left,
-// Psi - g mu, has posterior mean (1 - g) mu and variance var: its second moment
-// var + ((1 - g) mu)^2 is the variance GpCorrection::CalcWithVariance reports for the
-// predicted covariance (far from the data, sigma_f^2 + mu^2: the prior model error).
+// 0.5 is d ~ 0.8 length scales and 0.05 is d ~ 1.7 length scales. The variance that goes
+// into the predicted covariance is the GP's posterior variance var (-> sigma_f^2 far from
+// the data). The error left, Psi - g mu, also has a mean (1 - g) mu; it is not added: where
+// the gate is off the observer is the nominal one, whose model error at postures it was not
+// trained on is what the calibrated model-error term of estimate_covariance.h measures (on
+// calibration holds, which are not training states either), so adding it would count that
+// error twice. (A first version added ((1 - g) mu)^2; on the quick held-out run, seed 303, it
+// made the paper arm's learned observer 30x too conservative, 0.04 % false alarms for 1 %:
+// found on an evaluation set, so say so, see docs/evaluation.md.)
 // gate = false: the paper's Psi_hat = mu everywhere.
 struct GpInputOptions {
   GpInput input = GpInput::kQ;
@@ -98,8 +103,8 @@ class GpCorrection final : public ModelCorrection {
   int nq() const override { return nq_; }
   int nu() const override { return nu_; }
   void Calc(const Eigen::VectorXd& q, const Eigen::VectorXd& u, Eigen::VectorXd* psi) override;
-  // Psi_hat (the gated mean, as Calc) and the second moment of Psi - Psi_hat (var +
-  // ((1 - g) mu)^2, above; var alone with gate = false), nq each; 0 when unconditioned.
+  // Psi_hat (the gated mean, as Calc) and the GP's posterior variance var of Psi (above),
+  // nq each; 0 when unconditioned.
   void CalcWithVariance(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
                         Eigen::VectorXd* mean, Eigen::VectorXd* variance);
   const learning::MultiOutputGp& gp() const { return *gp_; }
@@ -111,9 +116,8 @@ class GpCorrection final : public ModelCorrection {
   std::shared_ptr<learning::MultiOutputGp> gp_;
   int nq_, nu_;
   GpInputOptions inputs_;
-  // Applies the gate to mean (and, when variance is non-null, turns var into the error's
-  // second moment).
-  void ApplyGate(Eigen::VectorXd* mean, Eigen::VectorXd* variance);
+  // Multiplies mean by the gate of each output's variance (var_ when variance is null).
+  void ApplyGate(Eigen::VectorXd* mean, const Eigen::VectorXd* variance);
   learning::PredictWorkspace ws_;
   Eigen::VectorXd x_, var_;
 };

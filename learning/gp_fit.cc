@@ -6,6 +6,7 @@
 #include <atomic>
 #include <memory>
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -29,6 +30,13 @@ bool FitOptions::IsValid(std::string* error) const {
   }
   if (!(bound_penalty >= 0.0)) { *error = "bound_penalty must be >= 0"; return false; }
   if (num_threads < 1) { *error = "num_threads must be >= 1"; return false; }
+  for (double l : min_length_scales) {
+    if (!(l >= 0.0) || !std::isfinite(l)) { *error = "min_length_scales must be >= 0 and finite"; return false; }
+  }
+  if (!(min_noise_variance >= 0.0) || !std::isfinite(min_noise_variance)) {
+    *error = "min_noise_variance must be >= 0 and finite";
+    return false;
+  }
   return true;
 }
 
@@ -274,6 +282,22 @@ ThetaBox DefaultThetaBox(const Eigen::MatrixXd& Xt, const Eigen::VectorXd& y) {
   return box;
 }
 
+ThetaBox FlooredThetaBox(const Eigen::MatrixXd& Xt, const Eigen::VectorXd& y, const FitOptions& options) {
+  ThetaBox box = DefaultThetaBox(Xt, y);
+  const Eigen::Index p = Xt.rows();
+  const auto& floors = options.min_length_scales;
+  CHECK(floors.empty() || static_cast<Eigen::Index>(floors.size()) == p)
+      << "min_length_scales: " << floors.size() << " values for input dimension " << p;
+  auto raise = [&box](Eigen::Index i, double floor) {
+    if (!(floor > 0.0)) return;
+    box.lower[i] = std::max(box.lower[i], std::log(floor));
+    box.upper[i] = std::max(box.upper[i], box.lower[i]);
+  };
+  for (size_t d = 0; d < floors.size(); ++d) raise(1 + static_cast<Eigen::Index>(d), floors[d]);
+  raise(p + 1, options.min_noise_variance);
+  return box;
+}
+
 FitSummary FitExactHyperparameters(KernelType kernel, MeanType mean, const JitterOptions& jitter,
                                    const Eigen::MatrixXd& Xt, const Eigen::VectorXd& y,
                                    const FitOptions& options, const Eigen::VectorXd& theta0) {
@@ -293,7 +317,7 @@ FitSummary FitExactHyperparameters(KernelType kernel, MeanType mean, const Jitte
   };
   return MaximizeLogMarginalLikelihood(make_objective,
                                        theta0.size() > 0 ? theta0 : DefaultTheta(Xt, y),
-                                       DefaultThetaBox(Xt, y), fit_options);
+                                       FlooredThetaBox(Xt, y, options), fit_options);
 }
 
 FitSummary FitSparseHyperparameters(KernelType kernel, MeanType mean, const JitterOptions& jitter,
@@ -310,7 +334,7 @@ FitSummary FitSparseHyperparameters(KernelType kernel, MeanType mean, const Jitt
   };
   return MaximizeLogMarginalLikelihood(make_objective,
                                        theta0.size() > 0 ? theta0 : DefaultTheta(Xt, y),
-                                       DefaultThetaBox(Xt, y), options);
+                                       FlooredThetaBox(Xt, y, options), options);
 }
 
 }  // namespace softdob::learning

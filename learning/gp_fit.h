@@ -28,6 +28,12 @@ struct FitOptions {
   int num_threads = 1;          // starts (N < 600) or factorisations (N >= 600) in
                                 // parallel; results do not depend on it
   bool log_progress = false;    // one glog INFO line per start
+  // Floors on the box (issue 19; 0 or empty: none). min_length_scales (p values, 0 for no
+  // floor in a dimension): length scales no shorter than what the inputs' own noise lets
+  // the data resolve. min_noise_variance: sigma_n^2 no smaller than the targets' known
+  // measurement noise. A floor above the box's upper end raises that end to the floor.
+  std::vector<double> min_length_scales;
+  double min_noise_variance = 0.0;
 
   bool IsValid(std::string* error) const;
 };
@@ -83,6 +89,9 @@ FitSummary MaximizeLogMarginalLikelihood(const std::function<LmlObjective()>& ma
 // Xt: p x n, y: n.
 Eigen::VectorXd DefaultTheta(const Eigen::MatrixXd& Xt, const Eigen::VectorXd& y);
 ThetaBox DefaultThetaBox(const Eigen::MatrixXd& Xt, const Eigen::VectorXd& y);
+// DefaultThetaBox with options' floors applied (the box both fits below use). CHECKs that
+// min_length_scales is empty or of size Xt.rows().
+ThetaBox FlooredThetaBox(const Eigen::MatrixXd& Xt, const Eigen::VectorXd& y, const FitOptions& options);
 
 // Fits the hyperparameters of one exact output (CalcLogMarginalLikelihood, analytic
 // gradient) from theta0 (DefaultTheta when empty; a warm start for refits) within

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <exception>
 #include <mutex>
 #include <sstream>
@@ -18,6 +19,12 @@ bool GpOptions::IsValid(std::string* error) const {
   if (num_inducing < 0) {
     *error = "num_inducing must be >= 0 (0 = exact GP)";
     return false;
+  }
+  for (double v : min_noise_variances) {
+    if (!(v >= 0.0) || !std::isfinite(v)) {
+      *error = "min_noise_variances must be >= 0 and finite";
+      return false;
+    }
   }
   return jitter.IsValid(error) && fit.IsValid(error);
 }
@@ -138,17 +145,22 @@ MultiOutputFitSummary MultiOutputGp::FitAll(const Eigen::MatrixXd& X, const Eige
   } else {
     exact.assign(r, ExactGp({options_.kernel, options_.mean, options_.jitter}, p));
   }
+  if (!options_.min_noise_variances.empty()) {
+    CHECK_EQ(static_cast<int>(options_.min_noise_variances.size()), r) << "min_noise_variances";
+  }
   auto task = [&](int j) {
     const Eigen::VectorXd y = Y.col(j);
     const Eigen::VectorXd warm = j < static_cast<int>(warm_starts.size()) ? warm_starts[j] : Eigen::VectorXd();
+    FitOptions fit_j = per_output;
+    if (!options_.min_noise_variances.empty()) fit_j.min_noise_variance = options_.min_noise_variances[j];
     FitSummary& s = summary.outputs[j];
     if (is_sparse()) {
       s = FitSparseHyperparameters(options_.kernel, options_.mean, options_.jitter, Xt, y, Zt,
-                                   per_output, warm);
+                                   fit_j, warm);
       sparse[j].Compute(Z, X, y, Hyperparameters::Unpack(s.theta));
     } else {
       s = FitExactHyperparameters(options_.kernel, options_.mean, options_.jitter, Xt, y,
-                                  per_output, warm);
+                                  fit_j, warm);
       exact[j].Compute(X, y, Hyperparameters::Unpack(s.theta));
     }
     if (options_.fit.log_progress) LOG(INFO) << "output " << j + 1 << "/" << r << ": " << s.BriefReport();

@@ -23,6 +23,9 @@ struct GpOptions {
   int num_inducing = 0;
   uint64_t inducing_seed = 1;
   FitOptions fit;
+  // Per-output floors on sigma_n^2 (r values; empty: fit.min_noise_variance for all). Like
+  // fit's floors they shape fits and refits only; gp_io does not store them.
+  std::vector<double> min_noise_variances;
 
   bool IsValid(std::string* error) const;
 };

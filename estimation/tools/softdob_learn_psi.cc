@@ -46,6 +46,10 @@ DEFINE_double(gp_u_scale, 0,
               "Scale of u in the GP input for --gp_input=qu or u; 0 (default): 1 / the largest "
               "range of a u coordinate over the log, so that Pa and N m inputs both come out O(1). "
               "Recorded in gp.yaml, which softdob_estimate then uses.");
+DEFINE_bool(noise_priors, true,
+            "Floor the GP's length scales on q at 3x the mocap noise and its noise variances at "
+            "what that noise alone puts into tau_hat (algorithm1.h), the noise estimated from the "
+            "log (EstimateWhiteNoiseSd). false: the box of learning/gp_fit.h only.");
 DEFINE_string(kernel, "se", "GP kernel: se or matern52.");
 DEFINE_int32(restarts, 3, "Hyperparameter fit starts (>= 1).");
 DEFINE_uint64(seed, 1, "Seed of the fit restarts.");
@@ -105,6 +109,7 @@ int Run() {
   const Eigen::MatrixXd& u = log.u;
 
   if (FLAGS_gp_u_scale == 0) o.inputs.u_scale = AutoUScale(u);
+  if (FLAGS_noise_priors && q.rows() >= 3) o.q_noise_sd = EstimateWhiteNoiseSd(q);
   Algorithm1Trainer trainer(model, FLAGS_gamma0, o);
   const TrainingResult r = RunAlgorithm1(&trainer, t, q, u);
   const int n = static_cast<int>(r.samples.size());
@@ -141,6 +146,7 @@ int Run() {
   j["gp_input"] = FLAGS_gp_input;
   j["gp_u_scale"] = o.inputs.u_scale;
   j["gp_u_scale_from_data"] = FLAGS_gp_u_scale == 0;
+  j["q_noise_sd_m"] = o.q_noise_sd;  // [] with --noise_priors=false
   j["samples"] = n;
   std::vector<double> times;
   for (const auto& s : r.samples) times.push_back(s.t);

@@ -71,7 +71,7 @@ TEST_F(LearnPsiCliTest, OutputsCarryTheSteadyStatesAndTheGpReproducesThem) {
   for (const auto& [k, v] : j.items()) keys.insert(k);
   EXPECT_EQ(keys, (std::set<std::string>{"model", "log", "gamma0_per_s", "eps_m_per_s", "dwell_s",
                                          "qhat_dot_filter_s", "u_tolerance", "gp_input", "gp_u_scale",
-                                         "gp_u_scale_from_data", "samples", "sample_times_s",
+                                         "gp_u_scale_from_data", "q_noise_sd_m", "samples", "sample_times_s",
                                          "rejected_rows", "fit", "fit_success", "wall_seconds"}));
   EXPECT_EQ(j["gamma0_per_s"], 1.0);
   EXPECT_EQ(j["eps_m_per_s"], 1e-3);

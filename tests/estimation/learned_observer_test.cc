@@ -345,14 +345,12 @@ TEST(GpGating, FarFromTheDataTheCorrectionIsExactlyZeroAndTheObserverTheNominalO
     ungated.Calc(q, u, &psi_raw);
     EXPECT_GT(psi_raw.cwiseAbs().minCoeff(), 1e-4);
     EXPECT_EQ(psi_gated, Eigen::VectorXd::Zero(nq));
-    // Its error's second moment is then var + mu^2 (Psi - 0 under the posterior).
+    // The variance reported for the covariance is the GP's own, gated or not.
     gated.CalcWithVariance(q, u, &mean, &var);
     ungated.CalcWithVariance(q, u, &psi_raw, &raw_var);
     EXPECT_EQ(mean, Eigen::VectorXd::Zero(nq));
-    for (int j = 0; j < nq; ++j) {
-      EXPECT_DOUBLE_EQ(var[j], raw_var[j] + psi_raw[j] * psi_raw[j]) << j;
-      EXPECT_GT(raw_var[j], 0.9 * 0.04) << j;  // nearly the prior: certainty < 0.1
-    }
+    EXPECT_EQ(var, raw_var);
+    for (int j = 0; j < nq; ++j) EXPECT_GT(raw_var[j], 0.9 * 0.04) << j;  // nearly the prior: certainty < 0.1
   }
   // Input u (scale 1), a whole log under the constant input PaperInput(), which is the far
   // point of a GP trained 2.5 length scales away: the gated learned observer IS the nominal

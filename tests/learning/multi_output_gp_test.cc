@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "learning/errors.h"
 #include "learning/gp_io.h"
@@ -180,6 +181,67 @@ TEST(GpIoTest, SaveLoadRoundTripIsIdentical) {
     EXPECT_EQ(loaded.num_samples(), 101);
     std::remove(path.c_str());
   }
+}
+
+// The input record (issue 19): saved and loaded as written, absent from a file saved
+// without one, and a record of the wrong size refused naming input.scale.
+TEST(GpIoTest, InputRecordRoundTripsAndAWrongOneIsRefused) {
+  Eigen::MatrixXd X, Y;
+  MakeMultiOutputData(20, 3, &X, &Y);
+  MultiOutputGp gp(GpOptions{});
+  gp.Fit(X, Y);
+  const std::string with = TempPath("record.yaml"), without = TempPath("no_record.yaml");
+  SaveGp(gp, with, GpInputRecord{"qu", {1.0, 1.0, 2.5e-5}});
+  SaveGp(gp, without);
+  GpInputRecord r;
+  LoadGp(with, 3, 3, &r);
+  EXPECT_EQ(r.kind, "qu");
+  EXPECT_EQ(r.scale, (std::vector<double>{1.0, 1.0, 2.5e-5}));
+  LoadGp(without, 3, 3, &r);
+  EXPECT_FALSE(r.recorded());
+  std::ifstream in(with);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const size_t at = text.find("2.5000000000000001e-05");
+  ASSERT_NE(at, std::string::npos) << text.substr(0, 600);
+  text.replace(at, std::string("2.5000000000000001e-05").size(), "2.5e-05, 3");
+  try {
+    ParseGp(text, "bad.yaml");
+    FAIL();
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.yaml: input.scale: expected 3 values"), std::string::npos) << e.what();
+  }
+}
+
+// Floors on the fit (issue 19): a sine of period 0.1 on [0, 1] wants a length scale of
+// ~0.06 (measured 0.064) and clean data a noise variance near the box's bottom; with
+// floors at 0.3 and 1e-3 the fit stays at them. The box is a soft quadratic penalty
+// (gp_fit.h), so a floor holds up to where the penalty's slope matches the likelihood's:
+// 0.8 x the floor still tells a floor from none (0.5 x the floor and less without it).
+TEST(MultiOutputGpTest, LengthScaleAndNoiseFloorsHold) {
+  const int n = 40;
+  const double floor_l = 0.3, floor_v = 1e-3;
+  Eigen::MatrixXd X(n, 1), Y(n, 1);
+  for (int i = 0; i < n; ++i) {
+    X(i, 0) = i / (n - 1.0);
+    Y(i, 0) = std::sin(2.0 * M_PI * X(i, 0) / 0.1) + 0.1 * X(i, 0);
+  }
+  GpOptions free;
+  free.fit.restarts = 2;
+  MultiOutputGp a(free);
+  a.Fit(X, Y);
+  GpOptions floored = free;
+  floored.fit.min_length_scales = {floor_l};
+  floored.min_noise_variances = {floor_v};
+  MultiOutputGp b(floored);
+  b.Fit(X, Y);
+  const double l_free = a.hyperparameters()[0].length_scales()[0];
+  const double l_floor = b.hyperparameters()[0].length_scales()[0];
+  EXPECT_LT(l_free, 0.5 * floor_l) << "the data must want a short length scale for this test";
+  EXPECT_GT(l_floor, 0.8 * floor_l);
+  EXPECT_LT(a.noise_variances()[0], 0.1 * floor_v);
+  EXPECT_GT(b.noise_variances()[0], 0.8 * floor_v);
 }
 
 TEST(GpIoTest, LoadErrorsAreClear) {
