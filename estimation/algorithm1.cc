@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -109,6 +112,8 @@ UpdateStatus Algorithm1Trainer::Reset(double t0, const Eigen::VectorXd& q0,
                                       const Eigen::VectorXd& u0) {
   last_status_ = observer_->Reset(t0, q0, u0);
   in_window_ = false;
+  quiet_ = false;
+  ++hold_index_;  // u_hold_ restarts at u0
   steady_ = false;
   appends_this_hold_ = 0;
   u_hold_ = u0;
@@ -136,9 +141,11 @@ TrainerEvent Algorithm1Trainer::Update(double t, const Eigen::VectorXd& q,
     u_hold_ = u;
     appends_this_hold_ = 0;
     in_window_ = false;
+    ++hold_index_;
   }
   // Algorithm 1, line 5 (as intended): ||qhat'|| < eps with u constant, for dwell_time.
   const bool quiet = u_held && qhat_dot_filtered_.norm() < options_.qhat_dot_threshold;
+  quiet_ = quiet;
   if (!quiet) {
     in_window_ = false;
     steady_ = false;
@@ -191,6 +198,57 @@ bool Algorithm1Trainer::Refit(learning::MultiOutputFitSummary* summary) {
   return s.success();
 }
 
+namespace {
+
+// Per hold (rows with one hold index): what the steady-state test saw, and why no sample.
+std::vector<HoldDiagnostic> DiagnoseHolds(const Eigen::VectorXd& t, const std::vector<int>& hold,
+                                          const std::vector<double>& qd_norm,
+                                          const std::vector<bool>& quiet,
+                                          const std::vector<bool>& evaluated,
+                                          const std::vector<int>& sample_rows,
+                                          const Algorithm1Options& o) {
+  std::vector<HoldDiagnostic> out;
+  const size_t n = hold.size();
+  for (size_t k0 = 0; k0 < n;) {
+    size_t k1 = k0;
+    while (k1 < n && hold[k1] == hold[k0]) ++k1;
+    HoldDiagnostic d;
+    d.t_start = t[k0];
+    d.t_end = t[k1 - 1];
+    d.qhat_dot_end = qd_norm[k1 - 1];
+    d.qhat_dot_min = std::numeric_limits<double>::infinity();  // over the rows the test saw
+    for (size_t k = k0; k < k1; ++k) {
+      if (evaluated[k]) d.qhat_dot_min = std::min(d.qhat_dot_min, qd_norm[k]);
+    }
+    for (int row : sample_rows) d.appended += row >= static_cast<int>(k0) && row < static_cast<int>(k1);
+    double run_start = -1.0;
+    for (size_t k = k0; k < k1; ++k) {
+      if (!quiet[k]) {
+        run_start = -1.0;
+        continue;
+      }
+      if (run_start < 0) run_start = t[k];
+      d.longest_quiet = std::max(d.longest_quiet, t[k] - run_start);
+    }
+    std::ostringstream why;
+    if (d.appended > 0) {
+      why << "steady";
+    } else if (d.t_end - d.t_start < o.dwell_time) {
+      why << "shorter than the dwell (" << d.t_end - d.t_start << " s < " << o.dwell_time << " s)";
+    } else if (d.qhat_dot_min >= o.qhat_dot_threshold) {
+      why << "||qhat'|| never below eps (min " << d.qhat_dot_min << " m/s >= " << o.qhat_dot_threshold << ")";
+    } else {
+      why << "quiet for at most " << d.longest_quiet << " s < the dwell " << o.dwell_time << " s";
+    }
+    d.reason = why.str();
+    out.push_back(d);
+    k0 = k1;
+  }
+  return out;
+}
+
+}  // namespace
+
 TrainingResult RunAlgorithm1(Algorithm1Trainer* trainer, const Eigen::VectorXd& t,
                              const Eigen::MatrixXd& q, const Eigen::MatrixXd& u) {
   const Eigen::Index n = t.size();
@@ -206,11 +264,15 @@ TrainingResult RunAlgorithm1(Algorithm1Trainer* trainer, const Eigen::VectorXd& 
   r.estimates.status.assign(n, UpdateStatus::kOk);
   r.steady.setZero(n);
   if (n == 0) return r;
+  std::vector<int> hold(n);
+  std::vector<double> qd_norm(n);
+  std::vector<bool> quiet(n), evaluated(n);  // evaluated: a row the steady-state test saw
   const size_t before = trainer->samples().size();
   for (Eigen::Index k = 0; k < n; ++k) {
     const Eigen::VectorXd qk = q.row(k).transpose(), uk = u.row(k).transpose();
     UpdateStatus st;
-    if (k == 0 || !trainer->observer()->is_reset()) {
+    const bool reset_row = k == 0 || !trainer->observer()->is_reset();
+    if (reset_row) {
       st = trainer->Reset(t[k], qk, uk);
     } else {
       trainer->Update(t[k], qk, uk);
@@ -226,8 +288,13 @@ TrainingResult RunAlgorithm1(Algorithm1Trainer* trainer, const Eigen::VectorXd& 
     r.estimates.gamma[k] = e.gamma;
     r.estimates.correction[k] = e.correction;
     r.steady[k] = trainer->at_steady_state() ? 1 : 0;
+    hold[k] = trainer->hold_index();
+    qd_norm[k] = trainer->qhat_dot_norm();
+    evaluated[k] = k > 0 && !reset_row;
+    quiet[k] = evaluated[k] && trainer->quiet();
   }
   r.estimates.rejected = r.rejected;
+  r.holds = DiagnoseHolds(t, hold, qd_norm, quiet, evaluated, r.sample_rows, trainer->options());
   r.samples.assign(trainer->samples().begin() + static_cast<long>(before), trainer->samples().end());
   return r;
 }

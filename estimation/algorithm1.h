@@ -94,6 +94,12 @@ class Algorithm1Trainer {
   bool Refit(learning::MultiOutputFitSummary* summary = nullptr);
 
   bool at_steady_state() const { return steady_; }
+  // The steady-state test's state after the last Update: the (filtered) ||qhat'||, whether
+  // it was quiet (||qhat'|| < eps with u held), and the number of holds begun so far (a
+  // change of u beyond u_tolerance begins one).
+  double qhat_dot_norm() const { return qhat_dot_filtered_.norm(); }
+  bool quiet() const { return quiet_; }
+  int hold_index() const { return hold_index_; }
   UpdateStatus last_status() const { return last_status_; }
   const std::vector<TrainingSample>& samples() const { return samples_; }
   const std::shared_ptr<learning::MultiOutputGp>& gp() const { return gp_; }
@@ -110,6 +116,8 @@ class Algorithm1Trainer {
   std::unique_ptr<DisturbanceObserver> observer_;
   bool training_ = true;
   bool steady_ = false;
+  bool quiet_ = false;
+  int hold_index_ = 0;
   double window_start_ = 0.0;
   bool in_window_ = false;
   Eigen::VectorXd u_hold_;
@@ -127,8 +135,20 @@ class Algorithm1Trainer {
 // the median ignores the steps of a hold program.
 std::vector<double> EstimateWhiteNoiseSd(const Eigen::MatrixXd& x);
 
+// Why a constant-input hold of the training log did or did not give a sample (issue 19:
+// softdob_learn_psi's holds.csv).
+struct HoldDiagnostic {
+  double t_start = 0.0, t_end = 0.0;  // first and last row of the hold [s]
+  int appended = 0;                   // samples appended in it
+  double qhat_dot_end = 0.0;          // filtered ||qhat'|| at its last row [m/s]
+  double qhat_dot_min = 0.0;          // its smallest filtered ||qhat'|| [m/s] (inf: no row tested)
+  double longest_quiet = 0.0;         // longest run with ||qhat'|| < eps [s]
+  std::string reason;                 // "steady", "shorter than the dwell", ...
+};
+
 // Runs Algorithm 1 over a whole log (t N, q N x nq, u N x nu) in the training phase.
 struct TrainingResult {
+  std::vector<HoldDiagnostic> holds;  // one per constant-input hold, in time order
   std::vector<TrainingSample> samples;
   std::vector<int> sample_rows;  // log row of each appended sample
   EstimateLog estimates;         // tau_hat, qhat over the log

@@ -60,6 +60,29 @@ DEFINE_double(max_gap, 1.0,
 namespace softdob {
 namespace {
 
+// summary.json's per-hold diagnostic (one entry per constant-input hold), and a line on
+// stdout for each hold that gave no sample, saying why.
+nlohmann::json HoldsJson(const std::vector<HoldDiagnostic>& holds) {
+  constexpr int kMaxLines = 20;
+  nlohmann::json a = nlohmann::json::array();
+  int i = 0, printed = 0;
+  for (const HoldDiagnostic& h : holds) {
+    a.push_back({{"t_start_s", h.t_start}, {"t_end_s", h.t_end}, {"appended", h.appended},
+                 {"qhat_dot_end_m_per_s", h.qhat_dot_end}, {"qhat_dot_min_m_per_s", h.qhat_dot_min},
+                 {"longest_quiet_s", h.longest_quiet}, {"steady", h.appended > 0}, {"reason", h.reason}});
+    if (h.appended == 0 && ++printed <= kMaxLines) {
+      std::cout << "softdob_learn_psi: hold " << i << " [" << h.t_start << ", " << h.t_end
+                << "] s gave no sample: " << h.reason << "\n";
+    }
+    ++i;
+  }
+  if (printed > kMaxLines) {
+    std::cout << "softdob_learn_psi: ... and " << printed - kMaxLines
+              << " more holds without a sample (summary.json: holds)\n";
+  }
+  return a;
+}
+
 // --gp_u_scale=0: 1 / the largest range (max - min) of a u coordinate over the log (1 when u
 // is constant), so that the GP's inputs are O(1) whatever u's unit.
 double AutoUScale(const Eigen::MatrixXd& u) {
@@ -112,6 +135,7 @@ int Run() {
   if (FLAGS_noise_priors && q.rows() >= 3) o.q_noise_sd = EstimateWhiteNoiseSd(q);
   Algorithm1Trainer trainer(model, FLAGS_gamma0, o);
   const TrainingResult r = RunAlgorithm1(&trainer, t, q, u);
+  const nlohmann::json holds = HoldsJson(r.holds);  // prints the holds without a sample
   const int n = static_cast<int>(r.samples.size());
   if (n < 2) {
     std::cerr << "softdob_learn_psi: " << n
@@ -154,6 +178,7 @@ int Run() {
   j["rejected_rows"] = r.rejected;
   j["fit"] = fit.BriefReport();
   j["fit_success"] = fit.success();
+  j["holds"] = holds;
   j["wall_seconds"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   WriteFileAtomic((out / "summary.json").string(), j.dump(2) + "\n");

@@ -71,7 +71,7 @@ TEST_F(LearnPsiCliTest, OutputsCarryTheSteadyStatesAndTheGpReproducesThem) {
   for (const auto& [k, v] : j.items()) keys.insert(k);
   EXPECT_EQ(keys, (std::set<std::string>{"model", "log", "gamma0_per_s", "eps_m_per_s", "dwell_s",
                                          "qhat_dot_filter_s", "u_tolerance", "gp_input", "gp_u_scale",
-                                         "gp_u_scale_from_data", "q_noise_sd_m", "samples", "sample_times_s",
+                                         "gp_u_scale_from_data", "q_noise_sd_m", "holds", "samples", "sample_times_s",
                                          "rejected_rows", "fit", "fit_success", "wall_seconds"}));
   EXPECT_EQ(j["gamma0_per_s"], 1.0);
   EXPECT_EQ(j["eps_m_per_s"], 1e-3);
@@ -103,6 +103,20 @@ TEST_F(LearnPsiCliTest, OutputsCarryTheSteadyStatesAndTheGpReproducesThem) {
   // catches the steady-state test firing more than once per hold or missing a hold.
   EXPECT_EQ(n, 3);
   EXPECT_EQ(j["samples"], n);
+  // The per-hold diagnostic: the holds with a sample are "steady" and hold all n samples
+  // (catches holds split differently from the trainer's, or samples counted twice).
+  int steady = 0, appended = 0;
+  for (const auto& h : j["holds"]) {
+    appended += h["appended"].get<int>();
+    if (h["steady"].get<bool>()) {
+      ++steady;
+      EXPECT_EQ(h["reason"], "steady");
+      EXPECT_LT(h["qhat_dot_min_m_per_s"].get<double>(), 1e-3);  // below --eps
+      EXPECT_GE(h["longest_quiet_s"].get<double>(), 1.0 - 0.01);   // the dwell, one row
+    }
+  }
+  EXPECT_EQ(steady, 3);
+  EXPECT_EQ(appended, n);
   ASSERT_EQ(j["sample_times_s"].size(), static_cast<size_t>(n));
   // Each sample is a log row: its time is sample_times_s[i] and x = u_scale u of that row,
   // taken after the dwell (>= 1 s into its hold). Catches samples.csv and summary.json
@@ -205,6 +219,10 @@ TEST_F(LearnPsiCliTest, FewerThanTwoSteadyStatesExits4) {
       Learn("--model=" + sim_model_ + " --log=" + Path("ramp.csv") + " --out=" + Path("psi"));
   EXPECT_EQ(r.exit_code, 4) << r.err;  // catches the old code 3 (now the fit's)
   EXPECT_NE(r.err.find("steady states"), std::string::npos) << r.err;
+  // The per-hold diagnostic says why: u moves by 0.99 in all, within the default --u_tol=1,
+  // so the log is one hold, and the ramp keeps ||qhat'|| above the default --eps.
+  EXPECT_NE(r.out.find("hold 0 [0, 9.9] s gave no sample: ||qhat'|| never below eps"), std::string::npos)
+      << r.out;
   EXPECT_FALSE(std::filesystem::exists(Path("psi/gp.yaml")));  // nothing written
 }
 
