@@ -6,6 +6,10 @@ GpInputOptions TwinGpInputs() {
   GpInputOptions o;
   o.input = GpInput::kU;
   o.u_scale = 1e-5;
+  // The paper's Psi_hat (the GP mean everywhere): the twin and detect claims reproduce the
+  // paper's experiments; the gate's effect on the twin has claims of its own
+  // (twin.gp_error_*_gated), and the held-out protocol runs softdob's default (gated).
+  o.gate = false;
   return o;
 }
 

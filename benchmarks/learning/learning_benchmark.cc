@@ -176,6 +176,30 @@ void BM_MultiOutputAppend(benchmark::State& state) {
 }
 BENCHMARK(BM_MultiOutputAppend)->Arg(1000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
+// Issue 19's bound for Algorithm 1 online: one append to a sparse (VFE) model of N = 1000
+// samples, 9 outputs (the paper arm's nq), M = 128 inducing inputs, O(r M^2) whatever N.
+void BM_SparseAppend9Outputs(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  Eigen::MatrixXd X, Y;
+  MakeData(n + 256, kDim, 9, 6, &X, &Y);
+  GpOptions options;
+  options.num_inducing = 128;
+  MultiOutputGp gp(options);
+  gp.Compute(X.topRows(n), Y.topRows(n), std::vector<Hyperparameters>(9, TypicalHyperparameters(kDim)));
+  int k = 0;
+  for (auto _ : state) {
+    if (k == 256) {
+      state.PauseTiming();
+      gp.Compute(X.topRows(n), Y.topRows(n), std::vector<Hyperparameters>(9, TypicalHyperparameters(kDim)));
+      k = 0;
+      state.ResumeTiming();
+    }
+    gp.Append(X.row(n + k).transpose(), Y.row(n + k).transpose());
+    ++k;
+  }
+}
+BENCHMARK(BM_SparseAppend9Outputs)->Arg(1000)->Arg(2000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
 // Prediction, mean and variance for 6 outputs, sparse VFE with M inducing inputs out of
 // N = 4000 samples (cost independent of N).
 void BM_SparsePredict6Outputs(benchmark::State& state) {

@@ -32,25 +32,25 @@ detect.nees_mean.constant_force:
   quick: [5.931, 12.70]
   why: "goal: the chi2(9n)/n 95 % band, n = 12 (full) / 6 (quick); met (8.82 / 7.42)"
 detect.delay_s:
-  full: [0.2, 0.45]
-  quick: [0.2, 0.4]
-  why: "lower: the detector's 0.2 s minimum duration after the first exceedance (faster means the event logic broke); upper: measured median 0.355 s (full, 36 pushes) / 0.28 s (quick, 12) + 27 % / + 43 %"
+  full: [0.2, 0.53]
+  quick: [0.2, 0.54]
+  why: "lower: the detector's 0.2 s minimum duration after the first exceedance (faster means the event logic broke); upper: measured median 0.415 s (full, 36 pushes of the evaluation pole sets 210-212) / 0.38 s (quick, 12, set 210) + 27 % / + 43 %, the margins of the bands on the former sets 0-2 (a tuning set since issue 18)"
 detect.pole_detection_rate:
   full: [1, 1]
   quick: [1, 1]
   why: "paper: 100 %; met (36/36, 12/12 pushes overlapped by an event)"
 localise.segment_accuracy:
-  full: [0.9, 1]
+  full: [0.97, 1]
   quick: [0.9, 1]
-  why: "issue 8 aims >= 0.95, NOT met since the pushes are localised at the detector's own event peaks: measured 34/36 = 0.944 (full) / 11/12 = 0.917 (quick); the band allows one more miss in the full run (33/36) and none in the quick one"
+  why: "issue 8 aims >= 0.95, met on the evaluation pole sets 210-212 drawn after issue 18 (the former sets 0-2 informed the junction rule and the detector's baseline fix): measured 36/36 = 1 (full) / 11/12 = 0.917 (quick, set 210); the band allows one miss in the full run (35/36) and none more in the quick one"
 localise.arc_error:
-  full: [-.inf, 0.12]
-  quick: [-.inf, 0.25]
-  why: "measured median 0.078 (full, 36 pushes) / 0.159 (quick, 12) segment lengths + 50 %: segment-1 pushes are ambiguous along s (start points at |s - 0.5| = 0.3), so the median of 12 jumps; a wrong segment costs >= 0.5"
+  full: [-.inf, 0.1]
+  quick: [-.inf, 0.21]
+  why: "measured median 0.0644 (full, 36 pushes, sets 210-212) / 0.1415 (quick, 12, set 210) segment lengths + 50 %: segment-1 pushes are ambiguous along s, so the median of 12 jumps; a wrong segment costs >= 0.5"
 localise.force_ratio:
-  full: [0.93, 1.03]
-  quick: [0.93, 1.03]
-  why: "a first-order observer's magnitude, ~1; measured 0.978 (full, 10 unambiguous pushes) / 0.976 (quick, 6), band measured +- 5 %"
+  full: [0.95, 1.05]
+  quick: [0.96, 1.07]
+  why: "a first-order observer's magnitude, ~1; measured 0.9993 (full, sets 210-212) / 1.0145 (quick, set 210), band measured +- 5 %"
 
 # --- observers (claims_observers.cc): the paper's Simulations 1 and 2, Theorem 1 ---------
 sim1.max_steady_state_error.constant:

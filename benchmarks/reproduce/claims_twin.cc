@@ -75,11 +75,15 @@ HoldErrors CalcHoldErrors(const Model& nominal, const TwinLog& log, const Estima
   return e;
 }
 
+// gate: softdob's confidence gating of Psi_hat (learned_observer.h); the paper's experiments
+// run without it (TwinGpInputs).
 EstimateLog RunLearned(const Model& nominal, const std::shared_ptr<learning::MultiOutputGp>& gp,
-                       const TwinLog& log) {
+                       const TwinLog& log, bool gate = false) {
+  GpInputOptions inputs = Inputs();
+  inputs.gate = gate;
   auto obs = MakeLearnedConstantGainObserver(
       nominal, kGamma,
-      gp ? std::make_shared<GpCorrection>(gp, nominal.nq(), nominal.nu(), Inputs()) : nullptr);
+      gp ? std::make_shared<GpCorrection>(gp, nominal.nq(), nominal.nu(), inputs) : nullptr);
   return RunObserver(obs.get(), log.t, log.q, log.u);
 }
 
@@ -365,6 +369,19 @@ void AppendGpErrorClaims(const Model& nominal, const TwinRuns& r, const TrainedG
                      "The 9 training holds, learned observer." + err_note + Fmt(in_with.tau) +
                          " N. The GP at its own samples: max |Psi_hat(x_i) - y_i| = " +
                          Fmt(g.fit_residual) + " N."});
+  // The same GP with softdob's confidence gating (issue 19; defaults 0.05 / 0.5, set from
+  // the kernel's geometry before any of these runs): the paper's claims above run without it.
+  const HoldErrors in_gated = CalcHoldErrors(nominal, train_log, RunLearned(nominal, g.gp, train_log, true), r.training);
+  const HoldErrors out_gated = CalcHoldErrors(nominal, held_log, RunLearned(nominal, g.gp, held_log, true), r.held_out);
+  claims->push_back({"twin.gp_error_with_gated", "(issue 19: <= 1.1 x twin.gp_error_without)", out_gated.force, "N",
+                     "As twin.gp_error_with (held-out holds) with Psi_hat gated by the GP's certainty "
+                     "(learned_observer.h, --gp_gate). Ratio to the nominal observer: " +
+                         Fmt(out_gated.force / out_without.force) + " (ungated " +
+                         Fmt(out_with.force / out_without.force) + ")." + err_note + Fmt(out_gated.tau) + " N."});
+  claims->push_back({"twin.gp_error_with_insample_gated", "(issue 19: >= 10 x reduction in-sample)", in_gated.force, "N",
+                     "As twin.gp_error_with_insample (the 9 training holds) with the gate. Reduction from the "
+                     "nominal observer: " + Fmt(in_without.force / in_gated.force) + " x (ungated " +
+                         Fmt(in_without.force / in_with.force) + " x)." + err_note + Fmt(in_gated.tau) + " N."});
 }
 
 // Issue 6: softdob_identify's statics (stiffness per segment, actuation fixed) and damping
