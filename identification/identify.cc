@@ -224,6 +224,11 @@ ceres::Solver::Options MakeSolverOptions(const IdentificationOptions& options,
   so.gradient_tolerance = 1e-16;
   so.parameter_tolerance = 1e-14;
   so.num_threads = options.num_threads;
+  // Quiet unless verbose: SILENT also drops Ceres' "Step failed to evaluate" warning for a
+  // rejected trial step (a cost function returning false, residuals.h), which is routine
+  // here: a Gauss-Newton step to a too-small damping makes a simulated transient diverge.
+  so.logging_type = options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+  so.minimizer_progress_to_stdout = options.verbose;
   return so;
 }
 
@@ -935,7 +940,8 @@ void StartNodesOnTrajectory(double continuity_weight, ShootingProblem* sp) {
     std::vector<double*> params;
     sp->problem.GetParameterBlocksForResidualBlock(sp->blocks[b], &params);
     Eigen::VectorXd r(f->num_residuals());
-    f->Evaluate(params.data(), r.data(), nullptr);
+    // A chain that diverges from its start keeps its nodes on the samples.
+    if (!f->Evaluate(params.data(), r.data(), nullptr)) continue;
     *sp->block_next[b] += r.tail(sp->block_next[b]->size()) / continuity_weight;
   }
 }
@@ -1035,10 +1041,15 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
     result->warnings.push_back("damping not identified: no usable log");
     return;
   }
-  {  // RMS at the initial model's damping (the fit starts from the equation-error one)
+  {  // RMS at the initial model's damping (the fit starts from the equation-error one);
+     // NaN when its simulated transients diverge
     const Eigen::VectorXd start = theta_d;
     theta_d = theta_d0;
-    stage.rms_before = OutputRms(&sp);
+    try {
+      stage.rms_before = OutputRms(&sp);
+    } catch (const InputError&) {
+      stage.rms_before = kNaN;
+    }
     theta_d = start;
   }
   StartNodesOnTrajectory(options.continuity_weight, &sp);
@@ -1117,7 +1128,7 @@ std::string FormatSummaryJson(const IdentificationResult& result,
   for (const auto& s : result.stages) {
     j["stages"].push_back({{"name", s.name},
                            {"residuals", s.residuals},
-                           {"rms_before", s.rms_before},
+                           {"rms_before", num(s.rms_before)},
                            {"rms_after", s.rms_after},
                            {"rms_unit", s.name == "statics" ? "N" : "m"},
                            {"iterations", s.iterations},

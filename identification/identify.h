@@ -92,6 +92,9 @@ struct IdentificationOptions {
   // quadratically and stop on the parameter tolerance instead.
   double function_tolerance = 1e-8;
   int num_threads = 1;
+  // Ceres' per-iteration progress on stdout (Solver::Options::minimizer_progress_to_stdout)
+  // and its warnings; false (default): Solver::Options::logging_type = SILENT.
+  bool verbose = false;
   // Optional log-normal priors (priors.h; none by default). A stage with priors is solved
   // twice: on the data alone (its residual variance s^2 and the identifiability test
   // come from this fit, so "not identifiable" still means "by these logs"), then with
@@ -120,7 +123,8 @@ struct StageReport {
   std::string name;          // "statics" or "damping"
   int residuals = 0;
   double rms_before = 0;     // RMS of the residuals (statics: [N] unweighted, before
-                             // whitening; damping: output error [m])
+                             // whitening; damping: output error [m] at the initial
+                             // model's damping, NaN when its transients diverge)
   double rms_after = 0;
   int iterations = 0;
   double seconds = 0;

@@ -2,6 +2,8 @@
 
 #include <glog/logging.h>
 
+#include <cstdint>
+#include <vector>
 
 #include "problems/dynamics.h"
 
@@ -72,6 +74,18 @@ ceres::CostFunction* StaticRestResidual::Create(const Model& model, const Parame
   if (map.num_a() > 0) f->AddParameterBlock(map.num_a());
   f->SetNumResiduals(model.nq());
   return f;
+}
+
+bool EvaluationIsFinite(const ceres::CostFunction& f, const double* r,
+                        double const* const* jac) {
+  const int nr = f.num_residuals();
+  if (!AllFinite(r, nr)) return false;
+  if (jac == nullptr) return true;
+  const std::vector<int32_t>& sizes = f.parameter_block_sizes();
+  for (size_t b = 0; b < sizes.size(); ++b) {
+    if (jac[b] != nullptr && !AllFinite(jac[b], nr * sizes[b])) return false;
+  }
+  return true;
 }
 
 Eigen::MatrixXd CalcStaticForceJacobian(const Model& model, const Eigen::VectorXd& q,

@@ -133,6 +133,7 @@ bool ShootingResidual::Evaluate(double const* const* p, double* r, double** jac)
                    const Eigen::VectorXd& u, bool jet, Eigen::VectorXd* k, Eigen::MatrixXd* dk) {
     CalcQuasiStaticForce(data_.model, xs, u, &g, want && jet ? &gx : nullptr);
     *k = g.cwiseProduct(inv_d);
+    if (!k->allFinite()) return false;  // a diverging trial step: stop integrating
     if (want) {
       dk->noalias() = inv_d.asDiagonal() * (gx * *dxs);
       dk->rightCols(nq).diagonal() -= *k;
@@ -143,7 +144,7 @@ bool ShootingResidual::Evaluate(double const* const* p, double* r, double** jac)
     for (int i = 0; i < nq; ++i) r[m * nq + i] = x[i] - data_.q(m, i);
     if (want) write_rows(m * nq, 1.0);
   };
-  internal::IntegrateShootingInterval(data_, want, &x, &P, stage, measure);
+  if (!internal::IntegrateShootingInterval(data_, want, &x, &P, stage, measure)) return false;
   if (data_.has_next) {
     const double w = data_.continuity_weight;
     for (int i = 0; i < nq; ++i) r[length * nq + i] = w * (x[i] - p[2][i]);
@@ -156,7 +157,7 @@ bool ShootingResidual::Evaluate(double const* const* p, double* r, double** jac)
       }
     }
   }
-  return true;
+  return EvaluationIsFinite(*this, r, jac);  // false: Ceres rejects the step (residuals.h)
 }
 
 ceres::CostFunction* ShootingResidual::Create(const Model& model, const Eigen::VectorXd& t,

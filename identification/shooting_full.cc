@@ -149,7 +149,7 @@ bool FullShootingResidual::Evaluate(double const* const* p, double* r, double** 
       }
     }
   }
-  return true;
+  return EvaluationIsFinite(*this, r, jac);  // false: Ceres rejects the step (residuals.h)
 }
 
 ceres::CostFunction* FullShootingResidual::Create(const Model& model, const Eigen::VectorXd& t,

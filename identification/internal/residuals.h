@@ -4,6 +4,7 @@
 // as double members; the snavely_reprojection_error.h pattern).
 #include <ceres/ceres.h>
 
+#include <cmath>
 #include <utility>
 #include <vector>
 
@@ -15,6 +16,30 @@
 #include "problems/robot_model.h"
 
 namespace softdob {
+
+// Finiteness of a cost function's outputs: the value and, for a ceres::Jet, every
+// derivative (ceres::isfinite(Jet) tests the value only). Every cost function here returns
+// false when an output is not finite (a diverging simulated transient, an overflowing
+// exp): Ceres then rejects the trial step as one of infinite cost (silently with
+// logging_type = SILENT), or fails the evaluation at the start point. Returning true with
+// a non-finite value instead makes Ceres 2.1 print a table of the whole block per
+// evaluation ("Error in evaluating the ResidualBlock", LOG(WARNING) in
+// internal/ceres/residual_block.cc) before rejecting it.
+inline bool IsFiniteValue(double x) { return std::isfinite(x); }
+template <typename T, int N>
+bool IsFiniteValue(const ceres::Jet<T, N>& x) {
+  return IsFiniteValue(x.a) && x.v.allFinite();
+}
+template <typename T>
+bool AllFinite(const T* x, int n) {
+  for (int i = 0; i < n; ++i) {
+    if (!IsFiniteValue(x[i])) return false;
+  }
+  return true;
+}
+// The residuals r (f.num_residuals()) and every requested Jacobian block (jac as
+// CostFunction::Evaluate receives it; may be null) of an evaluation of f.
+bool EvaluationIsFinite(const ceres::CostFunction& f, const double* r, double const* const* jac);
 
 // Statics at one rest phase (eq. (1) with qd = qdd = 0, no contact):
 //     f = K(theta_k) q + f_stiff(q; theta_k) + G(q) - A(q; theta_a) u      [N]
@@ -85,7 +110,7 @@ class StaticRestResidual {
       f = jq.partialPivLu().solve(f).eval();
     }
     for (int i = 0; i < nq; ++i) r[i] = f[i] * T(weight_);
-    return true;
+    return AllFinite(r, nq);  // with Jets: the derivatives too
   }
 
   static ceres::CostFunction* Create(const Model& model, const ParameterMap& map,

@@ -5,3 +5,4 @@ target_compile_definitions(identification_cli_test PRIVATE
   SOFTDOB_IDENTIFY_BIN="$<TARGET_FILE:softdob_identify>")
 add_dependencies(identification_cli_test softdob_identify)
 softdob_add_test(identification_robust_loss_test SOURCES robust_loss_test.cc DEPS softdob::identification)
+softdob_add_test(identification_nonfinite_test SOURCES nonfinite_test.cc DEPS softdob::identification)

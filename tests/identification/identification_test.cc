@@ -16,6 +16,7 @@
 #include "identification/identify.h"
 #include "identification/priors.h"
 #include "identification/internal/residuals.h"
+#include "model_two_logs.h"
 #include "problems/dynamics.h"
 #include "problems/errors.h"
 #include "problems/scenarios.h"
@@ -27,17 +28,8 @@
 namespace softdob {
 namespace {
 
-// The paper's simulated robot with distinct stiffness and damping per coordinate.
-Model TruthModel(double mass) {
-  Model m = MakePaperSimulationModel();
-  for (auto& s : m.segments) s.mass = mass;
-  Eigen::VectorXd k(6), d(6);
-  k << 3.0, 4.0, 5.0, 3.5, 4.5, 2.5;
-  d << 0.24, 0.3, 0.36, 0.27, 0.33, 0.39;
-  m.stiffness = k.asDiagonal();
-  m.damping = d.asDiagonal();
-  return m;
-}
+using test::ToIdentLog;
+using test::TruthModel;
 
 // Steps of the paired torques, each held `hold` seconds (steps on sample times).
 // With only_x, only the first torque of each segment is used.
@@ -82,22 +74,6 @@ SimulationLog SimulateSteps(const Model& model, double hold, bool only_x) {
   return log;
 }
 
-IdentLog ToIdentLog(const SimulationLog& s, double noise, uint64_t seed) {
-  IdentLog log;
-  log.name = "sim";
-  log.t = s.t;
-  log.q = s.q_true;
-  log.u = s.u;
-  if (noise > 0) {
-    std::mt19937_64 rng(seed);
-    std::normal_distribution<double> n(0.0, noise);
-    for (int i = 0; i < log.q.rows(); ++i) {
-      for (int j = 0; j < log.q.cols(); ++j) log.q(i, j) += n(rng);
-    }
-  }
-  return log;
-}
-
 // Exact static equilibria (problems' SolveStaticEquilibrium) of the real-mass robot, where
 // gravity matters, each held for `hold` seconds: a log of rest phases only (the simulated
 // hanging arm swings like a lightly damped pendulum for tens of seconds).
@@ -133,53 +109,6 @@ SimulationLog MakeStaticLog(const Model& model, double hold, bool only_x) {
   return log;
 }
 
-// Model (2) itself, D qd = A(q) u - K q - f_stiff(q) - G(q), integrated by RK4 at 1/64 of
-// the 10 ms sample period (global error ~ (h K / D)^4 ~ 1e-11 relative, far below the
-// 1e-6 asked of the fit), under the same input steps as SimulateSteps: the noise-free log
-// that an exact damping recovery needs (CVODE on model (1) with tiny masses is off model
-// (2) by m K / D^2 ~ 1e-5).
-SimulationLog IntegrateQuasiStatic(const Model& model, double hold) {
-  const double a[6][6] = {{0.05, -0.05, 0.03, 0.02, -0.04, 0.05},
-                          {-0.03, 0.04, 0.05, -0.05, 0.02, 0.03},
-                          {0.02, 0.05, -0.04, 0.03, 0.05, -0.02},
-                          {0.04, -0.02, 0.02, 0.05, -0.03, -0.05},
-                          {-0.05, -0.03, -0.02, -0.04, 0.04, 0.02},
-                          {0.01, 0.02, 0.04, -0.02, -0.05, 0.04}};
-  const int per = static_cast<int>(hold / 0.01);
-  const int nq = model.nq();
-  const Eigen::VectorXd inv_d = model.damping.diagonal().cwiseInverse();
-  auto rate = [&](const Eigen::VectorXd& q, const Eigen::VectorXd& u) {
-    Eigen::VectorXd f, g;
-    Eigen::MatrixXd am;
-    CalcElasticForces<double, double>(model, q, &f);
-    CalcGravityForces<double, double>(model, q, &g);
-    CalcActuationMatrix<double, double>(model, q, &am);
-    return Eigen::VectorXd((am * u - f - g).cwiseProduct(inv_d));
-  };
-  SimulationLog log;
-  log.t.resize(6 * per);
-  log.q_true.resize(6 * per, nq);
-  log.u.resize(6 * per, model.nu());
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(nq);
-  constexpr int kSub = 64;
-  const double h = 0.01 / kSub;
-  for (int k = 0; k < 6 * per; ++k) {
-    const Eigen::VectorXd u = 0.3 * Eigen::Map<const Eigen::VectorXd>(a[k / per], 6);
-    log.t[k] = 0.01 * k;
-    log.q_true.row(k) = q.transpose();
-    log.u.row(k) = u.transpose();
-    for (int s = 0; s < kSub; ++s) {
-      const Eigen::VectorXd k1 = rate(q, u);
-      const Eigen::VectorXd k2 = rate(q + 0.5 * h * k1, u);
-      const Eigen::VectorXd k3 = rate(q + 0.5 * h * k2, u);
-      const Eigen::VectorXd k4 = rate(q + h * k3, u);
-      q += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-    }
-  }
-  log.q = log.q_true;
-  return log;
-}
-
 const SimulationLog& HeavyLog() {  // real masses: gravity matters in the statics
   static const SimulationLog log = MakeStaticLog(TruthModel(0.1), 2.0, false);
   return log;
@@ -193,7 +122,7 @@ const SimulationLog& InertialLog() {
   return log;
 }
 const SimulationLog& ModelTwoLog() {  // model (2) exactly, real masses (gravity matters)
-  static const SimulationLog log = IntegrateQuasiStatic(TruthModel(0.1), 4.0);
+  static const SimulationLog log = test::IntegrateModelTwo(TruthModel(0.1), test::StepInputs(), 4.0);
   return log;
 }
 
