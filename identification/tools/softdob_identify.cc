@@ -74,6 +74,9 @@ DEFINE_double(prior_sd, -1,
               "standard deviation of ln(value) (~ relative; e.g. 0.3), for those without an "
               "entry in the model file's identification.priors; 0: none; < 0 (default): the "
               "model file's identification.priors.default_sd, else none.");
+DEFINE_bool(verbose, false,
+            "Also print Ceres' per-iteration progress (stdout) and its own warnings (stderr). "
+            "Default: one progress line per stage and the warnings on stderr.");
 DEFINE_double(max_gap, 1.0,
               "Largest accepted interval between log samples [s] (a longer hole, e.g. dropped "
               "motion-capture frames, is an error); 0: no limit.");
@@ -81,7 +84,26 @@ DEFINE_double(max_gap, 1.0,
 namespace softdob {
 namespace {
 
+// One line on stderr for the stage just finished (the last of result.stages).
+void PrintStageProgress(const IdentificationResult& result) {
+  const StageReport& s = result.stages.back();
+  std::cerr << "softdob_identify: " << s.name << ": " << s.residuals << " residuals, rms ";
+  if (std::isfinite(s.rms_before)) {
+    std::cerr << s.rms_before;
+  } else {
+    std::cerr << "(the initial model's transients diverge)";
+  }
+  std::cerr << " -> " << s.rms_after << (s.name == "statics" ? " N" : " m")
+            << ", " << s.iterations << " iterations (" << (s.converged ? "converged" : s.termination)
+            << "), " << s.seconds << " s";
+  if (s.rk4_substeps > 0) std::cerr << ", " << s.rk4_substeps << " RK4 substep(s)";
+  std::cerr << "\n";
+}
+
 int Run() {
+  // Ceres' LOG(WARNING)s (e.g. a non-finite residual block's table, which the residuals
+  // never return now: identification/internal/residuals.h) only with --verbose.
+  FLAGS_minloglevel = FLAGS_verbose ? google::GLOG_INFO : google::GLOG_ERROR;
   if (FLAGS_model.empty()) throw InputError("", 0, "--model", "required");
   if (FLAGS_logs.empty()) throw InputError("", 0, "--logs", "required");
   if (FLAGS_out.empty()) throw InputError("", 0, "--out", "required");
@@ -122,6 +144,7 @@ int Run() {
   options.transient_time_constants = FLAGS_transient_time_constants;
   options.rank_tolerance = FLAGS_rank_tolerance;
   options.num_threads = FLAGS_threads;
+  options.verbose = FLAGS_verbose;
   const std::string invalid = options.Validate();
   if (!invalid.empty()) throw InputError("", 0, "options", invalid);
   if (!(FLAGS_max_gap >= 0)) throw InputError("", 0, "--max_gap", "must be >= 0 [s]");
@@ -131,7 +154,12 @@ int Run() {
     logs.push_back(ReadIdentLog(path, initial.nq(), initial.nu(), 10, FLAGS_max_gap));
   }
   if (logs.empty()) throw InputError("", 0, "--logs", "no log file given");
-  const IdentificationResult result = Identify(initial, logs, options);
+  IdentificationResult result = IdentifyStatics(initial, logs, options);
+  PrintStageProgress(result);
+  if (options.transients) {
+    IdentifyDamping(logs, options, &result);
+    if (result.stages.size() > 1) PrintStageProgress(result);
+  }
   WriteModelFile(FLAGS_out + "/model.yaml", result.model);
   WriteFileAtomic(FLAGS_out + "/summary.json", FormatSummaryJson(result, options));
   for (const auto& w : result.warnings) std::cerr << "warning: " << w << "\n";

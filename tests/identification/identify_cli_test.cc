@@ -2,11 +2,13 @@
 // parameter, exit 2 on bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "model_two_logs.h"
 #include "problems/csv_table.h"
 #include "problems/model_io.h"
 #include "problems/scenarios.h"
@@ -100,6 +102,66 @@ TEST(IdentifyCli, DivergedFullDynamicsIsBadInputNotACrash) {
   std::stringstream ss;
   ss << out.rdbuf();
   EXPECT_NE(ss.str().find("--substeps"), std::string::npos) << ss.str();
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Runs the tool with stdout and stderr to separate files; returns the exit code.
+int RunToolSplit(const std::string& args, std::string* out, std::string* err) {
+  const std::string o = ::testing::TempDir() + "/ident_cli_split.out";
+  const std::string e = ::testing::TempDir() + "/ident_cli_split.err";
+  const std::string cmd = std::string(SOFTDOB_IDENTIFY_BIN) + " " + args + " >" + o + " 2>" + e;
+  const int rc = std::system(cmd.c_str());
+  *out = ReadFile(o);
+  *err = ReadFile(e);
+  return WEXITSTATUS(rc);
+}
+
+int CountLines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+// Quiet by default: a noisy model-(2) log (0.1 mm), an initial model whose damping is
+// 1/300 of the truth, so that its simulated transients diverge (the stage's rms_before)
+// and so do the damping fit's trial steps towards it. Before residuals.h's finiteness
+// check, Ceres printed an "Error in evaluating the ResidualBlock" table (23 lines of
+// stderr) and the job exited 2 ("the residuals could not be evaluated"). Now: exit 0,
+// default stderr one progress line per stage and the warnings (under 100 lines), no Ceres
+// table, no Ceres iteration output on stdout; --verbose adds Ceres' per-iteration lines.
+TEST(IdentifyCli, QuietByDefaultVerboseOnRequest) {
+  const Model truth = test::TruthModel(1e-6);
+  const std::vector<Eigen::VectorXd> inputs = test::StepInputs();
+  const std::string csv = ::testing::TempDir() + "/ident_cli_quiet.csv";
+  {
+    const IdentLog log = test::ToIdentLog(test::IntegrateModelTwo(truth, inputs, 3.0, 16), 1e-4, 9);
+    Eigen::MatrixXd table(log.samples(), 13);
+    table << log.t, log.q, log.u;
+    std::vector<std::string> cols = {"t"};
+    for (int i = 0; i < 6; ++i) cols.push_back("q" + std::to_string(i));
+    for (int i = 0; i < 6; ++i) cols.push_back("u" + std::to_string(i));
+    WriteCsv(csv, cols, table);
+  }
+  Model init = truth;
+  init.stiffness = 3.0 * Eigen::MatrixXd::Identity(6, 6);
+  init.damping = 1e-3 * Eigen::MatrixXd::Identity(6, 6);
+  const std::string model = ::testing::TempDir() + "/ident_cli_quiet.yaml";
+  WriteModelFile(model, init);
+  const std::string args = "--model=" + model + " --logs=" + csv + " --out=" +
+                           ::testing::TempDir() + "/ident_cli_quiet --rest_threshold=1e-3";
+  std::string out, err;
+  ASSERT_EQ(RunToolSplit(args, &out, &err), 0) << err;
+  std::cout << "default stderr (" << CountLines(err) << " lines):\n" << err;
+  EXPECT_LT(CountLines(err), 100);
+  EXPECT_EQ(err.find("Error in evaluating the ResidualBlock"), std::string::npos);
+  EXPECT_NE(err.find("statics:"), std::string::npos) << err;
+  EXPECT_NE(err.find("damping:"), std::string::npos) << err;
+  EXPECT_EQ(out.find("cost_change"), std::string::npos) << out;
+  std::string vout, verr;
+  ASSERT_EQ(RunToolSplit(args + " --verbose", &vout, &verr), 0) << verr;
+  EXPECT_NE(vout.find("cost_change"), std::string::npos) << vout;  // Ceres' iteration table
 }
 
 TEST(IdentifyCli, BadInputExitsWithTwo) {
