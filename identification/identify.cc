@@ -5,17 +5,17 @@
 #include <glog/logging.h>
 
 #include <Eigen/Eigenvalues>
-#include <Eigen/SparseCholesky>
-#include <Eigen/SparseCore>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <numeric>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "identification/internal/residuals.h"
+#include "identification/internal/uncertainty.h"
 #include "problems/dynamics.h"
 #include "problems/errors.h"
 
@@ -31,51 +31,21 @@ double Seconds(std::chrono::steady_clock::time_point t0) {
 
 struct Uncertainty {
   Eigen::MatrixXd cov;            // np x np, of theta, scaled by sigma2 (NaN rows if unknown)
+  Eigen::MatrixXd robust_cov;     // np x np, the sandwich (RobustCovariance); NaN if unknown
+  int groups = 0;                 // its independent groups of residual blocks
   std::vector<bool> identifiable;  // np
   double min_relative_singular_value = 0;
 };
 
-// A problem that cannot be evaluated after the solve (Ceres reports the failure; its
-// outputs are then unset and must not be read).
-constexpr char kEvaluationFailed[] =
-    "the residuals could not be evaluated at the fitted parameters (a simulated transient "
-        "diverged or went non-finite): with --full_dynamics raise --substeps or shorten "
-        "--transient_window";
+using internal::kEvaluationFailed;
 
 // Information of the interest blocks (np parameters) from the residual blocks `blocks`,
-// with the nuisance blocks eliminated: the Schur complement S = H_pp - H_ps H_ss^-1 H_sp
-// of H = J^T J.
+// with the nuisance blocks eliminated (internal/uncertainty.h).
 Eigen::MatrixXd Information(ceres::Problem* problem, const std::vector<double*>& interest,
                             int np, const std::vector<double*>& nuisance,
                             const std::vector<ceres::ResidualBlockId>& blocks) {
-  ceres::Problem::EvaluateOptions eo;
-  eo.parameter_blocks = interest;
-  eo.parameter_blocks.insert(eo.parameter_blocks.end(), nuisance.begin(), nuisance.end());
-  eo.residual_blocks = blocks;
-  ceres::CRSMatrix crs;
-  if (!problem->Evaluate(eo, nullptr, nullptr, nullptr, &crs)) {
-    throw InputError("", 0, "", kEvaluationFailed);
-  }
-  std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(crs.values.size());
-  for (int r = 0; r < crs.num_rows; ++r) {
-    for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) {
-      trip.emplace_back(r, crs.cols[k], crs.values[k]);
-    }
-  }
-  Eigen::SparseMatrix<double> j(crs.num_rows, crs.num_cols);
-  j.setFromTriplets(trip.begin(), trip.end());
-  const Eigen::SparseMatrix<double> h = Eigen::SparseMatrix<double>(j.transpose() * j);
-  const int ns = crs.num_cols - np;
-  Eigen::MatrixXd s = Eigen::MatrixXd(h.topLeftCorner(np, np));
-  if (ns > 0) {
-    const Eigen::SparseMatrix<double> hss = h.bottomRightCorner(ns, ns);
-    const Eigen::MatrixXd hsp = Eigen::MatrixXd(h.bottomLeftCorner(ns, np));
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(hss);
-    CHECK(ldlt.info() == Eigen::Success) << "nuisance information not factorisable";
-    s -= hsp.transpose() * ldlt.solve(hsp);
-  }
-  return 0.5 * (s + s.transpose());
+  return internal::CalcInformationAndMeat(problem, interest, np, nuisance, blocks, {}, 0)
+      .information;
 }
 
 // Identifiability from the spectrum of the information of the interest blocks (nuisance
@@ -349,6 +319,44 @@ Eigen::MatrixXd PosteriorCovariance(const Eigen::MatrixXd& info, double sigma2,
   return cov;
 }
 
+// Sandwich covariance of theta (identify.h, 3b) from the information S and meat M of the
+// data residual blocks at the final estimate (internal/uncertainty.h): over the
+// identifiable parameters A^-1 B A^-1 with A = S / s^2 + diag(1 / sd^2) (the prior terms
+// where there are priors, as in PosteriorCovariance) and B = M / s^4; without priors that
+// is S^-1 M S^-1, whatever s^2. A parameter flagged as not determined gets its prior's
+// variance, or NaN without a prior; every entry is NaN when the meat is (fewer than two
+// groups).
+Eigen::MatrixXd RobustCovariance(const internal::InformationAndMeat& im, double sigma2,
+                                 const std::vector<bool>& identifiable, const BlockPriors& bp) {
+  const int n = static_cast<int>(im.information.rows());
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Constant(n, n, kNaN);
+  if (!im.meat.allFinite()) return cov;
+  std::vector<int> det;
+  for (int i = 0; i < n; ++i) {
+    if (identifiable[i]) det.push_back(i);
+  }
+  const int nd = static_cast<int>(det.size());
+  const double s2 = std::max(sigma2, kVarianceFloor);
+  Eigen::MatrixXd a(nd, nd), b(nd, nd);
+  for (int r = 0; r < nd; ++r) {
+    for (int c = 0; c < nd; ++c) {
+      a(r, c) = im.information(det[r], det[c]) / s2;
+      b(r, c) = im.meat(det[r], det[c]) / (s2 * s2);
+    }
+    if (bp.has[det[r]]) a(r, r) += 1.0 / (bp.prior[det[r]].sd * bp.prior[det[r]].sd);
+  }
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(a);
+  const Eigen::MatrixXd a_inv_b = ldlt.solve(b);
+  const Eigen::MatrixXd sandwich = ldlt.solve(Eigen::MatrixXd(a_inv_b.transpose()));
+  for (int r = 0; r < nd; ++r) {
+    for (int c = 0; c < nd; ++c) cov(det[r], det[c]) = 0.5 * (sandwich(r, c) + sandwich(c, r));
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!identifiable[i] && bp.has[i]) cov(i, i) = bp.prior[i].sd * bp.prior[i].sd;
+  }
+  return cov;
+}
+
 }  // namespace
 
 std::string IdentificationOptions::Validate() const {
@@ -564,6 +572,7 @@ void AppendStaticsEstimates(const StaticsFit& fit, const BlockPriors& bp, const 
     }
     // Delta method: se(v) = v se(ln v)
     e.std_error = e.identifiable || bp.has[i] ? e.value * std::sqrt(unc.cov(i, i)) : kNaN;
+    e.std_error_sandwich = e.value * std::sqrt(unc.robust_cov(i, i));
     result->parameters.push_back(e);
   }
 }
@@ -604,6 +613,13 @@ IdentificationResult IdentifyStatics(const Model& initial, const std::vector<Ide
                             sigma2, options.rank_tolerance, &result.warnings, bp.has);
   stage.min_relative_singular_value = unc.min_relative_singular_value;
   if (bp.any()) RefitStaticsWithPriors(so, sigma2, bp, &fit, &unc, &stage);
+  // The sandwich: each rest phase its own group (its nq residuals correlated).
+  std::vector<int> phase(fit.blocks.size());
+  std::iota(phase.begin(), phase.end(), 0);
+  const internal::InformationAndMeat im = internal::CalcInformationAndMeat(
+      &fit.problem, fit.interest, np, {}, fit.blocks, phase, static_cast<int>(phase.size()));
+  unc.robust_cov = RobustCovariance(im, sigma2, unc.identifiable, bp);
+  stage.sandwich_groups = im.groups;
   stage.rms_after = RestForceRms(fit, result.rest_phases);
   result.model = ApplyStatics(initial, map, fit.theta_k, fit.theta_a);
   AppendStaticsEstimates(fit, bp, unc, &result);
@@ -860,6 +876,7 @@ struct ShootingProblem {
   std::vector<ceres::CostFunction*> block_funcs;  // owned by the problem
   std::vector<Eigen::VectorXd*> block_next;       // next node of each block, or null
   std::vector<double*> nuisance;                  // the nodes' data
+  std::vector<int> block_chain;                   // the chain (window) of each block
   int chains = 0;  // windows
   int n_meas = 0;  // measurement residuals
 };
@@ -898,6 +915,7 @@ void AddShootingChain(const Model& model, const IdentLog& log, int w0, int w1, i
     sp->blocks.push_back(sp->problem.AddResidualBlock(f, nullptr, params));
     sp->block_funcs.push_back(f);
     sp->block_next.push_back(has_next ? sp->nodes[j + 1].get() : nullptr);
+    sp->block_chain.push_back(sp->chains - 1);
     sp->meas_rows.push_back(len * nq);
     sp->n_meas += len * nq;
   }
@@ -997,6 +1015,7 @@ void AppendDampingEstimates(const std::vector<std::string>& names,
       e.prior_sd = bp.prior[i].sd;
     }
     e.std_error = e.identifiable || bp.has[i] ? e.value * std::sqrt(unc.cov(i, i)) : kNaN;
+    e.std_error_sandwich = e.value * std::sqrt(unc.robust_cov(i, i));
     result->parameters.push_back(e);
   }
 }
@@ -1074,6 +1093,11 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
                             bp.has);
   stage.min_relative_singular_value = unc.min_relative_singular_value;
   ResolveUndeterminedDamping(so, sigma2, bp, theta_d0, &sp, &theta_d, &unc, &stage);
+  // The sandwich: each window (shooting chain) its own group.
+  const internal::InformationAndMeat im = internal::CalcInformationAndMeat(
+      &sp.problem, {theta_d.data()}, nq, sp.nuisance, sp.blocks, sp.block_chain, sp.chains);
+  unc.robust_cov = RobustCovariance(im, sigma2, unc.identifiable, bp);
+  stage.sandwich_groups = im.groups;
   AppendDampingEstimates(map.d_names, theta_d0, theta_d, bp, unc, result);
   AppendCorrelation(unc.cov, result);
   result->model = ApplyDamping(model, theta_d);
@@ -1086,8 +1110,23 @@ IdentificationResult Identify(const Model& initial, const std::vector<IdentLog>&
                               const IdentificationOptions& options) {
   IdentificationResult result = IdentifyStatics(initial, logs, options);
   if (options.transients) IdentifyDamping(logs, options, &result);
+  if (options.check_consistency) CheckConsistency(initial, logs, options, &result);
   return result;
 }
+
+namespace {
+
+// A parameter's consistency check (identify.h 4), null when it was not checked.
+nlohmann::json ConsistencyJson(const ParameterEstimate& p) {
+  if (!std::isfinite(p.consistency_statistic)) return nullptr;
+  return {{"group_values", p.group_values},
+          {"group_std_errors", p.group_std_errors},
+          {"statistic", p.consistency_statistic},
+          {"threshold", p.consistency_threshold},
+          {"inconsistent", p.inconsistent}};
+}
+
+}  // namespace
 
 std::string FormatSummaryJson(const IdentificationResult& result,
                               const IdentificationOptions& options) {
@@ -1112,10 +1151,12 @@ std::string FormatSummaryJson(const IdentificationResult& result,
                                {"initial", p.initial},
                                {"value", p.value},
                                {"std_error", num(p.std_error)},
+                               {"std_error_sandwich", num(p.std_error_sandwich)},
                                {"identifiable", p.identifiable},
                                {"prior", p.prior_sd > 0 ? json{{"value", p.prior_value},
                                                                {"sd", p.prior_sd}}
-                                                        : json(nullptr)}});
+                                                        : json(nullptr)},
+                               {"consistency", ConsistencyJson(p)}});
   }
   json corr = json::array();
   for (int a = 0; a < result.correlation.rows(); ++a) {
@@ -1136,13 +1177,16 @@ std::string FormatSummaryJson(const IdentificationResult& result,
                            {"converged", s.converged},
                            {"termination", s.termination},
                            {"min_relative_singular_value", s.min_relative_singular_value},
-                           {"rk4_substeps", s.rk4_substeps}});
+                           {"rk4_substeps", s.rk4_substeps},
+                           {"sandwich_groups", s.sandwich_groups}});
   }
   j["rest_phases"] = json::array();
   for (const auto& p : result.rest_phases) {
     j["rest_phases"].push_back({{"log", p.log}, {"begin", p.begin}, {"end", p.end}});
   }
   j["seconds"] = result.seconds;
+  j["consistency_groups"] = result.consistency_groups.empty() ? json(nullptr)
+                                                              : json(result.consistency_groups);
   j["warnings"] = result.warnings;
   return j.dump(2) + "\n";
 }

@@ -25,6 +25,36 @@
 //    rank_tolerance^2 times the largest marks the parameters in its eigenvector as not
 //    identifiable: they get a warning, identifiable = false and a NaN standard error,
 //    never a silent value.
+// 3b. Standard errors that survive model error (std_error_sandwich): s^2 (J^T J)^-1 above
+//    is right only when the residuals are white and the model true. A misfit transient or
+//    low-pass filtered posture noise (motion capture's smoothing) correlates the residuals
+//    over a window, and a 1000-sample window then carries the information of far fewer
+//    independent samples: s^2 (J^T J)^-1 can under-report by a factor of several. The
+//    sandwich (Huber-White, cluster-robust) estimator
+//        Cov = H^-1 (c sum_g J_g^T r_g r_g^T J_g) H^-1,   H = J^T J (Gauss-Newton),
+//    with the nuisance states profiled out (internal/uncertainty.h) and c = G / (G - 1),
+//    takes residuals as correlated within a group g and independent between groups: the
+//    damping stage's groups are its windows (shooting chains), the statics' its rest
+//    phases. It needs no noise model and no s^2; its own relative error is about
+//    sqrt(2 / G) for G groups that inform a parameter alike (a handful of windows give a
+//    rough figure). With white residuals and a true model both agree (tested); trust the
+//    larger of the two. Chosen over a block bootstrap: one extra pass over the Jacobian
+//    the covariance needs anyway, instead of refitting every resample. With priors,
+//    A^-1 B A^-1 with A the posterior information and B the meat / s^4 (identify.cc
+//    RobustCovariance). Computed from the loss-corrected J and r when a robust loss is on.
+// 4. Consistency (check_consistency; CheckConsistency): the data split into groups, each
+//    log its own group when there are several, else the log cut in two at the input change
+//    nearest its middle; each group refitted alone (statics from the initial model; the
+//    damping on the whole data's statics, so that its comparison is conditional on the same
+//    K, as its standard errors are). Per parameter, with x_g = ln v_g and s_g its standard
+//    error (the larger of the group's classic and sandwich ones), the homogeneity statistic
+//        Q = sum_g (x_g - m)^2 / s_g^2,  m = sum_g (x_g / s_g^2) / sum_g (1 / s_g^2),
+//    chi-square with G - 1 dof when the groups agree, is compared with its quantile at the
+//    two-sided 3-sigma level (p = 0.0027; 9.0 for two groups, i.e.
+//    |x_1 - x_2| > 3 sqrt(s_1^2 + s_2^2)). A parameter above it is flagged with a warning:
+//    its estimate depends on which data it comes from far beyond its errors (model error,
+//    or the arm changed between the logs), and neither standard error describes it.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -95,6 +125,8 @@ struct IdentificationOptions {
   // Ceres' per-iteration progress on stdout (Solver::Options::minimizer_progress_to_stdout)
   // and its warnings; false (default): Solver::Options::logging_type = SILENT.
   bool verbose = false;
+  // Identify: also run CheckConsistency (4 above; about doubles the time).
+  bool check_consistency = false;
   // Optional log-normal priors (priors.h; none by default). A stage with priors is solved
   // twice: on the data alone (its residual variance s^2 and the identifiability test
   // come from this fit, so "not identifiable" still means "by these logs"), then with
@@ -114,9 +146,18 @@ struct ParameterEstimate {
   double initial = 0;
   double value = 0;
   double std_error = 0;  // NaN when not identifiable (and no prior) or the covariance failed
+  // The sandwich standard error (3b above): NaN when not identifiable (and no prior) or
+  // the stage has fewer than two groups of residual blocks.
+  double std_error_sandwich = 0;
   bool identifiable = true;  // by the logs alone
   double prior_value = 0;    // the prior's value, or 0 without a prior
   double prior_sd = 0;       // its sd of ln(value), 0 without a prior
+  // Consistency (4 above): per group the value and the standard error used (empty when not
+  // checked), Q and its threshold (NaN when not checked), and whether Q exceeds it.
+  std::vector<double> group_values, group_std_errors;
+  double consistency_statistic = std::numeric_limits<double>::quiet_NaN();
+  double consistency_threshold = std::numeric_limits<double>::quiet_NaN();
+  bool inconsistent = false;
 };
 
 struct StageReport {
@@ -132,6 +173,7 @@ struct StageReport {
   bool converged = false;
   double min_relative_singular_value = 0;  // sqrt(lambda_min / lambda_max) of the information
   int rk4_substeps = 0;      // damping: RK4 steps per sample interval used
+  int sandwich_groups = 0;   // independent groups of the sandwich: rest phases / windows
 };
 
 struct IdentificationResult {
@@ -142,6 +184,8 @@ struct IdentificationResult {
   std::vector<RestPhase> rest_phases;
   std::vector<std::string> warnings;
   double seconds = 0;
+  std::string consistency_groups;  // what the groups were ("" when not checked)
+  double consistency_seconds = 0;
 };
 
 // Step 1. Throws InputError (file = the first log's name) when no rest phase is detected,
@@ -155,7 +199,15 @@ IdentificationResult IdentifyStatics(const Model& initial, const std::vector<Ide
 void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOptions& options,
                      IdentificationResult* result);
 
-// Steps 1 and (when options.transients) 2.
+// Step 4 on a result of steps 1 (and 2): refits each group of `logs` (fewer than two
+// groups: nothing to compare, a warning), fills the parameters' consistency fields and
+// adds a warning per flagged parameter. A group whose statics cannot be fitted alone (no
+// rest phase in it, too few residuals) is left out of the statics comparison with a
+// warning.
+void CheckConsistency(const Model& initial, const std::vector<IdentLog>& logs,
+                      const IdentificationOptions& options, IdentificationResult* result);
+
+// Steps 1, (when options.transients) 2 and (when options.check_consistency) 4.
 IdentificationResult Identify(const Model& initial, const std::vector<IdentLog>& logs,
                               const IdentificationOptions& options);
 

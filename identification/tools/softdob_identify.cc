@@ -74,6 +74,10 @@ DEFINE_double(prior_sd, -1,
               "standard deviation of ln(value) (~ relative; e.g. 0.3), for those without an "
               "entry in the model file's identification.priors; 0: none; < 0 (default): the "
               "model file's identification.priors.default_sd, else none.");
+DEFINE_bool(consistency_check, true,
+            "Refit each log alone (one log: each half, cut at an input change) and warn about "
+            "every parameter whose estimates disagree beyond 3 combined standard errors "
+            "(about doubles the run time).");
 DEFINE_bool(verbose, false,
             "Also print Ceres' per-iteration progress (stdout) and its own warnings (stderr). "
             "Default: one progress line per stage and the warnings on stderr.");
@@ -160,11 +164,20 @@ int Run() {
     IdentifyDamping(logs, options, &result);
     if (result.stages.size() > 1) PrintStageProgress(result);
   }
+  if (FLAGS_consistency_check) {
+    CheckConsistency(initial, logs, options, &result);
+    int flagged = 0;
+    for (const auto& p : result.parameters) flagged += p.inconsistent;
+    std::cerr << "softdob_identify: consistency: " << result.consistency_groups << ": "
+              << flagged << " parameter(s) flagged, " << result.consistency_seconds << " s\n";
+  }
   WriteModelFile(FLAGS_out + "/model.yaml", result.model);
   WriteFileAtomic(FLAGS_out + "/summary.json", FormatSummaryJson(result, options));
   for (const auto& w : result.warnings) std::cerr << "warning: " << w << "\n";
   for (const auto& p : result.parameters) {
-    std::cout << p.name << " = " << p.value << " +- " << p.std_error << " " << p.unit;
+    std::cout << p.name << " = " << p.value << " +- " << p.std_error << " " << p.unit
+              << " (sandwich +- " << p.std_error_sandwich << ")";
+    if (p.inconsistent) std::cout << "  (INCONSISTENT between the groups)";
     if (p.prior_sd > 0) std::cout << "  (prior " << p.prior_value << ", sd of ln " << p.prior_sd << ")";
     if (!p.identifiable) {
       std::cout << (p.prior_sd > 0 ? "  (NOT IDENTIFIABLE from the logs: the prior's value)"

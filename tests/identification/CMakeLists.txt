@@ -6,3 +6,5 @@ target_compile_definitions(identification_cli_test PRIVATE
 add_dependencies(identification_cli_test softdob_identify)
 softdob_add_test(identification_robust_loss_test SOURCES robust_loss_test.cc DEPS softdob::identification)
 softdob_add_test(identification_nonfinite_test SOURCES nonfinite_test.cc DEPS softdob::identification)
+softdob_add_test(identification_standard_errors_test SOURCES standard_errors_test.cc
+  DEPS softdob::identification)

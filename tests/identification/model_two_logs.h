@@ -30,6 +30,31 @@ inline Model TruthModel(double mass) {
   return m;
 }
 
+// The first segment of TruthModel alone (2 coordinates, paired torques): the same physics
+// at a ninth of the cost per sample, for the tests that repeat fits.
+inline Model OneSegmentModel(double mass) {
+  Model m = TruthModel(mass);
+  m.segments.resize(1);
+  m.stiffness = Eigen::MatrixXd(m.stiffness.topLeftCorner(2, 2));
+  m.damping = Eigen::MatrixXd(m.damping.topLeftCorner(2, 2));
+  ChooseQuadrature(&m);
+  return m;
+}
+
+// `n` paired-torque levels [N m] for `nu` inputs, alternating in sign from one level to the
+// next, each of a seeded random size in [0.7, 1] x amplitude: every step moves every
+// coordinate by a similar amount, so each window informs each damping alike.
+inline std::vector<Eigen::VectorXd> AlternatingSteps(int n, int nu, double amplitude,
+                                                      uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> a(0.7 * amplitude, amplitude);
+  std::vector<Eigen::VectorXd> u(n, Eigen::VectorXd::Zero(nu));
+  for (int k = 0; k < n; ++k) {
+    for (int j = 0; j < nu; ++j) u[k][j] = (k % 2 == 0 ? 1 : -1) * (j % 2 == 0 ? 1 : -1) * a(rng);
+  }
+  return u;
+}
+
 // Six paired-torque steps [N m] (rows of a fixed table, times `scale`).
 inline std::vector<Eigen::VectorXd> StepInputs(double scale = 0.3) {
   const double a[6][6] = {{0.05, -0.05, 0.03, 0.02, -0.04, 0.05},
