@@ -60,6 +60,12 @@ TEST(IdentifyCli, WritesModelAndSummary) {
   const nlohmann::json j = nlohmann::json::parse(f);
   ASSERT_EQ(j["parameters"].size(), 6u);
   EXPECT_TRUE(j["parameters"][0].contains("std_error"));
+  // The sandwich error (6 rest phases: a number) and the default consistency check (the
+  // log's halves: each parameter's two values).
+  EXPECT_TRUE(j["parameters"][0]["std_error_sandwich"].is_number()) << j["parameters"][0];
+  EXPECT_EQ(j["stages"][0]["sandwich_groups"].get<int>(), 4);
+  EXPECT_TRUE(j["consistency_groups"].is_string());
+  EXPECT_EQ(j["parameters"][0]["consistency"]["group_values"].size(), 2u) << j["parameters"][0];
   EXPECT_LT(j["stages"][0]["rms_after"].get<double>(), j["stages"][0]["rms_before"].get<double>());
   EXPECT_TRUE(j.contains("warnings"));
   EXPECT_TRUE(j["parameters"][0]["prior"].is_null());
