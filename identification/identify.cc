@@ -32,7 +32,6 @@ double Seconds(std::chrono::steady_clock::time_point t0) {
 struct Uncertainty {
   Eigen::MatrixXd cov;            // np x np, of theta, scaled by sigma2 (NaN rows if unknown)
   Eigen::MatrixXd robust_cov;     // np x np, the sandwich (RobustCovariance); NaN if unknown
-  int groups = 0;                 // its independent groups of residual blocks
   std::vector<bool> identifiable;  // np
   double min_relative_singular_value = 0;
 };
