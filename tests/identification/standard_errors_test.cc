@@ -64,6 +64,39 @@ TEST(SandwichStandardErrors, AgreeWithClassicOnWhiteNoise) {
   EXPECT_LT(sum / n, 1.2);
 }
 
+// The statics stage's sandwich (one group per rest phase) on the same log: 30 holds give
+// 30 rest phases (dwell 0.3 s, the last 0.5 - 0.7 s of each hold), white noise, so the
+// ratio to the classic error is 1 up to the sandwich's sampling error, the same bands as
+// above (measured 0.95..1.06: both errors come from the same 60 residuals, which
+// correlates them).
+TEST(SandwichStandardErrors, StaticsAgreeWithClassicOnWhiteNoise) {
+  Model init = test::OneSegmentModel(0.1);
+  init.stiffness = 3.0 * Eigen::MatrixXd::Identity(2, 2);
+  IdentificationOptions o;
+  o.rest.q_threshold = 1e-3;
+  o.rest.dwell = 0.3;
+  o.transients = false;
+  double sum = 0;
+  int n = 0;
+  for (int seed = 1; seed <= 3; ++seed) {
+    const IdentificationResult r =
+        IdentifyStatics(init, {test::ToIdentLog(StepLog(), kNoise, seed)}, o);
+    EXPECT_EQ(r.stages[0].sandwich_groups, static_cast<int>(r.rest_phases.size()));
+    EXPECT_GE(r.rest_phases.size(), 29u);
+    for (const auto& p : r.parameters) {
+      const double ratio = p.std_error_sandwich / p.std_error;
+      std::cout << p.name << " seed " << seed << ": classic " << p.std_error << ", sandwich "
+                << p.std_error_sandwich << ", ratio " << ratio << "\n";
+      EXPECT_GT(ratio, 0.6) << p.name << " seed " << seed;
+      EXPECT_LT(ratio, 1.5) << p.name << " seed " << seed;
+      sum += ratio;
+      ++n;
+    }
+  }
+  EXPECT_GT(sum / n, 0.85);
+  EXPECT_LT(sum / n, 1.2);
+}
+
 // Low-pass filtered posture noise (AR(1), pole 0.9: a correlation time of 10 samples, 0.1
 // s, against windows of ~1 s), seeded repeats of the same log: the classic error assumes
 // independent samples and under-reports the repeats' spread (by ~3x: 3.3 and 3.0 measured
