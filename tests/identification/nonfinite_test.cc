@@ -237,9 +237,10 @@ class CountingCostFunction : public ceres::CostFunction {
 // (theta_d + 8, where the transients are almost flat): Gauss-Newton's steps overshoot to
 // dampings whose transients diverge (6 rejected evaluations measured; from theta_d + 3 or
 // + 5 none), which the residual rejects, and Levenberg-Marquardt shrinks its radius and
-// converges to the truth. Tolerance 1e-4: the fit's RK4 at 4 substeps
-// against the log's 16 (the fit's discretisation error, ~(h K / 4 D)^4 / 120 ~ 1e-7 per
-// step, accumulates to ~1e-5 in D; measured below).
+// converges to the truth. Tolerance 1e-4: the fit integrates with RK4 at 4 substeps
+// against the log's 16, a discretisation error of ~(h K / 4 D)^4 / 120 ~ 1e-7 per step
+// that biases D by 4.3e-5 at worst (measured; the same from a start at the truth, so it is
+// the integrator's bias, not the path through rejected steps).
 TEST(NonFinite, FitFromFarAwayConvergesThroughRejectedSteps) {
   const Model truth = test::TruthModel(0.1);
   const SimulationLog& log = ModelTwoWindow::Log();
