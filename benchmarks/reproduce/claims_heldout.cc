@@ -170,6 +170,32 @@ Scores ScoreConfig(const fs::path& dir, const std::string& config, const MujocoP
   return s;
 }
 
+// Issue 19's "never above 1.1 x without at any held-out posture": per contact-free hold of
+// the evaluation run (its second half, as `resting`), the learned observer's mean tip-force
+// error over the nominal one's; the largest ratio and its hold.
+struct HoldRatio {
+  double worst = 0.0;
+  int hold = -1;
+  int holds = 0;
+};
+HoldRatio WorstHoldRatio(const fs::path& dir, const MujocoProtocolOptions& o) {
+  const CsvTable learned = ReadCsv((dir / "est_learned_holds" / "estimate.csv").string());
+  const CsvTable nominal = ReadCsv((dir / "est_nominal_holds" / "estimate.csv").string());
+  HoldRatio r;
+  const TimeWindows windows = RestingWindows(o);
+  for (size_t k = 0; k < windows.size(); ++k) {
+    const double with = EvaluateContactFree(learned, {windows[k]}).mean_force_error;
+    const double without = EvaluateContactFree(nominal, {windows[k]}).mean_force_error;
+    if (!(without > 0.0)) continue;
+    ++r.holds;
+    if (with / without > r.worst) {
+      r.worst = with / without;
+      r.hold = static_cast<int>(k);
+    }
+  }
+  return r;
+}
+
 // The event-level claims of one configuration; infix "" (the learned observer, the full
 // pipeline) or ".nominal".
 void AddEventClaims(const std::string& arm, const std::string& infix, const std::string& how,
@@ -267,6 +293,16 @@ std::vector<Claim> ArmClaims(const Arm& arm, const Context& ctx) {
   claims.push_back({"heldout." + arm.name + ".gp_error_with", "0.07 N (paper, in-sample)",
                     learned.resting.mean_force_error, "N",
                     "The same with the GP of Algorithm 1 trained on the paper's 9 holds (training seed)."});
+  const HoldRatio worst = WorstHoldRatio(dir, o);
+  claims.push_back({"heldout." + arm.name + ".gp_error_ratio", "(issue 19: <= 1.1 with the paper's 9 holds)",
+                    learned.resting.mean_force_error / nominal.resting.mean_force_error, "1",
+                    "heldout." + arm.name + ".gp_error_with / gp_error_without: the GP of the paper's 9 training holds, "
+                    "confidence-gated (softdob_estimate's default, learned_observer.h), at the held-out holds."});
+  claims.push_back({"heldout." + arm.name + ".gp_error_worst_hold_ratio", "(issue 19: <= 1.1 at every held-out posture)",
+                    worst.worst, "1",
+                    "The largest per-hold ratio of the mean tip-force error, learned over nominal, over the " +
+                        std::to_string(worst.holds) + " held-out holds (second half of each), at hold " +
+                        std::to_string(worst.hold) + "."});
   claims.push_back({"heldout." + arm.name + ".realtime_factor", "(issue 16: >= 10)",
                     cpu > 0 ? simulated / cpu : 0.0, "1",
                     "Arm seconds simulated per CPU second by the MuJoCo twin (" + Fmt(simulated) +
