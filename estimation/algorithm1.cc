@@ -67,7 +67,8 @@ learning::GpOptions WithNoisePriors(const Model& model, double gamma0, const Alg
   }
   const Eigen::MatrixXd S = gamma0 * gamma0 * model.damping * sd.array().square().matrix().asDiagonal() *
                             model.damping.transpose();
-  gp.min_noise_variances.assign(S.diagonal().data(), S.diagonal().data() + nq);
+  const Eigen::VectorXd floors = S.diagonal();  // (a Diagonal's data() is not contiguous)
+  gp.min_noise_variances.assign(floors.data(), floors.data() + nq);
   return gp;
 }
 
@@ -290,7 +291,7 @@ TrainingResult RunAlgorithm1(Algorithm1Trainer* trainer, const Eigen::VectorXd& 
     r.steady[k] = trainer->at_steady_state() ? 1 : 0;
     hold[k] = trainer->hold_index();
     qd_norm[k] = trainer->qhat_dot_norm();
-    evaluated[k] = k > 0 && !reset_row;
+    evaluated[k] = !reset_row;
     quiet[k] = evaluated[k] && trainer->quiet();
   }
   r.estimates.rejected = r.rejected;

@@ -53,6 +53,7 @@ struct Algorithm1Options {
   // q) then jumps between samples), and output j's noise variance at the part of the
   // target's noise that q's noise alone puts there, (gamma0 D diag(sd^2) D gamma0)_jj
   // (tau_hat = gamma0 D (q - qhat) passes q's noise through unfiltered).
+  // Applied when the trainer makes its GP (not to a GP passed to its constructor).
   std::vector<double> q_noise_sd;
   double length_scale_noise_factor = 3.0;  // > 0
   GpInputOptions inputs;
@@ -136,12 +137,13 @@ class Algorithm1Trainer {
 std::vector<double> EstimateWhiteNoiseSd(const Eigen::MatrixXd& x);
 
 // Why a constant-input hold of the training log did or did not give a sample (issue 19:
-// softdob_learn_psi's holds.csv).
+// softdob_learn_psi's summary.json, holds). Holds are split where the trainer splits them:
+// a change of u beyond u_tolerance, or an observer reset (a rejected sample, a gap).
 struct HoldDiagnostic {
   double t_start = 0.0, t_end = 0.0;  // first and last row of the hold [s]
   int appended = 0;                   // samples appended in it
   double qhat_dot_end = 0.0;          // filtered ||qhat'|| at its last row [m/s]
-  double qhat_dot_min = 0.0;          // its smallest filtered ||qhat'|| [m/s] (inf: no row tested)
+  double qhat_dot_min = 0.0;          // its smallest filtered ||qhat'|| [m/s] (inf, null in JSON: no row tested)
   double longest_quiet = 0.0;         // longest run with ||qhat'|| < eps [s]
   std::string reason;                 // "steady", "shorter than the dwell", ...
 };

@@ -82,6 +82,12 @@ void ApplyGpInputRecord(const learning::GpInputRecord& record, const std::string
   }
   GpInputOptions from_file = *inputs;
   from_file.input = kind;
+  if (static_cast<int>(record.scale.size()) != from_file.InputDim(nq, nu)) {
+    throw InputError(file, 0, "input_dim",
+                     "model saved for input dimension " + std::to_string(record.scale.size()) +
+                         ", expected " + std::to_string(from_file.InputDim(nq, nu)) + " for input " +
+                         record.kind + " (nq = " + std::to_string(nq) + ", nu = " + std::to_string(nu) + ")");
+  }
   if (kind != GpInput::kQ) from_file.u_scale = record.scale.back();
   const learning::GpInputRecord expected = MakeGpInputRecord(from_file, nq, nu);
   if (expected.scale != record.scale) {
@@ -105,6 +111,8 @@ GpCorrection::GpCorrection(std::shared_ptr<learning::MultiOutputGp> gp, int nq, 
                            const GpInputOptions& inputs)
     : gp_(std::move(gp)), nq_(nq), nu_(nu), inputs_(inputs) {
   CHECK(gp_ != nullptr);
+  std::string error;
+  CHECK(inputs_.IsValid(&error)) << error;
   CheckGp();
 }
 

@@ -61,6 +61,11 @@ GpInput ParseGpInput(const std::string& name);
 // error twice. (A first version added ((1 - g) mu)^2; on the quick held-out run, seed 303, it
 // made the paper arm's learned observer 30x too conservative, 0.04 % false alarms for 1 %:
 // found on an evaluation set, so say so, see docs/evaluation.md.)
+// The distances hold for the SE kernel near one training input with sigma_n^2 << sigma_f^2;
+// at a training input itself c = sigma_f^2 / (sigma_f^2 + sigma_n^2) (Matern 5/2: similar near
+// the data), so a GP whose noise is as large as its signal is damped even in-sample. With the
+// gate on, Calc also computes the predictive variance (O(N^2) per sample for an exact GP
+// instead of O(N); O(M^2) sparse).
 // gate = false: the paper's Psi_hat = mu everywhere.
 struct GpInputOptions {
   GpInput input = GpInput::kQ;

@@ -58,7 +58,7 @@ struct MujocoProtocolOptions {
   double calibration_hold_time = 24.0;  // softdob_estimate needs 4 / gamma after 5 / gamma
   double calibration_motion_duration = 80.0;  // [s] >= 0, after the holds
   uint64_t calibration_seed = 202;
-  uint64_t eval_seed = 303;
+  uint64_t eval_seed = 505;  // 303 until issue 19 (a tuning set since: docs/evaluation.md)
   int eval_holds = 8;
   double eval_hold_time = 12.0;
   double motion_duration = 120.0;

@@ -324,7 +324,8 @@ TrainedGp TrainGp(const Model& nominal, const TwinLog& train_log, const std::fil
   g.tr = RunAlgorithm1(&trainer, train_log.t, train_log.q, train_log.u);
   learning::MultiOutputFitSummary fit;
   if (!trainer.Refit(&fit)) return g;
-  learning::SaveGp(*trainer.gp(), (data / "gp.yaml").string());
+  learning::SaveGp(*trainer.gp(), (data / "gp.yaml").string(),
+                   MakeGpInputRecord(Inputs(), nominal.nq(), nominal.nu()));
   g.gp = trainer.gp();
   learning::PredictWorkspace ws;
   Eigen::VectorXd mean;

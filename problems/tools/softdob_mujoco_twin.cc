@@ -38,10 +38,10 @@ DEFINE_int32(links, 0, "Links per segment (0: the model file's twin: section).")
 DEFINE_int32(training_random_holds, 0,
              "Random holds (training seed) appended to the paper's 9 training holds, >= 0: "
              "the richer training set.");
-DEFINE_uint64(eval_seed, 303,
-              "Seed of the evaluation runs (holds, motion, pushes, pole). 303 is the held-out "
-              "evaluation set of docs/evaluation.md; draw another (e.g. 404, the tuning set) "
-              "to design or tune anything, and never tune on 303.");
+DEFINE_uint64(eval_seed, 505,
+              "Seed of the evaluation runs (holds, motion, pushes, pole). 505 is the held-out "
+              "evaluation set of docs/evaluation.md (303 was, until issue 19); draw another "
+              "(e.g. 404, the tuning set) to design or tune anything, and never tune on 505.");
 
 namespace softdob {
 namespace {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 #include <memory>
+#include <random>
 
 #include "estimation/algorithm1.h"
 #include "estimation/learned_observer.h"
@@ -259,6 +260,46 @@ TEST(Algorithm1, NoAppendWhileMovingOrWhileTheInputChanges) {
   }
 }
 
+// Issue 19's noise priors: the GP the trainer makes has its q length scales floored at 3 sd
+// and output j's noise variance at (gamma0 D diag(sd^2) D^T)_jj, here with a full D (a
+// wrong extraction of the diagonal, e.g. of a column, gives other numbers or negatives).
+TEST(Algorithm1, NoisePriorsAreTheDiagonalOfTheNoiseThroughTheObserver) {
+  Model m = PaperModel();
+  const int nq = m.nq();
+  Eigen::MatrixXd B = Eigen::MatrixXd::Identity(nq, nq);
+  for (int i = 0; i + 1 < nq; ++i) B(i, i + 1) = 0.3;
+  m.damping = B * m.damping * B.transpose();  // SPD, not diagonal
+  Algorithm1Options o = TestOptions();
+  o.inputs.input = GpInput::kQU;
+  for (int i = 0; i < nq; ++i) o.q_noise_sd.push_back(1e-4 * (1 + i));
+  const double gamma0 = 2.0;
+  Algorithm1Trainer trainer(m, gamma0, o);
+  const learning::GpOptions& g = trainer.gp()->options();
+  const Eigen::Map<const Eigen::VectorXd> sd(o.q_noise_sd.data(), nq);
+  const Eigen::MatrixXd S = gamma0 * gamma0 * m.damping * sd.array().square().matrix().asDiagonal() * m.damping.transpose();
+  ASSERT_EQ(static_cast<int>(g.min_noise_variances.size()), nq);
+  for (int j = 0; j < nq; ++j) EXPECT_DOUBLE_EQ(g.min_noise_variances[j], S(j, j)) << j;
+  ASSERT_EQ(static_cast<int>(g.fit.min_length_scales.size()), nq + m.nu());
+  for (int i = 0; i < nq; ++i) EXPECT_DOUBLE_EQ(g.fit.min_length_scales[i], 3.0 * sd[i]) << i;
+  for (int i = nq; i < nq + m.nu(); ++i) EXPECT_EQ(g.fit.min_length_scales[i], 0.0) << i;  // u: no floor
+}
+
+// EstimateWhiteNoiseSd: white noise of known sd on a slow ramp with a step (a hold program):
+// within 5 % over 20000 samples (the MAD's relative sd ~ 1.1 / sqrt(N) ~ 1 %).
+TEST(Algorithm1, WhiteNoiseSdOfALogIsItsMeasurementNoise) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  Eigen::MatrixXd x(20000, 2);
+  for (int k = 0; k < x.rows(); ++k) {
+    const double motion = 1e-6 * k + (k > 10000 ? 0.01 : 0.0);
+    x(k, 0) = motion + 2e-4 * n01(rng);
+    x(k, 1) = motion + 5e-5 * n01(rng);
+  }
+  const std::vector<double> sd = EstimateWhiteNoiseSd(x);
+  EXPECT_NEAR(sd[0], 2e-4, 0.05 * 2e-4);
+  EXPECT_NEAR(sd[1], 5e-5, 0.05 * 5e-5);
+}
+
 TEST(Algorithm1, TrainedGpReducesTheBiasAtTheTrainingStates) {
   const Model m = PaperModel();
   const std::vector<Eigen::VectorXd> holds = FourHolds();
@@ -438,12 +479,24 @@ TEST(GpInputRecord, RoundTripAndMismatchesAreRefusedNamingTheField) {
     EXPECT_NE(std::string(e.what()).find("gp.yaml"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("input.kind"), std::string::npos) << e.what();
   }
+  auto field_of = [&](int nu, bool kind_given, bool scale_given, GpInputOptions o) -> std::string {
+    try {
+      ApplyGpInputRecord(r, "gp.yaml", 3, nu, kind_given, scale_given, &o);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
   GpInputOptions scale_given;
   scale_given.input = GpInput::kU;
   scale_given.u_scale = 1e-5;
-  EXPECT_THROW(ApplyGpInputRecord(r, "gp.yaml", 3, 2, true, true, &scale_given), InputError);
-  // A record whose scales are not of its kind's form (2 u scales for nu = 3).
-  EXPECT_THROW(ApplyGpInputRecord(r, "gp.yaml", 3, 3, false, false, &got), InputError);
+  const std::string scale_error = field_of(2, true, true, scale_given);
+  EXPECT_NE(scale_error.find("input.scale"), std::string::npos) << scale_error;
+  EXPECT_NE(scale_error.find("--gp_u_scale=1e-05"), std::string::npos) << scale_error;
+  // A record for another input dimension (2 u scales, the model has nu = 3).
+  const std::string dim_error = field_of(3, false, false, GpInputOptions{});
+  EXPECT_NE(dim_error.find("input_dim"), std::string::npos) << dim_error;
+  EXPECT_NE(dim_error.find("saved for input dimension 2, expected 3"), std::string::npos) << dim_error;
   // No record: the options stay.
   GpInputOptions keep;
   ApplyGpInputRecord(learning::GpInputRecord{}, "gp.yaml", 3, 2, false, false, &keep);
