@@ -1,0 +1,170 @@
+#ifndef SOFTDOB_PROBLEMS_MOCAP_IMPORT_H_
+#define SOFTDOB_PROBLEMS_MOCAP_IMPORT_H_
+
+// Motion capture in: OptiTrack Motive CSV exports and plain frame logs to PCC coordinates
+// q (docs/mocap.md). A recording holds, per sample, the world pose X_WB of n + 1 tracked
+// bodies: body 0 the base, body k = 1..n the end of segment k (base to tip). Everything
+// here is SI (m, s, rad); Motive's Length Units are converted when the file is read.
+//
+// From poses to q (FitFrameSet): each body's pose is taken relative to the base body,
+//     X_S0Sk = (X_WB0 X_B0S0)^-1 X_WBk X_BkSk,
+// with the calibrated offsets X_BkSk (identity when uncalibrated; X_B0S0 is the identity by
+// convention: the base rigid body defines S_0), so the world's axes (Y-up, Z-up) drop out,
+// and the frames S_0..S_n go to InvertFrames (inverse_map.h). Quaternions are (x, y, z, w)
+// in files, as Motive writes them, and Eigen::Quaterniond inside.
+//
+// Errors in files are InputError (errors.h) naming file, line and column; programmer
+// errors (sizes) are CHECKs.
+
+#include <string>
+#include <vector>
+
+#include "problems/eigen_types.h"
+#include "problems/errors.h"
+#include "problems/robot_model.h"
+
+namespace softdob {
+
+// A rigid pose X_AB: orientation of B in A and position of B's origin in A [m].
+struct RigidPose {
+  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+// X_AB * X_BC.
+RigidPose Compose(const RigidPose& X_AB, const RigidPose& X_BC);
+// X_AB^-1 = X_BA.
+RigidPose Inverse(const RigidPose& X_AB);
+
+// Which Motive rigid bodies are the robot's frames (MAP.yaml):
+//   base: base_plate          # the rigid body on the robot's base (defines S_0)
+//   segments: [s1, s2, s3]    # one per segment, base to tip, on each segment's end
+struct RigidBodyMap {
+  std::string base;
+  std::vector<std::string> segments;
+};
+// Throws InputError (file, line, field) on a missing file, YAML syntax, a missing or
+// empty name, a duplicate name, or `expected_segments` >= 0 names not matching.
+RigidBodyMap ReadRigidBodyMap(const std::string& path, int expected_segments = -1);
+RigidBodyMap ParseRigidBodyMap(const std::string& yaml, const std::string& name,
+                               int expected_segments = -1);
+
+// The first row of a Motive export (key/value pairs), as far as the import uses it.
+struct MotiveHeader {
+  std::string format_version;     // "1.23"
+  double capture_frame_rate = 0;  // [Hz], 0 when absent
+  std::string rotation_type;      // "Quaternion" (Euler exports are refused)
+  std::string length_units;       // "Meters", "Centimeters" or "Millimeters"
+  double length_scale = 1.0;      // [m per file unit]
+  std::string coordinate_space;   // "Global" (or "Local")
+};
+
+// Samples of n + 1 bodies. A body's pose at a sample is either measured, interpolated
+// (FillDroppedFrames) or missing (a blank cell in the file: a dropped frame).
+struct FrameRecording {
+  std::string path;               // for messages
+  std::string format;             // "motive" or "frames"
+  MotiveHeader header;            // format "motive" only
+  std::vector<std::string> body_names;  // n + 1: base, segment 1..n
+  std::vector<int> lines;         // per sample: 1-based file line
+  std::vector<double> t;          // per sample [s], strictly increasing
+  std::vector<std::vector<RigidPose>> poses;  // [sample][body], X_WB (identity when missing)
+  std::vector<std::vector<char>> missing;     // [sample][body]: 1 when not measured
+  std::vector<char> interpolated;             // per sample: 1 when a body was filled in
+  int samples() const { return static_cast<int>(t.size()); }
+  int bodies() const { return static_cast<int>(body_names.size()); }
+  // Whether every body of sample k has a pose (measured or interpolated).
+  bool Complete(int k) const;
+};
+
+// Motive CSV export, format 1.2x (docs/mocap.md, Motive exports). Throws InputError
+// naming file, line and column when: the first row does not start with "Format Version"
+// (not a Motive export); Rotation Type is not Quaternion (an Euler export); Length Units
+// is not m, cm or mm; the Type / Name / ID / (Parent) / group / axis header rows are
+// missing or malformed; a rigid body of `map` is absent or its 7 columns incomplete; a
+// data row has a different number of cells than the header; a cell is not a number; a
+// quaternion's norm differs from 1 by more than kMaxQuaternionNormError; or time is not
+// strictly increasing. Marker columns (rigid body markers, labelled and unlabelled
+// markers, marker errors) are ignored; blank rigid-body cells mark the body missing.
+FrameRecording ReadMotiveCsv(const std::string& path, const RigidBodyMap& map);
+FrameRecording ParseMotiveCsv(const std::string& text, const std::string& name,
+                              const RigidBodyMap& map);
+
+// |q| - 1 beyond this is an error, not noise: Motive writes 6 decimals, so a quaternion
+// read back has |q| - 1 below 4 * 0.5e-6 = 2e-6; 1e-3 leaves margin for other writers
+// (fewer decimals) while catching a swapped column or an Euler angle read as a component.
+inline constexpr double kMaxQuaternionNormError = 1e-3;
+
+// The plain frames format for a model with n segments: a numeric CSV (csv_table.h) with
+// t [s] and, for k = 1..n, e{k}_x, e{k}_y, e{k}_z [m] and either e{k}_qx, e{k}_qy,
+// e{k}_qz, e{k}_qw or e{k}_R11 .. e{k}_R33 (row-major), optionally the same for k = 0
+// (the base; else the identity). Throws InputError on csv_table.h's errors, a missing
+// column (naming it), frames beyond e{n}, a non-unit quaternion or a rotation that is not
+// orthonormal (|R^T R - I| > 1e-6; line and column), time not strictly increasing.
+FrameRecording ReadFramesCsv(const std::string& path, int num_segments);
+FrameRecording ParseFramesCsv(const std::string& text, const std::string& name,
+                              int num_segments);
+
+struct GapFillStats {
+  int read = 0;          // samples in the file
+  int interpolated = 0;  // samples with at least one body interpolated (complete after it)
+  int dropped = 0;       // samples still incomplete (to be dropped)
+  double longest_gap = 0;  // [s] longest interval between measured poses of one body
+};
+
+// Fills each body's dropped frames by interpolation between its measured neighbours k0 <
+// k1 when t[k1] - t[k0] <= max_interp [s] (positions linearly, orientations by slerp);
+// longer gaps and gaps at the start or end stay missing. max_interp <= 0: no filling.
+GapFillStats FillDroppedFrames(double max_interp, FrameRecording* recording);
+
+// Fixed offsets X_BkSk of each body to its segment's frame (k = 1..n; entry 0, the base,
+// is the identity), from a recording at a known posture.
+struct FrameCalibration {
+  std::vector<RigidPose> offsets;  // n + 1; empty: uncalibrated (all identity)
+  Eigen::VectorXd q_rest;          // nq: the posture of the calibration recording
+  int samples = 0;                 // complete samples averaged
+  std::vector<double> position_spread;  // n + 1 [m]: rms of each body's relative position
+  std::vector<double> rotation_spread;  // n + 1 [rad]: rms of its relative rotation angle
+};
+
+// Averages each body's pose relative to the base over the complete samples of `rest`
+// (the chordal mean of quaternions and the mean position) and takes
+//     X_BkSk = (X_B0Bk)^-1 X_S0Sk(q_rest)
+// with X_S0Sk from the model's forward kinematics. Throws InputError (the recording's
+// file) when it has no complete sample; CHECKs sizes (q_rest: nq; n + 1 bodies).
+FrameCalibration CalibrateFrames(const Model& model, const FrameRecording& rest,
+                                 const Eigen::VectorXd& q_rest);
+
+// One sample's fit (the online call).
+struct FrameFit {
+  Eigen::VectorXd q;                    // nq [m]
+  std::vector<double> residual;         // n: InvertFrames' cost (inverse_map.h), 0 if exact
+  std::vector<double> position_error;   // n [m]: |t_fit - t_meas| of S_{k} in S_{k-1}
+  std::vector<double> rotation_error;   // n [rad]: angle of R_fit^T R_meas
+  std::vector<double> twist;            // n [rad]: twist about the backbone (z of S_k in
+                                        // S_{k-1}, swing-twist split), which PCC cannot
+                                        // represent, in (-pi, pi]
+};
+
+// bodies: n + 1 world poses X_WBk (any common world frame); calibration may be empty.
+// CHECKs sizes. About 10 us per segment (the Gauss-Newton refinement of InvertFrames).
+FrameFit FitFrameSet(const Model& model, const std::vector<RigidPose>& bodies,
+                     const FrameCalibration& calibration = {});
+
+// The segment frames S_0..S_n in S_0 of one sample (the first step of FitFrameSet).
+void RelativeSegmentFrames(const std::vector<RigidPose>& bodies,
+                           const FrameCalibration& calibration,
+                           std::vector<Eigen::Matrix3d>* R, std::vector<Eigen::Vector3d>* o);
+
+// Zero-order hold of a controller log onto the mocap times: for each t in `times`,
+// the row of (t_u, u) with the largest t_u <= t + time_offset (the command in force then;
+// time_offset [s] is the controller clock minus the mocap clock). valid[i] = 0 when
+// t + time_offset is before the first or after the last controller sample (ZOH is not
+// defined there). t_u must be strictly increasing (CHECK).
+Eigen::MatrixXd ZeroOrderHold(const Eigen::VectorXd& t_u, const Eigen::MatrixXd& u,
+                              const std::vector<double>& times, double time_offset,
+                              std::vector<char>* valid);
+
+}  // namespace softdob
+
+#endif  // SOFTDOB_PROBLEMS_MOCAP_IMPORT_H_
