@@ -90,6 +90,24 @@ FrameRecording ReadMotiveCsv(const std::string& path, const RigidBodyMap& map);
 FrameRecording ParseMotiveCsv(const std::string& text, const std::string& name,
                               const RigidBodyMap& map);
 
+// Writing a Motive export (for tests, benchmarks and the twins, which play a lab's mocap).
+struct MotiveExportOptions {
+  std::string format_version = "1.23";
+  std::string length_units = "Meters";  // or Centimeters, Millimeters
+  int decimals = 6;                     // Motive's; 17 for an exact round trip
+  double frame_rate = 100.0;            // [Hz], written as Capture / Export Frame Rate
+  bool parent_row = false;              // a ",Parent,..." header row
+  bool timecode = false;                // a TimeCode column after Time (Seconds)
+  bool markers = true;                  // each body's Mean Marker Error column and one
+                                        // unlabelled marker (the reader ignores both)
+};
+// Rows are r's samples; a missing pose is written as blank cells. Bodies are named
+// r.body_names, positions converted from m to length_units.
+std::string FormatMotiveCsv(const FrameRecording& r, const MotiveExportOptions& options = {});
+// Atomic write (csv_table.h's WriteFileAtomic).
+void WriteMotiveCsv(const std::string& path, const FrameRecording& r,
+                    const MotiveExportOptions& options = {});
+
 // |q| - 1 beyond this is an error, not noise: Motive writes 6 decimals, so a quaternion
 // read back has |q| - 1 below 4 * 0.5e-6 = 2e-6; 1e-3 leaves margin for other writers
 // (fewer decimals) while catching a swapped column or an Euler angle read as a component.

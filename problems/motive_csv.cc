@@ -15,10 +15,13 @@
 
 #include <glog/logging.h>
 
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
 
+#include "problems/csv_table.h"
 #include "problems/internal/mocap_text.h"
 #include "problems/mocap_import.h"
 
@@ -217,10 +220,15 @@ FrameRecording ParseMotiveCsv(const std::string& text, const std::string& path,
     if (k >= 0) rows[k] = SplitCells(lines[k]);
   }
   const size_t columns = rows[h.axis].size();
-  size_t time_col = 1;
-  if (Cell(rows[h.axis], 1) != "Time (Seconds)") {
+  // The time column (Frame, Time (Seconds) and, in some exports, a TimeCode lead the row;
+  // data columns are named X, Y, Z, W, ...).
+  size_t time_col = 0;
+  for (size_t c = 1; c < columns && time_col == 0; ++c) {
+    if (rows[h.axis][c] == "Time (Seconds)") time_col = c;
+  }
+  if (time_col == 0) {
     throw InputError(path, h.axis + 1, ColumnField(1),
-                     "expected 'Time (Seconds)', got '" + Cell(rows[h.axis], 1) + "'");
+                     "no 'Time (Seconds)' column after 'Frame' (got '" + Cell(rows[h.axis], 1) + "')");
   }
   r.body_names.push_back(map.base);
   for (const auto& s : map.segments) r.body_names.push_back(s);
@@ -267,6 +275,81 @@ FrameRecording ReadMotiveCsv(const std::string& path, const RigidBodyMap& map) {
   std::stringstream s;
   s << in.rdbuf();
   return ParseMotiveCsv(s.str(), path, map);
+}
+
+}  // namespace softdob
+
+namespace softdob {
+namespace {
+
+// The header rows of FormatMotiveCsv: `meta` untyped columns, then 8 per body (7 with
+// markers off), then an unlabelled marker's X, Y, Z.
+void WriteMotiveHeader(const FrameRecording& r, const MotiveExportOptions& o, std::ostream& s) {
+  s << "Format Version," << o.format_version << ",Take Name,softdob,Capture Frame Rate,"
+    << o.frame_rate << ",Export Frame Rate," << o.frame_rate
+    << ",Capture Start Time,2026-01-01 12.00.00.000 PM,Total Frames in Take," << r.samples()
+    << ",Total Exported Frames," << r.samples()
+    << ",Rotation Type,Quaternion,Length Units," << o.length_units
+    << ",Coordinate Space,Global\n\n";
+  const std::string meta = o.timecode ? ",," : ",";
+  auto row = [&](const std::string& label, auto cell, const std::string& marker) {
+    s << label << (o.timecode ? "," : "");
+    for (int b = 0; b < r.bodies(); ++b) {
+      for (int c = 0; c < (o.markers ? 8 : 7); ++c) s << "," << cell(b, c);
+    }
+    if (o.markers) s << "," << marker << "," << marker << "," << marker;
+    s << "\n";
+  };
+  row(",Type", [](int, int) { return std::string("Rigid Body"); }, "Marker");
+  row(",Name", [&](int b, int) { return r.body_names[b]; }, "Unlabeled 1000");
+  row(",ID", [](int b, int) { return std::to_string(b + 1); }, "1000");
+  if (o.parent_row) row(",Parent", [](int, int) { return std::string(); }, "");
+  row(",", [](int, int c) { return std::string(c < 4 ? "Rotation" : c < 7 ? "Position" : "Mean Marker Error"); },
+      "Position");
+  s << "Frame,Time (Seconds)" << (o.timecode ? ",TimeCode" : "");
+  for (int b = 0; b < r.bodies(); ++b) s << (o.markers ? ",X,Y,Z,W,X,Y,Z," : ",X,Y,Z,W,X,Y,Z");
+  if (o.markers) s << ",X,Y,Z";
+  s << "\n";
+}
+
+}  // namespace
+
+std::string FormatMotiveCsv(const FrameRecording& r, const MotiveExportOptions& o) {
+  const double scale = LengthScale(o.length_units);
+  CHECK_GT(scale, 0.0) << "unknown length unit " << o.length_units;
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(o.decimals);
+  WriteMotiveHeader(r, o, s);
+  for (int k = 0; k < r.samples(); ++k) {
+    s << k << "," << r.t[k];
+    if (o.timecode) {
+      const int frames = static_cast<int>(std::lround(r.t[k] * 30.0));  // 30 fps timecode
+      char tc[32];
+      std::snprintf(tc, sizeof tc, "%02d:%02d:%02d:%02d", frames / 108000, frames / 1800 % 60,
+                    frames / 30 % 60, frames % 30);
+      s << "," << tc;
+    }
+    for (int b = 0; b < r.bodies(); ++b) {
+      const bool missing = !r.missing.empty() && r.missing[k][b];
+      const RigidPose& X = r.poses[k][b];
+      const Eigen::Vector4d q = X.rotation.coeffs();  // x, y, z, w
+      const Eigen::Vector3d p = X.position / scale;
+      for (int i = 0; i < 7; ++i) {
+        s << ",";
+        if (!missing) s << (i < 4 ? q[i] : p[i - 4]);
+      }
+      if (o.markers) s << "," << (missing ? "" : "0.000150");
+    }
+    if (o.markers) s << ",0.500000,0.250000,0.125000";
+    s << "\n";
+  }
+  return s.str();
+}
+
+void WriteMotiveCsv(const std::string& path, const FrameRecording& r,
+                    const MotiveExportOptions& options) {
+  WriteFileAtomic(path, FormatMotiveCsv(r, options));
 }
 
 }  // namespace softdob

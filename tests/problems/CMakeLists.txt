@@ -9,3 +9,5 @@ softdob_add_test(problems_mujoco_twin_test SOURCES mujoco_twin_test.cc DEPS soft
 softdob_add_test(problems_inspect_cli_test SOURCES inspect_cli_test.cc DEPS softdob::problems nlohmann_json::nlohmann_json)
 target_compile_definitions(problems_inspect_cli_test PRIVATE SOFTDOB_INSPECT_BIN="$<TARGET_FILE:softdob_inspect>")
 add_dependencies(problems_inspect_cli_test softdob_inspect)
+# Motion capture in: Motive / frames readers, round trips from known q, noise, gaps, calibration, bad input.
+softdob_add_test(problems_mocap_import_test SOURCES mocap_import_test.cc DEPS softdob::problems)
