@@ -1,6 +1,8 @@
 #include "problems/inverse_map.h"
 
 #include <ceres/ceres.h>
+#include <ceres/tiny_solver.h>
+#include <ceres/tiny_solver_autodiff_function.h>
 #include <glog/logging.h>
 
 #include <cmath>
@@ -29,10 +31,40 @@ struct FrameResidual {
   }
 };
 
+// FrameResidual on the first kParams coordinates (2: dx, dy; without elongation the
+// length coordinate is unused), for ceres::TinySolver's fixed-size parameter vector.
+template <int kParams>
+struct TinyFrameResidual {
+  FrameResidual f;
+  template <typename T>
+  bool operator()(const T* const c, T* r) const {
+    const T full[3] = {c[0], c[1], kParams == 3 ? c[kParams - 1] : T(0)};
+    return f(full, r);
+  }
+};
+
+template <int kParams>
+void RefineTiny(const FrameResidual& f, double* c) {
+  using Function = ceres::TinySolverAutoDiffFunction<TinyFrameResidual<kParams>, 12, kParams>;
+  const TinyFrameResidual<kParams> residual{f};
+  Function function(residual);
+  ceres::TinySolver<Function> solver;
+  // The tolerances of the kProblem path (no early stop on a small but nonzero cost).
+  solver.options.max_num_iterations = 50;
+  solver.options.gradient_tolerance = 1e-18;
+  solver.options.parameter_tolerance = 1e-16;
+  solver.options.cost_threshold = 0.0;
+  solver.options.function_tolerance = 0.0;  // TinySolver's is absolute (default 1e-6)
+  Eigen::Matrix<double, kParams, 1> x = Eigen::Map<Eigen::Matrix<double, kParams, 1>>(c);
+  solver.Solve(function, &x);
+  for (int i = 0; i < kParams; ++i) c[i] = x[i];
+}
+
 }  // namespace
 
 SegmentCoordinates InvertSegmentFrame(const Segment& seg, const Eigen::Matrix3d& R,
-                                      const Eigen::Vector3d& t, bool refine) {
+                                      const Eigen::Vector3d& t, bool refine,
+                                      RefineSolver solver) {
   SegmentCoordinates out;
   // Use both the third row and (minus) the third column: they carry the same bending in
   // the exact model, and averaging halves the effect of noise.
@@ -52,7 +84,11 @@ SegmentCoordinates InvertSegmentFrame(const Segment& seg, const Eigen::Matrix3d&
   FrameResidual f{R, t, seg.rest_length, seg.radius, seg.elongation};
   double c[3] = {out.q[0], out.q[1], out.q[2]};
   double r[12];
-  if (refine) {
+  if (refine && solver == RefineSolver::kTiny) {
+    if (seg.elongation) RefineTiny<3>(f, c);
+    else RefineTiny<2>(f, c);
+    out.q = Eigen::Vector3d(c[0], c[1], c[2]);
+  } else if (refine) {
     ceres::Problem problem;
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<FrameResidual, 12, 3>(
                                  new FrameResidual(f)),
@@ -76,7 +112,8 @@ SegmentCoordinates InvertSegmentFrame(const Segment& seg, const Eigen::Matrix3d&
 
 Eigen::VectorXd InvertFrames(const Model& model, const std::vector<Eigen::Matrix3d>& R,
                              const std::vector<Eigen::Vector3d>& o,
-                             std::vector<double>* residuals, bool refine) {
+                             std::vector<double>* residuals, bool refine,
+                             RefineSolver solver) {
   const int n = model.num_segments();
   CHECK_EQ(static_cast<int>(R.size()), n + 1) << "frames: expected " << n + 1 << ", got " << R.size();
   CHECK_EQ(static_cast<int>(o.size()), n + 1) << "origins: expected " << n + 1 << ", got " << o.size();
@@ -87,7 +124,7 @@ Eigen::VectorXd InvertFrames(const Model& model, const std::vector<Eigen::Matrix
     const Eigen::Matrix3d Ri = Eigen::Quaterniond(R[i]).normalized().toRotationMatrix();
     const Eigen::Matrix3d R_rel = Ri.transpose() * R[i + 1];
     const Eigen::Vector3d t_rel = Ri.transpose() * (o[i + 1] - o[i]);
-    const SegmentCoordinates c = InvertSegmentFrame(model.segments[i], R_rel, t_rel, refine);
+    const SegmentCoordinates c = InvertSegmentFrame(model.segments[i], R_rel, t_rel, refine, solver);
     q.segment(model.offset(i), model.dofs(i)) = c.q.head(model.dofs(i));
     if (residuals) (*residuals)[i] = c.residual;
   }

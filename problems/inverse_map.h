@@ -24,15 +24,24 @@ struct SegmentCoordinates {
   double residual = 0.0;  // cost at the solution (0 when the frame is exactly reachable)
 };
 
+// The solver of the least-squares refinement; both minimise the same cost from the same
+// start with the same tolerances. kProblem: a ceres::Problem per call (the original path;
+// the twins' logs use it). kTiny: ceres::TinySolver (dense Levenberg-Marquardt on the
+// stack, no Problem to build: about 10x faster, what motion-capture import uses); the two
+// agree to round-off on exact frames and to 1e-10 m on noisy ones (inverse_map_test).
+enum class RefineSolver { kProblem, kTiny };
+
 // R_rel, t_rel: measured pose of the segment's tip frame in its base frame.
 SegmentCoordinates InvertSegmentFrame(const Segment& segment, const Eigen::Matrix3d& R_rel,
-                                      const Eigen::Vector3d& t_rel, bool refine = true);
+                                      const Eigen::Vector3d& t_rel, bool refine = true,
+                                      RefineSolver solver = RefineSolver::kProblem);
 
 // Measured frames S_0..S_n (orientations and origins in any common world frame) to q (nq).
 // refine = false: the closed form only (exact for reachable frames; no least squares).
 Eigen::VectorXd InvertFrames(const Model& model, const std::vector<Eigen::Matrix3d>& R,
                              const std::vector<Eigen::Vector3d>& o,
-                             std::vector<double>* residuals = nullptr, bool refine = true);
+                             std::vector<double>* residuals = nullptr, bool refine = true,
+                             RefineSolver solver = RefineSolver::kProblem);
 
 }  // namespace softdob
 

@@ -299,7 +299,7 @@ FrameFit FitFrameSet(const Model& model, const std::vector<RigidPose>& bodies,
   std::vector<Eigen::Vector3d> o;
   RelativeSegmentFrames(bodies, calibration, &R, &o);
   FrameFit fit;
-  fit.q = InvertFrames(model, R, o, &fit.residual);
+  fit.q = InvertFrames(model, R, o, &fit.residual, /*refine=*/true, RefineSolver::kTiny);
   fit.position_error.resize(n);
   fit.rotation_error.resize(n);
   fit.twist.resize(n);

@@ -165,7 +165,8 @@ struct FrameFit {
 };
 
 // bodies: n + 1 world poses X_WBk (any common world frame); calibration may be empty.
-// CHECKs sizes. About 10 us per segment (the Gauss-Newton refinement of InvertFrames).
+// CHECKs sizes. About 2 us per segment on noisy frames (InvertFrames with
+// RefineSolver::kTiny; benchmarks/problems/mocap_benchmark.cc).
 FrameFit FitFrameSet(const Model& model, const std::vector<RigidPose>& bodies,
                      const FrameCalibration& calibration = {});
 

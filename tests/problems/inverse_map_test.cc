@@ -73,3 +73,41 @@ TEST(InverseMap, DegradesGracefullyWithNoise) {
 
 }  // namespace
 }  // namespace softdob
+
+namespace softdob {
+namespace {
+
+// The TinySolver refinement (what motion-capture import uses) minimises the same cost as
+// the ceres::Problem path: on noisy frames (1 mm, 1 deg: every frame unreachable, the
+// refinement does real work) both land on the same minimum. 1e-10 m: both stop on the
+// parameter tolerance 1e-16 relative or a gradient below 1e-18, so they agree far below
+// it; a difference of the noise's size (1e-3) would mean one of them stopped early.
+TEST(InverseMap, TinySolverMatchesCeresProblem) {
+  for (bool elongation : {false, true}) {
+    const Model model = testing::MakeTestModel(3, elongation);
+    std::mt19937_64 rng(23);
+    std::normal_distribution<double> normal;
+    for (int trial = 0; trial < 10; ++trial) {
+      const Eigen::VectorXd q = testing::RandomConfiguration(model, &rng, 2.0);
+      Kinematics kin;
+      CalcKinematics(model, q, &kin);
+      std::vector<Eigen::Matrix3d> R = kin.R;
+      std::vector<Eigen::Vector3d> o = kin.o;
+      for (size_t i = 1; i < R.size(); ++i) {
+        o[i] += 1e-3 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+        const Eigen::Vector3d w = M_PI / 180 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+        R[i] = R[i] * Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+      }
+      std::vector<double> r_problem, r_tiny;
+      const Eigen::VectorXd a = InvertFrames(model, R, o, &r_problem, true, RefineSolver::kProblem);
+      const Eigen::VectorXd b = InvertFrames(model, R, o, &r_tiny, true, RefineSolver::kTiny);
+      const Eigen::VectorXd closed = InvertFrames(model, R, o, nullptr, false);
+      EXPECT_TRUE(testing::MatricesNear(a, b, 1e-10)) << "elongation " << elongation;
+      EXPECT_GT((closed - a).norm(), 1e-6);  // the refinement moved (else this is vacuous)
+      for (size_t i = 0; i < r_tiny.size(); ++i) EXPECT_NEAR(r_tiny[i], r_problem[i], 1e-14);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace softdob

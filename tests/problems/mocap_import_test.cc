@@ -158,7 +158,7 @@ TEST(FramesImport, RoundTripFromKnownQ) {
       s.precision(17);
       s << "# frames in S_0 (e0 given: any world)\nt";
       for (int k = first; k <= 3; ++k) {
-        const std::string e = "e" + std::to_string(k) + "_";
+        const std::string e = std::string("e").append(std::to_string(k)).append("_");
         s << "," << e << "x," << e << "y," << e << "z";
         if (matrix) for (const char* c : {"R11", "R12", "R13", "R21", "R22", "R23", "R31", "R32", "R33"}) s << "," << e << c;
         else s << "," << e << "qx," << e << "qy," << e << "qz," << e << "qw";
