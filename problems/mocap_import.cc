@@ -160,6 +160,9 @@ bool ReadFrameColumns(const CsvTable& table, int k, int header_line, FrameRecord
 FrameRecording ParseFramesCsv(const std::string& text, const std::string& name,
                               int num_segments) {
   CHECK_GE(num_segments, 1);
+  if (text.rfind("Format Version", 0) == 0) {
+    throw InputError(name, 1, "column 1", "an OptiTrack Motive export, not a frames CSV: use --format=motive");
+  }
   const CsvTable table = ParseCsv(text, name, 1);
   const int header_line = HeaderLine(text);
   CheckFrameColumns(table, num_segments, header_line);

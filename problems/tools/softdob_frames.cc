@@ -195,10 +195,11 @@ nlohmann::json SummaryJson(const Model& model, const FrameRecording& rec, const 
 bool Plot(const std::filesystem::path& out, int n, int nq) {
   const std::string log = (out / "log.csv").string(), fit = (out / "fit.csv").string();
   std::ostringstream s;
-  s << GnuplotHeader((out / "frames.png").string(), 1000, 900)
-    << "set multiplot layout 3,1 title 'softdob_frames: " << FLAGS_input << "'\n"
+  s << GnuplotHeader((out / "frames.png").string(), 1000, 900) << "set termoption noenhanced\n"
+    << "set multiplot layout 3,1 title 'softdob_frames: q, PCC fit residual and twist from "
+    << std::filesystem::path(FLAGS_input).filename().string() << "'\n"
     << "set xlabel 't [s]'\nset key outside right\nset lmargin 12\nset rmargin 24\n"
-    << "set termoption noenhanced\nset title 'PCC coordinates q from the frames'\n"
+    << "set title 'PCC coordinates q from the frames (gaps: dropped frames)'\n"
     << "set ylabel 'q [m]'\nplot ";
   for (int a = 0; a < nq; ++a) {
     s << (a ? ", " : "") << "'" << log << "' using 1:" << 2 + a << " with lines lw 2 title 'q" << a << "'";

@@ -11,3 +11,7 @@ target_compile_definitions(problems_inspect_cli_test PRIVATE SOFTDOB_INSPECT_BIN
 add_dependencies(problems_inspect_cli_test softdob_inspect)
 # Motion capture in: Motive / frames readers, round trips from known q, noise, gaps, calibration, bad input.
 softdob_add_test(problems_mocap_import_test SOURCES mocap_import_test.cc DEPS softdob::problems)
+# softdob_frames end to end: Motive export + rest recording + controller log -> log.csv, fit.csv, summary.json, plot; bad input exits 2.
+softdob_add_test(problems_frames_cli_test SOURCES frames_cli_test.cc DEPS softdob::problems nlohmann_json::nlohmann_json)
+target_compile_definitions(problems_frames_cli_test PRIVATE SOFTDOB_FRAMES_BIN="$<TARGET_FILE:softdob_frames>")
+add_dependencies(problems_frames_cli_test softdob_frames)
