@@ -325,6 +325,40 @@ FrameFit FitFrameSet(const Model& model, const std::vector<RigidPose>& bodies,
   return fit;
 }
 
+// ---------------------------------------------------------------- twins' frames
+
+FrameRecording RecordingFromFrameTable(const Eigen::VectorXd& t, const Eigen::MatrixXd& frames,
+                                       const RigidPose& X_WS0) {
+  CHECK_EQ(frames.rows(), t.size()) << "frames: expected " << t.size() << " rows, got " << frames.rows();
+  CHECK(frames.cols() >= 7 && frames.cols() % 7 == 0) << "frames: expected 7 n columns, got " << frames.cols();
+  const int n = static_cast<int>(frames.cols() / 7);
+  FrameRecording r;
+  r.path = "frame table";
+  r.format = "motive";
+  r.body_names.push_back("base");
+  for (int k = 1; k <= n; ++k) r.body_names.push_back("segment" + std::to_string(k));
+  r.t.assign(t.data(), t.data() + t.size());
+  for (Eigen::Index i = 0; i < t.size(); ++i) {
+    std::vector<RigidPose> poses(n + 1, X_WS0);
+    for (int k = 1; k <= n; ++k) {
+      const auto f = frames.row(i).segment<7>(7 * (k - 1));
+      const RigidPose X_S0Ek{Eigen::Quaterniond(f[6], f[3], f[4], f[5]).normalized(), f.head<3>().transpose()};
+      poses[k] = Compose(X_WS0, X_S0Ek);
+    }
+    r.poses.push_back(poses);
+    r.lines.push_back(static_cast<int>(i) + 2);
+  }
+  r.missing.assign(t.size(), std::vector<char>(n + 1, 0));
+  r.interpolated.assign(t.size(), 0);
+  return r;
+}
+
+std::string FrameTableRigidBodyMap(int num_segments) {
+  std::string s = "# Motive rigid bodies of the twin's export (mocap_import.h)\nbase: base\nsegments: [";
+  for (int k = 1; k <= num_segments; ++k) s += (k > 1 ? ", segment" : "segment") + std::to_string(k);
+  return s + "]\n";
+}
+
 // ---------------------------------------------------------------- controller log
 
 Eigen::MatrixXd ZeroOrderHold(const Eigen::VectorXd& t_u, const Eigen::MatrixXd& u,

@@ -108,6 +108,15 @@ std::string FormatMotiveCsv(const FrameRecording& r, const MotiveExportOptions& 
 void WriteMotiveCsv(const std::string& path, const FrameRecording& r,
                     const MotiveExportOptions& options = {});
 
+// A twin's frame table (samples x 7 n: per segment end x, y, z [m], qx, qy, qz, qw, in
+// S_0; MujocoFrameTable's columns after t) as a lab's tracker would see it: rigid bodies
+// "base" on S_0 and "segment1".."segmentN" on the segment ends, in a world where S_0 sits
+// at X_WS0. CHECKs frames.cols() = 7 n, n >= 1, and one row per t.
+FrameRecording RecordingFromFrameTable(const Eigen::VectorXd& t, const Eigen::MatrixXd& frames,
+                                       const RigidPose& X_WS0);
+// The rigid-body map (MAP.yaml text) of RecordingFromFrameTable's names.
+std::string FrameTableRigidBodyMap(int num_segments);
+
 // |q| - 1 beyond this is an error, not noise: Motive writes 6 decimals, so a quaternion
 // read back has |q| - 1 below 4 * 0.5e-6 = 2e-6; 1e-3 leaves margin for other writers
 // (fewer decimals) while catching a swapped column or an Euler angle read as a component.

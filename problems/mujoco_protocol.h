@@ -86,7 +86,9 @@ MujocoRun MakeMujocoExperiment(const MujocoTwin& twin, const MujocoProtocolOptio
                                const std::string& name);
 
 // Simulates the named runs (threads in parallel) and writes, per run, DIR/NAME_log.csv
-// (MujocoLogColumns), DIR/NAME_frames.csv and DIR/NAME_contacts.csv, plus DIR/model.yaml
+// (MujocoLogColumns), DIR/NAME_frames.csv, DIR/NAME_motive.csv (the same noisy frames as
+// an OptiTrack Motive export: Y-up, mm, rigid bodies base, segment1.., for softdob_frames
+// with DIR/rigid_bodies.yaml) and DIR/NAME_contacts.csv, plus DIR/model.yaml
 // (the nominal model the observers use) and DIR/twin.xml (the MJCF); returns a summary
 // (per run: samples, duration, wall and CPU seconds, real-time factor per CPU second,
 // contacts, energy error).

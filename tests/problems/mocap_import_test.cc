@@ -302,6 +302,34 @@ TEST(MocapGaps, DropsOrInterpolatesByGapLength) {
   EXPECT_FALSE(MatricesNear(FitFrameSet(model, fill.poses[5]).q, q.row(5).transpose(), 1e-9));
 }
 
+// A twin's frame table (S_0 frames, x y z qx qy qz qw per end) as the Motive export the
+// MuJoCo twin writes (Y-up, mm, 6 decimals) and its rigid-body map: read back, the q of
+// the frames within 2e-6 m (6-decimal quaternions: ~1e-6 rad, q = d theta ~ 1e-7 m).
+TEST(MotiveImport, TwinFrameTableExportReadsBack) {
+  const Model model = ReadModelFile(std::string(SOFTDOB_SOURCE_DIR) + "/data/models/paper_simulation.yaml");
+  const std::vector<double> t = testing::Times(30, 100.0);
+  const Eigen::MatrixXd q = testing::SmoothQ(model, t, 0.05);
+  const FrameRecording s0 = testing::RecordingFromQ(model, t, q, RigidPose{});
+  Eigen::MatrixXd table(30, 21);
+  for (int i = 0; i < 30; ++i) {
+    for (int k = 1; k <= 3; ++k) {
+      const RigidPose& X = s0.poses[i][k];
+      table.row(i).segment<7>(7 * (k - 1)) << X.position.transpose(), X.rotation.coeffs().transpose();
+    }
+  }
+  const Eigen::VectorXd tv = Eigen::Map<const Eigen::VectorXd>(t.data(), 30);
+  MotiveExportOptions o;
+  o.length_units = "Millimeters";
+  const std::string text = FormatMotiveCsv(RecordingFromFrameTable(tv, table, testing::YUpBase()), o);
+  const RigidBodyMap map = ParseRigidBodyMap(FrameTableRigidBodyMap(3), "rigid_bodies.yaml", 3);
+  EXPECT_EQ(map.segments, (std::vector<std::string>{"segment1", "segment2", "segment3"}));
+  const FrameRecording r = ParseMotiveCsv(text, "run_motive.csv", map);
+  ASSERT_EQ(r.samples(), 30);
+  for (int i = 0; i < 30; ++i) {
+    ASSERT_TRUE(MatricesNear(FitFrameSet(model, r.poses[i]).q, q.row(i).transpose(), 2e-6)) << i;
+  }
+}
+
 TEST(ControllerLog, ZeroOrderHoldWithOffset) {
   const Eigen::VectorXd t_u = (Eigen::VectorXd(3) << 0.0, 0.1, 0.2).finished();
   const Eigen::MatrixXd u = (Eigen::MatrixXd(3, 2) << 1, -1, 2, -2, 3, -3).finished();
