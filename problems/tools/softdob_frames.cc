@@ -192,8 +192,11 @@ nlohmann::json SummaryJson(const Model& model, const FrameRecording& rec, const 
   return j;
 }
 
-bool Plot(const std::filesystem::path& out, int n, int nq) {
+bool Plot(const std::filesystem::path& out, int n, int nq, int rows) {
   const std::string log = (out / "log.csv").string(), fit = (out / "fit.csv").string();
+  // At most ~3000 points per curve (gnuplot's cairo terminal takes seconds for a long take
+  // at 100 Hz; the full data are in the CSVs).
+  const std::string every = " every " + std::to_string(std::max(1, rows / 3000));
   std::ostringstream s;
   s << GnuplotHeader((out / "frames.png").string(), 1000, 900) << "set termoption noenhanced\n"
     << "set multiplot layout 3,1 title 'softdob_frames: q, PCC fit residual and twist from "
@@ -202,15 +205,15 @@ bool Plot(const std::filesystem::path& out, int n, int nq) {
     << "set title 'PCC coordinates q from the frames (gaps: dropped frames)'\n"
     << "set ylabel 'q [m]'\nplot ";
   for (int a = 0; a < nq; ++a) {
-    s << (a ? ", " : "") << "'" << log << "' using 1:" << 2 + a << " with lines lw 2 title 'q" << a << "'";
+    s << (a ? ", " : "") << "'" << log << "'" << every << " using 1:" << 2 + a << " with lines lw 2 title 'q" << a << "'";
   }
   s << "\nset title 'PCC fit residual: position of each segment end [mm]'\nset ylabel 'error [mm]'\nplot ";
   for (int i = 0; i < n; ++i) {
-    s << (i ? ", " : "") << "'" << fit << "' using 1:($" << 2 + i << "*1000) with lines lw 2 title 'segment " << i + 1 << "'";
+    s << (i ? ", " : "") << "'" << fit << "'" << every << " using 1:($" << 2 + i << "*1000) with lines lw 2 title 'segment " << i + 1 << "'";
   }
   s << "\nset title 'twist about the backbone (not representable by PCC) [deg]'\nset ylabel 'twist [deg]'\nplot ";
   for (int i = 0; i < n; ++i) {
-    s << (i ? ", " : "") << "'" << fit << "' using 1:($" << 2 + 2 * n + i << "*180/pi) with lines lw 2 title 'segment " << i + 1 << "'";
+    s << (i ? ", " : "") << "'" << fit << "'" << every << " using 1:($" << 2 + 2 * n + i << "*180/pi) with lines lw 2 title 'segment " << i + 1 << "'";
   }
   s << "\nunset multiplot\n";
   return RunGnuplot((out / "frames.png").string(), s.str());
@@ -285,7 +288,7 @@ int Run() {
   nlohmann::json j = SummaryJson(model, rec, gaps, f, cal_json);
   j["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   WriteFileAtomic((out / "summary.json").string(), j.dump(2) + "\n");
-  const bool plotted = FLAGS_plots && Plot(out, model.num_segments(), model.nq());
+  const bool plotted = FLAGS_plots && Plot(out, model.num_segments(), model.nq(), static_cast<int>(f.rows.size()));
   std::cout << "softdob_frames: " << gaps.read << " frames read, " << gaps.interpolated
             << " interpolated, " << gaps.dropped << " dropped"
             << (FLAGS_inputs.empty() ? "" : ", " + std::to_string(f.outside_inputs) + " outside --inputs")

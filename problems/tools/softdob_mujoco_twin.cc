@@ -8,7 +8,9 @@
 // Writes, per run, OUT/NAME_log.csv (t [s], q0.. [m] from noisy mocap frames by the
 // inverse map, u0.. [Pa or N m], then the truth a lab does not have: f_ext0..2 [N] and
 // p_ext0..2 [m] in S_0, q_clean0.. [m]), OUT/NAME_frames.csv (the noisy segment-end frames
-// e{k}_x.. [m], e{k}_qx..qw), OUT/NAME_contacts.csv (the true contact episodes: kind,
+// e{k}_x.. [m], e{k}_qx..qw), OUT/NAME_motive.csv (the same frames as an OptiTrack Motive
+// export, Y-up, mm, for softdob_frames with OUT/rigid_bodies.yaml),
+// OUT/NAME_contacts.csv (the true contact episodes: kind,
 // t_on, t_off [s], segment, s, mean force [N]); OUT/model.yaml (the nominal model the
 // observers use, without the twin's truth), OUT/twin.xml (the MJCF) and OUT/summary.json
 // (per run: samples, duration, wall and CPU seconds, real-time factor per CPU second,
