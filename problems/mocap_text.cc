@@ -8,7 +8,8 @@ namespace softdob::internal {
 
 std::vector<std::string> SplitLines(const std::string& text) {
   std::vector<std::string> lines;
-  size_t begin = 0;
+  // A UTF-8 byte-order mark (a file re-saved by a spreadsheet on Windows) is not content.
+  size_t begin = text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;
   while (begin < text.size()) {
     size_t end = text.find('\n', begin);
     if (end == std::string::npos) end = text.size();

@@ -12,7 +12,8 @@
 
 namespace softdob::internal {
 
-// The file's lines without their line ends ("\n" or "\r\n"); line k + 1 is lines[k].
+// The file's lines without their line ends ("\n" or "\r\n") and without a leading UTF-8
+// byte-order mark; line k + 1 is lines[k].
 std::vector<std::string> SplitLines(const std::string& text);
 
 // The cells of a CSV line, trimmed of spaces; surrounding double quotes are removed (Motive

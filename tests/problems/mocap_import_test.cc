@@ -105,7 +105,8 @@ TEST(MotiveImport, HandWrittenZUpMetersExport) {
 }
 
 TEST(MotiveImport, HandWrittenYUpMillimetersExportWithParentAndTimeCode) {
-  const FrameRecording r = ParseMotiveCsv(kYUpMillimeters, "bend.csv", kOneMap);
+  // With a UTF-8 byte-order mark, as a spreadsheet re-saving the file on Windows writes it.
+  const FrameRecording r = ParseMotiveCsv(std::string("\xEF\xBB\xBF") + kYUpMillimeters, "bend.csv", kOneMap);
   EXPECT_EQ(r.header.format_version, "1.25");
   EXPECT_EQ(r.header.length_scale, 1e-3);
   // Millimetres to metres (catches a missed unit: 500 m).
@@ -252,12 +253,18 @@ TEST(MocapFit, CalibrationRemovesRigidBodyOffsets) {
   const Eigen::MatrixXd q = testing::SmoothQ(model, t, 0.04);
   const FrameRecording run = testing::RecordingFromQ(model, t, q, testing::YUpBase(), offsets);
   for (bool straight : {true, false}) {
-    const Eigen::MatrixXd q_rest = straight ? Eigen::MatrixXd::Zero(3, model.nq())
-                                            : Eigen::MatrixXd(q.topRows(1).replicate(3, 1));
-    const FrameRecording rest = testing::RecordingFromQ(model, {0, 0.01, 0.02}, q_rest,
-                                                        testing::YUpBase(), offsets);
+    const Eigen::MatrixXd q_rest = straight ? Eigen::MatrixXd::Zero(4, model.nq())
+                                            : Eigen::MatrixXd(q.topRows(1).replicate(4, 1));
+    FrameRecording rest = testing::RecordingFromQ(model, {0, 0.01, 0.02, 0.03}, q_rest,
+                                                  testing::YUpBase(), offsets);
+    // q and -q in one rest take (Motive may write either): summed without aligning their
+    // signs first, two of four flipped would cancel to a zero quaternion.
+    for (int k = 1; k <= 3; ++k) {
+      rest.poses[1][k].rotation.coeffs() *= -1;
+      rest.poses[2][k].rotation.coeffs() *= -1;
+    }
     const FrameCalibration cal = CalibrateFrames(model, rest, q_rest.row(0).transpose());
-    EXPECT_EQ(cal.samples, 3);
+    EXPECT_EQ(cal.samples, 4);
     for (int k = 1; k <= 3; ++k) EXPECT_LT(cal.position_spread[k], 1e-12);
     for (int k = 0; k < 10; ++k) {
       ASSERT_TRUE(MatricesNear(FitFrameSet(model, run.poses[k], cal).q, q.row(k).transpose(), 1e-9));
@@ -277,6 +284,8 @@ TEST(MocapGaps, DropsOrInterpolatesByGapLength) {
   for (int k : {5, 6}) truth.missing[k][2] = 1;
   for (int k = 20; k < 30; ++k) truth.missing[k][1] = 1;
   truth.missing[0][0] = 1;
+  // Motive may write q or -q (the same rotation); the fill must take the shorter arc.
+  truth.poses[7][2].rotation.coeffs() *= -1;
   MotiveExportOptions o;
   o.decimals = 17;
   const std::string text = FormatMotiveCsv(truth, o);
