@@ -108,7 +108,11 @@ HeaderRows FindHeaderRows(const std::vector<std::string>& lines, const std::stri
       break;
     }
     double number;
-    if (internal::ParseNumber(Cell(cells, 0), &number)) break;  // data before the header
+    if (internal::ParseNumber(Cell(cells, 0), &number)) {  // data before the header
+      throw InputError(path, k + 1, ColumnField(0),
+                       "a data row before the 'Frame,Time (Seconds),...' header row: not a "
+                       "Motive export with its header (export with Header information on)");
+    }
     if (label == "Type") h.type = k;
     if (label == "Name") h.name = k;
     if (label == "ID") h.id = k;
@@ -116,8 +120,9 @@ HeaderRows FindHeaderRows(const std::vector<std::string>& lines, const std::stri
     if (Cell(cells, 0).empty() && Cell(cells, 1).empty()) last_unlabelled = k;
   }
   if (h.axis < 0) {
-    throw InputError(path, 0, "", "no 'Frame,Time (Seconds),...' header row: not a Motive "
-                                  "export with its header (export with Header information on)");
+    throw InputError(path, static_cast<int>(lines.size()), "",
+                     "no 'Frame,Time (Seconds),...' header row: not a Motive export with its "
+                     "header (export with Header information on)");
   }
   h.group = last_unlabelled == h.axis - 1 ? last_unlabelled : -1;
   const char* missing = h.type < 0 ? "Type" : h.name < 0 ? "Name" : h.group < 0 ? "Rotation/Position" : nullptr;

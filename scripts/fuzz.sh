@@ -8,7 +8,7 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 runs="${1:-1000000}"
 shift || true
-all_targets=(fuzz_csv fuzz_model_yaml fuzz_gp_model fuzz_gains)
+all_targets=(fuzz_csv fuzz_model_yaml fuzz_motive fuzz_gp_model fuzz_gains)
 if (( $# > 0 )); then targets=("$@"); else targets=("${all_targets[@]}"); fi
 build="${SOFTDOB_FUZZ_BUILD_DIR:-$root/build-fuzz}"
 "$root/scripts/install_deps.sh"
@@ -18,9 +18,10 @@ CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSOF
   -DBUILD_BENCHMARKS=OFF > "$build/configure.log" 2>&1 || { cat "$build/configure.log"; exit 1; }
 cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"
 corpus="$build/corpus"
-mkdir -p "$corpus"/{fuzz_csv,fuzz_model_yaml,fuzz_gp_model,fuzz_gains}
+mkdir -p "$corpus"/{fuzz_csv,fuzz_model_yaml,fuzz_motive,fuzz_gp_model,fuzz_gains}
 cp "$root"/data/models/*.yaml "$corpus/fuzz_model_yaml/"
 cp "$root"/tests/fuzz/seeds/*.csv "$corpus/fuzz_csv/" 2>/dev/null || true
+cp "$root"/tests/fuzz/seeds/*.csv "$corpus/fuzz_motive/" 2>/dev/null || true
 cp "$root"/tests/fuzz/seeds/*.gp.yaml "$corpus/fuzz_gp_model/" 2>/dev/null || true
 cp "$root"/tests/fuzz/seeds/*.gains.yaml "$corpus/fuzz_gains/" 2>/dev/null || true
 for t in "${targets[@]}"; do

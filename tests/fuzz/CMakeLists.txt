@@ -1,5 +1,5 @@
 # libFuzzer targets (clang only; configured with -DSOFTDOB_FUZZ=ON by scripts/fuzz.sh).
-foreach(target fuzz_csv fuzz_model_yaml)
+foreach(target fuzz_csv fuzz_model_yaml fuzz_motive)
   add_executable(${target} ${target}.cc)
   target_link_libraries(${target} PRIVATE softdob::problems glog::glog)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)

@@ -406,6 +406,8 @@ TEST(MotiveImportErrors, NamesFileLineAndColumn) {
   ExpectInputError(parse(Edited("Frame,Time (Seconds)", "Frame,Seconds")), "take.csv", 7, "column 2",
                    "no 'Time (Seconds)' column");
   ExpectInputError(parse(Edited(",Type,", ",Kind,")), "take.csv", 7, "", "no 'Type' header row");
+  ExpectInputError(parse(Edited("Frame,Time (Seconds)", "Frames,Time (Seconds)")), "take.csv", 8, "column 1",
+                   "a data row before the 'Frame,Time (Seconds),...' header row");
 }
 
 TEST(FramesImportErrors, NamesFileLineAndColumn) {
