@@ -80,8 +80,8 @@ struct FrameRecording {
 // Motive CSV export, format 1.2x (docs/mocap.md, Motive exports). Throws InputError
 // naming file, line and column when: the first row does not start with "Format Version"
 // (not a Motive export); Rotation Type is not Quaternion (an Euler export); Length Units
-// is not m, cm or mm; the Type / Name / ID / (Parent) / group / axis header rows are
-// missing or malformed; a rigid body of `map` is absent or its 7 columns incomplete; a
+// is not m, cm or mm; the Type / Name / group (Rotation, Position) / axis (Frame, Time
+// (Seconds), X, Y, ...) header rows are missing or a data row comes before them; a rigid body of `map` is absent or its 7 columns incomplete; a
 // data row has a different number of cells than the header; a cell is not a number; a
 // quaternion's norm differs from 1 by more than kMaxQuaternionNormError; or time is not
 // strictly increasing. Marker columns (rigid body markers, labelled and unlabelled
@@ -125,9 +125,10 @@ inline constexpr double kMaxQuaternionNormError = 1e-3;
 // The plain frames format for a model with n segments: a numeric CSV (csv_table.h) with
 // t [s] and, for k = 1..n, e{k}_x, e{k}_y, e{k}_z [m] and either e{k}_qx, e{k}_qy,
 // e{k}_qz, e{k}_qw or e{k}_R11 .. e{k}_R33 (row-major), optionally the same for k = 0
-// (the base; else the identity). Throws InputError on csv_table.h's errors, a missing
-// column (naming it), frames beyond e{n}, a non-unit quaternion or a rotation that is not
-// orthonormal (|R^T R - I| > 1e-6; line and column), time not strictly increasing.
+// (the base; else the identity). Throws InputError on a Motive export given as frames
+// (with a hint), csv_table.h's errors, a missing column (naming it), frames beyond e{n},
+// a non-unit quaternion or a matrix that is not a rotation (|R^T R - I|_F > 1e-4 or
+// det R < 0; line and column), time not strictly increasing.
 FrameRecording ReadFramesCsv(const std::string& path, int num_segments);
 FrameRecording ParseFramesCsv(const std::string& text, const std::string& name,
                               int num_segments);

@@ -242,6 +242,8 @@ void CheckFlags() {
   if (FLAGS_format == "motive" && FLAGS_rigid_bodies.empty()) {
     throw InputError("", 0, "--rigid_bodies", "--format=motive needs the rigid-body map (MAP.yaml)");
   }
+  LOG_IF(WARNING, FLAGS_format == "frames" && !FLAGS_rigid_bodies.empty())
+      << "--rigid_bodies is ignored with --format=frames (its frames are e1..en)";
   if (!(FLAGS_max_interp >= 0) || !std::isfinite(FLAGS_max_interp)) {
     throw InputError("", 0, "--max_interp", "must be a finite number of seconds >= 0");
   }
