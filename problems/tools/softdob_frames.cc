@@ -194,15 +194,17 @@ nlohmann::json SummaryJson(const Model& model, const FrameRecording& rec, const 
 
 bool Plot(const std::filesystem::path& out, int n, int nq, int rows) {
   const std::string log = (out / "log.csv").string(), fit = (out / "fit.csv").string();
-  // At most ~3000 points per curve (gnuplot's cairo terminal takes seconds for a long take
-  // at 100 Hz; the full data are in the CSVs).
-  const std::string every = " every " + std::to_string(std::max(1, rows / 3000));
+  // About 1000 points per curve, one per plot-area pixel or so (gnuplot's cairo terminal
+  // takes seconds on every frame of a long take at 100 Hz; the CSVs have them all).
+  const int k = std::max(1, rows / 1000);
+  const std::string every = " every " + std::to_string(k);
   std::ostringstream s;
   s << GnuplotHeader((out / "frames.png").string(), 1000, 900) << "set termoption noenhanced\n"
     << "set multiplot layout 3,1 title 'softdob_frames: q, PCC fit residual and twist from "
     << std::filesystem::path(FLAGS_input).filename().string() << "'\n"
     << "set xlabel 't [s]'\nset key outside right\nset lmargin 12\nset rmargin 24\n"
-    << "set title 'PCC coordinates q from the frames (gaps: dropped frames)'\n"
+    << "set title 'PCC coordinates q from the frames"
+    << (k > 1 ? " (1 frame in " + std::to_string(k) + " shown)" : std::string()) << "'\n"
     << "set ylabel 'q [m]'\nplot ";
   for (int a = 0; a < nq; ++a) {
     s << (a ? ", " : "") << "'" << log << "'" << every << " using 1:" << 2 + a << " with lines lw 2 title 'q" << a << "'";
