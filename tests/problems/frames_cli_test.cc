@@ -179,20 +179,17 @@ TEST_F(FramesCliTest, BadInputExits2NamingFileAndLineAndWritesNothing) {
   euler.replace(euler.find("Rotation Type,Quaternion"), 24, "Rotation Type,YXZ");
   std::ofstream(Path("euler.csv")) << euler;
   std::ofstream(Path("map2.yaml")) << "base: base\nsegments: [seg1, seg2]\n";
-  std::ofstream(Path("map_x.yaml")) << "base: base\nsegments: [seg1, seg2, segX]\n";
   std::ofstream(Path("u5.csv")) << "t,u0,u1,u2,u3,u4\n0,1,2,3,4,5\n";
   const std::string motive = " --format=motive --rigid_bodies=" + Path("map.yaml") + " --out=" + Path("out");
+  // One case per kind of source (a Motive file, a flag, the map, the controller log, a flag's
+  // value): the readers' other errors are mocap_import_test's (each CLI run costs ~0.25 s
+  // under the sanitizers).
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"--input=" + Path("euler.csv") + motive, "euler.csv:1: column 16 (Rotation Type): rotations are Euler angles (YXZ)"},
       {"--input=" + Path("take.csv") + " --format=motive --out=" + Path("out"), "--rigid_bodies: --format=motive needs"},
       {"--input=" + Path("take.csv") + " --format=motive --rigid_bodies=" + Path("map2.yaml") + " --out=" + Path("out"),
        "map2.yaml:2: segments: expected 3 names"},
-      {"--input=" + Path("take.csv") + " --format=motive --rigid_bodies=" + Path("map_x.yaml") + " --out=" + Path("out"),
-       "take.csv:4: Name: no rigid body 'segX'"},
       {"--input=" + Path("take.csv") + motive + " --inputs=" + Path("u5.csv"), "u5.csv:1: u0..: expected 6 columns"},
-      {"--input=" + Path("take.csv") + " --format=vicon --out=" + Path("out"), "--format: expected motive or frames"},
-      {"--input=" + Path("take.csv") + " --format=frames --out=" + Path("out"), "take.csv:1: column 1: an OptiTrack Motive export"},
-      {"--input=" + Path("take.csv") + motive + " --max_interp=-1", "--max_interp: must be"},
       {"--input=" + Path("take.csv") + motive + " --calibrate=" + Path("rest.csv") + " --calibration_q=0,0", "--calibration_q: expected 6 values, got 2"},
   };
   for (const auto& [args, message] : cases) {

@@ -428,6 +428,7 @@ TEST(FramesImportErrors, NamesFileLineAndColumn) {
   ExpectInputError(parse("t,e1_x,e1_y,e1_z,e1_R11,e1_R12,e1_R13,e1_R21,e1_R22,e1_R23,e1_R31,e1_R32,e1_R33\n"
                          "0,0,0,0.1,1,0,0,0,1,0,0,0,-1\n"), "frames.csv", 2, "e1_R11..e1_R33", "not a rotation matrix");
   ExpectInputError(parse(header + "0,0,0,0.1,0,0,0\n"), "frames.csv", 2, "", "expected 8 cells, got 7");
+  ExpectInputError(parse(kZUpMeters), "frames.csv", 1, "column 1", "an OptiTrack Motive export, not a frames CSV");
 }
 
 TEST(RigidBodyMapErrors, NamesFileLineAndField) {
