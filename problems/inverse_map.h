@@ -28,7 +28,10 @@ struct SegmentCoordinates {
 // start with the same tolerances. kProblem: a ceres::Problem per call (the original path;
 // the twins' logs use it). kTiny: ceres::TinySolver (dense Levenberg-Marquardt on the
 // stack, no Problem to build: about 10x faster, what motion-capture import uses); the two
-// agree to round-off on exact frames and to 1e-10 m on noisy ones (inverse_map_test).
+// agree to round-off on exact frames and to 1e-10 m on noisy ones (inverse_map_test),
+// except where kProblem stalls ("consecutive invalid steps") and keeps its closed-form
+// start: 9 of 18673 frames of the MuJoCo soft arm's pushes run, where kTiny reaches a
+// lower cost (inverse_map_test, TinySolverWhereTheProblemPathStalls).
 enum class RefineSolver { kProblem, kTiny };
 
 // R_rel, t_rel: measured pose of the segment's tip frame in its base frame.

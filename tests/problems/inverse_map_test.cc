@@ -109,5 +109,34 @@ TEST(InverseMap, TinySolverMatchesCeresProblem) {
   }
 }
 
+// A frame set where the ceres::Problem path stalls (Ceres: "consecutive invalid steps") and
+// keeps the closed form for segment 3, from the MuJoCo soft arm's pushes run (t = 0.74 s,
+// `softdob_mujoco_twin --model=data/models/soft_arm.yaml --quick --experiments=pushes`,
+// NAME_frames.csv: per end x, y, z [m], qx, qy, qz, qw in S_0): the TinySolver reaches a
+// lower cost there (2.71e-5 against 3.27e-5), and the same cost on the other two segments.
+TEST(InverseMap, TinySolverWhereTheProblemPathStalls) {
+  Model model;
+  model.segments.assign(3, Segment{0.1, 0.015, 0.03, false});
+  const double f[21] = {-0.023800940591690849, -0.00017489930570302646, 0.096507444762755204,
+                        -0.0002990528546523431, -0.21924406976760208, 0.00047375277643054044,
+                        0.97566988474454608, -0.074390654160641945, 0.00029256805046233727,
+                        0.1824500692041007, -0.00082905029835129876, -0.29418078427927991,
+                        0.00025283280491317282, 0.95574939963988637, -0.13222279142229326,
+                        0.00027198040562133698, 0.26406533489747913, 0.0015250112941524981,
+                        -0.30543428973923981, -0.00060337611895515105, 0.95221174374678763};
+  std::vector<Eigen::Matrix3d> R(4, Eigen::Matrix3d::Identity());
+  std::vector<Eigen::Vector3d> o(4, Eigen::Vector3d::Zero());
+  for (int k = 1; k <= 3; ++k) {
+    const double* e = f + 7 * (k - 1);
+    o[k] = Eigen::Vector3d(e[0], e[1], e[2]);
+    R[k] = Eigen::Quaterniond(e[6], e[3], e[4], e[5]).normalized().toRotationMatrix();
+  }
+  std::vector<double> r_problem, r_tiny;
+  InvertFrames(model, R, o, &r_problem, true, RefineSolver::kProblem);
+  InvertFrames(model, R, o, &r_tiny, true, RefineSolver::kTiny);
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR(r_tiny[i], r_problem[i], 1e-14) << i;
+  EXPECT_LT(r_tiny[2], 0.9 * r_problem[2]) << r_tiny[2] << " vs " << r_problem[2];
+}
+
 }  // namespace
 }  // namespace softdob
