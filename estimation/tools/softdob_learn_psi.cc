@@ -46,10 +46,12 @@ DEFINE_double(gp_u_scale, 0,
               "Scale of u in the GP input for --gp_input=qu or u; 0 (default): 1 / the largest "
               "range of a u coordinate over the log, so that Pa and N m inputs both come out O(1). "
               "Recorded in gp.yaml, which softdob_estimate then uses.");
-DEFINE_bool(noise_priors, true,
+DEFINE_bool(noise_priors, false,
             "Floor the GP's length scales on q at 3x the mocap noise and its noise variances at "
             "what that noise alone puts into tau_hat (algorithm1.h), the noise estimated from the "
-            "log (EstimateWhiteNoiseSd). false: the box of learning/gp_fit.h only.");
+            "log (EstimateWhiteNoiseSd). Off by default: with a few single-sample targets whose "
+            "noise is as large as their spread the floored fit explains them as noise and the "
+            "gate then switches Psi_hat off (README). false: the box of learning/gp_fit.h only.");
 DEFINE_string(kernel, "se", "GP kernel: se or matern52.");
 DEFINE_int32(restarts, 3, "Hyperparameter fit starts (>= 1).");
 DEFINE_uint64(seed, 1, "Seed of the fit restarts.");
