@@ -86,6 +86,17 @@ if [ "${SOFTDOB_SKIP_SANITIZERS:-0}" != 1 ]; then
   asan_skip+='|EstimateFlagsTest\.LearnedObserverBeatsConstantOnItsTrainingLog'
   asan_skip+='|Twin\.TheTruthIsNotPccButSettlesNearTheNominalPrediction'
   asan_skip+='|Objective\.DeterministicAndIndependentOfThreads|Recovery\.EquationErrorDampingIsAGoodStart'
+  # Two more, 246 of the test-seconds under ASan in the session-7 clean-clone rehearsal
+  # (CTestCostData: 124 s and 122 s, the two slowest tests of the stage): the seeded Monte
+  # Carlo NEES checks of the covariance's motion term, MotionCovariance.MovingNees... and
+  # RestingNees.... The code they run (CalibrateEstimatorCovariance with the motion term, the
+  # Estimator with the momentum observer, MotionFeatures) is run here by the shorter
+  # MotionCovariance tests: EstimatorMomentumEqualsMomentumObserverByHand,
+  # EstimatorMomentumFollowsClosedFormOnModel1, CalibrationRefusesALogWithoutMotion and the
+  # covariance file round trips, and the motion term's fit by estimator_test (its
+  # DetectingOptions calibrate one and assert has_motion_term); their statistics are
+  # checked in the Release stage.
+  asan_skip+='|MotionCovariance\.MovingNeesNearNqWithTheMotionTerm|MotionCovariance\.RestingNeesNearNqWithTheMotionTerm'
   (cd "$asan_build" && \
    ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:check_initialization_order=1" \
    UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
