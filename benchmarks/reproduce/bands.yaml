@@ -117,6 +117,14 @@ twin.gp_error_with_insample:
   full: [0.01377, 0.01521]
   quick: [0.01377, 0.01521]
   why: "measured 0.01449 N (both runs) +- 5 %; in-sample the GP removes 89 % of the error (paper: 0.07 of 1.27 N)"
+twin.gp_error_with_gated:
+  full: [0.1021, 0.1129]
+  quick: [0.1229, 0.1358]
+  why: "measured 0.1075 N (full) / 0.1293 N (quick) +- 5 %, the twin's margins; issue 19's goal, <= 1.1 x twin.gp_error_without, is met (1.02 full, 1.00 quick; ungated 1.04 / 1.03): at the held-out holds the gate leaves nearly the nominal observer"
+twin.gp_error_with_insample_gated:
+  full: [0.01376, 0.0152]
+  quick: [0.01376, 0.0152]
+  why: "measured 0.01448 N (both runs) +- 5 %; the gate keeps the in-sample gain (8.92 x, ungated 8.91 x); issue 19's goal of >= 10 x is not met, with or without the gate: the 9 single-sample targets carry the mocap noise through gamma0 D (README, noise priors)"
 ident.stiffness_rel_error:
   full: [0.02548, 0.02816]
   quick: [0.02548, 0.02816]
@@ -182,83 +190,91 @@ theorem3.variance_ratio:
 # 1, full and --quick runs of `softdob_reproduce --only=heldout`; margins for the discrete
 # counts of 16-44 contacts and the per-posture biases; the real-time factor has the goal.
 
-# --- heldout (claims_heldout.cc): the MuJoCo twins, issue 18's targets where met (generated from the full and --quick runs by the session's bands script; see each why) ---
+# --- heldout (claims_heldout.cc): the MuJoCo twins, issue 18's targets where met (generated from the full and --quick runs by scripts/heldout_bands.py; see each why) ---
 heldout.paper_arm.arc_error:
-  full: [0.1293, 0.24]
-  quick: [0.1203, 0.3171]
-  why: "measured 0.1846 (full) / 0.2187 (quick), not a goal; margins as for issue 16's bands"
+  full: [0.1602, 0.2975]
+  quick: [0.1552, 0.4093]
+  why: "measured 0.2288 (full) / 0.2823 (quick), not a goal; margins as for issue 16's bands"
 heldout.paper_arm.delay_s:
-  full: [0.4025, 0.7475]
-  quick: [0.3135, 0.8265]
-  why: "measured 0.575 (full) / 0.57 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
+  full: [0.469, 0.871]
+  quick: [0.374, 0.986]
+  why: "measured 0.67 (full) / 0.68 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
 heldout.paper_arm.detection_rate:
-  full: [0.6727, 0.8727]
-  quick: [0.5375, 0.8375]
-  why: "measured 0.7727 (full) / 0.6875 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+  full: [0.6955, 0.8955]
+  quick: [0.6, 0.9]
+  why: "measured 0.7955 (full) / 0.75 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
 heldout.paper_arm.direction_cosine_median:
   full: [0.95, 1.0]
   quick: [0.95, 1.0]
-  why: "goal (issue 18: >= 0.95); met: 0.9817 (full) / 0.9562 (quick)"
+  why: "goal (issue 18: >= 0.95); met: 0.9868 (full) / 0.9536 (quick)"
 heldout.paper_arm.duration_error_s:
   full: [0.0, 0.5]
   quick: [0.0, 0.5]
-  why: "goal (issue 18: median <= 0.5 s); met: 0.05281 (full) / 0.0454 (quick)"
+  why: "goal (issue 18: median <= 0.5 s); met: 0.08466 (full) / 0.135 (quick)"
 heldout.paper_arm.false_alarm_rate:
-  full: [0.0105, 0.0195]
-  quick: [0.01178, 0.03107]
-  why: "measured 0.015 (full) / 0.02143 (quick), not a goal; the goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %) is not met; margins as for issue 16's bands"
+  full: [0.0, 0.003667]
+  quick: [0.0002616, 0.004262]
+  why: "measured 0.001667 (full) / 0.002262 (quick), not a goal; the goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %) is not met; margins as for issue 16's bands"
 heldout.paper_arm.false_events_per_min:
-  full: [0.8898, 1.653]
-  quick: [0.7734, 2.039]
-  why: "measured 1.271 (full) / 1.406 (quick), not a goal; the goal (issue 18: <= 1 false event per minute) is not met; margins as for issue 16's bands"
+  full: [0.0, 1.0]
+  quick: [0.0, 1.0]
+  why: "goal (issue 18: <= 1 false event per minute); met: 0.2542 (full) / 0.4688 (quick)"
 heldout.paper_arm.force_ratio_median:
-  full: [0.85, 1.15]
-  quick: [0.85, 1.15]
-  why: "goal (issue 18: within [0.85, 1.15]); met: 0.9312 (full) / 0.9002 (quick)"
+  full: [0.9359, 1.738]
+  quick: [0.7619, 2.009]
+  why: "measured 1.337 (full) / 1.385 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
+heldout.paper_arm.gp_error_ratio:
+  full: [0.0, 1.1]
+  quick: [0.0, 1.1]
+  why: "goal (issue 19: <= 1.1 with the paper's 9 holds); met: 0.9991 (full) / 0.9983 (quick)"
 heldout.paper_arm.gp_error_with:
-  full: [0.05304, 0.07956]
-  quick: [0.03581, 0.06651]
-  why: "measured 0.0663 (full) / 0.05116 (quick), not a goal; margins as for issue 16's bands"
+  full: [0.09085, 0.1363]
+  quick: [0.08862, 0.1646]
+  why: "measured 0.1136 (full) / 0.1266 (quick), not a goal; margins as for issue 16's bands"
 heldout.paper_arm.gp_error_without:
-  full: [0.05416, 0.08124]
-  quick: [0.03845, 0.0714]
-  why: "measured 0.0677 (full) / 0.05492 (quick), not a goal; margins as for issue 16's bands"
+  full: [0.09093, 0.1364]
+  quick: [0.08877, 0.1649]
+  why: "measured 0.1137 (full) / 0.1268 (quick), not a goal; margins as for issue 16's bands"
+heldout.paper_arm.gp_error_worst_hold_ratio:
+  full: [0.0, 1.1]
+  quick: [0.0, 1.1]
+  why: "goal (issue 19: <= 1.1 at every held-out posture); met: 1 (full) / 1 (quick)"
 heldout.paper_arm.masked_contacts:
-  full: [0.0, 4.0]
+  full: [2.0, 8.0]
   quick: [0.0, 4.0]
-  why: "measured 1 (full) / 1 (quick), not a goal; the goal (issue 18: no masked contact) is not met; margins as for issue 16's bands"
+  why: "measured 5 (full) / 1 (quick), not a goal; the goal (issue 18: no masked contact) is not met; margins as for issue 16's bands"
 heldout.paper_arm.momentum.arc_error:
-  full: [0.1348, 0.2504]
-  quick: [0.06187, 0.1631]
-  why: "measured 0.1926 (full) / 0.1125 (quick), not a goal; margins as for issue 16's bands"
+  full: [0.1409, 0.2618]
+  quick: [0.1621, 0.4273]
+  why: "measured 0.2013 (full) / 0.2947 (quick), not a goal; margins as for issue 16's bands"
 heldout.paper_arm.momentum.delay_s:
-  full: [0.427, 0.793]
-  quick: [0.363, 0.957]
-  why: "measured 0.61 (full) / 0.66 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
+  full: [0.4655, 0.8645]
+  quick: [0.396, 1.044]
+  why: "measured 0.665 (full) / 0.72 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
 heldout.paper_arm.momentum.detection_rate:
-  full: [0.65, 0.85]
-  quick: [0.5375, 0.8375]
-  why: "measured 0.75 (full) / 0.6875 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+  full: [0.7182, 0.9182]
+  quick: [0.6625, 0.9625]
+  why: "measured 0.8182 (full) / 0.8125 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
 heldout.paper_arm.momentum.direction_cosine_median:
   full: [0.95, 1.0]
   quick: [0.95, 1.0]
-  why: "goal (issue 18: >= 0.95); met: 0.9873 (full) / 0.9775 (quick)"
+  why: "goal (issue 18: >= 0.95); met: 0.983 (full) / 0.9865 (quick)"
 heldout.paper_arm.momentum.duration_error_s:
   full: [0.0, 0.5]
   quick: [0.0, 0.5]
-  why: "goal (issue 18: median <= 0.5 s); met: 0.06 (full) / 0.06 (quick)"
+  why: "goal (issue 18: median <= 0.5 s); met: 0.09626 (full) / 0.1 (quick)"
 heldout.paper_arm.momentum.false_alarm_rate:
-  full: [0.0, 0.003845]
-  quick: [0.0, 0.002]
-  why: "measured 0.001845 (full) / 0 (quick), not a goal; the goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %) is not met; margins as for issue 16's bands"
+  full: [0.001988, 0.005988]
+  quick: [2.357e-05, 0.004024]
+  why: "measured 0.003988 (full) / 0.002024 (quick), not a goal; the goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %) is not met; margins as for issue 16's bands"
 heldout.paper_arm.momentum.false_events_per_min:
   full: [0.0, 1.0]
   quick: [0.0, 1.0]
-  why: "goal (issue 18: <= 1 false event per minute); met: 0.2542 (full) / 0 (quick)"
+  why: "goal (issue 18: <= 1 false event per minute); met: 0.7627 (full) / 0.4688 (quick)"
 heldout.paper_arm.momentum.force_ratio_median:
-  full: [0.4432, 0.8232]
-  quick: [0.711, 1.875]
-  why: "measured 0.6332 (full) / 1.293 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
+  full: [0.869, 1.614]
+  quick: [1.188, 3.131]
+  why: "measured 1.241 (full) / 2.159 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
 heldout.paper_arm.momentum.masked_contacts:
   full: [0.0, 0.0]
   quick: [0.0, 0.0]
@@ -266,232 +282,240 @@ heldout.paper_arm.momentum.masked_contacts:
 heldout.paper_arm.momentum.nees_moving:
   full: [4.5, 18.0]
   quick: [4.5, 18.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 7.815 (full) / 7.978 (quick)"
+  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 7.173 (full) / 6.21 (quick)"
 heldout.paper_arm.momentum.nees_resting:
   full: [4.5, 18.0]
   quick: [4.5, 18.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 9.242 (full) / 9.663 (quick)"
+  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 9.475 (full) / 11.72 (quick)"
 heldout.paper_arm.momentum.segment_accuracy:
-  full: [0.597, 0.797]
-  quick: [0.4864, 0.7864]
-  why: "measured 0.697 (full) / 0.6364 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"
+  full: [0.5944, 0.7944]
+  quick: [0.4654, 0.7654]
+  why: "measured 0.6944 (full) / 0.6154 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"
 heldout.paper_arm.nees_moving:
   full: [4.5, 18.0]
   quick: [4.5, 18.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 7.985 (full) / 8.063 (quick)"
+  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 7.117 (full) / 6.315 (quick)"
 heldout.paper_arm.nees_resting:
   full: [4.5, 18.0]
   quick: [4.5, 18.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 12.71 (full) / 11.98 (quick)"
+  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 9.378 (full) / 11.58 (quick)"
 heldout.paper_arm.nominal.arc_error:
-  full: [0.09287, 0.1725]
-  quick: [0.05011, 0.1321]
-  why: "measured 0.1327 (full) / 0.09112 (quick), not a goal; margins as for issue 16's bands"
+  full: [0.1283, 0.2383]
+  quick: [0.1425, 0.3756]
+  why: "measured 0.1833 (full) / 0.259 (quick), not a goal; margins as for issue 16's bands"
 heldout.paper_arm.nominal.delay_s:
-  full: [0.441, 0.819]
-  quick: [0.3547, 0.9352]
-  why: "measured 0.63 (full) / 0.645 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
+  full: [0.462, 0.858]
+  quick: [0.3603, 0.9498]
+  why: "measured 0.66 (full) / 0.655 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
 heldout.paper_arm.nominal.detection_rate:
-  full: [0.65, 0.85]
-  quick: [0.475, 0.775]
-  why: "measured 0.75 (full) / 0.625 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+  full: [0.6955, 0.8955]
+  quick: [0.6, 0.9]
+  why: "measured 0.7955 (full) / 0.75 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
 heldout.paper_arm.nominal.direction_cosine_median:
   full: [0.95, 1.0]
   quick: [0.95, 1.0]
-  why: "goal (issue 18: >= 0.95); met: 0.9821 (full) / 0.9549 (quick)"
+  why: "goal (issue 18: >= 0.95); met: 0.9868 (full) / 0.9534 (quick)"
 heldout.paper_arm.nominal.duration_error_s:
   full: [0.0, 0.5]
   quick: [0.0, 0.5]
-  why: "goal (issue 18: median <= 0.5 s); met: 0.06 (full) / 0.05269 (quick)"
+  why: "goal (issue 18: median <= 0.5 s); met: 0.08467 (full) / 0.135 (quick)"
 heldout.paper_arm.nominal.false_alarm_rate:
-  full: [0.0, 0.00325]
-  quick: [0.0, 0.002357]
-  why: "measured 0.00125 (full) / 0.0003571 (quick), not a goal; the goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %) is not met; margins as for issue 16's bands"
+  full: [0.0, 0.003667]
+  quick: [0.0002616, 0.004262]
+  why: "measured 0.001667 (full) / 0.002262 (quick), not a goal; the goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %) is not met; margins as for issue 16's bands"
 heldout.paper_arm.nominal.false_events_per_min:
   full: [0.0, 1.0]
   quick: [0.0, 1.0]
-  why: "goal (issue 18: <= 1 false event per minute); met: 0.5085 (full) / 0.4688 (quick)"
+  why: "goal (issue 18: <= 1 false event per minute); met: 0.2542 (full) / 0.4688 (quick)"
 heldout.paper_arm.nominal.force_ratio_median:
-  full: [0.4573, 0.8492]
-  quick: [0.4665, 1.23]
-  why: "measured 0.6533 (full) / 0.8481 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
+  full: [0.9359, 1.738]
+  quick: [0.5667, 1.494]
+  why: "measured 1.337 (full) / 1.03 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
 heldout.paper_arm.nominal.masked_contacts:
-  full: [0.0, 4.0]
+  full: [2.0, 8.0]
   quick: [0.0, 4.0]
-  why: "measured 1 (full) / 1 (quick), not a goal; the goal (issue 18: no masked contact) is not met; margins as for issue 16's bands"
+  why: "measured 5 (full) / 1 (quick), not a goal; the goal (issue 18: no masked contact) is not met; margins as for issue 16's bands"
 heldout.paper_arm.nominal.nees_moving:
   full: [4.5, 18.0]
   quick: [4.5, 18.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 7.731 (full) / 7.918 (quick)"
+  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 7.119 (full) / 6.307 (quick)"
 heldout.paper_arm.nominal.nees_resting:
   full: [4.5, 18.0]
   quick: [4.5, 18.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 9.275 (full) / 9.688 (quick)"
+  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 9.377 (full) / 11.58 (quick)"
 heldout.paper_arm.nominal.segment_accuracy:
-  full: [0.7182, 0.9182]
-  quick: [0.65, 0.95]
-  why: "measured 0.8182 (full) / 0.8 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"
+  full: [0.6143, 0.8143]
+  quick: [0.5167, 0.8167]
+  why: "measured 0.7143 (full) / 0.6667 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"
 heldout.paper_arm.realtime_factor:
   full: [10, .inf]
   quick: [10, .inf]
-  why: "goal: at least 10x real time per CPU second (issue 16); met: 15.5 (full) / 17.4 (quick) on a loaded 2-core VM"
+  why: "goal: at least 10x real time per CPU second (issue 16); met: 20.2 (full) / 20.4 (quick) on a loaded 2-core VM"
 heldout.paper_arm.segment_accuracy:
-  full: [0.7235, 0.9235]
-  quick: [0.5773, 0.8773]
-  why: "measured 0.8235 (full) / 0.7273 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"
+  full: [0.6143, 0.8143]
+  quick: [0.5167, 0.8167]
+  why: "measured 0.7143 (full) / 0.6667 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"
 heldout.soft_arm.arc_error:
-  full: [0.09851, 0.1829]
-  quick: [0.05437, 0.1433]
-  why: "measured 0.1407 (full) / 0.09886 (quick), not a goal; margins as for issue 16's bands"
+  full: [0.1319, 0.245]
+  quick: [0.122, 0.3217]
+  why: "measured 0.1885 (full) / 0.2219 (quick), not a goal; margins as for issue 16's bands"
 heldout.soft_arm.delay_s:
-  full: [0.385, 0.715]
-  quick: [0.374, 0.986]
-  why: "measured 0.55 (full) / 0.68 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
+  full: [0.4445, 0.8255]
+  quick: [0.3768, 0.9933]
+  why: "measured 0.635 (full) / 0.685 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
 heldout.soft_arm.detection_rate:
-  full: [0.6045, 0.8045]
-  quick: [0.5375, 0.8375]
-  why: "measured 0.7045 (full) / 0.6875 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+  full: [0.5512, 0.7512]
+  quick: [0.6, 0.9]
+  why: "measured 0.6512 (full) / 0.75 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
 heldout.soft_arm.direction_cosine_median:
-  full: [0.5044, 0.7044]
-  quick: [0.5933, 0.8933]
-  why: "measured 0.6044 (full) / 0.7433 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+  full: [0.2849, 0.4849]
+  quick: [0.1401, 0.4401]
+  why: "measured 0.3849 (full) / 0.2901 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
 heldout.soft_arm.duration_error_s:
-  full: [0.0, 0.5]
-  quick: [0.0, 0.5]
-  why: "goal (issue 18: median <= 0.5 s); met: 0.1105 (full) / 0.31 (quick)"
+  full: [0.4357, 0.8092]
+  quick: [0.1665, 0.439]
+  why: "measured 0.6225 (full) / 0.3028 (quick), not a goal; the goal (issue 18: median <= 0.5 s) is not met; margins as for issue 16's bands"
 heldout.soft_arm.false_alarm_rate:
-  full: [0.03416, 0.06345]
-  quick: [0.02861, 0.07543]
-  why: "measured 0.04881 (full) / 0.05202 (quick), not a goal; the goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %) is not met; margins as for issue 16's bands"
+  full: [0.004607, 0.008607]
+  quick: [0.001571, 0.005571]
+  why: "measured 0.006607 (full) / 0.003571 (quick), not a goal; the goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %) is not met; margins as for issue 16's bands"
 heldout.soft_arm.false_events_per_min:
-  full: [2.492, 4.627]
-  quick: [1.031, 2.719]
-  why: "measured 3.559 (full) / 1.875 (quick), not a goal; the goal (issue 18: <= 1 false event per minute) is not met; margins as for issue 16's bands"
+  full: [1.246, 2.314]
+  quick: [0.7734, 2.039]
+  why: "measured 1.78 (full) / 1.406 (quick), not a goal; the goal (issue 18: <= 1 false event per minute) is not met; margins as for issue 16's bands"
 heldout.soft_arm.force_ratio_median:
-  full: [1.6, 2.971]
-  quick: [0.5328, 1.405]
-  why: "measured 2.286 (full) / 0.9687 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
+  full: [1.247, 2.315]
+  quick: [1.107, 2.919]
+  why: "measured 1.781 (full) / 2.013 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
+heldout.soft_arm.gp_error_ratio:
+  full: [0.0, 1.1]
+  quick: [0.0, 1.1]
+  why: "goal (issue 19: <= 1.1 with the paper's 9 holds); met: 1 (full) / 1 (quick)"
 heldout.soft_arm.gp_error_with:
-  full: [0.05687, 0.08531]
-  quick: [0.06485, 0.1204]
-  why: "measured 0.07109 (full) / 0.09265 (quick), not a goal; margins as for issue 16's bands"
+  full: [0.02423, 0.03635]
+  quick: [0.01269, 0.02357]
+  why: "measured 0.03029 (full) / 0.01813 (quick), not a goal; margins as for issue 16's bands"
 heldout.soft_arm.gp_error_without:
-  full: [0.06029, 0.09043]
-  quick: [0.07225, 0.1342]
-  why: "measured 0.07536 (full) / 0.1032 (quick), not a goal; margins as for issue 16's bands"
+  full: [0.02423, 0.03635]
+  quick: [0.01269, 0.02357]
+  why: "measured 0.03029 (full) / 0.01813 (quick), not a goal; margins as for issue 16's bands"
+heldout.soft_arm.gp_error_worst_hold_ratio:
+  full: [0.0, 1.1]
+  quick: [0.0, 1.1]
+  why: "goal (issue 19: <= 1.1 at every held-out posture); met: 1 (full) / 1 (quick)"
 heldout.soft_arm.masked_contacts:
-  full: [0.0, 6.0]
-  quick: [0.0, 3.0]
-  why: "measured 3 (full) / 0 (quick), not a goal; the goal (issue 18: no masked contact) is not met; margins as for issue 16's bands"
+  full: [0.0, 4.0]
+  quick: [0.0, 5.0]
+  why: "measured 1 (full) / 2 (quick), not a goal; the goal (issue 18: no masked contact) is not met; margins as for issue 16's bands"
 heldout.soft_arm.momentum.arc_error:
-  full: [0.0456, 0.08469]
-  quick: [0.05889, 0.1553]
-  why: "measured 0.06515 (full) / 0.1071 (quick), not a goal; margins as for issue 16's bands"
+  full: [0.1139, 0.2116]
+  quick: [0.1413, 0.3726]
+  why: "measured 0.1628 (full) / 0.257 (quick), not a goal; margins as for issue 16's bands"
 heldout.soft_arm.momentum.delay_s:
-  full: [0.427, 0.793]
-  quick: [0.374, 0.986]
-  why: "measured 0.61 (full) / 0.68 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
+  full: [0.42, 0.78]
+  quick: [0.3685, 0.9715]
+  why: "measured 0.6 (full) / 0.67 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
 heldout.soft_arm.momentum.detection_rate:
-  full: [0.5818, 0.7818]
-  quick: [0.5375, 0.8375]
-  why: "measured 0.6818 (full) / 0.6875 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+  full: [0.5512, 0.7512]
+  quick: [0.6625, 0.9625]
+  why: "measured 0.6512 (full) / 0.8125 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
 heldout.soft_arm.momentum.direction_cosine_median:
-  full: [0.2939, 0.4939]
-  quick: [0.7168, 1.0]
-  why: "measured 0.3939 (full) / 0.8668 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+  full: [0.3133, 0.5133]
+  quick: [0.09372, 0.3937]
+  why: "measured 0.4133 (full) / 0.2437 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
 heldout.soft_arm.momentum.duration_error_s:
   full: [0.0, 0.5]
   quick: [0.0, 0.5]
-  why: "goal (issue 18: median <= 0.5 s); met: 0.09091 (full) / 0.1075 (quick)"
+  why: "goal (issue 18: median <= 0.5 s); met: 0.07099 (full) / 0.1582 (quick)"
 heldout.soft_arm.momentum.false_alarm_rate:
-  full: [0.0385, 0.0715]
-  quick: [0.04465, 0.1177]
-  why: "measured 0.055 (full) / 0.08118 (quick), not a goal; the goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %) is not met; margins as for issue 16's bands"
+  full: [0.005, 0.02]
+  quick: [0.005, 0.02]
+  why: "goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %); met: 0.01214 (full) / 0.01452 (quick)"
 heldout.soft_arm.momentum.false_events_per_min:
-  full: [0.7119, 1.322]
-  quick: [0.1688, 0.7688]
-  why: "measured 1.017 (full) / 0.4688 (quick), not a goal; the goal (issue 18: <= 1 false event per minute) is not met; margins as for issue 16's bands"
+  full: [0.0, 1.0]
+  quick: [0.0, 1.0]
+  why: "goal (issue 18: <= 1 false event per minute); met: 0.7627 (full) / 0.4688 (quick)"
 heldout.soft_arm.momentum.force_ratio_median:
-  full: [2.687, 4.991]
-  quick: [0.9772, 2.576]
-  why: "measured 3.839 (full) / 1.777 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
+  full: [1.83, 3.399]
+  quick: [1.311, 3.455]
+  why: "measured 2.615 (full) / 2.383 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
 heldout.soft_arm.momentum.masked_contacts:
-  full: [0.0, 6.0]
-  quick: [0.0, 3.0]
-  why: "measured 3 (full) / 0 (quick), not a goal; the goal (issue 18: no masked contact) is not met; margins as for issue 16's bands"
+  full: [0.0, 0.0]
+  quick: [0.0, 0.0]
+  why: "goal (issue 18: no masked contact); met: 0 (full) / 0 (quick)"
 heldout.soft_arm.momentum.nees_moving:
   full: [3.0, 12.0]
   quick: [3.0, 12.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 6.831 (full) / 5.271 (quick)"
+  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 5.781 (full) / 5.229 (quick)"
 heldout.soft_arm.momentum.nees_resting:
   full: [3.0, 12.0]
   quick: [3.0, 12.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 7.747 (full) / 7.98 (quick)"
+  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 6.084 (full) / 5.001 (quick)"
 heldout.soft_arm.momentum.segment_accuracy:
-  full: [0.6667, 0.8667]
-  quick: [0.6682, 0.9682]
-  why: "measured 0.7667 (full) / 0.8182 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"
+  full: [0.5786, 0.7786]
+  quick: [0.5423, 0.8423]
+  why: "measured 0.6786 (full) / 0.6923 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"
 heldout.soft_arm.nees_moving:
   full: [3.0, 12.0]
   quick: [3.0, 12.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 5.443 (full) / 3.924 (quick)"
+  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 5.253 (full) / 4.342 (quick)"
 heldout.soft_arm.nees_resting:
   full: [3.0, 12.0]
   quick: [3.0, 12.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 7.065 (full) / 7.337 (quick)"
+  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 5.953 (full) / 4.325 (quick)"
 heldout.soft_arm.nominal.arc_error:
-  full: [0.08913, 0.1655]
-  quick: [0.1359, 0.3582]
-  why: "measured 0.1273 (full) / 0.247 (quick), not a goal; margins as for issue 16's bands"
+  full: [0.1364, 0.2533]
+  quick: [0.1477, 0.3895]
+  why: "measured 0.1948 (full) / 0.2686 (quick), not a goal; margins as for issue 16's bands"
 heldout.soft_arm.nominal.delay_s:
-  full: [0.448, 0.832]
-  quick: [0.396, 1.044]
-  why: "measured 0.64 (full) / 0.72 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
+  full: [0.455, 0.845]
+  quick: [0.3768, 0.9933]
+  why: "measured 0.65 (full) / 0.685 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
 heldout.soft_arm.nominal.detection_rate:
-  full: [0.5591, 0.7591]
-  quick: [0.5375, 0.8375]
-  why: "measured 0.6591 (full) / 0.6875 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+  full: [0.5279, 0.7279]
+  quick: [0.6, 0.9]
+  why: "measured 0.6279 (full) / 0.75 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
 heldout.soft_arm.nominal.direction_cosine_median:
-  full: [0.261, 0.461]
-  quick: [0.7002, 1.0]
-  why: "measured 0.361 (full) / 0.8502 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+  full: [0.2873, 0.4873]
+  quick: [0.04998, 0.35]
+  why: "measured 0.3873 (full) / 0.2 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
 heldout.soft_arm.nominal.duration_error_s:
-  full: [0.0, 0.5]
-  quick: [0.0, 0.5]
-  why: "goal (issue 18: median <= 0.5 s); met: 0.24 (full) / 0.29 (quick)"
+  full: [0.553, 1.027]
+  quick: [0.1622, 0.4277]
+  why: "measured 0.79 (full) / 0.295 (quick), not a goal; the goal (issue 18: median <= 0.5 s) is not met; margins as for issue 16's bands"
 heldout.soft_arm.nominal.false_alarm_rate:
-  full: [0.03171, 0.05888]
-  quick: [0.02979, 0.07853]
-  why: "measured 0.04529 (full) / 0.05416 (quick), not a goal; the goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %) is not met; margins as for issue 16's bands"
+  full: [0.00475, 0.008821]
+  quick: [0.002047, 0.006047]
+  why: "measured 0.006785 (full) / 0.004047 (quick), not a goal; the goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %) is not met; margins as for issue 16's bands"
 heldout.soft_arm.nominal.false_events_per_min:
-  full: [2.314, 4.297]
-  quick: [1.031, 2.719]
-  why: "measured 3.305 (full) / 1.875 (quick), not a goal; the goal (issue 18: <= 1 false event per minute) is not met; margins as for issue 16's bands"
+  full: [1.246, 2.314]
+  quick: [0.5156, 1.359]
+  why: "measured 1.78 (full) / 0.9375 (quick), not a goal; the goal (issue 18: <= 1 false event per minute) is not met; margins as for issue 16's bands"
 heldout.soft_arm.nominal.force_ratio_median:
-  full: [1.642, 3.049]
-  quick: [1.384, 3.648]
-  why: "measured 2.345 (full) / 2.516 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
+  full: [1.428, 2.652]
+  quick: [1.306, 3.444]
+  why: "measured 2.04 (full) / 2.375 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
 heldout.soft_arm.nominal.masked_contacts:
-  full: [0.0, 4.0]
-  quick: [0.0, 3.0]
-  why: "measured 1 (full) / 0 (quick), not a goal; the goal (issue 18: no masked contact) is not met; margins as for issue 16's bands"
+  full: [0.0, 5.0]
+  quick: [0.0, 5.0]
+  why: "measured 2 (full) / 2 (quick), not a goal; the goal (issue 18: no masked contact) is not met; margins as for issue 16's bands"
 heldout.soft_arm.nominal.nees_moving:
   full: [3.0, 12.0]
   quick: [3.0, 12.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 5.976 (full) / 4.365 (quick)"
+  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 5.298 (full) / 4.421 (quick)"
 heldout.soft_arm.nominal.nees_resting:
   full: [3.0, 12.0]
   quick: [3.0, 12.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 7.462 (full) / 7.175 (quick)"
+  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 6.002 (full) / 4.405 (quick)"
 heldout.soft_arm.nominal.segment_accuracy:
-  full: [0.6931, 0.8931]
-  quick: [0.5773, 0.8773]
-  why: "measured 0.7931 (full) / 0.7273 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"
+  full: [0.6037, 0.8037]
+  quick: [0.5167, 0.8167]
+  why: "measured 0.7037 (full) / 0.6667 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"
 heldout.soft_arm.realtime_factor:
   full: [10, .inf]
   quick: [10, .inf]
-  why: "goal: at least 10x real time per CPU second (issue 16); met: 31.4 (full) / 33.2 (quick) on a loaded 2-core VM"
+  why: "goal: at least 10x real time per CPU second (issue 16); met: 40.3 (full) / 40.1 (quick) on a loaded 2-core VM"
 heldout.soft_arm.segment_accuracy:
-  full: [0.5774, 0.7774]
-  quick: [0.4864, 0.7864]
-  why: "measured 0.6774 (full) / 0.6364 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"
+  full: [0.5786, 0.7786]
+  quick: [0.5167, 0.8167]
+  why: "measured 0.6786 (full) / 0.6667 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"

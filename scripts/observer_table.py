@@ -1,0 +1,39 @@
+#!/usr/bin/env python3
+"""README's "Which observer when" table from a full run's results.json (its heldout.* claims).
+
+  scripts/observer_table.py RESULTS.json     print the Markdown table
+"""
+import json
+import sys
+
+ROWS = [("detection_rate", "detection rate (>= 0.95)", "%.2f"),
+        ("masked_contacts", "masked contacts (0)", "%.0f"),
+        ("delay_s", "median delay [s] (<= 0.5)", "%.2f"),
+        ("duration_error_s", "median duration error [s] (<= 0.5)", "%.2f"),
+        ("false_events_per_min", "false events / min, contact-free (<= 1)", "%.2f"),
+        ("false_alarm_rate", "per-sample false-alarm rate (nominal 1 %; [0.5, 2] %)", "%.3f"),
+        ("nees_moving", "NEES moving (nq: 9 paper, 6 soft; [0.5, 2] nq)", "%.1f"),
+        ("nees_resting", "NEES resting", "%.1f"),
+        ("segment_accuracy", "segment accuracy (>= 0.9)", "%.2f"),
+        ("force_ratio_median", "force ratio median ([0.85, 1.15])", "%.2f"),
+        ("direction_cosine_median", "direction cosine median (>= 0.95)", "%.2f")]
+COLS = [("paper_arm", ".nominal"), ("paper_arm", ""), ("paper_arm", ".momentum"),
+        ("soft_arm", ".nominal"), ("soft_arm", ""), ("soft_arm", ".momentum")]
+
+
+def main(path):
+    values = {c["id"]: c["value"] for c in json.load(open(path))["claims"]}
+    print("| heldout (full run) | paper nominal | paper learned | paper momentum | soft nominal | soft learned | soft momentum |")
+    print("|---|---|---|---|---|---|---|")
+    for metric, label, fmt in ROWS:
+        cells = []
+        for arm, infix in COLS:
+            v = values.get("heldout.%s%s.%s" % (arm, infix, metric))
+            cells.append("n/a" if v is None else fmt % v)
+        print("| %s | %s |" % (label, " | ".join(cells)))
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    main(sys.argv[1])
