@@ -127,6 +127,38 @@ TEST_F(EstimateFlagsTest, LearnedObserverBeatsConstantOnItsTrainingLog) {
   EXPECT_LT(bias_learned, 0.5 * bias_constant);
 }
 
+// gp.yaml's input record (issue 19): softdob_estimate takes --gp_input / --gp_u_scale from
+// it, and refuses a given one that differs, naming the file and the field, exit 2, nothing
+// written. The golden GP (input u, scale 1e-5, saved before records existed) gets a record.
+TEST_F(EstimateFlagsTest, AGpFedAnotherInputThanItsRecordIsRefused) {
+  const learning::MultiOutputGp gp = learning::LoadGp(kGolden + "/gp.yaml", 12, 9);
+  GpInputOptions u_in;
+  u_in.input = GpInput::kU;
+  u_in.u_scale = 1e-5;
+  learning::SaveGp(gp, Path("gp_u.yaml"), MakeGpInputRecord(u_in, 9, 12));
+  const std::string common = "--plots=false --model=" + kGolden + "/model.yaml --log=" + kGolden +
+                             "/table.csv --gamma0=0.5 --observer=learned --gp=" + Path("gp_u.yaml");
+  auto run = [&](const std::string& name, const std::string& extra) {
+    return RunCommand(std::string(SOFTDOB_ESTIMATE_BIN) + " " + common + " --out=" + Path(name) + " " + extra, dir_);
+  };
+  // Without --gp_input the file's (u) is used: the same estimate as --gp_input=u given.
+  const CommandResult plain = run("from_record", "");
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  const CommandResult same = run("given_u", "--gp_input=u --gp_u_scale=1e-5");
+  ASSERT_EQ(same.exit_code, 0) << same.err;
+  EXPECT_EQ(ReadCsv(Path("from_record/estimate.csv")).data, ReadCsv(Path("given_u/estimate.csv")).data);
+  // A different kind, and a different scale: exit 2 naming the file and field, no output.
+  const CommandResult q = run("given_q", "--gp_input=q");
+  EXPECT_EQ(q.exit_code, 2) << q.err;
+  EXPECT_NE(q.err.find("gp_u.yaml"), std::string::npos) << q.err;
+  EXPECT_NE(q.err.find("input.kind"), std::string::npos) << q.err;
+  EXPECT_FALSE(fs::exists(Path("given_q/estimate.csv")));
+  const CommandResult scale = run("given_scale", "--gp_input=u --gp_u_scale=1");
+  EXPECT_EQ(scale.exit_code, 2) << scale.err;
+  EXPECT_NE(scale.err.find("input.scale"), std::string::npos) << scale.err;
+  EXPECT_FALSE(fs::exists(Path("given_scale/estimate.csv")));
+}
+
 // --gains with --gp: the tuned schedule plus the GP correction of eq. (14). The schedule's
 // gain does not depend on tau_hat, so the two runs share gamma(t) and their difference
 // obeys a linear filter of Psi_hat: in a settled constant-u hold, tau_hat(--gains) -
