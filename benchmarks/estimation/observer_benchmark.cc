@@ -9,8 +9,10 @@
 #include <memory>
 #include <vector>
 
+#include "estimation/algorithm1.h"
 #include "estimation/cartesian_force.h"
 #include "estimation/disturbance_observer.h"
+#include "estimation/quasi_static_plant.h"
 #include "problems/dynamics.h"
 
 namespace softdob {
@@ -64,6 +66,56 @@ void BM_Update(benchmark::State& state, bool variable) {
 void BM_UpdateConstantGain(benchmark::State& state) { BM_Update(state, false); }
 void BM_UpdateVariableGain(benchmark::State& state) { BM_Update(state, true); }
 BENCHMARK(BM_UpdateConstantGain)->Arg(3)->Arg(6)->Arg(12)->Arg(30);
+
+// Issue 19: Algorithm 1 over 10 minutes of arm time (60 holds of 10 s at 100 Hz, 60000
+// samples) on the 3-segment chain, GP input u: the trainer's observer, steady-state test,
+// appends and the final refit. A bias per hold (tau_ext constant within it) stands in for
+// the model error. Arg: GP inducing inputs (0: exact). Target (issue 19): under 10 s.
+// Measured (median of 3, this machine): 0.51 s exact, 0.34 s sparse (M = 32), 60 GP samples
+// (one per hold, the default max_appends_per_hold).
+const QuasiStaticLog& TenMinutesOfHolds(const Model& model) {
+  static const QuasiStaticLog log = [&] {
+    QuasiStaticOptions o;
+    o.duration = 600.0;
+    auto hold = [](double t) { return static_cast<int>(t / 10.0); };
+    auto u = [&](double t) {
+      Eigen::VectorXd v(model.nu());
+      for (int a = 0; a < model.nu(); ++a) v[a] = 0.05 * std::sin(1.7 * hold(t) + a);
+      return v;
+    };
+    auto bias = [&](double t) {
+      Eigen::VectorXd v(model.nq());
+      for (int a = 0; a < model.nq(); ++a) v[a] = 0.01 * std::cos(0.9 * hold(t) + 2 * a);
+      return v;
+    };
+    return SimulateQuasiStatic(model, Eigen::VectorXd::Zero(model.nq()), u, bias, o);
+  }();
+  return log;
+}
+
+void BM_Algorithm1TenMinutes(benchmark::State& state) {
+  const Model& model = ChainModel(3);
+  const QuasiStaticLog& log = TenMinutesOfHolds(model);
+  Algorithm1Options o;
+  o.qhat_dot_threshold = 1e-3;
+  o.dwell_time = 1.0;
+  o.u_tolerance = 1e-9;
+  o.inputs.input = GpInput::kU;
+  o.inputs.u_scale = 1.0;
+  o.gp.num_inducing = static_cast<int>(state.range(0));
+  o.gp.fit.restarts = 1;
+  int samples = 0;
+  for (auto _ : state) {
+    Algorithm1Trainer trainer(model, 1.0, o);
+    const TrainingResult r = RunAlgorithm1(&trainer, log.t, log.q, log.u);
+    trainer.Refit();
+    samples = static_cast<int>(r.samples.size());
+    benchmark::DoNotOptimize(samples);
+  }
+  state.counters["gp_samples"] = samples;
+  state.counters["log_samples"] = static_cast<double>(log.t.size());
+}
+BENCHMARK(BM_Algorithm1TenMinutes)->Arg(0)->Arg(32)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_UpdateVariableGain)->Arg(3)->Arg(6)->Arg(12)->Arg(30);
 
 void BM_CartesianMap(benchmark::State& state) {

@@ -54,6 +54,9 @@ DEFINE_bool(noise_priors, false,
             "gate then switches Psi_hat off (README). false: the box of learning/gp_fit.h only.");
 DEFINE_string(kernel, "se", "GP kernel: se or matern52.");
 DEFINE_int32(restarts, 3, "Hyperparameter fit starts (>= 1).");
+DEFINE_int32(num_inducing, 0,
+             "0: exact GP. M > 0: sparse (VFE) GP with up to M inducing inputs, for long training "
+             "runs: an append costs O(nq M^2) and a prediction O(nq M^2) whatever the samples.");
 DEFINE_uint64(seed, 1, "Seed of the fit restarts.");
 DEFINE_double(max_gap, 1.0,
               "Largest accepted interval between log samples [s] (a longer hole, e.g. dropped "
@@ -116,6 +119,7 @@ int Run() {
     throw InputError("", 0, "--kernel", "expected se or matern52, got '" + FLAGS_kernel + "'");
   }
   o.gp.fit.restarts = FLAGS_restarts;
+  o.gp.num_inducing = FLAGS_num_inducing;
   o.gp.fit.seed = FLAGS_seed;
   if (std::string e; !o.IsValid(&e)) throw InputError("", 0, "options", e);
   EnsureWritableDir(FLAGS_out);

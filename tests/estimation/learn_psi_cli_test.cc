@@ -156,6 +156,17 @@ TEST_F(LearnPsiCliTest, OutputsCarryTheSteadyStatesAndTheGpReproducesThem) {
   std::cout << "GP at its samples: max |mean - y| " << max_residual << " N, max |y| " << max_target
             << " N\n";
   EXPECT_LT(max_residual, 0.5 * max_target);
+
+  // --num_inducing: the same log into a sparse GP (2 inducing inputs for 3 samples), which
+  // gp.yaml says and which appends the same samples (catches the flag ignored).
+  const CommandResult sparse = Learn("--model=" + Path("twin/model.yaml") + " --log=" + log +
+                                     " --gamma0=1 --eps=1e-3 --filter=0.5 --dwell=1 --gp_input=u"
+                                     " --num_inducing=2 --out=" + Path("psi_sparse"));
+  ASSERT_EQ(sparse.exit_code, 0) << sparse.err;
+  const learning::MultiOutputGp gs = learning::LoadGp(Path("psi_sparse/gp.yaml"), 12, 9);
+  EXPECT_TRUE(gs.is_sparse());
+  EXPECT_EQ(gs.sparse_output(0).num_inducing(), 2);
+  EXPECT_EQ(ReadJson(Path("psi_sparse/summary.json"))["samples"], n);
 }
 
 TEST_F(LearnPsiCliTest, BadInputExits2NamingTheFileOrFlag) {
