@@ -35,15 +35,10 @@ using test::TruthModel;
 // With only_x, only the first torque of each segment is used.
 SimulationLog SimulateSteps(const Model& model, double hold, bool only_x) {
   std::vector<Eigen::VectorXd> values;
-  const double a[6][6] = {{0.05, -0.05, 0.03, 0.02, -0.04, 0.05},
-                          {-0.03, 0.04, 0.05, -0.05, 0.02, 0.03},
-                          {0.02, 0.05, -0.04, 0.03, 0.05, -0.02},
-                          {0.04, -0.02, 0.02, 0.05, -0.03, -0.05},
-                          {-0.05, -0.03, -0.02, -0.04, 0.04, 0.02},
-                          {0.01, 0.02, 0.04, -0.02, -0.05, 0.04}};
+  const std::vector<Eigen::VectorXd> steps = test::StepInputs();  // model_two_logs.h, x 0.3
   std::vector<double> times;
   for (int s = 0; s < 6; ++s) {
-    Eigen::VectorXd u = 0.3 * Eigen::Map<const Eigen::VectorXd>(a[s], 6);
+    Eigen::VectorXd u = steps[s];
     if (only_x) {
       for (int j = 1; j < 6; j += 2) u[j] = 0.0;
     }
