@@ -359,6 +359,17 @@ std::string FrameTableRigidBodyMap(int num_segments) {
   return s + "]\n";
 }
 
+void WriteLabMotiveExport(const std::string& path, const Eigen::VectorXd& t,
+                          const Eigen::MatrixXd& frames) {
+  RigidPose X_WS0;
+  X_WS0.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()));
+  X_WS0.position = Eigen::Vector3d(0.0, 1.5, 0.0);
+  MotiveExportOptions o;
+  o.length_units = "Millimeters";
+  if (t.size() > 1) o.frame_rate = std::round((t.size() - 1) / (t[t.size() - 1] - t[0]));
+  WriteMotiveCsv(path, RecordingFromFrameTable(t, frames, X_WS0), o);
+}
+
 // ---------------------------------------------------------------- controller log
 
 Eigen::MatrixXd ZeroOrderHold(const Eigen::VectorXd& t_u, const Eigen::MatrixXd& u,
@@ -371,8 +382,10 @@ Eigen::MatrixXd ZeroOrderHold(const Eigen::VectorXd& t_u, const Eigen::MatrixXd&
   const double* begin = t_u.data();
   const double* end = t_u.data() + t_u.size();
   for (size_t i = 0; i < times.size(); ++i) {
-    const double s = times[i] + time_offset;
-    if (s < t_u[0] || s > t_u[t_u.size() - 1]) continue;
+    // A command stamped up to kZeroOrderHoldClockTolerance after the frame counts as in
+    // force: two clocks' stamps of one instant differ by their text's rounding.
+    const double s = times[i] + time_offset + kZeroOrderHoldClockTolerance;
+    if (s < t_u[0] || s - 2 * kZeroOrderHoldClockTolerance > t_u[t_u.size() - 1]) continue;
     // The last controller sample at or before s: the command in force at s.
     const Eigen::Index k = (std::upper_bound(begin, end, s) - begin) - 1;
     out.row(static_cast<Eigen::Index>(i)) = u.row(k);

@@ -116,6 +116,13 @@ FrameRecording RecordingFromFrameTable(const Eigen::VectorXd& t, const Eigen::Ma
                                        const RigidPose& X_WS0);
 // The rigid-body map (MAP.yaml text) of RecordingFromFrameTable's names.
 std::string FrameTableRigidBodyMap(int num_segments);
+// A twin's frame table written as a lab's OptiTrack Motive export, for softdob_frames with
+// FrameTableRigidBodyMap's map: Y-up (Motive's default), the arm hanging from a base 1.5 m
+// above the floor (S_0's z, down the arm, along world -y: X_WS0 = R_x(90 deg)), millimetres
+// and 6 decimals as Motive writes them, marker columns included, the frame rate from t.
+// Both twins (softdob_twin, softdob_mujoco_twin) write their mocap with it.
+void WriteLabMotiveExport(const std::string& path, const Eigen::VectorXd& t,
+                          const Eigen::MatrixXd& frames);
 
 // |q| - 1 beyond this is an error, not noise: Motive writes 6 decimals, so a quaternion
 // read back has |q| - 1 below 4 * 0.5e-6 = 2e-6; 1e-3 leaves margin for other writers
@@ -186,10 +193,17 @@ void RelativeSegmentFrames(const std::vector<RigidPose>& bodies,
                            std::vector<Eigen::Matrix3d>* R, std::vector<Eigen::Vector3d>* o);
 
 // Zero-order hold of a controller log onto the mocap times: for each t in `times`,
-// the row of (t_u, u) with the largest t_u <= t + time_offset (the command in force then;
-// time_offset [s] is the controller clock minus the mocap clock). valid[i] = 0 when
-// t + time_offset is before the first or after the last controller sample (ZOH is not
-// defined there). t_u must be strictly increasing (CHECK).
+// the row of (t_u, u) with the largest t_u <= t + time_offset + kZeroOrderHoldClockTolerance
+// (the command in force then; time_offset [s] is the controller clock minus the mocap
+// clock). valid[i] = 0 when t + time_offset is more than the tolerance before the first or
+// after the last controller sample (ZOH is not defined there). t_u must be strictly
+// increasing (CHECK).
+// The tolerance is Motive's time resolution (it writes Time (Seconds) with 6 decimals): a
+// frame and a command of the same instant, stamped by two writers, differ by their
+// rounding, and without it the frame would take the previous command, one whole sample
+// late (the twins' 100 Hz logs did: 2 kPa at every step). 1 us is far below any sample
+// period a lab uses.
+inline constexpr double kZeroOrderHoldClockTolerance = 1e-6;
 Eigen::MatrixXd ZeroOrderHold(const Eigen::VectorXd& t_u, const Eigen::MatrixXd& u,
                               const std::vector<double>& times, double time_offset,
                               std::vector<char>* valid);

@@ -369,24 +369,6 @@ MujocoRun MakeMujocoExperiment(const MujocoTwin& twin, const MujocoProtocolOptio
   LOG(FATAL) << "unknown experiment " << name;
 }
 
-namespace {
-
-// The run's noisy mocap as a lab's OptiTrack Motive export (mocap_import.h), for
-// softdob_frames: Y-up (Motive's default), the arm hanging from a base 1.5 m above the
-// floor (S_0's z, down the arm, along world -y: X_WS0 = R_x(90 deg)), millimetres and 6
-// decimals as Motive writes them, marker columns included.
-void WriteTwinMotiveExport(const MujocoLog& log, const std::string& path) {
-  RigidPose X_WS0;
-  X_WS0.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()));
-  X_WS0.position = Eigen::Vector3d(0.0, 1.5, 0.0);
-  MotiveExportOptions o;
-  o.length_units = "Millimeters";
-  if (log.t.size() > 1) o.frame_rate = std::round((log.t.size() - 1) / (log.t[log.t.size() - 1] - log.t[0]));
-  WriteMotiveCsv(path, RecordingFromFrameTable(log.t, log.frames, X_WS0), o);
-}
-
-}  // namespace
-
 std::vector<MujocoRunSummary> WriteMujocoExperiments(const MujocoTwin& twin,
                                                      const MujocoProtocolOptions& o,
                                                      const std::vector<std::string>& names,
@@ -407,7 +389,7 @@ std::vector<MujocoRunSummary> WriteMujocoExperiments(const MujocoTwin& twin,
       WriteCsv((out / (run.name + "_log.csv")).string(), MujocoLogColumns(m), MujocoLogTable(log));
       WriteCsv((out / (run.name + "_frames.csv")).string(), MujocoFrameColumns(m.num_segments()),
                MujocoFrameTable(log));
-      WriteTwinMotiveExport(log, (out / (run.name + "_motive.csv")).string());
+      WriteLabMotiveExport((out / (run.name + "_motive.csv")).string(), log.t, log.frames);
       WriteCsv((out / (run.name + "_contacts.csv")).string(), MujocoContactColumns(),
                MujocoContactTable(log.contacts));
       MujocoRunSummary& r = summary[i];

@@ -124,6 +124,7 @@ TwinLog SimulateTwin(const Twin& twin, const TwinRun& run) {
   log.t = log.truth.t;
   log.q.resize(samples, 9);
   log.q_clean.resize(samples, 9);
+  log.frames.resize(samples, 21);
   log.u.resize(samples, 12);
   log.f_ext = log.truth.f_ext;
   log.p_ext = log.truth.p_ext;
@@ -147,6 +148,8 @@ TwinLog SimulateTwin(const Twin& twin, const TwinRun& run) {
       pn[i] += o.mocap_position_noise * dp;
       const Eigen::Vector3d w = o.mocap_rotation_noise * dw;
       if (w.norm() > 0) Rn[i] = R[i] * Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+      const Eigen::Quaterniond qn(Rn[i]);
+      log.frames.row(k).segment<7>(7 * (i - 1)) << pn[i].transpose(), qn.x(), qn.y(), qn.z(), qn.w();
     }
     log.q.row(k) = InvertFrames(twin.nominal, Rn, pn).transpose();
     log.q_clean.row(k) = InvertFrames(twin.nominal, R, p).transpose();

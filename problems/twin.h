@@ -70,6 +70,9 @@ struct TwinLog {
   Eigen::VectorXd t;     // samples
   Eigen::MatrixXd q;     // samples x 9: mocap frames mapped to nominal coordinates
   Eigen::MatrixXd q_clean;  // samples x 9: the same map from noise-free frames
+  Eigen::MatrixXd frames;   // samples x 21: the noisy mocap frames of segment ends 1..3 in
+                            // S_0, per end x, y, z [m], qx, qy, qz, qw (MujocoLog's layout;
+                            // WriteLabMotiveExport writes them as a Motive export)
   Eigen::MatrixXd u;     // samples x 12 [Pa]
   Eigen::MatrixXd f_ext; // samples x 3 [N], true total contact force (S_0)
   Eigen::MatrixXd p_ext; // samples x 3 [m], true force-weighted contact point

@@ -1,7 +1,9 @@
 // softdob_twin: the digital twin of the paper's arm (problems/twin.h) run through the
 // paper's experimental protocol (estimation/twin_scenarios.h), writing what a lab would
 // log: one CSV per run (t, q from motion capture, u, plus the ground truth f_ext, p_ext,
-// q_clean that a real lab does not have), the nominal model file the observers use, and
+// q_clean that a real lab does not have), the same run as a lab records it (the tracker's
+// OptiTrack Motive export, which softdob_frames turns into q, and the controller's log of
+// u), the nominal model file the observers use, and
 // for the pole runs the true push events. These logs are the inputs of the demo pipeline
 // (softdob_identify, softdob_learn_psi, softdob_estimate) exactly as a user's own logs
 // would be.
@@ -21,6 +23,7 @@
 #include "estimation/twin_scenarios.h"
 #include "problems/csv_table.h"
 #include "problems/errors.h"
+#include "problems/mocap_import.h"
 #include "problems/model_io.h"
 #include "problems/internal/tool_main.h"
 #include "problems/twin.h"
@@ -156,7 +159,13 @@ nlohmann::json TwinJson(const TwinOptions& to) {
           {"seed", to.seed}};
 }
 
-// OUT/<run>_log.csv of every run that succeeded, each run into j["runs"]; whether all did.
+std::vector<std::string> InputColumns() {
+  std::vector<std::string> c{"t"};
+  for (int i = 0; i < 12; ++i) c.push_back("u" + std::to_string(i));
+  return c;
+}
+
+// OUT/<run>_log.csv, <run>_motive.csv and <run>_inputs.csv of every run that succeeded, each run into j["runs"]; whether all did.
 bool WriteRunLogs(const std::vector<TwinRun>& runs, const std::vector<TwinLog>& logs,
                   const std::vector<double>& seconds, const std::filesystem::path& out,
                   nlohmann::json* j) {
@@ -175,6 +184,14 @@ bool WriteRunLogs(const std::vector<TwinRun>& runs, const std::vector<TwinLog>& 
       r["samples"] = logs[i].t.size();
       WriteCsv((out / (runs[i].name + "_log.csv")).string(), TwinLogColumns(),
                TwinLogTable(logs[i]));
+      // What a lab records instead: the tracker's export and the controller's log.
+      WriteLabMotiveExport((out / (runs[i].name + "_motive.csv")).string(), logs[i].t,
+                           logs[i].frames);
+      Eigen::MatrixXd inputs(logs[i].t.size(), 1 + logs[i].u.cols());
+      inputs << logs[i].t, logs[i].u;
+      WriteCsv((out / (runs[i].name + "_inputs.csv")).string(), InputColumns(), inputs);
+      r["motive"] = runs[i].name + "_motive.csv";
+      r["inputs"] = runs[i].name + "_inputs.csv";
     }
     (*j)["runs"].push_back(r);
   }
@@ -228,10 +245,14 @@ int Run() {
   WritePoleEvents(plan.poles, out, &j);
   WriteModelFile((out / "model.yaml").string(), twin.nominal);
   j["model"] = "model.yaml";
+  WriteFileAtomic((out / "rigid_bodies.yaml").string(), FrameTableRigidBodyMap(3));
+  j["rigid_bodies"] = "rigid_bodies.yaml";
   j["wall_seconds"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   WriteFileAtomic((out / "summary.json").string(), j.dump(2) + "\n");
-  std::cout << "wrote " << plan.runs.size() << " log(s), model.yaml (the nominal 3-segment model), "
+  std::cout << "wrote " << plan.runs.size()
+            << " log(s) with their Motive exports and controller logs, model.yaml (the nominal "
+               "3-segment model), rigid_bodies.yaml, "
             << (plan.poles.empty() ? "" : "pole events, ") << "summary.json in " << out.string()
             << "\n";
   return all_ok ? 0 : 1;
@@ -247,7 +268,10 @@ int main(int argc, char** argv) {
       "lab-style logs.\n"
       "  softdob_twin --experiments=training,table,pole --out=DIR\n"
       "Writes DIR/<run>_log.csv (t [s], q0..q8 [m] from motion capture, u0..u11 [Pa], true "
-      "f_ext0..2 [N], p_ext0..2 [m], q_clean0..8 [m]), DIR/model.yaml (the nominal model), "
-      "DIR/pole_set<k>_events.csv (true pushes) and DIR/summary.json.",
+      "f_ext0..2 [N], p_ext0..2 [m], q_clean0..8 [m]), the same run as a lab records it: DIR/<run>_motive.csv "
+      "(the noisy mocap as an OptiTrack Motive export, Y-up, mm; rigid bodies in "
+      "DIR/rigid_bodies.yaml, for softdob_frames) and DIR/<run>_inputs.csv (t, u0..u11 [Pa], the "
+      "controller's log), DIR/model.yaml (the nominal model), DIR/pole_set<k>_events.csv (true "
+      "pushes) and DIR/summary.json.",
       softdob::Run);
 }

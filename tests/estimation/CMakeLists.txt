@@ -45,10 +45,12 @@ add_dependencies(estimation_learn_psi_cli_test softdob_learn_psi softdob_twin)
 softdob_add_test(estimation_estimator_test SOURCES estimator_test.cc DEPS softdob::estimation)
 # Issue 18: the covariance's motion term (NEES in motion on model (1)), the momentum observer in the Estimator.
 softdob_add_test(estimation_motion_covariance_test SOURCES motion_covariance_test.cc DEPS softdob::estimation)
-# softdob_twin end to end: columns, numbers, seeds (reproducible, each changes only its part), bad flags.
+# softdob_twin end to end: columns, numbers, seeds (reproducible, each changes only its part), bad flags;
+# its Motive export and controller log through softdob_frames give back its log.
 softdob_add_test(estimation_twin_cli_test SOURCES twin_cli_test.cc
                  DEPS softdob::estimation nlohmann_json::nlohmann_json)
-target_compile_definitions(estimation_twin_cli_test PRIVATE SOFTDOB_TWIN_BIN="$<TARGET_FILE:softdob_twin>")
-add_dependencies(estimation_twin_cli_test softdob_twin)
+target_compile_definitions(estimation_twin_cli_test PRIVATE SOFTDOB_TWIN_BIN="$<TARGET_FILE:softdob_twin>"
+                           SOFTDOB_FRAMES_BIN="$<TARGET_FILE:softdob_frames>")
+add_dependencies(estimation_twin_cli_test softdob_twin softdob_frames)
 softdob_add_test(estimation_input_errors_test SOURCES input_errors_test.cc DEPS softdob::estimation_tuning)
 softdob_add_test(estimation_momentum_observer_test SOURCES momentum_observer_test.cc DEPS softdob::estimation)

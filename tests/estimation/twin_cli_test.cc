@@ -88,6 +88,30 @@ TEST_F(TwinCliTest, LogHasTheDocumentedColumnsAndNumbers) {
   EXPECT_LT(rms, 3e-3);
 }
 
+// What a lab records (the tracker's Motive export, the controller's log of u) imported by
+// softdob_frames is the twin's own log: q within 1e-6 m (the export's 6 decimals of mm and of
+// the quaternion, ~1e-9 m and ~1e-6 rad, against mocap noise of ~1e-4 m), t within Motive's
+// 1e-6 s and u exactly (catches a frame written before its noise, a wrong frame order or base placement, a
+// quaternion convention, and a controller log a sample off).
+TEST_F(TwinCliTest, ItsMotiveExportAndControllerLogImportToItsLog) {
+  ASSERT_EQ(Twin("a", std::string(kShort) + " --threads=1").exit_code, 0);
+  const CommandResult r = RunCommand(
+      std::string(SOFTDOB_FRAMES_BIN) + " --model=" + Path("a/model.yaml") + " --input=" +
+          Path("a/held_out_motive.csv") + " --format=motive --rigid_bodies=" +
+          Path("a/rigid_bodies.yaml") + " --inputs=" + Path("a/held_out_inputs.csv") +
+          " --plots=false --out=" + Path("imported"),
+      dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const CsvTable log = ReadCsv(Log("a")), imported = ReadCsv(Path("imported/log.csv"));
+  ASSERT_EQ(imported.rows(), log.rows());
+  EXPECT_LT((imported.Column("t") - log.Column("t")).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_EQ(imported.Columns("u"), log.Columns("u"));
+  const double q_error = (imported.Columns("q") - log.Columns("q")).cwiseAbs().maxCoeff();
+  EXPECT_LT(q_error, 1e-6);
+  const double noise = (log.Columns("q") - log.Columns("q_clean")).cwiseAbs().maxCoeff();
+  EXPECT_GT(noise, 100 * q_error);
+}
+
 TEST_F(TwinCliTest, NominalTruthHasNoNoise) {
   const CommandResult r = Twin("n", std::string(kShort) + " --nominal_truth --threads=1");
   ASSERT_EQ(r.exit_code, 0) << r.err;

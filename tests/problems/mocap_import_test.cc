@@ -354,6 +354,21 @@ TEST(ControllerLog, ZeroOrderHoldWithOffset) {
   EXPECT_TRUE(MatricesNear(held.col(0), (Eigen::VectorXd(7) << 1, 1, 2, 2, 0, 0, 0).finished(), 0));
 }
 
+// Two clocks stamping one instant differ by their text's rounding (Motive writes 6
+// decimals): a frame up to 1 us before a command's stamp takes that command, not the one
+// before it, a whole sample late. Half a decimal of 6 (5e-7 s) is the worst rounding; 3 us
+// is a real difference and keeps the command in force before it.
+TEST(ControllerLog, ZeroOrderHoldIgnoresTheClocksTextRounding) {
+  const Eigen::VectorXd t_u = (Eigen::VectorXd(3) << 0.0, 0.01, 0.02).finished();
+  const Eigen::MatrixXd u = (Eigen::MatrixXd(3, 1) << 1, 2, 3).finished();
+  std::vector<char> valid;
+  const std::vector<double> times = {-5e-7, 0.01 - 5e-7, 0.01 - 3e-6, 0.02 - 1e-14, 0.02 + 5e-7,
+                                     0.02 + 3e-6};
+  const Eigen::MatrixXd held = ZeroOrderHold(t_u, u, times, 0.0, &valid);
+  EXPECT_EQ(valid, (std::vector<char>{1, 1, 1, 1, 1, 0}));
+  EXPECT_TRUE(MatricesNear(held.col(0), (Eigen::VectorXd(6) << 1, 2, 1, 3, 3, 0).finished(), 0));
+}
+
 // ------------------------------------------------------------------ bad input
 
 // Runs f, which must throw InputError naming `file`, `line` and a field containing `field`,
