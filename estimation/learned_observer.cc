@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -157,6 +158,15 @@ void GpCorrection::CalcWithVariance(const Eigen::VectorXd& q, const Eigen::Vecto
   inputs_.MakeInput(q, u, &x_);
   gp_->Predict(x_, mean, variance, &ws_);
   ApplyGate(mean, variance);
+}
+
+void GpCorrection::CalcCoverage(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
+                                Eigen::VectorXd* distance) {
+  distance->setConstant(nq_, std::numeric_limits<double>::infinity());
+  if (!gp_->conditioned()) return;
+  CheckGp();
+  inputs_.MakeInput(q, u, &x_);
+  for (int j = 0; j < nq_; ++j) (*distance)[j] = gp_->NearestInputDistance(j, x_);
 }
 
 std::unique_ptr<DisturbanceObserver> MakeLearnedConstantGainObserver(

@@ -112,6 +112,12 @@ class GpCorrection final : public ModelCorrection {
   // nq each; 0 when unconditioned.
   void CalcWithVariance(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
                         Eigen::VectorXd* mean, Eigen::VectorXd* variance);
+  // Issue 19's coverage of (q, u): per output j, the distance of the GP input
+  // inputs.MakeInput(q, u) to the nearest training (sparse: inducing) input in output j's
+  // own length scales (MultiOutputGp::NearestInputDistance), nq values; +infinity while the
+  // GP has no data. r <~ 1 is where the GP has seen enough to correct; past ~1.7 the gate is
+  // closed (above).
+  void CalcCoverage(const Eigen::VectorXd& q, const Eigen::VectorXd& u, Eigen::VectorXd* distance);
   const learning::MultiOutputGp& gp() const { return *gp_; }
   const std::shared_ptr<learning::MultiOutputGp>& shared_gp() const { return gp_; }
   const GpInputOptions& inputs() const { return inputs_; }

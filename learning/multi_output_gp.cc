@@ -66,6 +66,18 @@ double MultiOutputGp::prior_variance(int j) const {
                      : exact_[j].hyperparameters().signal_variance();
 }
 
+double MultiOutputGp::NearestInputDistance(int j, const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  CHECK(conditioned()) << "NearestInputDistance: the GP has no data";
+  CHECK(j >= 0 && j < r_) << "output " << j << " of " << r_;
+  CHECK_EQ(x.size(), p_) << "NearestInputDistance: x has " << x.size() << " values, the GP " << p_ << " inputs";
+  const Hyperparameters& h = is_sparse() ? sparse_[j].hyperparameters() : exact_[j].hyperparameters();
+  const Eigen::MatrixXd X = is_sparse() ? sparse_[j].Inducing() : exact_[j].Inputs();  // rows: inputs
+  const Eigen::RowVectorXd inv_l = (-h.log_length_scales.array()).exp().matrix().transpose();
+  const Eigen::VectorXd r2 =
+      ((X.rowwise() - x.transpose()).array().rowwise() * inv_l.array()).square().rowwise().sum();
+  return std::sqrt(r2.minCoeff());
+}
+
 Eigen::VectorXd MultiOutputGp::log_marginal_likelihoods() const {
   Eigen::VectorXd v(r_);
   for (int j = 0; j < r_; ++j) {

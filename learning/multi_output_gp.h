@@ -98,6 +98,12 @@ class MultiOutputGp {
   // Output j's prior (latent) variance k(x, x) = sigma_f^2: its predictive variance far
   // from every training input. No allocation. CHECKs 0 <= j < output_dim().
   double prior_variance(int j) const;
+  // How well the data cover x for output j, in that output's own length scales: the
+  // smallest r = sqrt(sum_d (x_d - X_d)^2 / l_jd^2) over the training inputs X (the inducing
+  // inputs of a sparse model). r <= 1 is within a length scale of the data (the SE kernel's
+  // correlation exp(-r^2 / 2) >= 0.61); at r = 3 it is 0.011. O(N p). CHECKs conditioned(),
+  // 0 <= j < output_dim() and x.size() = input_dim().
+  double NearestInputDistance(int j, const Eigen::Ref<const Eigen::VectorXd>& x) const;
   Eigen::VectorXd log_marginal_likelihoods() const;  // exact LML or VFE bound, per output
   Eigen::VectorXd noise_variances() const;
   const ExactGp& exact_output(int j) const { return exact_.at(j); }

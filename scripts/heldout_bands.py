@@ -28,7 +28,9 @@ def target(metric, arm):
             "force_ratio_median": ((0.85, 1.15), "issue 18: within [0.85, 1.15]"),
             "direction_cosine_median": ((0.95, 1), "issue 18: >= 0.95"),
             "gp_error_ratio": ((0, 1.1), "issue 19: <= 1.1 with the paper's 9 holds"),
-            "gp_error_worst_hold_ratio": ((0, 1.1), "issue 19: <= 1.1 at every held-out posture")}.get(metric)
+            "gp_error_worst_hold_ratio": ((0, 1.1), "issue 19: <= 1.1 at every held-out posture"),
+            "gp_error_ratio_rich": ((0, 0.5), "issue 19: <= 0.5 after the richer training protocol"),
+            "gp_error_worst_hold_ratio_rich": ((0, 1.1), "issue 19: no held-out posture above 1.1")}.get(metric)
 def margin(metric, v, quick):
     w = 1.5 if quick else 1.0
     if metric in ("detection_rate", "segment_accuracy"): lo, hi = v - 0.1 * w, min(1, v + 0.1 * w)

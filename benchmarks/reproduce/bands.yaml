@@ -223,10 +223,22 @@ heldout.paper_arm.force_ratio_median:
   full: [0.9359, 1.738]
   quick: [0.7619, 2.009]
   why: "measured 1.337 (full) / 1.385 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
+heldout.paper_arm.gp_coverage:
+  full: [6.53, 12.13]
+  quick: [4.285, 11.3]
+  why: "measured 9.328 (full) / 7.792 (quick), not a goal; margins as for issue 16's bands"
+heldout.paper_arm.gp_coverage_rich:
+  full: [0.05067, 0.0941]
+  quick: [0.2035, 0.5364]
+  why: "measured 0.07238 (full) / 0.3699 (quick), not a goal; margins as for issue 16's bands"
 heldout.paper_arm.gp_error_ratio:
   full: [0.0, 1.1]
   quick: [0.0, 1.1]
   why: "goal (issue 19: <= 1.1 with the paper's 9 holds); met: 0.9991 (full) / 0.9983 (quick)"
+heldout.paper_arm.gp_error_ratio_rich:
+  full: [0.0, 0.5]
+  quick: [0.0, 0.5]
+  why: "goal (issue 19: <= 0.5 after the richer training protocol); met: 0.3111 (full) / 0.2882 (quick)"
 heldout.paper_arm.gp_error_with:
   full: [0.09085, 0.1363]
   quick: [0.08862, 0.1646]
@@ -239,6 +251,10 @@ heldout.paper_arm.gp_error_worst_hold_ratio:
   full: [0.0, 1.1]
   quick: [0.0, 1.1]
   why: "goal (issue 19: <= 1.1 at every held-out posture); met: 1 (full) / 1 (quick)"
+heldout.paper_arm.gp_error_worst_hold_ratio_rich:
+  full: [1.029, 1.543]
+  quick: [0.4773, 0.8864]
+  why: "measured 1.286 (full) / 0.6818 (quick), not a goal; the goal (issue 19: no held-out posture above 1.1) is not met; margins as for issue 16's bands"
 heldout.paper_arm.masked_contacts:
   full: [2.0, 8.0]
   quick: [0.0, 4.0]
@@ -350,7 +366,7 @@ heldout.paper_arm.nominal.segment_accuracy:
 heldout.paper_arm.realtime_factor:
   full: [10, .inf]
   quick: [10, .inf]
-  why: "goal: at least 10x real time per CPU second (issue 16); met: 20.2 (full) / 20.4 (quick) on a loaded 2-core VM"
+  why: "goal: at least 10x real time per CPU second (issue 16); met: 19.8 (full) / 21.7 (quick) on a loaded 2-core VM"
 heldout.paper_arm.segment_accuracy:
   full: [0.6143, 0.8143]
   quick: [0.5167, 0.8167]
@@ -387,10 +403,22 @@ heldout.soft_arm.force_ratio_median:
   full: [1.247, 2.315]
   quick: [1.107, 2.919]
   why: "measured 1.781 (full) / 2.013 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
+heldout.soft_arm.gp_coverage:
+  full: [4.935, 9.166]
+  quick: [4.087, 10.78]
+  why: "measured 7.05 (full) / 7.432 (quick), not a goal; margins as for issue 16's bands"
+heldout.soft_arm.gp_coverage_rich:
+  full: [0.04356, 0.08089]
+  quick: [0.1787, 0.4711]
+  why: "measured 0.06222 (full) / 0.3249 (quick), not a goal; margins as for issue 16's bands"
 heldout.soft_arm.gp_error_ratio:
   full: [0.0, 1.1]
   quick: [0.0, 1.1]
   why: "goal (issue 19: <= 1.1 with the paper's 9 holds); met: 1 (full) / 1 (quick)"
+heldout.soft_arm.gp_error_ratio_rich:
+  full: [0.289, 0.4336]
+  quick: [0.5377, 0.9986]
+  why: "measured 0.3613 (full) / 0.7682 (quick), not a goal; the goal (issue 19: <= 0.5 after the richer training protocol) is not met; margins as for issue 16's bands"
 heldout.soft_arm.gp_error_with:
   full: [0.02423, 0.03635]
   quick: [0.01269, 0.02357]
@@ -403,6 +431,10 @@ heldout.soft_arm.gp_error_worst_hold_ratio:
   full: [0.0, 1.1]
   quick: [0.0, 1.1]
   why: "goal (issue 19: <= 1.1 at every held-out posture); met: 1 (full) / 1 (quick)"
+heldout.soft_arm.gp_error_worst_hold_ratio_rich:
+  full: [0.685, 1.027]
+  quick: [0.9836, 1.827]
+  why: "measured 0.8562 (full) / 1.405 (quick), not a goal; the goal (issue 19: no held-out posture above 1.1) is not met; margins as for issue 16's bands"
 heldout.soft_arm.masked_contacts:
   full: [0.0, 4.0]
   quick: [0.0, 5.0]
@@ -514,7 +546,7 @@ heldout.soft_arm.nominal.segment_accuracy:
 heldout.soft_arm.realtime_factor:
   full: [10, .inf]
   quick: [10, .inf]
-  why: "goal: at least 10x real time per CPU second (issue 16); met: 40.3 (full) / 40.1 (quick) on a loaded 2-core VM"
+  why: "goal: at least 10x real time per CPU second (issue 16); met: 36.1 (full) / 40.6 (quick) on a loaded 2-core VM"
 heldout.soft_arm.segment_accuracy:
   full: [0.5786, 0.7786]
   quick: [0.5167, 0.8167]

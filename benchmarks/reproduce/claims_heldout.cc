@@ -14,12 +14,16 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include "benchmarks/reproduce/claim_util.h"
 #include "benchmarks/reproduce/claims.h"
 #include "estimation/evaluation.h"
+#include "estimation/learned_observer.h"
+#include "learning/gp_io.h"
 #include "problems/csv_table.h"
+#include "problems/internal/gnuplot.h"
 #include "problems/model_io.h"
 #include "problems/mujoco_protocol.h"
 #include "problems/mujoco_twin.h"
@@ -178,9 +182,10 @@ struct HoldRatio {
   int hold = -1;
   int holds = 0;
 };
-HoldRatio WorstHoldRatio(const fs::path& dir, const MujocoProtocolOptions& o) {
-  const CsvTable learned = ReadCsv((dir / "est_learned_holds" / "estimate.csv").string());
-  const CsvTable nominal = ReadCsv((dir / "est_nominal_holds" / "estimate.csv").string());
+HoldRatio WorstHoldRatio(const fs::path& learned_csv, const fs::path& nominal_csv,
+                         const MujocoProtocolOptions& o) {
+  const CsvTable learned = ReadCsv(learned_csv.string());
+  const CsvTable nominal = ReadCsv(nominal_csv.string());
   HoldRatio r;
   const TimeWindows windows = RestingWindows(o);
   for (size_t k = 0; k < windows.size(); ++k) {
@@ -194,6 +199,148 @@ HoldRatio WorstHoldRatio(const fs::path& dir, const MujocoProtocolOptions& o) {
     }
   }
   return r;
+}
+
+// ---- Issue 19's richer training protocol: the learning curve ------------------------
+// The training log of the paper's 9 holds followed by the largest K of CurveHolds random
+// holds (the training seed, never an evaluation input), simulated once; the log of a smaller
+// K is its beginning, cut at settle_time + (9 + K) hold_time: the protocol's holds are one
+// sequence (the same inputs, simulation and mocap noise up to there), so the cut is the log
+// that K holds would have written. K = 64 was chosen on the tuning seed 303 (docs/evaluation.md)
+// as the smallest of 16 / 64 whose every hold improved; never on the evaluation seed.
+std::vector<int> CurveHolds(bool quick) {
+  return quick ? std::vector<int>{16} : std::vector<int>{4, 8, 16, 32, 64};
+}
+
+struct CurvePoint {
+  int random_holds = 0;  // K
+  int samples = 0;       // Algorithm 1's steady states in the GP
+  double error = 0.0;    // mean tip-force error at the evaluation holds [N]
+  double ratio = 0.0;    // error / the nominal observer's
+  double worst = 0.0;    // the largest per-hold ratio
+  double coverage = 0.0; // median over evaluation holds of the median over outputs of the
+                         // distance to the nearest training input, in length scales
+};
+
+// The rows of `in` with t <= t_end, written to `out` (same columns).
+void CutLog(const fs::path& in, double t_end, const fs::path& out) {
+  const CsvTable table = ReadCsv(in.string());
+  const Eigen::VectorXd t = table.Column("t");
+  Eigen::Index rows = 0;
+  while (rows < t.size() && t[rows] <= t_end + 1e-9) ++rows;
+  EnsureWritableDir(out.parent_path().string());
+  WriteCsv(out.string(), table.columns, table.data.topRows(rows));
+}
+
+// Median over the evaluation holds (at 3/4 of each, the scored second half) of the median
+// over outputs of GpCorrection::CalcCoverage: how far the evaluation postures are from what
+// the GP of gp_file has seen, in its own length scales.
+double EvaluationCoverage(const fs::path& gp_file, const Model& model, const CsvTable& holds,
+                          const MujocoProtocolOptions& o) {
+  learning::GpInputRecord record;
+  auto gp = std::make_shared<learning::MultiOutputGp>(learning::LoadGp(gp_file.string(), -1, -1, &record));
+  GpInputOptions inputs;
+  ApplyGpInputRecord(record, gp_file.string(), model.nq(), model.nu(), false, false, &inputs);
+  GpCorrection correction(gp, model.nq(), model.nu(), inputs);
+  const Eigen::VectorXd t = holds.Column("t");
+  const Eigen::MatrixXd Q = holds.Columns("q"), U = holds.Columns("u");
+  std::vector<double> per_hold;
+  Eigen::VectorXd r;
+  for (int k = 0; k < o.eval_holds; ++k) {
+    const Eigen::Index i = RowAt(t, o.settle_time + (k + 0.75) * o.eval_hold_time);
+    correction.CalcCoverage(Q.row(i).transpose(), U.row(i).transpose(), &r);
+    per_hold.push_back(Median(std::vector<double>(r.data(), r.data() + r.size())));
+  }
+  return Median(per_hold);
+}
+
+// Algorithm 1 on the first 9 + K holds, the learned observer on the evaluation holds.
+CurvePoint RunCurvePoint(const Arm& arm, const fs::path& dir, const fs::path& rich, int K,
+                         const Model& model, const MujocoProtocolOptions& o) {
+  const fs::path k_dir = rich / ("holds_" + std::to_string(K));
+  CutLog(rich / "training_log.csv", o.settle_time + (9 + K) * o.hold_time, k_dir / "training_log.csv");
+  std::vector<std::string> learn = {"--model=" + (dir / "model.yaml").string(),
+                                    "--log=" + (k_dir / "training_log.csv").string(),
+                                    "--out=" + (k_dir / "psi").string(),
+                                    "--gamma0=" + std::to_string(arm.gamma0)};
+  learn.insert(learn.end(), arm.learn_flags.begin(), arm.learn_flags.end());
+  RunJob(SOFTDOB_LEARN_PSI_BIN, learn, k_dir / "learn_psi.log");
+  std::vector<std::string> est = {"--model=" + (dir / "model.yaml").string(),
+                                  "--log=" + (dir / "holds_log.csv").string(),
+                                  "--out=" + (k_dir / "est").string(),
+                                  "--gamma0=" + std::to_string(arm.gamma0), "--point=3:1",
+                                  "--plots=false",
+                                  "--calibration_log=" + (dir / "calibration_log.csv").string(),
+                                  "--observer=learned", "--gp=" + (k_dir / "psi" / "gp.yaml").string()};
+  for (const std::string& f : arm.learn_flags) {
+    if (f.rfind("--gp_input", 0) == 0) est.push_back(f);
+  }
+  est.insert(est.end(), arm.common_flags.begin(), arm.common_flags.end());
+  RunJob(SOFTDOB_ESTIMATE_BIN, est, k_dir / "estimate.log");
+  CurvePoint c;
+  c.random_holds = K;
+  c.error = EvaluateContactFree(ReadCsv((k_dir / "est" / "estimate.csv").string()), RestingWindows(o))
+                .mean_force_error;
+  c.worst = WorstHoldRatio(k_dir / "est" / "estimate.csv", dir / "est_nominal_holds" / "estimate.csv", o).worst;
+  const fs::path gp_file = k_dir / "psi" / "gp.yaml";
+  c.samples = learning::LoadGp(gp_file.string()).num_samples();
+  c.coverage = EvaluationCoverage(gp_file, model, ReadCsv((dir / "holds_log.csv").string()), o);
+  return c;
+}
+
+// README's "how much training for which improvement": per arm, the error ratio (mean and
+// worst hold) and the coverage against the number of training holds (9 + K).
+void PlotTrainingCurve(const std::string& arm, const fs::path& csv, const fs::path& figures) {
+  std::filesystem::create_directories(figures);
+  const fs::path png = figures / ("heldout_" + arm + "_training_curve.png");
+  const std::string f = "'" + csv.string() + "'";
+  std::ostringstream s;
+  s << GnuplotHeader(png.string(), 1000, 800) << "set termoption noenhanced\n"
+    << "set multiplot layout 2,1 title '" << arm
+    << ": Algorithm 1 trained on the paper''s 9 holds plus K random holds, at 8 held-out holds'\n"
+    << "set datafile separator ','\nset key autotitle columnhead\nset logscale x 2\n"
+    << "set xrange [7:100]\nset xlabel 'training holds (9 + K)'\nset grid\n"
+    << "set ylabel 'tip-force error, learned / nominal'\nset yrange [0:*]\nset key top right\n"
+    << "plot " << f << " using ($1+9):4 with linespoints lw 2 pt 7 title 'mean over the held-out holds', "
+    << f << " using ($1+9):5 with linespoints lw 2 pt 5 dt 2 title 'worst held-out hold', "
+    << "1 with lines lc rgb 'black' dt 3 title 'nominal observer (1)', "
+    << "0.5 with lines lc rgb '#c00000' dt 4 title 'issue 19 target (0.5)'\n"
+    << "set ylabel 'distance to the training data [length scales]'\nset yrange [0:*]\n"
+    << "plot " << f << " using ($1+9):6 with linespoints lw 2 pt 7 title "
+    << "'held-out holds: median distance to the nearest training input', "
+    << "1.7 with lines lc rgb '#c00000' dt 4 title 'gate closed beyond ~1.7'\n"
+    << "unset multiplot\n";
+  RunGnuplot(png.string(), s.str());
+}
+
+// The curve: K = 0 (the paper's 9 holds: the main learned run) and every CurveHolds K;
+// DIR/rich/curve.csv and DIR/../../figures/heldout_ARM_training_curve.png.
+std::vector<CurvePoint> TrainingCurve(const Arm& arm, const MujocoTwin& twin, MujocoProtocolOptions o,
+                                      const fs::path& dir, const Context& ctx, double nominal_error,
+                                      double learned_error, double learned_worst) {
+  const std::vector<int> holds = CurveHolds(ctx.quick);
+  const fs::path rich = dir / "rich";
+  EnsureWritableDir(rich.string());
+  o.training_random_holds = holds.back();
+  WriteMujocoExperiments(twin, o, {"training"}, rich.string(), ctx.threads);
+  const Model& model = twin.nominal();
+  std::vector<CurvePoint> curve(holds.size() + 1);
+  curve[0] = {0, learning::LoadGp((dir / "psi" / "gp.yaml").string()).num_samples(), learned_error,
+              learned_error / nominal_error, learned_worst,
+              EvaluationCoverage(dir / "psi" / "gp.yaml", model, ReadCsv((dir / "holds_log.csv").string()), o)};
+  ParallelFor(static_cast<int>(holds.size()), ctx.threads, [&](int i) {
+    curve[i + 1] = RunCurvePoint(arm, dir, rich, holds[i], model, o);
+    curve[i + 1].ratio = curve[i + 1].error / nominal_error;
+  });
+  Eigen::MatrixXd table(curve.size(), 6);
+  for (size_t i = 0; i < curve.size(); ++i) {
+    const CurvePoint& c = curve[i];
+    table.row(i) << c.random_holds, c.samples, c.error, c.ratio, c.worst, c.coverage;
+  }
+  WriteCsv((rich / "curve.csv").string(),
+           {"random_holds", "samples", "error_N", "ratio", "worst_hold_ratio", "coverage"}, table);
+  PlotTrainingCurve(arm.name, rich / "curve.csv", fs::path(ctx.out) / "figures");
+  return curve;
 }
 
 // The event-level claims of one configuration; infix "" (the learned observer, the full
@@ -293,7 +440,8 @@ std::vector<Claim> ArmClaims(const Arm& arm, const Context& ctx) {
   claims.push_back({"heldout." + arm.name + ".gp_error_with", "0.07 N (paper, in-sample)",
                     learned.resting.mean_force_error, "N",
                     "The same with the GP of Algorithm 1 trained on the paper's 9 holds (training seed)."});
-  const HoldRatio worst = WorstHoldRatio(dir, o);
+  const HoldRatio worst = WorstHoldRatio(dir / "est_learned_holds" / "estimate.csv",
+                                         dir / "est_nominal_holds" / "estimate.csv", o);
   claims.push_back({"heldout." + arm.name + ".gp_error_ratio", "(issue 19: <= 1.1 with the paper's 9 holds)",
                     learned.resting.mean_force_error / nominal.resting.mean_force_error, "1",
                     "heldout." + arm.name + ".gp_error_with / gp_error_without: the GP of the paper's 9 training holds, "
@@ -303,6 +451,28 @@ std::vector<Claim> ArmClaims(const Arm& arm, const Context& ctx) {
                     "The largest per-hold ratio of the mean tip-force error, learned over nominal, over the " +
                         std::to_string(worst.holds) + " held-out holds (second half of each), at hold " +
                         std::to_string(worst.hold) + "."});
+  const std::vector<CurvePoint> curve =
+      TrainingCurve(arm, twin, o, dir, ctx, nominal.resting.mean_force_error,
+                    learned.resting.mean_force_error, worst.worst);
+  const CurvePoint& rich = curve.back();
+  const std::string rich_how = "the GP of Algorithm 1 trained on the paper's 9 holds plus " +
+                               std::to_string(rich.random_holds) + " random holds (training seed; " +
+                               std::to_string(rich.samples) + " steady states)";
+  claims.push_back({"heldout." + arm.name + ".gp_error_ratio_rich", "(issue 19: <= 0.5 after a richer training protocol)",
+                    rich.ratio, "1",
+                    "The mean contact-free tip-force error at the held-out holds with " + rich_how +
+                        ", over the nominal observer's (" + Fmt(rich.error) + " N / " +
+                        Fmt(nominal.resting.mean_force_error) + " N). The curve over K: DIR/heldout/" + arm.name +
+                        "/rich/curve.csv, figures/heldout_" + arm.name + "_training_curve.png."});
+  claims.push_back({"heldout." + arm.name + ".gp_error_worst_hold_ratio_rich", "(issue 19: never above 1.1)",
+                    rich.worst, "1", "The largest per-hold ratio of the same, over the held-out holds."});
+  claims.push_back({"heldout." + arm.name + ".gp_coverage", "(issue 19: the coverage report)", curve[0].coverage,
+                    "length scales",
+                    "How far the held-out holds are from the training data of the paper's 9 holds: the median over "
+                    "holds of the median over outputs of the distance from the hold's GP input to the nearest "
+                    "training input, in each output's own length scales (GpCorrection::CalcCoverage)."});
+  claims.push_back({"heldout." + arm.name + ".gp_coverage_rich", "(issue 19: the coverage report)", rich.coverage,
+                    "length scales", "The same for " + rich_how + "."});
   claims.push_back({"heldout." + arm.name + ".realtime_factor", "(issue 16: >= 10)",
                     cpu > 0 ? simulated / cpu : 0.0, "1",
                     "Arm seconds simulated per CPU second by the MuJoCo twin (" + Fmt(simulated) +

@@ -447,6 +447,32 @@ TEST(GpGating, AtTheDataTheFullMeanAndInBetweenInProportionToTheCertainty) {
   EXPECT_EQ(between, nq);  // the point was chosen inside the ramp for every output
 }
 
+// Coverage in the GP's length scales through the observer's input map: with input u at
+// u_scale 1e-3, a u of 2 length scales / 1e-3 from the nearest training input is at
+// distance 2 (catches the distance taken on the unscaled u, or on q); an unconditioned GP
+// covers nothing (+infinity, not 0).
+TEST(GpCoverage, DistanceIsMeasuredOnTheScaledInputInLengthScales) {
+  const Model m = PaperModel();
+  const int nq = m.nq(), nu = m.nu();
+  const GatedGp g = MakeGatedGp(Eigen::VectorXd::Constant(nu, 0.02), nq);
+  GpInputOptions u_in;
+  u_in.input = GpInput::kU;
+  u_in.u_scale = 1e-3;
+  GpCorrection c(g.gp, nq, nu, u_in);
+  const Eigen::VectorXd x0 = g.gp->exact_output(0).Inputs().row(0).transpose();
+  Eigen::VectorXd u = x0 / 1e-3;
+  u[0] -= 2.0 * g.l / 1e-3;  // away from every training input, which lie at larger u[0]
+  Eigen::VectorXd r;
+  c.CalcCoverage(Eigen::VectorXd::Zero(nq), u, &r);
+  ASSERT_EQ(r.size(), nq);
+  for (int j = 0; j < nq; ++j) EXPECT_NEAR(r[j], 2.0, 1e-9) << j;
+  c.CalcCoverage(Eigen::VectorXd::Zero(nq), x0 / 1e-3, &r);
+  EXPECT_LT(r.maxCoeff(), 1e-9);
+  GpCorrection empty(std::make_shared<learning::MultiOutputGp>(learning::GpOptions{}), nq, nu, u_in);
+  empty.CalcCoverage(Eigen::VectorXd::Zero(nq), u, &r);
+  EXPECT_TRUE(std::isinf(r.minCoeff()));
+}
+
 TEST(GpGating, InvalidGateOptionsAreRefused) {
   GpInputOptions o;
   std::string e;

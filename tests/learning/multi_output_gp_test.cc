@@ -120,6 +120,32 @@ TEST(MultiOutputGpTest, BadInputErrors) {
 }
 
 // Sparse VFE fit with M = 40 of N = 400: held-out error close to the exact GP's.
+// The coverage distance in each output's own length scales against a hand computation on
+// three inputs: 0 at a training input; a point offset from its nearest input by half of
+// output 0's first length scale and twice its second gives sqrt(0.25 + 4) for output 0, and
+// the same offset in output 1's (other) length scales gives output 1's own value (catches
+// the length scales not applied, applied squared, taken from the wrong output, or the
+// maximum taken instead of the minimum). The sparse model measures to its inducing inputs.
+TEST(MultiOutputGpTest, NearestInputDistanceIsInEachOutputsLengthScales) {
+  Eigen::MatrixXd X(3, 2), Y(3, 2);
+  X << 0, 0, 1, 0, 5, 5;
+  Y << 0.1, -0.2, 0.3, 0.1, -0.1, 0.2;
+  std::vector<Hyperparameters> h(2);
+  h[0].log_signal_variance = 0.0;
+  h[0].log_length_scales = Eigen::Vector2d(std::log(0.2), std::log(0.5));
+  h[0].log_noise_variance = std::log(1e-2);
+  h[1] = h[0];
+  h[1].log_length_scales = Eigen::Vector2d(std::log(2.0), std::log(4.0));
+  MultiOutputGp gp{GpOptions{}};
+  gp.Compute(X, Y, h);
+  EXPECT_DOUBLE_EQ(gp.NearestInputDistance(0, Eigen::Vector2d(1, 0)), 0.0);
+  const Eigen::Vector2d x(1 + 0.5 * 0.2, 2 * 0.5);  // nearest input (1, 0) in output 0's scales
+  EXPECT_NEAR(gp.NearestInputDistance(0, x), std::sqrt(0.25 + 4.0), 1e-12);
+  EXPECT_NEAR(gp.NearestInputDistance(1, x), std::hypot(0.1 / 2.0, 1.0 / 4.0), 1e-12);
+  // Far from everything: the distance grows with the offset (catches min over a subset).
+  EXPECT_NEAR(gp.NearestInputDistance(1, Eigen::Vector2d(5, 13)), 2.0, 1e-12);
+}
+
 TEST(MultiOutputGpTest, SparseFitPredictsAlmostAsWellAsExact) {
   Eigen::MatrixXd X, Y, Xs, Ys;
   MakeMultiOutputData(400, 4, &X, &Y);
@@ -133,6 +159,8 @@ TEST(MultiOutputGpTest, SparseFitPredictsAlmostAsWellAsExact) {
   ASSERT_TRUE(exact.Fit(X, Y).success());
   ASSERT_TRUE(sparse.Fit(X, Y).success());
   EXPECT_EQ(sparse.sparse_output(0).num_inducing(), 40);
+  // A sparse model's coverage is measured to its inducing inputs: 0 at one of them.
+  EXPECT_DOUBLE_EQ(sparse.NearestInputDistance(1, sparse.sparse_output(1).Inducing().row(7).transpose()), 0.0);
   PredictWorkspace ws;
   Eigen::VectorXd me, ms;
   Eigen::VectorXd se = Eigen::VectorXd::Zero(3), ss = Eigen::VectorXd::Zero(3);
