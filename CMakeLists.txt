@@ -14,6 +14,12 @@ option(BUILD_TESTING "Build the GoogleTest suite" ON)
 option(BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
 option(SOFTDOB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SOFTDOB_FUZZ "Build the libFuzzer targets (clang; implies ASan + UBSan)" OFF)
+# With SOFTDOB_SANITIZE: OFF compiles the tests' own translation units with ASan only (the
+# libraries and tools keep ASan + UBSan, and every test still runs their code under both).
+# UBSan doubles a test TU's compile time at -O1 (kinematics_test.cc: 24 s with both, 12.5 s
+# ASan only, 9 s neither) for checks of harness code and of the header templates a test
+# instantiates itself; the sanitizer stage of scripts/test.sh turns it off.
+option(SOFTDOB_SANITIZE_TEST_UB "UBSan in the tests' own translation units too" ON)
 # OFF: leave out the command-line tools that no test runs (softdob_mujoco_twin; the
 # sanitizer stage of scripts/test.sh). Their library code is tested either way.
 option(SOFTDOB_UNTESTED_TOOLS "Build the tools no test runs" ON)
@@ -101,6 +107,9 @@ if(BUILD_TESTING)
     cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
     add_executable(${name} ${ARG_SOURCES})
     target_compile_options(${name} PRIVATE ${SOFTDOB_WARNINGS})
+    if(SOFTDOB_SANITIZE AND NOT SOFTDOB_SANITIZE_TEST_UB)
+      target_compile_options(${name} PRIVATE -fno-sanitize=undefined)
+    endif()
     target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE SOFTDOB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "SOFTDOB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

@@ -51,9 +51,12 @@ if [ "${SOFTDOB_SKIP_SANITIZERS:-0}" != 1 ]; then
   # checks that source, and the two extra Eigen-heavy translation units are not built.
   # Nor are the tools that no test runs (SOFTDOB_UNTESTED_TOOLS, CMakeLists.txt): their
   # library code is compiled and run here by the tests (softdob_mujoco_twin: mujoco_twin_test).
+  # The tests' own translation units get ASan but not UBSan (SOFTDOB_SANITIZE_TEST_UB,
+  # CMakeLists.txt: it halves their compile time); the libraries and tools they run keep both.
   cmake -S "$root" -B "$asan_build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
     -DSOFTDOB_SANITIZE=ON -DBUILD_BENCHMARKS=OFF -DSOFTDOB_AVX2_KERNELS=OFF \
-    -DSOFTDOB_AVX512_KERNELS=OFF -DSOFTDOB_UNTESTED_TOOLS=OFF > "$asan_build/configure.log" 2>&1 \
+    -DSOFTDOB_AVX512_KERNELS=OFF -DSOFTDOB_UNTESTED_TOOLS=OFF -DSOFTDOB_SANITIZE_TEST_UB=OFF \
+    > "$asan_build/configure.log" 2>&1 \
     || { cat "$asan_build/configure.log"; exit 1; }
   cmake --build "$asan_build" -j "$jobs"
   stage "running the test suite under ASan + UBSan"
