@@ -250,6 +250,48 @@ std::vector<HoldDiagnostic> DiagnoseHolds(const Eigen::VectorXd& t, const std::v
 
 }  // namespace
 
+SteadyStateThreshold SteadyStateThresholdFromData(const Model& model, double gamma0,
+                                                  const Algorithm1Options& options,
+                                                  const Eigen::VectorXd& t, const Eigen::MatrixXd& q,
+                                                  const Eigen::MatrixXd& u) {
+  CHECK_EQ(q.rows(), t.size());
+  CHECK_EQ(u.rows(), t.size());
+  Algorithm1Trainer trainer(model, gamma0, options);
+  trainer.set_training(false);
+  std::vector<double> norms;
+  double t_reset = 0.0;
+  for (Eigen::Index k = 0; k < t.size(); ++k) {
+    const Eigen::VectorXd qk = q.row(k).transpose(), uk = u.row(k).transpose();
+    if (k == 0 || !trainer.observer()->is_reset()) {
+      trainer.Reset(t[k], qk, uk);
+      t_reset = t[k];
+      continue;
+    }
+    trainer.Update(t[k], qk, uk);
+    if (trainer.last_status() == UpdateStatus::kOk && t[k] - t_reset >= 5.0 / gamma0) {
+      norms.push_back(trainer.qhat_dot_norm());
+    }
+  }
+  SteadyStateThreshold s;
+  s.rows = static_cast<int>(norms.size());
+  if (s.rows < 10) {
+    throw InputError("", 0, "eps",
+                     "the steady-state threshold from the data needs >= 10 rows after the "
+                     "observer's first 5 / gamma0 = " + std::to_string(5.0 / gamma0) +
+                         " s, the log has " + std::to_string(s.rows) + "; give --eps");
+  }
+  auto percentile = [&](double p) {
+    const size_t i = std::min(norms.size() - 1, static_cast<size_t>(p * (norms.size() - 1)));
+    std::nth_element(norms.begin(), norms.begin() + i, norms.end());
+    return norms[i];
+  };
+  s.rest = percentile(0.5);
+  s.motion = percentile(0.99);
+  s.eps = kSteadyStateRestMultiple * s.rest;
+  s.separated = s.eps < 0.5 * s.motion;
+  return s;
+}
+
 TrainingResult RunAlgorithm1(Algorithm1Trainer* trainer, const Eigen::VectorXd& t,
                              const Eigen::MatrixXd& q, const Eigen::MatrixXd& u) {
   const Eigen::Index n = t.size();

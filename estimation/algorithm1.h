@@ -149,6 +149,33 @@ struct HoldDiagnostic {
 };
 
 // Runs Algorithm 1 over a whole log (t N, q N x nq, u N x nu) in the training phase.
+// Issue 19's scale-free steady-state threshold: eps from the log's own motion instead of an
+// absolute m/s. The trainer's observer and filter run over the log with training off
+// (nothing appended); of the filtered ||qhat'|| of every row after each reset's first
+// 5 / gamma0 s (the observer's own transient), the median is the level at rest (a training
+// log holds still most of the time: the mocap noise through the observer and the filter,
+// plus the slow tail of each settle), and
+//   eps = kSteadyStateRestMultiple x median,
+// 3 so that a hold's quiet rows clear their own spread. The 99th percentile (the ramps
+// between holds) is reported; separated = false (eps >= half of it) means the log is not
+// mostly holds and eps from it is no test of rest: give --eps. Measured on the training logs
+// (never an evaluation run): the median is 3.9-4.1e-4 m/s on the PCC twin's and both MuJoCo
+// arms' 9-hold logs, their holds end at 1.6-8.8e-4, and the hand-set 3e-3 (README) and
+// 3 x median both find all 9 steady states; 3 x the 10th percentile (6e-4) finds 1 and 4.
+// Throws InputError when fewer than 10 rows are left.
+struct SteadyStateThreshold {
+  double rest = 0.0;      // median [m/s]
+  double motion = 0.0;    // 99th percentile [m/s]
+  double eps = 0.0;       // the threshold [m/s]
+  bool separated = true;  // eps < motion / 2
+  int rows = 0;           // rows the percentiles are over
+};
+inline constexpr double kSteadyStateRestMultiple = 3.0;
+SteadyStateThreshold SteadyStateThresholdFromData(const Model& model, double gamma0,
+                                                  const Algorithm1Options& options,
+                                                  const Eigen::VectorXd& t, const Eigen::MatrixXd& q,
+                                                  const Eigen::MatrixXd& u);
+
 struct TrainingResult {
   std::vector<HoldDiagnostic> holds;  // one per constant-input hold, in time order
   std::vector<TrainingSample> samples;

@@ -260,6 +260,45 @@ TEST(Algorithm1, NoAppendWhileMovingOrWhileTheInputChanges) {
   }
 }
 
+// Issue 19's scale-free eps: on a hold program with white mocap noise (0.2 and 0.8 mm), eps
+// is 3 x the median filtered ||qhat'||, so it scales with the log's own level at rest (4x the noise:
+// within [3.2, 4.8]x the eps; catches a fixed m/s or a percentile of the motion), the eps
+// found lets Algorithm 1 find every hold of the noisier log (catches a threshold below the
+// rest level: none found), a log that never holds is flagged not separated (its median is
+// motion), and a log shorter than the observer's 5 / gamma0 s is refused.
+TEST(Algorithm1, SteadyStateThresholdFromTheLogsOwnMotion) {
+  const Model m = PaperModel();
+  // Holds of 30 s (the slowest mode ~1 s): still most of the time, as a training log is.
+  const HoldLog clean = RunHolds(FourHolds(), 30.0);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const Eigen::MatrixXd white = Eigen::MatrixXd::NullaryExpr(clean.q.rows(), clean.q.cols(), [&] { return n01(rng); });
+  Algorithm1Options o = TestOptions();
+  o.qhat_dot_filter_time = 0.5;
+  const double gamma0 = 10.0;
+  const SteadyStateThreshold a =
+      SteadyStateThresholdFromData(m, gamma0, o, clean.t, clean.q + 2e-4 * white, clean.u);
+  const SteadyStateThreshold b =
+      SteadyStateThresholdFromData(m, gamma0, o, clean.t, clean.q + 8e-4 * white, clean.u);
+  EXPECT_DOUBLE_EQ(a.eps, kSteadyStateRestMultiple * a.rest);
+  EXPECT_TRUE(a.separated && b.separated);
+  EXPECT_GT(b.eps / a.eps, 3.2);
+  EXPECT_LT(b.eps / a.eps, 4.8);
+  EXPECT_NEAR(a.rows, clean.t.size() - 50, 1);  // every row after the first 5 / gamma0 = 0.5 s
+  o.qhat_dot_threshold = b.eps;
+  Algorithm1Trainer trainer(m, gamma0, o);
+  EXPECT_EQ(RunAlgorithm1(&trainer, clean.t, clean.q + 8e-4 * white, clean.u).samples.size(), 4u);
+  // Never still: a slow sine of the input the whole log.
+  Plant13 plant{m, [](double t) { return Eigen::VectorXd(PaperInput() * std::sin(0.8 * t)); },
+                [](double) { return Eigen::VectorXd::Zero(6).eval(); }};
+  Eigen::VectorXd t;
+  Eigen::MatrixXd Q, U;
+  plant.Run(20.0, 1e-3, 10, &t, &Q, &U);
+  EXPECT_FALSE(SteadyStateThresholdFromData(m, gamma0, o, t, Q, U).separated);
+  EXPECT_THROW(SteadyStateThresholdFromData(m, gamma0, o, t.head(40), Q.topRows(40), U.topRows(40)),
+               InputError);
+}
+
 // Issue 19's noise priors: the GP the trainer makes has its q length scales floored at 3 sd
 // and output j's noise variance at (gamma0 D diag(sd^2) D^T)_jj, here with a full D (a
 // wrong extraction of the diagonal, e.g. of a column, gives other numbers or negatives).
