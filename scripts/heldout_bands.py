@@ -30,7 +30,8 @@ def target(metric, arm):
             "gp_error_ratio": ((0, 1.1), "issue 19: <= 1.1 with the paper's 9 holds"),
             "gp_error_worst_hold_ratio": ((0, 1.1), "issue 19: <= 1.1 at every held-out posture"),
             "gp_error_ratio_rich": ((0, 0.5), "issue 19: <= 0.5 after the richer training protocol"),
-            "gp_error_worst_hold_ratio_rich": ((0, 1.1), "issue 19: no held-out posture above 1.1")}.get(metric)
+            "gp_error_worst_hold_ratio_rich": ((0, 1.1), "issue 19: no held-out posture above 1.1"),
+            "gp_error_insample_reduction": ((10, float("inf")), "issue 19: in-sample reduction >= 10x")}.get(metric)
 def margin(metric, v, quick):
     w = 1.5 if quick else 1.0
     if metric in ("detection_rate", "segment_accuracy"): lo, hi = v - 0.1 * w, min(1, v + 0.1 * w)

@@ -231,6 +231,10 @@ heldout.paper_arm.gp_coverage_rich:
   full: [0.05067, 0.0941]
   quick: [0.2035, 0.5364]
   why: "measured 0.07238 (full) / 0.3699 (quick), not a goal; margins as for issue 16's bands"
+heldout.paper_arm.gp_error_insample_reduction:
+  full: [4.656, 6.984]
+  quick: [4.074, 7.566]
+  why: "measured 5.82 (full) / 5.82 (quick), not a goal; the goal (issue 19: in-sample reduction >= 10x) is not met; margins as for issue 16's bands"
 heldout.paper_arm.gp_error_ratio:
   full: [0.0, 1.1]
   quick: [0.0, 1.1]
@@ -366,7 +370,7 @@ heldout.paper_arm.nominal.segment_accuracy:
 heldout.paper_arm.realtime_factor:
   full: [10, .inf]
   quick: [10, .inf]
-  why: "goal: at least 10x real time per CPU second (issue 16); met: 19.8 (full) / 21.7 (quick) on a loaded 2-core VM"
+  why: "goal: at least 10x real time per CPU second (issue 16); met: 17.9 (full) / 16.3 (quick) on a loaded 2-core VM"
 heldout.paper_arm.segment_accuracy:
   full: [0.6143, 0.8143]
   quick: [0.5167, 0.8167]
@@ -411,6 +415,10 @@ heldout.soft_arm.gp_coverage_rich:
   full: [0.04356, 0.08089]
   quick: [0.1787, 0.4711]
   why: "measured 0.06222 (full) / 0.3249 (quick), not a goal; margins as for issue 16's bands"
+heldout.soft_arm.gp_error_insample_reduction:
+  full: [6.31, 9.465]
+  quick: [5.521, 10.25]
+  why: "measured 7.887 (full) / 7.887 (quick), not a goal; the goal (issue 19: in-sample reduction >= 10x) is not met; margins as for issue 16's bands"
 heldout.soft_arm.gp_error_ratio:
   full: [0.0, 1.1]
   quick: [0.0, 1.1]
@@ -546,7 +554,7 @@ heldout.soft_arm.nominal.segment_accuracy:
 heldout.soft_arm.realtime_factor:
   full: [10, .inf]
   quick: [10, .inf]
-  why: "goal: at least 10x real time per CPU second (issue 16); met: 36.1 (full) / 40.6 (quick) on a loaded 2-core VM"
+  why: "goal: at least 10x real time per CPU second (issue 16); met: 33.2 (full) / 31.6 (quick) on a loaded 2-core VM"
 heldout.soft_arm.segment_accuracy:
   full: [0.5786, 0.7786]
   quick: [0.5167, 0.8167]

@@ -313,6 +313,41 @@ void PlotTrainingCurve(const std::string& arm, const fs::path& csv, const fs::pa
   RunGnuplot(png.string(), s.str());
 }
 
+// Issue 19's in-sample measure (the paper's: 1.27 -> 0.07 N): the nominal and the learned
+// observer (with their calibrated covariance files) on the training log itself, the mean
+// tip-force error over the second half of each of its 9 holds, nominal over learned.
+double InSampleReduction(const Arm& arm, const fs::path& dir, const MujocoProtocolOptions& o,
+                         double* with, double* without) {
+  TimeWindows holds;
+  for (int k = 0; k < 9; ++k) {
+    const double start = o.settle_time + k * o.hold_time;
+    holds.push_back({start + 0.5 * o.hold_time, start + o.hold_time});
+  }
+  for (const bool learned : {false, true}) {
+    const fs::path out = dir / (learned ? "est_learned_training" : "est_nominal_training");
+    std::vector<std::string> args = {"--model=" + (dir / "model.yaml").string(),
+                                     "--log=" + (dir / "training_log.csv").string(),
+                                     "--out=" + out.string(), "--gamma0=" + std::to_string(arm.gamma0),
+                                     "--point=3:1", "--plots=false",
+                                     "--covariance=" + (dir / (learned ? "est_learned_holds" : "est_nominal_holds") /
+                                                        "covariance.json").string()};
+    if (learned) {
+      args.push_back("--observer=learned");
+      args.push_back("--gp=" + (dir / "psi" / "gp.yaml").string());
+      for (const std::string& f : arm.learn_flags) {
+        if (f.rfind("--gp_input", 0) == 0) args.push_back(f);
+      }
+    } else {
+      args.push_back("--observer=constant");
+    }
+    args.insert(args.end(), arm.common_flags.begin(), arm.common_flags.end());
+    RunJob(SOFTDOB_ESTIMATE_BIN, args, out.string() + ".log");
+    const double e = EvaluateContactFree(ReadCsv((out / "estimate.csv").string()), holds).mean_force_error;
+    *(learned ? with : without) = e;
+  }
+  return *without / *with;
+}
+
 // The curve: K = 0 (the paper's 9 holds: the main learned run) and every CurveHolds K;
 // DIR/rich/curve.csv and DIR/../../figures/heldout_ARM_training_curve.png.
 std::vector<CurvePoint> TrainingCurve(const Arm& arm, const MujocoTwin& twin, MujocoProtocolOptions o,
@@ -451,6 +486,13 @@ std::vector<Claim> ArmClaims(const Arm& arm, const Context& ctx) {
                     "The largest per-hold ratio of the mean tip-force error, learned over nominal, over the " +
                         std::to_string(worst.holds) + " held-out holds (second half of each), at hold " +
                         std::to_string(worst.hold) + "."});
+  double in_with = 0.0, in_without = 0.0;
+  const double in_sample = InSampleReduction(arm, dir, o, &in_with, &in_without);
+  claims.push_back({"heldout." + arm.name + ".gp_error_insample_reduction",
+                    "18x (paper: 1.27 -> 0.07 N, in-sample); issue 19: >= 10", in_sample, "1",
+                    "In-sample, the paper's measure: the mean contact-free tip-force error over the second half "
+                    "of the 9 training holds, nominal observer over the learned one (their GP, gated), " +
+                        Fmt(in_without) + " N / " + Fmt(in_with) + " N."});
   const std::vector<CurvePoint> curve =
       TrainingCurve(arm, twin, o, dir, ctx, nominal.resting.mean_force_error,
                     learned.resting.mean_force_error, worst.worst);
