@@ -6,7 +6,7 @@
 // (A separate binary from learning/tools/softdob_learn, the generic GP job.)
 //
 //   softdob_learn_psi --model=data/models/paper_arm.yaml --log=training.csv --out=DIR
-//       [--gamma0=0.5 --eps=1e-4 --dwell=2 --filter=0 --u_tol=1 --appends_per_hold=1 --gp_input=q]
+//       [--gamma0=0.5 --eps=0 --dwell=2 --filter=0 --u_tol=1 --appends_per_hold=1 --gp_input=q]
 //
 // Writes DIR/gp.yaml (learning/gp_io.h; load with softdob_estimate --observer=learned
 // --gp=DIR/gp.yaml), DIR/samples.csv (t, x.., y..) and DIR/summary.json. Exit 0 on
@@ -36,7 +36,11 @@ DEFINE_string(model, "", "Nominal model file (YAML, SI). Required.");
 DEFINE_string(log, "", "Training log CSV: t [s], q0.. [m], u0.. (softdob twin log). Required.");
 DEFINE_string(out, "", "Output folder. Required.");
 DEFINE_double(gamma0, 0.5, "Observer gain [1/s] (the paper's arm: 0.5).");
-DEFINE_double(eps, 1e-4, "Steady-state threshold on ||qhat'|| [m/s] (Algorithm 1, line 5).");
+DEFINE_double(eps, 0.0,
+              "Steady-state threshold on ||qhat'|| [m/s] (Algorithm 1, line 5), >= 0. 0 "
+              "(default): from the log, 3 x the median low-passed ||qhat'|| after the "
+              "observer's first 5 / gamma0 s (a training log mostly holds still); "
+              "summary.json's eps_m_per_s says what was used.");
 DEFINE_double(dwell, 2.0, "Dwell time [s] the steady-state test must hold.");
 DEFINE_double(filter, 0.0, "Low-pass time constant [s] of qhat' before the test (0: none).");
 DEFINE_double(u_tol, 1.0, "Largest |u - u_hold| (units of u, Pa on the arm) of a constant input.");
@@ -96,6 +100,23 @@ double AutoUScale(const Eigen::MatrixXd& u) {
   return range > 0.0 ? 1.0 / range : 1.0;
 }
 
+// --eps=0: SteadyStateThresholdFromData (algorithm1.h), printed, with a warning when the log
+// is not mostly holds; *record gets its numbers for summary.json.
+double EpsFromData(const Model& model, const Algorithm1Options& o, const Eigen::VectorXd& t,
+                   const Eigen::MatrixXd& q, const Eigen::MatrixXd& u, nlohmann::json* record) {
+  const SteadyStateThreshold s = SteadyStateThresholdFromData(model, FLAGS_gamma0, o, t, q, u);
+  std::cout << "softdob_learn_psi: eps = " << s.eps << " m/s from the log (3 x the median ||qhat'|| "
+            << s.rest << " m/s; its 99th percentile " << s.motion << " m/s)\n";
+  LOG_IF(WARNING, !s.separated)
+      << FLAGS_log << ": eps from the data (" << s.eps << " m/s) is not below half of the log's "
+      << "fast motion (99th percentile of ||qhat'|| " << s.motion
+      << " m/s): the log does not hold still most of the time, so its median is motion, not rest; "
+         "give --eps";
+  *record = {{"median_m_per_s", s.rest}, {"p99_m_per_s", s.motion}, {"rows", s.rows},
+             {"separated", s.separated}};
+  return s.eps;
+}
+
 int Run() {
   const auto start = std::chrono::steady_clock::now();
   if (FLAGS_model.empty()) throw InputError("", 0, "--model", "a model file is required");
@@ -103,7 +124,8 @@ int Run() {
   if (FLAGS_out.empty()) throw InputError("", 0, "--out", "an output folder is required");
   if (!(FLAGS_gamma0 > 0)) throw InputError("", 0, "--gamma0", "must be positive");
   Algorithm1Options o;
-  o.qhat_dot_threshold = FLAGS_eps;
+  if (!(FLAGS_eps >= 0.0)) throw InputError("", 0, "--eps", "must be >= 0 (0: from the data)");
+  o.qhat_dot_threshold = FLAGS_eps > 0 ? FLAGS_eps : 1.0;  // 0: set from the log below
   o.dwell_time = FLAGS_dwell;
   o.qhat_dot_filter_time = FLAGS_filter;
   o.u_tolerance = FLAGS_u_tol;
@@ -139,6 +161,8 @@ int Run() {
 
   if (FLAGS_gp_u_scale == 0) o.inputs.u_scale = AutoUScale(u);
   if (FLAGS_noise_priors && q.rows() >= 3) o.q_noise_sd = EstimateWhiteNoiseSd(q);
+  nlohmann::json eps_json = nullptr;
+  if (FLAGS_eps == 0) o.qhat_dot_threshold = EpsFromData(model, o, t, q, u, &eps_json);
   Algorithm1Trainer trainer(model, FLAGS_gamma0, o);
   const TrainingResult r = RunAlgorithm1(&trainer, t, q, u);
   const nlohmann::json holds = HoldsJson(r.holds);  // prints the holds without a sample
@@ -169,7 +193,8 @@ int Run() {
   j["model"] = FLAGS_model;
   j["log"] = FLAGS_log;
   j["gamma0_per_s"] = FLAGS_gamma0;
-  j["eps_m_per_s"] = FLAGS_eps;
+  j["eps_m_per_s"] = o.qhat_dot_threshold;
+  j["eps_from_data"] = eps_json;  // null with --eps given
   j["dwell_s"] = FLAGS_dwell;
   j["qhat_dot_filter_s"] = FLAGS_filter;
   j["u_tolerance"] = FLAGS_u_tol;
@@ -208,7 +233,7 @@ int main(int argc, char** argv) {
       "Algorithm 1 of Della Santina et al. 2020 over a training log: learns Psi_hat(q) (GP)\n"
       "from the learned observer's steady states.\n"
       "  softdob_learn_psi --model=M.yaml --log=training.csv --out=DIR [--gamma0=0.5]\n"
-      "      [--eps=1e-4 --dwell=2 --filter=0 --u_tol=1 --appends_per_hold=1 --gp_input=q|qu|u]\n"
+      "      [--eps=0 --dwell=2 --filter=0 --u_tol=1 --appends_per_hold=1 --gp_input=q|qu|u]\n"
       "Writes DIR/gp.yaml, DIR/samples.csv, DIR/summary.json. Exit: 0 ok, 2 bad input,\n"
       "3 the hyperparameter fit failed (files written, fit_success false), 4 fewer than 2\n"
       "steady states (nothing written).",

@@ -69,7 +69,7 @@ TEST_F(LearnPsiCliTest, OutputsCarryTheSteadyStatesAndTheGpReproducesThem) {
   const nlohmann::json j = ReadJson(Path("psi/summary.json"));
   std::set<std::string> keys;
   for (const auto& [k, v] : j.items()) keys.insert(k);
-  EXPECT_EQ(keys, (std::set<std::string>{"model", "log", "gamma0_per_s", "eps_m_per_s", "dwell_s",
+  EXPECT_EQ(keys, (std::set<std::string>{"model", "log", "gamma0_per_s", "eps_m_per_s", "eps_from_data", "dwell_s",
                                          "qhat_dot_filter_s", "u_tolerance", "gp_input", "gp_u_scale",
                                          "gp_u_scale_from_data", "q_noise_sd_m", "holds", "samples", "sample_times_s",
                                          "rejected_rows", "fit", "fit_success", "wall_seconds"}));
@@ -226,15 +226,43 @@ TEST_F(LearnPsiCliTest, FewerThanTwoSteadyStatesExits4) {
     qu.setZero();
     qu[6] = 0.01 * k;
   });
-  const CommandResult r =
-      Learn("--model=" + sim_model_ + " --log=" + Path("ramp.csv") + " --out=" + Path("psi"));
+  // --eps given: the default (from the data) needs 5 / gamma0 = 10 s of log, this one has 9.9.
+  const CommandResult r = Learn("--model=" + sim_model_ + " --log=" + Path("ramp.csv") +
+                                " --eps=1e-4 --out=" + Path("psi"));
   EXPECT_EQ(r.exit_code, 4) << r.err;  // catches the old code 3 (now the fit's)
   EXPECT_NE(r.err.find("steady states"), std::string::npos) << r.err;
   // The per-hold diagnostic says why: u moves by 0.99 in all, within the default --u_tol=1,
-  // so the log is one hold, and the ramp keeps ||qhat'|| above the default --eps.
+  // so the log is one hold, and the ramp keeps ||qhat'|| above --eps.
   EXPECT_NE(r.out.find("hold 0 [0, 9.9] s gave no sample: ||qhat'|| never below eps"), std::string::npos)
       << r.out;
   EXPECT_FALSE(std::filesystem::exists(Path("psi/gp.yaml")));  // nothing written
+}
+
+// Issue 19's scale-free eps: without --eps the threshold comes from the log (3 x its median
+// ||qhat'||, reported with the median in summary.json: catches a fixed default or a record
+// of another value than was used), the holds of the twin log are still found, and a log too
+// short for the observer's 5 / gamma0 s is refused naming --eps (exit 2, nothing written).
+TEST_F(LearnPsiCliTest, EpsFromTheLogByDefault) {
+  MakeTwinLog();
+  const std::string args = "--model=" + Path("twin/model.yaml") + " --log=" + Path("twin/held_out_log.csv") +
+                           " --gamma0=1 --filter=0.5 --dwell=1 --gp_input=u";
+  const CommandResult r = Learn(args + " --out=" + Path("psi"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("m/s from the log"), std::string::npos) << r.out;
+  const nlohmann::json j = ReadJson(Path("psi/summary.json"));
+  ASSERT_TRUE(j["eps_from_data"].is_object()) << j.dump();
+  const double median = j["eps_from_data"]["median_m_per_s"].get<double>();
+  EXPECT_DOUBLE_EQ(j["eps_m_per_s"].get<double>(), 3.0 * median);
+  EXPECT_GT(median, 1e-5);  // the twin's mocap noise through the observer, not 0
+  EXPECT_GE(j["samples"].get<int>(), 2);
+  const CommandResult g = Learn(args + " --eps=1e-3 --out=" + Path("psi_given"));
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  EXPECT_TRUE(ReadJson(Path("psi_given/summary.json"))["eps_from_data"].is_null());
+  const CommandResult s = Learn("--model=" + Path("twin/model.yaml") + " --log=" + Path("twin/held_out_log.csv") +
+                                " --gamma0=0.01 --out=" + Path("short"));
+  EXPECT_EQ(s.exit_code, 2) << s.err;
+  EXPECT_NE(s.err.find("eps"), std::string::npos) << s.err;
+  EXPECT_FALSE(std::filesystem::exists(Path("short/gp.yaml")));
 }
 
 TEST_F(LearnPsiCliTest, HelpListsTheExitCodes) {
