@@ -12,12 +12,15 @@ softdob_add_library(estimation
     estimate_metrics.cc
     estimator.cc
     estimator_io.cc
+    internal/estimate_html.cc
+    internal/estimate_plots.cc
     internal/estimate_report.cc
     evaluation.cc
     filter.cc
     gain.cc
     gain_schedule.cc
     gains_io.cc
+    input_scales.cc
     learned_observer.cc
     momentum_observer.cc
     localisation.cc

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -255,6 +256,10 @@ void CalcSecondMoment(const Eigen::VectorXd& t, const Eigen::MatrixXd& tau_hat,
   out->mean_gp_cov /= out->samples;
 }
 
+// A run of u within the tolerance at least this long [s] (or the needed hold, if shorter)
+// counts as a hold the log meant to have: a ramp's samples each end a "hold" of one sample.
+constexpr double kDeliberateHold = 1.0;
+
 // Noise: covariance about the mean within each hold window (u within u_tolerance of its
 // start), corrected for the mean's share of an exponentially correlated signal, weighted by
 // window length. Throws InputError when no window is long enough.
@@ -268,6 +273,9 @@ void CalcNoiseCovariance(const Eigen::VectorXd& t, const Eigen::MatrixXd& u,
   Eigen::MatrixXd noise = Eigen::MatrixXd::Zero(nq, nq);
   Eigen::Index hold_start = 0;
   auto close_window = [&](Eigen::Index end) {  // samples [hold_start, end)
+    const double length = t[end - 1] - t[hold_start];
+    if (length >= std::min(kDeliberateHold, times.hold_settle + times.min_window)) ++out->holds;
+    out->longest_hold = std::max(out->longest_hold, length);
     Eigen::Index k0 = hold_start;
     while (k0 < end && t[k0] - t[hold_start] < times.hold_settle) ++k0;
     while (k0 < end && t[k0] - t[0] < times.settle) ++k0;
@@ -290,11 +298,12 @@ void CalcNoiseCovariance(const Eigen::VectorXd& t, const Eigen::MatrixXd& u,
     }
   }
   close_window(N);
+  out->model.gamma = 1.0 / times.tau_c;
+  out->hold_settle_time = times.hold_settle;
+  out->min_window = times.min_window;
+  out->u_tolerance = u_tolerance;
   if (out->windows == 0) {
-    throw InputError("", 0, "calibration log",
-                     "no hold window of at least " + std::to_string(times.min_window) +
-                         " s with u constant (after " + std::to_string(times.hold_settle) +
-                         " s of settling)");
+    throw InputError("", 0, "calibration log", "no hold window: " + HoldRequirementText(*out));
   }
   out->noise_cov = noise / out->window_time;
   out->noise_cov = 0.5 * (out->noise_cov + out->noise_cov.transpose());
@@ -569,6 +578,24 @@ CovarianceCalibration CalibrateTauCovariance(const Eigen::VectorXd& t, const Eig
   out.model.use_gp_variance = has_gp;
   out.model.gp_variance_scale = kappa;
   return out;
+}
+
+std::string HoldRequirementText(const CovarianceCalibration& c) {
+  std::ostringstream m;
+  m << c.windows << " of " << c.holds << " holds (u within " << c.u_tolerance
+    << " of its value at the hold's start) calibrated the noise term; at gamma = "
+    << c.model.gamma << " 1/s a hold must last " << c.hold_settle_time + c.min_window
+    << " s: " << c.hold_settle_time << " s of settling (5 / gamma, --calibration_settle) and a "
+    << c.min_window << " s window (4 / gamma, --calibration_min_window); the longest hold "
+    << "lasted " << c.longest_hold << " s";
+  return m.str();
+}
+
+std::string CalibrationHoldWarning(const CovarianceCalibration& c) {
+  if (c.windows >= c.holds && c.windows >= 2) return "";
+  return HoldRequirementText(c) +
+         (c.windows < 2 ? " (fewer than 2 windows: a noise term from one posture)" : "") +
+         ". Record longer holds, or shorten --calibration_settle / --calibration_min_window";
 }
 
 Eigen::Matrix3d CalcForceCovariance(CartesianForceMapper* mapper, const Eigen::VectorXd& q,

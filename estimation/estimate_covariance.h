@@ -116,7 +116,9 @@ struct CovarianceCalibrationOptions {
   // its end, if that is at least min_window long (<= 0: 4 / gamma).
   double hold_settle_time = -1.0;
   double min_window = -1.0;
-  double u_tolerance = 1.0;  // [units of u] (Pa on the twin)
+  // [units of u] >= 0. softdob_estimate's --calibration_u_tolerance=0 sets it from the
+  // log (input_scales.h: 1e-3 of u's range, or 8 noise sd of a measured u).
+  double u_tolerance = 1.0;
   // How kappa is chosen (CalibrateTauCovariance): true, by the calibration samples' tail
   // against chi-square(nq); false, by their Gaussian likelihood.
   bool match_tail = true;
@@ -147,7 +149,20 @@ struct CovarianceCalibration {
   double tail_mismatch = 0.0;
   // The motion term: seconds of motion found (outside the settled holds) and required.
   double motion_time = 0.0, required_motion_time = 0.0;
+  // The holds of the log (issue 22): runs of u within u_tolerance of their start lasting
+  // at least 1 s (or hold_settle_time + min_window, if shorter: a ramp's samples are not
+  // holds), the longest run [s], and the resolved settle time and shortest window [s] a
+  // hold needs (a hold counts as a window when it lasts hold_settle_time + min_window).
+  int holds = 0;
+  double longest_hold = 0.0, hold_settle_time = 0.0, min_window = 0.0, u_tolerance = 0.0;
 };
+
+// "K of M holds ... calibrated the noise term; at gamma = G 1/s a hold must last S s: ..."
+// naming the settle time, the window and the flags that set them (softdob_estimate).
+std::string HoldRequirementText(const CovarianceCalibration& c);
+// A warning when the log gave fewer windows than it has holds, or fewer than 2 (the noise
+// term then comes from one posture): HoldRequirementText and what to do; empty otherwise.
+std::string CalibrationHoldWarning(const CovarianceCalibration& c);
 
 // Calibrates the model from a contact-free run of the observer: t (N), u (N x nu),
 // tau_hat (N x nq), gp_var (N x nq, or 0 columns without a GP), at constant gain gamma.

@@ -9,6 +9,15 @@
 
 namespace softdob {
 
+const char* LocalisationCovarianceName(LocalisationCovariance c) {
+  switch (c) {
+    case LocalisationCovariance::kNoise: return "noise";
+    case LocalisationCovariance::kNoiseAndModelError: return "model_error";
+    case LocalisationCovariance::kPredicted: return "predicted";
+  }
+  return "";
+}
+
 const char* ObserverKindName(ObserverKind kind) {
   switch (kind) {
     case ObserverKind::kConstant: return "constant";
@@ -314,10 +323,21 @@ int Estimator::CollectClosedEvents() {
     if (localiser_) {
       const TauCovarianceModel& m = *options_.covariance;
       const double d = le.event.decay_to_peak;
-      le.contact_cov = (1.0 + d * d) * 0.5 * m.gamma * m.noise_intensity;
-      // The posture's bias differs between the baseline's posture and the peak's (the
-      // contact moved the arm): two independent draws of Sigma_model at most.
-      if (options_.localise_with_model_error) le.contact_cov += 2.0 * m.model_error;
+      const Eigen::MatrixXd noise = 0.5 * m.gamma * m.noise_intensity;
+      switch (options_.localisation_covariance) {
+        case LocalisationCovariance::kNoise:
+          le.contact_cov = (1.0 + d * d) * noise;
+          break;
+        case LocalisationCovariance::kNoiseAndModelError:
+          // The posture's bias differs between the baseline's posture and the peak's (the
+          // contact moved the arm): two independent draws of Sigma_model at most.
+          le.contact_cov = (1.0 + d * d) * noise + 2.0 * m.model_error;
+          break;
+        case LocalisationCovariance::kPredicted:
+          // Sigma(t_peak), the detector's, + the decayed baseline's noise d^2 gamma W / 2.
+          le.contact_cov = le.event.peak_cov + d * d * noise;
+          break;
+      }
       le.localisation = localiser_->Localise(le.event.peak_q, le.event.ContactTau(), le.contact_cov);
       le.localised = true;
     }

@@ -76,6 +76,23 @@ struct BodyPoint {
   double s = 1.0;
 };
 
+// The covariance the localiser weighs the contact's part of tau_hat with:
+enum class LocalisationCovariance {
+  // (1 + d^2) gamma W / 2: the noise of the peak and the baseline (issue 8). On a real arm
+  // the model error dominates the residual, and chi2 comes out at 1e5-1e6, so that the
+  // ambiguity threshold (1) never fires.
+  kNoise,
+  // kNoise + 2 Sigma_model: the posture's bias at the two postures (the contact moves the
+  // arm) as two independent draws.
+  kNoiseAndModelError,
+  // Sigma(t_peak) + d^2 gamma W / 2: the predicted covariance of tau_hat at the peak, the
+  // one the detector's statistic uses (noise, GP variance, model error, motion term), plus
+  // the baseline's noise (issue 22): chi2 on the scale of chi-square(nq - 4), so that the
+  // ambiguity threshold and the proximal test mean what they say.
+  kPredicted,
+};
+const char* LocalisationCovarianceName(LocalisationCovariance c);
+
 struct EstimatorOptions {
   ObserverKind observer = ObserverKind::kConstant;
   double gamma0 = 10.0;      // [1/s] > 0: kConstant, kLearned, kVariable's gamma0
@@ -95,11 +112,10 @@ struct EstimatorOptions {
   std::optional<TauCovarianceModel> covariance;
   DetectorOptions detector;
   bool localise = true;              // localise each event when it ends
-  // The localisation's covariance of the contact's own part of tau_hat: the noise of the
-  // peak and the baseline, (1 + decay^2) gamma W / 2, plus (true) 2 Sigma_model, the
-  // posture's bias at the two postures (the contact moves the arm), so that segment
-  // hypotheses are compared with the predicted model error and not with the noise alone.
-  bool localise_with_model_error = false;
+  // The localisation's covariance of the contact's own part of tau_hat (the peak minus the
+  // decayed baseline, decay d = exp(-int gamma)); the localiser's chi2 and its ambiguity
+  // and proximal tests are on the scale this sets (LocalisationCovariance).
+  LocalisationCovariance localisation_covariance = LocalisationCovariance::kNoise;
   LocalisationOptions localisation;
   // Empty when valid for `model` (sizes of the GP and the covariance, ranges), else what is
   // wrong, naming the field.
@@ -113,8 +129,7 @@ struct LocalisedEvent {
   Localisation localisation;
   // The covariance the localisation used: the contact's own part of tau_hat is the peak
   // minus the decayed baseline, so the posture's bias cancels and the noise of the two
-  // samples stays, (1 + decay^2) gamma W / 2 [N^2] (+ 2 Sigma_model with
-  // EstimatorOptions::localise_with_model_error).
+  // samples stays: EstimatorOptions::localisation_covariance [N^2].
   Eigen::MatrixXd contact_cov;
 };
 

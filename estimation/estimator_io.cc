@@ -2,6 +2,7 @@
 
 #include <glog/logging.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <utility>
@@ -84,6 +85,31 @@ BodyPoint ParseBodyPoint(const std::string& text, int num_segments, const std::s
   return {segment - 1, frac};
 }
 
+std::vector<BodyPoint> ParseBodyPoints(const std::string& text, int num_segments,
+                                       const std::string& field) {
+  if (text.empty() || text == "all") return {};
+  std::vector<BodyPoint> points;
+  size_t begin = 0;
+  while (begin <= text.size()) {
+    const size_t comma = std::min(text.find(',', begin), text.size());
+    points.push_back(ParseBodyPoint(text.substr(begin, comma - begin), num_segments, field));
+    begin = comma + 1;
+  }
+  return points;
+}
+
+std::vector<std::string> ForceColumnPrefixes(bool tips, int points) {
+  std::vector<std::string> p(points);
+  for (int b = 0; b < points; ++b) {
+    if (tips) {
+      p[b] = "tip" + std::to_string(b + 1) + "_";
+    } else if (points > 1) {
+      p[b] = "point" + std::to_string(b + 1) + "_";
+    }
+  }
+  return p;
+}
+
 TauCovarianceModel ReadCovarianceFile(const std::string& path, int nq) {
   const nlohmann::json j = ParseJsonFile(path);
   if (!j.is_object()) throw InputError(path, 0, "", "expected a JSON object");
@@ -149,9 +175,9 @@ std::string FormatCovarianceJson(const TauCovarianceModel& m) {
 
 EstimateCsvLayout::EstimateCsvLayout(const Estimator& estimator)
     : nq_(estimator.model().nq()), covariance_(estimator.options().covariance.has_value()) {
-  const bool tips = estimator.options().points.empty();
   const int blocks = static_cast<int>(estimator.points().size());
-  auto prefix = [&](int b) { return tips ? "tip" + std::to_string(b + 1) + "_" : std::string(); };
+  prefixes_ = ForceColumnPrefixes(estimator.options().points.empty(), blocks);
+  auto prefix = [&](int b) { return prefixes_[b]; };
   std::vector<std::string>& cols = columns_;
   cols = {"t"};
   for (int a = 0; a < nq_; ++a) cols.push_back("tau_hat" + std::to_string(a));

@@ -22,6 +22,17 @@ namespace softdob {
 // along it (e.g. "3:1", the tip of segment 3). Throws InputError naming `field` otherwise.
 BodyPoint ParseBodyPoint(const std::string& text, int num_segments, const std::string& field);
 
+// softdob_estimate's --point: "all" or "" (every segment tip: an empty list, the
+// Estimator's default) or a comma-separated list of SEG:S ("1:1,2:0.5,3:1"). Throws
+// InputError naming `field` and the bad entry.
+std::vector<BodyPoint> ParseBodyPoints(const std::string& text, int num_segments,
+                                       const std::string& field);
+
+// The prefixes of estimate.csv's per-point columns: "tipB_" (B = 1..n) for the segment tips
+// (tips: no point given, or --point=all), "" for one given point (the columns of issue 8,
+// unchanged), "pointK_" (K = 1..m in the order given) for several given points.
+std::vector<std::string> ForceColumnPrefixes(bool tips, int points);
+
 // Reads covariance.json for a model with nq coordinates. Throws InputError (file, field)
 // when it is unreadable, not JSON, lacks a field, has a matrix of the wrong size or a
 // non-number, or the model is invalid (TauCovarianceModel::IsValid).
@@ -30,8 +41,9 @@ TauCovarianceModel ReadCovarianceFile(const std::string& path, int nq);
 std::string FormatCovarianceJson(const TauCovarianceModel& model);
 
 // The columns of estimate.csv for an estimator:
-//   t, tau_hat0.., then per body point B (prefix "tipB_" for the default per-segment tips,
-//   B = 1..n, no prefix for one given point) f_hat0..2, f_residual, f_rank; qhat0..,
+//   t, tau_hat0.., then per body point B (prefix ForceColumnPrefixes: "tipB_" for the
+//   per-segment tips, B = 1..n; no prefix for one given point; "pointK_" for the K-th of
+//   several given points) f_hat0..2, f_residual, f_rank; qhat0..,
 //   gamma, correction, status (UpdateStatus as an integer);
 //   with a covariance model: tau_hat_var0.. (the diagonal of Sigma [N^2]), per body point
 //   f_cov_xx, _xy, _xz, _yy, _yz, _zz [N^2], statistic, above_on, in_contact.
@@ -41,11 +53,14 @@ class EstimateCsvLayout {
   const std::vector<std::string>& columns() const { return columns_; }
   // 1-based index of the first f_hat column (for gnuplot).
   int first_force_column() const { return first_force_column_; }
+  // Per body point (Estimator::points() order), the prefix of its columns.
+  const std::vector<std::string>& prefixes() const { return prefixes_; }
   // Writes one sample into row (columns().size() entries).
   void Fill(const EstimatorOutput& out, double* row) const;
 
  private:
   std::vector<std::string> columns_;
+  std::vector<std::string> prefixes_;
   int first_force_column_ = 0;
   int nq_ = 0;
   bool covariance_ = false;

@@ -238,6 +238,42 @@ Evaluation EvaluateEvents(const std::vector<TrueContact>& contacts,
   return ev;
 }
 
+std::vector<std::string> ContactScoreColumns() {
+  return {"contact",   "kind",      "t_on",          "t_off",        "segment",
+          "s",         "f_true_norm", "status",      "event",        "delay",
+          "duration_error", "localised", "segment_right", "arc_error", "force_scored",
+          "force_ratio", "direction_cosine"};
+}
+
+const char* MatchStatusName(MatchStatus status) {
+  switch (status) {
+    case MatchStatus::kDetected: return "detected";
+    case MatchStatus::kMasked: return "masked";
+    case MatchStatus::kMissed: return "missed";
+  }
+  return "";
+}
+
+Eigen::MatrixXd ContactScoreTable(const std::vector<TrueContact>& contacts,
+                                  const std::vector<ScoredEvent>& events,
+                                  const Evaluation& evaluation) {
+  CHECK_EQ(evaluation.matches.size(), contacts.size()) << "an evaluation of other contacts";
+  Eigen::MatrixXd t(contacts.size(), ContactScoreColumns().size());
+  for (size_t i = 0; i < contacts.size(); ++i) {
+    const TrueContact& c = contacts[i];
+    const EventMatch& m = evaluation.matches[i];
+    const int e = m.status == MatchStatus::kDetected ? m.event
+                  : m.status == MatchStatus::kMasked ? m.masked_by
+                                                     : -1;
+    CHECK_LT(e, static_cast<int>(events.size())) << "an evaluation of other events";
+    t.row(i) << double(i + 1), ContactKindCode(c.kind), c.t_on, c.t_off, c.segment, c.s,
+        c.force.norm(), static_cast<int>(m.status), e >= 0 ? events[e].event : 0, m.delay,
+        m.duration_error, m.localised, m.segment_hit, m.arc_error, m.force_scored, m.force_ratio,
+        m.direction_cosine;
+  }
+  return t;
+}
+
 void Accumulate(const Evaluation& part, Evaluation* total) {
   total->contacts += part.contacts;
   total->detected += part.detected;

@@ -173,6 +173,23 @@ Evaluation EvaluateEvents(const std::vector<TrueContact>& contacts,
                           const std::vector<ScoredEvent>& events, const Eigen::VectorXd& t_truth,
                           const Eigen::MatrixXd& f_truth, const EvaluationOptions& options = {});
 
+// The per-contact table of softdob_estimate's contacts.csv and summary.json (issue 22): one
+// row per true contact (the contacts vector's order) with its EventMatch by the rules above,
+// columns
+//   contact (1-based), kind (0 push, 1 pole, 2 table), t_on, t_off [s], segment, s (the
+//   truth), f_true_norm [N] (||c.force||), status (0 detected, 1 masked, 2 missed),
+//   event (events.csv's id of the matched event, or of the masking one; 0 none),
+//   delay, duration_error [s], localised, segment_right (0/1), arc_error [segments],
+//   force_scored, force_ratio, direction_cosine;
+// fields that do not apply (a missed contact's delay, an unscored force) are 0, flagged by
+// status, localised and force_scored.
+std::vector<std::string> ContactScoreColumns();
+Eigen::MatrixXd ContactScoreTable(const std::vector<TrueContact>& contacts,
+                                  const std::vector<ScoredEvent>& events,
+                                  const Evaluation& evaluation);
+// "detected", "masked", "missed".
+const char* MatchStatusName(MatchStatus status);
+
 // Adds a part (another log) to a total: counts, minutes and lists add up, the rates are
 // recomputed from the sums.
 void Accumulate(const Evaluation& part, Evaluation* total);

@@ -9,6 +9,7 @@ PACKAGES=(
   libsundials-dev
   libmujoco-dev libqhull-dev
   python3
+  chromium   # headless render check of softdob_estimate's report.html (scripts/check_report.sh)
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

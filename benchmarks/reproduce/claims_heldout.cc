@@ -40,16 +40,18 @@ struct Arm {
 
 std::vector<Arm> Arms() {
   return {
-      // The paper's gamma0 and the demo's Algorithm 1 settings (README, the demo).
+      // The paper's gamma0 and the demo's Algorithm 1 settings (README, the demo). The u
+      // tolerances and the localiser's covariance are those the bands were measured with
+      // (issue 22 made the CLI's defaults 1e-3 of u's range and the predicted covariance).
       {"paper_arm", 0.5,
-       {"--eps=3e-3", "--filter=0.5", "--dwell=8", "--gp_input=u"},
-       {}},
-      // Torques in N m: input tolerances and the GP's input scale in N m (the defaults are
-      // sized for Pa); gamma0 = 2 for an arm that settles in about a second.
+       {"--eps=3e-3", "--filter=0.5", "--dwell=8", "--gp_input=u", "--u_tol=1"},
+       {"--calibration_u_tolerance=1", "--localise_covariance=noise"}},
+      // Torques in N m: input tolerances and the GP's input scale in N m (the defaults were
+      // sized for Pa until issue 22); gamma0 = 2 for an arm that settles in about a second.
       {"soft_arm", 2.0,
        {"--eps=3e-3", "--filter=0.5", "--dwell=4", "--gp_input=u", "--u_tol=1e-4",
         "--gp_u_scale=10"},
-       {"--calibration_u_tolerance=1e-4", "--gp_u_scale=10"}},
+       {"--calibration_u_tolerance=1e-4", "--gp_u_scale=10", "--localise_covariance=noise"}},
   };
 }
 

@@ -6,7 +6,6 @@
 
 #include "estimation/estimate_metrics.h"
 #include "estimation/estimator_io.h"
-#include "problems/internal/gnuplot.h"
 
 namespace softdob {
 namespace {
@@ -61,6 +60,15 @@ nlohmann::json EstimateSummaryJson(const EstimateRunInfo& info, const Estimator&
   const std::vector<BodyPoint>& points = est.options().points;
   const int f0 = layout.first_force_column() - 1;  // 0-based: f_hat0..2, f_residual, f_rank
   const Eigen::Vector3d f_final = table.block(last, f0, 1, 3).transpose();
+  // Every body point of estimate.csv, its column prefix and final force (issue 22).
+  nlohmann::json all = nlohmann::json::array();
+  for (size_t b = 0; b < est.points().size(); ++b) {
+    const int c = f0 + 5 * static_cast<int>(b);
+    all.push_back({{"segment", est.points()[b].segment + 1}, {"s", est.points()[b].s},
+                   {"column_prefix", layout.prefixes()[b]},
+                   {"f_hat_final_N", ToVector(table.block(last, c, 1, 3).transpose())}});
+  }
+  j["points"] = all;
   if (points.size() == 1) {
     j["point"] = {{"segment", points[0].segment + 1}, {"s", points[0].s}};
     j["f_hat_final_N"] = ToVector(f_final);
@@ -82,10 +90,57 @@ nlohmann::json EstimateSummaryJson(const EstimateRunInfo& info, const Estimator&
   return j;
 }
 
+nlohmann::json ContactsJson(const std::string& file, const std::vector<TrueContact>& contacts,
+                            const std::vector<ScoredEvent>& events, const Evaluation& e,
+                            const EvaluationOptions& options) {
+  const std::vector<std::string> cols = ContactScoreColumns();
+  const Eigen::MatrixXd table = ContactScoreTable(contacts, events, e);
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index r = 0; r < table.rows(); ++r) {
+    nlohmann::json row;
+    for (size_t c = 0; c < cols.size(); ++c) row[cols[c]] = table(r, c);
+    row["kind"] = contacts[r].kind;
+    row["status"] = MatchStatusName(e.matches[r].status);
+    for (const char* k : {"contact", "segment", "event"}) row[k] = static_cast<int>(row[k].get<double>());
+    for (const char* k : {"localised", "segment_right", "force_scored"}) row[k] = row[k].get<double>() != 0.0;
+    rows.push_back(row);
+  }
+  return {{"file", file},
+          {"onset_tolerance_s", options.onset_tolerance},
+          {"min_true_force_N", options.min_true_force},
+          {"contacts", e.contacts},
+          {"detected", e.detected},
+          {"masked", e.masked},
+          {"missed", e.contacts - e.detected - e.masked},
+          {"detection_rate", e.detection_rate},
+          {"events", e.events},
+          {"false_events", e.false_events},
+          {"extra_events", e.extra_events},
+          {"localised", e.localised},
+          {"segment_accuracy", e.segment_accuracy},
+          {"median_delay_s", e.delays.empty() ? nlohmann::json() : nlohmann::json(Median(e.delays))},
+          {"per_contact", rows}};
+}
+
+std::vector<ScoredEvent> ScoredEventsOf(const std::vector<LocalisedEvent>& events, bool localised) {
+  CsvTable t;
+  t.path = "events.csv";
+  t.columns = EventTableColumns(localised);
+  t.data = EventTable(events, localised);
+  for (int r = 0; r < t.rows(); ++r) t.lines.push_back(r + 2);
+  return EventsFromTable(t);
+}
+
 nlohmann::json CalibrationJson(const CovarianceCalibration& c, const std::string& log) {
   return {{"log", log},
           {"samples", c.samples},
           {"hold_windows", c.windows},
+          {"holds", c.holds},
+          {"longest_hold_s", c.longest_hold},
+          {"hold_required_s", c.hold_settle_time + c.min_window},
+          {"hold_settle_s", c.hold_settle_time},
+          {"min_window_s", c.min_window},
+          {"u_tolerance", c.u_tolerance},
           {"window_time_s", c.window_time},
           {"trace_noise_N2", c.noise_cov.trace()},
           {"trace_mean_gp_N2", c.mean_gp_cov.trace()},
@@ -103,7 +158,7 @@ nlohmann::json DetectionJson(const Estimator& est, const std::string& covariance
   const DetectorOptions& d = est.options().detector;
   nlohmann::json events = nlohmann::json::array();
   for (const LocalisedEvent& le : est.events()) events.push_back(EventJson(le));
-  return {{"covariance", nlohmann::json::parse(FormatCovarianceJson(*est.options().covariance))},
+  nlohmann::json j = {{"covariance", nlohmann::json::parse(FormatCovarianceJson(*est.options().covariance))},
           {"covariance_file", covariance_file},
           {"false_alarm_rate", d.false_alarm_rate},
           {"false_alarm_rate_definition",
@@ -115,6 +170,17 @@ nlohmann::json DetectionJson(const Estimator& est, const std::string& covariance
           {"min_off_duration_s", d.min_off_duration},
           {"fraction_above_on", fraction_above_on},
           {"events", events}};
+  if (est.options().localise) {
+    const LocalisationOptions& L = est.options().localisation;
+    j["localisation"] = {{"covariance", LocalisationCovarianceName(est.options().localisation_covariance)},
+                         {"starts", L.starts},
+                         {"ambiguity_chi2", L.ambiguity_chi2},
+                         {"min_separation_segments", L.min_separation},
+                         {"max_iterations", L.max_iterations},
+                         {"proximal_level", L.proximal_level},
+                         {"junction_chi2_scale", L.junction_chi2_scale}};
+  }
+  return j;
 }
 
 nlohmann::json TruthErrorsJson(const Eigen::VectorXd& t, const Eigen::MatrixXd& tau_hat,
@@ -130,48 +196,6 @@ nlohmann::json TruthErrorsJson(const Eigen::VectorXd& t, const Eigen::MatrixXd& 
   j["rmse_per_component_N"] = ToVector(e.rmse_per_component);
   if (f_final && f_ext_final) j["f_error_final_N"] = (*f_final - *f_ext_final).norm();
   return j;
-}
-
-std::string EstimatePlotScript(const EstimatePlot& p, const std::vector<LocalisedEvent>& events) {
-  const std::string est = (p.out / "estimate.csv").string();
-  const int panels = p.point ? 3 : 2, f_truth_col = 2 + p.nq + p.nu + (p.truth ? p.nq : 0);
-  std::ostringstream s;
-  s << GnuplotHeader((p.out / "estimate.png").string(), 1000, 330 * panels)
-    << "set multiplot layout " << panels << ",1\nset xlabel 't [s]'\nset key outside right\n"
-    << "set lmargin 10\nset rmargin 22\nset termoption noenhanced\n";
-  // Detected contact events: shaded from start to end, a dotted line at detection.
-  for (size_t i = 0; i < events.size(); ++i) {
-    const ContactEvent& e = events[i].event;
-    s << "set object " << i + 1 << " rect from " << e.t_start << ", graph 0 to " << e.t_end
-      << ", graph 1 fc rgb '#ffe0b0' fs solid 0.5 noborder behind\nset arrow " << i + 1
-      << " from " << e.t_detect << ", graph 0 to " << e.t_detect
-      << ", graph 1 nohead lc rgb '#c06000' dt 3\n";
-  }
-  // n series of `file` from column col0; titled name0.. (name "f_": f_x, f_y, f_z).
-  auto series = [&](const std::string& file, int col0, int n, const std::string& style,
-                    const std::string& name, bool first) {
-    for (int a = 0; a < n; ++a) {
-      const std::string index = name == "f_" ? std::string(1, "xyz"[a]) : std::to_string(a);
-      s << (first && a == 0 ? "" : ", ") << "'" << file << "' using 1:" << col0 + a
-        << " with lines lw 2" << style << " lc " << a + 1
-        << (name.empty() ? std::string(" notitle") : " title '" + name + index + "'");
-    }
-  };
-  s << "set title 'configuration q" << (events.empty() ? "" : " (shaded: detected contacts)")
-    << "'\nset ylabel 'q [m]'\nplot ";
-  series(p.log_path, 2, p.nq, "", "q", true);
-  s << "\nset title 'estimated tau_hat (solid) vs true tau_ext (dashed)'\n"
-       "set ylabel 'tau [N]'\nplot ";
-  series(est, 2, p.nq, "", "tau_hat", true);
-  if (p.truth) series(p.log_path, 2 + p.nq + p.nu, p.nq, " dt 2", "", false);
-  if (p.point) {
-    s << "\nset title 'Cartesian force at the contact point (solid), true (dashed)'\n"
-         "set ylabel 'f [N]'\nplot ";
-    series(est, p.f_col, 3, "", "f_", true);
-    if (p.f_truth) series(p.log_path, f_truth_col, 3, " dt 2", "", false);
-  }
-  s << "\nunset multiplot\n";
-  return s.str();
 }
 
 }  // namespace softdob

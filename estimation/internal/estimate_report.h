@@ -1,8 +1,8 @@
 #ifndef SOFTDOB_ESTIMATION_INTERNAL_ESTIMATE_REPORT_H_
 #define SOFTDOB_ESTIMATION_INTERNAL_ESTIMATE_REPORT_H_
 
-// softdob_estimate's report: the parts of summary.json and the gnuplot script of
-// estimate.png (the layout of the paper's Fig. 4), from an Estimator run over a log.
+// softdob_estimate's report: the parts of summary.json, from an Estimator run over a log
+// (the plots: estimate_plots.h).
 
 #include <Eigen/Core>
 #include <filesystem>
@@ -12,6 +12,7 @@
 
 #include "estimation/estimator.h"
 #include "estimation/estimator_io.h"
+#include "estimation/evaluation.h"
 #include "problems/motion_log.h"
 
 namespace softdob {
@@ -33,6 +34,16 @@ nlohmann::json EstimateSummaryJson(const EstimateRunInfo& info, const Estimator&
                                    const Eigen::MatrixXd& table, const Eigen::MatrixXd& tau_hat,
                                    int64_t above_on);
 
+// summary.json's "contacts" block (issue 22): the true contacts of `file` scored against the
+// run's events by the evaluation protocol (evaluation.h): the counts and rates, the median
+// delay, and per contact its row of ContactScoreTable by name.
+nlohmann::json ContactsJson(const std::string& file, const std::vector<TrueContact>& contacts,
+                            const std::vector<ScoredEvent>& events, const Evaluation& e,
+                            const EvaluationOptions& options);
+// The run's events as the protocol reads them back from events.csv (EventsFromTable on
+// EventTable's columns): one conversion for the CLI and the evaluation.
+std::vector<ScoredEvent> ScoredEventsOf(const std::vector<LocalisedEvent>& events, bool localised);
+
 // summary.json's "calibration" block: the calibration log and the sizes of its terms.
 nlohmann::json CalibrationJson(const CovarianceCalibration& c, const std::string& log);
 
@@ -46,18 +57,6 @@ nlohmann::json DetectionJson(const Estimator& est, const std::string& covariance
 nlohmann::json TruthErrorsJson(const Eigen::VectorXd& t, const Eigen::MatrixXd& tau_hat,
                                const Eigen::MatrixXd& tau_ext, const Eigen::Vector3d* f_final,
                                const Eigen::Vector3d* f_ext_final);
-
-// The plot script of out/estimate.png: q; tau_hat (solid) against tau_ext (dashed, when the
-// log has it); with one body point f_hat against f_ext. Events are shaded. Column numbers
-// are those of the log (t, q, u, tau_ext, f_ext) and of estimate.csv (f_col: first f_hat).
-struct EstimatePlot {
-  std::filesystem::path out;
-  std::string log_path;  // absolute
-  int nq = 0, nu = 0;
-  bool truth = false, point = false, f_truth = false;
-  int f_col = 0;
-};
-std::string EstimatePlotScript(const EstimatePlot& p, const std::vector<LocalisedEvent>& events);
 
 }  // namespace softdob
 

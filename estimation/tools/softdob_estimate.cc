@@ -7,12 +7,15 @@
 //       --observer=variable --out=out/est1 [--point=2:0.5] [--calibration_log=FREE.csv]
 //
 // Writes OUT/estimate.csv, OUT/summary.json, OUT/events.csv (with detection),
-// OUT/covariance.json (with --calibration_log) and, with gnuplot, OUT/estimate.png in the
-// layout of the paper's Fig. 4. Exit 0 on success, 2 on bad input (message on stderr).
+// OUT/localised_force.csv (the force at each event's localised point), OUT/contacts.csv
+// (with true contacts: the per-contact table of evaluation.h), OUT/covariance.json (with
+// --calibration_log) and, with gnuplot, OUT/estimate.png and OUT/events.png
+// (internal/estimate_plots.h). Exit 0 on success, 2 on bad input (message on stderr).
 
 #include <gflags/gflags.h>
 #include <glog/logging.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -20,7 +23,11 @@
 
 #include "estimation/estimator.h"
 #include "estimation/estimator_io.h"
+#include "estimation/evaluation.h"
 #include "estimation/gains_io.h"
+#include "estimation/input_scales.h"
+#include "estimation/internal/estimate_html.h"
+#include "estimation/internal/estimate_plots.h"
 #include "estimation/internal/estimate_report.h"
 #include "learning/errors.h"
 #include "learning/gp_io.h"
@@ -28,6 +35,7 @@
 #include "problems/internal/gnuplot.h"
 #include "problems/internal/tool_main.h"
 #include "problems/model_io.h"
+#include "problems/csv_table.h"
 #include "problems/motion_log.h"
 
 DEFINE_string(model, "", "Model file (YAML, SI units; see problems/model_io.h). Required.");
@@ -50,9 +58,11 @@ DEFINE_string(gp, "",
 DEFINE_string(gp_input, "q",
               "--observer=learned: GP input, q, qu ([q; gp_u_scale u]) or u (gp_u_scale u). Default: "
               "the one gp.yaml records (a different one given here is refused).");
-DEFINE_double(gp_u_scale, 1e-5,
-              "Scale of u in the GP input (qu, u). Default: the one gp.yaml records (a different "
-              "one given here is refused).");
+DEFINE_double(gp_u_scale, 0.0,
+              "Scale of u in the GP input (qu, u) [1 / unit of u], >= 0. 0 (default): the one "
+              "gp.yaml records (softdob_learn_psi's, by default 1 / the range of u in its "
+              "training log; a different one given here is refused); for a gp.yaml without a "
+              "record (before issue 19) 1e-5, the scale those files were trained with.");
 DEFINE_bool(gp_gate, true,
             "Apply Psi_hat in proportion to the GP's certainty 1 - var / sigma_f^2 (learned_observer.h): "
             "the nominal observer far from the training data. false: the paper's Psi_hat = GP mean.");
@@ -77,8 +87,12 @@ DEFINE_double(velocity_zeta, 1.0, "--observer=momentum: damping ratio zeta of th
 DEFINE_string(hold, "foh",
               "Inputs between samples: foh (linear, default) or zoh (held at the new sample).");
 DEFINE_string(point, "",
-              "Contact point SEG:S for the Cartesian map f = pinv(Jc^T) tau_hat: segment SEG in "
-              "1..n (base to tip), fraction S in [0, 1] along it. Default: each segment tip.");
+              "Body point SEG:S for the Cartesian map f = pinv(Jc^T) tau_hat: segment SEG in "
+              "1..n (base to tip), fraction S in [0, 1] along it. Repeatable (--point=1:1 "
+              "--point=2:0.5) or a comma list (--point=1:1,2:0.5); all (or none given): each "
+              "segment tip. estimate.csv's force columns: f_hat0..2, f_residual, f_rank, f_cov_* "
+              "for one point; prefixed point1_, point2_, .. for several (the order given); "
+              "tip1_, tip2_, .. for the tips. summary.json's points lists them.");
 DEFINE_string(pinv, "truncated", "Pseudo-inverse of Jc^T: truncated or damped.");
 DEFINE_double(pinv_tol, 1e-2, "truncated: relative singular-value cut-off, in (0, 1).");
 DEFINE_double(pinv_damping, 1e-3, "damped: lambda (dimensionless, like Jc [m/m]), >= 0.");
@@ -108,17 +122,62 @@ DEFINE_bool(calibration_motion, true,
             "speed and acceleration of q; estimate_covariance.h). The calibration log must then "
             "hold contact-free steps and ramps (>= 20 / gamma0 s of motion) besides its holds; "
             "false: holds only, a covariance that holds at rest.");
-DEFINE_double(calibration_u_tolerance, 1.0,
-              "Covariance calibration: largest change of u within a hold [units of u: N m or Pa], >= 0.");
+DEFINE_double(calibration_u_tolerance, 0.0,
+              "Covariance calibration: largest change of u within a hold, in u's unit (N m for "
+              "torques, Pa for pressures), >= 0. 0 (default): from the calibration log, 1e-3 of "
+              "the largest range of a u coordinate (or 8 sd of u's sample noise when larger); "
+              "summary.json's calibration.u_tolerance says what was used.");
+DEFINE_double(calibration_min_window, -1.0,
+              "Covariance calibration: shortest hold window [s] of the noise term (after "
+              "--calibration_settle); <= 0: 4 / gamma. A hold counts when it lasts the settle "
+              "time plus this: at gamma0 = 0.5, 10 + 8 = 18 s; a warning says when holds fall "
+              "short.");
 DEFINE_bool(localise, true,
             "With detection: localise each event (segment, fraction, force) by Ceres, "
             "min ||L^-1 (Jc(q; i, s)^T f - tau)|| (localisation.h).");
+DEFINE_string(localise_covariance, "predicted",
+              "With detection: the covariance the localiser weighs the contact's part of tau_hat "
+              "with (estimator.h, LocalisationCovariance). predicted (default): Sigma at the "
+              "event's peak (the detector's: noise + GP variance + model error + motion) plus "
+              "the baseline's noise, so chi2 is on the chi-square scale and the ambiguity "
+              "threshold means what it says; noise: the noise alone (before issue 22: chi2 of "
+              "1e5-1e6 on a real arm, never ambiguous); model_error: the noise plus twice the "
+              "model-error term.");
 DEFINE_bool(localise_with_model_error, false,
-            "With detection: localise with the contact part's noise covariance plus twice the "
-            "calibrated model-error term (the bias at the baseline's and the peak's postures); "
-            "false: the noise alone.");
+            "Same as --localise_covariance=model_error (kept for old scripts).");
+DEFINE_string(localise_starts, "0.2,0.5,0.8",
+              "Localiser: start fractions s per segment, comma-separated, each in [0, 1].");
+DEFINE_double(localise_ambiguity_chi2, 1.0,
+              "Localiser: an event is ambiguous when a point more than --localise_min_separation "
+              "away explains it within this chi2 of the best (dimensionless, >= 0).");
+DEFINE_double(localise_min_separation, 0.25,
+              "Localiser: distance along the body [segment lengths] for 'another point' (>= 0).");
+DEFINE_int32(localise_max_iterations, 100, "Localiser: Ceres iterations per start (>= 1).");
+DEFINE_double(localise_proximal_level, 0.05,
+              "Localiser: level of the likelihood-ratio test that prefers a more proximal "
+              "segment (in [0, 1); 0: off).");
+DEFINE_double(localise_junction_scale, 1.0,
+              "Localiser: >= 1, the scale of that test's threshold when the distal point lies "
+              "within --localise_min_separation of the junction (the README's junction scale; "
+              "localisation.h CalibrateContactChi2Scale gives it from pushes at known points). "
+              "1: the plain test.");
+DEFINE_string(contacts, "",
+              "True contacts (contacts.csv of the twins: contact, kind, t_on, t_off [s], segment, "
+              "s, f0..2 [N]) to score the events against (evaluation.h, the protocol of "
+              "softdob_reproduce). Default: NAME_contacts.csv next to a log NAME_log.csv "
+              "(softdob_mujoco_twin's), if there is one; none: do not score. Writes "
+              "OUT/contacts.csv and summary.json's contacts block; needs detection.");
+DEFINE_double(onset_tolerance, 0.2,
+              "--contacts: an event starting up to this long [s] before a contact's onset "
+              "still belongs to it (the protocol's tolerance), >= 0.");
+DEFINE_double(min_true_force, 0.05,
+              "--contacts: true force [N] at an event's peak below which no force ratio or "
+              "direction is scored, >= 0.");
 DEFINE_string(out, "", "Output folder (created; must be writable). Required.");
 DEFINE_bool(plots, true, "Write PNG plots when gnuplot is installed.");
+DEFINE_bool(report, true,
+            "Write OUT/report.html: the plots, events, contacts, summary and flags on one page "
+            "that opens from the folder (no network, no script library).");
 DEFINE_int32(progress_rows, 20000,
              "Print a progress line every this many rows on stderr (logs longer than it).");
 
@@ -134,6 +193,44 @@ T ParseChoice(const std::string& flag, const std::string& value,
     names += (names.empty() ? "" : " or ") + name;
   }
   throw InputError("", 0, flag, "expected " + names + ", got '" + value + "'");
+}
+
+// The localiser's options and covariance from the --localise_* flags.
+void SetLocalisationFromFlags(EstimatorOptions* o) {
+  o->localisation_covariance = ParseChoice<LocalisationCovariance>(
+      "--localise_covariance", FLAGS_localise_covariance,
+      {{"predicted", LocalisationCovariance::kPredicted},
+       {"noise", LocalisationCovariance::kNoise},
+       {"model_error", LocalisationCovariance::kNoiseAndModelError}});
+  if (FLAGS_localise_with_model_error) {
+    if (!gflags::GetCommandLineFlagInfoOrDie("localise_covariance").is_default &&
+        o->localisation_covariance != LocalisationCovariance::kNoiseAndModelError) {
+      throw InputError("", 0, "--localise_with_model_error",
+                       "contradicts --localise_covariance=" + FLAGS_localise_covariance);
+    }
+    o->localisation_covariance = LocalisationCovariance::kNoiseAndModelError;
+  }
+  LocalisationOptions& L = o->localisation;
+  L.starts.clear();
+  for (const std::string& item : SplitCommaList(FLAGS_localise_starts)) {
+    size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || !(v >= 0.0 && v <= 1.0)) {
+      throw InputError("", 0, "--localise_starts", "expected fractions in [0, 1], got '" + item + "'");
+    }
+    L.starts.push_back(v);
+  }
+  L.ambiguity_chi2 = FLAGS_localise_ambiguity_chi2;
+  L.min_separation = FLAGS_localise_min_separation;
+  L.max_iterations = FLAGS_localise_max_iterations;
+  L.proximal_level = FLAGS_localise_proximal_level;
+  L.junction_chi2_scale = FLAGS_localise_junction_scale;
+  if (std::string e; !L.IsValid(&e)) throw InputError("", 0, "--localise_*", e);
 }
 
 // The estimator's options from the flags and the GP and gains files they name.
@@ -163,7 +260,8 @@ EstimatorOptions OptionsFromFlags(const Model& model) {
   o.velocity_filter = {FLAGS_velocity_bandwidth, FLAGS_velocity_zeta};
   o.weight = FLAGS_weight;
   o.gp_inputs.input = ParseGpInput(FLAGS_gp_input);
-  o.gp_inputs.u_scale = FLAGS_gp_u_scale;
+  if (!(FLAGS_gp_u_scale >= 0.0)) throw InputError("", 0, "--gp_u_scale", "must be >= 0 (0: gp.yaml's)");
+  o.gp_inputs.u_scale = FLAGS_gp_u_scale > 0.0 ? FLAGS_gp_u_scale : 1e-5;  // 1e-5: pre-issue-19 files
   o.gp_inputs.gate = FLAGS_gp_gate;
   o.gp_inputs.gate_lower = FLAGS_gp_gate_lower;
   o.gp_inputs.gate_upper = FLAGS_gp_gate_upper;
@@ -179,10 +277,8 @@ EstimatorOptions OptionsFromFlags(const Model& model) {
   o.detector.min_duration = FLAGS_min_duration;
   o.detector.min_off_duration = FLAGS_min_off_duration;
   o.localise = FLAGS_localise;
-  o.localise_with_model_error = FLAGS_localise_with_model_error;
-  if (!FLAGS_point.empty()) {
-    o.points = {ParseBodyPoint(FLAGS_point, model.num_segments(), "--point")};
-  }
+  SetLocalisationFromFlags(&o);
+  o.points = ParseBodyPoints(FLAGS_point, model.num_segments(), "--point");
   if (!FLAGS_gp.empty()) {
     // gp.yaml's input record (issue 19) sets --gp_input and --gp_u_scale unless they are
     // given, and a given one that differs is refused.
@@ -194,7 +290,7 @@ EstimatorOptions OptionsFromFlags(const Model& model) {
     }
     ApplyGpInputRecord(record, FLAGS_gp, model.nq(), model.nu(),
                        !gflags::GetCommandLineFlagInfoOrDie("gp_input").is_default,
-                       !gflags::GetCommandLineFlagInfoOrDie("gp_u_scale").is_default, &o.gp_inputs);
+                       FLAGS_gp_u_scale > 0.0, &o.gp_inputs);
     if (!record.recorded()) {
       LOG(WARNING) << FLAGS_gp << ": no input record (a file from before issue 19): using --gp_input="
                    << GpInputName(o.gp_inputs.input) << " and --gp_u_scale=" << o.gp_inputs.u_scale;
@@ -225,10 +321,16 @@ nlohmann::json SetCovariance(const Model& model, const std::filesystem::path& ou
   if (FLAGS_calibration_log.empty()) return nullptr;
   CovarianceCalibrationOptions co;
   co.settle_time = co.hold_settle_time = FLAGS_calibration_settle;
-  co.u_tolerance = FLAGS_calibration_u_tolerance;
+  co.min_window = FLAGS_calibration_min_window;
   co.motion_term = FLAGS_calibration_motion;
-  if (std::string e; !co.IsValid(&e)) throw InputError("", 0, "--calibration_*", e);
   const MotionLog cal = ReadLog(FLAGS_calibration_log, model);
+  const InputScale u_scale = CalcInputScale(cal.u);
+  co.u_tolerance = ResolveHoldTolerance(FLAGS_calibration_u_tolerance, u_scale,
+                                        "--calibration_u_tolerance");
+  if (std::string e; !co.IsValid(&e)) throw InputError("", 0, "--calibration_*", e);
+  const std::string merged = HoldToleranceWarning(
+      co.u_tolerance, u_scale, FLAGS_calibration_log + ": --calibration_u_tolerance");
+  LOG_IF(WARNING, !merged.empty()) << merged;
   CovarianceCalibration c;
   int64_t rejected = 0;
   try {
@@ -238,6 +340,9 @@ nlohmann::json SetCovariance(const Model& model, const std::filesystem::path& ou
   }
   LOG_IF(WARNING, rejected > 0) << FLAGS_calibration_log << ": " << rejected
                                 << " samples rejected by the observer (estimate held)";
+  if (const std::string w = CalibrationHoldWarning(c); !w.empty()) {
+    LOG(WARNING) << FLAGS_calibration_log << ": " << w;
+  }
   if (std::string e; !c.model.IsValid(&e)) {
     throw InputError(FLAGS_calibration_log, 0, "--calibration_log",
                      "the calibrated covariance is unusable (" + e +
@@ -275,6 +380,109 @@ int64_t RunOverLog(const MotionLog& log, const EstimateCsvLayout& layout, Estima
   return above_on;
 }
 
+// --contacts: the file given, or NAME_contacts.csv next to a log NAME_log.csv; "" none.
+std::string ContactsFile() {
+  if (FLAGS_contacts == "none") return "";
+  if (!FLAGS_contacts.empty()) return FLAGS_contacts;
+  const std::string suffix = "_log.csv";
+  const std::string& log = FLAGS_log;
+  if (log.size() <= suffix.size() || log.compare(log.size() - suffix.size(), suffix.size(), suffix) != 0) {
+    return "";
+  }
+  const std::string guess = log.substr(0, log.size() - suffix.size()) + "_contacts.csv";
+  return std::filesystem::exists(guess) ? guess : "";
+}
+
+// Scores the events against the true contacts (the protocol's matching, evaluation.h) and
+// writes OUT/contacts.csv; returns summary.json's contacts block (null without contacts).
+nlohmann::json ScoreContacts(const Estimator& est, const MotionLog& log,
+                             const std::filesystem::path& out, std::vector<TrueContact>* list) {
+  const std::string file = ContactsFile();
+  if (file.empty()) return nullptr;
+  if (!est.detector()) {
+    throw InputError("", 0, "--contacts", "scoring contacts needs detection (--calibration_log or --covariance)");
+  }
+  EvaluationOptions eo;
+  eo.onset_tolerance = FLAGS_onset_tolerance;
+  eo.min_true_force = FLAGS_min_true_force;
+  if (std::string e; !eo.IsValid(&e)) throw InputError("", 0, "--onset_tolerance/--min_true_force", e);
+  const std::vector<TrueContact> contacts = ReadContacts(file);
+  *list = contacts;
+  const std::vector<ScoredEvent> events = ScoredEventsOf(est.events(), est.options().localise);
+  Eigen::MatrixXd f(0, 3);
+  if (log.HasColumns("f_ext", 3)) f = log.table.Columns("f_ext");
+  const Eigen::VectorXd t = f.rows() > 0 ? log.t : Eigen::VectorXd();
+  const Evaluation e = EvaluateEvents(contacts, events, t, f, eo);
+  WriteCsv((out / "contacts.csv").string(), ContactScoreColumns(), ContactScoreTable(contacts, events, e));
+  return ContactsJson(file, contacts, events, e, eo);
+}
+
+// OUT/localised_force.csv (estimate_plots.h) when an event was localised; its table.
+Eigen::MatrixXd WriteLocalisedForce(const Estimator& est, const MotionLog& log,
+                                    const Eigen::MatrixXd& tau_hat, const std::filesystem::path& out) {
+  if (!est.detector() || !est.options().localise) return {};
+  const Eigen::MatrixXd table = LocalisedForceTable(est.model(), est.options().map, log.t, log.q,
+                                                    tau_hat, est.events());
+  if (table.rows() > 0) WriteCsv((out / "localised_force.csv").string(), LocalisedForceColumns(), table);
+  return table;
+}
+
+// OUT/estimate.png and (with events) OUT/events.png, when gnuplot is installed.
+bool WritePlots(const Estimator& est, const MotionLog& log, const EstimateCsvLayout& layout,
+                const Eigen::MatrixXd& table, const Eigen::MatrixXd& localised_force,
+                const std::vector<TrueContact>& contacts, const std::filesystem::path& out) {
+  if (!FLAGS_plots || !GnuplotAvailable()) return false;
+  EstimatePlotInput in;
+  in.out = out;
+  in.log_path = std::filesystem::absolute(FLAGS_log).string();
+  in.log = &log.table;
+  in.estimate = &table;
+  in.estimate_columns = &layout.columns();
+  in.localised_force = &localised_force;
+  in.events = &est.events();
+  in.contacts = contacts;
+  in.points = est.points();
+  in.prefixes = layout.prefixes();
+  in.nq = est.model().nq();
+  if (est.detector()) {
+    in.detection = true;
+    in.on_threshold = est.detector()->on_threshold();
+    in.off_threshold = est.detector()->off_threshold();
+  }
+  bool ok = RunGnuplot((out / "estimate.png").string(), EstimatePlotScript(in));
+  if (!est.events().empty()) ok = RunGnuplot((out / "events.png").string(), EventsPlotScript(in)) && ok;
+  return ok;
+}
+
+// OUT/report.html (estimate_html.h) from the files the run wrote; returns whether it did.
+bool WriteReport(const nlohmann::json& summary, const std::filesystem::path& out) {
+  if (!FLAGS_report) return false;
+  ReportInput in;
+  in.title = std::filesystem::path(FLAGS_log).filename().string();
+  in.summary = summary;
+  for (const auto& [file, table] : {std::pair{"events.csv", &in.events}, {"contacts.csv", &in.contacts}}) {
+    if (!std::filesystem::exists(out / file)) continue;
+    const CsvTable t = ReadCsv((out / file).string(), 0);
+    *table = {t.columns, t.data};
+  }
+  for (const char* img : {"estimate.png", "events.png"}) {
+    if (std::filesystem::exists(out / img)) in.images.push_back(img);
+  }
+  for (const auto& entry : std::filesystem::directory_iterator(out)) {
+    const std::string name = entry.path().filename().string();
+    if (name != "report.html" && entry.is_regular_file()) in.files.push_back(name);
+  }
+  std::sort(in.files.begin(), in.files.end());
+  std::vector<gflags::CommandLineFlagInfo> flags;
+  gflags::GetAllFlags(&flags);
+  for (const gflags::CommandLineFlagInfo& f : flags) {
+    if (f.filename.find("softdob_estimate") == std::string::npos) continue;
+    in.flags.push_back({f.name, f.current_value, !f.is_default});
+  }
+  WriteFileAtomic((out / "report.html").string(), ReportHtml(in));
+  return true;
+}
+
 int Run() {
   const auto start = std::chrono::steady_clock::now();
   for (const auto& [flag, value] : {std::pair{"--model", FLAGS_model}, {"--log", FLAGS_log},
@@ -308,28 +516,69 @@ int Run() {
                        FLAGS_gamma0, FLAGS_p, FLAGS_weight};
   nlohmann::json j = EstimateSummaryJson(info, est, log, layout, table, tau_hat, above_on);
   if (!calibration.is_null()) j["detection"]["calibration"] = calibration;
+  std::vector<TrueContact> contact_list;
+  const nlohmann::json contacts = ScoreContacts(est, log, out, &contact_list);
+  if (!contacts.is_null()) j["contacts"] = contacts;
   j["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   WriteFileAtomic((out / "summary.json").string(), j.dump(2) + "\n");
 
-  bool plotted = false;
-  if (FLAGS_plots && GnuplotAvailable()) {
-    const EstimatePlot p{out, std::filesystem::absolute(FLAGS_log).string(), model.nq(), model.nu(),
-                         log.HasColumns("tau_ext", model.nq()), options.points.size() == 1,
-                         log.HasColumns("f_ext", 3), layout.first_force_column()};
-    plotted = RunGnuplot((out / "estimate.png").string(), EstimatePlotScript(p, est.events()));
-  }
+  const Eigen::MatrixXd localised_force =
+      WriteLocalisedForce(est, log, tau_hat, out);
+  const bool plotted = WritePlots(est, log, layout, table, localised_force, contact_list, out);
+  const bool reported = WriteReport(j, out);
   std::cout << "softdob_estimate: " << log.rows() << " rows, " << est.rejected_samples()
             << " rejected; wrote " << (out / "estimate.csv").string() << ", summary.json"
             << (est.detector() ? ", events.csv (" + std::to_string(est.events().size()) + " events)" : "")
             << (!FLAGS_calibration_log.empty() ? ", covariance.json" : "")
-            << (plotted ? ", estimate.png" : " (no plot)") << "\n";
+            << (!contacts.is_null() ? ", contacts.csv (" + std::to_string(contacts["detected"].get<int>()) +
+                                          " of " + std::to_string(contacts["contacts"].get<int>()) + " detected)"
+                                    : "")
+            << (localised_force.rows() > 0 ? ", localised_force.csv" : "")
+            << (plotted ? ", estimate.png" + std::string(est.events().empty() ? "" : ", events.png")
+                        : " (no plot)")
+            << (reported ? ", report.html" : "") << "\n";
   return 0;
 }
 
 }  // namespace
 }  // namespace softdob
 
+namespace {
+
+// --point is repeatable: its occurrences (--point=A or --point A) become one comma list,
+// which gflags (last one wins) then parses.
+std::vector<std::string> JoinRepeatedPoints(int argc, char** argv) {
+  std::vector<std::string> args;
+  std::string points;
+  int first = -1;
+  for (int i = 0; i < argc; ++i) {
+    std::string a = argv[i];
+    std::string value;
+    bool point = false;
+    for (const char* f : {"--point=", "-point="}) {
+      if (a.rfind(f, 0) == 0) point = true, value = a.substr(std::string(f).size());
+    }
+    if ((a == "--point" || a == "-point") && i + 1 < argc) point = true, value = argv[++i];
+    if (!point) {
+      args.push_back(a);
+      continue;
+    }
+    if (first < 0) first = static_cast<int>(args.size()), args.push_back("");
+    points += (points.empty() ? "" : ",") + value;
+  }
+  if (first >= 0) args[first] = "--point=" + points;
+  return args;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  std::vector<std::string> joined = JoinRepeatedPoints(argc, argv);
+  std::vector<char*> args;
+  for (std::string& a : joined) args.push_back(a.data());
+  args.push_back(nullptr);
+  argc = static_cast<int>(joined.size());
+  argv = args.data();
   return softdob::RunTool(
       argc, argv, "softdob_estimate",
       "Estimate external forces on a PCC soft robot from a log of q and u with the nominal\n"
@@ -337,7 +586,7 @@ int main(int argc, char** argv) {
       "variable gain), and map them to Cartesian forces at a body point.\n"
       "  softdob_estimate --model=M.yaml --log=log.csv --observer=constant|variable|learned\n"
       "      [--gamma0=10 --p=10 --weight=10] [--gp=gp.yaml --gp_input=q|qu|u]\n"
-      "      [--point=SEG:S] --out=DIR\n"
+      "      [--point=SEG:S ... | --point=all] --out=DIR\n"
       "      [--calibration_log=CONTACT_FREE.csv | --covariance=covariance.json]\n"
       "      [--false_alarm_rate=0.01 --min_duration=0.2 --min_off_duration=0.5]\n"
       "Writes DIR/estimate.csv (t [s], tau_hat [N], f_hat [N], residual [N], rank, qhat [m],\n"
@@ -346,7 +595,11 @@ int main(int argc, char** argv) {
       "before contact, RMSE [N] when the log has tau_ext; detection settings and events),\n"
       "DIR/events.csv (contact events: times [s], peak statistic, peak ||tau_hat|| [N], the\n"
       "localised segment, fraction, point [m], force [N], chi2, residual [N], ambiguity),\n"
-      "DIR/covariance.json (with --calibration_log) and DIR/estimate.png (gnuplot).\n"
+      "DIR/localised_force.csv (t, event, segment, s, f0..2 at each event's localised point),\n"
+      "DIR/contacts.csv (with --contacts or NAME_contacts.csv beside NAME_log.csv: per true\n"
+      "contact its matched event, delay, duration error, segment right, force ratio, direction\n"
+      "cosine), DIR/covariance.json (with --calibration_log), DIR/estimate.png and\n"
+      "DIR/events.png (gnuplot).\n"
       "Exit status: 0 success, 2 bad input.",
       softdob::Run);
 }

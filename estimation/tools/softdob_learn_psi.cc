@@ -6,7 +6,7 @@
 // (A separate binary from learning/tools/softdob_learn, the generic GP job.)
 //
 //   softdob_learn_psi --model=data/models/paper_arm.yaml --log=training.csv --out=DIR
-//       [--gamma0=0.5 --eps=1e-4 --dwell=2 --filter=0 --u_tol=1 --appends_per_hold=1 --gp_input=q]
+//       [--gamma0=0.5 --eps=1e-4 --dwell=2 --filter=0 --u_tol=0 --appends_per_hold=1 --gp_input=q]
 //
 // Writes DIR/gp.yaml (learning/gp_io.h; load with softdob_estimate --observer=learned
 // --gp=DIR/gp.yaml), DIR/samples.csv (t, x.., y..) and DIR/summary.json. Exit 0 on
@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include "estimation/algorithm1.h"
+#include "estimation/input_scales.h"
 #include "learning/errors.h"
 #include "learning/gp_io.h"
 #include "problems/csv_table.h"
@@ -39,7 +40,11 @@ DEFINE_double(gamma0, 0.5, "Observer gain [1/s] (the paper's arm: 0.5).");
 DEFINE_double(eps, 1e-4, "Steady-state threshold on ||qhat'|| [m/s] (Algorithm 1, line 5).");
 DEFINE_double(dwell, 2.0, "Dwell time [s] the steady-state test must hold.");
 DEFINE_double(filter, 0.0, "Low-pass time constant [s] of qhat' before the test (0: none).");
-DEFINE_double(u_tol, 1.0, "Largest |u - u_hold| (units of u, Pa on the arm) of a constant input.");
+DEFINE_double(u_tol, 0.0,
+              "Largest |u - u_hold| of a constant input, in u's unit (N m for torques, Pa for "
+              "pressures), >= 0. 0 (default): from the log, 1e-3 of the largest range of a u "
+              "coordinate (or 8 sd of u's sample noise when larger); summary.json's u_tolerance "
+              "says what was used.");
 DEFINE_int32(appends_per_hold, 1, "Samples appended per constant-input hold (>= 1).");
 DEFINE_string(gp_input, "q", "GP input: q, qu ([q; gp_u_scale u]) or u (gp_u_scale u).");
 DEFINE_double(gp_u_scale, 0,
@@ -88,14 +93,6 @@ nlohmann::json HoldsJson(const std::vector<HoldDiagnostic>& holds) {
   return a;
 }
 
-// --gp_u_scale=0: 1 / the largest range (max - min) of a u coordinate over the log (1 when u
-// is constant), so that the GP's inputs are O(1) whatever u's unit.
-double AutoUScale(const Eigen::MatrixXd& u) {
-  double range = 0.0;
-  for (int j = 0; j < u.cols(); ++j) range = std::max(range, u.col(j).maxCoeff() - u.col(j).minCoeff());
-  return range > 0.0 ? 1.0 / range : 1.0;
-}
-
 int Run() {
   const auto start = std::chrono::steady_clock::now();
   if (FLAGS_model.empty()) throw InputError("", 0, "--model", "a model file is required");
@@ -106,7 +103,7 @@ int Run() {
   o.qhat_dot_threshold = FLAGS_eps;
   o.dwell_time = FLAGS_dwell;
   o.qhat_dot_filter_time = FLAGS_filter;
-  o.u_tolerance = FLAGS_u_tol;
+  if (!(FLAGS_u_tol >= 0.0)) throw InputError("", 0, "--u_tol", "must be >= 0 (0: from the data)");
   o.max_appends_per_hold = FLAGS_appends_per_hold;
   o.inputs.input = ParseGpInput(FLAGS_gp_input);
   o.inputs.u_scale = FLAGS_gp_u_scale > 0 ? FLAGS_gp_u_scale : 1.0;  // auto: set from the log below
@@ -137,7 +134,14 @@ int Run() {
   const Eigen::MatrixXd& q = log.q;
   const Eigen::MatrixXd& u = log.u;
 
-  if (FLAGS_gp_u_scale == 0) o.inputs.u_scale = AutoUScale(u);
+  // --gp_u_scale=0: 1 / the largest range of a u coordinate; --u_tol=0: 1e-3 of it
+  // (input_scales.h), so that Pa and N m inputs both get defaults that fit.
+  const InputScale u_range = CalcInputScale(u);
+  if (FLAGS_gp_u_scale == 0) o.inputs.u_scale = GpUScaleFromData(u_range);
+  o.u_tolerance = ResolveHoldTolerance(FLAGS_u_tol, u_range, "--u_tol");
+  if (const std::string w = HoldToleranceWarning(o.u_tolerance, u_range, FLAGS_log + ": --u_tol"); !w.empty()) {
+    LOG(WARNING) << w;
+  }
   if (FLAGS_noise_priors && q.rows() >= 3) o.q_noise_sd = EstimateWhiteNoiseSd(q);
   Algorithm1Trainer trainer(model, FLAGS_gamma0, o);
   const TrainingResult r = RunAlgorithm1(&trainer, t, q, u);
@@ -172,7 +176,8 @@ int Run() {
   j["eps_m_per_s"] = FLAGS_eps;
   j["dwell_s"] = FLAGS_dwell;
   j["qhat_dot_filter_s"] = FLAGS_filter;
-  j["u_tolerance"] = FLAGS_u_tol;
+  j["u_tolerance"] = o.u_tolerance;
+  j["u_tolerance_from_data"] = FLAGS_u_tol == 0;
   j["gp_input"] = FLAGS_gp_input;
   j["gp_u_scale"] = o.inputs.u_scale;
   j["gp_u_scale_from_data"] = FLAGS_gp_u_scale == 0;
@@ -208,7 +213,7 @@ int main(int argc, char** argv) {
       "Algorithm 1 of Della Santina et al. 2020 over a training log: learns Psi_hat(q) (GP)\n"
       "from the learned observer's steady states.\n"
       "  softdob_learn_psi --model=M.yaml --log=training.csv --out=DIR [--gamma0=0.5]\n"
-      "      [--eps=1e-4 --dwell=2 --filter=0 --u_tol=1 --appends_per_hold=1 --gp_input=q|qu|u]\n"
+      "      [--eps=1e-4 --dwell=2 --filter=0 --u_tol=0 --appends_per_hold=1 --gp_input=q|qu|u]\n"
       "Writes DIR/gp.yaml, DIR/samples.csv, DIR/summary.json. Exit: 0 ok, 2 bad input,\n"
       "3 the hyperparameter fit failed (files written, fit_success false), 4 fewer than 2\n"
       "steady states (nothing written).",

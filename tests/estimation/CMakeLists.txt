@@ -54,3 +54,16 @@ target_compile_definitions(estimation_twin_cli_test PRIVATE SOFTDOB_TWIN_BIN="$<
 add_dependencies(estimation_twin_cli_test softdob_twin softdob_frames)
 softdob_add_test(estimation_input_errors_test SOURCES input_errors_test.cc DEPS softdob::estimation_tuning)
 softdob_add_test(estimation_momentum_observer_test SOURCES momentum_observer_test.cc DEPS softdob::estimation)
+# Issue 22: defaults from the data on a torque arm (the soft MuJoCo arm) and a pressure arm
+# (softdob_twin), the calibration's hold warning, repeatable --point, the per-contact table.
+softdob_add_test(estimation_first_day_test SOURCES first_day_test.cc
+                 DEPS softdob::estimation nlohmann_json::nlohmann_json)
+target_compile_definitions(estimation_first_day_test PRIVATE
+  SOFTDOB_ESTIMATE_BIN="$<TARGET_FILE:softdob_estimate>"
+  SOFTDOB_LEARN_PSI_BIN="$<TARGET_FILE:softdob_learn_psi>" SOFTDOB_TWIN_BIN="$<TARGET_FILE:softdob_twin>")
+add_dependencies(estimation_first_day_test softdob_estimate softdob_learn_psi softdob_twin)
+# Issue 22: report.html renders in headless Chromium (skipped, code 77, without chromium).
+add_test(NAME estimation_report_render_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_render_test.sh $<TARGET_FILE:softdob_estimate>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_render)
+set_tests_properties(estimation_report_render_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

@@ -70,8 +70,8 @@ TEST_F(LearnPsiCliTest, OutputsCarryTheSteadyStatesAndTheGpReproducesThem) {
   std::set<std::string> keys;
   for (const auto& [k, v] : j.items()) keys.insert(k);
   EXPECT_EQ(keys, (std::set<std::string>{"model", "log", "gamma0_per_s", "eps_m_per_s", "dwell_s",
-                                         "qhat_dot_filter_s", "u_tolerance", "gp_input", "gp_u_scale",
-                                         "gp_u_scale_from_data", "q_noise_sd_m", "holds", "samples", "sample_times_s",
+                                         "qhat_dot_filter_s", "u_tolerance", "u_tolerance_from_data", "gp_input",
+                                         "gp_u_scale", "gp_u_scale_from_data", "q_noise_sd_m", "holds", "samples", "sample_times_s",
                                          "rejected_rows", "fit", "fit_success", "wall_seconds"}));
   EXPECT_EQ(j["gamma0_per_s"], 1.0);
   EXPECT_EQ(j["eps_m_per_s"], 1e-3);
@@ -227,11 +227,12 @@ TEST_F(LearnPsiCliTest, FewerThanTwoSteadyStatesExits4) {
     qu[6] = 0.01 * k;
   });
   const CommandResult r =
-      Learn("--model=" + sim_model_ + " --log=" + Path("ramp.csv") + " --out=" + Path("psi"));
+      Learn("--model=" + sim_model_ + " --log=" + Path("ramp.csv") + " --u_tol=1 --out=" + Path("psi"));
   EXPECT_EQ(r.exit_code, 4) << r.err;  // catches the old code 3 (now the fit's)
   EXPECT_NE(r.err.find("steady states"), std::string::npos) << r.err;
-  // The per-hold diagnostic says why: u moves by 0.99 in all, within the default --u_tol=1,
-  // so the log is one hold, and the ramp keeps ||qhat'|| above the default --eps.
+  // The per-hold diagnostic says why: u moves by 0.99 in all, within --u_tol=1 (the default
+  // before issue 22; now 1e-3 of u's range, which splits the ramp at every sample), so the
+  // log is one hold, and the ramp keeps ||qhat'|| above the default --eps.
   EXPECT_NE(r.out.find("hold 0 [0, 9.9] s gave no sample: ||qhat'|| never below eps"), std::string::npos)
       << r.out;
   EXPECT_FALSE(std::filesystem::exists(Path("psi/gp.yaml")));  // nothing written
