@@ -256,10 +256,6 @@ void CalcSecondMoment(const Eigen::VectorXd& t, const Eigen::MatrixXd& tau_hat,
   out->mean_gp_cov /= out->samples;
 }
 
-// A run of u within the tolerance at least this long [s] (or the needed hold, if shorter)
-// counts as a hold the log meant to have: a ramp's samples each end a "hold" of one sample.
-constexpr double kDeliberateHold = 1.0;
-
 // Noise: covariance about the mean within each hold window (u within u_tolerance of its
 // start), corrected for the mean's share of an exponentially correlated signal, weighted by
 // window length. Throws InputError when no window is long enough.
@@ -273,8 +269,10 @@ void CalcNoiseCovariance(const Eigen::VectorXd& t, const Eigen::MatrixXd& u,
   Eigen::MatrixXd noise = Eigen::MatrixXd::Zero(nq, nq);
   Eigen::Index hold_start = 0;
   auto close_window = [&](Eigen::Index end) {  // samples [hold_start, end)
+    // A hold the log meant to have at this gain: at least the settle time long (shorter
+    // runs of u are motion: a ramp's samples, the steps of a motion segment).
     const double length = t[end - 1] - t[hold_start];
-    if (length >= std::min(kDeliberateHold, times.hold_settle + times.min_window)) ++out->holds;
+    if (length >= times.hold_settle) ++out->holds;
     out->longest_hold = std::max(out->longest_hold, length);
     Eigen::Index k0 = hold_start;
     while (k0 < end && t[k0] - t[hold_start] < times.hold_settle) ++k0;
@@ -592,7 +590,7 @@ std::string HoldRequirementText(const CovarianceCalibration& c) {
 }
 
 std::string CalibrationHoldWarning(const CovarianceCalibration& c) {
-  if (c.windows >= c.holds && c.windows >= 2) return "";
+  if (c.windows >= 2 && 2 * c.windows >= c.holds) return "";
   return HoldRequirementText(c) +
          (c.windows < 2 ? " (fewer than 2 windows: a noise term from one posture)" : "") +
          ". Record longer holds, or shorten --calibration_settle / --calibration_min_window";

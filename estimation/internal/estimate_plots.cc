@@ -140,7 +140,7 @@ void PointForcePanel(const EstimatePlotInput& in, std::ostringstream& s) {
     Series(s, (in.out / "estimate.csv").string(), f, "", Titles("f_", 3, " estimated"), true);
     if (truth) TruthForce(in, limit, s);
   } else {
-    title << "||f_hat|| at each body point (solid)" << (truth ? "; ||f_ext|| true (dashed)" : "");
+    title << "||f_hat|| at each body point" << (truth ? "; ||f_ext|| true, at its own point (black)" : "");
     s << "set title " << Quoted(title.str()) << "\nset ylabel '|f| [N]'\nset yrange [0:*]\nplot ";
     for (size_t b = 0; b < in.points.size(); ++b) {
       const std::vector<int> f = Named(cols, in.prefixes[b] + "f_hat", 3);
@@ -153,7 +153,7 @@ void PointForcePanel(const EstimatePlotInput& in, std::ostringstream& s) {
     if (truth) {
       const std::vector<int> f = Named(in.log->columns, "f_ext", 3);
       s << ", " << Quoted(in.log_path) << " using 1:(sqrt(column(" << f[0] << ")**2 + column(" << f[1]
-        << ")**2 + column(" << f[2] << ")**2)) with lines lw 2 dt 2 lc rgb 'black' title '||f_ext|| true'";
+        << ")**2 + column(" << f[2] << ")**2)) with lines lw 1 lc rgb 'black' title '||f_ext|| true'";
     }
   }
   s << BandKeys(in) << "\nset yrange [*:*]\n";

@@ -400,6 +400,10 @@ nlohmann::json ScoreContacts(const Estimator& est, const MotionLog& log,
   const std::string file = ContactsFile();
   if (file.empty()) return nullptr;
   if (!est.detector()) {
+    if (FLAGS_contacts.empty()) {  // found beside the log: say so, and go on without scoring
+      LOG(INFO) << file << ": not scored (scoring contacts needs detection: --calibration_log or --covariance)";
+      return nullptr;
+    }
     throw InputError("", 0, "--contacts", "scoring contacts needs detection (--calibration_log or --covariance)");
   }
   EvaluationOptions eo;

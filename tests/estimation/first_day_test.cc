@@ -94,6 +94,10 @@ class FirstDayTest : public testing::CliTest {
   // NAME_contacts.csv) as softdob_mujoco_twin does.
   void WriteTorqueLog(const std::string& name, const std::vector<Eigen::VectorXd>& values,
                       double hold_time, const std::vector<PointPush>& pushes = {}) {
+    WriteTorqueLog(name, values, std::vector<double>(values.size(), hold_time), pushes);
+  }
+  void WriteTorqueLog(const std::string& name, const std::vector<Eigen::VectorXd>& values,
+                      const std::vector<double>& hold_times, const std::vector<PointPush>& pushes = {}) {
     const Model model = ReadModelFile(kSoftArm);
     MujocoTruthOptions truth = ReadMujocoTruthOptions(kSoftArm, model.num_segments());
     truth.links_per_segment = 4;
@@ -101,14 +105,16 @@ class FirstDayTest : public testing::CliTest {
     std::vector<double> times;
     std::vector<Eigen::VectorXd> u = {Eigen::VectorXd::Zero(model.nu())};
     times.push_back(0.0);
+    double t = 1.0;
     for (size_t h = 0; h < values.size(); ++h) {
-      times.push_back(1.0 + h * hold_time);
+      times.push_back(t);
       u.push_back(values[h]);
+      t += hold_times[h];
     }
     MujocoRun run;
     run.name = name;
     run.inputs = SequenceSignal(times, u);
-    run.duration = 1.0 + values.size() * hold_time;
+    run.duration = t;
     run.pushes = pushes;
     const MujocoLog log = twin.Simulate(run);
     ASSERT_TRUE(log.ok) << log.error;
@@ -140,7 +146,7 @@ TEST_F(FirstDayTest, TorqueArmCalibrationFindsItsHolds) {
   // Each 5 s hold leaves 2.5 s after 2.5 s of settling, above the 2 s window (4 / gamma):
   // 4 windows (catches a tolerance too coarse for N m, which merges holds: fewer windows).
   EXPECT_EQ(c["hold_windows"], 4) << c.dump(1);
-  EXPECT_EQ(c["holds"], 4) << c.dump(1);  // the first 0.99 s at rest is under 1 s: not a hold
+  EXPECT_EQ(c["holds"], 4) << c.dump(1);  // the first 0.99 s at rest: shorter than the settle
   EXPECT_DOUBLE_EQ(c["hold_required_s"].get<double>(), 4.5);
   // 1e-3 of the range of u (catches the old absolute 1).
   const CsvTable log = ReadCsv(Path("cal_log.csv"));
@@ -155,31 +161,35 @@ TEST_F(FirstDayTest, TorqueArmCalibrationFindsItsHolds) {
 }
 
 // Holds too short for this gamma: a warning naming the length they need and its parts
-// (catches a silent calibration on 1 of 5 holds, the "1 of 11 counted"); the window
+// (catches a silent calibration on 1 of 4 holds, the "1 of 11 counted"); the window
 // is a flag (catches --calibration_min_window ignored).
 TEST_F(FirstDayTest, ShortHoldsWarnAndTheWindowIsAFlag) {
-  WriteTorqueLog("cal", TorqueHolds(4), 4.0);
-  const std::string args = "--model=" + kSoftArm + " --log=" + Path("cal_log.csv") +
-                           " --calibration_log=" + Path("cal_log.csv") +
-                           " --observer=constant --gamma0=2 --calibration_motion=false --localise=false";
-  // 4 s holds at gamma = 2: 2.5 s settle + 2 s window = 4.5 s; the last hold runs to the
-  // end of the log (one sample short of 4 s), so no window at all: exit 2 naming the need.
-  const CommandResult none = Estimate("none", args);
+  WriteTorqueLog("short", TorqueHolds(4), 4.0);
+  WriteTorqueLog("cal", TorqueHolds(4), std::vector<double>{6.0, 4.0, 4.0, 4.0});
+  const std::string base = "--model=" + kSoftArm + " --observer=constant --gamma0=2 "
+                           "--calibration_motion=false --localise=false";
+  auto args = [&](const std::string& log) {
+    return base + " --log=" + Path(log) + " --calibration_log=" + Path(log);
+  };
+  // 4 s holds at gamma = 2: 2.5 s settle + 2 s window = 4.5 s: no window at all, exit 2
+  // naming the need.
+  const CommandResult none = Estimate("none", args("short_log.csv"));
   EXPECT_EQ(none.exit_code, 2);
   EXPECT_NE(none.err.find("a hold must last 4.5 s"), std::string::npos) << none.err;
   EXPECT_NE(none.err.find("--calibration_min_window"), std::string::npos) << none.err;
-  // --calibration_settle=1.8 leaves 2.2 s per hold: every hold counts, no warning.
-  const CommandResult settle = Estimate("settle", args + " --calibration_settle=1.8");
-  ASSERT_EQ(settle.exit_code, 0) << settle.err;
-  EXPECT_EQ(ReadJson(Path("settle/summary.json"))["detection"]["calibration"]["hold_windows"], 4);
-  EXPECT_EQ(settle.err.find("holds (u within"), std::string::npos) << settle.err;
-  // A 2.1 s window after the 1.8 s settle: the 4 s holds leave 2.19 s, the log's last
-  // (shorter by a sample) 2.18 s; a 2.185 s window drops only that one: 3 of 4, a warning.
-  const CommandResult window = Estimate("window", args + " --calibration_settle=1.8 --calibration_min_window=2.185");
+  // One 6 s hold and three of 4 s: 1 of 4 holds counts; a warning says why.
+  const CommandResult one = Estimate("one", args("cal_log.csv"));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(ReadJson(Path("one/summary.json"))["detection"]["calibration"]["hold_windows"], 1);
+  EXPECT_NE(one.err.find("1 of 4 holds"), std::string::npos) << one.err;
+  EXPECT_NE(one.err.find("a hold must last 4.5 s: 2.5 s of settling"), std::string::npos) << one.err;
+  // --calibration_min_window=1.4: the 4 s holds (3.99 s for the log's last) leave 1.49 s:
+  // every hold counts, and no warning.
+  const CommandResult window = Estimate("window", args("cal_log.csv") + " --calibration_min_window=1.4");
   ASSERT_EQ(window.exit_code, 0) << window.err;
-  EXPECT_EQ(ReadJson(Path("window/summary.json"))["detection"]["calibration"]["hold_windows"], 3);
-  EXPECT_NE(window.err.find("3 of 4 holds"), std::string::npos) << window.err;
-  EXPECT_NE(window.err.find("a hold must last 3.985 s"), std::string::npos) << window.err;
+  EXPECT_EQ(ReadJson(Path("window/summary.json"))["detection"]["calibration"]["hold_windows"], 4);
+  EXPECT_DOUBLE_EQ(ReadJson(Path("window/summary.json"))["detection"]["calibration"]["hold_required_s"].get<double>(), 3.9);
+  EXPECT_EQ(window.err.find("holds (u within"), std::string::npos) << window.err;
 }
 
 // softdob_learn_psi's --u_tol from the data on the torque arm: a steady state per hold; the
