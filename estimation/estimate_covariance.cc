@@ -277,9 +277,11 @@ void CalcNoiseCovariance(const Eigen::VectorXd& t, const Eigen::MatrixXd& u,
     Eigen::Index k0 = hold_start;
     while (k0 < end && t[k0] - t[hold_start] < times.hold_settle) ++k0;
     while (k0 < end && t[k0] - t[0] < times.settle) ++k0;
-    if (end - k0 < 3) return;
-    const double T = t[end - 1] - t[k0];
-    if (T < times.min_window) return;
+    const double T = k0 < end ? t[end - 1] - t[k0] : 0.0;
+    if (end - k0 < 3 || T < times.min_window) {
+      if (length >= times.hold_settle) out->short_hold_time += T;  // settled, but too short
+      return;
+    }
     const Eigen::MatrixXd block = tau_hat.middleRows(k0, end - k0);
     const Eigen::RowVectorXd mean = block.colwise().mean();
     const Eigen::MatrixXd d = block.rowwise() - mean;
@@ -585,12 +587,13 @@ std::string HoldRequirementText(const CovarianceCalibration& c) {
     << c.model.gamma << " 1/s a hold must last " << c.hold_settle_time + c.min_window
     << " s: " << c.hold_settle_time << " s of settling (5 / gamma, --calibration_settle) and a "
     << c.min_window << " s window (4 / gamma, --calibration_min_window); the longest hold "
-    << "lasted " << c.longest_hold << " s";
+    << "lasted " << c.longest_hold << " s; the " << c.holds - c.windows << " short holds had "
+    << c.short_hold_time << " s settled, the windows " << c.window_time << " s";
   return m.str();
 }
 
 std::string CalibrationHoldWarning(const CovarianceCalibration& c) {
-  if (c.windows >= 2 && 2 * c.windows >= c.holds) return "";
+  if (c.windows >= 2 && c.short_hold_time <= c.window_time) return "";
   return HoldRequirementText(c) +
          (c.windows < 2 ? " (fewer than 2 windows: a noise term from one posture)" : "") +
          ". Record longer holds, or shorten --calibration_settle / --calibration_min_window";

@@ -153,17 +153,20 @@ struct CovarianceCalibration {
   // at least hold_settle_time (shorter runs are motion: a ramp's samples, the steps of a
   // motion segment), the longest run [s], and the resolved settle time and shortest window
   // [s] a hold needs (a hold counts as a window when it lasts hold_settle_time + min_window).
+  // short_hold_time: the settled time [s] of the holds that stayed below min_window.
   int holds = 0;
   double longest_hold = 0.0, hold_settle_time = 0.0, min_window = 0.0, u_tolerance = 0.0;
+  double short_hold_time = 0.0;
 };
 
 // "K of M holds ... calibrated the noise term; at gamma = G 1/s a hold must last S s: ..."
 // naming the settle time, the window and the flags that set them (softdob_estimate).
 std::string HoldRequirementText(const CovarianceCalibration& c);
-// A warning when fewer than half of the log's holds gave a window (the others fell short,
-// as a 3 s settle left 1.99 s of 5 s holds at gamma 2: 1 of 11 counted), or fewer than 2
-// did (the noise term then comes from one posture): HoldRequirementText and what to do;
-// empty otherwise.
+// A warning when the holds that fell short of the window hold more settled time than the
+// windows do (the log's holds were meant to calibrate and do not, as when a 3 s settle left
+// 1.99 s of 5 s holds at gamma 2: 1 of 11 counted; a motion segment's few short steps beside
+// long holds do not warn), or fewer than 2 holds gave a window (the noise term then comes
+// from one posture): HoldRequirementText and what to do; empty otherwise.
 std::string CalibrationHoldWarning(const CovarianceCalibration& c);
 
 // Calibrates the model from a contact-free run of the observer: t (N), u (N x nu),

@@ -140,6 +140,7 @@ nlohmann::json CalibrationJson(const CovarianceCalibration& c, const std::string
           {"hold_required_s", c.hold_settle_time + c.min_window},
           {"hold_settle_s", c.hold_settle_time},
           {"min_window_s", c.min_window},
+          {"short_hold_time_s", c.short_hold_time},
           {"u_tolerance", c.u_tolerance},
           {"window_time_s", c.window_time},
           {"trace_noise_N2", c.noise_cov.trace()},
