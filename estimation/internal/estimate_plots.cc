@@ -141,7 +141,24 @@ void PointForcePanel(const EstimatePlotInput& in, std::ostringstream& s) {
     if (truth) TruthForce(in, limit, s);
   } else {
     title << "||f_hat|| at each body point" << (truth ? "; ||f_ext|| true, at its own point (black)" : "");
-    s << "set title " << Quoted(title.str()) << "\nset ylabel '|f| [N]'\nset yrange [0:*]\nplot ";
+    // The robust axis on the norms (components of every point; the truth's nonzero norms).
+    std::vector<double> est_norms, truth_norms;
+    for (size_t b = 0; b < in.points.size(); ++b) {
+      const int c0 = Named(cols, in.prefixes[b] + "f_hat", 3)[0] - 1;
+      for (Eigen::Index r = 0; r < in.estimate->rows(); ++r) {
+        est_norms.push_back(in.estimate->block(r, c0, 1, 3).norm());
+      }
+    }
+    if (truth) {
+      const Eigen::MatrixXd f = in.log->Columns("f_ext");
+      for (Eigen::Index r = 0; r < f.rows(); ++r) {
+        if (f.row(r).norm() > 0) truth_norms.push_back(f.row(r).norm());
+      }
+    }
+    const double limit = RobustForceLimit(est_norms, truth_norms);
+    s << "set title " << Quoted(title.str()) << "\nset ylabel '|f| [N]'\n";
+    if (limit > 0) s << "set yrange [0:" << limit << "]\n";
+    s << "plot ";
     for (size_t b = 0; b < in.points.size(); ++b) {
       const std::vector<int> f = Named(cols, in.prefixes[b] + "f_hat", 3);
       std::ostringstream name;
@@ -275,7 +292,11 @@ std::string EventsPlotScript(const EstimatePlotInput& in) {
     const ContactEvent& e = le.event;
     const double pad = std::max(1.0, 0.25 * (e.t_end - e.t_start));
     std::ostringstream title;
-    title << std::setprecision(4) << "event " << i + 1 << ": above ON from " << e.t_start
+    title << std::setprecision(4) << "event " << i + 1
+          << (i == 0 && in.events->size() > static_cast<size_t>(n)
+                  ? " (the first " + std::to_string(n) + " of " + std::to_string(in.events->size()) + ")"
+                  : "")
+          << ": above ON from " << e.t_start
           << " s, declared " << e.t_detect << " s, end " << e.t_end << " s";
     if (le.localised && le.localisation.best.segment >= 0) {
       const ContactCandidate& b = le.localisation.best;
