@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "problems/errors.h"
+#include "problems/kinematics.h"
 
 namespace softdob {
 namespace {
@@ -236,6 +238,54 @@ Evaluation EvaluateEvents(const std::vector<TrueContact>& contacts,
   if (t_truth.size() > 0) ev.observed_minutes = (t_truth[t_truth.size() - 1] - t_truth[0]) / 60.0;
   UpdateRates(&ev);
   return ev;
+}
+
+std::vector<TrueContact> ContactsFromTruth(const Model& model, const Eigen::VectorXd& t,
+                                           const Eigen::MatrixXd& q, const Eigen::MatrixXd& f,
+                                           const Eigen::MatrixXd& p, double threshold,
+                                           double merge_gap) {
+  const Eigen::Index N = t.size();
+  CHECK(q.rows() == N && q.cols() == model.nq()) << "q: expected " << N << "x" << model.nq();
+  CHECK(f.rows() == N && f.cols() == 3 && p.rows() == N && p.cols() == 3) << "f, p: expected " << N << "x3";
+  std::vector<std::pair<Eigen::Index, Eigen::Index>> runs;
+  for (Eigen::Index k = 0; k < N; ++k) {
+    if (!(f.row(k).norm() > threshold)) continue;
+    if (!runs.empty() && t[k] - t[runs.back().second] <= merge_gap) {
+      runs.back().second = k;
+    } else {
+      runs.push_back({k, k});
+    }
+  }
+  std::vector<TrueContact> contacts;
+  Kinematics kin;
+  for (const auto& [a, b] : runs) {
+    TrueContact c;
+    c.kind = "log";
+    c.t_on = t[a];
+    c.t_off = t[b];
+    const Eigen::Index m0 = a + (b - a) / 4, m1 = std::max(m0, b - (b - a) / 4);
+    c.force = f.middleRows(m0, m1 - m0 + 1).colwise().mean().transpose();
+    Eigen::Index largest = a;
+    for (Eigen::Index k = a; k <= b; ++k) {
+      if (f.row(k).norm() > f.row(largest).norm()) largest = k;
+    }
+    const Eigen::VectorXd qk = q.row(largest).transpose();
+    const Eigen::Vector3d pk = p.row(largest).transpose();
+    CalcKinematics(model, qk, &kin);
+    double best = std::numeric_limits<double>::infinity();
+    for (int seg = 0; seg < model.num_segments(); ++seg) {
+      for (int j = 0; j <= 100; ++j) {
+        const double d = (CalcBodyPoint(model, qk, kin, seg, j / 100.0) - pk).norm();
+        if (d < best) {
+          best = d;
+          c.segment = seg + 1;
+          c.s = j / 100.0;
+        }
+      }
+    }
+    contacts.push_back(c);
+  }
+  return contacts;
 }
 
 std::vector<std::string> ContactScoreColumns() {

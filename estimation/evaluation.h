@@ -68,6 +68,7 @@
 #include <vector>
 
 #include "problems/csv_table.h"
+#include "problems/robot_model.h"
 
 namespace softdob {
 
@@ -82,7 +83,8 @@ struct TrueContact {
   std::string kind = "push";                        // "push", "pole", "table"
 };
 
-// contacts.csv's kind code: "push" 0, "pole" 1, "table" 2; anything else -1.
+// contacts.csv's kind code: "push" 0, "pole" 1, "table" 2; anything else -1 (e.g. "log",
+// a contact found in a log's truth by ContactsFromTruth).
 int ContactKindCode(const std::string& kind);
 // The inverse; "" for a code outside 0..2.
 std::string ContactKindName(int code);
@@ -172,6 +174,18 @@ struct Evaluation {
 Evaluation EvaluateEvents(const std::vector<TrueContact>& contacts,
                           const std::vector<ScoredEvent>& events, const Eigen::VectorXd& t_truth,
                           const Eigen::MatrixXd& f_truth, const EvaluationOptions& options = {});
+
+// True contacts from a log's per-sample truth (softdob_twin's and softdob_simulate's logs
+// carry f_ext0..2 and p_ext0..2 but no contacts.csv), the MuJoCo twin's rule: maximal runs
+// of ||f|| > threshold [N], gaps up to merge_gap [s] merged; t_on / t_off their first and
+// last sample; force the mean over the run's middle half; segment and s the body point
+// nearest to p at the run's largest-force sample, at that sample's q (q_clean when the log
+// has it: the truth), searched on a grid of 101 fractions per segment (s to 0.01); kind
+// "log". t (N), q (N x nq), f and p (N x 3). CHECKs sizes.
+std::vector<TrueContact> ContactsFromTruth(const Model& model, const Eigen::VectorXd& t,
+                                           const Eigen::MatrixXd& q, const Eigen::MatrixXd& f,
+                                           const Eigen::MatrixXd& p, double threshold = 0.01,
+                                           double merge_gap = 0.3);
 
 // The per-contact table of softdob_estimate's contacts.csv and summary.json (issue 22): one
 // row per true contact (the contacts vector's order) with its EventMatch by the rules above,

@@ -165,8 +165,11 @@ DEFINE_string(contacts, "",
               "True contacts (contacts.csv of the twins: contact, kind, t_on, t_off [s], segment, "
               "s, f0..2 [N]) to score the events against (evaluation.h, the protocol of "
               "softdob_reproduce). Default: NAME_contacts.csv next to a log NAME_log.csv "
-              "(softdob_mujoco_twin's), if there is one; none: do not score. Writes "
-              "OUT/contacts.csv and summary.json's contacts block; needs detection.");
+              "(softdob_mujoco_twin's) if there is one, else the log's own truth when it has "
+              "f_ext0..2 and p_ext0..2 (softdob_twin, softdob_simulate: runs of ||f_ext|| > "
+              "0.01 N, the body point nearest p_ext at q_clean; ContactsFromTruth); log: that "
+              "always; none: do not score. Writes OUT/contacts.csv and summary.json's contacts "
+              "block; needs detection.");
 DEFINE_double(onset_tolerance, 0.2,
               "--contacts: an event starting up to this long [s] before a contact's onset "
               "still belongs to it (the protocol's tolerance), >= 0.");
@@ -380,9 +383,10 @@ int64_t RunOverLog(const MotionLog& log, const EstimateCsvLayout& layout, Estima
   return above_on;
 }
 
-// --contacts: the file given, or NAME_contacts.csv next to a log NAME_log.csv; "" none.
+// --contacts: the file given, or NAME_contacts.csv next to a log NAME_log.csv; "" none
+// (then, by default, the log's truth).
 std::string ContactsFile() {
-  if (FLAGS_contacts == "none") return "";
+  if (FLAGS_contacts == "none" || FLAGS_contacts == "log") return "";
   if (!FLAGS_contacts.empty()) return FLAGS_contacts;
   const std::string suffix = "_log.csv";
   const std::string& log = FLAGS_log;
@@ -397,10 +401,16 @@ std::string ContactsFile() {
 // writes OUT/contacts.csv; returns summary.json's contacts block (null without contacts).
 nlohmann::json ScoreContacts(const Estimator& est, const MotionLog& log,
                              const std::filesystem::path& out, std::vector<TrueContact>* list) {
-  const std::string file = ContactsFile();
+  std::string file = ContactsFile();
+  const bool from_log = file.empty() && FLAGS_contacts != "none" && log.HasColumns("f_ext", 3) &&
+                        log.HasColumns("p_ext", 3);
+  if (FLAGS_contacts == "log" && !from_log) {
+    throw InputError(FLAGS_log, 0, "--contacts=log", "the log has no f_ext0..2 and p_ext0..2");
+  }
+  if (from_log) file = FLAGS_log + " (f_ext, p_ext)";
   if (file.empty()) return nullptr;
   if (!est.detector()) {
-    if (FLAGS_contacts.empty()) {  // found beside the log: say so, and go on without scoring
+    if (FLAGS_contacts.empty()) {  // found by default: say so, and go on without scoring
       LOG(INFO) << file << ": not scored (scoring contacts needs detection: --calibration_log or --covariance)";
       return nullptr;
     }
@@ -410,7 +420,12 @@ nlohmann::json ScoreContacts(const Estimator& est, const MotionLog& log,
   eo.onset_tolerance = FLAGS_onset_tolerance;
   eo.min_true_force = FLAGS_min_true_force;
   if (std::string e; !eo.IsValid(&e)) throw InputError("", 0, "--onset_tolerance/--min_true_force", e);
-  const std::vector<TrueContact> contacts = ReadContacts(file);
+  const Eigen::MatrixXd& q_truth =
+      log.HasColumns("q_clean", est.model().nq()) ? log.table.Columns("q_clean") : log.q;
+  const std::vector<TrueContact> contacts =
+      from_log ? ContactsFromTruth(est.model(), log.t, q_truth, log.table.Columns("f_ext"),
+                                   log.table.Columns("p_ext"))
+               : ReadContacts(file);
   *list = contacts;
   const std::vector<ScoredEvent> events = ScoredEventsOf(est.events(), est.options().localise);
   Eigen::MatrixXd f(0, 3);

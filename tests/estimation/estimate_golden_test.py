@@ -17,7 +17,7 @@ with the golden files:
   - JSON: the same keys, the same types, numbers within REL_TOL relative, the rest equal.
     summary.json is stored without wall_seconds (timing) and without the fields that are
     file paths (model, log, gp, gains_file, detection.covariance_file,
-    detection.calibration.log), which depend on where the repository is.
+    detection.calibration.log, contacts.file), which depend on where the repository is.
 Why a tolerance and not byte equality: the GP's dense kernels are chosen by CPU at run
 time (learning/, SSE2, AVX2 + FMA or AVX-512; SOFTDOB_DENSE_ISA), so another CPU may
 round the last bits differently. On the machine that wrote the goldens the test reports 0
@@ -52,7 +52,8 @@ REL_TOL = 1e-12
 THIN = 10  # estimate.csv: every THIN-th row plus the last
 MAX_REPORTED = 10  # differences printed per file
 PATH_KEYS = {("model",), ("log",), ("gp",), ("gains_file",), ("wall_seconds",),
-             ("detection", "covariance_file"), ("detection", "calibration", "log")}
+             ("detection", "covariance_file"), ("detection", "calibration", "log"),
+             ("contacts", "file")}
 
 # name -> arguments ({D}: data folder, {E}: expected folder). Order matters for --update:
 # constant_tips_cov reads learned_pole's golden covariance.json.

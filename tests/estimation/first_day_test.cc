@@ -369,6 +369,35 @@ TEST(Localisation, ChiSquareIsNormalisedByThePredictedCovariance) {
   }
 }
 
+// Without a contacts file the contacts come from the log's own truth (f_ext, p_ext: the
+// pressure twin writes no contacts.csv): on the pole log they are the hand-checked ones
+// (catches a wrong threshold or merge: other times; the nearest-point search: another
+// segment or s), and the table is the same as with the file up to s (0.50/0.50/0.49 by
+// hand from z / (L0 + dL), here the nearest of 101 grid points).
+TEST_F(FirstDayTest, ContactsFromTheLogsTruthAreTheHandCheckedOnes) {
+  const CommandResult r = Estimate(
+      "pole", "--model=" + kGolden + "/model.yaml --log=" + kGolden + "/pole.csv --observer=learned "
+              "--gamma0=0.5 --gp=" + kGolden + "/gp.yaml --gp_input=u --point=3:1 --calibration_log=" +
+              kGolden + "/cal.csv --calibration_motion=false");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const CsvTable t = ReadCsv(Path("pole/contacts.csv"));
+  const std::vector<TrueContact> hand = ReadContacts(kGolden + "/pole_contacts.csv");
+  ASSERT_EQ(t.rows(), 3);
+  for (int i = 0; i < 3; ++i) {
+    SCOPED_TRACE("contact " + std::to_string(i + 1));
+    EXPECT_EQ(t.data(i, t.ColumnIndex("t_on")), hand[i].t_on);
+    EXPECT_EQ(t.data(i, t.ColumnIndex("t_off")), hand[i].t_off);
+    EXPECT_EQ(t.data(i, t.ColumnIndex("segment")), 1);
+    EXPECT_NEAR(t.data(i, t.ColumnIndex("s")), hand[i].s, 0.03);
+    EXPECT_NEAR(t.data(i, t.ColumnIndex("f_true_norm")), hand[i].force.norm(), 1e-9);
+    EXPECT_EQ(t.data(i, t.ColumnIndex("kind")), -1);  // "log": not a twin's kind
+    EXPECT_EQ(t.data(i, t.ColumnIndex("status")), 0);
+  }
+  const nlohmann::json c = ReadJson(Path("pole/summary.json"))["contacts"];
+  EXPECT_EQ(c["per_contact"][0]["kind"], "log");
+  EXPECT_NE(c["file"].get<std::string>().find("(f_ext, p_ext)"), std::string::npos);
+}
+
 // ContactScoreTable's columns on a case with a wrong segment, a masked and a missed contact
 // (catches columns wired to the wrong EventMatch field).
 TEST(ContactScoreTable, WrongSegmentMaskedAndMissed) {
