@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -268,12 +269,19 @@ void CalcNoiseCovariance(const Eigen::VectorXd& t, const Eigen::MatrixXd& u,
   Eigen::MatrixXd noise = Eigen::MatrixXd::Zero(nq, nq);
   Eigen::Index hold_start = 0;
   auto close_window = [&](Eigen::Index end) {  // samples [hold_start, end)
+    // A hold the log meant to have at this gain: at least the settle time long (shorter
+    // runs of u are motion: a ramp's samples, the steps of a motion segment).
+    const double length = t[end - 1] - t[hold_start];
+    if (length >= times.hold_settle) ++out->holds;
+    out->longest_hold = std::max(out->longest_hold, length);
     Eigen::Index k0 = hold_start;
     while (k0 < end && t[k0] - t[hold_start] < times.hold_settle) ++k0;
     while (k0 < end && t[k0] - t[0] < times.settle) ++k0;
-    if (end - k0 < 3) return;
-    const double T = t[end - 1] - t[k0];
-    if (T < times.min_window) return;
+    const double T = k0 < end ? t[end - 1] - t[k0] : 0.0;
+    if (end - k0 < 3 || T < times.min_window) {
+      if (length >= times.hold_settle) out->short_hold_time += T;  // settled, but too short
+      return;
+    }
     const Eigen::MatrixXd block = tau_hat.middleRows(k0, end - k0);
     const Eigen::RowVectorXd mean = block.colwise().mean();
     const Eigen::MatrixXd d = block.rowwise() - mean;
@@ -290,11 +298,12 @@ void CalcNoiseCovariance(const Eigen::VectorXd& t, const Eigen::MatrixXd& u,
     }
   }
   close_window(N);
+  out->model.gamma = 1.0 / times.tau_c;
+  out->hold_settle_time = times.hold_settle;
+  out->min_window = times.min_window;
+  out->u_tolerance = u_tolerance;
   if (out->windows == 0) {
-    throw InputError("", 0, "calibration log",
-                     "no hold window of at least " + std::to_string(times.min_window) +
-                         " s with u constant (after " + std::to_string(times.hold_settle) +
-                         " s of settling)");
+    throw InputError("", 0, "calibration log", "no hold window: " + HoldRequirementText(*out));
   }
   out->noise_cov = noise / out->window_time;
   out->noise_cov = 0.5 * (out->noise_cov + out->noise_cov.transpose());
@@ -569,6 +578,25 @@ CovarianceCalibration CalibrateTauCovariance(const Eigen::VectorXd& t, const Eig
   out.model.use_gp_variance = has_gp;
   out.model.gp_variance_scale = kappa;
   return out;
+}
+
+std::string HoldRequirementText(const CovarianceCalibration& c) {
+  std::ostringstream m;
+  m << c.windows << " of " << c.holds << " holds (u within " << c.u_tolerance
+    << " of its value at the hold's start) calibrated the noise term; at gamma = "
+    << c.model.gamma << " 1/s a hold must last " << c.hold_settle_time + c.min_window
+    << " s: " << c.hold_settle_time << " s of settling (5 / gamma, --calibration_settle) and a "
+    << c.min_window << " s window (4 / gamma, --calibration_min_window); the longest hold "
+    << "lasted " << c.longest_hold << " s; the " << c.holds - c.windows << " short holds had "
+    << c.short_hold_time << " s settled, the windows " << c.window_time << " s";
+  return m.str();
+}
+
+std::string CalibrationHoldWarning(const CovarianceCalibration& c) {
+  if (c.windows >= 2 && c.short_hold_time <= c.window_time) return "";
+  return HoldRequirementText(c) +
+         (c.windows < 2 ? " (fewer than 2 windows: a noise term from one posture)" : "") +
+         ". Record longer holds, or shorten --calibration_settle / --calibration_min_window";
 }
 
 Eigen::Matrix3d CalcForceCovariance(CartesianForceMapper* mapper, const Eigen::VectorXd& q,
