@@ -372,6 +372,9 @@ std::string IdentificationOptions::Validate() const {
   if (max_iterations < 1) return "max_iterations must be >= 1";
   if (num_threads < 1) return "num_threads must be >= 1";
   if (sensitivity_refresh < 0) return "sensitivity_refresh must be >= 0 samples (0: exact)";
+  if (integrator == Integrator::kSdirk2 && !full_dynamics) {
+    return "integrator sdirk2 is for the full model (full_dynamics)";
+  }
   if (!(transient_time_constants >= 0)) {
     return "transient_time_constants must be >= 0 (0: no cut)";
   }
@@ -736,18 +739,58 @@ double LongestSampleInterval(const TransientWindows& tw) {
   return h;
 }
 
-// RK4 steps per sample: the fewest with h_sub |lambda| <= kMaxRk4Step for the fastest
-// eigenvalue `rate` = |lambda| (ChooseSubsteps), h the longest sample interval.
+// Steps per sample: the fewest with h_sub |lambda| <= max_step for the eigenvalue
+// `rate` = |lambda| (ChooseIntegrator), h the longest sample interval; at most 1000.
 constexpr double kMaxRk4Step = 0.25;
-int SubstepsForRate(double rate, double h) {
-  return std::min(1000, std::max(1, static_cast<int>(std::ceil(rate * h / kMaxRk4Step - 1e-12))));
+int SubstepsForRate(double rate, double h, double max_step = kMaxRk4Step) {
+  return std::min(1000, std::max(1, static_cast<int>(std::ceil(rate * h / max_step - 1e-12))));
+}
+
+// The integrator rule (identify.h, IdentificationOptions::integrator). SDIRK2's step:
+// z = h_sub |lambda| <= 1/4 on the modes that survive a sample. Its cost per step in rate
+// evaluations, against RK4's 4: two stages of 2-3 Newton iterations (one rate evaluation
+// and one LU solve each) and, with Jacobians, the sensitivities' two LU solves of 3 nq
+// right-hand sides; measured on the paper's arm (identification_benchmark
+// BM_FullShootingBlock: SDIRK2 / RK4 time per step with Jacobians) ~2x RK4's.
+constexpr double kMaxSdirkStep = 0.25;
+constexpr double kSdirkCostPerStep = 8.0;
+
+// |lambda| of the fastest mode, and of the fastest that survives a sample interval h
+// (|Re lambda| h <= 1), over the states seen so far.
+struct ModeRates {
+  double fastest = 0;
+  double surviving = 0;
+  void Add(const Eigen::VectorXcd& lambda, double h) {
+    for (int j = 0; j < lambda.size(); ++j) {
+      const double a = std::abs(lambda[j]);
+      fastest = std::max(fastest, a);
+      if (std::abs(lambda[j].real()) * h <= 1.0) surviving = std::max(surviving, a);
+    }
+  }
+};
+
+struct IntegratorChoice {
+  ShootingIntegrator integrator = ShootingIntegrator::kRk4;
+  int substeps = 1;
+};
+
+// The rule on the rates of the full model's modes (model (2): RK4 always).
+IntegratorChoice ChooseIntegratorForRates(const ModeRates& rates, double h, bool full_dynamics,
+                                          IdentificationOptions::Integrator option) {
+  using Option = IdentificationOptions::Integrator;
+  const int n_rk4 = SubstepsForRate(rates.fastest, h);
+  const int n_sd = SubstepsForRate(rates.surviving, h, kMaxSdirkStep);
+  const bool sdirk = full_dynamics && (option == Option::kSdirk2 ||
+                                       (option == Option::kAuto && kSdirkCostPerStep * n_sd < 4.0 * n_rk4));
+  if (sdirk) return {ShootingIntegrator::kSdirk2, n_sd};
+  return {ShootingIntegrator::kRk4, n_rk4};
 }
 
 // The two models compared at the start values (see CompareModels).
 struct ModelComparison {
   double tau_max = 0;     // slowest time constant [s]
   double mismatch = 0;    // largest relative distance of a mode of (2) to one of (1)
-  int full_substeps = 0;  // what the full model would need at the first window's start
+  IntegratorChoice full;  // what the full model would need at the first window's start
 };
 
 // Slowest time constant [s]: D_ii / K_ii of model (2); with full_dynamics also the
@@ -773,7 +816,9 @@ ModelComparison CompareModels(const Model& model, const TransientWindows& tw,
   Eigen::MatrixXd fx;
   if (!CalcFullModelRate(model, x0, u0, d, &xdot, &fx)) return c;
   const Eigen::VectorXcd lambda = fx.eigenvalues();
-  c.full_substeps = SubstepsForRate(lambda.cwiseAbs().maxCoeff(), h);
+  ModeRates rates;
+  rates.Add(lambda, h);
+  c.full = ChooseIntegratorForRates(rates, h, true, IdentificationOptions::Integrator::kAuto);
   const Eigen::VectorXcd mu =
       (-(d.cwiseInverse().asDiagonal() * CalcStaticForceJacobian(model, q0, u0))).eigenvalues();
   for (int i = 0; i < mu.size(); ++i) {
@@ -791,6 +836,10 @@ ModelComparison CompareModels(const Model& model, const TransientWindows& tw,
   return c;
 }
 
+const char* IntegratorLabel(ShootingIntegrator integrator) {
+  return integrator == ShootingIntegrator::kSdirk2 ? "SDIRK2" : "RK4";
+}
+
 // The warnings of the model comparison: on model (2), when inertia matters; on the full
 // model (1), when model (2) would do.
 std::string InertiaMattersWarning(const ModelComparison& c) {
@@ -800,19 +849,21 @@ std::string InertiaMattersWarning(const ModelComparison& c) {
     << 100 * kMaxQuasiStaticMismatch << " %): model (2) may misfit transients that excite "
        "that mode and bias the damping; compare with the full model (full_dynamics, "
        "--full_dynamics), which needs about "
-    << c.full_substeps << " RK4 substep(s) per sample here (its fast inertial modes); "
+    << c.full.substeps << " " << IntegratorLabel(c.full.integrator)
+    << " substep(s) per sample here; "
        "to estimate contacts on this arm use the full-dynamics observer "
        "(softdob_estimate --observer=momentum) and calibrate its covariance on a log with "
        "motion (README, which observer when)";
   return w.str();
 }
 
-std::string QuasiStaticSufficesWarning(double mismatch, int substeps) {
+std::string QuasiStaticSufficesWarning(double mismatch, const IntegratorChoice& choice) {
   std::ostringstream w;
   w << "the quasi-static model (2)'s modes are within " << 100 * mismatch
     << " % of the full model's: model (2) fits about as well at a fraction of the cost; the "
-       "full model's fast inertial modes need "
-    << substeps << " RK4 substep(s) per sample here";
+       "full model needs "
+    << choice.substeps << " " << IntegratorLabel(choice.integrator)
+    << " substep(s) per sample here";
   return w.str();
 }
 
@@ -830,17 +881,19 @@ void CutWindows(double cut, TransientWindows* tw) {
   }
 }
 
-// RK4 substeps when not given: the fewest with z = h_sub |lambda| <= kMaxRk4Step for the
-// fastest eigenvalue lambda of the rate's state Jacobian -D^-1 d(f + G - A u)/dq at the
-// start values (elastic, gravity and actuation terms), evaluated at the first and last
-// sample of every window, h the longest sample interval in the windows. For a mode
-// x' = -x / tau, RK4 makes a relative error ~z^4 / 120 in the response (3e-5 at
-// z = 0.25), far below posture noise on any step worth fitting, and is stable up to
-// z = 2.78; the paper's arm at 100 Hz gets 1.
-int ChooseSubsteps(const Model& model, const TransientWindows& tw, const Eigen::VectorXd& theta_d,
-                   bool full_dynamics, double h) {
+// The integrator and its steps (IdentificationOptions::integrator, substeps): the rates of
+// the rate's state Jacobian at the start values at the first and last sample of every
+// window (model (2): -D^-1 d(f + G - A u)/dq; the full model: CalcFullModelRate), h the
+// longest sample interval in the windows. For RK4 on a mode x' = -x / tau the relative
+// error in the response is ~z^4 / 120 (3e-5 at z = 0.25), far below posture noise on any
+// step worth fitting, and it is stable up to z = 2.78; the paper's arm at 100 Hz gets 1 on
+// model (2).
+IntegratorChoice ChooseIntegrator(const Model& model, const TransientWindows& tw,
+                                  const Eigen::VectorXd& theta_d,
+                                  const IdentificationOptions& options, double h) {
+  const bool full_dynamics = options.full_dynamics;
   const Eigen::VectorXd d_inv = (-theta_d.array()).exp();
-  double rate = 0;
+  ModeRates rates;
   for (size_t l = 0; l < tw.logs.size(); ++l) {
     const IdentLog& log = *tw.logs[l];
     for (const auto& [w0, w1] : tw.windows[l]) {
@@ -856,11 +909,16 @@ int ChooseSubsteps(const Model& model, const TransientWindows& tw, const Eigen::
           jac = d_inv.asDiagonal() * CalcStaticForceJacobian(model, log.q.row(k).transpose(),
                                                              log.u.row(k).transpose());
         }
-        rate = std::max(rate, jac.eigenvalues().cwiseAbs().maxCoeff());
+        rates.Add(jac.eigenvalues(), h);
       }
     }
   }
-  return SubstepsForRate(rate, h);
+  using Option = IdentificationOptions::Integrator;
+  if (options.substeps > 0) {
+    const bool sdirk = full_dynamics && options.integrator == Option::kSdirk2;
+    return {sdirk ? ShootingIntegrator::kSdirk2 : ShootingIntegrator::kRk4, options.substeps};
+  }
+  return ChooseIntegratorForRates(rates, h, full_dynamics, options.integrator);
 }
 
 // The output-error problem: one shooting chain per window, each interval a residual block
@@ -882,8 +940,8 @@ struct ShootingProblem {
 
 // The chain of window [w0, w1) of `log`: intervals of mlen samples.
 void AddShootingChain(const Model& model, const IdentLog& log, int w0, int w1, int mlen,
-                      const IdentificationOptions& options, int substeps, double* theta_d,
-                      ShootingProblem* sp) {
+                      const IdentificationOptions& options, const IntegratorChoice& choice,
+                      double* theta_d, ShootingProblem* sp) {
   const int nq = model.nq();
   const int n = log.samples();
   const int first_node = static_cast<int>(sp->nodes.size());
@@ -903,11 +961,11 @@ void AddShootingChain(const Model& model, const IdentLog& log, int w0, int w1, i
     ceres::CostFunction* f =
         options.full_dynamics
             ? FullShootingResidual::Create(model, tt, log.q.middleRows(k0, len),
-                                           log.u.middleRows(k0, len), substeps, has_next,
+                                           log.u.middleRows(k0, len), choice.substeps, has_next,
                                            options.continuity_weight,
-                                           options.sensitivity_refresh)
+                                           options.sensitivity_refresh, choice.integrator)
             : ShootingResidual::Create(model, tt, log.q.middleRows(k0, len),
-                                       log.u.middleRows(k0, len), substeps, has_next,
+                                       log.u.middleRows(k0, len), choice.substeps, has_next,
                                        options.continuity_weight, options.sensitivity_refresh);
     std::vector<double*> params = {sp->nodes[j]->data(), theta_d};
     if (has_next) params.push_back(sp->nodes[j + 1]->data());
@@ -923,13 +981,13 @@ void AddShootingChain(const Model& model, const IdentLog& log, int w0, int w1, i
 // Every window's chain; shooting_interval 0: one interval per window (single shooting of
 // each window).
 void AddShootingChains(const Model& model, const TransientWindows& tw,
-                       const IdentificationOptions& options, int substeps, double* theta_d,
-                       ShootingProblem* sp) {
+                       const IdentificationOptions& options, const IntegratorChoice& choice,
+                       double* theta_d, ShootingProblem* sp) {
   const int mlen = options.shooting_interval > 0 ? options.shooting_interval
                                                  : std::numeric_limits<int>::max() / 2;
   for (size_t l = 0; l < tw.logs.size(); ++l) {
     for (const auto& [w0, w1] : tw.windows[l]) {
-      AddShootingChain(model, *tw.logs[l], w0, w1, mlen, options, substeps, theta_d, sp);
+      AddShootingChain(model, *tw.logs[l], w0, w1, mlen, options, choice, theta_d, sp);
     }
   }
   for (auto& n : sp->nodes) sp->nuisance.push_back(n->data());
@@ -1041,20 +1099,20 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
     result->warnings.push_back(InertiaMattersWarning(models));
   }
   CutWindows(options.transient_time_constants * models.tau_max, &tw);
-  const int substeps = options.substeps > 0
-                           ? options.substeps
-                           : ChooseSubsteps(model, tw, theta_d, options.full_dynamics, h);
+  const IntegratorChoice choice = ChooseIntegrator(model, tw, theta_d, options, h);
   if (options.full_dynamics && models.mismatch <= kMaxQuasiStaticMismatch) {
-    result->warnings.push_back(QuasiStaticSufficesWarning(models.mismatch, substeps));
+    result->warnings.push_back(QuasiStaticSufficesWarning(models.mismatch, choice));
   }
 
   // The output-error fit.
   ShootingProblem sp;
-  AddShootingChains(model, tw, options, substeps, theta_d.data(), &sp);
+  AddShootingChains(model, tw, options, choice, theta_d.data(), &sp);
   StageReport stage;
   stage.name = "damping";
   stage.residuals = sp.n_meas;
-  stage.rk4_substeps = substeps;
+  stage.integrator = ShootingIntegratorName(choice.integrator);
+  stage.substeps = choice.substeps;
+  stage.rk4_substeps = choice.integrator == ShootingIntegrator::kRk4 ? choice.substeps : 0;
   if (sp.chains == 0) {
     result->warnings.push_back("damping not identified: no usable log");
     return;
@@ -1177,6 +1235,8 @@ std::string FormatSummaryJson(const IdentificationResult& result,
                            {"termination", s.termination},
                            {"min_relative_singular_value", s.min_relative_singular_value},
                            {"rk4_substeps", s.rk4_substeps},
+                           {"integrator", s.integrator.empty() ? json(nullptr) : json(s.integrator)},
+                           {"substeps", s.substeps},
                            {"sandwich_groups", s.sandwich_groups}});
   }
   j["rest_phases"] = json::array();

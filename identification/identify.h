@@ -106,8 +106,28 @@ struct IdentificationOptions {
   // the two models' modes are compared at the start values (identify.cc), and a warning
   // says when the other model would be the better choice.
   bool full_dynamics = false;
-  // RK4 steps per sample interval, >= 1, or 0 (default): the fewest that keep h_sub |lambda|
-  // <= 1/4 for the rate's fastest eigenvalue (identify.cc; 1 on the paper's arm at 100 Hz).
+  // How the full model's shooting intervals are integrated (full_dynamics; model (2) is
+  // always RK4): kAuto (default) picks RK4 or the L-stable SDIRK2 (identification/internal/
+  // shooting_sdirk.h) by cost, from the eigenvalues lambda of the rate's state Jacobian at
+  // the first and last sample of every window, h the longest sample interval:
+  //   RK4 needs n_rk4 = ceil(h max|lambda| / (1/4)) steps per sample (stability and a
+  //     ~z^4 / 120 relative error at z = h_sub |lambda|; at most 1000);
+  //   SDIRK2 needs n_sd = ceil(h max|lambda_s| / (1/4)) over the modes that survive a
+  //     sample, |Re lambda_s| h <= 1 (it is stable at any step; its relative error in a
+  //     mode's decay rate is ~0.04 z^2, 0.25 % at z = 1/4; a mode that decays by more than
+  //     e per sample is damped by L-stability, its error bounded by ~0.2 of its share of
+  //     the response in the sample after an input change, and the fast inertial modes'
+  //     share is ~lambda_slow / lambda_fast);
+  // and SDIRK2 is chosen when kSdirkCostPerStep n_sd < 4 n_rk4 (costs in rate evaluations
+  // per sample: RK4 4 per step; an SDIRK2 step, two Newton-solved stages with the held
+  // Jacobian, measured about kSdirkCostPerStep, identify.cc). So stiff arms (the paper's:
+  // fastest mode ~4e4 1/s, 1000 RK4 steps at 100 Hz) get SDIRK2 with a few steps, an arm
+  // without fast modes keeps RK4. With substeps > 0 and kAuto: RK4 with that many steps.
+  enum class Integrator { kAuto, kRk4, kSdirk2 };
+  Integrator integrator = Integrator::kAuto;
+  // Steps per sample interval of the damping fit, >= 1, or 0 (default): chosen as above
+  // (RK4 on model (2): the fewest that keep h_sub |lambda| <= 1/4 for the rate's fastest
+  // eigenvalue; 1 on the paper's arm at 100 Hz).
   int substeps = 0;
   double continuity_weight = 1e3;  // continuity residual weight (dimensionless)
   // Shooting Jacobians: the rate's state Jacobian re-evaluated every this many sample
@@ -172,7 +192,9 @@ struct StageReport {
   std::string termination;   // Ceres' message
   bool converged = false;
   double min_relative_singular_value = 0;  // sqrt(lambda_min / lambda_max) of the information
-  int rk4_substeps = 0;      // damping: RK4 steps per sample interval used
+  int rk4_substeps = 0;      // damping: RK4 steps per sample interval used (0: SDIRK2)
+  std::string integrator;    // damping: "rk4" or "sdirk2"
+  int substeps = 0;          // damping: steps per sample interval of that integrator
   int sandwich_groups = 0;   // independent groups of the sandwich: rest phases / windows
 };
 

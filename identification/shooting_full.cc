@@ -10,6 +10,7 @@
 
 #include "identification/internal/residuals.h"
 #include "identification/internal/shooting_rk4.h"
+#include "identification/internal/shooting_sdirk.h"
 #include "problems/dynamics.h"
 
 namespace softdob {
@@ -17,6 +18,10 @@ namespace softdob {
 namespace {
 using ShootingJet = ceres::Jet<double, ShootingResidual::kChunk>;
 }  // namespace
+
+const char* ShootingIntegratorName(ShootingIntegrator integrator) {
+  return integrator == ShootingIntegrator::kSdirk2 ? "sdirk2" : "rk4";
+}
 
 bool CalcFullModelRate(const Model& model, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
                        const Eigen::VectorXd& d, Eigen::VectorXd* xdot, Eigen::MatrixXd* fx,
@@ -82,8 +87,10 @@ bool CalcFullModelRate(const Model& model, const Eigen::VectorXd& x, const Eigen
 FullShootingResidual::FullShootingResidual(const Model& model, const Eigen::VectorXd& t,
                                            const Eigen::MatrixXd& q, const Eigen::MatrixXd& u,
                                            int substeps, bool has_next, double continuity_weight,
-                                           int sensitivity_refresh)
+                                           int sensitivity_refresh,
+                                           ShootingIntegrator integrator)
     : data_(model, t, q, u, substeps, has_next, continuity_weight, sensitivity_refresh) {
+  data_.integrator = integrator;
   const int nq = model.nq();
   mutable_parameter_block_sizes()->push_back(2 * nq);
   mutable_parameter_block_sizes()->push_back(nq);
@@ -136,7 +143,29 @@ bool FullShootingResidual::Evaluate(double const* const* p, double* r, double** 
     for (int i = 0; i < nq; ++i) r[m * nq + i] = x[i] - data_.q(m, i);
     if (want) write_rows(m * nq, nq, 1.0);
   };
-  if (!internal::IntegrateShootingInterval(data_, want, &x, &P, stage, measure)) return false;
+  if (data_.integrator == ShootingIntegrator::kSdirk2) {
+    // SDIRK2: the rate and its Jacobian (jac) at xs; the direct derivative of the rate in
+    // theta_d, [0 | -B^-1 diag(d o qd)] (2 nq x 3 nq, zero in the state columns), with
+    // B^-1 from the last rate evaluation: at the converged stage when the Jacobian is
+    // exact (refresh 0), else at the last Newton iterate, within the Newton tolerance.
+    Eigen::VectorXd u;
+    auto set_input = [&](const Eigen::VectorXd& v) { u = v; };
+    auto rate = [&](const Eigen::VectorXd& xs, bool jac, Eigen::VectorXd* k,
+                    Eigen::MatrixXd* fxs) {
+      return CalcFullModelRate(data_.model, xs, u, d, k, jac ? fxs : nullptr,
+                               want ? &binv : nullptr);
+    };
+    auto direct = [&](const Eigen::VectorXd& xs, Eigen::MatrixXd* fp) {
+      fp->setZero(nx, nx + nq);
+      fp->bottomRightCorner(nq, nq).noalias() = -binv * d.cwiseProduct(xs.tail(nq)).asDiagonal();
+    };
+    if (!internal::IntegrateShootingIntervalSdirk(data_, want, &x, &P, set_input, rate, direct,
+                                                  measure)) {
+      return false;
+    }
+  } else if (!internal::IntegrateShootingInterval(data_, want, &x, &P, stage, measure)) {
+    return false;
+  }
   if (data_.has_next) {
     const double w = data_.continuity_weight;
     for (int i = 0; i < nx; ++i) r[length * nq + i] = w * (x[i] - p[2][i]);
@@ -156,9 +185,10 @@ ceres::CostFunction* FullShootingResidual::Create(const Model& model, const Eige
                                                   const Eigen::MatrixXd& q,
                                                   const Eigen::MatrixXd& u, int substeps,
                                                   bool has_next, double continuity_weight,
-                                                  int sensitivity_refresh) {
+                                                  int sensitivity_refresh,
+                                                  ShootingIntegrator integrator) {
   return new FullShootingResidual(model, t, q, u, substeps, has_next, continuity_weight,
-                                  sensitivity_refresh);
+                                  sensitivity_refresh, integrator);
 }
 
 }  // namespace softdob

@@ -6,6 +6,8 @@
 //   identification_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -14,6 +16,9 @@
 
 #include "identification/identify.h"
 #include "identification/internal/residuals.h"
+#include "problems/model_io.h"
+#include "problems/mujoco_protocol.h"
+#include "problems/mujoco_twin.h"
 #include "problems/scenarios.h"
 #include "problems/signals.h"
 #include "problems/simulator.h"
@@ -122,6 +127,39 @@ void BM_ShootingBlock(benchmark::State& state, bool jacobians) {
     benchmark::DoNotOptimize(r.data());
   }
 }
+// One full-model shooting block (10 samples, 100 steps per sample, residuals and the three
+// Jacobian blocks, sensitivity_refresh 10 as identification's default) of the paper's
+// simulated robot with real masses (fastest mode ~4e3 1/s: RK4 is stable at 100 steps per
+// 10 ms sample), by RK4 and by SDIRK2: the time per step of each, whose ratio sets
+// kSdirkCostPerStep (identify.cc).
+void BM_FullShootingBlock(benchmark::State& state, ShootingIntegrator integrator) {
+  Model m = MakePaperSimulationModel();
+  for (auto& s : m.segments) s.mass = 0.1;
+  const int nq = m.nq(), len = 10, substeps = 100;
+  const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(len + 1, 0.0, 0.01 * len);
+  const Eigen::MatrixXd q = Eigen::MatrixXd::Constant(len, nq, 0.01);
+  const Eigen::MatrixXd u = Eigen::MatrixXd::Constant(len, m.nu(), 0.05);
+  std::unique_ptr<ceres::CostFunction> f(
+      FullShootingResidual::Create(m, t, q, u, substeps, true, 1e3, 10, integrator));
+  Eigen::VectorXd s0 = Eigen::VectorXd::Zero(2 * nq), s1 = s0;
+  s0.head(nq).setConstant(0.01);
+  Eigen::VectorXd theta = m.damping.diagonal().array().log();
+  const double* p[] = {s0.data(), theta.data(), s1.data()};
+  const int nr = f->num_residuals();
+  Eigen::VectorXd r(nr);
+  Eigen::MatrixXd j0(nr, 2 * nq), j1(nr, nq), j2(nr, 2 * nq);
+  double* jac[] = {j0.data(), j1.data(), j2.data()};
+  for (auto _ : state) {
+    CHECK(f->Evaluate(p, r.data(), jac));
+    benchmark::DoNotOptimize(r.data());
+  }
+  state.counters["us_per_step"] = benchmark::Counter(
+      len * substeps, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK_CAPTURE(BM_FullShootingBlock, rk4, ShootingIntegrator::kRk4)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FullShootingBlock, sdirk2, ShootingIntegrator::kSdirk2)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ShootingBlock, residuals, false)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_ShootingBlock, jacobians, true)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_IdentifyArm60s, statics, ArmRun{.transients = false})
@@ -135,6 +173,89 @@ void RegisterDamping(const char* name, ArmRun run) {
       ->Unit(benchmark::kMillisecond)
       ->Iterations(1);
 }
+// Issue 21's target, side by side: the full-dynamics fit (statics + damping on model (1),
+// the integrator chosen automatically) against the model (2) fit (statics + damping on
+// model (2)) of the same log, from the same initial model, CPU time of this process
+// (clock_gettime(CLOCK_PROCESS_CPUTIME_ID): one thread, so the ratio does not depend on
+// what else runs on a shared machine, unlike wall time). Counters: model2_cpu_s,
+// full_cpu_s, cost_ratio = full / model2, and the full fit's integrator steps per sample.
+// Arms: the paper's (ArmLog above) and the soft MuJoCo arm's training run
+// (data/models/soft_arm.yaml, as ident_se_calibration: mocap seed 1, rest threshold 2e-3,
+// identification's defaults otherwise). Run:
+//   identification_benchmark --benchmark_filter=CostRatio --benchmark_repetitions=3
+double ProcessCpuSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+struct CostRatioCase {
+  Model initial;
+  IdentLog log;
+  IdentificationOptions options;
+};
+
+CostRatioCase PaperArmCase() {
+  CostRatioCase c;
+  c.initial = MakePaperArmModel();
+  c.initial.stiffness *= 0.5;
+  c.initial.damping = 250.0 * Eigen::MatrixXd::Identity(9, 9);
+  c.log = ArmLog();
+  c.options.stiffness = StiffnessParametrisation::kPerSegment;
+  c.options.rest.q_threshold = 1e-3;
+  return c;
+}
+
+CostRatioCase SoftArmCase() {
+  const std::string file = std::string(SOFTDOB_SOURCE_DIR) + "/data/models/soft_arm.yaml";
+  CostRatioCase c;
+  c.initial = ReadModelFile(file);
+  const MujocoTwin twin(c.initial, ReadMujocoTruthOptions(file, c.initial.num_segments()));
+  MujocoRun run = MakeMujocoExperiment(twin, ReadMujocoProtocolOptions(file), "training");
+  run.mocap_seed = 1;
+  const MujocoLog sim = twin.Simulate(run);
+  CHECK(sim.ok) << sim.error;
+  c.log.name = "soft arm training";
+  c.log.t = sim.t;
+  c.log.q = sim.q;
+  c.log.u = sim.u;
+  c.options.rest.q_threshold = 2e-3;
+  return c;
+}
+
+void BM_FullDynamicsCostRatio(benchmark::State& state, CostRatioCase (*make)()) {
+  const CostRatioCase c = make();
+  double model2 = 0, full = 0;
+  int substeps = 0;
+  bool sdirk = false;
+  for (auto _ : state) {
+    IdentificationOptions o = c.options;
+    o.full_dynamics = false;
+    const double t0 = ProcessCpuSeconds();
+    const IdentificationResult r2 = Identify(c.initial, {c.log}, o);
+    const double t1 = ProcessCpuSeconds();
+    o.full_dynamics = true;
+    const IdentificationResult r1 = Identify(c.initial, {c.log}, o);
+    const double t2 = ProcessCpuSeconds();
+    benchmark::DoNotOptimize(r2.model.damping(0, 0) + r1.model.damping(0, 0));
+    model2 = t1 - t0;
+    full = t2 - t1;
+    substeps = r1.stages.back().substeps;
+    sdirk = r1.stages.back().integrator == "sdirk2";
+  }
+  state.counters["model2_cpu_s"] = model2;
+  state.counters["full_cpu_s"] = full;
+  state.counters["cost_ratio"] = full / model2;
+  state.counters["full_substeps"] = substeps;
+  state.counters["full_sdirk2"] = sdirk;
+}
+BENCHMARK_CAPTURE(BM_FullDynamicsCostRatio, paper_arm, PaperArmCase)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_FullDynamicsCostRatio, soft_arm, SoftArmCase)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
+
 const bool registered = [] {
   RegisterDamping("with_damping_default_1thread", {});
   RegisterDamping("with_damping_default_2threads", {.threads = 2});

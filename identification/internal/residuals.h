@@ -145,6 +145,13 @@ class StaticRestResidual {
 Eigen::MatrixXd CalcStaticForceJacobian(const Model& model, const Eigen::VectorXd& q,
                                         const Eigen::VectorXd& u);
 
+// How a shooting interval is integrated: classical RK4 (shooting_rk4.h; explicit, stable
+// for h |lambda| <= 2.78) or Alexander's L-stable SDIRK2 (shooting_sdirk.h; implicit, any
+// step, order 2). FullShootingResidual takes either; ShootingResidual is RK4 only (model
+// (2) on the paper's arm needs one RK4 step per sample).
+enum class ShootingIntegrator { kRk4, kSdirk2 };
+const char* ShootingIntegratorName(ShootingIntegrator integrator);  // "rk4", "sdirk2"
+
 // The data of one shooting interval, shared by ShootingResidual and FullShootingResidual:
 // t: length + 1 sample times, q: length measured postures (rows), u: length inputs (held
 // over each interval), RK4 substeps per interval, whether a continuity residual to the
@@ -162,6 +169,7 @@ struct ShootingData {
   bool has_next;
   double continuity_weight;
   int refresh;
+  ShootingIntegrator integrator = ShootingIntegrator::kRk4;
 };
 
 // Output error by multiple shooting on the quasi-static model (2) without contact:
@@ -209,13 +217,16 @@ class ShootingResidual : public ceres::CostFunction {
 // Output error by shooting on the full model (1) without contact, for arms whose inertia
 // matters (damping ratio D / (2 sqrt(K B)) of order 1 or less), state x = (q, qd):
 //     qdd = B(q)^-1 (A(q) u - f(q) - G(q) - C(q, qd) qd - D qd),  D = diag(exp(theta_d)),
-// integrated with classical RK4 as ShootingResidual (u held over each sample interval)
-// from the node state s_j = (q, qd) over `length` sample intervals.
+// integrated with classical RK4 as ShootingResidual, or with the L-stable SDIRK2
+// (`integrator`, shooting_sdirk.h: the step set by accuracy, not by the fast inertial
+// modes), `substeps` steps per sample interval, u held over each sample interval, from the
+// node state s_j = (q, qd) over `length` sample intervals.
 // Residuals:  q(t_{k0+m}) - q_{k0+m}, m = 0..length-1 (nq each) [m]   and, with a next
 //             node, w_c (x(t_{k0+length}) - s_{j+1}) (2 nq) [m, m/s].
 // Parameter blocks: s_j (2 nq), theta_d (nq), then s_{j+1} (2 nq) when has_next.
-// Jacobians by forward sensitivities through the RK4 stages, P = dx/d(s_j, theta_d)
-// (2 nq x 3 nq). The rate's state Jacobian: with a the stage's acceleration, R(q, qd) =
+// Jacobians by forward sensitivities through the stages, P = dx/d(s_j, theta_d)
+// (2 nq x 3 nq; for SDIRK2 the derivative of the converged stage equations,
+// shooting_sdirk.h). The rate's state Jacobian: with a the stage's acceleration, R(q, qd) =
 // B(q) a + C(q, qd) qd + D qd + f(q) + G(q) - A(q) u gives da/dx = -B^-1 dR/dx; dR/dq of
 // B a + f + G - A u by one ceres::Jet pass per 12 coordinates, and the Coriolis term
 // C(q, qd) qd (problems/ computes it in double only) by central differences: exact to
@@ -225,7 +236,8 @@ class FullShootingResidual : public ceres::CostFunction {
  public:
   FullShootingResidual(const Model& model, const Eigen::VectorXd& t, const Eigen::MatrixXd& q,
                        const Eigen::MatrixXd& u, int substeps, bool has_next,
-                       double continuity_weight, int sensitivity_refresh = 0);
+                       double continuity_weight, int sensitivity_refresh = 0,
+                       ShootingIntegrator integrator = ShootingIntegrator::kRk4);
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
@@ -233,7 +245,8 @@ class FullShootingResidual : public ceres::CostFunction {
   static ceres::CostFunction* Create(const Model& model, const Eigen::VectorXd& t,
                                      const Eigen::MatrixXd& q, const Eigen::MatrixXd& u,
                                      int substeps, bool has_next, double continuity_weight,
-                                     int sensitivity_refresh = 0);
+                                     int sensitivity_refresh = 0,
+                                     ShootingIntegrator integrator = ShootingIntegrator::kRk4);
 
  private:
   ShootingData data_;

@@ -58,10 +58,14 @@ DEFINE_bool(full_dynamics, false,
 DEFINE_int32(sensitivity_refresh, 10,
              "Damping stage: samples between evaluations of the rate's state Jacobian (held "
              "in between; the fit's residuals stay exact); 0: exact RK4 sensitivities.");
+DEFINE_string(integrator, "auto",
+              "Full model's damping fit (--full_dynamics): auto (RK4 or the L-stable SDIRK2, "
+              "whichever costs fewer rate evaluations for the arm's modes; identify.h), rk4 or "
+              "sdirk2. Model (2) always uses RK4.");
 DEFINE_int32(substeps, 0,
-             "RK4 steps per sample interval of the damping fit, >= 1; 0: the fewest with "
-             "h |lambda| <= 1/4 for the fastest eigenvalue of model (2)'s state Jacobian (1 on "
-             "the paper's arm at 100 Hz).");
+             "Steps per sample interval of the damping fit, >= 1 (with --integrator=auto: RK4 "
+             "steps); 0: chosen from the modes at the start values (RK4: h |lambda| <= 1/4 for "
+             "the fastest eigenvalue, 1 on the paper's arm at 100 Hz with model (2)).");
 DEFINE_double(transient_time_constants, 5.0,
               "Damping fit: each window ends at most this many of the slowest time constants "
               "D_ii / K_ii after its last input change (0.3 % of the information about D lies "
@@ -100,7 +104,10 @@ void PrintStageProgress(const IdentificationResult& result) {
   std::cerr << " -> " << s.rms_after << (s.name == "statics" ? " N" : " m")
             << ", " << s.iterations << " iterations (" << (s.converged ? "converged" : s.termination)
             << "), " << s.seconds << " s";
-  if (s.rk4_substeps > 0) std::cerr << ", " << s.rk4_substeps << " RK4 substep(s)";
+  if (s.substeps > 0) {
+    std::cerr << ", " << s.substeps << (s.integrator == "sdirk2" ? " SDIRK2" : " RK4")
+              << " substep(s)";
+  }
   std::cerr << "\n";
 }
 
@@ -145,6 +152,16 @@ int Run() {
   options.transient_window = FLAGS_transient_window;
   options.sensitivity_refresh = FLAGS_sensitivity_refresh;
   options.substeps = FLAGS_substeps;
+  if (FLAGS_integrator == "auto") {
+    options.integrator = IdentificationOptions::Integrator::kAuto;
+  } else if (FLAGS_integrator == "rk4") {
+    options.integrator = IdentificationOptions::Integrator::kRk4;
+  } else if (FLAGS_integrator == "sdirk2") {
+    options.integrator = IdentificationOptions::Integrator::kSdirk2;
+  } else {
+    throw InputError("", 0, "--integrator",
+                     "expected auto, rk4 or sdirk2, got '" + FLAGS_integrator + "'");
+  }
   options.transient_time_constants = FLAGS_transient_time_constants;
   options.rank_tolerance = FLAGS_rank_tolerance;
   options.num_threads = FLAGS_threads;
@@ -188,7 +205,10 @@ int Run() {
   for (const auto& s : result.stages) {
     std::cout << s.name << ": rms " << s.rms_before << " -> " << s.rms_after << ", "
               << s.iterations << " iterations, " << s.seconds << " s";
-    if (s.rk4_substeps > 0) std::cout << ", " << s.rk4_substeps << " RK4 substep(s)";
+    if (s.substeps > 0) {
+      std::cout << ", " << s.substeps << (s.integrator == "sdirk2" ? " SDIRK2" : " RK4")
+                << " substep(s)";
+    }
     std::cout << "\n";
   }
   return 0;

@@ -8,3 +8,4 @@ softdob_add_test(identification_robust_loss_test SOURCES robust_loss_test.cc DEP
 softdob_add_test(identification_nonfinite_test SOURCES nonfinite_test.cc DEPS softdob::identification)
 softdob_add_test(identification_standard_errors_test SOURCES standard_errors_test.cc
   DEPS softdob::identification)
+softdob_add_test(identification_sdirk_test SOURCES sdirk_test.cc DEPS softdob::identification)
