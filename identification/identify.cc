@@ -827,9 +827,13 @@ ModelComparison CompareModels(const Model& model, const TransientWindows& tw,
     if (std::abs(mu[i]) > 0) c.mismatch = std::max(c.mismatch, best / std::abs(mu[i]));
   }
   if (full_dynamics) {
+    // Decaying modes only: the start of a window is rarely an equilibrium of its input, and
+    // there the linearisation can have modes with Re lambda >= 0 (0.7 1/s on the paper's
+    // arm) that say nothing about how long the response takes to settle; counting them
+    // made the full model's windows 3x longer than model (2)'s on that arm.
     double slowest = std::numeric_limits<double>::infinity();
     for (int j = 0; j < lambda.size(); ++j) {
-      if (std::abs(lambda[j].real()) > 0) slowest = std::min(slowest, std::abs(lambda[j].real()));
+      if (lambda[j].real() < 0) slowest = std::min(slowest, -lambda[j].real());
     }
     if (std::isfinite(slowest)) c.tau_max = std::max(c.tau_max, 1.0 / slowest);
   }

@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -242,6 +243,13 @@ void BM_FullDynamicsCostRatio(benchmark::State& state, CostRatioCase (*make)()) 
     full = t2 - t1;
     substeps = r1.stages.back().substeps;
     sdirk = r1.stages.back().integrator == "sdirk2";
+    for (const auto* r : {&r2, &r1}) {
+      for (const StageReport& st : r->stages) {
+        std::fprintf(stderr, "%s %s: %d residuals, %d iterations, %.3g s, %s x%d\n",
+                     r == &r2 ? "model (2)" : "full", st.name.c_str(), st.residuals,
+                     st.iterations, st.seconds, st.integrator.c_str(), st.substeps);
+      }
+    }
   }
   state.counters["model2_cpu_s"] = model2;
   state.counters["full_cpu_s"] = full;

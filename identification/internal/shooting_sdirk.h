@@ -69,17 +69,21 @@ struct SdirkMatrix {
   }
 };
 
-// Whether every |dz_i| is within the Newton tolerance (see above).
+// Whether every |dz_i| is within `factor` times the Newton tolerance (see above).
 inline bool NewtonConverged(const Eigen::VectorXd& dz, const Eigen::VectorXd& z,
-                            const Eigen::VectorXd& x) {
+                            const Eigen::VectorXd& x, double factor = 1.0) {
   const double floor = kNewtonFloor * x.cwiseAbs().maxCoeff();
   for (int i = 0; i < dz.size(); ++i) {
-    if (std::abs(dz[i]) > kNewtonTolerance * (std::abs(x[i]) + std::abs(z[i])) + floor) {
+    if (std::abs(dz[i]) > factor * (kNewtonTolerance * (std::abs(x[i]) + std::abs(z[i])) + floor)) {
       return false;
     }
   }
   return true;
 }
+// A stalled iteration within this factor of the tolerance has reached round-off (a
+// velocity at rest, computed from forces that cancel to 1e-3 of their size, is not
+// resolved to 1e-11 of itself) and is accepted; further out it refreshes the Jacobian.
+constexpr double kNewtonRoundOffFactor = 1e3;
 
 // Solves z = e + h gamma f(x + z) for z (in: the initial guess) with Newton's method on
 // *m (refreshed at x + z once, when the iteration stalls). rate(xs, jac, &f, fx) as in
@@ -101,6 +105,7 @@ bool SolveSdirkStage(const Eigen::VectorXd& x, const Eigen::VectorXd& e, double 
     const bool stalled = since >= kMaxNewtonIterations || (since > 0 && size > 0.5 * last);
     last = size;
     if (!stalled) continue;
+    if (NewtonConverged(dz, *z, x, kNewtonRoundOffFactor)) return true;
     if (fresh) return false;
     Eigen::VectorXd f_unused;
     if (!rate(x + *z, true, &f_unused, &m->J)) return false;

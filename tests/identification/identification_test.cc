@@ -309,8 +309,10 @@ TEST(GradientCheck, FullShootingResidual) {
 
 // Where inertia matters (InertialLog: damping ratios from 0.1, printed below), the
 // quasi-static fit of a noise-free full-model (1) log is biased and says
-// so in a warning, while the full-model fit recovers the damping (to 1e-4 relative: the
-// CVODE log's tolerance and the fit's RK4 error; measured below).
+// so in a warning, while the full-model fit recovers the damping: with the integrator
+// chosen automatically (SDIRK2 here, identify.h) to 3e-3 relative, the bound its rule
+// states for SDIRK2's bias (0.04 z^2 at z <= 1/4; measured 9.8e-4), and with RK4 forced to
+// 1e-4 (the CVODE log's tolerance and RK4's ~z^4 / 120 error; measured below).
 TEST(Recovery, FullDynamicsDampingWhereInertiaMatters) {
   const Model truth = TruthModel(kInertialMass);
   Eigen::MatrixXd b;
@@ -333,26 +335,31 @@ TEST(Recovery, FullDynamicsDampingWhereInertiaMatters) {
   log.t.conservativeResize(samples);
   log.q.conservativeResize(samples, Eigen::NoChange);
   log.u.conservativeResize(samples, Eigen::NoChange);
-  auto fit = [&](bool full_dynamics) {
+  auto fit = [&](bool full_dynamics, IdentificationOptions::Integrator integrator) {
     IdentificationResult r;
     r.model = InitialGuess(truth);
     r.model.stiffness = truth.stiffness;
     o.full_dynamics = full_dynamics;
+    o.integrator = integrator;
     IdentifyDamping({log}, o, &r);
     return r;
   };
-  const IdentificationResult qs = fit(false);
-  const IdentificationResult full = fit(true);
-  double qs_err = 0, full_err = 0;
-  for (int i = 0; i < 6; ++i) {
-    qs_err = std::max(qs_err, RelErr(qs.model.damping(i, i), truth.damping(i, i)));
-    full_err = std::max(full_err, RelErr(full.model.damping(i, i), truth.damping(i, i)));
-  }
-  std::cout << "damping, worst relative error: quasi-static " << qs_err << ", full model "
-            << full_err << " (" << full.stages.back().rk4_substeps << " RK4 substeps, "
-            << full.stages.back().iterations << " iterations, " << full.stages.back().seconds
-            << " s)\n";
-  EXPECT_LT(full_err, 1e-4);
+  using Integrator = IdentificationOptions::Integrator;
+  const IdentificationResult qs = fit(false, Integrator::kAuto);
+  const IdentificationResult full = fit(true, Integrator::kAuto);
+  const IdentificationResult rk4 = fit(true, Integrator::kRk4);
+  auto worst = [&](const IdentificationResult& r) {
+    double err = 0;
+    for (int i = 0; i < 6; ++i) err = std::max(err, RelErr(r.model.damping(i, i), truth.damping(i, i)));
+    const StageReport& s = r.stages.back();
+    std::cout << "damping, worst relative error " << err << " (" << s.integrator << " x"
+              << s.substeps << ", " << s.iterations << " iterations, " << s.seconds << " s)\n";
+    return err;
+  };
+  const double qs_err = worst(qs), full_err = worst(full), rk4_err = worst(rk4);
+  EXPECT_EQ(full.stages.back().integrator, "sdirk2");
+  EXPECT_LT(full_err, 3e-3);
+  EXPECT_LT(rk4_err, 1e-4);
   EXPECT_GT(qs_err, 0.05);
   bool warned = false;
   for (const auto& w : qs.warnings) warned |= w.find("inertia matters") != std::string::npos;

@@ -262,7 +262,7 @@ TEST(Sdirk, FullDynamicsFitOfAStiffArm) {
   std::mt19937_64 rng(21);
   std::uniform_real_distribution<double> pressure(0.0, 1e5);
 #if defined(__SANITIZE_ADDRESS__)
-  const double hold = 0.4;  // ASan at -O1 costs ~15x
+  const double hold = 0.3;  // ASan at -O1 costs ~15x
 #else
   const double hold = 1.0;
 #endif
