@@ -52,11 +52,12 @@ constexpr double kSdirkGamma = 0.29289321881345247560;  // 1 - 1/sqrt(2)
 // Newton: relative tolerance on the stage increment (far below the method's truncation
 // error, ~0.04 (h lambda)^3 relative per step, and below the 1e-6-relative central
 // differences the sensitivity test uses), an absolute floor relative to the state's size
-// for a stage at rest, and the iterations before the Jacobian is refreshed (or, when it is
-// fresh, the stage is declared failed: a diverging trial step).
+// for a stage at rest, the iterations before the Jacobian is refreshed and the refreshes
+// before the stage is declared failed (a diverging trial step).
 constexpr double kNewtonTolerance = 1e-11;
 constexpr double kNewtonFloor = 1e-14;
-constexpr int kMaxNewtonIterations = 12;
+constexpr int kMaxNewtonIterations = 8;
+constexpr int kMaxNewtonRefreshes = 3;
 
 // The iteration matrix M = I - h gamma J and its LU, for the J it was built from.
 struct SdirkMatrix {
@@ -86,15 +87,18 @@ inline bool NewtonConverged(const Eigen::VectorXd& dz, const Eigen::VectorXd& z,
 constexpr double kNewtonRoundOffFactor = 1e3;
 
 // Solves z = e + h gamma f(x + z) for z (in: the initial guess) with Newton's method on
-// *m (refreshed at x + z once, when the iteration stalls). rate(xs, jac, &f, fx) as in
-// IntegrateShootingIntervalSdirk. On return *f = f(x + z) at the last iterate. False when
-// a rate evaluation failed or Newton did not converge with a fresh Jacobian.
+// *m, refreshing m's Jacobian at the current iterate (at most kMaxNewtonRefreshes times)
+// when the iteration stalls: |dz| shrinks by less than half, or kMaxNewtonIterations
+// iterations since the last refresh (a Jacobian from far away, e.g. from before the fast
+// transient that follows an input step, converges linearly and slowly). rate(xs, jac, &f,
+// fx) as in IntegrateShootingIntervalSdirk. On return *f = f(x + z) at the last iterate.
+// False when a rate evaluation failed or Newton did not converge.
 template <typename Rate>
 bool SolveSdirkStage(const Eigen::VectorXd& x, const Eigen::VectorXd& e, double h,
                      const Rate& rate, SdirkMatrix* m, Eigen::VectorXd* z, Eigen::VectorXd* f) {
-  bool fresh = false;
+  int refreshes = 0;
   double last = std::numeric_limits<double>::infinity();
-  for (int it = 0, since = 0; it < 2 * kMaxNewtonIterations; ++it, ++since) {
+  for (int since = 0; refreshes <= kMaxNewtonRefreshes; ++since) {
     if (!rate(x + *z, false, f, nullptr)) return false;
     // g(z) = z - e - h gamma f(x + z);  M dz = -g
     const Eigen::VectorXd dz = m->lu.solve(e + (h * kSdirkGamma) * *f - *z);
@@ -106,11 +110,10 @@ bool SolveSdirkStage(const Eigen::VectorXd& x, const Eigen::VectorXd& e, double 
     last = size;
     if (!stalled) continue;
     if (NewtonConverged(dz, *z, x, kNewtonRoundOffFactor)) return true;
-    if (fresh) return false;
+    if (refreshes++ == kMaxNewtonRefreshes) break;
     Eigen::VectorXd f_unused;
     if (!rate(x + *z, true, &f_unused, &m->J)) return false;
     m->Factor(h);
-    fresh = true;
     since = -1;
     last = std::numeric_limits<double>::infinity();
   }

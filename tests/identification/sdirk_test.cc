@@ -318,5 +318,41 @@ TEST(Sdirk, FullDynamicsFitOfAStiffArm) {
   EXPECT_TRUE(err_finer < err / 2.5 || err < 1e-6) << err << " -> " << err_finer;
 }
 
+// The automatic choice keeps RK4 where it is cheaper: the paper's simulated robot with 10 kg
+// per segment (no fast inertial modes: RK4 needs 1 step per 10 ms sample, SDIRK2 1 step of
+// twice the cost) gets RK4; with the real 0.1 kg (fastest mode ~4e3 1/s: ~20 RK4 steps
+// against 2 SDIRK2 steps) SDIRK2. A rule that always picked one of them fails one case.
+TEST(Sdirk, AutomaticChoiceKeepsRk4WhereItIsCheaper) {
+  for (double mass : {10.0, 0.1}) {
+    SCOPED_TRACE(mass);
+    const Model truth = test::TruthModel(mass);
+    Scenario sc;
+    sc.name = "choice";
+    sc.model = truth;
+    sc.input = SequenceSignal({0.0}, {test::StepInputs()[0]});
+    sc.breakpoints = {0.0};
+    sc.options.duration = 0.5;
+    sc.options.sample_period = 0.01;
+    const SimulationLog sim = Simulate(sc);
+    ASSERT_TRUE(sim.ok) << sim.error;
+    IdentLog log;
+    log.name = "step";
+    log.t = sim.t;
+    log.q = sim.q_true;
+    log.u = sim.u;
+    IdentificationOptions o;
+    o.full_dynamics = true;
+    o.transient_window = 0.5;
+    o.max_iterations = 1;  // the choice is made before the fit
+    IdentificationResult r;
+    r.model = truth;
+    IdentifyDamping({log}, o, &r);
+    ASSERT_FALSE(r.stages.empty());
+    std::cout << mass << " kg: " << r.stages.back().integrator << " x" << r.stages.back().substeps
+              << "\n";
+    EXPECT_EQ(r.stages.back().integrator, mass > 1 ? "rk4" : "sdirk2");
+  }
+}
+
 }  // namespace
 }  // namespace softdob
