@@ -249,6 +249,9 @@ void BM_FullDynamicsCostRatio(benchmark::State& state, CostRatioCase (*make)()) 
                      r == &r2 ? "model (2)" : "full", st.name.c_str(), st.residuals,
                      st.iterations, st.seconds, st.integrator.c_str(), st.substeps);
       }
+      std::fprintf(stderr, "%s damping [N s/m]:", r == &r2 ? "model (2)" : "full");
+      for (int i = 0; i < r->model.nq(); ++i) std::fprintf(stderr, " %.4g", r->model.damping(i, i));
+      std::fprintf(stderr, "\n");
     }
   }
   state.counters["model2_cpu_s"] = model2;
