@@ -2,8 +2,8 @@
 #define SOFTDOB_IDENTIFICATION_INTERNAL_SHOOTING_SDIRK_H_
 // The L-stable implicit integrator of a shooting interval, with the exact forward
 // sensitivities of its discrete map; FullShootingResidual (shooting_full.cc) uses it where
-// it is cheaper than RK4 (shooting_rk4.h; the rule: ChooseShootingIntegrator, identify.cc,
-// and identify.h). Internal to identification/.
+// it is cheaper than RK4 (shooting_rk4.h; the rule: ChooseIntegrator, identify.cc, and
+// IdentificationOptions::integrator, identify.h). Internal to identification/.
 //
 // The method: Alexander's 2-stage SDIRK (R. Alexander, SIAM J. Numer. Anal. 14 (1977)),
 //     gamma | gamma      0           gamma = 1 - 1/sqrt(2)
@@ -37,7 +37,11 @@
 // derivatives of the discrete map (to the Newton tolerance); with refresh = N >= 1 f_x is
 // evaluated at the first stage of every N-th sample interval and held, as RK4 holds it
 // (residuals.h): the residuals stay exact (Newton converges to the same stages with any
-// nonsingular M), the Jacobian is off by O(N h |d f_x / dt|).
+// nonsingular M), the Jacobian is not. It is off by O(N h |d f_x / dt|) in the modes with
+// h |lambda| << 1, as RK4's, but by ~|d f_x| / |f_x| in the stiff ones (S ~ -(h gamma
+// f_x)^-1 (...) there): on the paper's arm the Gauss-Newton steps are then poor (trust-
+// region ratio ~0.06) and the damping fit stops 1 % above the least-squares cost
+// (docs/identification.md); refresh 0 is exact and 4-5x the cost per iteration.
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <algorithm>

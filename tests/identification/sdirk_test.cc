@@ -227,7 +227,11 @@ TEST(Sdirk, SensitivitiesMatchCentralDifferences) {
   for (const Case& c : cases) {
     for (bool has_next : {false, true}) {
       SCOPED_TRACE(testing::Message() << c.model.nq() << " coordinates, next " << has_next);
+#if defined(__SANITIZE_ADDRESS__)
+      const Interval iv = MakeInterval(c.model, 4, c.u);  // ASan at -O1 costs ~15x
+#else
       const Interval iv = MakeInterval(c.model, 10, c.u);
+#endif
       std::unique_ptr<ceres::CostFunction> f(FullShootingResidual::Create(
           c.model, iv.t, iv.q, iv.u, c.substeps, has_next, 3.0, 0, ShootingIntegrator::kSdirk2));
       std::vector<Eigen::VectorXd> x = {iv.s0, iv.theta};
