@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -183,7 +184,8 @@ void RegisterDamping(const char* name, ArmRun run) {
 // Arms: the paper's (ArmLog above) and the soft MuJoCo arm's training run
 // (data/models/soft_arm.yaml, as ident_se_calibration: mocap seed 1, rest threshold 2e-3,
 // identification's defaults otherwise). Run:
-//   identification_benchmark --benchmark_filter=CostRatio --benchmark_repetitions=3
+//   SOFTDOB_COST_RATIO=1 identification_benchmark --benchmark_filter=CostRatio
+//       --benchmark_repetitions=3
 double ProcessCpuSeconds() {
   timespec ts;
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
@@ -260,12 +262,20 @@ void BM_FullDynamicsCostRatio(benchmark::State& state, CostRatioCase (*make)()) 
   state.counters["full_substeps"] = substeps;
   state.counters["full_sdirk2"] = sdirk;
 }
-BENCHMARK_CAPTURE(BM_FullDynamicsCostRatio, paper_arm, PaperArmCase)
-    ->Unit(benchmark::kSecond)
-    ->Iterations(1);
-BENCHMARK_CAPTURE(BM_FullDynamicsCostRatio, soft_arm, SoftArmCase)
-    ->Unit(benchmark::kSecond)
-    ->Iterations(1);
+// Registered only with SOFTDOB_COST_RATIO=1 in the environment: ~1.5 min per repetition,
+// which would triple scripts/benchmark_tables.py's run of this suite.
+const bool cost_ratio_registered = [] {
+  if (std::getenv("SOFTDOB_COST_RATIO") == nullptr) return false;
+  benchmark::RegisterBenchmark("BM_FullDynamicsCostRatio/paper_arm", BM_FullDynamicsCostRatio,
+                               PaperArmCase)
+      ->Unit(benchmark::kSecond)
+      ->Iterations(1);
+  benchmark::RegisterBenchmark("BM_FullDynamicsCostRatio/soft_arm", BM_FullDynamicsCostRatio,
+                               SoftArmCase)
+      ->Unit(benchmark::kSecond)
+      ->Iterations(1);
+  return true;
+}();
 
 const bool registered = [] {
   RegisterDamping("with_damping_default_1thread", {});
