@@ -65,7 +65,7 @@ std::string BandKeys(const EstimatePlotInput& in) {
   return k;
 }
 
-// n lines of `file` from 1-based column col0 (or the named columns), titled name0...
+// One line per 1-based column of `file` in cols, titled titles[a] (colour a + 1).
 void Series(std::ostringstream& s, const std::string& file, const std::vector<int>& cols,
             const std::string& style, const std::vector<std::string>& titles, bool first) {
   for (size_t a = 0; a < cols.size(); ++a) {
