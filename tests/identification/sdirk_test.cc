@@ -224,8 +224,13 @@ TEST(Sdirk, SensitivitiesMatchCentralDifferences) {
   };
   const std::vector<Case> cases = {{test::TruthModel(0.1), 2, 0.02},
                                    {MakePaperArmModel(), 1, 3e4}};
+#if defined(__SANITIZE_ADDRESS__)
+  const std::vector<bool> nexts = {true};  // all three blocks; ASan at -O1 costs ~20x
+#else
+  const std::vector<bool> nexts = {false, true};
+#endif
   for (const Case& c : cases) {
-    for (bool has_next : {false, true}) {
+    for (bool has_next : nexts) {
       SCOPED_TRACE(testing::Message() << c.model.nq() << " coordinates, next " << has_next);
 #if defined(__SANITIZE_ADDRESS__)
       const Interval iv = MakeInterval(c.model, 4, c.u);  // ASan at -O1 costs ~15x
@@ -266,9 +271,11 @@ TEST(Sdirk, FullDynamicsFitOfAStiffArm) {
   std::mt19937_64 rng(21);
   std::uniform_real_distribution<double> pressure(0.0, 1e5);
 #if defined(__SANITIZE_ADDRESS__)
-  const double hold = 0.3;  // ASan at -O1 costs ~15x
+  const double hold = 0.15;  // ASan at -O1 costs ~20x; the finer fit is Release only
+  const bool finer_fit = false;
 #else
   const double hold = 1.0;
+  const bool finer_fit = true;
 #endif
   std::vector<double> times;
   std::vector<Eigen::VectorXd> values;
@@ -317,6 +324,7 @@ TEST(Sdirk, FullDynamicsFitOfAStiffArm) {
   EXPECT_EQ(chosen.stages.back().integrator, "sdirk2");
   EXPECT_LE(chosen.stages.back().substeps, 4);
   EXPECT_LT(err, 3e-3);
+  if (!finer_fit) return;
   const auto [finer, err_finer] =
       fit(IdentificationOptions::Integrator::kSdirk2, 2 * chosen.stages.back().substeps);
   EXPECT_TRUE(err_finer < err / 2.5 || err < 1e-6) << err << " -> " << err_finer;
@@ -335,7 +343,11 @@ TEST(Sdirk, AutomaticChoiceKeepsRk4WhereItIsCheaper) {
     sc.model = truth;
     sc.input = SequenceSignal({0.0}, {test::StepInputs()[0]});
     sc.breakpoints = {0.0};
+#if defined(__SANITIZE_ADDRESS__)
+    sc.options.duration = 0.2;  // ASan at -O1 costs ~20x
+#else
     sc.options.duration = 0.5;
+#endif
     sc.options.sample_period = 0.01;
     const SimulationLog sim = Simulate(sc);
     ASSERT_TRUE(sim.ok) << sim.error;
@@ -346,7 +358,7 @@ TEST(Sdirk, AutomaticChoiceKeepsRk4WhereItIsCheaper) {
     log.u = sim.u;
     IdentificationOptions o;
     o.full_dynamics = true;
-    o.transient_window = 0.5;
+    o.transient_window = sc.options.duration;
     o.max_iterations = 1;  // the choice is made before the fit
     IdentificationResult r;
     r.model = truth;
