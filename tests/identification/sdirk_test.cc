@@ -271,7 +271,7 @@ TEST(Sdirk, FullDynamicsFitOfAStiffArm) {
   std::mt19937_64 rng(21);
   std::uniform_real_distribution<double> pressure(0.0, 1e5);
 #if defined(__SANITIZE_ADDRESS__)
-  const double hold = 0.15;  // ASan at -O1 costs ~20x; the finer fit is Release only
+  const double hold = 0.25;  // ASan at -O1 costs ~20x; the finer fit is Release only
   const bool finer_fit = false;
 #else
   const double hold = 1.0;
