@@ -100,6 +100,11 @@ if [ "${SOFTDOB_SKIP_SANITIZERS:-0}" != 1 ]; then
   # DetectingOptions calibrate one and assert has_motion_term); their statistics are
   # checked in the Release stage.
   asan_skip+='|MotionCovariance\.MovingNeesNearNqWithTheMotionTerm|MotionCovariance\.RestingNeesNearNqWithTheMotionTerm'
+  # Issue 22's FirstDayTest.PressureArmDefaultsFindTheSameHolds (72 s under ASan, 3 s in
+  # Release: softdob_twin's calibration log under the sanitizers): softdob_twin runs here in
+  # TwinCliTest, and the tolerance from the data in FirstDayTest.TorqueArmCalibrationFindsItsHolds
+  # and InputScales.ToleranceFollowsTheInputsRangeAndNoise.
+  asan_skip+='|FirstDayTest\.PressureArmDefaultsFindTheSameHolds'
   (cd "$asan_build" && \
    ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:check_initialization_order=1" \
    UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
