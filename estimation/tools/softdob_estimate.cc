@@ -135,14 +135,15 @@ DEFINE_double(calibration_min_window, -1.0,
 DEFINE_bool(localise, true,
             "With detection: localise each event (segment, fraction, force) by Ceres, "
             "min ||L^-1 (Jc(q; i, s)^T f - tau)|| (localisation.h).");
-DEFINE_string(localise_covariance, "predicted",
+DEFINE_string(localise_covariance, "noise",
               "With detection: the covariance the localiser weighs the contact's part of tau_hat "
-              "with (estimator.h, LocalisationCovariance). predicted (default): Sigma at the "
-              "event's peak (the detector's: noise + GP variance + model error + motion) plus "
-              "the baseline's noise, so chi2 is on the chi-square scale and the ambiguity "
-              "threshold means what it says; noise: the noise alone (before issue 22: chi2 of "
-              "1e5-1e6 on a real arm, never ambiguous); model_error: the noise plus twice the "
-              "model-error term.");
+              "with (estimator.h, LocalisationCovariance). noise (default): the noise alone "
+              "(chi2 of 1e5-1e6 on a real arm, so --localise_ambiguity_chi2 = 1 never fires); "
+              "predicted: Sigma at the event's peak (the detector's: noise + GP variance + model "
+              "error + motion) plus the baseline's noise, so chi2 is on the chi-square scale and "
+              "the ambiguity threshold means what it says, but on the twin's pole pushes it "
+              "chose the right segment 4 of 12 times against noise's 9 (README); model_error: "
+              "the noise plus twice the model-error term.");
 DEFINE_bool(localise_with_model_error, false,
             "Same as --localise_covariance=model_error (kept for old scripts).");
 DEFINE_string(localise_starts, "0.2,0.5,0.8",
