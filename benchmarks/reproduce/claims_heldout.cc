@@ -46,7 +46,7 @@ std::vector<Arm> Arms() {
   return {
       // The paper's gamma0 and the demo's Algorithm 1 settings (README, the demo). The u
       // tolerances and the localiser's covariance are those the bands were measured with
-      // (issue 22 made the CLI's defaults 1e-3 of u's range and the predicted covariance).
+      // (issue 22 made the CLI's u tolerances 1e-3 of u's range; the localiser's is pinned too).
       {"paper_arm", 0.5,
        {"--eps=3e-3", "--filter=0.5", "--dwell=8", "--gp_input=u", "--u_tol=1"},
        {"--calibration_u_tolerance=1", "--localise_covariance=noise"}},
