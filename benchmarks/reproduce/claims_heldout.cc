@@ -80,6 +80,25 @@ void RunJob(const std::string& bin, const std::vector<std::string>& args, const 
   }
 }
 
+// Algorithm 1 on `log`: softdob_learn_psi with the arm's flags, gp.yaml into `out`.
+void RunLearnPsi(const Arm& arm, const fs::path& dir, const fs::path& log, const fs::path& out,
+                 const fs::path& job_log) {
+  std::vector<std::string> learn = {"--model=" + (dir / "model.yaml").string(), "--log=" + log.string(),
+                                    "--out=" + out.string(), "--gamma0=" + std::to_string(arm.gamma0)};
+  learn.insert(learn.end(), arm.learn_flags.begin(), arm.learn_flags.end());
+  RunJob(SOFTDOB_LEARN_PSI_BIN, learn, job_log);
+}
+
+// softdob_estimate's flags for the learned observer with the GP of gp_file (and the input
+// the arm's Algorithm 1 trained it on).
+std::vector<std::string> LearnedFlags(const Arm& arm, const fs::path& gp_file) {
+  std::vector<std::string> flags = {"--observer=learned", "--gp=" + gp_file.string()};
+  for (const std::string& f : arm.learn_flags) {
+    if (f.rfind("--gp_input", 0) == 0) flags.push_back(f);
+  }
+  return flags;
+}
+
 const std::vector<std::string> kContactRuns = {"pushes", "pole", "table_contact"};
 const std::vector<std::string> kFreeRuns = {"holds", "motion", "table_no_contact"};
 
@@ -261,22 +280,15 @@ CurvePoint RunCurvePoint(const Arm& arm, const fs::path& dir, const fs::path& ri
                          const Model& model, const MujocoProtocolOptions& o) {
   const fs::path k_dir = rich / ("holds_" + std::to_string(K));
   CutLog(rich / "training_log.csv", o.settle_time + (9 + K) * o.hold_time, k_dir / "training_log.csv");
-  std::vector<std::string> learn = {"--model=" + (dir / "model.yaml").string(),
-                                    "--log=" + (k_dir / "training_log.csv").string(),
-                                    "--out=" + (k_dir / "psi").string(),
-                                    "--gamma0=" + std::to_string(arm.gamma0)};
-  learn.insert(learn.end(), arm.learn_flags.begin(), arm.learn_flags.end());
-  RunJob(SOFTDOB_LEARN_PSI_BIN, learn, k_dir / "learn_psi.log");
+  RunLearnPsi(arm, dir, k_dir / "training_log.csv", k_dir / "psi", k_dir / "learn_psi.log");
   std::vector<std::string> est = {"--model=" + (dir / "model.yaml").string(),
                                   "--log=" + (dir / "holds_log.csv").string(),
                                   "--out=" + (k_dir / "est").string(),
                                   "--gamma0=" + std::to_string(arm.gamma0), "--point=3:1",
                                   "--plots=false",
-                                  "--calibration_log=" + (dir / "calibration_log.csv").string(),
-                                  "--observer=learned", "--gp=" + (k_dir / "psi" / "gp.yaml").string()};
-  for (const std::string& f : arm.learn_flags) {
-    if (f.rfind("--gp_input", 0) == 0) est.push_back(f);
-  }
+                                  "--calibration_log=" + (dir / "calibration_log.csv").string()};
+  const std::vector<std::string> learned = LearnedFlags(arm, k_dir / "psi" / "gp.yaml");
+  est.insert(est.end(), learned.begin(), learned.end());
   est.insert(est.end(), arm.common_flags.begin(), arm.common_flags.end());
   RunJob(SOFTDOB_ESTIMATE_BIN, est, k_dir / "estimate.log");
   CurvePoint c;
@@ -333,15 +345,9 @@ double InSampleReduction(const Arm& arm, const fs::path& dir, const MujocoProtoc
                                      "--point=3:1", "--plots=false",
                                      "--covariance=" + (dir / (learned ? "est_learned_holds" : "est_nominal_holds") /
                                                         "covariance.json").string()};
-    if (learned) {
-      args.push_back("--observer=learned");
-      args.push_back("--gp=" + (dir / "psi" / "gp.yaml").string());
-      for (const std::string& f : arm.learn_flags) {
-        if (f.rfind("--gp_input", 0) == 0) args.push_back(f);
-      }
-    } else {
-      args.push_back("--observer=constant");
-    }
+    const std::vector<std::string> observer =
+        learned ? LearnedFlags(arm, dir / "psi" / "gp.yaml") : std::vector<std::string>{"--observer=constant"};
+    args.insert(args.end(), observer.begin(), observer.end());
     args.insert(args.end(), arm.common_flags.begin(), arm.common_flags.end());
     RunJob(SOFTDOB_ESTIMATE_BIN, args, out.string() + ".log");
     const double e = EvaluateContactFree(ReadCsv((out / "estimate.csv").string()), holds).mean_force_error;
@@ -438,16 +444,8 @@ std::vector<Claim> ArmClaims(const Arm& arm, const Context& ctx) {
     simulated += r.duration;
     cpu += r.cpu_seconds;
   }
-  std::vector<std::string> learn = {"--model=" + (dir / "model.yaml").string(),
-                                    "--log=" + (dir / "training_log.csv").string(),
-                                    "--out=" + (dir / "psi").string(),
-                                    "--gamma0=" + std::to_string(arm.gamma0)};
-  learn.insert(learn.end(), arm.learn_flags.begin(), arm.learn_flags.end());
-  RunJob(SOFTDOB_LEARN_PSI_BIN, learn, dir / "learn_psi.log");
-  std::vector<std::string> gp_flags = {"--observer=learned", "--gp=" + (dir / "psi" / "gp.yaml").string()};
-  for (const std::string& f : arm.learn_flags) {
-    if (f.rfind("--gp_input", 0) == 0) gp_flags.push_back(f);
-  }
+  RunLearnPsi(arm, dir, dir / "training_log.csv", dir / "psi", dir / "learn_psi.log");
+  const std::vector<std::string> gp_flags = LearnedFlags(arm, dir / "psi" / "gp.yaml");
   // The full-dynamics momentum observer (issue 18) with its default velocity filter (50 rad/s).
   const std::vector<Config> configs = {{"nominal", {"--observer=constant"}},
                                        {"learned", gp_flags},
