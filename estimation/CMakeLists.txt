@@ -12,6 +12,7 @@ softdob_add_library(estimation
     estimate_metrics.cc
     estimator.cc
     estimator_io.cc
+    estimator_settings.cc
     internal/estimate_html.cc
     internal/estimate_plots.cc
     internal/estimate_report.cc

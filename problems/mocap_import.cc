@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "problems/csv_table.h"
+#include "problems/errors.h"
 #include "problems/internal/mocap_text.h"
 #include "problems/inverse_map.h"
 #include "problems/kinematics.h"
@@ -392,6 +393,121 @@ Eigen::MatrixXd ZeroOrderHold(const Eigen::VectorXd& t_u, const Eigen::MatrixXd&
     (*valid)[i] = 1;
   }
   return out;
+}
+
+namespace {
+
+FrameRecording ReadRecording(const std::string& path, const Model& model, const MocapImportSettings& s) {
+  if (s.format == "frames") return ReadFramesCsv(path, model.num_segments());
+  return ReadMotiveCsv(path, ReadRigidBodyMap(s.rigid_bodies, model.num_segments()));
+}
+
+// The controller's u on the mocap times (rows x nu; valid[k] = 0 outside its span).
+Eigen::MatrixXd ReadControllerInputs(const Model& model, const MocapImportSettings& s,
+                                     const FrameRecording& rec, std::vector<char>* valid) {
+  const CsvTable table = ReadCsv(s.inputs, 1);
+  CheckStrictlyIncreasing(table, "t");
+  const int nu = table.CountColumns("u");
+  if (nu != model.nu()) {
+    throw InputError(s.inputs, 1, "u0..",
+                     "expected " + std::to_string(model.nu()) + " columns u0..u" +
+                         std::to_string(model.nu() - 1) + " (the inputs of model " + model.name +
+                         "), got " + std::to_string(nu));
+  }
+  return ZeroOrderHold(table.Column("t"), table.Columns("u"), rec.t, s.time_offset, valid);
+}
+
+void CheckImportSettings(const Model& model, const MocapImportSettings& s) {
+  if (s.input.empty()) throw InputError("", 0, "--input", "required (--input=...)");
+  if (s.format != "motive" && s.format != "frames") {
+    throw InputError("", 0, "--format", "expected motive or frames, got '" + s.format + "'");
+  }
+  if (s.format == "motive" && s.rigid_bodies.empty()) {
+    throw InputError("", 0, "--rigid_bodies", "--format=motive needs the rigid-body map (MAP.yaml)");
+  }
+  if (!(s.max_interp >= 0) || !std::isfinite(s.max_interp)) {
+    throw InputError("", 0, "--max_interp", "must be a finite number of seconds >= 0");
+  }
+  if (!std::isfinite(s.time_offset)) throw InputError("", 0, "--time_offset", "must be finite");
+  if (s.calibration_q.size() != 0 && s.calibration_q.size() != model.nq()) {
+    throw InputError("", 0, "--calibration_q", "expected " + std::to_string(model.nq()) + " values, got " +
+                                                   std::to_string(s.calibration_q.size()));
+  }
+}
+
+// q for every complete sample inside the inputs' span.
+void FitAllFrames(const Model& model, const Eigen::MatrixXd& u, const std::vector<char>& u_valid,
+                  MocapImport* f) {
+  const FrameRecording& rec = f->recording;
+  const int n = model.num_segments(), nq = model.nq(), nu = static_cast<int>(u.cols());
+  for (int k = 0; k < rec.samples(); ++k) {
+    if (!rec.Complete(k)) continue;
+    if (!u_valid.empty() && !u_valid[k]) {
+      ++f->outside_inputs;
+      continue;
+    }
+    f->rows.push_back(k);
+  }
+  const int rows = static_cast<int>(f->rows.size());
+  f->nu = nu;
+  f->log.resize(rows, 1 + nq + nu);
+  f->fit.resize(rows, 1 + 4 * n);
+  for (int r = 0; r < rows; ++r) {
+    const int k = f->rows[r];
+    const FrameFit fit = FitFrameSet(model, rec.poses[k], f->calibration);
+    f->log(r, 0) = f->fit(r, 0) = rec.t[k];
+    f->log.row(r).segment(1, nq) = fit.q.transpose();
+    if (nu > 0) f->log.row(r).tail(nu) = u.row(k);
+    for (int i = 0; i < n; ++i) {
+      f->fit(r, 1 + i) = fit.position_error[i];
+      f->fit(r, 1 + n + i) = fit.rotation_error[i];
+      f->fit(r, 1 + 2 * n + i) = fit.twist[i];
+      f->fit(r, 1 + 3 * n + i) = fit.residual[i];
+    }
+  }
+}
+
+// (appending instead of "q" + to_string: GCC 12's -Wrestrict false positive)
+std::string Numbered(std::string prefix, int i) { return prefix.append(std::to_string(i)); }
+
+}  // namespace
+
+std::vector<std::string> MocapImport::LogColumns(const Model& model) const {
+  std::vector<std::string> cols = {"t"};
+  for (int a = 0; a < model.nq(); ++a) cols.push_back(Numbered("q", a));
+  for (int a = 0; a < nu; ++a) cols.push_back(Numbered("u", a));
+  return cols;
+}
+
+std::vector<std::string> MocapImport::FitColumns(const Model& model) const {
+  std::vector<std::string> cols = {"t"};
+  for (const char* name : {"position_error", "rotation_error", "twist", "residual"}) {
+    for (int i = 1; i <= model.num_segments(); ++i) cols.push_back(Numbered(name, i));
+  }
+  return cols;
+}
+
+MocapImport ImportMocap(const Model& model, const MocapImportSettings& s) {
+  CheckImportSettings(model, s);
+  MocapImport f;
+  f.recording = ReadRecording(s.input, model, s);
+  f.gaps = FillDroppedFrames(s.max_interp, &f.recording);
+  if (!s.calibrate.empty()) {
+    f.rest = ReadRecording(s.calibrate, model, s);
+    const Eigen::VectorXd q_rest =
+        s.calibration_q.size() == 0 ? Eigen::VectorXd::Zero(model.nq()) : s.calibration_q;
+    f.calibration = CalibrateFrames(model, f.rest, q_rest);
+  }
+  std::vector<char> u_valid;
+  const Eigen::MatrixXd u = s.inputs.empty() ? Eigen::MatrixXd(f.recording.samples(), 0)
+                                             : ReadControllerInputs(model, s, f.recording, &u_valid);
+  FitAllFrames(model, u, u_valid, &f);
+  if (f.rows.empty()) {
+    throw InputError(s.input, 0, "", "no frame left: " + std::to_string(f.gaps.dropped) +
+                                         " incomplete, " + std::to_string(f.outside_inputs) +
+                                         " outside the --inputs log's time span");
+  }
+  return f;
 }
 
 }  // namespace softdob

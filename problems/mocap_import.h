@@ -208,6 +208,40 @@ Eigen::MatrixXd ZeroOrderHold(const Eigen::VectorXd& t_u, const Eigen::MatrixXd&
                               const std::vector<double>& times, double time_offset,
                               std::vector<char>* valid);
 
+// softdob_frames' whole job as one call (the CLI and the Python module's read_mocap): reads
+// the recording (format "motive" with the rigid-body map, or "frames"), fills gaps up to
+// max_interp [s], calibrates the body offsets on a rest recording (optional), holds the
+// controller log's u onto the mocap times (optional) and fits q to every complete sample
+// inside the controller log's span.
+struct MocapImportSettings {
+  std::string input;          // the recording (Motive CSV export or frames CSV)
+  std::string format;         // "motive" or "frames"
+  std::string rigid_bodies;   // format "motive": the rigid-body map (YAML)
+  std::string inputs;         // the controller log (t, u0..) or ""
+  double time_offset = 0.0;   // [s] controller clock minus mocap clock
+  double max_interp = 0.0;    // [s] longest gap filled by interpolation; 0: none
+  std::string calibrate;      // a rest recording of the same format, or ""
+  Eigen::VectorXd calibration_q;  // the rest posture (nq) [m]; empty: zeros
+};
+
+struct MocapImport {
+  FrameRecording recording;   // as read, gaps filled
+  GapFillStats gaps;
+  FrameRecording rest;        // the calibration recording (when calibrate is given)
+  FrameCalibration calibration;
+  std::vector<int> rows;      // recording samples written
+  Eigen::MatrixXd log;        // rows x (1 + nq + nu): t, q, u (nu = 0 without inputs)
+  Eigen::MatrixXd fit;        // rows x (1 + 4 n): t, position_error, rotation_error, twist, residual
+  int nu = 0;                 // columns u of log
+  int outside_inputs = 0;     // complete samples outside the controller log's span
+  // The column names of log (t, q0.., u0..) and of fit (t, position_error1.., ...).
+  std::vector<std::string> LogColumns(const Model& model) const;
+  std::vector<std::string> FitColumns(const Model& model) const;
+};
+
+// Throws InputError naming the file and field (bad settings, files, no frame left).
+MocapImport ImportMocap(const Model& model, const MocapImportSettings& settings);
+
 }  // namespace softdob
 
 #endif  // SOFTDOB_PROBLEMS_MOCAP_IMPORT_H_

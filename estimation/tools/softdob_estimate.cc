@@ -23,6 +23,7 @@
 
 #include "estimation/estimator.h"
 #include "estimation/estimator_io.h"
+#include "estimation/estimator_settings.h"
 #include "estimation/evaluation.h"
 #include "estimation/gains_io.h"
 #include "estimation/input_scales.h"
@@ -38,13 +39,17 @@
 #include "problems/csv_table.h"
 #include "problems/motion_log.h"
 
+// softdob_estimate's defaults are EstimatorSettings' (estimator_settings.h), which the Python
+// module shares.
+static const softdob::EstimatorSettings kDefaults;
+
 DEFINE_string(model, "", "Model file (YAML, SI units; see problems/model_io.h). Required.");
 DEFINE_string(log, "",
               "Log CSV with columns t [s], q0.. [m] (nq of the model), u0.. (nu of the model: "
               "N m for paired torques, Pa for chambers); optional ground truth tau_ext0.. [N], "
               "f_ext0..2 [N], p_ext0..2 [m] (softdob_simulate's log.csv). t strictly "
               "increasing; any sample interval. Required.");
-DEFINE_string(observer, "constant",
+DEFINE_string(observer, kDefaults.observer.c_str(),
               "constant: eq. (11), gamma = gamma0; variable: eq. (12), third-order filter of q "
               "with pole p and gamma = gamma0 / (2 (1 + ||weight * eta3||^2)); learned: eq. (14) "
               "(sign corrected, tau_hat = gamma0 D (q - qhat)) with Psi_hat from --gp, "
@@ -52,50 +57,50 @@ DEFINE_string(observer, "constant",
               "generalised-momentum observer on model (1) (needs the segment masses; qd from a "
               "filtered derivative of q, --velocity_bandwidth), gain gamma0, + Psi_hat with --gp. "
               "Use momentum when softdob_identify warns that inertia matters.");
-DEFINE_string(gp, "",
+DEFINE_string(gp, kDefaults.gp.c_str(),
               "GP model file of Psi_hat (softdob_learn_psi's gp.yaml), with --observer=learned or "
               "--gains.");
-DEFINE_string(gp_input, "q",
+DEFINE_string(gp_input, kDefaults.gp_input.c_str(),
               "--observer=learned: GP input, q, qu ([q; gp_u_scale u]) or u (gp_u_scale u). Default: "
               "the one gp.yaml records (a different one given here is refused).");
-DEFINE_double(gp_u_scale, 0.0,
+DEFINE_double(gp_u_scale, kDefaults.gp_u_scale,
               "Scale of u in the GP input (qu, u) [1 / unit of u], >= 0. 0 (default): the one "
               "gp.yaml records (softdob_learn_psi's, by default 1 / the range of u in its "
               "training log; a different one given here is refused); for a gp.yaml without a "
               "record (before issue 19) 1e-5, the scale those files were trained with.");
-DEFINE_bool(gp_gate, true,
+DEFINE_bool(gp_gate, kDefaults.gp_gate,
             "Apply Psi_hat in proportion to the GP's certainty 1 - var / sigma_f^2 (learned_observer.h): "
             "the nominal observer far from the training data. false: the paper's Psi_hat = GP mean.");
-DEFINE_double(gp_gate_lower, 0.05, "Certainty at or below which Psi_hat = 0 (--gp_gate).");
-DEFINE_double(gp_gate_upper, 0.5, "Certainty at or above which Psi_hat = the GP mean (--gp_gate).");
-DEFINE_string(gains, "",
+DEFINE_double(gp_gate_lower, kDefaults.gp_gate_lower, "Certainty at or below which Psi_hat = 0 (--gp_gate).");
+DEFINE_double(gp_gate_upper, kDefaults.gp_gate_upper, "Certainty at or above which Psi_hat = the GP mean (--gp_gate).");
+DEFINE_string(gains, kDefaults.gains.c_str(),
               "Gains file (YAML, estimation/gains_io.h; softdob_tune writes it): the gain-schedule "
               "observer of eq. (3) with those gains. Overrides --observer, --gamma0, --p, --weight; "
               "with --gp the learned correction Psi_hat of eq. (14) is added to it.");
-DEFINE_double(max_gap, 1.0,
+DEFINE_double(max_gap, kDefaults.max_gap,
               "Largest accepted interval between log samples [s] (a longer hole, e.g. dropped "
               "motion-capture frames, is an error naming the line); 0: no limit. The observer "
               "itself is exact for any interval.");
-DEFINE_double(gamma0, 10.0, "gamma0 [1/s], > 0 (paper: 10).");
-DEFINE_double(p, 10.0, "Pole p of the eq. (12) filter [1/s], > 0 (paper: 10).");
-DEFINE_double(weight, 10.0, "Desensitisation weight w of eq. (12) [s^2/m], >= 0 (paper: 10).");
-DEFINE_double(velocity_bandwidth, 50.0,
+DEFINE_double(gamma0, kDefaults.gamma0, "gamma0 [1/s], > 0 (paper: 10).");
+DEFINE_double(p, kDefaults.p, "Pole p of the eq. (12) filter [1/s], > 0 (paper: 10).");
+DEFINE_double(weight, kDefaults.weight, "Desensitisation weight w of eq. (12) [s^2/m], >= 0 (paper: 10).");
+DEFINE_double(velocity_bandwidth, kDefaults.velocity_bandwidth,
               "--observer=momentum: bandwidth w [rad/s] of the filtered derivative "
               "s w^2 / (s^2 + 2 zeta w s + w^2) that gives qd from q (delay 2 zeta / w; keep w well "
               "below the Nyquist rate pi / dt).");
-DEFINE_double(velocity_zeta, 1.0, "--observer=momentum: damping ratio zeta of that filter.");
-DEFINE_string(hold, "foh",
+DEFINE_double(velocity_zeta, kDefaults.velocity_zeta, "--observer=momentum: damping ratio zeta of that filter.");
+DEFINE_string(hold, kDefaults.hold.c_str(),
               "Inputs between samples: foh (linear, default) or zoh (held at the new sample).");
-DEFINE_string(point, "",
+DEFINE_string(point, kDefaults.point.c_str(),
               "Body point SEG:S for the Cartesian map f = pinv(Jc^T) tau_hat: segment SEG in "
               "1..n (base to tip), fraction S in [0, 1] along it. Repeatable (--point=1:1 "
               "--point=2:0.5) or a comma list (--point=1:1,2:0.5); all (or none given): each "
               "segment tip. estimate.csv's force columns: f_hat0..2, f_residual, f_rank, f_cov_* "
               "for one point; prefixed point1_, point2_, .. for several (the order given); "
               "tip1_, tip2_, .. for the tips. summary.json's points lists them.");
-DEFINE_string(pinv, "truncated", "Pseudo-inverse of Jc^T: truncated or damped.");
-DEFINE_double(pinv_tol, 1e-2, "truncated: relative singular-value cut-off, in (0, 1).");
-DEFINE_double(pinv_damping, 1e-3, "damped: lambda (dimensionless, like Jc [m/m]), >= 0.");
+DEFINE_string(pinv, kDefaults.pinv.c_str(), "Pseudo-inverse of Jc^T: truncated or damped.");
+DEFINE_double(pinv_tol, kDefaults.pinv_tol, "truncated: relative singular-value cut-off, in (0, 1).");
+DEFINE_double(pinv_damping, kDefaults.pinv_damping, "damped: lambda (dimensionless, like Jc [m/m]), >= 0.");
 DEFINE_string(calibration_log, "",
               "Contact-free log (same columns as --log) for the covariance of tau_hat: run "
               "through the same observer, it gives Theorem 3's noise term gamma W / 2 [N^2], "
@@ -105,37 +110,37 @@ DEFINE_string(covariance, "",
               "Covariance model (JSON, OUT/covariance.json of an earlier run: gamma [1/s], "
               "noise_intensity W [N^2 s], model_error [N^2], use_gp_variance, gp_variance_scale in [0, 1]). Alternative to "
               "--calibration_log.");
-DEFINE_double(false_alarm_rate, 0.01,
+DEFINE_double(false_alarm_rate, kDefaults.false_alarm_rate,
               "Detector: per-sample probability (in (0, 0.5), dimensionless) that a "
               "contact-free sample exceeds the ON threshold chi2_{1-rate}(nq). NOT the rate "
               "of declared events (the estimate is time-correlated; see contact_detector.h).");
-DEFINE_double(release_rate, 0.5,
+DEFINE_double(release_rate, kDefaults.release_rate,
               "Detector hysteresis: OFF threshold chi2_{1-release_rate}(nq), release_rate in "
               "[false_alarm_rate, 1) (dimensionless; 0.5: the median).");
-DEFINE_double(min_duration, 0.2, "Detector: seconds above OFF before a contact is declared [s], >= 0.");
-DEFINE_double(min_off_duration, 0.5, "Detector: seconds below OFF before a contact ends [s], >= 0.");
-DEFINE_double(calibration_settle, -1.0,
+DEFINE_double(min_duration, kDefaults.min_duration, "Detector: seconds above OFF before a contact is declared [s], >= 0.");
+DEFINE_double(min_off_duration, kDefaults.min_off_duration, "Detector: seconds below OFF before a contact ends [s], >= 0.");
+DEFINE_double(calibration_settle, kDefaults.calibration_settle,
               "Covariance calibration: seconds skipped at the start of the calibration log and "
               "after each change of u before a hold window [s]; <= 0: 5 / gamma.");
-DEFINE_bool(calibration_motion, true,
+DEFINE_bool(calibration_motion, kDefaults.calibration_motion,
             "Covariance calibration: fit the motion term (the covariance grows with the filtered "
             "speed and acceleration of q; estimate_covariance.h). The calibration log must then "
             "hold contact-free steps and ramps (>= 20 / gamma0 s of motion) besides its holds; "
             "false: holds only, a covariance that holds at rest.");
-DEFINE_double(calibration_u_tolerance, 0.0,
+DEFINE_double(calibration_u_tolerance, kDefaults.calibration_u_tolerance,
               "Covariance calibration: largest change of u within a hold, in u's unit (N m for "
               "torques, Pa for pressures), >= 0. 0 (default): from the calibration log, 1e-3 of "
               "the largest range of a u coordinate (or 8 sd of u's sample noise when larger); "
               "summary.json's calibration.u_tolerance says what was used.");
-DEFINE_double(calibration_min_window, -1.0,
+DEFINE_double(calibration_min_window, kDefaults.calibration_min_window,
               "Covariance calibration: shortest hold window [s] of the noise term (after "
               "--calibration_settle); <= 0: 4 / gamma. A hold counts when it lasts the settle "
               "time plus this: at gamma0 = 0.5, 10 + 8 = 18 s; a warning says when holds fall "
               "short.");
-DEFINE_bool(localise, true,
+DEFINE_bool(localise, kDefaults.localise,
             "With detection: localise each event (segment, fraction, force) by Ceres, "
             "min ||L^-1 (Jc(q; i, s)^T f - tau)|| (localisation.h).");
-DEFINE_string(localise_covariance, "noise",
+DEFINE_string(localise_covariance, kDefaults.localise_covariance.c_str(),
               "With detection: the covariance the localiser weighs the contact's part of tau_hat "
               "with (estimator.h, LocalisationCovariance). noise (default): the noise alone "
               "(chi2 of 1e5-1e6 on a real arm, so --localise_ambiguity_chi2 = 1 never fires); "
@@ -144,20 +149,20 @@ DEFINE_string(localise_covariance, "noise",
               "the ambiguity threshold means what it says, but on the twin's pole pushes it "
               "chose the right segment 4 of 12 times against noise's 9 (README); model_error: "
               "the noise plus twice the model-error term.");
-DEFINE_bool(localise_with_model_error, false,
+DEFINE_bool(localise_with_model_error, kDefaults.localise_with_model_error,
             "Same as --localise_covariance=model_error (kept for old scripts).");
-DEFINE_string(localise_starts, "0.2,0.5,0.8",
+DEFINE_string(localise_starts, kDefaults.localise_starts.c_str(),
               "Localiser: start fractions s per segment, comma-separated, each in [0, 1].");
-DEFINE_double(localise_ambiguity_chi2, 1.0,
+DEFINE_double(localise_ambiguity_chi2, kDefaults.localise_ambiguity_chi2,
               "Localiser: an event is ambiguous when a point more than --localise_min_separation "
               "away explains it within this chi2 of the best (dimensionless, >= 0).");
-DEFINE_double(localise_min_separation, 0.25,
+DEFINE_double(localise_min_separation, kDefaults.localise_min_separation,
               "Localiser: distance along the body [segment lengths] for 'another point' (>= 0).");
-DEFINE_int32(localise_max_iterations, 100, "Localiser: Ceres iterations per start (>= 1).");
-DEFINE_double(localise_proximal_level, 0.05,
+DEFINE_int32(localise_max_iterations, kDefaults.localise_max_iterations, "Localiser: Ceres iterations per start (>= 1).");
+DEFINE_double(localise_proximal_level, kDefaults.localise_proximal_level,
               "Localiser: level of the likelihood-ratio test that prefers a more proximal "
               "segment (in [0, 1); 0: off).");
-DEFINE_double(localise_junction_scale, 1.0,
+DEFINE_double(localise_junction_scale, kDefaults.localise_junction_scale,
               "Localiser: >= 1, the scale of that test's threshold when the distal point lies "
               "within --localise_min_separation of the junction (the README's junction scale; "
               "localisation.h CalibrateContactChi2Scale gives it from pushes at known points). "
@@ -188,170 +193,61 @@ DEFINE_int32(progress_rows, 20000,
 namespace softdob {
 namespace {
 
-template <typename T>
-T ParseChoice(const std::string& flag, const std::string& value,
-              const std::vector<std::pair<std::string, T>>& choices) {
-  std::string names;
-  for (const auto& [name, v] : choices) {
-    if (value == name) return v;
-    names += (names.empty() ? "" : " or ") + name;
+// The estimator's settings (estimator_settings.h) from the flags of the same names.
+EstimatorSettings SettingsFromFlags() {
+  EstimatorSettings s;
+  s.observer = FLAGS_observer;
+  s.gp = FLAGS_gp;
+  s.gp_input = FLAGS_gp_input;
+  s.gp_u_scale = FLAGS_gp_u_scale;
+  s.gp_gate = FLAGS_gp_gate;
+  s.gp_gate_lower = FLAGS_gp_gate_lower;
+  s.gp_gate_upper = FLAGS_gp_gate_upper;
+  s.gains = FLAGS_gains;
+  s.gamma0 = FLAGS_gamma0;
+  s.p = FLAGS_p;
+  s.weight = FLAGS_weight;
+  s.velocity_bandwidth = FLAGS_velocity_bandwidth;
+  s.velocity_zeta = FLAGS_velocity_zeta;
+  s.hold = FLAGS_hold;
+  s.max_gap = FLAGS_max_gap;
+  s.point = FLAGS_point;
+  s.pinv = FLAGS_pinv;
+  s.pinv_tol = FLAGS_pinv_tol;
+  s.pinv_damping = FLAGS_pinv_damping;
+  s.false_alarm_rate = FLAGS_false_alarm_rate;
+  s.release_rate = FLAGS_release_rate;
+  s.min_duration = FLAGS_min_duration;
+  s.min_off_duration = FLAGS_min_off_duration;
+  s.calibration_settle = FLAGS_calibration_settle;
+  s.calibration_motion = FLAGS_calibration_motion;
+  s.calibration_u_tolerance = FLAGS_calibration_u_tolerance;
+  s.calibration_min_window = FLAGS_calibration_min_window;
+  s.localise = FLAGS_localise;
+  s.localise_covariance = FLAGS_localise_covariance;
+  s.localise_with_model_error = FLAGS_localise_with_model_error;
+  s.localise_starts = FLAGS_localise_starts;
+  s.localise_ambiguity_chi2 = FLAGS_localise_ambiguity_chi2;
+  s.localise_min_separation = FLAGS_localise_min_separation;
+  s.localise_max_iterations = FLAGS_localise_max_iterations;
+  s.localise_proximal_level = FLAGS_localise_proximal_level;
+  s.localise_junction_scale = FLAGS_localise_junction_scale;
+  for (const char* name : {"gp_input", "localise_covariance"}) {
+    if (!gflags::GetCommandLineFlagInfoOrDie(name).is_default) s.given.insert(name);
   }
-  throw InputError("", 0, flag, "expected " + names + ", got '" + value + "'");
-}
-
-// The localiser's options and covariance from the --localise_* flags.
-void SetLocalisationFromFlags(EstimatorOptions* o) {
-  o->localisation_covariance = ParseChoice<LocalisationCovariance>(
-      "--localise_covariance", FLAGS_localise_covariance,
-      {{"predicted", LocalisationCovariance::kPredicted},
-       {"noise", LocalisationCovariance::kNoise},
-       {"model_error", LocalisationCovariance::kNoiseAndModelError}});
-  if (FLAGS_localise_with_model_error) {
-    if (!gflags::GetCommandLineFlagInfoOrDie("localise_covariance").is_default &&
-        o->localisation_covariance != LocalisationCovariance::kNoiseAndModelError) {
-      throw InputError("", 0, "--localise_with_model_error",
-                       "contradicts --localise_covariance=" + FLAGS_localise_covariance);
-    }
-    o->localisation_covariance = LocalisationCovariance::kNoiseAndModelError;
-  }
-  LocalisationOptions& L = o->localisation;
-  L.starts.clear();
-  for (const std::string& item : SplitCommaList(FLAGS_localise_starts)) {
-    size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != item.size() || !(v >= 0.0 && v <= 1.0)) {
-      throw InputError("", 0, "--localise_starts", "expected fractions in [0, 1], got '" + item + "'");
-    }
-    L.starts.push_back(v);
-  }
-  L.ambiguity_chi2 = FLAGS_localise_ambiguity_chi2;
-  L.min_separation = FLAGS_localise_min_separation;
-  L.max_iterations = FLAGS_localise_max_iterations;
-  L.proximal_level = FLAGS_localise_proximal_level;
-  L.junction_chi2_scale = FLAGS_localise_junction_scale;
-  if (std::string e; !L.IsValid(&e)) throw InputError("", 0, "--localise_*", e);
-}
-
-// The estimator's options from the flags and the GP and gains files they name.
-EstimatorOptions OptionsFromFlags(const Model& model) {
-  EstimatorOptions o;
-  o.observer = ParseChoice<ObserverKind>("--observer", FLAGS_observer,
-                                         {{"constant", ObserverKind::kConstant},
-                                          {"variable", ObserverKind::kVariable},
-                                          {"learned", ObserverKind::kLearned},
-                                          {"momentum", ObserverKind::kMomentum}});
-  if (o.observer == ObserverKind::kLearned && FLAGS_gp.empty()) {
-    throw InputError("", 0, "--gp", "--observer=learned needs a GP file (--gp=FILE)");
-  }
-  if (!FLAGS_gp.empty() && FLAGS_gains.empty() && o.observer != ObserverKind::kLearned &&
-      o.observer != ObserverKind::kMomentum) {
-    throw InputError("", 0, "--gp", "a GP file needs --observer=learned, --observer=momentum or --gains");
-  }
-  if (!FLAGS_gains.empty() && o.observer == ObserverKind::kMomentum) {
-    throw InputError("", 0, "--gains", "a gains file is for the observers of eq. (3), not --observer=momentum");
-  }
-  if (!FLAGS_gains.empty()) {
-    o.observer = ObserverKind::kSchedule;
-    o.schedule = ReadGainsFile(FLAGS_gains);
-  }
-  o.gamma0 = FLAGS_gamma0;
-  o.pole = FLAGS_p;
-  o.velocity_filter = {FLAGS_velocity_bandwidth, FLAGS_velocity_zeta};
-  o.weight = FLAGS_weight;
-  o.gp_inputs.input = ParseGpInput(FLAGS_gp_input);
-  if (!(FLAGS_gp_u_scale >= 0.0)) throw InputError("", 0, "--gp_u_scale", "must be >= 0 (0: gp.yaml's)");
-  o.gp_inputs.u_scale = FLAGS_gp_u_scale > 0.0 ? FLAGS_gp_u_scale : 1e-5;  // 1e-5: pre-issue-19 files
-  o.gp_inputs.gate = FLAGS_gp_gate;
-  o.gp_inputs.gate_lower = FLAGS_gp_gate_lower;
-  o.gp_inputs.gate_upper = FLAGS_gp_gate_upper;
-  o.observer_options.hold = ParseChoice<SampleHold>(
-      "--hold", FLAGS_hold, {{"foh", SampleHold::kFirstOrder}, {"zoh", SampleHold::kZeroOrder}});
-  o.map.method = ParseChoice<CartesianMapOptions::Method>(
-      "--pinv", FLAGS_pinv, {{"truncated", CartesianMapOptions::Method::kTruncated},
-                             {"damped", CartesianMapOptions::Method::kDamped}});
-  o.map.rel_tol = FLAGS_pinv_tol;
-  o.map.damping = FLAGS_pinv_damping;
-  o.detector.false_alarm_rate = FLAGS_false_alarm_rate;
-  o.detector.release_rate = FLAGS_release_rate;
-  o.detector.min_duration = FLAGS_min_duration;
-  o.detector.min_off_duration = FLAGS_min_off_duration;
-  o.localise = FLAGS_localise;
-  SetLocalisationFromFlags(&o);
-  o.points = ParseBodyPoints(FLAGS_point, model.num_segments(), "--point");
-  if (!FLAGS_gp.empty()) {
-    // gp.yaml's input record (issue 19) sets --gp_input and --gp_u_scale unless they are
-    // given, and a given one that differs is refused.
-    learning::GpInputRecord record;
-    try {
-      o.gp = std::make_shared<learning::MultiOutputGp>(learning::LoadGp(FLAGS_gp, -1, model.nq(), &record));
-    } catch (const learning::DataError& e) {
-      throw InputError(FLAGS_gp, 0, "--gp", e.what());
-    }
-    ApplyGpInputRecord(record, FLAGS_gp, model.nq(), model.nu(),
-                       !gflags::GetCommandLineFlagInfoOrDie("gp_input").is_default,
-                       FLAGS_gp_u_scale > 0.0, &o.gp_inputs);
-    if (!record.recorded()) {
-      LOG(WARNING) << FLAGS_gp << ": no input record (a file from before issue 19): using --gp_input="
-                   << GpInputName(o.gp_inputs.input) << " and --gp_u_scale=" << o.gp_inputs.u_scale;
-    }
-    const int p = o.gp_inputs.InputDim(model.nq(), model.nu());
-    if (o.gp->input_dim() != p) {
-      throw InputError(FLAGS_gp, 0, "input_dim",
-                       "model saved for input dimension " + std::to_string(o.gp->input_dim()) +
-                           ", expected " + std::to_string(p) + " for --gp_input=" + GpInputName(o.gp_inputs.input));
-    }
-  }
-  if (std::string e = o.Validate(model); !e.empty()) throw InputError("", 0, "flags", e);
-  return o;
-}
-
-MotionLog ReadLog(const std::string& path, const Model& model) {
-  MotionLogOptions lo;
-  lo.max_gap = FLAGS_max_gap;
-  lo.model_name = model.name;
-  return ReadMotionLog(path, model.nq(), model.nu(), lo);
+  return s;
 }
 
 // --calibration_log: calibrates the covariance on it through the same observer and writes
 // covariance.json; --covariance: reads it. Returns summary.json's calibration block.
-nlohmann::json SetCovariance(const Model& model, const std::filesystem::path& out,
-                             EstimatorOptions* o) {
+nlohmann::json SetCovariance(const Model& model, const EstimatorSettings& s,
+                             const std::filesystem::path& out, EstimatorOptions* o) {
   if (!FLAGS_covariance.empty()) o->covariance = ReadCovarianceFile(FLAGS_covariance, model.nq());
   if (FLAGS_calibration_log.empty()) return nullptr;
-  CovarianceCalibrationOptions co;
-  co.settle_time = co.hold_settle_time = FLAGS_calibration_settle;
-  co.min_window = FLAGS_calibration_min_window;
-  co.motion_term = FLAGS_calibration_motion;
-  const MotionLog cal = ReadLog(FLAGS_calibration_log, model);
-  const InputScale u_scale = CalcInputScale(cal.u);
-  co.u_tolerance = ResolveHoldTolerance(FLAGS_calibration_u_tolerance, u_scale,
-                                        "--calibration_u_tolerance");
-  if (std::string e; !co.IsValid(&e)) throw InputError("", 0, "--calibration_*", e);
-  const std::string merged = HoldToleranceWarning(
-      co.u_tolerance, u_scale, FLAGS_calibration_log + ": --calibration_u_tolerance");
-  LOG_IF(WARNING, !merged.empty()) << merged;
-  CovarianceCalibration c;
-  int64_t rejected = 0;
-  try {
-    c = CalibrateEstimatorCovariance(model, *o, cal.t, cal.q, cal.u, co, &rejected);
-  } catch (const InputError& e) {
-    throw InputError(FLAGS_calibration_log, 0, "--calibration_log", e.what());
-  }
-  LOG_IF(WARNING, rejected > 0) << FLAGS_calibration_log << ": " << rejected
-                                << " samples rejected by the observer (estimate held)";
-  if (const std::string w = CalibrationHoldWarning(c); !w.empty()) {
-    LOG(WARNING) << FLAGS_calibration_log << ": " << w;
-  }
-  if (std::string e; !c.model.IsValid(&e)) {
-    throw InputError(FLAGS_calibration_log, 0, "--calibration_log",
-                     "the calibrated covariance is unusable (" + e +
-                         "): is the log noise-free or too short?");
-  }
+  std::vector<std::string> warnings;
+  const CovarianceCalibration c =
+      CalibrateCovarianceFromLog(model, *o, ReadEstimatorLog(FLAGS_calibration_log, model, s), s, &warnings);
+  for (const std::string& w : warnings) LOG(WARNING) << w;
   o->covariance = c.model;
   WriteFileAtomic((out / "covariance.json").string(), FormatCovarianceJson(c.model));
   return CalibrationJson(c, FLAGS_calibration_log);
@@ -516,9 +412,12 @@ int Run() {
   const std::filesystem::path out(FLAGS_out);
   const Model model = ReadModelFile(FLAGS_model);
   if (const std::string e = ValidateModel(model); !e.empty()) throw InputError(FLAGS_model, 0, "", e);
-  EstimatorOptions options = OptionsFromFlags(model);
-  const MotionLog log = ReadLog(FLAGS_log, model);
-  const nlohmann::json calibration = SetCovariance(model, out, &options);
+  const EstimatorSettings settings = SettingsFromFlags();
+  std::vector<std::string> warnings;
+  EstimatorOptions options = EstimatorOptionsFromSettings(settings, model, &warnings);
+  for (const std::string& w : warnings) LOG(WARNING) << w;
+  const MotionLog log = ReadEstimatorLog(FLAGS_log, model, settings);
+  const nlohmann::json calibration = SetCovariance(model, settings, out, &options);
 
   Estimator est(model, options);
   const EstimateCsvLayout layout(est);

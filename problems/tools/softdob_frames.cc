@@ -76,63 +76,6 @@ Eigen::VectorXd ParseQ(const std::string& text, int nq) {
   return Eigen::Map<Eigen::VectorXd>(v.data(), nq);
 }
 
-FrameRecording ReadRecording(const std::string& path, const Model& model) {
-  if (FLAGS_format == "frames") return ReadFramesCsv(path, model.num_segments());
-  return ReadMotiveCsv(path, ReadRigidBodyMap(FLAGS_rigid_bodies, model.num_segments()));
-}
-
-// --inputs: the controller's u on the mocap times (rows x nu; valid[k] = 0 outside its span).
-Eigen::MatrixXd ReadInputs(const Model& model, const FrameRecording& rec, std::vector<char>* valid) {
-  const CsvTable table = ReadCsv(FLAGS_inputs, 1);
-  CheckStrictlyIncreasing(table, "t");
-  const int nu = table.CountColumns("u");
-  if (nu != model.nu()) {
-    throw InputError(FLAGS_inputs, 1, "u0..",
-                     "expected " + std::to_string(model.nu()) + " columns u0..u" +
-                         std::to_string(model.nu() - 1) + " (the inputs of model " + model.name +
-                         "), got " + std::to_string(nu));
-  }
-  return ZeroOrderHold(table.Column("t"), table.Columns("u"), rec.t, FLAGS_time_offset, valid);
-}
-
-struct Fits {
-  std::vector<int> rows;  // recording samples written
-  Eigen::MatrixXd log;    // t, q, u
-  Eigen::MatrixXd fit;    // t, position_error, rotation_error, twist, residual (n each)
-  int outside_inputs = 0;
-};
-
-Fits FitAll(const Model& model, const FrameRecording& rec, const FrameCalibration& cal,
-            const Eigen::MatrixXd& u, const std::vector<char>& u_valid) {
-  const int n = model.num_segments(), nq = model.nq(), nu = static_cast<int>(u.cols());
-  Fits f;
-  for (int k = 0; k < rec.samples(); ++k) {
-    if (!rec.Complete(k)) continue;
-    if (!u_valid.empty() && !u_valid[k]) {
-      ++f.outside_inputs;
-      continue;
-    }
-    f.rows.push_back(k);
-  }
-  const int rows = static_cast<int>(f.rows.size());
-  f.log.resize(rows, 1 + nq + nu);
-  f.fit.resize(rows, 1 + 4 * n);
-  for (int r = 0; r < rows; ++r) {
-    const int k = f.rows[r];
-    const FrameFit fit = FitFrameSet(model, rec.poses[k], cal);
-    f.log(r, 0) = f.fit(r, 0) = rec.t[k];
-    f.log.row(r).segment(1, nq) = fit.q.transpose();
-    if (nu > 0) f.log.row(r).tail(nu) = u.row(k);
-    for (int i = 0; i < n; ++i) {
-      f.fit(r, 1 + i) = fit.position_error[i];
-      f.fit(r, 1 + n + i) = fit.rotation_error[i];
-      f.fit(r, 1 + 2 * n + i) = fit.twist[i];
-      f.fit(r, 1 + 3 * n + i) = fit.residual[i];
-    }
-  }
-  return f;
-}
-
 nlohmann::json MedianMax(Eigen::VectorXd v, bool absolute) {
   if (absolute) v = v.cwiseAbs();
   std::vector<double> s(v.data(), v.data() + v.size());
@@ -162,7 +105,7 @@ nlohmann::json CalibrationJson(const FrameCalibration& cal, const FrameRecording
 }
 
 nlohmann::json SummaryJson(const Model& model, const FrameRecording& rec, const GapFillStats& gaps,
-                           const Fits& f, const nlohmann::json& calibration) {
+                           const MocapImport& f, const nlohmann::json& calibration) {
   const int n = model.num_segments(), rows = static_cast<int>(f.rows.size());
   nlohmann::json j = {{"input", FLAGS_input}, {"format", FLAGS_format}, {"model", FLAGS_model},
                       {"frames_read", gaps.read}, {"frames_dropped", gaps.dropped},
@@ -223,7 +166,7 @@ bool Plot(const std::filesystem::path& out, int n, int nq, int rows) {
 
 // A twist PCC cannot represent is a sign of mislabelled rigid bodies or of a rigid body's
 // frame not aligned with its segment's (run --calibrate): say so.
-void WarnTwist(const Fits& f, int n) {
+void WarnTwist(const MocapImport& f, int n) {
   for (int i = 0; i < n; ++i) {
     const double median = MedianMax(f.fit.col(1 + 2 * n + i), true)["median"].get<double>();
     LOG_IF(WARNING, median > 5.0 * M_PI / 180.0)
@@ -238,18 +181,9 @@ void CheckFlags() {
                                     {"--format", FLAGS_format}, {"--out", FLAGS_out}}) {
     if (value.empty()) throw InputError("", 0, flag, std::string("required (") + flag + "=...)");
   }
-  if (FLAGS_format != "motive" && FLAGS_format != "frames") {
-    throw InputError("", 0, "--format", "expected motive or frames, got '" + FLAGS_format + "'");
-  }
-  if (FLAGS_format == "motive" && FLAGS_rigid_bodies.empty()) {
-    throw InputError("", 0, "--rigid_bodies", "--format=motive needs the rigid-body map (MAP.yaml)");
-  }
+  // The other settings are checked by ImportMocap.
   LOG_IF(WARNING, FLAGS_format == "frames" && !FLAGS_rigid_bodies.empty())
       << "--rigid_bodies is ignored with --format=frames (its frames are e1..en)";
-  if (!(FLAGS_max_interp >= 0) || !std::isfinite(FLAGS_max_interp)) {
-    throw InputError("", 0, "--max_interp", "must be a finite number of seconds >= 0");
-  }
-  if (!std::isfinite(FLAGS_time_offset)) throw InputError("", 0, "--time_offset", "must be finite");
 }
 
 int Run() {
@@ -259,33 +193,21 @@ int Run() {
   const std::filesystem::path out(FLAGS_out);
   const Model model = ReadModelFile(FLAGS_model);
   if (const std::string e = ValidateModel(model); !e.empty()) throw InputError(FLAGS_model, 0, "", e);
-  const Eigen::VectorXd q_rest = ParseQ(FLAGS_calibration_q, model.nq());
-  FrameRecording rec = ReadRecording(FLAGS_input, model);
-  const GapFillStats gaps = FillDroppedFrames(FLAGS_max_interp, &rec);
-  FrameCalibration cal;
+  MocapImportSettings settings;
+  settings.input = FLAGS_input;
+  settings.format = FLAGS_format;
+  settings.rigid_bodies = FLAGS_rigid_bodies;
+  settings.inputs = FLAGS_inputs;
+  settings.time_offset = FLAGS_time_offset;
+  settings.max_interp = FLAGS_max_interp;
+  settings.calibrate = FLAGS_calibrate;
+  settings.calibration_q = ParseQ(FLAGS_calibration_q, model.nq());
+  const MocapImport f = ImportMocap(model, settings);
+  const FrameRecording& rec = f.recording;
+  const GapFillStats& gaps = f.gaps;
   nlohmann::json cal_json;
-  if (!FLAGS_calibrate.empty()) {
-    const FrameRecording rest = ReadRecording(FLAGS_calibrate, model);
-    cal = CalibrateFrames(model, rest, q_rest);
-    cal_json = CalibrationJson(cal, rest);
-  }
-  std::vector<char> u_valid;
-  const Eigen::MatrixXd u = FLAGS_inputs.empty() ? Eigen::MatrixXd(rec.samples(), 0)
-                                                 : ReadInputs(model, rec, &u_valid);
-  const Fits f = FitAll(model, rec, cal, u, u_valid);
-  if (f.rows.empty()) {
-    throw InputError(FLAGS_input, 0, "", "no frame left: " + std::to_string(gaps.dropped) +
-                                             " incomplete, " + std::to_string(f.outside_inputs) +
-                                             " outside the --inputs log's time span");
-  }
-  // (appending instead of "q" + to_string: GCC 12's -Wrestrict false positive)
-  auto numbered = [](std::string prefix, int i) { return prefix.append(std::to_string(i)); };
-  std::vector<std::string> cols = {"t"}, fit_cols = {"t"};
-  for (int a = 0; a < model.nq(); ++a) cols.push_back(numbered("q", a));
-  for (int a = 0; a < u.cols(); ++a) cols.push_back(numbered("u", a));
-  for (const char* name : {"position_error", "rotation_error", "twist", "residual"}) {
-    for (int i = 1; i <= model.num_segments(); ++i) fit_cols.push_back(numbered(name, i));
-  }
+  if (!FLAGS_calibrate.empty()) cal_json = CalibrationJson(f.calibration, f.rest);
+  const std::vector<std::string> cols = f.LogColumns(model), fit_cols = f.FitColumns(model);
   WarnTwist(f, model.num_segments());
   WriteCsv((out / "log.csv").string(), cols, f.log);
   WriteCsv((out / "fit.csv").string(), fit_cols, f.fit);
