@@ -98,6 +98,28 @@ foreach(module problems learning identification estimation)
   endif()
 endforeach()
 
+# The Python module softdob (python/, issue 23), with pybind11 (Debian pybind11-dev): ON when
+# pybind11 and a Python 3 with NumPy are found. The interpreter is SOFTDOB_PYTHON_EXECUTABLE,
+# by default Debian's /usr/bin/python3 (the one python3-numpy and python3-pytest install
+# into; a python3 first on PATH, e.g. pyenv's, may not see them), else python3 on PATH.
+if(EXISTS /usr/bin/python3)
+  set(_softdob_python /usr/bin/python3)
+else()
+  find_program(_softdob_python python3)
+endif()
+set(SOFTDOB_PYTHON_EXECUTABLE "${_softdob_python}" CACHE FILEPATH "Python 3 of the softdob module")
+set(_softdob_python_default OFF)
+if(SOFTDOB_PYTHON_EXECUTABLE)
+  execute_process(COMMAND ${SOFTDOB_PYTHON_EXECUTABLE} -c "import numpy"
+                  RESULT_VARIABLE _softdob_numpy OUTPUT_QUIET ERROR_QUIET)
+  set(Python_EXECUTABLE ${SOFTDOB_PYTHON_EXECUTABLE})
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG QUIET)
+  if(pybind11_FOUND AND _softdob_numpy EQUAL 0)
+    set(_softdob_python_default ON)
+  endif()
+endif()
+option(SOFTDOB_PYTHON "Build the Python module (pybind11)" ${_softdob_python_default})
 if(BUILD_TESTING)
   enable_testing()
   find_package(GTest REQUIRED)
@@ -120,6 +142,13 @@ endif()
 if(BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(benchmarks)
+endif()
+
+if(SOFTDOB_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "SOFTDOB_PYTHON needs pybind11 (Debian pybind11-dev) for ${SOFTDOB_PYTHON_EXECUTABLE}")
+  endif()
+  add_subdirectory(python)
 endif()
 
 # Exported package: find_package(softdob) then link softdob::estimation.

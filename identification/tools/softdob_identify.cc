@@ -14,11 +14,16 @@
 #include <sstream>
 
 #include "identification/identify.h"
+#include "identification/identify_settings.h"
 #include "identification/priors.h"
 #include "problems/csv_table.h"
 #include "problems/errors.h"
 #include "problems/internal/tool_main.h"
 #include "problems/model_io.h"
+
+// softdob_identify's defaults are IdentifySettings' (identify_settings.h), which the Python
+// module shares.
+static const softdob::IdentifySettings kDefaults;
 
 DEFINE_string(model, "", "Initial model file (YAML, SI units; problems/model_io.h). Required. "
                          "An optional section 'identification: {stiffness: per_segment, "
@@ -27,65 +32,65 @@ DEFINE_string(logs, "",
               "Comma-separated CSV logs: columns t [s], q0.. [m], u0.. [N m or Pa]; extra "
               "columns ignored. Required.");
 DEFINE_string(out, "", "Output folder (created; must be writable). Required.");
-DEFINE_string(stiffness, "",
+DEFINE_string(stiffness, kDefaults.stiffness.c_str(),
               "per_coordinate or per_segment (overrides the model file; default "
               "per_coordinate).");
-DEFINE_string(actuation, "",
+DEFINE_string(actuation, kDefaults.actuation.c_str(),
               "fixed, global (one scale on the moment slope [N m/Pa]) or per_chamber "
               "(overrides the model file; default fixed; chambers models only).");
-DEFINE_double(rest_threshold, 1e-4, "Rest detector: max change of q over a rest phase [m], > 0.");
-DEFINE_double(rest_dwell, 1.0, "Rest detector: minimum rest duration [s], >= 0.");
-DEFINE_string(loss, "none",
+DEFINE_double(rest_threshold, kDefaults.rest_threshold, "Rest detector: max change of q over a rest phase [m], > 0.");
+DEFINE_double(rest_dwell, kDefaults.rest_dwell, "Rest detector: minimum rest duration [s], >= 0.");
+DEFINE_string(loss, kDefaults.loss.c_str(),
               "Robust loss on the statics residuals (a block per rest phase): none, huber or cauchy.");
-DEFINE_double(loss_scale, 1e-2,
+DEFINE_double(loss_scale, kDefaults.loss_scale,
               "Robust loss scale [m], > 0: compared with a rest phase's whitened residual "
               "sqrt(samples) |J_q^-1 f|, its posture error from the model's equilibrium "
               "weighted by the square root of its samples (1e-2: quadratic up to 1 mm for "
               "100 samples).");
-DEFINE_bool(transients, true,
+DEFINE_bool(transients, kDefaults.transients,
             "Also identify the damping: output error (shooting) on model (2) over the first "
             "--transient_window seconds after each input change or ramp, started from the linear "
             "equation-error estimate.");
-DEFINE_double(transient_window, 3.0,
+DEFINE_double(transient_window, kDefaults.transient_window,
               "Seconds after each input change (the end of a ramp) fitted by the damping stage; "
               "<= 0: whole logs.");
-DEFINE_int32(shooting_interval, 0,
+DEFINE_int32(shooting_interval, kDefaults.shooting_interval,
              "Samples per shooting interval; 0: one per window (single shooting), >= 0.");
-DEFINE_bool(full_dynamics, false,
+DEFINE_bool(full_dynamics, kDefaults.full_dynamics,
             "Fit the damping on the full model (1), state (q, qd), instead of the quasi-static "
             "model (2): for arms whose inertia matters (a warning says so when a mode of model "
             "(2) is > 3 % from the full model's).");
-DEFINE_int32(sensitivity_refresh, 10,
+DEFINE_int32(sensitivity_refresh, kDefaults.sensitivity_refresh,
              "Damping stage: samples between evaluations of the rate's state Jacobian (held "
              "in between; the fit's residuals stay exact); 0: exact RK4 sensitivities.");
-DEFINE_string(integrator, "auto",
+DEFINE_string(integrator, kDefaults.integrator.c_str(),
               "Full model's damping fit (--full_dynamics): auto (RK4 or the L-stable SDIRK2, "
               "whichever costs fewer rate evaluations for the arm's modes; identify.h), rk4 or "
               "sdirk2. Model (2) always uses RK4.");
-DEFINE_int32(substeps, 0,
+DEFINE_int32(substeps, kDefaults.substeps,
              "Steps per sample interval of the damping fit, >= 1 (with --integrator=auto: RK4 "
              "steps); 0: chosen from the modes at the start values (RK4: h |lambda| <= 1/4 for "
              "the fastest eigenvalue, 1 on the paper's arm at 100 Hz with model (2)).");
-DEFINE_double(transient_time_constants, 5.0,
+DEFINE_double(transient_time_constants, kDefaults.transient_time_constants,
               "Damping fit: each window ends at most this many of the slowest time constants "
               "D_ii / K_ii after its last input change (0.3 % of the information about D lies "
               "beyond 5); 0: no such cut.");
-DEFINE_double(rank_tolerance, 1e-7,
+DEFINE_double(rank_tolerance, kDefaults.rank_tolerance,
               "Relative singular value under which a parameter is reported not identifiable.");
-DEFINE_int32(threads, 1, "Ceres threads.");
-DEFINE_double(prior_sd, -1,
+DEFINE_int32(threads, kDefaults.threads, "Ceres threads.");
+DEFINE_double(prior_sd, kDefaults.prior_sd,
               "Log-normal prior on every identified parameter at its initial value, with this "
               "standard deviation of ln(value) (~ relative; e.g. 0.3), for those without an "
               "entry in the model file's identification.priors; 0: none; < 0 (default): the "
               "model file's identification.priors.default_sd, else none.");
-DEFINE_bool(consistency_check, true,
+DEFINE_bool(consistency_check, kDefaults.consistency_check,
             "Refit each log alone (one log: each half, cut at an input change) and warn about "
             "every parameter whose estimates disagree beyond 3 combined standard errors "
             "(about doubles the run time).");
-DEFINE_bool(verbose, false,
+DEFINE_bool(verbose, kDefaults.verbose,
             "Also print Ceres' per-iteration progress (stdout) and its own warnings (stderr). "
             "Default: one progress line per stage and the warnings on stderr.");
-DEFINE_double(max_gap, 1.0,
+DEFINE_double(max_gap, kDefaults.max_gap,
               "Largest accepted interval between log samples [s] (a longer hole, e.g. dropped "
               "motion-capture frames, is an error); 0: no limit.");
 
@@ -119,56 +124,28 @@ int Run() {
   if (FLAGS_logs.empty()) throw InputError("", 0, "--logs", "required");
   if (FLAGS_out.empty()) throw InputError("", 0, "--out", "required");
   const Model initial = ReadModelFile(FLAGS_model);
-  IdentificationOptions options;
-  std::string stiffness = "per_coordinate";
-  std::string actuation = "fixed";
-  const YAML::Node root = YAML::LoadFile(FLAGS_model);
-  if (root["identification"]) {
-    const YAML::Node id = root["identification"];
-    if (id["stiffness"]) stiffness = id["stiffness"].as<std::string>();
-    if (id["actuation"]) actuation = id["actuation"].as<std::string>();
-    if (id["priors"]) options.priors = ParsePriors(id["priors"], FLAGS_model, "identification.priors");
-  }
-  if (!std::isfinite(FLAGS_prior_sd)) throw InputError("", 0, "--prior_sd", "must be finite");
-  if (FLAGS_prior_sd >= 0) options.priors.default_sd = FLAGS_prior_sd;
-  options.priors.file = FLAGS_model;
-  if (!FLAGS_stiffness.empty()) stiffness = FLAGS_stiffness;
-  if (!FLAGS_actuation.empty()) actuation = FLAGS_actuation;
-  if (!ParseStiffnessParametrisation(stiffness, &options.stiffness)) {
-    throw InputError(FLAGS_model, 0, "identification.stiffness",
-                     "expected per_coordinate or per_segment, got '" + stiffness + "'");
-  }
-  if (!ParseActuationParametrisation(actuation, &options.actuation)) {
-    throw InputError(FLAGS_model, 0, "identification.actuation",
-                     "expected fixed, global or per_chamber, got '" + actuation + "'");
-  }
-  options.rest.q_threshold = FLAGS_rest_threshold;
-  options.rest.dwell = FLAGS_rest_dwell;
-  options.loss = FLAGS_loss;
-  options.loss_scale = FLAGS_loss_scale;
-  options.transients = FLAGS_transients;
-  options.shooting_interval = FLAGS_shooting_interval;
-  options.full_dynamics = FLAGS_full_dynamics;
-  options.transient_window = FLAGS_transient_window;
-  options.sensitivity_refresh = FLAGS_sensitivity_refresh;
-  options.substeps = FLAGS_substeps;
-  if (FLAGS_integrator == "auto") {
-    options.integrator = IdentificationOptions::Integrator::kAuto;
-  } else if (FLAGS_integrator == "rk4") {
-    options.integrator = IdentificationOptions::Integrator::kRk4;
-  } else if (FLAGS_integrator == "sdirk2") {
-    options.integrator = IdentificationOptions::Integrator::kSdirk2;
-  } else {
-    throw InputError("", 0, "--integrator",
-                     "expected auto, rk4 or sdirk2, got '" + FLAGS_integrator + "'");
-  }
-  options.transient_time_constants = FLAGS_transient_time_constants;
-  options.rank_tolerance = FLAGS_rank_tolerance;
-  options.num_threads = FLAGS_threads;
-  options.verbose = FLAGS_verbose;
-  const std::string invalid = options.Validate();
-  if (!invalid.empty()) throw InputError("", 0, "options", invalid);
-  if (!(FLAGS_max_gap >= 0)) throw InputError("", 0, "--max_gap", "must be >= 0 [s]");
+  IdentifySettings settings;
+  settings.stiffness = FLAGS_stiffness;
+  settings.actuation = FLAGS_actuation;
+  settings.rest_threshold = FLAGS_rest_threshold;
+  settings.rest_dwell = FLAGS_rest_dwell;
+  settings.loss = FLAGS_loss;
+  settings.loss_scale = FLAGS_loss_scale;
+  settings.transients = FLAGS_transients;
+  settings.transient_window = FLAGS_transient_window;
+  settings.shooting_interval = FLAGS_shooting_interval;
+  settings.full_dynamics = FLAGS_full_dynamics;
+  settings.sensitivity_refresh = FLAGS_sensitivity_refresh;
+  settings.integrator = FLAGS_integrator;
+  settings.substeps = FLAGS_substeps;
+  settings.transient_time_constants = FLAGS_transient_time_constants;
+  settings.rank_tolerance = FLAGS_rank_tolerance;
+  settings.threads = FLAGS_threads;
+  settings.prior_sd = FLAGS_prior_sd;
+  settings.consistency_check = FLAGS_consistency_check;
+  settings.verbose = FLAGS_verbose;
+  settings.max_gap = FLAGS_max_gap;
+  const IdentificationOptions options = IdentificationOptionsFromSettings(settings, FLAGS_model);
   EnsureWritableDir(FLAGS_out);
   std::vector<IdentLog> logs;
   for (const auto& path : SplitCommaList(FLAGS_logs)) {

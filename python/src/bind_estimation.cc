@@ -1,0 +1,253 @@
+// softdob._core, estimation/: the online Estimator (estimator.h) with softdob_estimate's
+// settings as keyword arguments (estimator_settings.h), per sample (update) and over whole
+// arrays (run), and the covariance calibration.
+#include <chrono>
+
+#include "estimation/estimator.h"
+#include "estimation/estimator_io.h"
+#include "estimation/estimator_settings.h"
+#include "python/internal/bindings.h"
+
+namespace softdob::python {
+namespace {
+
+// One sample's output, copied out of the estimator (EstimatorOutput points into it).
+struct UpdateResult {
+  double t = 0;
+  std::string status;
+  Eigen::VectorXd tau_hat, qhat;
+  double gamma = 0;
+  Eigen::MatrixXd forces;    // points x 3 [N]
+  Eigen::VectorXd residual;  // points [N]
+  Eigen::VectorXi rank;      // points
+  bool has_covariance = false;
+  Eigen::MatrixXd tau_cov;   // nq x nq [N^2]
+  double statistic = 0;
+  bool above_on = false, in_contact = false, event_declared = false, event_ended = false;
+  int closed_event = -1;
+};
+
+// The Python Estimator: the C++ one, the settings it was made from and the row layout.
+class PyEstimator {
+ public:
+  PyEstimator(const Model& model, const py::dict& kwargs) : model_(model) {
+    py::dict rest;
+    std::string calibration_log, covariance;
+    py::object calibration = py::none();
+    for (const auto& item : kwargs) {
+      const std::string key = py::str(item.first);
+      if (key == "calibration_log") {
+        calibration_log = item.second.cast<std::string>();
+      } else if (key == "covariance") {
+        covariance = item.second.cast<std::string>();
+      } else if (key == "calibration") {
+        calibration = py::reinterpret_borrow<py::object>(item.second);
+      } else {
+        rest[item.first] = item.second;
+      }
+    }
+    std::vector<std::string> given;
+    SetFieldsFromDict(EstimatorSettingFields(), rest, &settings_, &given);
+    settings_.given.insert(given.begin(), given.end());
+    int sources = !calibration_log.empty() + !covariance.empty() + !calibration.is_none();
+    if (sources > 1) throw py::value_error("give one of calibration_log, calibration and covariance");
+    std::vector<std::string> warnings;
+    options_ = EstimatorOptionsFromSettings(settings_, model_, &warnings);
+    if (!covariance.empty()) options_.covariance = ReadCovarianceFile(covariance, model_.nq());
+    if (!calibration_log.empty()) Calibrate(ReadEstimatorLog(calibration_log, model_, settings_), &warnings);
+    if (!calibration.is_none()) Calibrate(LogOfArrays(calibration), &warnings);
+    Warn(warnings);
+    est_ = std::make_unique<Estimator>(model_, options_);
+    layout_ = std::make_unique<EstimateCsvLayout>(*est_);
+    q_.resize(model_.nq());
+    u_.resize(model_.nu());
+  }
+
+  UpdateResult Update(double t, const RowArray& q, const RowArray& u) {
+    CheckSample(q, u);
+    std::copy(q.data(), q.data() + model_.nq(), q_.data());
+    std::copy(u.data(), u.data() + model_.nu(), u_.data());
+    return Result(est_->Update(t, q_, u_));
+  }
+
+  // The log (t: N, Q: N x nq, U: N x nu) through the estimator: estimate.csv's columns and rows.
+  py::dict Run(const RowArray& t_in, const RowArray& q_in, const RowArray& u_in, bool finish) {
+    const Eigen::VectorXd t = ToVector(t_in, "t", -1);
+    const int rows = static_cast<int>(t.size());
+    const Eigen::MatrixXd Q = ToMatrix(q_in, "Q", rows, model_.nq());
+    const Eigen::MatrixXd U = ToMatrix(u_in, "U", rows, model_.nu());
+    Eigen::MatrixXd table(rows, layout_->columns().size());
+    int64_t rejected = 0;
+    {
+      py::gil_scoped_release release;
+      Eigen::Matrix<double, 1, Eigen::Dynamic> row(layout_->columns().size());
+      for (int k = 0; k < rows; ++k) {
+        q_ = Q.row(k).transpose();
+        u_ = U.row(k).transpose();
+        const EstimatorOutput& out = est_->Update(t[k], q_, u_);
+        rejected += out.status != UpdateStatus::kOk;
+        layout_->Fill(out, row.data());
+        table.row(k) = row;
+      }
+      if (finish) est_->Finish();
+    }
+    py::dict d;
+    d["columns"] = layout_->columns();
+    d["table"] = table;
+    d["rejected"] = rejected;
+    return d;
+  }
+
+  // The run's events as events.csv has them.
+  py::dict Events() const {
+    py::dict d;
+    d["columns"] = EventTableColumns(options_.localise);
+    d["table"] = EventTable(est_->events(), options_.localise);
+    return d;
+  }
+
+  // Median seconds per sample of the C++ Update loop alone over (t, Q, U), `repeats` passes
+  // (each from a Reset): the peer of Python's per-sample update in the binding benchmark.
+  double TimeUpdateLoop(const RowArray& t_in, const RowArray& q_in, const RowArray& u_in, int repeats) {
+    const Eigen::VectorXd t = ToVector(t_in, "t", -1);
+    const Eigen::MatrixXd Q = ToMatrix(q_in, "Q", t.size(), model_.nq());
+    const Eigen::MatrixXd U = ToMatrix(u_in, "U", t.size(), model_.nu());
+    py::gil_scoped_release release;
+    std::vector<double> seconds;
+    Eigen::VectorXd qk(model_.nq()), uk(model_.nu());
+    for (int r = 0; r < repeats; ++r) {
+      est_->Reset();
+      const auto start = std::chrono::steady_clock::now();
+      for (int k = 0; k < t.size(); ++k) {
+        qk = Q.row(k).transpose();
+        uk = U.row(k).transpose();
+        est_->Update(t[k], qk, uk);
+      }
+      seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / t.size());
+    }
+    std::sort(seconds.begin(), seconds.end());
+    return seconds[seconds.size() / 2];
+  }
+
+  Estimator& estimator() { return *est_; }
+  const EstimatorOptions& options() const { return options_; }
+  const EstimateCsvLayout& layout() const { return *layout_; }
+
+ private:
+  void CheckSample(const RowArray& q, const RowArray& u) const {
+    if (q.ndim() != 1 || q.shape(0) != model_.nq()) {
+      throw py::value_error("q: expected " + std::to_string(model_.nq()) + " values");
+    }
+    if (u.ndim() != 1 || u.shape(0) != model_.nu()) {
+      throw py::value_error("u: expected " + std::to_string(model_.nu()) + " values");
+    }
+  }
+
+  MotionLog LogOfArrays(const py::object& arrays) const {
+    const py::tuple tqu = arrays.cast<py::tuple>();
+    if (tqu.size() != 3) throw py::value_error("calibration: expected (t, Q, U)");
+    MotionLog log;
+    log.t = ToVector(tqu[0].cast<RowArray>(), "calibration t", -1);
+    log.q = ToMatrix(tqu[1].cast<RowArray>(), "calibration Q", log.t.size(), model_.nq());
+    log.u = ToMatrix(tqu[2].cast<RowArray>(), "calibration U", log.t.size(), model_.nu());
+    log.table.path = "calibration";
+    return log;
+  }
+
+  void Calibrate(const MotionLog& log, std::vector<std::string>* warnings) {
+    py::gil_scoped_release release;
+    calibration_ = CalibrateCovarianceFromLog(model_, options_, log, settings_, warnings);
+    options_.covariance = calibration_.model;
+  }
+
+  UpdateResult Result(const EstimatorOutput& out) const {
+    UpdateResult r;
+    r.t = out.t;
+    r.status = UpdateStatusName(out.status);
+    r.tau_hat = out.estimate->tau_hat;
+    r.qhat = out.estimate->qhat;
+    r.gamma = out.estimate->gamma;
+    const int points = static_cast<int>(out.forces.size());
+    r.forces.resize(points, 3);
+    r.residual.resize(points);
+    r.rank.resize(points);
+    for (int i = 0; i < points; ++i) {
+      r.forces.row(i) = out.forces[i].force.transpose();
+      r.residual[i] = out.forces[i].residual_norm;
+      r.rank[i] = out.forces[i].rank;
+    }
+    r.has_covariance = out.has_covariance;
+    if (out.has_covariance) r.tau_cov = out.tau_cov;
+    r.statistic = out.detection.statistic;
+    r.above_on = out.detection.above_on;
+    r.in_contact = out.detection.in_contact;
+    r.event_declared = out.detection.event_declared;
+    r.event_ended = out.detection.event_ended;
+    r.closed_event = out.closed_event;
+    return r;
+  }
+
+  Model model_;
+  EstimatorSettings settings_;
+  EstimatorOptions options_;
+  CovarianceCalibration calibration_;
+  std::unique_ptr<Estimator> est_;
+  std::unique_ptr<EstimateCsvLayout> layout_;
+  Eigen::VectorXd q_, u_;
+};
+
+void BindUpdateResult(py::module_& m) {
+  py::class_<UpdateResult>(m, "UpdateResult", "One sample's estimate (Estimator.update).")
+      .def_readonly("t", &UpdateResult::t)
+      .def_readonly("status", &UpdateResult::status)
+      .def_readonly("tau_hat", &UpdateResult::tau_hat)
+      .def_readonly("qhat", &UpdateResult::qhat)
+      .def_readonly("gamma", &UpdateResult::gamma)
+      .def_readonly("forces", &UpdateResult::forces, "f_hat per body point (points x 3) [N]")
+      .def_readonly("force_residual", &UpdateResult::residual)
+      .def_readonly("force_rank", &UpdateResult::rank)
+      .def_property_readonly("tau_cov", [](const UpdateResult& r) -> py::object {
+        return r.has_covariance ? py::cast(r.tau_cov) : py::none();
+      })
+      .def_readonly("statistic", &UpdateResult::statistic)
+      .def_readonly("above_on", &UpdateResult::above_on)
+      .def_readonly("in_contact", &UpdateResult::in_contact)
+      .def_readonly("event_declared", &UpdateResult::event_declared)
+      .def_readonly("event_ended", &UpdateResult::event_ended)
+      .def_readonly("closed_event", &UpdateResult::closed_event);
+}
+
+}  // namespace
+
+void BindEstimation(py::module_& m) {
+  BindUpdateResult(m);
+  py::class_<PyEstimator>(m, "Estimator",
+                          "The online estimator (estimation/estimator.h). Keyword arguments: "
+                          "softdob_estimate's flags by name (observer, gamma0, gp, point, ...), "
+                          "and calibration_log=PATH, calibration=(t, Q, U) or covariance=PATH.")
+      .def(py::init([](const Model& model, const py::kwargs& kwargs) {
+             return std::make_unique<PyEstimator>(model, kwargs);
+           }),
+           py::arg("model"))
+      .def("update", &PyEstimator::Update, py::arg("t"), py::arg("q"), py::arg("u"))
+      .def("run", &PyEstimator::Run, py::arg("t"), py::arg("Q"), py::arg("U"), py::arg("finish") = true,
+           "Every row through update (GIL released): dict columns, table (estimate.csv's), rejected.")
+      .def("finish", [](PyEstimator& e) { return e.estimator().Finish(); })
+      .def("reset", [](PyEstimator& e) { e.estimator().Reset(); })
+      .def("events", &PyEstimator::Events, "dict columns, table: events.csv's.")
+      .def_property_readonly("columns", [](const PyEstimator& e) { return e.layout().columns(); })
+      .def_property_readonly("has_detection", [](PyEstimator& e) { return e.estimator().detector() != nullptr; })
+      .def_property_readonly("description", [](PyEstimator& e) { return e.estimator().DescribeObserver(); })
+      .def_property_readonly("covariance_json", [](const PyEstimator& e) -> py::object {
+        return e.options().covariance ? py::cast(FormatCovarianceJson(*e.options().covariance)) : py::none();
+      })
+      .def("_time_update_loop", &PyEstimator::TimeUpdateLoop, py::arg("t"), py::arg("Q"), py::arg("U"),
+           py::arg("repeats") = 5);
+  m.def("estimator_settings", [] {
+    py::list names;
+    for (const EstimatorSettingField& f : EstimatorSettingFields()) names.append(f.name);
+    return names;
+  }, "The names of the Estimator's keyword arguments (softdob_estimate's flags).");
+}
+
+}  // namespace softdob::python

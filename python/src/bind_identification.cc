@@ -1,0 +1,96 @@
+// softdob._core, identification/: softdob.identify, the model's parameters from
+// contact-free logs (identification/identify.h) with softdob_identify's settings as
+// keyword arguments (identify_settings.h); logs as files or (t, Q, U) arrays.
+#include <cmath>
+
+#include "identification/identify.h"
+#include "identification/identify_settings.h"
+#include "python/internal/bindings.h"
+
+namespace softdob::python {
+namespace {
+
+// A log of arrays, checked as ReadIdentLog checks a file (finite, t strictly increasing,
+// >= 10 samples, gaps up to max_gap).
+IdentLog LogOfArrays(const py::tuple& tqu, int index, const Model& model, double max_gap) {
+  const std::string name = "logs[" + std::to_string(index) + "]";
+  if (tqu.size() != 3) throw py::value_error(name + ": expected a path or (t, Q, U)");
+  IdentLog log;
+  log.name = name;
+  log.t = ToVector(tqu[0].cast<RowArray>(), name + " t", -1);
+  log.q = ToMatrix(tqu[1].cast<RowArray>(), name + " Q", log.t.size(), model.nq());
+  log.u = ToMatrix(tqu[2].cast<RowArray>(), name + " U", log.t.size(), model.nu());
+  if (log.samples() < 10) throw py::value_error(name + ": expected at least 10 samples");
+  if (!log.t.allFinite() || !log.q.allFinite() || !log.u.allFinite()) {
+    throw py::value_error(name + ": non-finite value");
+  }
+  for (int k = 1; k < log.samples(); ++k) {
+    const double dt = log.t[k] - log.t[k - 1];
+    if (!(dt > 0)) throw py::value_error(name + " t: not strictly increasing at row " + std::to_string(k));
+    if (max_gap > 0 && dt > max_gap) {
+      throw py::value_error(name + " t: a gap of " + std::to_string(dt) + " s at row " + std::to_string(k) +
+                            " (max_gap)");
+    }
+  }
+  return log;
+}
+
+py::list ParametersOf(const IdentificationResult& r) {
+  py::list out;
+  for (const ParameterEstimate& p : r.parameters) {
+    py::dict d;
+    d["name"] = p.name;
+    d["unit"] = p.unit;
+    d["initial"] = p.initial;
+    d["value"] = p.value;
+    d["std_error"] = p.std_error;
+    d["std_error_sandwich"] = p.std_error_sandwich;
+    d["identifiable"] = p.identifiable;
+    d["inconsistent"] = p.inconsistent;
+    out.append(d);
+  }
+  return out;
+}
+
+py::dict Identify(const Model& initial, const py::list& logs_in, const std::string& model_file,
+                  const py::kwargs& kwargs) {
+  IdentifySettings s;
+  SetFieldsFromDict(IdentifySettingFields(), kwargs, &s);
+  const IdentificationOptions options = IdentificationOptionsFromSettings(s, model_file);
+  std::vector<IdentLog> logs;
+  for (size_t i = 0; i < logs_in.size(); ++i) {
+    if (py::isinstance<py::str>(logs_in[i])) {
+      logs.push_back(ReadIdentLog(logs_in[i].cast<std::string>(), initial.nq(), initial.nu(), 10, s.max_gap));
+    } else {
+      logs.push_back(LogOfArrays(logs_in[i].cast<py::tuple>(), static_cast<int>(i), initial, s.max_gap));
+    }
+  }
+  if (logs.empty()) throw py::value_error("logs: no log given");
+  IdentificationResult r;
+  {
+    py::gil_scoped_release release;
+    r = softdob::Identify(initial, logs, options);
+  }
+  Warn(r.warnings);
+  py::dict d;
+  d["model"] = r.model;
+  d["parameters"] = ParametersOf(r);
+  d["warnings"] = r.warnings;
+  d["summary_json"] = FormatSummaryJson(r, options);
+  d["seconds"] = r.seconds;
+  return d;
+}
+
+}  // namespace
+
+void BindIdentification(py::module_& m) {
+  m.def("_identify", &Identify, py::arg("model"), py::arg("logs"), py::arg("model_file") = "",
+        "softdob_identify's job: dict model, parameters, warnings, summary_json, seconds.");
+  m.def("identify_settings", [] {
+    py::list names;
+    for (const IdentifySettingField& f : IdentifySettingFields()) names.append(f.name);
+    return names;
+  }, "The names of identify's keyword arguments (softdob_identify's flags).");
+}
+
+}  // namespace softdob::python
