@@ -1,0 +1,136 @@
+"""The Estimator from Python: the same numbers as softdob_estimate, per sample and in batch."""
+import filecmp
+import warnings
+
+import numpy as np
+import pytest
+
+import softdob
+from conftest import run_cli
+
+# (settings as the CLI's flags, the same as keyword arguments): the goldens' learned_pole
+# (the demo's learned observer), tuned_gp_pole (gain schedule + GP) and a constant observer
+# at every segment tip with zoh and the damped pseudo-inverse.
+CONFIGS = {
+    "learned_pole": dict(observer="learned", gamma0=0.5, gp="{D}/gp.yaml", gp_input="u", point="3:1",
+                         calibration_log="{D}/cal.csv", calibration_motion=False),
+    "tuned_gp_pole": dict(gains="{D}/gains.yaml", gp="{D}/gp.yaml", gp_input="u", point="3:1",
+                          calibration_log="{D}/cal.csv", calibration_motion=False),
+    "constant_tips": dict(observer="constant", gamma0=2.0, point="all", hold="zoh", pinv="damped",
+                          pinv_damping=1e-2, calibration_log="{D}/cal.csv", calibration_motion=False,
+                          false_alarm_rate=0.001),
+}
+
+
+def flag(key, value):
+    if isinstance(value, bool):
+        value = "true" if value else "false"
+    return f"--{key}={value}"
+
+
+def settings_of(name, golden):
+    return {k: (v.format(D=golden) if isinstance(v, str) else v) for k, v in CONFIGS[name].items()}
+
+
+def make_estimator(model, settings):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # the goldens' GP predates input records
+        return softdob.Estimator(model, **settings)
+
+
+@pytest.mark.parametrize("name", sorted(CONFIGS))
+def test_batch_run_writes_the_clis_files_byte_for_byte(name, golden, tmp_path):
+    settings = settings_of(name, golden)
+    cli = tmp_path / "cli"
+    run_cli("softdob_estimate", f"--model={golden}/model.yaml", f"--log={golden}/pole.csv",
+            *[flag(k, v) for k, v in settings.items()], f"--out={cli}", "--plots=false", "--report=false")
+    model = softdob.Model.load(str(golden / "model.yaml"))
+    est = make_estimator(model, settings)
+    log = softdob.read_log(model, str(golden / "pole.csv"))
+    out = est.run(log["t"], log["q"], log["u"])
+    softdob.write_csv(str(tmp_path / "estimate.csv"), out["columns"], out["table"])
+    events = est.events()
+    softdob.write_csv(str(tmp_path / "events.csv"), events["columns"], events["table"])
+    assert filecmp.cmp(tmp_path / "estimate.csv", cli / "estimate.csv", shallow=False)
+    assert filecmp.cmp(tmp_path / "events.csv", cli / "events.csv", shallow=False)
+    assert est.covariance_json == (cli / "covariance.json").read_text()
+    assert events["table"].shape[0] >= 1  # the pole log's pushes are detected
+
+
+def test_streaming_updates_equal_the_batch_run(golden):
+    settings = settings_of("learned_pole", golden)
+    model = softdob.Model.load(str(golden / "model.yaml"))
+    log = softdob.read_log(model, str(golden / "pole.csv"))
+    batch = make_estimator(model, settings)
+    out = batch.run(log["t"], log["q"], log["u"])
+    cols = {c: i for i, c in enumerate(out["columns"])}
+    stream = make_estimator(model, settings)
+    closed = []
+    for k in range(len(log["t"])):
+        r = stream.update(log["t"][k], log["q"][k], log["u"][k])
+        row = out["table"][k]
+        assert r.status == "ok"
+        np.testing.assert_array_equal(r.tau_hat, row[[cols[f"tau_hat{a}"] for a in range(model.nq)]])
+        np.testing.assert_array_equal(r.forces[0], row[[cols[f"f_hat{a}"] for a in range(3)]])
+        assert r.statistic == row[cols["statistic"]]
+        assert r.in_contact == bool(row[cols["in_contact"]])
+        assert r.tau_cov.shape == (model.nq, model.nq)
+        np.testing.assert_array_equal(np.diag(r.tau_cov), row[[cols[f"tau_hat_var{a}"] for a in range(model.nq)]])
+        if r.closed_event >= 0:
+            closed.append(r.closed_event)
+    stream.finish()
+    np.testing.assert_array_equal(stream.events()["table"], batch.events()["table"])
+    assert closed == list(range(len(closed))) and closed  # events close in order, at least one
+
+
+def test_calibration_from_arrays_equals_the_calibration_log(golden):
+    model = softdob.Model.load(str(golden / "model.yaml"))
+    cal = softdob.read_log(model, str(golden / "cal.csv"))
+    settings = settings_of("constant_tips", golden)
+    from_file = make_estimator(model, settings)
+    del settings["calibration_log"]
+    from_arrays = make_estimator(model, dict(settings, calibration=(cal["t"], cal["q"], cal["u"])))
+    assert from_arrays.covariance_json == from_file.covariance_json
+    assert from_file.has_detection
+
+
+def test_bad_input_raises_value_error_with_the_clis_message(golden, tmp_path):
+    model = softdob.Model.load(str(golden / "model.yaml"))
+    with pytest.raises(ValueError, match="unknown setting 'gamma'.*gamma0"):
+        softdob.Estimator(model, gamma=3.0)
+    with pytest.raises(ValueError, match="setting 'gamma0': wrong type"):
+        softdob.Estimator(model, gamma0="fast")
+    with pytest.raises(ValueError, match="setting 'localise': wrong type"):
+        softdob.Estimator(model, localise=1)
+    with pytest.raises(ValueError, match="--observer: expected constant or variable or learned or momentum, got 'foo'"):
+        softdob.Estimator(model, observer="foo")
+    with pytest.raises(ValueError, match="--gp: --observer=learned needs a GP file"):
+        softdob.Estimator(model, observer="learned")
+    with pytest.raises(ValueError, match="--point"):
+        softdob.Estimator(model, point="7:1")
+    est = softdob.Estimator(model)
+    with pytest.raises(ValueError, match="q: expected 9 values"):
+        est.update(0.0, np.zeros(3), np.zeros(model.nu))
+    with pytest.raises(ValueError, match=r"Q: expected shape \(2, 9\)"):
+        est.run(np.array([0.0, 0.01]), np.zeros((2, 8)), np.zeros((2, model.nu)))
+    bad = tmp_path / "bad.csv"
+    text = (golden / "pole.csv").read_text().splitlines()
+    text[3] = text[3].replace(",", ",x", 1)
+    bad.write_text("\n".join(text) + "\n")
+    with pytest.raises(ValueError, match=rf"{bad}:4"):
+        softdob.read_log(model, str(bad))
+    with pytest.raises(ValueError, match="give one of"):
+        softdob.Estimator(model, calibration_log=str(golden / "cal.csv"), covariance="x.json")
+
+
+def test_a_rejected_sample_holds_the_estimate(golden):
+    model = softdob.Model.load(str(golden / "model.yaml"))
+    est = softdob.Estimator(model, observer="constant", gamma0=2.0)
+    q, u = np.zeros(model.nq), np.zeros(model.nu)
+    first = est.update(0.0, q + 1e-3, u)
+    ok = est.update(0.01, q + 2e-3, u)
+    held = est.update(0.02, np.full(model.nq, np.nan), u)
+    assert first.status == "ok" and ok.status == "ok"
+    assert held.status != "ok"
+    np.testing.assert_array_equal(held.tau_hat, ok.tau_hat)
+    assert held.tau_cov is None  # no covariance model: no covariance, no detection
