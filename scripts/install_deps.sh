@@ -9,6 +9,9 @@ PACKAGES=(
   libsundials-dev
   libmujoco-dev libqhull-dev
   python3
+  # The Python module (python/, issue 23): pybind11 and the interpreter's headers to build it,
+  # NumPy to run it, pytest for its tests.
+  pybind11-dev python3-dev python3-numpy python3-pytest
   chromium   # headless render check of softdob_estimate's report.html (scripts/check_report.sh)
 )
 missing=()

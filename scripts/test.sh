@@ -34,6 +34,11 @@ cmake -S "$root/examples/downstream" -B "$prefix/downstream" -DCMAKE_PREFIX_PATH
   -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build "$prefix/downstream" -j "$jobs" > /dev/null
 "$prefix/downstream/downstream_demo"
+# The installed Python package imports from the prefix (python/CMakeLists.txt).
+python_dir="$prefix/install/lib/python3/dist-packages"
+if grep -q "^SOFTDOB_PYTHON:BOOL=ON" "$build/CMakeCache.txt"; then
+  PYTHONPATH="$python_dir" "$(sed -n 's/^SOFTDOB_PYTHON_EXECUTABLE:FILEPATH=//p' "$build/CMakeCache.txt")" -c "import softdob; print('installed Python module:', softdob.__file__)"
+fi
 
 if [ "${SOFTDOB_SKIP_REPRODUCE:-0}" != 1 ]; then
   stage "softdob_reproduce --quick and the README results table's ids"
@@ -53,9 +58,13 @@ if [ "${SOFTDOB_SKIP_SANITIZERS:-0}" != 1 ]; then
   # library code is compiled and run here by the tests (softdob_mujoco_twin: mujoco_twin_test).
   # The tests' own translation units get ASan but not UBSan (SOFTDOB_SANITIZE_TEST_UB,
   # CMakeLists.txt: it halves their compile time); the libraries and tools they run keep both.
+  # No Python module (SOFTDOB_PYTHON=OFF): the interpreter is not instrumented, so an ASan
+  # extension would need libasan preloaded into python3 and would report the interpreter's
+  # own allocations as leaks; the module's C++ is the libraries', which run here.
   cmake -S "$root" -B "$asan_build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
     -DSOFTDOB_SANITIZE=ON -DBUILD_BENCHMARKS=OFF -DSOFTDOB_AVX2_KERNELS=OFF \
     -DSOFTDOB_AVX512_KERNELS=OFF -DSOFTDOB_UNTESTED_TOOLS=OFF -DSOFTDOB_SANITIZE_TEST_UB=OFF \
+    -DSOFTDOB_PYTHON=OFF \
     > "$asan_build/configure.log" 2>&1 \
     || { cat "$asan_build/configure.log"; exit 1; }
   cmake --build "$asan_build" -j "$jobs"

@@ -74,26 +74,28 @@ class PyEstimator {
   py::dict Run(const RowArray& t_in, const RowArray& q_in, const RowArray& u_in, bool finish) {
     const Eigen::VectorXd t = ToVector(t_in, "t", -1);
     const int rows = static_cast<int>(t.size());
-    const Eigen::MatrixXd Q = ToMatrix(q_in, "Q", rows, model_.nq());
-    const Eigen::MatrixXd U = ToMatrix(u_in, "U", rows, model_.nu());
-    Eigen::MatrixXd table(rows, layout_->columns().size());
+    CheckArray(q_in, "Q", rows, model_.nq());
+    CheckArray(u_in, "U", rows, model_.nu());
+    // Row-major views of the NumPy arrays and of the table: one sample's q, u and estimate.csv
+    // row are contiguous (no copy in, one copy out).
+    const Eigen::Map<const RowMatrix> Q(q_in.data(), rows, model_.nq());
+    const Eigen::Map<const RowMatrix> U(u_in.data(), rows, model_.nu());
+    RowMatrix table(rows, layout_->columns().size());
     int64_t rejected = 0;
     {
       py::gil_scoped_release release;
-      Eigen::Matrix<double, 1, Eigen::Dynamic> row(layout_->columns().size());
       for (int k = 0; k < rows; ++k) {
         q_ = Q.row(k).transpose();
         u_ = U.row(k).transpose();
         const EstimatorOutput& out = est_->Update(t[k], q_, u_);
         rejected += out.status != UpdateStatus::kOk;
-        layout_->Fill(out, row.data());
-        table.row(k) = row;
+        layout_->Fill(out, table.row(k).data());
       }
       if (finish) est_->Finish();
     }
     py::dict d;
     d["columns"] = layout_->columns();
-    d["table"] = table;
+    d["table"] = py::cast(std::move(table));
     d["rejected"] = rejected;
     return d;
   }
@@ -106,8 +108,9 @@ class PyEstimator {
     return d;
   }
 
-  // Median seconds per sample of the C++ Update loop alone over (t, Q, U), `repeats` passes
-  // (each from a Reset): the peer of Python's per-sample update in the binding benchmark.
+  // Median seconds per sample of the C++ loop softdob_estimate runs (Update, then the
+  // estimate.csv row) over (t, Q, U), `repeats` passes (each from a Reset): the peer of
+  // Python's update and run in benchmarks/python/binding_benchmark.py.
   double TimeUpdateLoop(const RowArray& t_in, const RowArray& q_in, const RowArray& u_in, int repeats) {
     const Eigen::VectorXd t = ToVector(t_in, "t", -1);
     const Eigen::MatrixXd Q = ToMatrix(q_in, "Q", t.size(), model_.nq());
@@ -115,13 +118,14 @@ class PyEstimator {
     py::gil_scoped_release release;
     std::vector<double> seconds;
     Eigen::VectorXd qk(model_.nq()), uk(model_.nu());
+    Eigen::Matrix<double, 1, Eigen::Dynamic> row(layout_->columns().size());
     for (int r = 0; r < repeats; ++r) {
       est_->Reset();
       const auto start = std::chrono::steady_clock::now();
       for (int k = 0; k < t.size(); ++k) {
         qk = Q.row(k).transpose();
         uk = U.row(k).transpose();
-        est_->Update(t[k], qk, uk);
+        layout_->Fill(est_->Update(t[k], qk, uk), row.data());
       }
       seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / t.size());
     }
@@ -134,6 +138,16 @@ class PyEstimator {
   const EstimateCsvLayout& layout() const { return *layout_; }
 
  private:
+  using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+  static void CheckArray(const RowArray& a, const std::string& what, int rows, int cols) {
+    if (a.ndim() != 2 || a.shape(0) != rows || a.shape(1) != cols) {
+      throw py::value_error(what + ": expected shape (" + std::to_string(rows) + ", " + std::to_string(cols) +
+                            "), got " + std::string(py::str(py::tuple(py::cast(std::vector<py::ssize_t>(
+                                                        a.shape(), a.shape() + a.ndim()))))));
+    }
+  }
+
   void CheckSample(const RowArray& q, const RowArray& u) const {
     if (q.ndim() != 1 || q.shape(0) != model_.nq()) {
       throw py::value_error("q: expected " + std::to_string(model_.nq()) + " values");

@@ -1,0 +1,42 @@
+#!/usr/bin/env python3
+"""Streaming: one Estimator.update per motion-capture sample, as a lab's acquisition loop
+(a ROS 2 callback, a Motive NatNet client) would call it. Here the samples come from a log
+file, one row at a time; replace the loop's source with your own.
+
+  PYTHONPATH=build/python python3 examples/python/stream.py --model=M.yaml --log=LOG.csv \
+      --calibration_log=FREE.csv [--gp=gp.yaml --observer=learned --gamma0=0.5 --point=3:1 ...]
+
+Any softdob_estimate flag is a keyword argument of softdob.Estimator by the same name.
+Prints each contact event as the detector declares and ends it, and the tip force at the
+end. Exit 2 on bad input (the CLI's message).
+"""
+import sys
+
+import softdob
+from batch import parse_flags
+
+
+def main(argv):
+    flags = parse_flags(argv[1:])
+    model = softdob.Model.load(flags.pop("model"))
+    log = softdob.read_log(model, flags.pop("log"))
+    flags.pop("out", None)
+    est = softdob.Estimator(model, **flags)
+    for t, q, u in zip(log["t"], log["q"], log["u"]):  # one mocap sample at a time
+        r = est.update(t, q, u)
+        if r.event_declared:
+            print(f"t = {t:7.2f} s  contact declared (statistic {r.statistic:.1f})")
+        if r.closed_event >= 0:
+            row = est.events()["table"][r.closed_event]
+            print(f"t = {t:7.2f} s  contact ended, {row[3] - row[1]:.2f} s long")
+    est.finish()
+    print(f"{len(log['t'])} samples; last f_hat at the first point {r.forces[0].round(3)} N")
+    return 0
+
+
+if __name__ == "__main__":
+    try:
+        sys.exit(main(sys.argv))
+    except ValueError as e:
+        print(f"stream.py: {e}", file=sys.stderr)
+        sys.exit(2)
