@@ -27,8 +27,10 @@ def main(argv):
         if r.event_declared:
             print(f"t = {t:7.2f} s  contact declared (statistic {r.statistic:.1f})")
         if r.closed_event >= 0:
-            row = est.events()["table"][r.closed_event]
-            print(f"t = {t:7.2f} s  contact ended, {row[3] - row[1]:.2f} s long")
+            events = est.events()
+            e = dict(zip(events["columns"], events["table"][r.closed_event]))
+            where = f", segment {e['segment']:.0f} at s = {e['s']:.2f}, |f| = {e['f_norm']:.2f} N" if "segment" in e else ""
+            print(f"t = {t:7.2f} s  contact ended ({e['t_start']:.2f} .. {e['t_end']:.2f} s{where})")
     est.finish()
     print(f"{len(log['t'])} samples; last f_hat at the first point {r.forces[0].round(3)} N")
     return 0

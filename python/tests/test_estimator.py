@@ -134,3 +134,24 @@ def test_a_rejected_sample_holds_the_estimate(golden):
     assert held.status != "ok"
     np.testing.assert_array_equal(held.tau_hat, ok.tau_hat)
     assert held.tau_cov is None  # no covariance model: no covariance, no detection
+
+
+def test_the_examples_run_and_batch_writes_the_clis_estimate(golden, tmp_path):
+    import os
+    import subprocess
+    import sys
+    from conftest import SOURCE
+    flags = [f"--model={golden}/model.yaml", f"--log={golden}/pole.csv", "--observer=learned", "--gamma0=0.5",
+             f"--gp={golden}/gp.yaml", "--gp_input=u", "--point=3:1", f"--calibration_log={golden}/cal.csv",
+             "--calibration_motion=false"]
+    env = dict(os.environ, PYTHONWARNINGS="ignore")
+    examples = SOURCE / "examples" / "python"
+    subprocess.run([sys.executable, str(examples / "batch.py"), *flags, f"--out={tmp_path}/py"], check=True, env=env)
+    run_cli("softdob_estimate", *flags, f"--out={tmp_path}/cli", "--plots=false", "--report=false")
+    assert filecmp.cmp(tmp_path / "py" / "estimate.csv", tmp_path / "cli" / "estimate.csv", shallow=False)
+    stream = subprocess.run([sys.executable, str(examples / "stream.py"), *flags], check=True, env=env,
+                            capture_output=True, text=True).stdout
+    assert stream.count("contact declared") == 3 and "segment" in stream  # the cut pole log's three pushes
+    bad = subprocess.run([sys.executable, str(examples / "batch.py"), *flags, "--gamma0=fast"], env=env,
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "setting 'gamma0': wrong type" in bad.stderr
