@@ -62,9 +62,14 @@ def main(argv):
     return 0
 
 
-if __name__ == "__main__":
+def run_main(name, main):
+    """Runs main(sys.argv) as a CLI: its exit code, or 2 with the message on bad input."""
     try:
         sys.exit(main(sys.argv))
     except ValueError as e:
-        print(f"batch.py: {e}", file=sys.stderr)
+        print(f"{name}: {e}", file=sys.stderr)
         sys.exit(2)
+
+
+if __name__ == "__main__":
+    run_main("batch.py", main)

@@ -10,10 +10,8 @@ Any softdob_estimate flag is a keyword argument of softdob.Estimator by the same
 Prints each contact event as the detector declares and ends it, and the tip force at the
 end. Exit 2 on bad input (the CLI's message).
 """
-import sys
-
 import softdob
-from batch import parse_flags
+from batch import parse_flags, run_main
 
 
 def main(argv):
@@ -37,8 +35,4 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    try:
-        sys.exit(main(sys.argv))
-    except ValueError as e:
-        print(f"stream.py: {e}", file=sys.stderr)
-        sys.exit(2)
+    run_main("stream.py", main)
