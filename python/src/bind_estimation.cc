@@ -6,6 +6,7 @@
 #include "estimation/estimator.h"
 #include "estimation/estimator_io.h"
 #include "estimation/estimator_settings.h"
+#include "estimation/internal/estimate_report.h"
 #include "python/internal/bindings.h"
 
 namespace softdob::python {
@@ -22,6 +23,8 @@ struct UpdateResult {
   Eigen::VectorXi rank;      // points
   bool has_covariance = false;
   Eigen::MatrixXd tau_cov;   // nq x nq [N^2]
+  std::vector<Eigen::Matrix3d> force_cov;  // per point [N^2]
+  Eigen::MatrixXd points;    // points x 3: the body points' positions [m]
   double statistic = 0;
   bool above_on = false, in_contact = false, event_declared = false, event_ended = false;
   int closed_event = -1;
@@ -56,6 +59,7 @@ class PyEstimator {
     if (!covariance.empty()) options_.covariance = ReadCovarianceFile(covariance, model_.nq());
     if (!calibration_log.empty()) Calibrate(ReadEstimatorLog(calibration_log, model_, settings_), &warnings);
     if (!calibration.is_none()) Calibrate(LogOfArrays(calibration), &warnings);
+    calibration_source_ = !calibration_log.empty() ? calibration_log : !calibration.is_none() ? "calibration" : "";
     Warn(warnings);
     est_ = std::make_unique<Estimator>(model_, options_);
     layout_ = std::make_unique<EstimateCsvLayout>(*est_);
@@ -106,6 +110,25 @@ class PyEstimator {
     d["columns"] = EventTableColumns(options_.localise);
     d["table"] = EventTable(est_->events(), options_.localise);
     return d;
+  }
+
+  // The events as dicts (events.csv's columns; segment 1-based as there).
+  py::list EventsList() const {
+    const std::vector<std::string> cols = EventTableColumns(options_.localise);
+    const Eigen::MatrixXd table = EventTable(est_->events(), options_.localise);
+    py::list out;
+    for (int i = 0; i < table.rows(); ++i) {
+      py::dict d;
+      for (size_t c = 0; c < cols.size(); ++c) d[py::str(cols[c])] = table(i, c);
+      out.append(d);
+    }
+    return out;
+  }
+
+  // summary.json's calibration block (JSON text), or None without a calibration.
+  py::object CalibrationSummary() const {
+    if (calibration_source_.empty()) return py::none();
+    return py::cast(CalibrationJson(calibration_, calibration_source_).dump(2));
   }
 
   // Median seconds per sample of the C++ loop softdob_estimate runs (Update, then the
@@ -185,13 +208,18 @@ class PyEstimator {
     r.forces.resize(points, 3);
     r.residual.resize(points);
     r.rank.resize(points);
+    r.points.resize(points, 3);
     for (int i = 0; i < points; ++i) {
       r.forces.row(i) = out.forces[i].force.transpose();
+      r.points.row(i) = out.forces[i].point.transpose();
       r.residual[i] = out.forces[i].residual_norm;
       r.rank[i] = out.forces[i].rank;
     }
     r.has_covariance = out.has_covariance;
-    if (out.has_covariance) r.tau_cov = out.tau_cov;
+    if (out.has_covariance) {
+      r.tau_cov = out.tau_cov;
+      r.force_cov = out.force_cov;
+    }
     r.statistic = out.detection.statistic;
     r.above_on = out.detection.above_on;
     r.in_contact = out.detection.in_contact;
@@ -205,6 +233,7 @@ class PyEstimator {
   EstimatorSettings settings_;
   EstimatorOptions options_;
   CovarianceCalibration calibration_;
+  std::string calibration_source_;  // the calibration log's path, "calibration" (arrays) or ""
   std::unique_ptr<Estimator> est_;
   std::unique_ptr<EstimateCsvLayout> layout_;
   Eigen::VectorXd q_, u_;
@@ -218,11 +247,23 @@ void BindUpdateResult(py::module_& m) {
       .def_readonly("qhat", &UpdateResult::qhat)
       .def_readonly("gamma", &UpdateResult::gamma)
       .def_readonly("forces", &UpdateResult::forces, "f_hat per body point (points x 3) [N]")
+      .def_readonly("points", &UpdateResult::points, "the body points' positions (points x 3) [m]")
       .def_readonly("force_residual", &UpdateResult::residual)
       .def_readonly("force_rank", &UpdateResult::rank)
       .def_property_readonly("tau_cov", [](const UpdateResult& r) -> py::object {
         return r.has_covariance ? py::cast(r.tau_cov) : py::none();
       })
+      .def_property_readonly("force_cov", [](const UpdateResult& r) -> py::object {
+        if (!r.has_covariance) return py::none();
+        py::array_t<double> a({static_cast<py::ssize_t>(r.force_cov.size()), py::ssize_t{3}, py::ssize_t{3}});
+        auto v = a.mutable_unchecked<3>();
+        for (size_t i = 0; i < r.force_cov.size(); ++i) {
+          for (int j = 0; j < 3; ++j) {
+            for (int k = 0; k < 3; ++k) v(i, j, k) = r.force_cov[i](j, k);
+          }
+        }
+        return a;
+      }, "Cov(f_hat) per point (points x 3 x 3) [N^2], None without a covariance model")
       .def_readonly("statistic", &UpdateResult::statistic)
       .def_readonly("above_on", &UpdateResult::above_on)
       .def_readonly("in_contact", &UpdateResult::in_contact)
@@ -249,6 +290,9 @@ void BindEstimation(py::module_& m) {
       .def("finish", [](PyEstimator& e) { return e.estimator().Finish(); })
       .def("reset", [](PyEstimator& e) { e.estimator().Reset(); })
       .def("events", &PyEstimator::Events, "dict columns, table: events.csv's.")
+      .def("events_list", &PyEstimator::EventsList, "The events as dicts of events.csv's columns.")
+      .def_property_readonly("calibration_summary_json", &PyEstimator::CalibrationSummary,
+                             "summary.json's calibration block (holds, windows, terms), or None.")
       .def_property_readonly("columns", [](const PyEstimator& e) { return e.layout().columns(); })
       .def_property_readonly("has_detection", [](PyEstimator& e) { return e.estimator().detector() != nullptr; })
       .def_property_readonly("description", [](PyEstimator& e) { return e.estimator().DescribeObserver(); })

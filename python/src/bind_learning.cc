@@ -117,10 +117,18 @@ void BindLearning(py::module_& m) {
            py::arg("restarts") = 3, py::arg("seed") = 1, py::arg("threads") = 1)
       .def_static("load", [](const std::string& path) { return std::make_unique<PyGp>(learning::LoadGp(path)); },
                   py::arg("path"))
-      .def("save", [](const PyGp& g, const std::string& path) {
+      .def("save", [](const PyGp& g, const std::string& path, const std::string& input_kind,
+                      const std::vector<double>& input_scale) {
              CheckConditioned(g);
-             learning::SaveGp(g.gp, path);
-           }, py::arg("path"))
+             learning::GpInputRecord record{input_kind, input_scale};
+             if (record.recorded() && static_cast<int>(input_scale.size()) != g.gp.input_dim()) {
+               throw py::value_error("input_scale: expected " + std::to_string(g.gp.input_dim()) +
+                                     " values (one per input) with input_kind");
+             }
+             learning::SaveGp(g.gp, path, record);
+           }, py::arg("path"), py::arg("input_kind") = "", py::arg("input_scale") = std::vector<double>{},
+           "Writes gp.yaml; input_kind (q, qu or u) and input_scale (per input) record what x means, "
+           "as softdob_learn_psi does, so that the Estimator refuses another input.")
       .def("fit", [](PyGp& g, const RowArray& X_in, const RowArray& Y_in) {
              const Eigen::MatrixXd X = ToMatrix(X_in, "X", -1, X_in.ndim() == 1 ? 1 : -1);
              const Eigen::MatrixXd Y = ToMatrix(Y_in, "Y", X.rows(), Y_in.ndim() == 1 ? 1 : -1);

@@ -1,5 +1,6 @@
 """The Estimator from Python: the same numbers as softdob_estimate, per sample and in batch."""
 import filecmp
+import json
 import warnings
 
 import numpy as np
@@ -76,10 +77,17 @@ def test_streaming_updates_equal_the_batch_run(golden):
         assert r.in_contact == bool(row[cols["in_contact"]])
         assert r.tau_cov.shape == (model.nq, model.nq)
         np.testing.assert_array_equal(np.diag(r.tau_cov), row[[cols[f"tau_hat_var{a}"] for a in range(model.nq)]])
+        np.testing.assert_array_equal(r.force_cov[0][[0, 0, 1], [0, 1, 1]],
+                                      row[[cols["f_cov_xx"], cols["f_cov_xy"], cols["f_cov_yy"]]])
         if r.closed_event >= 0:
             closed.append(r.closed_event)
     stream.finish()
     np.testing.assert_array_equal(stream.events()["table"], batch.events()["table"])
+    events = stream.events_list()
+    assert [e["t_start"] for e in events] == list(batch.events()["table"][:, 1])
+    assert all(1 <= e["segment"] <= model.num_segments for e in events)
+    cal = json.loads(stream.calibration_summary_json)
+    assert cal["log"] == str(golden / "cal.csv") and cal["u_tolerance"] > 0
     assert closed == list(range(len(closed))) and closed  # events close in order, at least one
 
 
@@ -155,3 +163,22 @@ def test_the_examples_run_and_batch_writes_the_clis_estimate(golden, tmp_path):
     bad = subprocess.run([sys.executable, str(examples / "batch.py"), *flags, "--gamma0=fast"], env=env,
                          capture_output=True, text=True)
     assert bad.returncode == 2 and "setting 'gamma0': wrong type" in bad.stderr
+
+
+def test_a_gp_saved_with_its_input_record_drives_the_learned_observer(golden, tmp_path):
+    model = softdob.Model.load(str(golden / "model.yaml"))
+    cal = softdob.read_log(model, str(golden / "cal.csv"))
+    scale = np.full(model.nu, 1e-5)  # 1 / (10 kPa): u in the GP's input
+    gp = softdob.GP(restarts=1)
+    gp.fit(cal["u"][::20] * scale, 0.01 * np.sin(cal["u"][::20, :model.nq] * 1e-4))
+    path = str(tmp_path / "gp.yaml")
+    gp.save(path, input_kind="u", input_scale=list(scale))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a recorded input: no "no input record" warning
+        est = softdob.Estimator(model, observer="learned", gamma0=0.5, gp=path)
+    r = est.update(0.0, cal["q"][0], cal["u"][0])
+    assert r.status == "ok"
+    with pytest.raises(ValueError, match="input.kind"):
+        softdob.Estimator(model, observer="learned", gamma0=0.5, gp=path, gp_input="q")
+    with pytest.raises(ValueError, match="input_scale: expected 12 values"):
+        gp.save(path, input_kind="u", input_scale=[1.0])
