@@ -37,11 +37,11 @@
 //    damping stage's groups are its windows (shooting chains), the statics' its rest
 //    phases. It needs no noise model and no s^2; its own relative error is about
 //    sqrt(2 / G) for G groups that inform a parameter alike (a handful of windows give a
-//    rough figure). With white residuals and a true model both agree (tested); trust the
-//    larger of the two. Chosen over a block bootstrap: one extra pass over the Jacobian
-//    the covariance needs anyway, instead of refitting every resample. With priors,
-//    A^-1 B A^-1 with A the posterior information and B the meat / s^4 (identify.cc
-//    RobustCovariance). Computed from the loss-corrected J and r when a robust loss is on.
+//    rough figure). Both agree with white residuals and a true model (tested); on new logs
+//    with model error the sandwich is the spread (docs/identification.md), printed first.
+//    Chosen over a block bootstrap (a refit per resample): one more pass over the Jacobian.
+//    With priors, A^-1 B A^-1 with A the posterior information and B the meat / s^4
+//    (identify.cc RobustCovariance); from the loss-corrected J and r with a robust loss.
 // 4. Consistency (check_consistency; CheckConsistency): the data split into groups, each
 //    log its own group when there are several, else the log cut in two at the input change
 //    nearest its middle; each group refitted alone (statics from the initial model; the

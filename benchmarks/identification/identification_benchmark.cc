@@ -6,16 +6,15 @@
 //   identification_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
-#include <time.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
 #include <memory>
-#include <random>
 #include <vector>
 
+#include "benchmarks/identification/cost_ratio.h"
 #include "identification/identify.h"
 #include "identification/internal/residuals.h"
 #include "problems/model_io.h"
@@ -30,38 +29,7 @@ namespace softdob {
 namespace {
 
 const IdentLog& ArmLog() {
-  static const IdentLog log = [] {
-    const Model arm = MakePaperArmModel();
-    std::mt19937_64 rng(6);
-    std::uniform_real_distribution<double> pressure(0.0, 1e5);
-    std::vector<double> times;
-    std::vector<Eigen::VectorXd> values;
-    for (int s = 0; s < 20; ++s) {
-      Eigen::VectorXd u(12);
-      for (int j = 0; j < 12; ++j) u[j] = pressure(rng);
-      times.push_back(3.0 * s);
-      values.push_back(u);
-    }
-    Scenario sc;
-    sc.name = "ident_arm_steps";
-    sc.model = arm;
-    sc.input = SequenceSignal(times, values);
-    sc.breakpoints = times;
-    sc.options.duration = 60.0;
-    sc.options.sample_period = 0.01;
-    const SimulationLog sim = Simulate(sc);
-    CHECK(sim.ok) << sim.error;
-    IdentLog l;
-    l.name = "arm60s";
-    l.t = sim.t;
-    l.q = sim.q_true;
-    l.u = sim.u;
-    std::normal_distribution<double> noise(0.0, 1e-4);
-    for (int i = 0; i < l.q.rows(); ++i) {
-      for (int j = 0; j < l.q.cols(); ++j) l.q(i, j) += noise(rng);
-    }
-    return l;
-  }();
+  static const IdentLog log = cost_ratio::PaperArmStepLog(20);
   return log;
 }
 
@@ -175,92 +143,41 @@ void RegisterDamping(const char* name, ArmRun run) {
       ->Unit(benchmark::kMillisecond)
       ->Iterations(1);
 }
-// Issue 21's target, side by side: the full-dynamics fit (statics + damping on model (1),
-// the integrator chosen automatically) against the model (2) fit (statics + damping on
-// model (2)) of the same log, from the same initial model, CPU time of this process
-// (clock_gettime(CLOCK_PROCESS_CPUTIME_ID): one thread, so the ratio does not depend on
-// what else runs on a shared machine, unlike wall time). Counters: model2_cpu_s,
-// full_cpu_s, cost_ratio = full / model2, and the full fit's integrator steps per sample.
-// Arms: the paper's (ArmLog above) and the soft MuJoCo arm's training run
-// (data/models/soft_arm.yaml, as ident_se_calibration: mocap seed 1, rest threshold 2e-3,
-// identification's defaults otherwise). Run:
+// Issue 21's target, side by side (cost_ratio.h: the cases, and CPU time of the calling
+// thread, so that the ratio does not depend on what else runs on a shared machine, unlike
+// wall time). Counters: model2_cpu_s, full_cpu_s, cost_ratio = full / model2, and the full
+// fit's integrator steps per sample. Arms: the paper's (ArmLog above) and the soft MuJoCo
+// arm's training run. softdob_reproduce --only=ident measures the same
+// (ident.full_dynamics_cost_ratio.<arm>). Run:
 //   SOFTDOB_COST_RATIO=1 identification_benchmark --benchmark_filter=CostRatio
 //       --benchmark_repetitions=3
-double ProcessCpuSeconds() {
-  timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+cost_ratio::Case PaperArmCase() { return cost_ratio::PaperArmCase(ArmLog()); }
+cost_ratio::Case SoftArmCase() {
+  return cost_ratio::SoftArmCase(std::string(SOFTDOB_SOURCE_DIR) + "/data/models/soft_arm.yaml");
 }
 
-struct CostRatioCase {
-  Model initial;
-  IdentLog log;
-  IdentificationOptions options;
-};
-
-CostRatioCase PaperArmCase() {
-  CostRatioCase c;
-  c.initial = MakePaperArmModel();
-  c.initial.stiffness *= 0.5;
-  c.initial.damping = 250.0 * Eigen::MatrixXd::Identity(9, 9);
-  c.log = ArmLog();
-  c.options.stiffness = StiffnessParametrisation::kPerSegment;
-  c.options.rest.q_threshold = 1e-3;
-  return c;
-}
-
-CostRatioCase SoftArmCase() {
-  const std::string file = std::string(SOFTDOB_SOURCE_DIR) + "/data/models/soft_arm.yaml";
-  CostRatioCase c;
-  c.initial = ReadModelFile(file);
-  const MujocoTwin twin(c.initial, ReadMujocoTruthOptions(file, c.initial.num_segments()));
-  MujocoRun run = MakeMujocoExperiment(twin, ReadMujocoProtocolOptions(file), "training");
-  run.mocap_seed = 1;
-  const MujocoLog sim = twin.Simulate(run);
-  CHECK(sim.ok) << sim.error;
-  c.log.name = "soft arm training";
-  c.log.t = sim.t;
-  c.log.q = sim.q;
-  c.log.u = sim.u;
-  c.options.rest.q_threshold = 2e-3;
-  return c;
-}
-
-void BM_FullDynamicsCostRatio(benchmark::State& state, CostRatioCase (*make)()) {
-  const CostRatioCase c = make();
-  double model2 = 0, full = 0;
-  int substeps = 0;
-  bool sdirk = false;
+void BM_FullDynamicsCostRatio(benchmark::State& state, cost_ratio::Case (*make)()) {
+  const cost_ratio::Case c = make();
+  cost_ratio::Measurement m;
   for (auto _ : state) {
-    IdentificationOptions o = c.options;
-    o.full_dynamics = false;
-    const double t0 = ProcessCpuSeconds();
-    const IdentificationResult r2 = Identify(c.initial, {c.log}, o);
-    const double t1 = ProcessCpuSeconds();
-    o.full_dynamics = true;
-    const IdentificationResult r1 = Identify(c.initial, {c.log}, o);
-    const double t2 = ProcessCpuSeconds();
-    benchmark::DoNotOptimize(r2.model.damping(0, 0) + r1.model.damping(0, 0));
-    model2 = t1 - t0;
-    full = t2 - t1;
-    substeps = r1.stages.back().substeps;
-    sdirk = r1.stages.back().integrator == "sdirk2";
-    for (const auto* r : {&r2, &r1}) {
+    m = cost_ratio::Measure(c);
+    benchmark::DoNotOptimize(m.model2.model.damping(0, 0) + m.full.model.damping(0, 0));
+    for (const auto* r : {&m.model2, &m.full}) {
       for (const StageReport& st : r->stages) {
         std::fprintf(stderr, "%s %s: %d residuals, %d iterations, %.3g s, %s x%d\n",
-                     r == &r2 ? "model (2)" : "full", st.name.c_str(), st.residuals,
+                     r == &m.model2 ? "model (2)" : "full", st.name.c_str(), st.residuals,
                      st.iterations, st.seconds, st.integrator.c_str(), st.substeps);
       }
-      std::fprintf(stderr, "%s damping [N s/m]:", r == &r2 ? "model (2)" : "full");
+      std::fprintf(stderr, "%s damping [N s/m]:", r == &m.model2 ? "model (2)" : "full");
       for (int i = 0; i < r->model.nq(); ++i) std::fprintf(stderr, " %.4g", r->model.damping(i, i));
       std::fprintf(stderr, "\n");
     }
   }
-  state.counters["model2_cpu_s"] = model2;
-  state.counters["full_cpu_s"] = full;
-  state.counters["cost_ratio"] = full / model2;
-  state.counters["full_substeps"] = substeps;
-  state.counters["full_sdirk2"] = sdirk;
+  state.counters["model2_cpu_s"] = m.model2_cpu_s;
+  state.counters["full_cpu_s"] = m.full_cpu_s;
+  state.counters["cost_ratio"] = m.ratio();
+  state.counters["full_substeps"] = m.full.stages.back().substeps;
+  state.counters["full_sdirk2"] = m.full.stages.back().integrator == "sdirk2";
 }
 // Registered only with SOFTDOB_COST_RATIO=1 in the environment: ~1.5 min per repetition,
 // which would triple scripts/benchmark_tables.py's run of this suite.

@@ -8,7 +8,8 @@ add_executable(softdob_reproduce
   claims_tuning.cc
   claims_twin.cc
   claims_detect.cc   # issue 8: detection, covariance (NEES), localisation
-  claims_heldout.cc)  # issue 16: the MuJoCo twins through the held-out protocol
+  claims_heldout.cc   # issue 16: the MuJoCo twins through the held-out protocol
+  claims_ident.cc)    # issue 21: standard-error calibration, full-dynamics cost
 target_compile_options(softdob_reproduce PRIVATE ${SOFTDOB_WARNINGS})
 # --bands defaults to this source tree's bands.yaml.
 target_compile_definitions(softdob_reproduce PRIVATE SOFTDOB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

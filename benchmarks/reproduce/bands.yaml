@@ -52,6 +52,20 @@ localise.force_ratio:
   quick: [0.96, 1.07]
   why: "a first-order observer's magnitude, ~1; measured 0.9993 (full, sets 210-212) / 1.0145 (quick, set 210), band measured +- 5 %"
 
+# --- ident (claims_ident.cc): issue 21, standard errors and the full-dynamics cost ----
+ident.full_dynamics_cost_ratio.paper_arm:
+  full: [19.8, 49.5]
+  quick: [3.79, 9.47]
+  why: "measured, goal not met: issue 21 asks <= 10x; 33.0 (full, 60 s log: SDIRK2 at 2 steps per sample, 22 Gauss-Newton iterations against model (2)'s 6) / 6.31 (quick, its first 15 s); 30.7 and 33.7 in identification_benchmark's CostRatio on the same machine. A CPU-time ratio, so machine-dependent (cache, vector units, compiler): band 0.6x .. 1.5x the measured on this loaded 2-core VM; another machine may leave it without a code change"
+ident.full_dynamics_cost_ratio.soft_arm:
+  full: [1, 10]
+  quick: [1.65, 4.12]
+  why: "full: goal (issue 21: <= 10x), met: 8.32 (116 s training log; 9.24 and 8.3 in identification_benchmark's CostRatio on the same machine, so the margin is thin); lower 1: the full fit never costs less than model (2)'s. Quick: measured 2.75 on the log's first 32 s (model (2) needs 2.65 s there, more than on the full log's windows per second), 0.6x .. 1.5x. A CPU-time ratio: machine-dependent, another machine may leave the band without a code change"
+ident.se_calibration.soft_arm:
+  full: [0.5, 2]
+  quick: [0.5, 2]
+  why: "goal (issue 21: spread across seeded repeats of the log within [0.5, 2] x the reported error, the median over the 12 parameters), for the sandwich error, met: 0.979 (full, 16 repeats, each spread +- 18 %) / 1.11 (quick, 6 repeats of 5 holds, +- 32 %); the classic error gives 1.34 / 1.43 as a median but 4-8x too small for the dampings"
+
 # --- observers (claims_observers.cc): the paper's Simulations 1 and 2, Theorem 1 ---------
 sim1.max_steady_state_error.constant:
   full: [-.inf, 2.0e-5]

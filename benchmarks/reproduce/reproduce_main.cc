@@ -191,6 +191,6 @@ int main(int argc, char** argv) {
       "Writes DIR/results.json and DIR/results.md (one entry per claim: id, paper, value, "
       "unit, note, band, in_band; and the violations). Exit 1 when a claim is outside its "
       "band (or has none, or a band names an id the run did not produce); 2 for a malformed "
-      "band file. Groups: detect, observers, tuning, twin.",
+      "band file. Groups: detect, heldout, ident, observers, tuning, twin.",
       softdob::reproduce::Run);
 }

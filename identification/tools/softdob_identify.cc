@@ -192,8 +192,16 @@ int Run() {
   WriteFileAtomic(FLAGS_out + "/summary.json", FormatSummaryJson(result, options));
   for (const auto& w : result.warnings) std::cerr << "warning: " << w << "\n";
   for (const auto& p : result.parameters) {
-    std::cout << p.name << " = " << p.value << " +- " << p.std_error << " " << p.unit
-              << " (sandwich +- " << p.std_error_sandwich << ")";
+    // The sandwich standard error first where there is one (identify.h 3b: on new logs of
+    // the soft MuJoCo arm it is the spread of the estimates, where the classic one
+    // under-reports the dampings ~4x; docs/identification.md), else the classic one.
+    if (std::isfinite(p.std_error_sandwich)) {
+      std::cout << p.name << " = " << p.value << " +- " << p.std_error_sandwich << " " << p.unit
+                << " (sandwich; classic +- " << p.std_error << ")";
+    } else {
+      std::cout << p.name << " = " << p.value << " +- " << p.std_error << " " << p.unit
+                << " (classic; no sandwich)";
+    }
     if (p.inconsistent) std::cout << "  (INCONSISTENT between the groups)";
     if (p.prior_sd > 0) std::cout << "  (prior " << p.prior_value << ", sd of ln " << p.prior_sd << ")";
     if (!p.identifiable) {
