@@ -11,13 +11,16 @@
 namespace softdob {
 namespace {
 
-// Regularised lower incomplete gamma P(a, x), a > 0, x >= 0 (Numerical Recipes 6.2).
-double RegularisedGammaP(double a, double x) {
-  if (x <= 0.0) return 0.0;
+constexpr double kEps = 1e-16;
+constexpr int kMaxIter = 100000;
+
+// Regularised incomplete gamma, a > 0, x >= 0 (Numerical Recipes 6.2): the lower P(a, x)
+// when x < a + 1 (series), else the upper Q(a, x) = 1 - P (continued fraction), each where
+// it is accurate; *upper says which.
+double RegularisedGamma(double a, double x, bool* upper) {
   const double log_prefix = -x + a * std::log(x) - std::lgamma(a);
-  constexpr double kEps = 1e-16;
-  constexpr int kMaxIter = 100000;
-  if (x < a + 1.0) {
+  *upper = !(x < a + 1.0);
+  if (!*upper) {
     // Series: P = e^-x x^a / Gamma(a + 1) sum_n x^n / ((a + 1) ... (a + n)).
     double ap = a, term = 1.0 / a, sum = term;
     for (int n = 0; n < kMaxIter; ++n) {
@@ -43,7 +46,15 @@ double RegularisedGammaP(double a, double x) {
     h *= del;
     if (std::abs(del - 1.0) < kEps) break;
   }
-  return 1.0 - std::exp(log_prefix) * h;
+  return std::exp(log_prefix) * h;
+}
+
+// P(a, x) (x <= 0: 0).
+double RegularisedGammaP(double a, double x) {
+  if (x <= 0.0) return 0.0;
+  bool upper = false;
+  const double v = RegularisedGamma(a, x, &upper);
+  return upper ? 1.0 - v : v;
 }
 
 }  // namespace
@@ -53,6 +64,15 @@ double ChiSquareCdf(double x, int dof) {
   if (!(x > 0.0)) return 0.0;
   if (std::isinf(x)) return 1.0;
   return RegularisedGammaP(0.5 * dof, 0.5 * x);
+}
+
+double ChiSquareSurvival(double x, int dof) {
+  CHECK_GE(dof, 1) << "chi-square dof";
+  if (!(x > 0.0)) return 1.0;
+  if (std::isinf(x)) return 0.0;
+  bool upper = false;
+  const double v = RegularisedGamma(0.5 * dof, 0.5 * x, &upper);
+  return upper ? v : 1.0 - v;
 }
 
 double ChiSquareQuantile(double p, int dof) {

@@ -114,6 +114,10 @@ namespace softdob {
 // (series below a + 1, Lentz continued fraction above; relative accuracy ~1e-14).
 // CHECKs dof >= 1; x <= 0 gives 0.
 double ChiSquareCdf(double x, int dof);
+// P(X >= x) = 1 - ChiSquareCdf(x, dof), from the upper incomplete gamma directly where that
+// is the accurate side (x >= dof + 2), so small tails keep their relative accuracy instead
+// of rounding to 0 (8.39e-16 at x = 80, dof = 5, where 1 - ChiSquareCdf is 0 or 1.1e-16). CHECKs dof >= 1; x <= 0 gives 1.
+double ChiSquareSurvival(double x, int dof);
 // The p-quantile (p in (0, 1), CHECKed): x with ChiSquareCdf(x, dof) = p, by bracketing
 // and bisection to 1e-12 relative.
 double ChiSquareQuantile(double p, int dof);

@@ -312,6 +312,26 @@ void Estimator::PredictCovariance(const Eigen::VectorXd& q, const Eigen::VectorX
   }
 }
 
+Eigen::MatrixXd Estimator::ContactCovariance(const ContactEvent& event,
+                                             LocalisationCovariance kind) const {
+  const TauCovarianceModel& m = *options_.covariance;
+  const double d = event.decay_to_peak;
+  const Eigen::MatrixXd noise = 0.5 * m.gamma * m.noise_intensity;
+  switch (kind) {
+    case LocalisationCovariance::kNoise:
+      return (1.0 + d * d) * noise;
+    case LocalisationCovariance::kNoiseAndModelError:
+      // The posture's bias differs between the baseline's posture and the peak's (the
+      // contact moved the arm): two independent draws of Sigma_model at most.
+      return (1.0 + d * d) * noise + 2.0 * m.model_error;
+    case LocalisationCovariance::kPredicted:
+      // Sigma(t_peak), the detector's, + the decayed baseline's noise d^2 gamma W / 2.
+      return event.peak_cov + d * d * noise;
+  }
+  LOG(FATAL) << "unknown LocalisationCovariance";
+  return {};
+}
+
 // Localises every event the detector has closed since the last call (a split closes one
 // and opens the next at the same sample); returns the index of the last one, or -1.
 int Estimator::CollectClosedEvents() {
@@ -321,24 +341,12 @@ int Estimator::CollectClosedEvents() {
     LocalisedEvent le;
     le.event = detected[events_.size()];
     if (localiser_) {
-      const TauCovarianceModel& m = *options_.covariance;
-      const double d = le.event.decay_to_peak;
-      const Eigen::MatrixXd noise = 0.5 * m.gamma * m.noise_intensity;
-      switch (options_.localisation_covariance) {
-        case LocalisationCovariance::kNoise:
-          le.contact_cov = (1.0 + d * d) * noise;
-          break;
-        case LocalisationCovariance::kNoiseAndModelError:
-          // The posture's bias differs between the baseline's posture and the peak's (the
-          // contact moved the arm): two independent draws of Sigma_model at most.
-          le.contact_cov = (1.0 + d * d) * noise + 2.0 * m.model_error;
-          break;
-        case LocalisationCovariance::kPredicted:
-          // Sigma(t_peak), the detector's, + the decayed baseline's noise d^2 gamma W / 2.
-          le.contact_cov = le.event.peak_cov + d * d * noise;
-          break;
-      }
-      le.localisation = localiser_->Localise(le.event.peak_q, le.event.ContactTau(), le.contact_cov);
+      const Eigen::VectorXd tau = le.event.ContactTau();
+      le.contact_cov = ContactCovariance(le.event, options_.localisation_covariance);
+      le.localisation = localiser_->Localise(le.event.peak_q, tau, le.contact_cov);
+      le.predicted = localiser_->Score(
+          le.event.peak_q, tau, le.localisation,
+          ContactCovariance(le.event, LocalisationCovariance::kPredicted));
       le.localised = true;
     }
     events_.push_back(std::move(le));

@@ -131,6 +131,12 @@ struct LocalisedEvent {
   // minus the decayed baseline, so the posture's bias cancels and the noise of the two
   // samples stays: EstimatorOptions::localisation_covariance [N^2].
   Eigen::MatrixXd contact_cov;
+  // The same solution (segment, point, force: those of `localisation`) scored under the
+  // predicted covariance Sigma(t_peak) + d^2 gamma W / 2 whatever contact_cov was (issue
+  // 22): chi2 on the scale of chi-square(dof), its p-value, and whether the runner-up is
+  // within ambiguity_chi2 on that scale (ContactLocaliser::Score). With kPredicted,
+  // predicted.chi2 == localisation.best.chi2 and predicted.ambiguous == localisation.ambiguous.
+  LocalisationScore predicted;
 };
 
 struct EstimatorOutput {
@@ -185,6 +191,8 @@ class Estimator {
   void MapForces(const Eigen::VectorXd& q, const Estimate& e);
   void PredictCovariance(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const Estimate& e);
   int CollectClosedEvents();
+  // The covariance of an event's contact part of tau_hat of the given kind.
+  Eigen::MatrixXd ContactCovariance(const ContactEvent& event, LocalisationCovariance kind) const;
 
   Model model_;
   EstimatorOptions options_;

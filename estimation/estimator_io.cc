@@ -234,7 +234,8 @@ std::vector<std::string> EventTableColumns(bool localised) {
   if (localised) {
     for (const char* c : {"segment", "s", "p0", "p1", "p2", "f0", "f1", "f2", "f_norm", "chi2",
                           "residual", "ambiguous", "runner_up_segment", "runner_up_s",
-                          "runner_up_chi2"}) {
+                          "runner_up_chi2", "chi2_predicted", "dof", "p_value",
+                          "ambiguous_predicted"}) {
       cols.push_back(c);
     }
   }
@@ -259,6 +260,10 @@ Eigen::MatrixXd EventTable(const std::vector<LocalisedEvent>& events, bool local
                      b.force.x(), b.force.y(), b.force.z(), b.force.norm(), b.chi2,
                      b.residual_norm, double(L.ambiguous), double(L.runner_up.segment + 1),
                      L.runner_up.s, L.runner_up.chi2}) {
+      t(i, c++) = v;
+    }
+    const LocalisationScore& p = events[i].predicted;
+    for (double v : {p.chi2, double(p.dof), p.p_value, double(p.ambiguous)}) {
       t(i, c++) = v;
     }
   }

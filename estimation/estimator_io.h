@@ -7,7 +7,7 @@
 //       "model_error_N2": Sigma_model (nq x nq rows), "use_gp_variance": bool,
 //       "gp_variance_scale": kappa}
 //  - estimate.csv: one row per sample (EstimateCsvLayout below);
-//  - events.csv: one row per contact event (EventTableColumns / EventTableRow).
+//  - events.csv: one row per contact event (EventTableColumns / EventTable).
 
 #include <Eigen/Core>
 #include <string>
@@ -68,7 +68,13 @@ class EstimateCsvLayout {
 
 // events.csv: event, t_start, t_detect, t_end, t_peak, peak_statistic, peak_tau_norm,
 // max_tau_norm; with localisation also segment (1-based), s, p0..2 [m], f0..2 [N], f_norm,
-// chi2, residual [N], ambiguous, runner_up_segment, runner_up_s, runner_up_chi2.
+// chi2, residual [N], ambiguous, runner_up_segment, runner_up_s, runner_up_chi2 (chi2 and
+// the ambiguity under the localiser's covariance, --localise_covariance), then the same
+// solution under the predicted covariance (LocalisedEvent::predicted, issue 22):
+// chi2_predicted, dof (nq minus the fitted parameters s, f: nq - 4 in general;
+// LocalisationScore), p_value
+// (P(chi-square(dof) >= chi2_predicted)), ambiguous_predicted (the runner-up within
+// ambiguity_chi2 of the best, both re-scored with the predicted covariance).
 std::vector<std::string> EventTableColumns(bool localised);
 Eigen::MatrixXd EventTable(const std::vector<LocalisedEvent>& events, bool localised);
 

@@ -5,6 +5,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -12,7 +13,7 @@
 
 // The only translation unit that instantiates the kinematics for this Jet (slow to compile).
 #include "problems/internal/kinematics_impl.h"
-#include "estimation/contact_detector.h"  // ChiSquareQuantile
+#include "estimation/contact_detector.h"  // ChiSquareQuantile, ChiSquareSurvival
 #include "problems/errors.h"
 
 namespace softdob {
@@ -76,6 +77,42 @@ struct ContactFitResidual {
   const Eigen::VectorXd* tau_white_;
   int segment_;
 };
+
+// L^-1 for cov = L L^T (lower triangular); CHECKs that cov is positive definite.
+Eigen::MatrixXd InverseCholeskyFactor(const Eigen::MatrixXd& cov) {
+  Eigen::LLT<Eigen::MatrixXd> llt(cov);
+  CHECK(llt.info() == Eigen::Success) << "localisation: covariance not positive definite";
+  const Eigen::Index n = cov.rows();
+  return llt.matrixL().solve(Eigen::MatrixXd::Identity(n, n)).triangularView<Eigen::Lower>();
+}
+
+// The numerical rank of the columns of a (each scaled to unit norm, so that the units of
+// s and f do not matter): singular values above 1e-9 of the largest.
+int ColumnRank(Eigen::MatrixXd a) {
+  for (Eigen::Index c = 0; c < a.cols(); ++c) {
+    if (const double n = a.col(c).norm(); n > 0.0) a.col(c) /= n;
+  }
+  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(a).singularValues();
+  if (sv.size() == 0 || !(sv[0] > 0.0)) return 0;
+  return static_cast<int>((sv.array() > 1e-9 * sv[0]).count());
+}
+
+// The directions the fit moves Jc^T f in at candidate c (nq x 4): d(Jc^T f)/ds (autodiff
+// in s) and the columns of Jc^T.
+Eigen::MatrixXd FittedDirections(const Model& model, const Eigen::VectorXd& q,
+                                 const ContactCandidate& c) {
+  const VectorX<Jet4> q_jet = q.cast<Jet4>();
+  KinematicsTpl<Jet4> kin_jet;
+  CalcKinematics(model, q_jet, &kin_jet);
+  Matrix3X<Jet4> jv;
+  CalcBodyPoint(model, q_jet, kin_jet, c.segment, Jet4(c.s, 0), &jv);
+  Eigen::MatrixXd d(q.size(), 4);
+  for (Eigen::Index a = 0; a < q.size(); ++a) {
+    d(a, 0) = jv(0, a).v[0] * c.force.x() + jv(1, a).v[0] * c.force.y() + jv(2, a).v[0] * c.force.z();
+    for (int k = 0; k < 3; ++k) d(a, 1 + k) = jv(k, a).a;
+  }
+  return d;
+}
 
 }  // namespace
 
@@ -159,10 +196,7 @@ Localisation ContactLocaliser::Localise(const Eigen::VectorXd& q, const Eigen::V
   CHECK_EQ(q.size(), nq) << "q: expected " << nq << ", got " << q.size();
   CHECK_EQ(tau.size(), nq) << "tau: expected " << nq << ", got " << tau.size();
   CHECK(cov.rows() == nq && cov.cols() == nq) << "cov: expected " << nq << "x" << nq;
-  Eigen::LLT<Eigen::MatrixXd> llt(cov);
-  CHECK(llt.info() == Eigen::Success) << "localisation: covariance not positive definite";
-  const Eigen::MatrixXd l_inv =
-      llt.matrixL().solve(Eigen::MatrixXd::Identity(nq, nq)).triangularView<Eigen::Lower>();
+  const Eigen::MatrixXd l_inv = InverseCholeskyFactor(cov);
   const Eigen::VectorXd tau_white = l_inv * tau;
 
   FixedPose pose;
@@ -257,6 +291,48 @@ Localisation ContactLocaliser::Localise(const Eigen::VectorXd& q, const Eigen::V
   }
   out.ambiguous = out.runner_up.segment >= 0 &&
                   out.runner_up.chi2 - out.best.chi2 < options_.ambiguity_chi2;
+  return out;
+}
+
+// Each candidate's own residual r = Jc^T f - tau, weighed with cov exactly as Localise
+// weighs it (the same L^-1 and operations: with Localise's cov, chi2 == best.chi2).
+LocalisationScore ContactLocaliser::Score(const Eigen::VectorXd& q, const Eigen::VectorXd& tau,
+                                          const Localisation& localisation,
+                                          const Eigen::MatrixXd& cov) const {
+  const int nq = model_.nq();
+  CHECK_EQ(q.size(), nq) << "q: expected " << nq << ", got " << q.size();
+  CHECK_EQ(tau.size(), nq) << "tau: expected " << nq << ", got " << tau.size();
+  CHECK(cov.rows() == nq && cov.cols() == nq) << "cov: expected " << nq << "x" << nq;
+  LocalisationScore out;
+  out.runner_up_chi2 = std::numeric_limits<double>::infinity();
+  const ContactCandidate& best = localisation.best;
+  if (best.segment < 0) {
+    out.chi2 = std::numeric_limits<double>::infinity();
+    out.p_value = 0.0;
+    return out;
+  }
+  const Eigen::MatrixXd l_inv = InverseCholeskyFactor(cov);
+  Kinematics kin;
+  CalcKinematics(model_, q, &kin);
+  Eigen::Matrix3Xd jv(3, nq);
+  auto chi2_of = [&](const ContactCandidate& c) {
+    CalcBodyPoint(model_, q, kin, c.segment, c.s, &jv);
+    const Eigen::VectorXd r = jv.transpose() * c.force - tau;
+    return (l_inv * r).squaredNorm();
+  };
+  out.chi2 = chi2_of(best);
+  out.dof = nq - ColumnRank(FittedDirections(model_, q, best));
+  out.p_value = out.dof > 0 ? ChiSquareSurvival(out.chi2, out.dof) : 1.0;
+  for (const ContactCandidate& c : localisation.candidates) {
+    if (std::abs(c.arc() - best.arc()) <= options_.min_separation) continue;
+    if (const double x = chi2_of(c); x < out.runner_up_chi2) {
+      out.runner_up_chi2 = x;
+      out.runner_up_segment = c.segment;
+      out.runner_up_s = c.s;
+    }
+  }
+  out.ambiguous = out.runner_up_segment >= 0 &&
+                  out.runner_up_chi2 - out.chi2 < options_.ambiguity_chi2;
   return out;
 }
 

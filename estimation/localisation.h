@@ -96,6 +96,32 @@ struct ContactChi2Calibration {
 ContactChi2Calibration CalibrateContactChi2Scale(const Model& model,
                                                  const std::vector<KnownContact>& contacts);
 
+// A localisation's solution scored under another covariance (issue 22): the segment, point
+// and force stay those Localise chose (with its own covariance, e.g. the noise alone), and
+// their residuals are weighed with `cov` (e.g. the predicted covariance, whose model-error
+// and motion terms the noise leaves out), so the statistic is on the chi-square scale its
+// threshold assumes. With cov the covariance Localise was given, chi2 equals best.chi2 and
+// ambiguous equals Localisation::ambiguous. With another cov, r is not cov's least-squares
+// residual, so chi2 is at least that fit's and its mean exceeds dof by the weighting
+// mismatch (tr(B cov) - dof, B = (I - P)^T cov^-1 (I - P), P the localiser's weighted
+// projection onto the fitted directions): 1.06 on dof 5 in
+// LocalisationScore.PredictedChi2HasTheChiSquareMeanWhereTheNoiseOnesDoesNot. The p-value
+// is chi-square(dof)'s all the same: approximate, and no larger than cov's own fit would
+// give.
+struct LocalisationScore {
+  double chi2 = 0.0;     // r^T cov^-1 r, r = Jc(q; best)^T f_best - tau (dimensionless)
+  // nq - rank of d(Jc^T f)/d(s, f) at the best point: nq - 4 in general; on a first segment
+  // with k < 4 coordinates (every s fits them) nq - k; more when f ~ 0 (no s direction).
+  int dof = 0;
+  double p_value = 1.0;  // P(chi-square(dof) >= chi2); 1 when dof = 0
+  // The candidate at least min_separation away from `best` of least re-scored chi2
+  // (segment -1, chi2 +inf if none), and whether it is within ambiguity_chi2 of the best's.
+  int runner_up_segment = -1;
+  double runner_up_s = 0.0;
+  double runner_up_chi2 = 0.0;
+  bool ambiguous = false;
+};
+
 class ContactLocaliser {
  public:
   // Throws InputError when the model fails ValidateModel or the options are invalid.
@@ -104,6 +130,11 @@ class ContactLocaliser {
   // least squares.
   Localisation Localise(const Eigen::VectorXd& q, const Eigen::VectorXd& tau,
                         const Eigen::MatrixXd& cov) const;
+  // `localisation` (Localise's result on these q, tau) scored under cov (nq x nq, SPD)
+  // [N^2]: LocalisationScore. CHECKs sizes and PD; a localisation without a best candidate
+  // (segment -1) gives chi2 +inf, dof 0, p_value 0.
+  LocalisationScore Score(const Eigen::VectorXd& q, const Eigen::VectorXd& tau,
+                          const Localisation& localisation, const Eigen::MatrixXd& cov) const;
   const LocalisationOptions& options() const { return options_; }
 
  private:

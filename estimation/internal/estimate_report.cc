@@ -27,6 +27,11 @@ nlohmann::json EventJson(const LocalisedEvent& le) {
     j["chi2"] = b.chi2;
     j["residual_N"] = b.residual_norm;
     j["ambiguous"] = le.localisation.ambiguous;
+    // The same solution under the predicted covariance (events.csv's last columns).
+    j["chi2_predicted"] = le.predicted.chi2;
+    j["dof"] = le.predicted.dof;
+    j["p_value"] = le.predicted.p_value;
+    j["ambiguous_predicted"] = le.predicted.ambiguous;
   }
   return j;
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -44,6 +45,26 @@ TEST(ChiSquare, QuantileMatchesTables) {
   EXPECT_NEAR(lo, ChiSquareQuantile(0.025, 900) / 100, 1e-12);
   EXPECT_LT(lo, 9.0);
   EXPECT_GT(hi, 9.0);
+}
+
+// The survival function against closed forms (dof 2: e^{-x/2}; dof 5:
+// erfc(sqrt(x/2)) + sqrt(2x/pi) e^{-x/2} (1 + x/3)), relative 1e-12 also deep in the tail
+// where 1 - ChiSquareCdf has no digits left (x = 80: 8.39e-16), and 1 - CDF elsewhere.
+TEST(ChiSquare, SurvivalKeepsItsTail) {
+  const double pi = 3.14159265358979323846;
+  for (double x : {0.1, 1.0, 5.0, 30.0, 80.0, 200.0}) {
+    const double q2 = std::exp(-x / 2);
+    const double q5 = std::erfc(std::sqrt(x / 2)) + std::sqrt(2 * x / pi) * std::exp(-x / 2) * (1 + x / 3);
+    EXPECT_NEAR(ChiSquareSurvival(x, 2) / q2, 1.0, 1e-12) << x;
+    EXPECT_NEAR(ChiSquareSurvival(x, 5) / q5, 1.0, 1e-12) << x;
+  }
+  for (int dof : {1, 4, 9, 45}) {
+    for (double x : {0.5, 3.0, 9.0, 20.0, 60.0}) {
+      EXPECT_NEAR(ChiSquareSurvival(x, dof), 1.0 - ChiSquareCdf(x, dof), 1e-14) << dof << " " << x;
+    }
+  }
+  EXPECT_EQ(ChiSquareSurvival(0.0, 3), 1.0);
+  EXPECT_EQ(ChiSquareSurvival(std::numeric_limits<double>::infinity(), 3), 0.0);
 }
 
 // The detector's ON threshold for a false-alarm rate alpha is the (1 - alpha) quantile of

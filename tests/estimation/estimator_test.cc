@@ -196,6 +196,52 @@ TEST(Estimator, FindsEndsAndLocalisesAKnownContact) {
   EXPECT_NEAR(le.localisation.best.force.norm(), Eigen::Vector3d(0.04, -0.03, 0.02).norm(), 0.01);
 }
 
+// Each localised event also carries the noise-weighted solution scored under the predicted
+// covariance (issue 22): with the default kNoise the segment, point and force are unchanged
+// and LocalisedEvent::predicted is ContactLocaliser::Score of that solution under
+// Sigma(t_peak) + d^2 gamma W / 2 (by hand; catches the noise covariance or the peak's
+// Sigma alone); with kPredicted it equals the localiser's own chi2 and ambiguity exactly.
+TEST(Estimator, ScoresTheLocalisationUnderThePredictedCovariance) {
+  const Model model = testing::PaperModel();
+  const QuasiStaticLog log = ContactStream(model, 14.0, 12);
+  EstimatorOptions o = DetectingOptions(model);
+  auto run = [&](LocalisationCovariance kind) {
+    o.localisation_covariance = kind;
+    auto est = std::make_unique<Estimator>(model, o);
+    for (Eigen::Index k = 0; k < log.t.size(); ++k) {
+      est->Update(log.t[k], log.q.row(k).transpose(), log.u.row(k).transpose());
+    }
+    est->Finish();
+    return est;
+  };
+  const auto noise = run(LocalisationCovariance::kNoise);
+  const auto predicted = run(LocalisationCovariance::kPredicted);
+  ASSERT_EQ(noise->events().size(), 1u);
+  ASSERT_EQ(predicted->events().size(), 1u);
+  const ContactLocaliser localiser(model);
+  {
+    const LocalisedEvent& le = noise->events()[0];
+    const double d = le.event.decay_to_peak;
+    const Eigen::MatrixXd sigma =
+        le.event.peak_cov + d * d * 0.5 * o.covariance->gamma * o.covariance->noise_intensity;
+    const LocalisationScore sc =
+        localiser.Score(le.event.peak_q, le.event.ContactTau(), le.localisation, sigma);
+    EXPECT_EQ(le.localisation.best.segment, kSegment);
+    EXPECT_EQ(le.predicted.chi2, sc.chi2);
+    EXPECT_EQ(le.predicted.dof, model.nq() - 4);
+    EXPECT_EQ(le.predicted.p_value, sc.p_value);
+    EXPECT_EQ(le.predicted.ambiguous, sc.ambiguous);
+    // Sigma >= the noise part, so chi2 can only drop; on this stream (the plant is the
+    // model, no model error) the two are nearly the same.
+    EXPECT_LE(le.predicted.chi2, le.localisation.best.chi2 * (1 + 1e-12));
+  }
+  const LocalisedEvent& lp = predicted->events()[0];
+  EXPECT_EQ(lp.predicted.chi2, lp.localisation.best.chi2);
+  EXPECT_EQ(lp.predicted.ambiguous, lp.localisation.ambiguous);
+  EXPECT_EQ(lp.predicted.runner_up_chi2, lp.localisation.runner_up.chi2);
+  EXPECT_EQ(lp.predicted.p_value, ChiSquareSurvival(lp.localisation.best.chi2, lp.predicted.dof));
+}
+
 // Reset forgets everything: a replay gives the same outputs and events bit for bit (catches
 // state that survives Reset: the observer's, the detector's, the event list). Finish closes
 // an event still open at the end of a stream and localises it.
