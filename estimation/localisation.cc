@@ -304,7 +304,6 @@ LocalisationScore ContactLocaliser::Score(const Eigen::VectorXd& q, const Eigen:
   CHECK_EQ(tau.size(), nq) << "tau: expected " << nq << ", got " << tau.size();
   CHECK(cov.rows() == nq && cov.cols() == nq) << "cov: expected " << nq << "x" << nq;
   LocalisationScore out;
-  out.runner_up_chi2 = std::numeric_limits<double>::infinity();
   const ContactCandidate& best = localisation.best;
   if (best.segment < 0) {
     out.chi2 = std::numeric_limits<double>::infinity();

@@ -28,6 +28,7 @@
 // Throws nothing; CHECKs sizes and that Sigma is positive definite.
 
 #include <Eigen/Core>
+#include <limits>
 #include <vector>
 
 #include "problems/robot_model.h"
@@ -118,7 +119,7 @@ struct LocalisationScore {
   // (segment -1, chi2 +inf if none), and whether it is within ambiguity_chi2 of the best's.
   int runner_up_segment = -1;
   double runner_up_s = 0.0;
-  double runner_up_chi2 = 0.0;
+  double runner_up_chi2 = std::numeric_limits<double>::infinity();
   bool ambiguous = false;
 };
 

@@ -348,5 +348,38 @@ TEST_F(EstimateFlagsTest, LocaliseFalseDropsLocalisationColumnsKeepsEvents) {
   }
 }
 
+// events.csv's last columns (issue 22): the default's solution under the predicted
+// covariance. With --localise_covariance=predicted the localiser's own chi2 is that
+// statistic, so chi2_predicted equals chi2 and ambiguous_predicted equals ambiguous on every
+// row (catches Score weighing with another covariance or another residual); with the
+// default (noise) chi2_predicted is below chi2 (the predicted covariance contains the
+// noise), and the four columns come last, in this order (the older columns keep their
+// positions for readers by position).
+TEST_F(EstimateFlagsTest, PredictedColumnsAreTheLocalisersChi2UnderPredicted) {
+  const std::string common = "--model=" + kGolden + "/model.yaml --log=" + kGolden +
+                             "/pole.csv --observer=learned --gamma0=0.5 --gp=" + kGolden +
+                             "/gp.yaml --gp_input=u --point=3:1 --calibration_motion=false --calibration_log=" +
+                             kGolden + "/cal.csv";
+  Estimate("noise", common);
+  Estimate("predicted", common + " --localise_covariance=predicted");
+  const CsvTable n = ReadCsv(Path("noise/events.csv")), p = ReadCsv(Path("predicted/events.csv"));
+  const std::vector<std::string> last(n.columns.end() - 4, n.columns.end());
+  EXPECT_EQ(last, (std::vector<std::string>{"chi2_predicted", "dof", "p_value", "ambiguous_predicted"}));
+  EXPECT_EQ(n.columns[n.columns.size() - 5], "runner_up_chi2");
+  ASSERT_GE(p.rows(), 2);
+  for (int r = 0; r < p.rows(); ++r) {
+    SCOPED_TRACE("event " + std::to_string(r + 1));
+    EXPECT_EQ(p.Column("chi2_predicted")[r], p.Column("chi2")[r]);
+    EXPECT_EQ(p.Column("ambiguous_predicted")[r], p.Column("ambiguous")[r]);
+    EXPECT_GE(p.Column("dof")[r], 1);
+    EXPECT_GT(p.Column("p_value")[r], 0.0);
+    EXPECT_LE(p.Column("p_value")[r], 1.0);
+  }
+  ASSERT_GE(n.rows(), 2);
+  for (int r = 0; r < n.rows(); ++r) {
+    EXPECT_LT(n.Column("chi2_predicted")[r], n.Column("chi2")[r]) << "event " << r + 1;
+  }
+}
+
 }  // namespace
 }  // namespace softdob

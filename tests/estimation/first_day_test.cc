@@ -364,6 +364,7 @@ TEST(Localisation, ChiSquareIsNormalisedByThePredictedCovariance) {
     CalcBodyPoint(model, le.event.peak_q, kin, b.segment, b.s, &jv);
     const Eigen::VectorXd r = jv.transpose() * b.force - le.event.ContactTau();
     EXPECT_NEAR(b.chi2, CalcNees(r, le.contact_cov), 1e-9 * (1 + b.chi2));
+    EXPECT_EQ(le.predicted.chi2, b.chi2);  // the same statistic, reported beside it
     EXPECT_LT(b.chi2, noise->events()[i].localisation.best.chi2);
     EXPECT_GT(noise->events()[i].localisation.best.chi2, 10.0);  // the scale the issue saw
   }
