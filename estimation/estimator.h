@@ -78,9 +78,11 @@ struct BodyPoint {
 
 // The covariance the localiser weighs the contact's part of tau_hat with:
 enum class LocalisationCovariance {
-  // (1 + d^2) gamma W / 2: the noise of the peak and the baseline (issue 8). On a real arm
-  // the model error dominates the residual, and chi2 comes out at 1e5-1e6, so that the
-  // ambiguity threshold (1) never fires.
+  // (1 + d^2) gamma W / 2: the noise of the peak and the baseline (issue 8). Where the model
+  // error dominates the residual chi2 is far above chi-square's scale (4-30 on the demo's
+  // pole run, 0.2-100 on the first-day run, 1e5-1e6 on the arm issue 22 reports), so the
+  // ambiguity threshold (1) rarely means what it says; LocalisedEvent::predicted scores
+  // the same solution under kPredicted's covariance.
   kNoise,
   // kNoise + 2 Sigma_model: the posture's bias at the two postures (the contact moves the
   // arm) as two independent draws.

@@ -143,7 +143,10 @@ DEFINE_bool(localise, kDefaults.localise,
 DEFINE_string(localise_covariance, kDefaults.localise_covariance.c_str(),
               "With detection: the covariance the localiser weighs the contact's part of tau_hat "
               "with (estimator.h, LocalisationCovariance). noise (default): the noise alone "
-              "(chi2 of 1e5-1e6 on a real arm, so --localise_ambiguity_chi2 = 1 never fires); "
+              "(chi2 above chi-square's scale where the model error dominates: 4-30 on the demo's "
+              "pole run, 1e5-1e6 on the arm of issue 22, so --localise_ambiguity_chi2 = 1 rarely "
+              "fires; events.csv's chi2_predicted, p_value and ambiguous_predicted score the same "
+              "solution on the predicted scale); "
               "predicted: Sigma at the event's peak (the detector's: noise + GP variance + model "
               "error + motion) plus the baseline's noise, so chi2 is on the chi-square scale and "
               "the ambiguity threshold means what it says, but on the twin's pole pushes it "
