@@ -8,6 +8,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include <string>
 #include <variant>
@@ -35,6 +36,9 @@ Eigen::MatrixXd ToMatrix(const RowArray& a, const std::string& what, int rows, i
 // The array as a vector of `size` values (size < 0: any). Throws ValueError naming `what`.
 Eigen::VectorXd ToVector(const RowArray& a, const std::string& what, int size);
 
+// A str, or an os.PathLike (pathlib.Path) as its path. Throws py::cast_error otherwise.
+std::string PathOrString(const py::handle& value);
+
 // Sets the settings struct's fields from keyword arguments (or a dict) by name. Throws
 // ValueError naming an unknown key (and the nearest names) or a value of the wrong type.
 // *given (optional) gets the names that were set.
@@ -59,7 +63,11 @@ void SetFieldsFromDict(const std::vector<Field>& fields, const py::dict& values,
             if constexpr (std::is_same_v<T, bool>) {
               if (!py::isinstance<py::bool_>(item.second)) throw py::cast_error("expected a bool");
             }
-            s->*member = item.second.template cast<T>();
+            if constexpr (std::is_same_v<T, std::string>) {
+              s->*member = PathOrString(item.second);
+            } else {
+              s->*member = item.second.template cast<T>();
+            }
           },
           field->member);
     } catch (const py::cast_error&) {

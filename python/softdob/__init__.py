@@ -14,6 +14,8 @@ Estimator and identify take softdob_estimate's and softdob_identify's flags as k
 arguments, by the same names, with the same defaults and the same checks. Bad input raises
 ValueError with the CLI's message (file:line: field: what). docs/python.md is the manual.
 """
+import os
+
 from . import _core
 from ._core import (GP, Estimator, Model, UpdateResult, estimator_settings, identify_settings,
                     read_log, read_mocap, write_csv)
@@ -33,9 +35,9 @@ def identify(model, logs, **settings):
     inconsistent), warnings, summary_json (the CLI's summary.json text), seconds.
     """
     model_file = ""
-    if isinstance(model, str):
-        model_file = model
-        model = Model.load(model)
-    if isinstance(logs, (str, tuple)):
+    if isinstance(model, (str, os.PathLike)):
+        model_file = os.fspath(model)
+        model = Model.load(model_file)
+    if isinstance(logs, (str, os.PathLike, tuple)):
         logs = [logs]
     return _core._identify(model, list(logs), model_file, **settings)

@@ -39,10 +39,12 @@ class PyEstimator {
     py::object calibration = py::none();
     for (const auto& item : kwargs) {
       const std::string key = py::str(item.first);
-      if (key == "calibration_log") {
-        calibration_log = item.second.cast<std::string>();
-      } else if (key == "covariance") {
-        covariance = item.second.cast<std::string>();
+      if (key == "calibration_log" || key == "covariance") {
+        try {
+          (key == "covariance" ? covariance : calibration_log) = PathOrString(item.second);
+        } catch (const py::cast_error&) {
+          throw py::value_error("setting '" + key + "': expected a path");
+        }
       } else if (key == "calibration") {
         calibration = py::reinterpret_borrow<py::object>(item.second);
       } else {
@@ -181,8 +183,10 @@ class PyEstimator {
   }
 
   MotionLog LogOfArrays(const py::object& arrays) const {
-    const py::tuple tqu = arrays.cast<py::tuple>();
-    if (tqu.size() != 3) throw py::value_error("calibration: expected (t, Q, U)");
+    if (!py::isinstance<py::sequence>(arrays) || py::len(arrays) != 3) {
+      throw py::value_error("calibration: expected (t, Q, U)");
+    }
+    const py::sequence tqu = arrays.cast<py::sequence>();
     MotionLog log;
     log.t = ToVector(tqu[0].cast<RowArray>(), "calibration t", -1);
     log.q = ToMatrix(tqu[1].cast<RowArray>(), "calibration Q", log.t.size(), model_.nq());

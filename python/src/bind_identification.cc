@@ -12,9 +12,12 @@ namespace {
 
 // A log of arrays, checked as ReadIdentLog checks a file (finite, t strictly increasing,
 // >= 10 samples, gaps up to max_gap).
-IdentLog LogOfArrays(const py::tuple& tqu, int index, const Model& model, double max_gap) {
+IdentLog LogOfArrays(const py::handle& entry, int index, const Model& model, double max_gap) {
   const std::string name = "logs[" + std::to_string(index) + "]";
-  if (tqu.size() != 3) throw py::value_error(name + ": expected a path or (t, Q, U)");
+  if (!py::isinstance<py::sequence>(entry) || py::len(entry) != 3) {
+    throw py::value_error(name + ": expected a path or (t, Q, U)");
+  }
+  const py::sequence tqu = entry.cast<py::sequence>();
   IdentLog log;
   log.name = name;
   log.t = ToVector(tqu[0].cast<RowArray>(), name + " t", -1);
@@ -59,10 +62,11 @@ py::dict Identify(const Model& initial, const py::list& logs_in, const std::stri
   const IdentificationOptions options = IdentificationOptionsFromSettings(s, model_file);
   std::vector<IdentLog> logs;
   for (size_t i = 0; i < logs_in.size(); ++i) {
-    if (py::isinstance<py::str>(logs_in[i])) {
-      logs.push_back(ReadIdentLog(logs_in[i].cast<std::string>(), initial.nq(), initial.nu(), 10, s.max_gap));
+    const py::handle entry = logs_in[i];
+    if (py::isinstance<py::str>(entry) || py::hasattr(entry, "__fspath__")) {
+      logs.push_back(ReadIdentLog(PathOrString(entry), initial.nq(), initial.nu(), 10, s.max_gap));
     } else {
-      logs.push_back(LogOfArrays(logs_in[i].cast<py::tuple>(), static_cast<int>(i), initial, s.max_gap));
+      logs.push_back(LogOfArrays(entry, static_cast<int>(i), initial, s.max_gap));
     }
   }
   if (logs.empty()) throw py::value_error("logs: no log given");

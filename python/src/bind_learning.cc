@@ -115,9 +115,9 @@ void BindLearning(py::module_& m) {
            }),
            py::arg("kernel") = "se", py::arg("mean") = "constant", py::arg("num_inducing") = 0,
            py::arg("restarts") = 3, py::arg("seed") = 1, py::arg("threads") = 1)
-      .def_static("load", [](const std::string& path) { return std::make_unique<PyGp>(learning::LoadGp(path)); },
+      .def_static("load", [](const std::filesystem::path& path) { return std::make_unique<PyGp>(learning::LoadGp(path.string())); },
                   py::arg("path"))
-      .def("save", [](const PyGp& g, const std::string& path, const std::string& input_kind,
+      .def("save", [](const PyGp& g, const std::filesystem::path& path, const std::string& input_kind,
                       const std::vector<double>& input_scale) {
              CheckConditioned(g);
              learning::GpInputRecord record{input_kind, input_scale};
@@ -125,7 +125,7 @@ void BindLearning(py::module_& m) {
                throw py::value_error("input_scale: expected " + std::to_string(g.gp.input_dim()) +
                                      " values (one per input) with input_kind");
              }
-             learning::SaveGp(g.gp, path, record);
+             learning::SaveGp(g.gp, path.string(), record);
            }, py::arg("path"), py::arg("input_kind") = "", py::arg("input_scale") = std::vector<double>{},
            "Writes gp.yaml; input_kind (q, qu or u) and input_scale (per input) record what x means, "
            "as softdob_learn_psi does, so that the Estimator refuses another input.")

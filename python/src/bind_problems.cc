@@ -11,7 +11,8 @@
 namespace softdob::python {
 namespace {
 
-Model LoadModel(const std::string& path) {
+Model LoadModel(const std::filesystem::path& file) {
+  const std::string path = file.string();
   Model model = ReadModelFile(path);
   if (const std::string e = ValidateModel(model); !e.empty()) throw InputError(path, 0, "", e);
   return model;
@@ -91,14 +92,14 @@ py::dict FitFrames(const Model& model, const RowArray& quat_in, const RowArray& 
   return d;
 }
 
-py::dict ReadLog(const Model& model, const std::string& path, double max_gap) {
+py::dict ReadLog(const Model& model, const std::filesystem::path& path, double max_gap) {
   MotionLogOptions o;
   o.max_gap = max_gap;
   o.model_name = model.name;
   MotionLog log;
   {
     py::gil_scoped_release release;
-    log = ReadMotionLog(path, model.nq(), model.nu(), o);
+    log = ReadMotionLog(path.string(), model.nq(), model.nu(), o);
   }
   py::dict d;
   d["t"] = log.t;
@@ -136,16 +137,16 @@ py::dict ReadMocap(const Model& model, const std::string& input, const std::stri
   return d;
 }
 
-void WriteCsvFile(const std::string& path, const std::vector<std::string>& columns, const RowArray& table) {
+void WriteCsvFile(const std::filesystem::path& path, const std::vector<std::string>& columns, const RowArray& table) {
   const Eigen::MatrixXd data = ToMatrix(table, "table", -1, static_cast<int>(columns.size()));
   py::gil_scoped_release release;
-  WriteCsv(path, columns, data);
+  WriteCsv(path.string(), columns, data);
 }
 
 void BindModel(py::module_& m) {
   py::class_<Model>(m, "Model", "A PCC soft robot's model (problems/robot_model.h), SI units.")
       .def_static("load", &LoadModel, py::arg("path"), "Reads and validates a model file (YAML).")
-      .def("save", [](const Model& model, const std::string& path) { WriteModelFile(path, model); },
+      .def("save", [](const Model& model, const std::filesystem::path& path) { WriteModelFile(path.string(), model); },
            py::arg("path"))
       .def_readonly("name", &Model::name)
       .def_property_readonly("nq", &Model::nq)

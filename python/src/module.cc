@@ -48,6 +48,12 @@ Eigen::VectorXd ToVector(const RowArray& a, const std::string& what, int size) {
   return Eigen::Map<const Eigen::VectorXd>(a.data(), a.shape(0));
 }
 
+std::string PathOrString(const py::handle& value) {
+  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  if (py::hasattr(value, "__fspath__")) return py::module_::import("os").attr("fspath")(value).cast<std::string>();
+  throw py::cast_error("expected a str or a path");
+}
+
 void Warn(const std::vector<std::string>& messages) {
   for (const std::string& w : messages) {
     if (PyErr_WarnEx(PyExc_RuntimeWarning, w.c_str(), 1) != 0) throw py::error_already_set();

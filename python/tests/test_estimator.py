@@ -182,3 +182,15 @@ def test_a_gp_saved_with_its_input_record_drives_the_learned_observer(golden, tm
         softdob.Estimator(model, observer="learned", gamma0=0.5, gp=path, gp_input="q")
     with pytest.raises(ValueError, match="input_scale: expected 12 values"):
         gp.save(path, input_kind="u", input_scale=[1.0])
+
+
+def test_paths_may_be_pathlib_paths(golden, tmp_path):
+    model = softdob.Model.load(golden / "model.yaml")
+    est = softdob.Estimator(model, observer="constant", gamma0=2.0, calibration_log=golden / "cal.csv",
+                            calibration_motion=False)
+    assert est.has_detection
+    log = softdob.read_log(model, golden / "pole.csv")
+    softdob.write_csv(tmp_path / "t.csv", ["t"], log["t"])
+    assert (tmp_path / "t.csv").read_text().startswith("t\n0\n")
+    with pytest.raises(ValueError, match="setting 'covariance': expected a path"):
+        softdob.Estimator(model, covariance=3)
