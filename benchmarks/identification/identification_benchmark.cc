@@ -17,6 +17,7 @@
 #include "benchmarks/identification/cost_ratio.h"
 #include "identification/identify.h"
 #include "identification/internal/residuals.h"
+#include "problems/dynamics.h"
 #include "problems/model_io.h"
 #include "problems/mujoco_protocol.h"
 #include "problems/mujoco_twin.h"
@@ -130,6 +131,31 @@ BENCHMARK_CAPTURE(BM_FullShootingBlock, rk4, ShootingIntegrator::kRk4)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FullShootingBlock, sdirk2, ShootingIntegrator::kSdirk2)
     ->Unit(benchmark::kMillisecond);
+// The full model's rate x' = f(x) on the paper's arm (data/models/paper_arm.yaml, nq = 9)
+// without and with its state Jacobian (CalcFullModelRate, residuals.h), and the Coriolis
+// evaluation that the Jacobian differences 4 nq times: what exact sensitivities
+// (sensitivity_refresh 0) pay per SDIRK2 stage, the cost behind issue 21's paper-arm ratio.
+void BM_FullModelRate(benchmark::State& state, int part) {
+  const Model m = ReadModelFile(std::string(SOFTDOB_SOURCE_DIR) + "/data/models/paper_arm.yaml");
+  const int nq = m.nq();
+  Eigen::VectorXd x(2 * nq);
+  for (int i = 0; i < 2 * nq; ++i) x[i] = 1e-3 * std::sin(1.0 + i);  // bent a little, moving
+  const Eigen::VectorXd u = Eigen::VectorXd::Constant(m.nu(), 1e4), d = m.damping.diagonal();
+  const Eigen::VectorXd q = x.head(nq), v = x.tail(nq);
+  Eigen::VectorXd xdot;
+  Eigen::MatrixXd fx;
+  for (auto _ : state) {
+    if (part == 2) {
+      benchmark::DoNotOptimize(CalcCoriolisForces(m, q, v));
+    } else {
+      CHECK(CalcFullModelRate(m, x, u, d, &xdot, part == 1 ? &fx : nullptr));
+      benchmark::DoNotOptimize(xdot.data());
+    }
+  }
+}
+BENCHMARK_CAPTURE(BM_FullModelRate, rate, 0)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_FullModelRate, rate_and_jacobian, 1)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_FullModelRate, one_coriolis, 2)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_ShootingBlock, residuals, false)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_ShootingBlock, jacobians, true)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_IdentifyArm60s, statics, ArmRun{.transients = false})
