@@ -120,8 +120,9 @@ struct Measurement {
   double ratio() const { return full_cpu_s / model2_cpu_s; }
 };
 
-// Both fits of the case, model (2) first, on the calling thread.
-inline Measurement Measure(const Case& c) {
+// Both fits of the case, model (2) first, on the calling thread; full_refresh >= 0: the
+// full fit's sensitivity_refresh (identify.h) instead of the case's.
+inline Measurement Measure(const Case& c, int full_refresh = -1) {
   Measurement m;
   IdentificationOptions o = c.options;
   o.num_threads = 1;
@@ -130,6 +131,7 @@ inline Measurement Measure(const Case& c) {
   m.model2 = Identify(c.initial, {c.log}, o);
   const double t1 = ThreadCpuSeconds();
   o.full_dynamics = true;
+  if (full_refresh >= 0) o.sensitivity_refresh = full_refresh;
   m.full = Identify(c.initial, {c.log}, o);
   const double t2 = ThreadCpuSeconds();
   m.model2_cpu_s = t1 - t0;

@@ -182,11 +182,13 @@ cost_ratio::Case SoftArmCase() {
   return cost_ratio::SoftArmCase(std::string(SOFTDOB_SOURCE_DIR) + "/data/models/soft_arm.yaml");
 }
 
-void BM_FullDynamicsCostRatio(benchmark::State& state, cost_ratio::Case (*make)()) {
+// refresh >= 0: the full fit with that sensitivity_refresh (identify.h) instead of the
+// default (the model (2) fit keeps its own).
+void BM_FullDynamicsCostRatio(benchmark::State& state, cost_ratio::Case (*make)(), int refresh) {
   const cost_ratio::Case c = make();
   cost_ratio::Measurement m;
   for (auto _ : state) {
-    m = cost_ratio::Measure(c);
+    m = cost_ratio::Measure(c, refresh);
     benchmark::DoNotOptimize(m.model2.model.damping(0, 0) + m.full.model.damping(0, 0));
     for (const auto* r : {&m.model2, &m.full}) {
       for (const StageReport& st : r->stages) {
@@ -203,6 +205,9 @@ void BM_FullDynamicsCostRatio(benchmark::State& state, cost_ratio::Case (*make)(
   state.counters["full_cpu_s"] = m.full_cpu_s;
   state.counters["cost_ratio"] = m.ratio();
   state.counters["full_substeps"] = m.full.stages.back().substeps;
+  state.counters["full_iterations"] = m.full.stages.back().iterations;
+  state.counters["model2_iterations"] = m.model2.stages.back().iterations;
+  state.counters["full_rms_m"] = m.full.stages.back().rms_after;
   state.counters["full_sdirk2"] = m.full.stages.back().integrator == "sdirk2";
 }
 // Registered only with SOFTDOB_COST_RATIO=1 in the environment: ~1.5 min per repetition,
@@ -210,13 +215,21 @@ void BM_FullDynamicsCostRatio(benchmark::State& state, cost_ratio::Case (*make)(
 const bool cost_ratio_registered = [] {
   if (std::getenv("SOFTDOB_COST_RATIO") == nullptr) return false;
   benchmark::RegisterBenchmark("BM_FullDynamicsCostRatio/paper_arm", BM_FullDynamicsCostRatio,
-                               PaperArmCase)
+                               PaperArmCase, -1)
       ->Unit(benchmark::kSecond)
       ->Iterations(1);
   benchmark::RegisterBenchmark("BM_FullDynamicsCostRatio/soft_arm", BM_FullDynamicsCostRatio,
-                               SoftArmCase)
+                               SoftArmCase, -1)
       ->Unit(benchmark::kSecond)
       ->Iterations(1);
+  // The paper's arm against the held Jacobian's refresh (the default is 10): does the held
+  // Jacobian set its 22 iterations? (0: exact sensitivities, 4-5x the cost per iteration.)
+  for (int refresh : {0, 1, 2, 5}) {
+    benchmark::RegisterBenchmark(("BM_FullDynamicsCostRatio/paper_arm/refresh:" + std::to_string(refresh)).c_str(),
+                                 BM_FullDynamicsCostRatio, PaperArmCase, refresh)
+        ->Unit(benchmark::kSecond)
+        ->Iterations(1);
+  }
   return true;
 }();
 
