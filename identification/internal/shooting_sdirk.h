@@ -39,9 +39,9 @@
 // (residuals.h): the residuals stay exact (Newton converges to the same stages with any
 // nonsingular M), the Jacobian is not. It is off by O(N h |d f_x / dt|) in the modes with
 // h |lambda| << 1, as RK4's, but by ~|d f_x| / |f_x| in the stiff ones (S ~ -(h gamma
-// f_x)^-1 (...) there): on the paper's arm the Gauss-Newton steps are then poor (trust-
-// region ratio ~0.06) and the damping fit stops 1 % above the least-squares cost
-// (docs/identification.md); refresh 0 is exact and 4-5x the cost per iteration.
+// f_x)^-1 (...) there). On the paper's arm that was the suspect for its 22 Gauss-Newton
+// iterations, but exact sensitivities (refresh 0, ~3x the cost per iteration) take 34:
+// the count is erratic in the refresh, 9 to 34 (docs/identification.md).
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <algorithm>
