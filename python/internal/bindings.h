@@ -30,14 +30,36 @@ void BindIdentification(py::module_& m);
 // when it is another dtype or order).
 using RowArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
-// The array as a 2-D (rows x cols) matrix; a 1-D array is one column when cols = 1 (a
-// vector of samples). Throws ValueError naming `what` when the shape differs (cols < 0: any).
+// Checks that the array is a 2-D (rows x cols) matrix, or a 1-D one of `rows` values when
+// cols = 1 (a vector of samples). Throws ValueError naming `what` when the shape differs
+// (rows or cols < 0: any).
+void CheckMatrixShape(const RowArray& a, const std::string& what, int rows, int cols);
+// Checks that the array is 1-D with `size` values (size < 0: any); ValueError naming `what`.
+void CheckVectorSize(const RowArray& a, const std::string& what, int size);
+// The array as that matrix (CheckMatrixShape) or vector (CheckVectorSize), a copy.
 Eigen::MatrixXd ToMatrix(const RowArray& a, const std::string& what, int rows, int cols);
-// The array as a vector of `size` values (size < 0: any). Throws ValueError naming `what`.
 Eigen::VectorXd ToVector(const RowArray& a, const std::string& what, int size);
+
+// A log given as arrays (t, Q, U): t (N), Q (N x nq), U (N x nu) for the model.
+struct LogArrays {
+  Eigen::VectorXd t;
+  Eigen::MatrixXd q, u;
+};
+// `arrays`: a sequence of three arrays; ValueError "WHAT: expected EXPECTED" when it is not,
+// and naming "WHAT t", "WHAT Q" or "WHAT U" when a shape is wrong.
+LogArrays ToLogArrays(const py::handle& arrays, const std::string& what, const std::string& expected,
+                      const Model& model);
 
 // A str, or an os.PathLike (pathlib.Path) as its path. Throws py::cast_error otherwise.
 std::string PathOrString(const py::handle& value);
+
+// The names of a settings table's fields (EstimatorSettingFields, IdentifySettingFields).
+template <typename Field>
+std::vector<std::string> FieldNames(const std::vector<Field>& fields) {
+  std::vector<std::string> names;
+  for (const Field& f : fields) names.push_back(f.name);
+  return names;
+}
 
 // Sets the settings struct's fields from keyword arguments (or a dict) by name. Throws
 // ValueError naming an unknown key (and the nearest names) or a value of the wrong type.
@@ -53,7 +75,7 @@ void SetFieldsFromDict(const std::vector<Field>& fields, const py::dict& values,
     }
     if (!field) {
       std::string names;
-      for (const Field& f : fields) names += (names.empty() ? "" : ", ") + std::string(f.name);
+      for (const std::string& n : FieldNames(fields)) names += (names.empty() ? "" : ", ") + n;
       throw py::value_error("unknown setting '" + key + "' (settings: " + names + ")");
     }
     try {

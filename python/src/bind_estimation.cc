@@ -70,7 +70,8 @@ class PyEstimator {
   }
 
   UpdateResult Update(double t, const RowArray& q, const RowArray& u) {
-    CheckSample(q, u);
+    CheckVectorSize(q, "q", model_.nq());
+    CheckVectorSize(u, "u", model_.nu());
     std::copy(q.data(), q.data() + model_.nq(), q_.data());
     std::copy(u.data(), u.data() + model_.nu(), u_.data());
     return Result(est_->Update(t, q_, u_));
@@ -80,8 +81,8 @@ class PyEstimator {
   py::dict Run(const RowArray& t_in, const RowArray& q_in, const RowArray& u_in, bool finish) {
     const Eigen::VectorXd t = ToVector(t_in, "t", -1);
     const int rows = static_cast<int>(t.size());
-    CheckArray(q_in, "Q", rows, model_.nq());
-    CheckArray(u_in, "U", rows, model_.nu());
+    CheckMatrixShape(q_in, "Q", rows, model_.nq());
+    CheckMatrixShape(u_in, "U", rows, model_.nu());
     // Row-major views of the NumPy arrays and of the table: one sample's q, u and estimate.csv
     // row are contiguous (no copy in, one copy out).
     const Eigen::Map<const RowMatrix> Q(q_in.data(), rows, model_.nq());
@@ -165,32 +166,12 @@ class PyEstimator {
  private:
   using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-  static void CheckArray(const RowArray& a, const std::string& what, int rows, int cols) {
-    if (a.ndim() != 2 || a.shape(0) != rows || a.shape(1) != cols) {
-      throw py::value_error(what + ": expected shape (" + std::to_string(rows) + ", " + std::to_string(cols) +
-                            "), got " + std::string(py::str(py::tuple(py::cast(std::vector<py::ssize_t>(
-                                                        a.shape(), a.shape() + a.ndim()))))));
-    }
-  }
-
-  void CheckSample(const RowArray& q, const RowArray& u) const {
-    if (q.ndim() != 1 || q.shape(0) != model_.nq()) {
-      throw py::value_error("q: expected " + std::to_string(model_.nq()) + " values");
-    }
-    if (u.ndim() != 1 || u.shape(0) != model_.nu()) {
-      throw py::value_error("u: expected " + std::to_string(model_.nu()) + " values");
-    }
-  }
-
   MotionLog LogOfArrays(const py::object& arrays) const {
-    if (!py::isinstance<py::sequence>(arrays) || py::len(arrays) != 3) {
-      throw py::value_error("calibration: expected (t, Q, U)");
-    }
-    const py::sequence tqu = arrays.cast<py::sequence>();
+    LogArrays a = ToLogArrays(arrays, "calibration", "(t, Q, U)", model_);
     MotionLog log;
-    log.t = ToVector(tqu[0].cast<RowArray>(), "calibration t", -1);
-    log.q = ToMatrix(tqu[1].cast<RowArray>(), "calibration Q", log.t.size(), model_.nq());
-    log.u = ToMatrix(tqu[2].cast<RowArray>(), "calibration U", log.t.size(), model_.nu());
+    log.t = std::move(a.t);
+    log.q = std::move(a.q);
+    log.u = std::move(a.u);
     log.table.path = "calibration";
     return log;
   }
@@ -305,11 +286,7 @@ void BindEstimation(py::module_& m) {
       })
       .def("_time_update_loop", &PyEstimator::TimeUpdateLoop, py::arg("t"), py::arg("Q"), py::arg("U"),
            py::arg("repeats") = 5);
-  m.def("estimator_settings", [] {
-    py::list names;
-    for (const EstimatorSettingField& f : EstimatorSettingFields()) names.append(f.name);
-    return names;
-  }, "The names of the Estimator's keyword arguments (softdob_estimate's flags).");
+  m.def("estimator_settings", [] { return FieldNames(EstimatorSettingFields()); }, "The names of the Estimator's keyword arguments (softdob_estimate's flags).");
 }
 
 }  // namespace softdob::python

@@ -14,15 +14,12 @@ namespace {
 // >= 10 samples, gaps up to max_gap).
 IdentLog LogOfArrays(const py::handle& entry, int index, const Model& model, double max_gap) {
   const std::string name = "logs[" + std::to_string(index) + "]";
-  if (!py::isinstance<py::sequence>(entry) || py::len(entry) != 3) {
-    throw py::value_error(name + ": expected a path or (t, Q, U)");
-  }
-  const py::sequence tqu = entry.cast<py::sequence>();
+  LogArrays a = ToLogArrays(entry, name, "a path or (t, Q, U)", model);
   IdentLog log;
   log.name = name;
-  log.t = ToVector(tqu[0].cast<RowArray>(), name + " t", -1);
-  log.q = ToMatrix(tqu[1].cast<RowArray>(), name + " Q", log.t.size(), model.nq());
-  log.u = ToMatrix(tqu[2].cast<RowArray>(), name + " U", log.t.size(), model.nu());
+  log.t = std::move(a.t);
+  log.q = std::move(a.q);
+  log.u = std::move(a.u);
   if (log.samples() < 10) throw py::value_error(name + ": expected at least 10 samples");
   if (!log.t.allFinite() || !log.q.allFinite() || !log.u.allFinite()) {
     throw py::value_error(name + ": non-finite value");
@@ -90,11 +87,7 @@ py::dict Identify(const Model& initial, const py::list& logs_in, const std::stri
 void BindIdentification(py::module_& m) {
   m.def("_identify", &Identify, py::arg("model"), py::arg("logs"), py::arg("model_file") = "",
         "softdob_identify's job: dict model, parameters, warnings, summary_json, seconds.");
-  m.def("identify_settings", [] {
-    py::list names;
-    for (const IdentifySettingField& f : IdentifySettingFields()) names.append(f.name);
-    return names;
-  }, "The names of identify's keyword arguments (softdob_identify's flags).");
+  m.def("identify_settings", [] { return FieldNames(IdentifySettingFields()); }, "The names of identify's keyword arguments (softdob_identify's flags).");
 }
 
 }  // namespace softdob::python

@@ -17,13 +17,13 @@
 
 namespace softdob::python {
 
-Eigen::MatrixXd ToMatrix(const RowArray& a, const std::string& what, int rows, int cols) {
+void CheckMatrixShape(const RowArray& a, const std::string& what, int rows, int cols) {
   if (a.ndim() == 1 && cols == 1) {
     if (rows >= 0 && a.shape(0) != rows) {
       throw py::value_error(what + ": expected " + std::to_string(rows) + " values, got " +
                             std::to_string(a.shape(0)));
     }
-    return Eigen::Map<const Eigen::VectorXd>(a.data(), a.shape(0));
+    return;
   }
   if (a.ndim() != 2) {
     throw py::value_error(what + ": expected a 2-D array, got " + std::to_string(a.ndim()) + "-D");
@@ -33,11 +33,9 @@ Eigen::MatrixXd ToMatrix(const RowArray& a, const std::string& what, int rows, i
                           (cols >= 0 ? std::to_string(cols) : "M") + "), got (" +
                           std::to_string(a.shape(0)) + ", " + std::to_string(a.shape(1)) + ")");
   }
-  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  return Eigen::Map<const RowMajor>(a.data(), a.shape(0), a.shape(1));
 }
 
-Eigen::VectorXd ToVector(const RowArray& a, const std::string& what, int size) {
+void CheckVectorSize(const RowArray& a, const std::string& what, int size) {
   if (a.ndim() != 1) {
     throw py::value_error(what + ": expected a 1-D array, got " + std::to_string(a.ndim()) + "-D");
   }
@@ -45,7 +43,31 @@ Eigen::VectorXd ToVector(const RowArray& a, const std::string& what, int size) {
     throw py::value_error(what + ": expected " + std::to_string(size) + " values, got " +
                           std::to_string(a.shape(0)));
   }
+}
+
+Eigen::MatrixXd ToMatrix(const RowArray& a, const std::string& what, int rows, int cols) {
+  CheckMatrixShape(a, what, rows, cols);
+  const py::ssize_t c = a.ndim() == 1 ? 1 : a.shape(1);
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  return Eigen::Map<const RowMajor>(a.data(), a.shape(0), c);
+}
+
+Eigen::VectorXd ToVector(const RowArray& a, const std::string& what, int size) {
+  CheckVectorSize(a, what, size);
   return Eigen::Map<const Eigen::VectorXd>(a.data(), a.shape(0));
+}
+
+LogArrays ToLogArrays(const py::handle& arrays, const std::string& what, const std::string& expected,
+                      const Model& model) {
+  if (!py::isinstance<py::sequence>(arrays) || py::len(arrays) != 3) {
+    throw py::value_error(what + ": expected " + expected);
+  }
+  const py::sequence tqu = arrays.cast<py::sequence>();
+  LogArrays log;
+  log.t = ToVector(tqu[0].cast<RowArray>(), what + " t", -1);
+  log.q = ToMatrix(tqu[1].cast<RowArray>(), what + " Q", log.t.size(), model.nq());
+  log.u = ToMatrix(tqu[2].cast<RowArray>(), what + " U", log.t.size(), model.nu());
+  return log;
 }
 
 std::string PathOrString(const py::handle& value) {
