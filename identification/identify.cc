@@ -49,20 +49,23 @@ Eigen::MatrixXd Information(ceres::Problem* problem, const std::vector<double*>&
 
 // Identifiability from the spectrum of the information of the interest blocks (nuisance
 // eliminated), and ceres::Covariance for the covariance when every parameter is
-// identifiable. `blocks`: the data residual blocks.
+// identifiable. `blocks`: the data residual blocks. `information` (may be null): that
+// information, when the caller has it at the same parameters.
 Uncertainty Analyze(ceres::Problem* problem, const std::vector<double*>& interest,
                     const std::vector<int>& sizes, const std::vector<double*>& nuisance,
                     const std::vector<ceres::ResidualBlockId>& blocks,
                     const std::vector<std::string>& names, double sigma2, double rank_tol,
                     std::vector<std::string>* warnings,
-                    const std::vector<bool>& has_prior = {}) {
+                    const std::vector<bool>& has_prior = {},
+                    const Eigen::MatrixXd* information = nullptr) {
   int np = 0;
   for (int s : sizes) np += s;
   CHECK_EQ(static_cast<int>(names.size()), np);
   Uncertainty out;
   out.identifiable.assign(np, true);
   out.cov = Eigen::MatrixXd::Constant(np, np, kNaN);
-  const Eigen::MatrixXd s = Information(problem, interest, np, nuisance, blocks);
+  const Eigen::MatrixXd s =
+      information != nullptr ? *information : Information(problem, interest, np, nuisance, blocks);
   const int ns = static_cast<int>(nuisance.size());
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(s);
   const Eigen::VectorXd lambda = eig.eigenvalues().cwiseMax(0.0);
@@ -938,9 +941,48 @@ struct ShootingProblem {
   std::vector<Eigen::VectorXd*> block_next;       // next node of each block, or null
   std::vector<double*> nuisance;                  // the nodes' data
   std::vector<int> block_chain;                   // the chain (window) of each block
+  // The full model's start-velocity pseudo-measurements (AddStartVelocityPrior) and their
+  // chains.
+  std::vector<ceres::ResidualBlockId> velocity_blocks;
+  std::vector<int> velocity_chain;
+  // What the information and the sandwich see: the data and the pseudo-measurements.
+  std::vector<ceres::ResidualBlockId> InformationBlocks() const {
+    std::vector<ceres::ResidualBlockId> b = blocks;
+    b.insert(b.end(), velocity_blocks.begin(), velocity_blocks.end());
+    return b;
+  }
+  std::vector<int> InformationChains() const {
+    std::vector<int> c = block_chain;
+    c.insert(c.end(), velocity_chain.begin(), velocity_chain.end());
+    return c;
+  }
   int chains = 0;  // windows
   int n_meas = 0;  // measurement residuals
 };
+
+// The full model's first node of a window that starts at sample w0 > 0 (an input change):
+// its velocity starts at the backward difference (q_w0 - q_{w0-1}) / h, which the step does
+// not reach (the velocity is continuous across it; the central difference of FullState
+// would include the response to the step), and the sample before the window, which the
+// window leaves out, measures it as a residual in the data's units [m],
+//     (h qd_0 - (q_w0 - q_{w0-1})) / sqrt(2)
+// (backward Euler from the node; sqrt(2): the difference of two samples' noise). On an
+// overdamped arm the data say almost nothing about the velocity (its fast inertial modes
+// decay within a fraction of a sample) and without this the Gauss-Newton steps move it by
+// metres per second, where the implicit stages fail and Ceres rejects the step: 14 of 26
+// iterations on the paper's arm (docs/identification.md). On a lightly damped arm the
+// window's samples determine the velocity far better than this one difference does.
+void AddStartVelocityPrior(const IdentLog& log, int w0, int nq, int node, ShootingProblem* sp) {
+  CHECK_GT(w0, 0);
+  Eigen::VectorXd& x0 = *sp->nodes[node];
+  const double h = log.t[w0] - log.t[w0 - 1];
+  x0.tail(nq) = (log.q.row(w0) - log.q.row(w0 - 1)).transpose() / h;
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(nq, 2 * nq);
+  a.rightCols(nq).diagonal().setConstant(h / std::sqrt(2.0));
+  sp->velocity_blocks.push_back(
+      sp->problem.AddResidualBlock(new ceres::NormalPrior(a, x0), nullptr, x0.data()));
+  sp->velocity_chain.push_back(sp->chains - 1);
+}
 
 // The chain of window [w0, w1) of `log`: intervals of mlen samples.
 void AddShootingChain(const Model& model, const IdentLog& log, int w0, int w1, int mlen,
@@ -954,6 +996,7 @@ void AddShootingChain(const Model& model, const IdentLog& log, int w0, int w1, i
         options.full_dynamics ? FullState(log, k0) : Eigen::VectorXd(log.q.row(k0).transpose())));
   }
   ++sp->chains;
+  if (options.full_dynamics && w0 > 0) AddStartVelocityPrior(log, w0, nq, first_node, sp);
   int j = first_node;
   for (int k0 = w0; k0 < w1; k0 += mlen, ++j) {
     const bool has_next = k0 + mlen < w1;
@@ -997,9 +1040,11 @@ void AddShootingChains(const Model& model, const TransientWindows& tw,
   for (auto& n : sp->nodes) sp->nuisance.push_back(n->data());
 }
 
-// RMS of the measurement residuals (output error [m]) at the current parameters.
-double OutputRms(ShootingProblem* sp) {
+// RMS of the measurement residuals (output error [m]) at the current parameters; *all
+// (may be null): every residual of the data blocks (measurement and continuity).
+double OutputRms(ShootingProblem* sp, Eigen::VectorXd* all = nullptr) {
   const Eigen::VectorXd r = EvalResiduals(&sp->problem, sp->blocks);
+  if (all != nullptr) *all = r;
   double ss = 0;
   int row = 0;
   for (size_t b = 0; b < sp->blocks.size(); ++b) {
@@ -1045,8 +1090,8 @@ void ResolveUndeterminedDamping(const ceres::Solver::Options& so, double sigma2,
     if (!unc->identifiable[i] && !bp.has[i]) (*theta_d)[i] = theta_d0[i];
   }
   unc->cov = PosteriorCovariance(
-      Information(&sp->problem, {theta_d->data()}, nq, sp->nuisance, sp->blocks), sigma2,
-      unc->identifiable, bp);
+      Information(&sp->problem, {theta_d->data()}, nq, sp->nuisance, sp->InformationBlocks()),
+      sigma2, unc->identifiable, bp);
   stage->rms_after = OutputRms(sp);
 }
 
@@ -1137,26 +1182,34 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
   ceres::Solver::Summary summary;
   ceres::Solve(so, &sp.problem, &summary);
   FillSolverReport(summary, &stage);
-  stage.rms_after = OutputRms(&sp);
+  Eigen::VectorXd residuals;
+  stage.rms_after = OutputRms(&sp, &residuals);
 
   // Uncertainty, undetermined dampings and priors, the estimates.
   // Free parameters: the damping plus one initial state per chain (continuity pins the rest).
   const int free = nq + (options.full_dynamics ? 2 * nq : nq) * sp.chains;
-  const double sigma2 =
-      EvalResiduals(&sp.problem, sp.blocks).squaredNorm() / std::max(1, sp.n_meas - free);
+  const double sigma2 = residuals.squaredNorm() / std::max(1, sp.n_meas - free);
   const ParameterMap map = MakeParameterMap(model, StiffnessParametrisation::kPerCoordinate,
                                             ActuationParametrisation::kFixed, nullptr);
   std::vector<double> initial_values(nq);
   for (int i = 0; i < nq; ++i) initial_values[i] = std::exp(theta_d0[i]);
   const BlockPriors bp = MakeBlockPriors(options.priors, map.d_names, initial_values, theta_d0);
-  Uncertainty unc = Analyze(&sp.problem, {theta_d.data()}, {nq}, sp.nuisance, sp.blocks,
-                            map.d_names, sigma2, options.rank_tolerance, &result->warnings,
-                            bp.has);
+  // The information and the sandwich's meat (each window, a shooting chain, its own group)
+  // from one Jacobian evaluation (a second when the parameters move after the analysis).
+  auto information_and_meat = [&] {
+    return internal::CalcInformationAndMeat(&sp.problem, {theta_d.data()}, nq, sp.nuisance,
+                                            sp.InformationBlocks(), sp.InformationChains(),
+                                            sp.chains);
+  };
+  internal::InformationAndMeat im = information_and_meat();
+  Uncertainty unc = Analyze(&sp.problem, {theta_d.data()}, {nq}, sp.nuisance,
+                            sp.InformationBlocks(), map.d_names, sigma2, options.rank_tolerance,
+                            &result->warnings, bp.has, &im.information);
   stage.min_relative_singular_value = unc.min_relative_singular_value;
+  const bool moves = bp.any() || std::find(unc.identifiable.begin(), unc.identifiable.end(),
+                                           false) != unc.identifiable.end();
   ResolveUndeterminedDamping(so, sigma2, bp, theta_d0, &sp, &theta_d, &unc, &stage);
-  // The sandwich: each window (shooting chain) its own group.
-  const internal::InformationAndMeat im = internal::CalcInformationAndMeat(
-      &sp.problem, {theta_d.data()}, nq, sp.nuisance, sp.blocks, sp.block_chain, sp.chains);
+  if (moves) im = information_and_meat();
   unc.robust_cov = RobustCovariance(im, sigma2, unc.identifiable, bp);
   stage.sandwich_groups = im.groups;
   AppendDampingEstimates(map.d_names, theta_d0, theta_d, bp, unc, result);

@@ -23,9 +23,80 @@ const char* ShootingIntegratorName(ShootingIntegrator integrator) {
   return integrator == ShootingIntegrator::kSdirk2 ? "sdirk2" : "rk4";
 }
 
+bool CalcRateJacobianParts(const Model& model, const Eigen::VectorXd& x,
+                           RateJacobianParts* parts) {
+  const int nq = model.nq();
+  CHECK_EQ(x.size(), 2 * nq);
+  const Eigen::VectorXd q = x.head(nq), v = x.tail(nq);
+  const int nu = model.nu();
+  parts->dB.assign(nq, Eigen::MatrixXd(nq, nq));
+  parts->dA.assign(nq, Eigen::MatrixXd(nq, nu));
+  parts->r_fg.resize(nq, nq);
+  constexpr int kChunk = ShootingResidual::kChunk;
+  for (int c0 = 0; c0 < nq; c0 += kChunk) {
+    VectorX<ShootingJet> qj(nq);
+    for (int i = 0; i < nq; ++i) {
+      qj[i] = ShootingJet(q[i]);
+      if (i >= c0 && i < c0 + kChunk) qj[i].v[i - c0] = 1.0;
+    }
+    MatrixX<ShootingJet> bj, aj;
+    VectorX<ShootingJet> fj, gj;
+    CalcMassMatrix<ShootingJet, double>(model, qj, &bj);
+    CalcElasticForces<ShootingJet, double>(model, qj, &fj);
+    CalcGravityForces<ShootingJet, double>(model, qj, &gj);
+    CalcActuationMatrix<ShootingJet, double>(model, qj, &aj);
+    for (int c = c0; c < std::min(nq, c0 + kChunk); ++c) {
+      for (int i = 0; i < nq; ++i) {
+        for (int k = 0; k < nq; ++k) parts->dB[c](i, k) = bj(i, k).v[c - c0];
+        for (int k = 0; k < nu; ++k) parts->dA[c](i, k) = aj(i, k).v[c - c0];
+        parts->r_fg(i, c) = fj[i].v[c - c0] + gj[i].v[c - c0];
+      }
+    }
+  }
+  // C(q, qd) qd: central differences (exact along qd, where it is quadratic).
+  parts->r_cq.resize(nq, nq);
+  parts->r_cv.resize(nq, nq);
+  const double hq = 1e-6 * std::max(1e-3, q.cwiseAbs().maxCoeff());
+  const double hv = 1e-6 * std::max(1e-3, v.cwiseAbs().maxCoeff());
+  for (int c = 0; c < nq; ++c) {
+    Eigen::VectorXd p = q, m = q;
+    p[c] += hq;
+    m[c] -= hq;
+    parts->r_cq.col(c) =
+        (CalcCoriolisForces(model, p, v) - CalcCoriolisForces(model, m, v)) / (2 * hq);
+    p = v;
+    m = v;
+    p[c] += hv;
+    m[c] -= hv;
+    parts->r_cv.col(c) =
+        (CalcCoriolisForces(model, q, p) - CalcCoriolisForces(model, q, m)) / (2 * hv);
+  }
+  for (const auto* m : {&parts->r_fg, &parts->r_cq, &parts->r_cv}) {
+    if (!m->allFinite()) return false;
+  }
+  return true;
+}
+
+bool AssembleRateJacobian(const RateJacobianParts& parts, const Eigen::VectorXd& a,
+                          const Eigen::VectorXd& u, const Eigen::VectorXd& d,
+                          const Eigen::MatrixXd& b_inverse, Eigen::MatrixXd* fx) {
+  const int nq = static_cast<int>(a.size());
+  CHECK_EQ(static_cast<int>(parts.dB.size()), nq);
+  // dR/dq and dR/dqd of R = B(q) a + C(q, qd) qd + D qd + f + G - A u at fixed a.
+  Eigen::MatrixXd rq = parts.r_fg + parts.r_cq;
+  for (int c = 0; c < nq; ++c) rq.col(c).noalias() += parts.dB[c] * a - parts.dA[c] * u;
+  Eigen::MatrixXd rv = parts.r_cv;
+  rv.diagonal() += d;
+  fx->setZero(2 * nq, 2 * nq);
+  fx->topRightCorner(nq, nq).setIdentity();
+  fx->bottomLeftCorner(nq, nq).noalias() = -b_inverse * rq;
+  fx->bottomRightCorner(nq, nq).noalias() = -b_inverse * rv;
+  return fx->allFinite();
+}
+
 bool CalcFullModelRate(const Model& model, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
                        const Eigen::VectorXd& d, Eigen::VectorXd* xdot, Eigen::MatrixXd* fx,
-                       Eigen::MatrixXd* b_inverse) {
+                       Eigen::MatrixXd* b_inverse, RateJacobianParts* parts) {
   const int nq = model.nq();
   CHECK_EQ(x.size(), 2 * nq);
   CHECK_EQ(d.size(), nq);
@@ -41,47 +112,15 @@ bool CalcFullModelRate(const Model& model, const Eigen::VectorXd& x, const Eigen
   xdot->resize(2 * nq);
   xdot->head(nq) = v;
   xdot->tail(nq) = a;
-  if (b_inverse != nullptr) *b_inverse = llt.solve(Eigen::MatrixXd::Identity(nq, nq));
+  const bool need_inverse = b_inverse != nullptr || fx != nullptr;
+  Eigen::MatrixXd binv;
+  if (need_inverse) binv = llt.solve(Eigen::MatrixXd::Identity(nq, nq));
+  if (b_inverse != nullptr) *b_inverse = binv;
   if (fx == nullptr) return xdot->allFinite();
-  // dR/dq and dR/dqd of R = B(q) a + C(q, qd) qd + D qd + f + G - A u at fixed a.
-  Eigen::MatrixXd rq(nq, nq), rv(nq, nq);
-  constexpr int kChunk = ShootingResidual::kChunk;
-  for (int c0 = 0; c0 < nq; c0 += kChunk) {
-    VectorX<ShootingJet> qj(nq);
-    for (int i = 0; i < nq; ++i) {
-      qj[i] = ShootingJet(q[i]);
-      if (i >= c0 && i < c0 + kChunk) qj[i].v[i - c0] = 1.0;
-    }
-    MatrixX<ShootingJet> bj, aj;
-    VectorX<ShootingJet> fj, gj;
-    CalcMassMatrix<ShootingJet, double>(model, qj, &bj);
-    CalcElasticForces<ShootingJet, double>(model, qj, &fj);
-    CalcGravityForces<ShootingJet, double>(model, qj, &gj);
-    CalcActuationMatrix<ShootingJet, double>(model, qj, &aj);
-    const VectorX<ShootingJet> rj = bj * a.cast<ShootingJet>() + fj + gj - aj * u.cast<ShootingJet>();
-    const int width = std::min(kChunk, nq - c0);
-    for (int i = 0; i < nq; ++i) rq.block(i, c0, 1, width) = rj[i].v.head(width).transpose();
-  }
-  // C(q, qd) qd: central differences (exact along qd, where it is quadratic).
-  const double hq = 1e-6 * std::max(1e-3, q.cwiseAbs().maxCoeff());
-  const double hv = 1e-6 * std::max(1e-3, v.cwiseAbs().maxCoeff());
-  for (int c = 0; c < nq; ++c) {
-    Eigen::VectorXd p = q, m = q;
-    p[c] += hq;
-    m[c] -= hq;
-    rq.col(c) += (CalcCoriolisForces(model, p, v) - CalcCoriolisForces(model, m, v)) / (2 * hq);
-    p = v;
-    m = v;
-    p[c] += hv;
-    m[c] -= hv;
-    rv.col(c) = (CalcCoriolisForces(model, q, p) - CalcCoriolisForces(model, q, m)) / (2 * hv);
-  }
-  rv.diagonal() += d;
-  fx->setZero(2 * nq, 2 * nq);
-  fx->topRightCorner(nq, nq).setIdentity();
-  fx->bottomLeftCorner(nq, nq) = -llt.solve(rq);
-  fx->bottomRightCorner(nq, nq) = -llt.solve(rv);
-  return xdot->allFinite() && fx->allFinite();
+  RateJacobianParts local;
+  RateJacobianParts* p = parts != nullptr ? parts : &local;
+  if (!xdot->allFinite() || !CalcRateJacobianParts(model, x, p)) return false;
+  return AssembleRateJacobian(*p, a, u, d, binv, fx);
 }
 
 FullShootingResidual::FullShootingResidual(const Model& model, const Eigen::VectorXd& t,
@@ -150,17 +189,22 @@ bool FullShootingResidual::Evaluate(double const* const* p, double* r, double** 
     // exact (refresh 0), else at the last Newton iterate, within the Newton tolerance.
     Eigen::VectorXd u;
     auto set_input = [&](const Eigen::VectorXd& v) { u = v; };
+    RateJacobianParts parts;
     auto rate = [&](const Eigen::VectorXd& xs, bool jac, Eigen::VectorXd* k,
                     Eigen::MatrixXd* fxs) {
-      return CalcFullModelRate(data_.model, xs, u, d, k, jac ? fxs : nullptr,
-                               want ? &binv : nullptr);
+      return CalcFullModelRate(data_.model, xs, u, d, k, jac ? fxs : nullptr, &binv,
+                               jac ? &parts : nullptr);
+    };
+    // The held parts with the acceleration, input and B^-1 of the last rate evaluation.
+    auto reassemble = [&](const Eigen::VectorXd& k, Eigen::MatrixXd* fxs) {
+      return AssembleRateJacobian(parts, k.tail(nq), u, d, binv, fxs);
     };
     auto direct = [&](const Eigen::VectorXd& xs, Eigen::MatrixXd* fp) {
       fp->setZero(nx, nx + nq);
       fp->bottomRightCorner(nq, nq).noalias() = -binv * d.cwiseProduct(xs.tail(nq)).asDiagonal();
     };
-    if (!internal::IntegrateShootingIntervalSdirk(data_, want, &x, &P, set_input, rate, direct,
-                                                  measure)) {
+    if (!internal::IntegrateShootingIntervalSdirk(data_, want, &x, &P, set_input, rate, reassemble,
+                                                  direct, measure)) {
       return false;
     }
   } else if (!internal::IntegrateShootingInterval(data_, want, &x, &P, stage, measure)) {

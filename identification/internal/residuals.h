@@ -257,9 +257,37 @@ class FullShootingResidual : public ceres::CostFunction {
 // computes it; *b_inverse (may be null) gets B(q)^-1. False when x or the result is not
 // finite (a diverging trial step; the functor then returns false and Ceres rejects the
 // step).
+// *parts (may be null), when fx is computed: the parts it was assembled from
+// (RateJacobianParts).
+struct RateJacobianParts;
 bool CalcFullModelRate(const Model& model, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
                        const Eigen::VectorXd& d, Eigen::VectorXd* xdot, Eigen::MatrixXd* fx,
-                       Eigen::MatrixXd* b_inverse = nullptr);
+                       Eigen::MatrixXd* b_inverse = nullptr, RateJacobianParts* parts = nullptr);
+
+// The costly parts of the full model's state Jacobian at x = (q, qd), for the residual
+// R = B(q) a + C(q, qd) qd + D qd + f(q) + G(q) - A(q) u at fixed a (qdd = -B^-1 dR/dx):
+// dB/dq_c and dA/dq_c (one ceres::Jet pass per 12 coordinates), d(f + G)/dq and the
+// Coriolis term's d(C qd)/dq, d(C qd)/dqd (central differences). What they leave out, the
+// acceleration a, the input u, the damping and B^-1, changes fast after an input step (a
+// from the step's unbalanced force to the slow decay within a fraction of a sample on a
+// stiff arm) and costs nothing to update: AssembleRateJacobian puts them in. The parts
+// change with the posture only (and the Coriolis ones with the velocity, which is small
+// beside the damping on the arms here), which is what makes them worth holding over
+// sensitivity_refresh samples (shooting_sdirk.h).
+struct RateJacobianParts {
+  std::vector<Eigen::MatrixXd> dB;  // dB/dq_c, nq of nq x nq
+  std::vector<Eigen::MatrixXd> dA;  // dA/dq_c, nq of nq x nu
+  Eigen::MatrixXd r_fg;             // d(f + G)/dq
+  Eigen::MatrixXd r_cq, r_cv;       // d(C qd)/dq, d(C qd)/dqd
+};
+// False when a part is not finite.
+bool CalcRateJacobianParts(const Model& model, const Eigen::VectorXd& x,
+                           RateJacobianParts* parts);
+// fx (2 nq x 2 nq) from the parts, the acceleration a and B^-1 at the state, the input u
+// and the damping d; false when it is not finite.
+bool AssembleRateJacobian(const RateJacobianParts& parts, const Eigen::VectorXd& a,
+                          const Eigen::VectorXd& u, const Eigen::VectorXd& d,
+                          const Eigen::MatrixXd& b_inverse, Eigen::MatrixXd* fx);
 
 // Equation-error estimate of the damping diagonal, the linear problem that starts the
 // output-error fit: over each interval [t_a, t_b] of a chain, integrating model (2) gives

@@ -89,6 +89,8 @@ inline bool NewtonConverged(const Eigen::VectorXd& dz, const Eigen::VectorXd& z,
 // velocity at rest, computed from forces that cancel to 1e-3 of their size, is not
 // resolved to 1e-11 of itself) and is accepted; further out it refreshes the Jacobian.
 constexpr double kNewtonRoundOffFactor = 1e3;
+// The largest contraction rate at which a stage is accepted on its predicted error.
+constexpr double kMaxEarlyStopContraction = 0.1;
 
 // Solves z = e + h gamma f(x + z) for z (in: the initial guess) with Newton's method on
 // *m, refreshing m's Jacobian at the current iterate (at most kMaxNewtonRefreshes times)
@@ -99,8 +101,10 @@ constexpr double kNewtonRoundOffFactor = 1e3;
 // False when a rate evaluation failed or Newton did not converge.
 template <typename Rate>
 bool SolveSdirkStage(const Eigen::VectorXd& x, const Eigen::VectorXd& e, double h,
-                     const Rate& rate, SdirkMatrix* m, Eigen::VectorXd* z, Eigen::VectorXd* f) {
+                     const Rate& rate, SdirkMatrix* m, Eigen::VectorXd* z, Eigen::VectorXd* f,
+                     int* refreshed = nullptr) {
   int refreshes = 0;
+  if (refreshed != nullptr) *refreshed = 0;
   double last = std::numeric_limits<double>::infinity();
   for (int since = 0; refreshes <= kMaxNewtonRefreshes; ++since) {
     if (!rate(x + *z, false, f, nullptr)) return false;
@@ -110,11 +114,22 @@ bool SolveSdirkStage(const Eigen::VectorXd& x, const Eigen::VectorXd& e, double 
     *z += dz;
     if (NewtonConverged(dz, *z, x)) return true;
     const double size = dz.cwiseAbs().maxCoeff();
+    // Contracting at the rate theta (measured on the last two increments, which over-
+    // estimates a quadratic rate), z is within theta / (1 - theta) |dz| of the solution:
+    // converged when that is within the tolerance, one rate evaluation sooner (Hairer and
+    // Wanner, Solving ODEs II, IV.8). Only where theta is small (an iteration matrix close
+    // to the stage's Jacobian), where two increments measure the rate reliably; a slow
+    // linear contraction (a Jacobian held from far away) waits for the increment itself.
+    if (since > 0 && size < kMaxEarlyStopContraction * last) {
+      const double theta = size / last;
+      if (NewtonConverged(dz, *z, x, (1 - theta) / theta)) return true;
+    }
     const bool stalled = since >= kMaxNewtonIterations || (since > 0 && size > 0.5 * last);
     last = size;
     if (!stalled) continue;
     if (NewtonConverged(dz, *z, x, kNewtonRoundOffFactor)) return true;
     if (refreshes++ == kMaxNewtonRefreshes) break;
+    if (refreshed != nullptr) ++*refreshed;
     Eigen::VectorXd f_unused;
     if (!rate(x + *z, true, &f_unused, &m->J)) return false;
     m->Factor(h);
@@ -124,6 +139,15 @@ bool SolveSdirkStage(const Eigen::VectorXd& x, const Eigen::VectorXd& e, double 
   return false;
 }
 
+// M re-assembled at a converged stage (f: the rate there) from the held Jacobian's parts.
+template <typename Rate, typename Reassemble>
+bool Reassembled(const Eigen::VectorXd& xs, bool refreshed, const Rate& rate,
+                 const Reassemble& reassemble, Eigen::VectorXd* f, double h, SdirkMatrix* m) {
+  if (refreshed ? !rate(xs, true, f, &m->J) : !reassemble(*f, &m->J)) return false;
+  m->Factor(h);
+  return true;
+}
+
 // Integrates one shooting interval as IntegrateShootingInterval (shooting_rk4.h) does, with
 // data.substeps SDIRK steps per sample interval: measure(m) at every sample m, u held over
 // each interval, x and P = dx/d(s, p) advanced (P when want). rate(xs, jac, &f, fx) with u
@@ -131,11 +155,12 @@ bool SolveSdirkStage(const Eigen::VectorXd& x, const Eigen::VectorXd& e, double 
 // stops the loop (a diverging trial step). direct(xs, &fp) writes the rate's direct
 // parameter derivative at xs (same size as P, zero in the state columns). Returns false
 // when a stage failed.
-template <typename SetInput, typename Rate, typename Direct, typename Measure>
+template <typename SetInput, typename Rate, typename Reassemble, typename Direct,
+          typename Measure>
 bool IntegrateShootingIntervalSdirk(const ShootingData& data, bool want, Eigen::VectorXd* x,
                                     Eigen::MatrixXd* P, const SetInput& set_input,
-                                    const Rate& rate, const Direct& direct,
-                                    const Measure& measure) {
+                                    const Rate& rate, const Reassemble& reassemble,
+                                    const Direct& direct, const Measure& measure) {
   constexpr double g = kSdirkGamma;
   const bool exact = data.refresh == 0;
   const int length = data.length();
@@ -158,7 +183,15 @@ bool IntegrateShootingIntervalSdirk(const ShootingData& data, bool want, Eigen::
       }
       // Stage 1, from the explicit guess Z1 = h gamma f(x_n).
       z1 = (h * g) * f;
-      if (!SolveSdirkStage(*x, Eigen::VectorXd::Zero(x->size()), h, rate, &m, &z1, &f)) {
+      int refreshed = 0;
+      if (!SolveSdirkStage(*x, Eigen::VectorXd::Zero(x->size()), h, rate, &m, &z1, &f,
+                           &refreshed)) {
+        return false;
+      }
+      // M at the converged stage: from the held parts (exact: only for the residuals; the
+      // sensitivities below evaluate the Jacobian there).
+      if ((!exact || !want) &&
+          !Reassembled(*x + z1, refreshed > 0, rate, reassemble, &f, h, &m)) {
         return false;
       }
       if (want) {
@@ -170,7 +203,13 @@ bool IntegrateShootingIntervalSdirk(const ShootingData& data, bool want, Eigen::
       // Stage 2, from the guess Z2 = Z1 / gamma (both ~ h gamma f and h f).
       e = ((1 - g) / g) * z1;
       z2 = z1 / g;
-      if (!SolveSdirkStage(*x, e, h, rate, &m, &z2, &f)) return false;
+      if (!SolveSdirkStage(*x, e, h, rate, &m, &z2, &f, &refreshed)) return false;
+      // M at the converged stage: from the held parts (exact: only for the residuals; the
+      // sensitivities below evaluate the Jacobian there).
+      if ((!exact || !want) &&
+          !Reassembled(*x + z2, refreshed > 0, rate, reassemble, &f, h, &m)) {
+        return false;
+      }
       if (want) {
         if (exact && !rate(*x + z2, true, &f, &m.J)) return false;
         if (exact) m.Factor(h);

@@ -58,11 +58,15 @@ Eigen::MatrixXd IntegrateLinearSdirk(const ShootingData& data, const Eigen::Matr
     if (jac) *fx = a;
     return true;
   };
+  auto reassemble = [&](const Eigen::VectorXd&, Eigen::MatrixXd* fx) {
+    *fx = a;  // linear: the Jacobian does not change
+    return true;
+  };
   auto direct = [&](const Eigen::VectorXd&, Eigen::MatrixXd* fp) { fp->setZero(n, n); };
   auto measure = [&](int k) { out.row(k) = x.transpose(); };
   auto set_input = [](const Eigen::VectorXd&) {};
   EXPECT_TRUE(internal::IntegrateShootingIntervalSdirk(data, true, &x, &P, set_input, rate,
-                                                       direct, measure));
+                                                       reassemble, direct, measure));
   if (p_out != nullptr) *p_out = P;
   return out;
 }
