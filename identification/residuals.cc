@@ -2,7 +2,9 @@
 
 #include <glog/logging.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "problems/dynamics.h"
@@ -74,6 +76,41 @@ ceres::CostFunction* StaticRestResidual::Create(const Model& model, const Parame
   if (map.num_a() > 0) f->AddParameterBlock(map.num_a());
   f->SetNumResiduals(model.nq());
   return f;
+}
+
+bool CachingCostFunction::Evaluate(double const* const* p, double* r, double** jac) const {
+  const std::vector<int32_t>& sizes = parameter_block_sizes();
+  const int nr = num_residuals();
+  int n = 0;
+  for (int s : sizes) n += s;
+  bool same = valid_ && static_cast<int>(key_.size()) == n;
+  for (int b = 0, o = 0; same && b < static_cast<int>(sizes.size()); o += sizes[b++]) {
+    same = std::memcmp(p[b], key_.data() + o, sizes[b] * sizeof(double)) == 0;
+  }
+  if (!same) {
+    valid_ = false;
+    key_.resize(n);
+    for (int b = 0, o = 0; b < static_cast<int>(sizes.size()); o += sizes[b++]) {
+      std::copy(p[b], p[b] + sizes[b], key_.begin() + o);
+    }
+    residuals_.resize(nr);
+    jacobians_.resize(sizes.size());
+    std::vector<double*> blocks(sizes.size());
+    for (size_t b = 0; b < sizes.size(); ++b) {
+      jacobians_[b].resize(static_cast<size_t>(nr) * sizes[b]);
+      blocks[b] = jacobians_[b].data();
+    }
+    ok_ = EvaluateWithJacobians(p, residuals_.data(), blocks.data());
+    valid_ = true;
+  }
+  if (!ok_) return false;
+  std::copy(residuals_.begin(), residuals_.end(), r);
+  if (jac != nullptr) {
+    for (size_t b = 0; b < sizes.size(); ++b) {
+      if (jac[b] != nullptr) std::copy(jacobians_[b].begin(), jacobians_[b].end(), jac[b]);
+    }
+  }
+  return true;
 }
 
 bool EvaluationIsFinite(const ceres::CostFunction& f, const double* r,

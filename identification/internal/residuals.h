@@ -41,6 +41,35 @@ bool AllFinite(const T* x, int n) {
 // CostFunction::Evaluate receives it; may be null) of an evaluation of f.
 bool EvaluationIsFinite(const ceres::CostFunction& f, const double* r, double const* const* jac);
 
+// A cost function whose Jacobian costs little more than its residuals (a shooting
+// interval: the integration dominates, the forward sensitivities ride along), evaluated
+// with every Jacobian block whenever it is evaluated, its last evaluation kept and given
+// again for the same parameter values (bit for bit). Ceres' trust-region minimizer
+// evaluates every accepted point twice, its cost as a trial step and then its Jacobian, and
+// the analysis after a fit evaluates the final point again (the output RMS, the
+// information and the sandwich): each of those becomes one integration. The price: a
+// rejected trial step pays for its Jacobian too. Measured per sample on the paper's arm
+// (docs/identification.md): the full model's SDIRK2 interval 105 us residuals only, 117 us
+// with Jacobians; model (2)'s RK4 interval 6.0 and 17.6 us. One object must not be
+// evaluated from two threads at once (Ceres evaluates a residual block on one thread, and
+// every residual block here has its own cost function).
+class CachingCostFunction : public ceres::CostFunction {
+ public:
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const final;
+
+ protected:
+  // Evaluates the residuals and every Jacobian block (jacobians and each of its entries
+  // non-null).
+  virtual bool EvaluateWithJacobians(double const* const* parameters, double* residuals,
+                                     double** jacobians) const = 0;
+
+ private:
+  mutable bool valid_ = false, ok_ = false;
+  mutable std::vector<double> key_, residuals_;
+  mutable std::vector<std::vector<double>> jacobians_;
+};
+
 // Statics at one rest phase (eq. (1) with qd = qdd = 0, no contact):
 //     f = K(theta_k) q + f_stiff(q; theta_k) + G(q) - A(q; theta_a) u      [N]
 // with q the phase's mean posture, K_ii = exp(theta_k[k_index[i]]), the initial model's
@@ -194,7 +223,7 @@ struct ShootingData {
 // O(N h |d(dF/dx)/dt|) (tested), which only changes the Gauss-Newton steps and the
 // standard errors by as much. On the paper's arm dF/dx is -D^-1 K plus gravity's slowly
 // varying share, so holding it over 0.1 s costs nothing measurable.
-class ShootingResidual : public ceres::CostFunction {
+class ShootingResidual : public CachingCostFunction {
  public:
   static constexpr int kChunk = 12;  // Jet size of the rate's state Jacobian
   // t: length + 1 sample times, q: length measured postures (rows), u: length inputs.
@@ -202,13 +231,14 @@ class ShootingResidual : public ceres::CostFunction {
                    const Eigen::MatrixXd& u, int substeps, bool has_next,
                    double continuity_weight, int sensitivity_refresh = 0);
 
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override;
-
   static ceres::CostFunction* Create(const Model& model, const Eigen::VectorXd& t,
                                      const Eigen::MatrixXd& q, const Eigen::MatrixXd& u,
                                      int substeps, bool has_next, double continuity_weight,
                                      int sensitivity_refresh = 0);
+
+ protected:
+  bool EvaluateWithJacobians(double const* const* parameters, double* residuals,
+                             double** jacobians) const override;
 
  private:
   ShootingData data_;
@@ -232,21 +262,22 @@ class ShootingResidual : public ceres::CostFunction {
 // C(q, qd) qd (problems/ computes it in double only) by central differences: exact to
 // round-off along qd, where it is quadratic, and O(h^2) along q (h = 1e-6 of the scale of
 // q; ~1e-12 relative, tested). Held over sensitivity_refresh samples as ShootingResidual.
-class FullShootingResidual : public ceres::CostFunction {
+class FullShootingResidual : public CachingCostFunction {
  public:
   FullShootingResidual(const Model& model, const Eigen::VectorXd& t, const Eigen::MatrixXd& q,
                        const Eigen::MatrixXd& u, int substeps, bool has_next,
                        double continuity_weight, int sensitivity_refresh = 0,
                        ShootingIntegrator integrator = ShootingIntegrator::kRk4);
 
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override;
-
   static ceres::CostFunction* Create(const Model& model, const Eigen::VectorXd& t,
                                      const Eigen::MatrixXd& q, const Eigen::MatrixXd& u,
                                      int substeps, bool has_next, double continuity_weight,
                                      int sensitivity_refresh = 0,
                                      ShootingIntegrator integrator = ShootingIntegrator::kRk4);
+
+ protected:
+  bool EvaluateWithJacobians(double const* const* parameters, double* residuals,
+                             double** jacobians) const override;
 
  private:
   ShootingData data_;
