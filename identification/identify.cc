@@ -206,6 +206,7 @@ ceres::Solver::Options MakeSolverOptions(const IdentificationOptions& options,
 
 void FillSolverReport(const ceres::Solver::Summary& s, StageReport* st) {
   st->iterations = static_cast<int>(s.iterations.size()) - 1;
+  st->rejected_steps = s.num_unsuccessful_steps;
   st->termination = s.message;
   st->converged = s.termination_type == ceres::CONVERGENCE;
 }
@@ -216,9 +217,10 @@ void SolveWithPriors(const ceres::Solver::Options& so, ceres::Problem* problem,
                      StageReport* stage) {
   ceres::Solver::Summary summary;
   ceres::Solve(so, problem, &summary);
-  const int before = stage->iterations;
+  const int before = stage->iterations, rejected_before = stage->rejected_steps;
   FillSolverReport(summary, stage);
   stage->iterations += before;
+  stage->rejected_steps += rejected_before;
 }
 
 // Priors of one parameter block: per parameter the prior (sd = 0: none) and its mean in

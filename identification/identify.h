@@ -131,8 +131,9 @@ struct IdentificationOptions {
   int substeps = 0;
   double continuity_weight = 1e3;  // continuity residual weight (dimensionless)
   // Shooting Jacobians: the rate's state Jacobian re-evaluated every this many sample
-  // intervals and held in between (residuals.h), or 0: exact forward sensitivities
-  // (one Jet pass per RK4 stage; 80x the passes at 2 substeps). >= 0.
+  // intervals and held in between (residuals.h; the full model's SDIRK2 holds its costly
+  // parts and re-assembles it at every stage, shooting_sdirk.h), or 0: exact forward
+  // sensitivities (one Jet pass per RK4 stage; 80x the passes at 2 substeps). >= 0.
   int sensitivity_refresh = 10;
   double rank_tolerance = 1e-7;    // relative singular-value threshold (see above)
   int max_iterations = 200;
@@ -188,6 +189,8 @@ struct StageReport {
                              // model's damping, NaN when its transients diverge)
   double rms_after = 0;
   int iterations = 0;
+  int rejected_steps = 0;    // of the iterations, trial steps Ceres rejected (a cost
+                             // increase, or a failed evaluation: a diverging transient)
   double seconds = 0;
   std::string termination;   // Ceres' message
   bool converged = false;

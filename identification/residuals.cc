@@ -100,7 +100,7 @@ bool CachingCostFunction::Evaluate(double const* const* p, double* r, double** j
       jacobians_[b].resize(static_cast<size_t>(nr) * sizes[b]);
       blocks[b] = jacobians_[b].data();
     }
-    ok_ = EvaluateWithJacobians(p, residuals_.data(), blocks.data());
+    ok_ = EvaluateUncached(p, residuals_.data(), blocks.data());
     valid_ = true;
   }
   if (!ok_) return false;

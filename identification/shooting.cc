@@ -103,8 +103,8 @@ ShootingResidual::ShootingResidual(const Model& model, const Eigen::VectorXd& t,
   set_num_residuals(nq * (static_cast<int>(q.rows()) + (has_next ? 1 : 0)));
 }
 
-bool ShootingResidual::EvaluateWithJacobians(double const* const* p, double* r,
-                                            double** jac) const {
+bool ShootingResidual::EvaluateUncached(double const* const* p, double* r,
+                                       double** jac) const {
   const int nq = data_.model.nq();
   const int length = data_.length();
   const bool want = jac != nullptr;

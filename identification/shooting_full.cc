@@ -137,8 +137,8 @@ FullShootingResidual::FullShootingResidual(const Model& model, const Eigen::Vect
   set_num_residuals(nq * static_cast<int>(q.rows()) + (has_next ? 2 * nq : 0));
 }
 
-bool FullShootingResidual::EvaluateWithJacobians(double const* const* p, double* r,
-                                                double** jac) const {
+bool FullShootingResidual::EvaluateUncached(double const* const* p, double* r,
+                                           double** jac) const {
   const int nq = data_.model.nq(), nx = 2 * nq;
   const int length = data_.length();
   const bool want = jac != nullptr;

@@ -93,8 +93,10 @@ void BM_ShootingBlock(benchmark::State& state, bool jacobians) {
   Eigen::VectorXd r(f->num_residuals());
   Eigen::MatrixXd j0(f->num_residuals(), nq), j1 = j0, j2 = j0;
   double* jac[] = {j0.data(), j1.data(), j2.data()};
+  // Without the kept evaluation (CachingCostFunction), which would make every repeat a copy.
+  const auto* shooting = static_cast<const CachingCostFunction*>(f.get());
   for (auto _ : state) {
-    f->Evaluate(p, r.data(), jacobians ? jac : nullptr);
+    shooting->EvaluateWithoutCache(p, r.data(), jacobians ? jac : nullptr);
     benchmark::DoNotOptimize(r.data());
   }
 }
@@ -120,8 +122,9 @@ void BM_FullShootingBlock(benchmark::State& state, ShootingIntegrator integrator
   Eigen::VectorXd r(nr);
   Eigen::MatrixXd j0(nr, 2 * nq), j1(nr, nq), j2(nr, 2 * nq);
   double* jac[] = {j0.data(), j1.data(), j2.data()};
+  const auto* shooting = static_cast<const CachingCostFunction*>(f.get());
   for (auto _ : state) {
-    CHECK(f->Evaluate(p, r.data(), jac));
+    CHECK(shooting->EvaluateWithoutCache(p, r.data(), jac));
     benchmark::DoNotOptimize(r.data());
   }
   state.counters["us_per_step"] = benchmark::Counter(
@@ -192,9 +195,10 @@ void BM_FullDynamicsCostRatio(benchmark::State& state, cost_ratio::Case (*make)(
     benchmark::DoNotOptimize(m.model2.model.damping(0, 0) + m.full.model.damping(0, 0));
     for (const auto* r : {&m.model2, &m.full}) {
       for (const StageReport& st : r->stages) {
-        std::fprintf(stderr, "%s %s: %d residuals, %d iterations, %.3g s, %s x%d\n",
+        std::fprintf(stderr, "%s %s: %d residuals, %d iterations (%d rejected), %.3g s, %s x%d\n",
                      r == &m.model2 ? "model (2)" : "full", st.name.c_str(), st.residuals,
-                     st.iterations, st.seconds, st.integrator.c_str(), st.substeps);
+                     st.iterations, st.rejected_steps, st.seconds, st.integrator.c_str(),
+                     st.substeps);
       }
       std::fprintf(stderr, "%s damping [N s/m]:", r == &m.model2 ? "model (2)" : "full");
       for (int i = 0; i < r->model.nq(); ++i) std::fprintf(stderr, " %.4g", r->model.damping(i, i));
@@ -222,8 +226,9 @@ const bool cost_ratio_registered = [] {
                                SoftArmCase, -1)
       ->Unit(benchmark::kSecond)
       ->Iterations(1);
-  // The paper's arm against the held Jacobian's refresh (the default is 10): does the held
-  // Jacobian set its 22 iterations? (0: exact sensitivities, 4-5x the cost per iteration.)
+  // The paper's arm against the held Jacobian's refresh (the default is 10): since the
+  // SDIRK2 Jacobian is re-assembled at every stage from held parts, every refresh takes the
+  // same 5 iterations (the whole held J took 9 to 34); 0: exact sensitivities, 12x the time.
   for (int refresh : {0, 1, 2, 5}) {
     benchmark::RegisterBenchmark(("BM_FullDynamicsCostRatio/paper_arm/refresh:" + std::to_string(refresh)).c_str(),
                                  BM_FullDynamicsCostRatio, PaperArmCase, refresh)

@@ -54,13 +54,13 @@ localise.force_ratio:
 
 # --- ident (claims_ident.cc): issue 21, standard errors and the full-dynamics cost ----
 ident.full_dynamics_cost_ratio.paper_arm:
-  full: [19.8, 49.5]
-  quick: [3.79, 9.47]
-  why: "measured, goal not met: issue 21 asks <= 10x; 33.0 and 33.1 in two runs (full, 60 s log: SDIRK2 at 2 steps per sample, 22 Gauss-Newton iterations against model (2)'s 6) / 6.31 (quick, its first 15 s); 30.7 and 33.7 in identification_benchmark's CostRatio on the same machine. A CPU-time ratio, so machine-dependent (cache, vector units, compiler): band 0.6x .. 1.5x the measured on this loaded 2-core VM; another machine may leave it without a code change"
+  full: [1, 10]
+  quick: [3.06, 7.65]
+  why: "full: goal (issue 21: <= 10x), met since session 11: 8.43 (full, 60 s log: SDIRK2 at 2 steps per sample, 5 Gauss-Newton iterations, 0 rejected, against model (2)'s 6), 8.02 in identification_benchmark's CostRatio on the same machine; it was 33 with the whole state Jacobian held over 10 samples (22 iterations); lower 1: the full fit never costs less than model (2)'s. Quick: measured 5.09 and 5.12 (its first 15 s: 11 iterations, 5 rejected, most in the first window, which has no sample before it to measure its start velocity), band 0.6x .. 1.5x. A CPU-time ratio, so machine-dependent (cache, vector units, compiler): another machine may leave the band without a code change"
 ident.full_dynamics_cost_ratio.soft_arm:
   full: [1, 10]
-  quick: [1.65, 4.12]
-  why: "full: goal (issue 21: <= 10x), met: 8.32 and 8.85 in two runs (116 s training log; 9.24 and 8.3 in identification_benchmark's CostRatio on the same machine, so the margin is thin); lower 1: the full fit never costs less than model (2)'s. Quick: measured 2.75 on the log's first 32 s (model (2) needs 2.65 s there, more than on the full log's windows per second), 0.6x .. 1.5x. A CPU-time ratio: machine-dependent, another machine may leave the band without a code change"
+  quick: [1.18, 2.94]
+  why: "full: goal (issue 21: <= 10x), met: 3.62 (116 s training log, 5 iterations; 3.66 in identification_benchmark's CostRatio; 8.3-8.9 before session 11); lower 1: the full fit never costs less than model (2)'s. Quick: measured 1.94 and 1.97 on the log's first 32 s (model (2) needs 2.1 s there, 19 iterations), band 0.6x .. 1.5x. A CPU-time ratio: machine-dependent, another machine may leave the band without a code change"
 ident.se_calibration.soft_arm:
   full: [0.5, 2]
   quick: [0.5, 2]

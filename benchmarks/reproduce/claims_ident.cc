@@ -55,9 +55,12 @@ Claim CostClaim(const cost_ratio::Case& c, const cost_ratio::Measurement& m) {
   claim.unit = "1";
   claim.note = "CPU time of the calling thread (one thread per fit): full-dynamics fit " +
                Fmt(m.full_cpu_s) + " s (" + st.integrator + ", " + std::to_string(st.substeps) +
-               " steps per sample, " + std::to_string(st.iterations) +
-               " iterations) over model (2) fit " + Fmt(m.model2_cpu_s) + " s (" +
-               std::to_string(m.model2.stages.back().iterations) + " iterations), statics + damping, " +
+               " steps per sample, " + std::to_string(st.iterations) + " iterations, " +
+               std::to_string(st.rejected_steps) + " rejected) over model (2) fit " +
+               Fmt(m.model2_cpu_s) + " s (" +
+               std::to_string(m.model2.stages.back().iterations) + " iterations, " +
+               std::to_string(m.model2.stages.back().rejected_steps) +
+               " rejected), statics + damping, " +
                "log " + Fmt(c.log.t[c.log.t.size() - 1] - c.log.t[0]) + " s at 100 Hz (" +
                c.log.name + "); full-model dampings [N s/m]: " + damping +
                ". Machine-dependent (the two fits stress cache and vector units differently).";

@@ -57,12 +57,19 @@ class CachingCostFunction : public ceres::CostFunction {
  public:
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const final;
+  // One evaluation as CostFunction::Evaluate would be without the cache (jacobians, or
+  // any of its entries, may be null), leaving the cache as it is: what the benchmarks
+  // time.
+  bool EvaluateWithoutCache(double const* const* parameters, double* residuals,
+                            double** jacobians) const {
+    return EvaluateUncached(parameters, residuals, jacobians);
+  }
 
  protected:
-  // Evaluates the residuals and every Jacobian block (jacobians and each of its entries
-  // non-null).
-  virtual bool EvaluateWithJacobians(double const* const* parameters, double* residuals,
-                                     double** jacobians) const = 0;
+  // The evaluation (jacobians, or any of its entries, may be null); the cache asks for
+  // every block.
+  virtual bool EvaluateUncached(double const* const* parameters, double* residuals,
+                                double** jacobians) const = 0;
 
  private:
   mutable bool valid_ = false, ok_ = false;
@@ -237,8 +244,8 @@ class ShootingResidual : public CachingCostFunction {
                                      int sensitivity_refresh = 0);
 
  protected:
-  bool EvaluateWithJacobians(double const* const* parameters, double* residuals,
-                             double** jacobians) const override;
+  bool EvaluateUncached(double const* const* parameters, double* residuals,
+                        double** jacobians) const override;
 
  private:
   ShootingData data_;
@@ -261,7 +268,8 @@ class ShootingResidual : public CachingCostFunction {
 // B a + f + G - A u by one ceres::Jet pass per 12 coordinates, and the Coriolis term
 // C(q, qd) qd (problems/ computes it in double only) by central differences: exact to
 // round-off along qd, where it is quadratic, and O(h^2) along q (h = 1e-6 of the scale of
-// q; ~1e-12 relative, tested). Held over sensitivity_refresh samples as ShootingResidual.
+// q; ~1e-12 relative, tested). Held over sensitivity_refresh samples as ShootingResidual
+// (RK4), or, for SDIRK2, its parts held and re-assembled at every stage (shooting_sdirk.h).
 class FullShootingResidual : public CachingCostFunction {
  public:
   FullShootingResidual(const Model& model, const Eigen::VectorXd& t, const Eigen::MatrixXd& q,
@@ -276,8 +284,8 @@ class FullShootingResidual : public CachingCostFunction {
                                      ShootingIntegrator integrator = ShootingIntegrator::kRk4);
 
  protected:
-  bool EvaluateWithJacobians(double const* const* parameters, double* residuals,
-                             double** jacobians) const override;
+  bool EvaluateUncached(double const* const* parameters, double* residuals,
+                        double** jacobians) const override;
 
  private:
   ShootingData data_;

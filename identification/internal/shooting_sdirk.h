@@ -34,14 +34,16 @@
 //     P_{n+1} = S2
 // (the second from dK1 = (S1 - P_n) / (h gamma), stage 1's own equation). With
 // data.refresh == 0 f_x is re-evaluated at every converged stage and these are the exact
-// derivatives of the discrete map (to the Newton tolerance); with refresh = N >= 1 f_x is
-// evaluated at the first stage of every N-th sample interval and held, as RK4 holds it
-// (residuals.h): the residuals stay exact (Newton converges to the same stages with any
-// nonsingular M), the Jacobian is not. It is off by O(N h |d f_x / dt|) in the modes with
-// h |lambda| << 1, as RK4's, but by ~|d f_x| / |f_x| in the stiff ones (S ~ -(h gamma
-// f_x)^-1 (...) there). On the paper's arm that was the suspect for its 22 Gauss-Newton
-// iterations, but exact sensitivities (refresh 0, ~3x the cost per iteration) take 34:
-// the count is erratic in the refresh, 9 to 34 (docs/identification.md).
+// derivatives of the discrete map (to the Newton tolerance). With refresh = N >= 1 the
+// costly parts of f_x (RateJacobianParts, residuals.h) are evaluated at the first stage of
+// every N-th sample interval and held, and f_x is re-assembled from them at every
+// converged stage (reassemble(f, &fx): the stage's own acceleration, input and B^-1;
+// M refactored), also for the residuals alone, so that Newton takes the same path either
+// way. The residuals stay exact (Newton converges to the same stages with any nonsingular
+// M), the Jacobian is off by the parts' change over N samples. Holding f_x itself, as RK4
+// does, is off by ~|d f_x| / |f_x| in the stiff modes (S ~ -(h gamma f_x)^-1 (...) there),
+// and after an input step f_x carries the step's transient acceleration: 6-81 % per column
+// on the paper's arm, and 22 Gauss-Newton iterations instead of 5 (docs/identification.md).
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <algorithm>
@@ -97,8 +99,9 @@ constexpr double kMaxEarlyStopContraction = 0.1;
 // when the iteration stalls: |dz| shrinks by less than half, or kMaxNewtonIterations
 // iterations since the last refresh (a Jacobian from far away, e.g. from before the fast
 // transient that follows an input step, converges linearly and slowly). rate(xs, jac, &f,
-// fx) as in IntegrateShootingIntervalSdirk. On return *f = f(x + z) at the last iterate.
-// False when a rate evaluation failed or Newton did not converge.
+// fx) as in IntegrateShootingIntervalSdirk. On return *f = f(x + z) at the last iterate,
+// and *refreshed (may be null) the number of Jacobian refreshes. False when a rate
+// evaluation failed or Newton did not converge.
 template <typename Rate>
 bool SolveSdirkStage(const Eigen::VectorXd& x, const Eigen::VectorXd& e, double h,
                      const Rate& rate, SdirkMatrix* m, Eigen::VectorXd* z, Eigen::VectorXd* f,
@@ -139,7 +142,9 @@ bool SolveSdirkStage(const Eigen::VectorXd& x, const Eigen::VectorXd& e, double 
   return false;
 }
 
-// M re-assembled at a converged stage (f: the rate there) from the held Jacobian's parts.
+// M at a converged stage xs (f: the rate there): re-assembled from the held parts, or,
+// when Newton refreshed the Jacobian during the stage (its parts then come from an
+// iterate, possibly far from the trajectory), evaluated afresh at xs.
 template <typename Rate, typename Reassemble>
 bool Reassembled(const Eigen::VectorXd& xs, bool refreshed, const Rate& rate,
                  const Reassemble& reassemble, Eigen::VectorXd* f, double h, SdirkMatrix* m) {
@@ -151,8 +156,10 @@ bool Reassembled(const Eigen::VectorXd& xs, bool refreshed, const Rate& rate,
 // Integrates one shooting interval as IntegrateShootingInterval (shooting_rk4.h) does, with
 // data.substeps SDIRK steps per sample interval: measure(m) at every sample m, u held over
 // each interval, x and P = dx/d(s, p) advanced (P when want). rate(xs, jac, &f, fx) with u
-// bound by set_input(u) evaluates f(xs) and, when jac, the state Jacobian into *fx; false
-// stops the loop (a diverging trial step). direct(xs, &fp) writes the rate's direct
+// bound by set_input(u) evaluates f(xs) and, when jac, the state Jacobian into *fx (and
+// holds its parts); reassemble(f, &fx) writes the state Jacobian from the held parts at the
+// state of the last rate evaluation, whose rate was f; false from either stops the loop (a
+// diverging trial step). direct(xs, &fp) writes the rate's direct
 // parameter derivative at xs (same size as P, zero in the state columns). Returns false
 // when a stage failed.
 template <typename SetInput, typename Rate, typename Reassemble, typename Direct,

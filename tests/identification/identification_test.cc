@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -305,6 +306,68 @@ TEST(GradientCheck, FullShootingResidual) {
     if (has_next) x.push_back(s1);
     ExpectShootingJacobianMatchesCentralDifferences(f, x, 1e-6);
   }
+}
+
+// CachingCostFunction (residuals.h), the shooting residuals' base: a toy of two blocks
+// that counts its evaluations and fails for p0[0] < 0. A residual-only evaluation followed
+// by a Jacobian one at the same values (Ceres' trial, then its accepted point) integrates
+// once and gives what a fresh object gives; a change of one bit in the second block
+// evaluates again (a key over the first block only, or a tolerance, would return the
+// stale residuals); a failure is remembered as a failure; a constant block (null Jacobian
+// pointer) leaves the other's filled.
+class CountingToy : public CachingCostFunction {
+ public:
+  CountingToy() {
+    mutable_parameter_block_sizes()->assign({2, 1});
+    set_num_residuals(2);
+  }
+  mutable int calls = 0;
+
+ protected:
+  bool EvaluateUncached(double const* const* p, double* r, double** jac) const override {
+    ++calls;
+    EXPECT_TRUE(jac != nullptr && jac[0] != nullptr && jac[1] != nullptr);
+    if (p[0][0] < 0) return false;
+    r[0] = p[0][0] * p[1][0];
+    r[1] = p[0][1] + p[1][0] * p[1][0];
+    const double j0[4] = {p[1][0], 0.0, 0.0, 1.0}, j1[2] = {p[0][0], 2 * p[1][0]};
+    std::copy(j0, j0 + 4, jac[0]);
+    std::copy(j1, j1 + 2, jac[1]);
+    return true;
+  }
+};
+
+TEST(CachingCostFunction, OneEvaluationPerPointAndNoStaleValues) {
+  CountingToy f, fresh;
+  double a[2] = {2.0, 3.0}, b[1] = {5.0};
+  const double* p[2] = {a, b};
+  double r[2], rf[2], ja[4], jb[2], jaf[4], jbf[2];
+  double* jac[2] = {ja, jb};
+  double* jacf[2] = {jaf, jbf};
+  ASSERT_TRUE(f.Evaluate(p, r, nullptr));
+  ASSERT_TRUE(f.Evaluate(p, r, jac));
+  EXPECT_EQ(f.calls, 1);
+  ASSERT_TRUE(fresh.Evaluate(p, rf, jacf));
+  for (int i = 0; i < 2; ++i) EXPECT_EQ(r[i], rf[i]);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(ja[i], jaf[i]);
+  for (int i = 0; i < 2; ++i) EXPECT_EQ(jb[i], jbf[i]);
+
+  b[0] = std::nextafter(5.0, 6.0);  // one bit, in the second block
+  ASSERT_TRUE(f.Evaluate(p, r, nullptr));
+  EXPECT_EQ(f.calls, 2);
+  EXPECT_EQ(r[0], 2.0 * b[0]);
+
+  jb[0] = jb[1] = -1;
+  double* only_first[2] = {ja, nullptr};
+  ASSERT_TRUE(f.Evaluate(p, r, only_first));
+  EXPECT_EQ(f.calls, 2);
+  EXPECT_EQ(ja[0], b[0]);
+  EXPECT_EQ(jb[0], -1);  // not written
+
+  a[0] = -1.0;
+  EXPECT_FALSE(f.Evaluate(p, r, nullptr));
+  EXPECT_FALSE(f.Evaluate(p, r, jac));
+  EXPECT_EQ(f.calls, 3);
 }
 
 // Where inertia matters (InertialLog: damping ratios from 0.1, printed below), the

@@ -259,6 +259,61 @@ TEST(Sdirk, SensitivitiesMatchCentralDifferences) {
   }
 }
 
+// The held Jacobian (refresh 10, the default) against the exact one (refresh 0) on the
+// paper's arm, over 30 samples from rest, straight, as the pressures step to 0..100 kPa:
+// the first stage's acceleration is the step's unbalanced force over 135 g, gone within a
+// fraction of a sample, and the posture then moves by millimetres. The held parts (dB/dq,
+// dA/dq, d(f + G)/dq, the Coriolis terms) re-assembled at every converged stage with the
+// stage's acceleration, input and B^-1 (RateJacobianParts) follow the exact Jacobian to
+// 2.3e-2 of the worst column's size here (measured, printed; what is left is mostly the
+// Coriolis terms, held from the velocity at rest), 1e-4..9e-4 on a window of the cost
+// ratio's 60 s log; tolerance 5e-2. Holding the whole state Jacobian from the interval's
+// first state instead (before this test), which carries that acceleration's dB/dq a over
+// 10 samples, gives 1.28 here, and made the paper's arm's Gauss-Newton fit take 22
+// iterations instead of 5 (docs/identification.md). Gauss-Newton converges at about the
+// Jacobian's relative error per iteration.
+TEST(Sdirk, HeldJacobianFollowsTheExactOneAfterAnInputStep) {
+  const Model arm = MakePaperArmModel();
+  const int nq = arm.nq();
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> pressure(0.0, 1e5);
+#if defined(__SANITIZE_ADDRESS__)
+  const int len = 12;  // ASan at -O1 costs ~15x; still past the first refresh
+#else
+  const int len = 30;
+#endif
+  const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(len + 1, 0.0, 0.01 * len);
+  const Eigen::MatrixXd q = Eigen::MatrixXd::Zero(len, nq);  // residuals need no real data
+  Eigen::MatrixXd u(len, arm.nu());
+  for (int j = 0; j < arm.nu(); ++j) u.col(j).setConstant(pressure(rng));
+  const Eigen::VectorXd s0 = Eigen::VectorXd::Zero(2 * nq);
+  const Eigen::VectorXd theta = arm.damping.diagonal().array().log();
+  std::vector<RowMajor> jac[2];
+  Eigen::VectorXd r[2];
+  const int refresh[2] = {0, 10};
+  for (int c = 0; c < 2; ++c) {
+    std::unique_ptr<ceres::CostFunction> f(FullShootingResidual::Create(
+        arm, t, q, u, 2, false, 1.0, refresh[c], ShootingIntegrator::kSdirk2));
+    const int nr = f->num_residuals();
+    jac[c] = {RowMajor(nr, 2 * nq), RowMajor(nr, nq)};
+    r[c].resize(nr);
+    const double* p[2] = {s0.data(), theta.data()};
+    double* jp[2] = {jac[c][0].data(), jac[c][1].data()};
+    ASSERT_TRUE(f->Evaluate(p, r[c].data(), jp));
+  }
+  EXPECT_LT((r[1] - r[0]).cwiseAbs().maxCoeff(), 1e-10 * r[0].cwiseAbs().maxCoeff());
+  double worst = 0;
+  for (int b = 0; b < 2; ++b) {
+    for (int col = 0; col < jac[0][b].cols(); ++col) {
+      const double size = jac[0][b].col(col).norm();
+      ASSERT_GT(size, 0.0) << "block " << b << " column " << col;
+      worst = std::max(worst, (jac[1][b].col(col) - jac[0][b].col(col)).norm() / size);
+    }
+  }
+  std::cout << "held against exact Jacobian, worst column: " << worst << "\n";
+  EXPECT_LT(worst, 5e-2);
+}
+
 // The paper's arm (9 coordinates, 12 chambers, fastest mode ~4e4 1/s: ~1600 RK4 steps per
 // 10 ms sample, capped at 1000) under two pressure steps, 1 s each at 100 Hz, simulated
 // with CVODE at tight tolerances, noise-free. The full-dynamics damping fit (the true
@@ -321,7 +376,8 @@ TEST(Sdirk, FullDynamicsFitOfAStiffArm) {
     }
     std::cout << r.stages.back().integrator << " x" << r.stages.back().substeps
               << ": worst damping error " << worst << ", " << r.stages.back().iterations
-              << " iterations, " << r.stages.back().seconds << " s\n";
+              << " iterations (" << r.stages.back().rejected_steps << " rejected), "
+              << r.stages.back().seconds << " s\n";
     return std::make_pair(r, worst);
   };
   const auto [chosen, err] = fit(IdentificationOptions::Integrator::kAuto, 0);
