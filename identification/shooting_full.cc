@@ -196,7 +196,8 @@ bool FullShootingResidual::EvaluateUncached(double const* const* p, double* r,
       return CalcFullModelRate(data_.model, xs, u, d, k, jac ? fxs : nullptr, &binv,
                                jac ? &parts : nullptr);
     };
-    // The held parts with the acceleration, input and B^-1 of the last rate evaluation.
+    // The held parts with the acceleration, input and B^-1 of the last rate evaluation (B^-1
+    // is kept from every evaluation: the re-assembly also serves the residuals alone).
     auto reassemble = [&](const Eigen::VectorXd& k, Eigen::MatrixXd* fxs) {
       return AssembleRateJacobian(parts, k.tail(nq), u, d, binv, fxs);
     };
@@ -204,8 +205,8 @@ bool FullShootingResidual::EvaluateUncached(double const* const* p, double* r,
       fp->setZero(nx, nx + nq);
       fp->bottomRightCorner(nq, nq).noalias() = -binv * d.cwiseProduct(xs.tail(nq)).asDiagonal();
     };
-    if (!internal::IntegrateShootingIntervalSdirk(data_, want, &x, &P, set_input, rate, reassemble,
-                                                  direct, measure)) {
+    if (!internal::IntegrateShootingIntervalSdirk(data_, want, &x, &P, set_input, rate,
+                                                  reassemble, direct, measure)) {
       return false;
     }
   } else if (!internal::IntegrateShootingInterval(data_, want, &x, &P, stage, measure)) {

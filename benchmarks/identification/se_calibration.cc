@@ -35,6 +35,9 @@ DEFINE_bool(reseed_inputs, false,
             "Repeat r also draws the random holds from seed 1000 + r: a new log of the "
             "protocol, not only new noise.");
 DEFINE_int32(threads, 1, "Repeats run in parallel on this many threads.");
+DEFINE_int32(seed_offset, 0,
+             "Repeat r draws from seeds seed_offset + r (noise) and 1000 + seed_offset + r "
+             "(inputs): 0 is softdob_reproduce's claim, another value a fresh range of logs.");
 
 namespace softdob {
 namespace {
@@ -50,6 +53,7 @@ int Run() {
   o.transients = FLAGS_transients;
   o.full_dynamics = FLAGS_full_dynamics;
   o.quick_protocol = FLAGS_quick;
+  o.seed_offset = FLAGS_seed_offset;
   o.parallel_for = [](int n, const std::function<void(int)>& fn) {
     std::vector<std::thread> pool;
     std::atomic<int> next{0};

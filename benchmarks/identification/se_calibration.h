@@ -40,6 +40,9 @@ struct Options {
   bool transients = true;
   bool full_dynamics = false;
   bool quick_protocol = false;  // the protocol's Quick() variant
+  // Repeat r draws from seeds seed_offset + r (mocap noise) and 1000 + seed_offset + r
+  // (inputs): 0 gives the claim's seeds, another offset a fresh range of logs.
+  int seed_offset = 0;
   // Runs fn(r) for r in [0, repeats) (default: in order on this thread); fn writes only
   // its own slot.
   std::function<void(int, const std::function<void(int)>&)> parallel_for;
@@ -73,13 +76,14 @@ inline IdentLog RepeatLog(const MujocoTwin& twin, MujocoProtocolOptions protocol
     protocol.eval_holds = o.random_holds;
     protocol.eval_hold_time = protocol.hold_time;
   }
-  if (o.reseed_inputs) (o.run == "holds" ? protocol.eval_seed : protocol.training_seed) = 1000 + r;
+  const int seed = o.seed_offset + r;
+  if (o.reseed_inputs) (o.run == "holds" ? protocol.eval_seed : protocol.training_seed) = 1000 + seed;
   MujocoRun run = MakeMujocoExperiment(twin, protocol, o.run);
-  run.mocap_seed = r;
+  run.mocap_seed = seed;
   const MujocoLog sim = twin.Simulate(run);
   CHECK(sim.ok) << sim.error;
   IdentLog log;
-  log.name = o.run + " seed " + std::to_string(r);
+  log.name = o.run + " seed " + std::to_string(seed);
   log.t = sim.t;
   log.q = sim.q;
   log.u = sim.u;

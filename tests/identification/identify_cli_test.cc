@@ -64,6 +64,8 @@ TEST(IdentifyCli, WritesModelAndSummary) {
   // log's halves: each parameter's two values).
   EXPECT_TRUE(j["parameters"][0]["std_error_sandwich"].is_number()) << j["parameters"][0];
   EXPECT_EQ(j["stages"][0]["sandwich_groups"].get<int>(), 4);
+  EXPECT_GE(j["stages"][0]["rejected_steps"].get<int>(), 0);
+  EXPECT_LE(j["stages"][0]["rejected_steps"].get<int>(), j["stages"][0]["iterations"].get<int>());
   EXPECT_TRUE(j["consistency_groups"].is_string());
   EXPECT_EQ(j["parameters"][0]["consistency"]["group_values"].size(), 2u) << j["parameters"][0];
   EXPECT_LT(j["stages"][0]["rms_after"].get<double>(), j["stages"][0]["rms_before"].get<double>());
