@@ -756,7 +756,10 @@ int SubstepsForRate(double rate, double h, double max_step = kMaxRk4Step) {
 // evaluations, against RK4's 4: two stages of 2-3 Newton iterations (one rate evaluation
 // and one LU solve each) and, with Jacobians, the sensitivities' two LU solves of 3 nq
 // right-hand sides; measured on the paper's arm (identification_benchmark
-// BM_FullShootingBlock: SDIRK2 / RK4 time per step with Jacobians) ~2x RK4's.
+// BM_FullShootingBlock: SDIRK2 / RK4 time per step with Jacobians) ~2x RK4's when this was
+// set, 1.13x since the Jacobian's re-assembly and Newton's early stop (shooting_sdirk.h).
+// Kept at 8: RK4, the more accurate, keeps the arms near the boundary
+// (docs/identification.md).
 constexpr double kMaxSdirkStep = 0.25;
 constexpr double kSdirkCostPerStep = 8.0;
 

@@ -120,7 +120,8 @@ struct IdentificationOptions {
   //     share is ~lambda_slow / lambda_fast);
   // and SDIRK2 is chosen when kSdirkCostPerStep n_sd < 4 n_rk4 (costs in rate evaluations
   // per sample: RK4 4 per step; an SDIRK2 step, two Newton-solved stages with the held
-  // Jacobian, measured about kSdirkCostPerStep, identify.cc). So stiff arms (the paper's:
+  // Jacobian, measured about kSdirkCostPerStep when it was set, now about half of it, which
+  // leaves RK4 the arms near the boundary; identify.cc). So stiff arms (the paper's:
   // fastest mode ~4e4 1/s, 1000 RK4 steps at 100 Hz) get SDIRK2 with a few steps, an arm
   // without fast modes keeps RK4. With substeps > 0 and kAuto: RK4 with that many steps.
   enum class Integrator { kAuto, kRk4, kSdirk2 };
