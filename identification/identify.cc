@@ -968,13 +968,14 @@ struct ShootingProblem {
 // The full model's first node of a window that starts at sample w0 > 0 (an input change):
 // its velocity starts at the backward difference (q_w0 - q_{w0-1}) / h, which the step does
 // not reach (the velocity is continuous across it; the central difference of FullState
-// would include the response to the step), and the sample before the window, which the
-// window leaves out, measures it as a residual in the data's units [m],
+// would include the response to the step), and the sample before the window (which this
+// window does not hold; the previous window may, when it was not cut) measures it as a
+// residual in the data's units [m],
 //     (h qd_0 - (q_w0 - q_{w0-1})) / sqrt(2)
 // (backward Euler from the node; sqrt(2): the difference of two samples' noise). On an
 // overdamped arm the data say almost nothing about the velocity (its fast inertial modes
 // decay within a fraction of a sample) and without this the Gauss-Newton steps move it by
-// metres per second, where the implicit stages fail and Ceres rejects the step: 14 of 26
+// metres per second, where the implicit stages fail and Ceres rejects the step: 17 of 26
 // iterations on the paper's arm (docs/identification.md). On a lightly damped arm the
 // window's samples determine the velocity far better than this one difference does.
 void AddStartVelocityPrior(const IdentLog& log, int w0, int nq, int node, ShootingProblem* sp) {
