@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -74,6 +75,26 @@ std::pair<bool, int> EvaluateInProblem(ceres::CostFunction* f, std::vector<Eigen
   ceres::CRSMatrix jac;
   const bool ok = problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, &r, &g, &jac);
   return {ok, sink.count.load()};
+}
+
+// A cost function that hands Ceres a NaN and returns true, as the shooting residuals did
+// before residuals.h's check.
+class NanButTrue : public ceres::SizedCostFunction<1, 1> {
+ public:
+  bool Evaluate(double const* const*, double* r, double** j) const override {
+    r[0] = std::numeric_limits<double>::quiet_NaN();
+    if (j != nullptr && j[0] != nullptr) j[0][0] = 1.0;
+    return true;
+  }
+};
+
+// The control for every "tables == 0" below: Ceres does print its table, once, for a NaN
+// returned as a success, and the sink sees it (glog's minloglevel at WARNING or below).
+TEST(NonFinite, TheSinkSeesCeresTableForANanReturnedAsSuccess) {
+  ASSERT_LE(FLAGS_minloglevel, google::GLOG_WARNING);
+  const auto [ok, tables] = EvaluateInProblem(new NanButTrue, {Eigen::VectorXd::Ones(1)});
+  EXPECT_FALSE(ok);
+  EXPECT_EQ(tables, 1);
 }
 
 // Six 1.5 s holds of model (2) (16 RK4 substeps per sample: ~1e-9 relative), and 20
