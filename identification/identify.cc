@@ -38,34 +38,22 @@ struct Uncertainty {
 
 using internal::kEvaluationFailed;
 
-// Information of the interest blocks (np parameters) from the residual blocks `blocks`,
-// with the nuisance blocks eliminated (internal/uncertainty.h).
-Eigen::MatrixXd Information(ceres::Problem* problem, const std::vector<double*>& interest,
-                            int np, const std::vector<double*>& nuisance,
-                            const std::vector<ceres::ResidualBlockId>& blocks) {
-  return internal::CalcInformationAndMeat(problem, interest, np, nuisance, blocks, {}, 0)
-      .information;
-}
-
-// Identifiability from the spectrum of the information of the interest blocks (nuisance
-// eliminated), and ceres::Covariance for the covariance when every parameter is
-// identifiable. `blocks`: the data residual blocks. `information` (may be null): that
-// information, when the caller has it at the same parameters.
+// Identifiability from the spectrum of the information of the interest blocks, with the
+// nuisance blocks eliminated (`s`: internal::CalcInformationAndMeat of the data residual
+// blocks at the current parameters), and ceres::Covariance for the covariance when every
+// parameter is identifiable.
 Uncertainty Analyze(ceres::Problem* problem, const std::vector<double*>& interest,
                     const std::vector<int>& sizes, const std::vector<double*>& nuisance,
-                    const std::vector<ceres::ResidualBlockId>& blocks,
-                    const std::vector<std::string>& names, double sigma2, double rank_tol,
-                    std::vector<std::string>* warnings,
-                    const std::vector<bool>& has_prior = {},
-                    const Eigen::MatrixXd* information = nullptr) {
+                    const Eigen::MatrixXd& s, const std::vector<std::string>& names,
+                    double sigma2, double rank_tol, std::vector<std::string>* warnings,
+                    const std::vector<bool>& has_prior = {}) {
   int np = 0;
   for (int s : sizes) np += s;
   CHECK_EQ(static_cast<int>(names.size()), np);
   Uncertainty out;
   out.identifiable.assign(np, true);
   out.cov = Eigen::MatrixXd::Constant(np, np, kNaN);
-  const Eigen::MatrixXd s =
-      information != nullptr ? *information : Information(problem, interest, np, nuisance, blocks);
+  CHECK_EQ(s.rows(), np);
   const int ns = static_cast<int>(nuisance.size());
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(s);
   const Eigen::VectorXd lambda = eig.eigenvalues().cwiseMax(0.0);
@@ -539,22 +527,19 @@ void DescribeStaticsParameters(StaticsFit* fit) {
 
 // The second solve with the priors (identify.h), from the data-only fit: parameters the
 // data do not determine start at their prior's value (the data-only fit leaves them
-// anywhere); unc->cov becomes the posterior covariance.
+// anywhere); the caller then computes the posterior covariance.
 void RefitStaticsWithPriors(const ceres::Solver::Options& so, double sigma2,
-                            const BlockPriors& bp, StaticsFit* fit, Uncertainty* unc,
-                            StageReport* stage) {
+                            const BlockPriors& bp, const std::vector<bool>& identifiable,
+                            StaticsFit* fit, StageReport* stage) {
   const int nk = fit->map.num_k(), na = fit->map.num_a();
   for (int i = 0; i < fit->np(); ++i) {
-    if (unc->identifiable[i] || !bp.has[i]) continue;
+    if (identifiable[i] || !bp.has[i]) continue;
     (i < nk ? fit->theta_k[i] : fit->theta_a[i - nk]) = bp.theta_mean[i];
   }
   const double s = std::sqrt(std::max(sigma2, kVarianceFloor));
   AddPriorBlock(&fit->problem, fit->theta_k.data(), 0, nk, bp, s);
   if (na > 0) AddPriorBlock(&fit->problem, fit->theta_a.data(), nk, na, bp, s);
   SolveWithPriors(so, &fit->problem, stage);
-  unc->cov = PosteriorCovariance(
-      Information(&fit->problem, fit->interest, fit->np(), {}, fit->blocks), sigma2,
-      unc->identifiable, bp);
 }
 
 // The statics parameters' estimates, standard errors by the delta method.
@@ -616,15 +601,24 @@ IdentificationResult IdentifyStatics(const Model& initial, const std::vector<Ide
   DescribeStaticsParameters(&fit);
   const BlockPriors bp =
       MakeBlockPriors(options.priors, fit.names, fit.initial_values, fit.theta0);
-  Uncertainty unc = Analyze(&fit.problem, fit.interest, fit.sizes, {}, fit.blocks, fit.names,
-                            sigma2, options.rank_tolerance, &result.warnings, bp.has);
-  stage.min_relative_singular_value = unc.min_relative_singular_value;
-  if (bp.any()) RefitStaticsWithPriors(so, sigma2, bp, &fit, &unc, &stage);
-  // The sandwich: each rest phase its own group (its nq residuals correlated).
+  // The information and the sandwich's meat (each rest phase its own group, its nq
+  // residuals correlated) from one Jacobian evaluation (a second after the refit with
+  // priors, which also gives the posterior covariance).
   std::vector<int> phase(fit.blocks.size());
   std::iota(phase.begin(), phase.end(), 0);
-  const internal::InformationAndMeat im = internal::CalcInformationAndMeat(
-      &fit.problem, fit.interest, np, {}, fit.blocks, phase, static_cast<int>(phase.size()));
+  auto information_and_meat = [&] {
+    return internal::CalcInformationAndMeat(&fit.problem, fit.interest, np, {}, fit.blocks,
+                                            phase, static_cast<int>(phase.size()));
+  };
+  internal::InformationAndMeat im = information_and_meat();
+  Uncertainty unc = Analyze(&fit.problem, fit.interest, fit.sizes, {}, im.information,
+                            fit.names, sigma2, options.rank_tolerance, &result.warnings, bp.has);
+  stage.min_relative_singular_value = unc.min_relative_singular_value;
+  if (bp.any()) {
+    RefitStaticsWithPriors(so, sigma2, bp, unc.identifiable, &fit, &stage);
+    im = information_and_meat();
+    unc.cov = PosteriorCovariance(im.information, sigma2, unc.identifiable, bp);
+  }
   unc.robust_cov = RobustCovariance(im, sigma2, unc.identifiable, bp);
   stage.sandwich_groups = im.groups;
   stage.rms_after = RestForceRms(fit, result.rest_phases);
@@ -1080,25 +1074,27 @@ void StartNodesOnTrajectory(double continuity_weight, ShootingProblem* sp) {
 // seen on the twin's elongations), which would break every model that uses it: it keeps
 // the initial model's value (said in a warning, AppendDampingEstimates), or starts the fit
 // with priors at its prior's value. With priors, the second solve (identify.h); those
-// without a prior stay at the initial value, and unc->cov becomes the posterior covariance.
-void ResolveUndeterminedDamping(const ceres::Solver::Options& so, double sigma2,
+// without a prior stay at the initial value (the caller then computes the posterior
+// covariance). True when the parameters moved (a reset or the second solve).
+bool ResolveUndeterminedDamping(const ceres::Solver::Options& so, double sigma2,
                                 const BlockPriors& bp, const Eigen::VectorXd& theta_d0,
-                                ShootingProblem* sp, Eigen::VectorXd* theta_d, Uncertainty* unc,
-                                StageReport* stage) {
+                                const std::vector<bool>& identifiable, ShootingProblem* sp,
+                                Eigen::VectorXd* theta_d, StageReport* stage) {
   const int nq = static_cast<int>(theta_d->size());
+  bool moved = false;
   for (int i = 0; i < nq; ++i) {
-    if (!unc->identifiable[i]) (*theta_d)[i] = bp.has[i] ? bp.theta_mean[i] : theta_d0[i];
+    if (identifiable[i]) continue;
+    (*theta_d)[i] = bp.has[i] ? bp.theta_mean[i] : theta_d0[i];
+    moved = true;
   }
-  if (!bp.any()) return;
+  if (!bp.any()) return moved;
   AddPriorBlock(&sp->problem, theta_d->data(), 0, nq, bp, std::sqrt(std::max(sigma2, kVarianceFloor)));
   SolveWithPriors(so, &sp->problem, stage);
   for (int i = 0; i < nq; ++i) {  // those without a prior stay at the initial value
-    if (!unc->identifiable[i] && !bp.has[i]) (*theta_d)[i] = theta_d0[i];
+    if (!identifiable[i] && !bp.has[i]) (*theta_d)[i] = theta_d0[i];
   }
-  unc->cov = PosteriorCovariance(
-      Information(&sp->problem, {theta_d->data()}, nq, sp->nuisance, sp->InformationBlocks()),
-      sigma2, unc->identifiable, bp);
   stage->rms_after = OutputRms(sp);
+  return true;
 }
 
 // The damping estimates (a warning for each kept at its initial value), standard errors by
@@ -1201,21 +1197,23 @@ void IdentifyDamping(const std::vector<IdentLog>& logs, const IdentificationOpti
   for (int i = 0; i < nq; ++i) initial_values[i] = std::exp(theta_d0[i]);
   const BlockPriors bp = MakeBlockPriors(options.priors, map.d_names, initial_values, theta_d0);
   // The information and the sandwich's meat (each window, a shooting chain, its own group)
-  // from one Jacobian evaluation (a second when the parameters move after the analysis).
+  // from one Jacobian evaluation (a second when the parameters move after the analysis,
+  // which with priors also gives the posterior covariance).
   auto information_and_meat = [&] {
     return internal::CalcInformationAndMeat(&sp.problem, {theta_d.data()}, nq, sp.nuisance,
                                             sp.InformationBlocks(), sp.InformationChains(),
                                             sp.chains);
   };
   internal::InformationAndMeat im = information_and_meat();
-  Uncertainty unc = Analyze(&sp.problem, {theta_d.data()}, {nq}, sp.nuisance,
-                            sp.InformationBlocks(), map.d_names, sigma2, options.rank_tolerance,
-                            &result->warnings, bp.has, &im.information);
+  Uncertainty unc = Analyze(&sp.problem, {theta_d.data()}, {nq}, sp.nuisance, im.information,
+                            map.d_names, sigma2, options.rank_tolerance, &result->warnings,
+                            bp.has);
   stage.min_relative_singular_value = unc.min_relative_singular_value;
-  const bool moves = bp.any() || std::find(unc.identifiable.begin(), unc.identifiable.end(),
-                                           false) != unc.identifiable.end();
-  ResolveUndeterminedDamping(so, sigma2, bp, theta_d0, &sp, &theta_d, &unc, &stage);
-  if (moves) im = information_and_meat();
+  if (ResolveUndeterminedDamping(so, sigma2, bp, theta_d0, unc.identifiable, &sp, &theta_d,
+                                 &stage)) {
+    im = information_and_meat();
+  }
+  if (bp.any()) unc.cov = PosteriorCovariance(im.information, sigma2, unc.identifiable, bp);
   unc.robust_cov = RobustCovariance(im, sigma2, unc.identifiable, bp);
   stage.sandwich_groups = im.groups;
   AppendDampingEstimates(map.d_names, theta_d0, theta_d, bp, unc, result);
