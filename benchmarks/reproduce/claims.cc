@@ -128,13 +128,17 @@ class BandParser {
       if (!entry.IsMap()) Fail(entry, id, "expected a map with full, quick and why");
       for (const auto& field : entry) {
         const std::string k = field.first.Scalar();
-        if (k != "full" && k != "quick" && k != "why") {
-          Fail(field.first, id + "." + k, "unknown field (expected full, quick, why)");
+        if (k != "full" && k != "quick" && k != "why" && k != "goal") {
+          Fail(field.first, id + "." + k, "unknown field (expected full, quick, why, goal)");
         }
       }
       BandEntry e;
       e.full = ParseBand(entry, id, "full");
       e.quick = ParseBand(entry, id, "quick");
+      if (entry["goal"].IsDefined()) {
+        e.has_goal = true;
+        e.goal = ParseBand(entry, id, "goal");
+      }
       const YAML::Node why = entry["why"];
       if (!why.IsDefined() || why.IsNull()) Fail(entry, id + ".why", "required field is missing");
       if (!why.IsScalar() || why.Scalar().empty()) {

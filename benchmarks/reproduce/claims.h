@@ -70,6 +70,10 @@ struct Band {
 // come from (the goal where it is met; else the measured value with its margin).
 struct BandEntry {
   Band full, quick;
+  // The goal's region where the claim has one (has_goal): every band must contain it, so
+  // that reaching the goal passes (bands_test.py checks the rule of the file's header).
+  bool has_goal = false;
+  Band goal;
   std::string why;
   const Band& For(bool quick_run) const { return quick_run ? quick : full; }
 };
@@ -79,6 +83,7 @@ struct BandEntry {
 //       full: [0.001, 0.01]     # [lo, hi]; .inf / -.inf for an open side
 //       quick: [0.0005, 0.02]
 //       why: "..."
+//       goal: [0.95, 1]         # optional: the region the claim aims at
 // Throws InputError ("FILE:LINE: ID.FIELD: message") for a file that cannot be read, bad
 // YAML, an entry that is not a map, a missing or unknown field, a bound that is not a
 // number (or NaN, or lo = +inf, hi = -inf), lo > hi, a band open on both sides (it would

@@ -90,6 +90,10 @@ nlohmann::json ResultsJson(const Context& ctx, double wall, const std::vector<Cl
     const auto it = bands.find(c.id);
     j["band"] = it != bands.end() ? BandJson(it->second.For(ctx.quick)) : nlohmann::json();
     j["in_band"] = it != bands.end() && it->second.For(ctx.quick).Contains(c.value);
+    if (it != bands.end() && it->second.has_goal) {
+      j["goal"] = BandJson(it->second.goal);
+      j["meets_goal"] = it->second.goal.Contains(c.value);
+    }
     list.push_back(j);
   }
   nlohmann::json viol = nlohmann::json::array();
