@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
 # Regenerates README.md's results table and the figures in benchmarks/reproduce/figures/:
 # runs every claim group of softdob_reproduce (full run: 100 per Monte Carlo; ~10 min on 2
-# cores), rewrites the table between README.md's results-table markers from its
-# results.json, and re-makes the Fig. 4 analogues (Simulations 1 and 2 through
+# cores), copies its results.json to benchmarks/reproduce/results_full.json (committed: the
+# run README.md's table shows), rewrites the table between README.md's results-table
+# markers from it, and re-makes the Fig. 4 analogues (Simulations 1 and 2 through
 # softdob_simulate + softdob_estimate) and the twin's Fig. 5 / Fig. 8 analogues.
-#   scripts/reproduce.sh            full run into out/reproduce/, updates README.md + figures
-#   scripts/reproduce.sh --quick    quick run into out/reproduce-quick/; only checks that
-#                                   README.md's table has the run's ids (what CI does)
+#   scripts/reproduce.sh            full run into out/reproduce/, updates results_full.json,
+#                                   README.md + figures
+#   scripts/reproduce.sh --quick    quick run into out/reproduce-quick/; only checks
+#                                   (scripts/results_table.py check, what CI does) that
+#                                   README.md's table equals results_full.json's and that the
+#                                   quick run has the same claim ids, all inside their bands
 #   scripts/reproduce.sh --benchmarks
 #                                   the full run, then the Google Benchmark suites
 #                                   (scripts/benchmark_tables.py run, a few minutes more):
@@ -25,13 +29,17 @@ rep="$build/benchmarks/estimation/reproduce/softdob_reproduce"
 if [ $quick = 1 ]; then
   out="$root/out/reproduce-quick"
   "$rep" --quick --out="$out"
-  python3 "$root/scripts/results_table.py" check "$root/README.md" "$out/results.json"
+  python3 "$root/scripts/results_table.py" check "$root/README.md" \
+    "$root/benchmarks/reproduce/results_full.json" "$out/results.json"
   python3 "$root/scripts/benchmark_tables.py" check
   exit 0
 fi
 out="$root/out/reproduce"
 "$rep" --out="$out"
-python3 "$root/scripts/results_table.py" update "$root/README.md" "$out/results.json"
+full_json="$root/benchmarks/reproduce/results_full.json"
+cp "$out/results.json" "$full_json"
+python3 "$root/scripts/results_table.py" update "$root/README.md" "$full_json"
+python3 "$root/scripts/results_table.py" check "$root/README.md" "$full_json"
 figs="$root/benchmarks/reproduce/figures"
 mkdir -p "$figs"
 cp "$out"/figures/*.png "$figs/"

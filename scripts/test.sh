@@ -45,7 +45,7 @@ if [ "${SOFTDOB_SKIP_REPRODUCE:-0}" != 1 ]; then
   "$build/benchmarks/estimation/reproduce/softdob_reproduce" --quick --out="$prefix/reproduce" \
     > "$prefix/reproduce.log" 2>&1 || { cat "$prefix/reproduce.log"; exit 1; }
   tail -n 1 "$prefix/reproduce.log"
-  python3 "$root/scripts/results_table.py" check "$root/README.md" "$prefix/reproduce/results.json"
+  python3 "$root/scripts/results_table.py" check "$root/README.md" "$root/benchmarks/reproduce/results_full.json" "$prefix/reproduce/results.json"
 fi
 
 if [ "${SOFTDOB_SKIP_SANITIZERS:-0}" != 1 ]; then

@@ -40,5 +40,12 @@ if(BUILD_TESTING)
     # check: compares the two files, runs no benchmark).
     add_test(NAME readme_benchmark_tables_check
              COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/benchmark_tables.py check)
+    # scripts/results_table.py check: README's results table against a full run's
+    # results.json cell for cell, and the quick run's ids and bands (synthetic runs; no
+    # softdob_reproduce run).
+    add_test(NAME results_table_check_test
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/results_table_test.py
+                     ${PROJECT_SOURCE_DIR}/scripts/results_table.py
+                     ${CMAKE_CURRENT_BINARY_DIR}/results_table_test)
   endif()
 endif()
