@@ -144,9 +144,16 @@ if(BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
 
+# SOFTDOB_PYTHON=ON (scripts/test.sh passes it) without pybind11 or NumPy is a configuration
+# error, not a build without the module (and without its ctest python_pytest).
 if(SOFTDOB_PYTHON)
   if(NOT pybind11_FOUND)
-    message(FATAL_ERROR "SOFTDOB_PYTHON needs pybind11 (Debian pybind11-dev) for ${SOFTDOB_PYTHON_EXECUTABLE}")
+    message(FATAL_ERROR "SOFTDOB_PYTHON needs pybind11 (Debian pybind11-dev) for "
+            "'${SOFTDOB_PYTHON_EXECUTABLE}'; scripts/install_deps.sh installs it")
+  endif()
+  if(NOT _softdob_numpy EQUAL 0)
+    message(FATAL_ERROR "SOFTDOB_PYTHON needs NumPy: '${SOFTDOB_PYTHON_EXECUTABLE} -c \"import numpy\"' "
+            "failed (Debian python3-numpy; scripts/install_deps.sh installs it)")
   endif()
   add_subdirectory(python)
 endif()

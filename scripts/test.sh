@@ -22,7 +22,20 @@ start=$(date +%s)
 stage() { echo "test.sh: [$(( $(date +%s) - start )) s] $*"; }
 
 stage "Release build"
-"$root/scripts/build.sh"
+# With the Python module required: SOFTDOB_PYTHON=ON makes a missing pybind11 or NumPy a
+# configuration error (CMakeLists.txt) instead of a build that silently leaves out the
+# module and its pytest suite.
+SOFTDOB_CMAKE_ARGS="${SOFTDOB_CMAKE_ARGS:-} -DSOFTDOB_PYTHON=ON" "$root/scripts/build.sh"
+# ... and the pytest suite is registered with ctest (catches BUILD_TESTING=OFF or a lost
+# registration in python/CMakeLists.txt: ctest would pass without running the suite).
+python_tests="$(cd "$build" && ctest -N -R '^python_pytest$' 2>&1 || true)"
+if ! grep -q '^SOFTDOB_PYTHON:BOOL=ON$' "$build/CMakeCache.txt" \
+   || ! grep -q '^Total Tests: 1$' <<<"$python_tests"; then
+  echo "test.sh: the Python module or its ctest python_pytest is missing from $build" \
+       "(SOFTDOB_PYTHON must be ON with pybind11, NumPy and pytest; scripts/install_deps.sh" \
+       "installs them)" >&2
+  exit 1
+fi
 stage "Release build finished; running the test suite"
 (cd "$build" && ctest --output-on-failure -j "$jobs" --timeout 600)
 
@@ -36,9 +49,7 @@ cmake --build "$prefix/downstream" -j "$jobs" > /dev/null
 "$prefix/downstream/downstream_demo"
 # The installed Python package imports from the prefix (python/CMakeLists.txt).
 python_dir="$prefix/install/lib/python3/dist-packages"
-if grep -q "^SOFTDOB_PYTHON:BOOL=ON" "$build/CMakeCache.txt"; then
-  PYTHONPATH="$python_dir" "$(sed -n 's/^SOFTDOB_PYTHON_EXECUTABLE:FILEPATH=//p' "$build/CMakeCache.txt")" -c "import softdob; print('installed Python module:', softdob.__file__)"
-fi
+PYTHONPATH="$python_dir" "$(sed -n 's/^SOFTDOB_PYTHON_EXECUTABLE:FILEPATH=//p' "$build/CMakeCache.txt")" -c "import softdob; print('installed Python module:', softdob.__file__)"
 
 if [ "${SOFTDOB_SKIP_REPRODUCE:-0}" != 1 ]; then
   stage "softdob_reproduce --quick and the README results table's ids"
