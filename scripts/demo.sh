@@ -14,9 +14,12 @@
 #                         Cartesian force, its covariance (calibrated on the contact-free
 #                         random-pressure log), contact events with their localised point;
 #                         the pole log again with the tuned schedule plus the GP
-# then prints a summary (also written to out/demo/results.json) and lists the plots. Only
-# the summary reads the twin's ground truth (its <run>_log.csv and pole events); every step
-# of the pipeline sees the imported mocap and the controller's u, nothing else.
+# then prints a summary (also written to out/demo/results.json) and lists the plots; per
+# estimated run it says, besides the pushes detected, how much of the contact-free time lies
+# inside an event, the median event against the median true contact duration and the
+# samples above the ON threshold, so events that tile the run show. Only the summary reads
+# the twin's ground truth (its <run>_log.csv and pole events); every step of the pipeline
+# sees the imported mocap and the controller's u, nothing else.
 #   scripts/demo.sh [OUT]      (default out/demo)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"

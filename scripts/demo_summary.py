@@ -6,12 +6,39 @@ OUT, prints a few lines per step and writes the same numbers to OUT/results.json
 
 Ground truth (the twin's true contact forces and push events) is read from the twin's
 logs; the estimates never see it.
+
+Per estimated run (table_50kPa, table_75kPa, pole, pole_tuned) a `tiling` line and block
+say whether the events are contacts or a tiling of the run: from the twin's per-sample true
+force (twin/<run>_log.csv, f_ext0..2; contact-free: ||f_ext|| <= 1e-9 N) against
+events.csv's [t_start, t_end] and estimate.csv's above_on column:
+  run_in_events        fraction of the run's samples inside an event
+  free_in_events       fraction of the contact-free samples inside an event (0 for events
+                       that cover only the contacts, near 1 for a tiling)
+  median_event_s, median_contact_s
+                       median event duration against the median duration of the true
+                       contacts (maximal runs of samples with force, runs less than 0.5 s
+                       apart merged: a push that bounces off and back is one contact)
+  above_on, free_above_on
+                       fraction of all samples, and of the contact-free ones, above the
+                       detector's ON threshold (the contact-free one is the per-sample
+                       false alarm rate, nominally --false_alarm_rate)
 """
+import bisect
 import csv
 import json
 import math
 import os
+import statistics
 import sys
+
+# ||f_ext|| at or below this is "no contact": the twin writes exactly 0 without contact, and
+# its contact forces are many orders of magnitude larger (the smallest non-zero sample of
+# the demo's pole run is 0.12 N).
+FORCE_ZERO_N = 1e-9
+# True contacts closer than this are one contact: a push often touches, bounces off for
+# ~0.06 s and touches again, and softdob_estimate's default --min_off_duration (0.5 s)
+# cannot end an event in a shorter gap either.
+CONTACT_GAP_S = 0.5
 
 
 def load(path):
@@ -28,6 +55,113 @@ def read_csv(path):
 
 def norm(v):
     return math.sqrt(sum(x * x for x in v))
+
+
+def read_columns(path, names):
+    """{name: [float]} for the named columns of a CSV ('#' lines skipped); a missing column
+    is left out."""
+    with open(path, encoding="utf-8") as f:
+        rows = csv.reader(line for line in f if not line.startswith("#"))
+        header = next(rows)
+        idx = {n: header.index(n) for n in names if n in header}
+        cols = {n: [] for n in idx}
+        for r in rows:
+            for n, i in idx.items():
+                cols[n].append(float(r[i]))
+    return cols
+
+
+def true_contacts(t, free, gap=CONTACT_GAP_S):
+    """[t_first, t_end) of each true contact: the maximal runs of samples with force, runs
+    less than `gap` seconds apart merged; t_end is the next contact-free sample (the last
+    sample for a contact still on at the end)."""
+    spans, begin = [], None
+    for k, f in enumerate(free):
+        if not f and begin is None:
+            begin = k
+        if f and begin is not None:
+            spans.append((t[begin], t[k]))
+            begin = None
+    if begin is not None:
+        spans.append((t[begin], t[-1]))
+    merged = []
+    for a, b in spans:
+        if merged and a - merged[-1][1] < gap:
+            merged[-1] = (merged[-1][0], b)
+        else:
+            merged.append((a, b))
+    return merged
+
+
+def inside_events(t, events):
+    """Per sample of t (sorted): is it inside some event's [t_start, t_end]?"""
+    inside = [False] * len(t)
+    for e in events:
+        for k in range(bisect.bisect_left(t, e["t_start"]), bisect.bisect_right(t, e["t_end"])):
+            inside[k] = True
+    return inside
+
+
+def median(xs):
+    return statistics.median(xs) if xs else None
+
+
+def fraction(flags):
+    return sum(flags) / len(flags) if flags else None
+
+
+def above_on_fractions(est_csv, t, free):
+    """(fraction of estimate.csv's samples above ON, the same over the contact-free ones);
+    Nones without an above_on column. Each estimate sample takes the truth of the last
+    truth sample at or before it (both logs are on the twin's sample grid)."""
+    cols = read_columns(est_csv, ["t", "above_on"])
+    if "above_on" not in cols or "t" not in cols:
+        return None, None
+    on = [v > 0.5 for v in cols["above_on"]]
+    at = [max(0, bisect.bisect_right(t, te + 1e-9) - 1) for te in cols["t"]]
+    return fraction(on), fraction([o for o, k in zip(on, at) if free[k]])
+
+
+def tiling_result(est_dir, truth_log):
+    """The tiling block of one estimated run (module docstring); None without events.csv."""
+    ev_path = os.path.join(est_dir, "events.csv")
+    if not os.path.exists(ev_path):
+        return None
+    events = read_csv(ev_path)
+    truth = read_columns(truth_log, ["t", "f_ext0", "f_ext1", "f_ext2"])
+    t = truth["t"]
+    free = [norm((a, b, c)) <= FORCE_ZERO_N
+            for a, b, c in zip(truth["f_ext0"], truth["f_ext1"], truth["f_ext2"])]
+    inside = inside_events(t, events)
+    contacts = true_contacts(t, free)
+    above, free_above = above_on_fractions(os.path.join(est_dir, "estimate.csv"), t, free)
+    return {
+        "events": len(events),
+        "true_contacts": len(contacts),
+        "run_in_events": fraction(inside),
+        "free_in_events": fraction([i for i, f in zip(inside, free) if f]),
+        "median_event_s": median([e["t_end"] - e["t_start"] for e in events]),
+        "median_contact_s": median([b - a for a, b in contacts]),
+        "above_on": above,
+        "free_above_on": free_above,
+    }
+
+
+def pct(x):
+    return "n/a" if x is None else "%.0f %%" % (100 * x)
+
+
+def sec(x):
+    return "n/a" if x is None else "%.2f s" % x
+
+
+def tiling_line(name, r):
+    return ("%s: %s of the contact-free time inside an event (events cover %s of the run); "
+            "median event %s, median true contact %s (%d events, %d contacts); %s of the "
+            "samples above ON, %s of the contact-free ones" % (
+                name, pct(r["free_in_events"]), pct(r["run_in_events"]),
+                sec(r["median_event_s"]), sec(r["median_contact_s"]), r["events"],
+                r["true_contacts"], pct(r["above_on"]), pct(r["free_above_on"])))
 
 
 def match_pushes(events, pushes, late=2.0):
@@ -64,6 +198,14 @@ def pole_result(est_dir, events_csv):
         "right_segment": right,
         "median_delay_s": delays[len(delays) // 2] if delays else None,
     }
+
+
+def add_tiling(res, lines, key, name, est_dir, truth_log):
+    """res[key]["tiling"] and its summary line, when the run has events.csv."""
+    r = tiling_result(est_dir, truth_log)
+    if r is not None:
+        res[key]["tiling"] = r
+        lines.append(tiling_line(name, r))
 
 
 def main(out):
@@ -126,6 +268,8 @@ def main(out):
         lines.append("%s: final f_hat at the tip [%s] N (|f| %.3f N; true %.3f N); %d contact "
                      "event(s)" % (run, ", ".join("%+.3f" % v for v in f_hat), norm(f_hat),
                                    norm(f_true), len(events)))
+        add_tiling(res, lines, run, run, os.path.join(out, "estimate_" + run),
+                   os.path.join(out, "twin", run + "_log.csv"))
 
     for tag, d in (("pole", "estimate_pole_set0"), ("pole_tuned", "estimate_pole_set0_tuned")):
         if not os.path.isdir(os.path.join(out, d)):
@@ -139,6 +283,9 @@ def main(out):
                          r["unmatched_events"], r["right_segment"], r["pushes"],
                          "%.2f" % r["median_delay_s"] if r["median_delay_s"] is not None
                          else "n/a"))
+        add_tiling(res, lines, tag, "pole (learned observer)" if tag == "pole" else
+                   "pole (tuned schedule + GP)", os.path.join(out, d),
+                   os.path.join(out, "twin", "pole_set0_log.csv"))
 
     tmp = os.path.join(out, ".results.json.tmp")
     with open(tmp, "w", encoding="utf-8") as f:

@@ -228,10 +228,13 @@ def diff_table(table, full):
     if h_intro != w_intro:
         problems.append("the text above the table: " + text_diff(" ".join(h_intro),
                                                                  " ".join(w_intro)))
-    if h_head != w_head:
-        problems.append("column header: README has %s, expected %s" % (h_head, w_head))
     problems += ["row %s: twice in README's table" % k for k in h_dups]
-    problems += diff_rows(h_rows, w_rows, w_head)
+    if h_head != w_head:  # the cells would be compared with the wrong columns
+        problems.append("column header: README has %s, expected %s (cells not compared)"
+                        % (h_head, w_head))
+        problems += [p for p in diff_rows(h_rows, w_rows, w_head) if ", column '" not in p]
+    else:
+        problems += diff_rows(h_rows, w_rows, w_head)
     if not problems:  # same cells: the difference is in spacing or blank lines
         i = next((k for k, (a, b) in enumerate(zip(h_lines, w_lines)) if a != b),
                  min(len(h_lines), len(w_lines)))
@@ -280,8 +283,8 @@ def check(readme, full_path, quick_path=None):
     table = split_readme(readme)[1]
     full = load(full_path)
     quick = load(quick_path) if quick_path else None
-    problems = ["%s: %s" % (readme, p) for p in diff_table(table, full)]
-    problems += diff_run(full, full_path, False)
+    problems = diff_run(full, full_path, False)
+    problems += ["%s: %s" % (readme, p) for p in diff_table(table, full)]
     if quick is not None:
         problems += diff_ids(full, full_path, quick, quick_path)
         problems += diff_run(quick, quick_path, True)

@@ -47,5 +47,10 @@ if(BUILD_TESTING)
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/results_table_test.py
                      ${PROJECT_SOURCE_DIR}/scripts/results_table.py
                      ${CMAKE_CURRENT_BINARY_DIR}/results_table_test)
+    # scripts/demo_summary.py's tiling block (contact-free time inside events, event
+    # against contact durations, samples above ON) on synthetic runs with known fractions.
+    add_test(NAME demo_summary_tiling_test
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/demo_summary_test.py
+                     ${CMAKE_CURRENT_BINARY_DIR}/demo_summary_test)
   endif()
 endif()

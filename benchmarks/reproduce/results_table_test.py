@@ -8,7 +8,8 @@ Writes a synthetic full and quick results.json (softdob_reproduce's format) and 
 with the table markers into WORKDIR, `update`s the README from the full run, and checks:
   - the untouched table passes (exit 0), with and without the quick run;
   - each hand edit fails (exit 1) naming the row and the cell: a value, a band, a goal
-    cell, the wall time in the text above the table, an extra row, a missing row, spacing;
+    cell, the wall time in the text above the table, the column header, an extra row, a
+    missing row, a duplicated row, spacing;
   - runs that fail (exit 1): quick ids that differ from the full run's, a quick claim
     outside its band, a full claim outside its band, a quick run given as FULL.json,
     a recorded violation;
@@ -87,6 +88,8 @@ def readme_edits(readme, full, quick):
         ("an edited goal met", "| >= 0.95 | no |", "| >= 0.95 | yes |",
          "row `g.missed`, column 'met'"),
         ("an edited wall time", "342 s wall", "0 s wall", "the text above the table"),
+        ("an edited column header", "| goal | met |", "| goal | reached |",
+         "column header: README has"),
         ("an extra row", row, row + row.replace("m.nogoal", "m.extra"),
          "row `m.extra`: in README's table, not in the full run"),
         ("a missing row", row, "", "row `m.nogoal`: missing from README's table"),
