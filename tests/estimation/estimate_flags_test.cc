@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -348,6 +349,31 @@ TEST_F(EstimateFlagsTest, LocaliseFalseDropsLocalisationColumnsKeepsEvents) {
   }
 }
 
+// P(chi-square(dof) >= x) from its closed forms, not the library's ChiSquareSurvival: for
+// even dof = 2m, e^{-x/2} sum_{j<m} (x/2)^j / j!; for odd dof = 2m + 1, erfc(sqrt(x/2)) +
+// sqrt(2x/pi) e^{-x/2} sum_{j<m} x^j / (1 3 5 ... (2j+1)).
+double ChiSquareSurvivalClosedForm(double x, int dof) {
+  double term = 1.0, sum = 0.0;
+  if (dof % 2 == 0) {
+    for (int j = 0; j < dof / 2; ++j) {
+      if (j > 0) term *= x / (2.0 * j);
+      sum += term;
+    }
+    return std::exp(-x / 2) * sum;
+  }
+  for (int j = 0; j < (dof - 1) / 2; ++j) {
+    if (j > 0) term *= x / (2.0 * j + 1);
+    sum += term;
+  }
+  return std::erfc(std::sqrt(x / 2)) + std::sqrt(2 * x / M_PI) * std::exp(-x / 2) * sum;
+}
+
+// The localiser's degrees of freedom from the event's segment (1-based) on the golden arm
+// (3 segments of 3 coordinates): nq minus the rank of d(Jc^T f)/d(s, f), 4 where the
+// contact's segment and those before it have 4 or more coordinates, 3 on the first segment
+// (Jc^T has nonzero rows only for its 3 coordinates; localisation.h, LocalisationScore).
+int LocaliserDof(int nq, int segment) { return nq - std::min(4, 3 * segment); }
+
 // events.csv's last columns (issue 22): the default's solution under the predicted
 // covariance. With --localise_covariance=predicted the localiser's own chi2 is that
 // statistic, so chi2_predicted equals chi2 and ambiguous_predicted equals ambiguous on every
@@ -367,18 +393,33 @@ TEST_F(EstimateFlagsTest, PredictedColumnsAreTheLocalisersChi2UnderPredicted) {
   EXPECT_EQ(last, (std::vector<std::string>{"chi2_predicted", "dof", "p_value", "ambiguous_predicted"}));
   EXPECT_EQ(n.columns[n.columns.size() - 5], "runner_up_chi2");
   ASSERT_GE(p.rows(), 2);
+  // dof from the segment and p_value = P(chi-square(dof) >= chi2_predicted) by the closed
+  // form, in both runs. Every event of this log is on segment 1 (dof 9 - 3 = 6), so this
+  // catches dof = nq - 4 everywhere, the CDF for the survival function, the p-value of chi2
+  // rather than chi2_predicted, or of another dof. Tolerance: the CSV's 17 digits agree
+  // with the closed form to the last printed digit (measured); 1e-9 relative (+1e-300 for
+  // an underflow) is rounding with a margin, while a dof off by one moves these p-values
+  // (0.913 ... 0.999998) by 2e-6 to 8 % relative and the CDF by 1e-6 or more.
+  auto check_p_values = [](const CsvTable& t, const std::string& run) {
+    for (int r = 0; r < t.rows(); ++r) {
+      SCOPED_TRACE(run + ": event " + std::to_string(r + 1));
+      const int dof = LocaliserDof(9, static_cast<int>(t.Column("segment")[r]));
+      EXPECT_EQ(t.Column("dof")[r], dof);
+      const double want = ChiSquareSurvivalClosedForm(t.Column("chi2_predicted")[r], dof);
+      EXPECT_NEAR(t.Column("p_value")[r], want, 1e-9 * want + 1e-300);
+    }
+  };
   for (int r = 0; r < p.rows(); ++r) {
     SCOPED_TRACE("event " + std::to_string(r + 1));
     EXPECT_EQ(p.Column("chi2_predicted")[r], p.Column("chi2")[r]);
     EXPECT_EQ(p.Column("ambiguous_predicted")[r], p.Column("ambiguous")[r]);
-    EXPECT_GE(p.Column("dof")[r], 1);
-    EXPECT_GT(p.Column("p_value")[r], 0.0);
-    EXPECT_LE(p.Column("p_value")[r], 1.0);
   }
+  check_p_values(p, "predicted");
   ASSERT_GE(n.rows(), 2);
   for (int r = 0; r < n.rows(); ++r) {
     EXPECT_LT(n.Column("chi2_predicted")[r], n.Column("chi2")[r]) << "event " << r + 1;
   }
+  check_p_values(n, "noise");
 }
 
 }  // namespace
