@@ -20,13 +20,19 @@ namespace softdob {
 namespace {
 
 // Streams of the evaluation seed (one per run, so adding a run changes no other).
-enum Stream : uint64_t { kHolds = 1, kMotion = 2, kPushes = 3, kPole = 4 };
+enum Stream : uint64_t { kHolds = 1, kMotion = 2, kPushes = 3, kPole = 4, kTable = 5 };
+// The motion-capture noise of a run is stream kMocap + (the run's stream) of the run's own
+// seed (training, calibration or evaluation), so that a new seed redraws the noise too.
+constexpr uint64_t kMocap = 100;
+constexpr uint64_t kTableNoContact = 6, kTableContact = 7;  // their mocap streams only
 
 std::mt19937_64 Rng(uint64_t seed, uint64_t stream) {
   std::seed_seq seq{static_cast<uint32_t>(seed), static_cast<uint32_t>(seed >> 32),
                     static_cast<uint32_t>(stream)};
   return std::mt19937_64(seq);
 }
+
+uint64_t MocapSeed(uint64_t seed, uint64_t stream) { return Rng(seed, kMocap + stream)(); }
 
 bool IsChambers(const Model& m) { return m.input_model == InputModel::kChambers; }
 
@@ -122,7 +128,7 @@ MujocoRun TrainingRun(const Model& m, const MujocoProtocolOptions& o) {
   }
   std::mt19937_64 rng = Rng(o.training_seed, 0);
   for (int k = 0; k < o.training_random_holds; ++k) inputs.push_back(RandomInput(m, o.input_max, &rng));
-  return HoldRun(m, o, "training", inputs, o.hold_time, 11);
+  return HoldRun(m, o, "training", inputs, o.hold_time, MocapSeed(o.training_seed, 0));
 }
 
 MujocoRun RandomHoldRun(const Model& m, const MujocoProtocolOptions& o, const std::string& name,
@@ -155,7 +161,7 @@ MujocoRun MotionRun(const Model& m, const MujocoProtocolOptions& o) {
   std::mt19937_64 rng = Rng(o.eval_seed, kMotion);
   Program p(m);
   const double end = AppendRandomMotion(m, o, o.settle_time, o.motion_duration, &rng, &p);
-  MujocoRun run = NewRun("motion", o, 14);
+  MujocoRun run = NewRun("motion", o, MocapSeed(o.eval_seed, kMotion));
   run.inputs = p.signal();
   run.duration = end;
   return run;
@@ -174,7 +180,7 @@ MujocoRun CalibrationRun(const Model& m, const MujocoProtocolOptions& o) {
   }
   std::mt19937_64 motion_rng = Rng(o.calibration_seed, kMotion);
   t = AppendRandomMotion(m, o, t, o.calibration_motion_duration, &motion_rng, &p);
-  MujocoRun run = NewRun("calibration", o, 12);
+  MujocoRun run = NewRun("calibration", o, MocapSeed(o.calibration_seed, 0));
   run.inputs = p.signal();
   run.duration = t;
   return run;
@@ -183,7 +189,7 @@ MujocoRun CalibrationRun(const Model& m, const MujocoProtocolOptions& o) {
 MujocoRun PushRun(const Model& m, const MujocoProtocolOptions& o) {
   std::mt19937_64 rng = Rng(o.eval_seed, kPushes);
   std::uniform_real_distribution<double> U(0.0, 1.0);
-  MujocoRun run = NewRun("pushes", o, 15);
+  MujocoRun run = NewRun("pushes", o, MocapSeed(o.eval_seed, kPushes));
   Program p(m);
   double t = o.settle_time;
   for (int k = 0; k < o.eval_pushes; ++k) {
@@ -214,7 +220,7 @@ MujocoRun PoleRun(const MujocoTwin& twin, const MujocoProtocolOptions& o) {
   std::mt19937_64 rng = Rng(o.eval_seed, kPole);
   std::uniform_real_distribution<double> U(0.0, 1.0);
   const Eigen::VectorXd u = RandomInput(m, o.input_max, &rng);
-  MujocoRun run = NewRun("pole", o, 16);
+  MujocoRun run = NewRun("pole", o, MocapSeed(o.eval_seed, kPole));
   Program p(m);
   p.MoveTo(o.settle_time, u, o.rise_time);
   double t = o.settle_time + o.rise_time + o.settle_time;
@@ -244,15 +250,31 @@ MujocoRun PoleRun(const MujocoTwin& twin, const MujocoProtocolOptions& o) {
   return run;
 }
 
-// Direction 2 at 50 % (no contact) or 75 % (contact) against a table whose face lies
-// midway between the two tip postures, normal along the tip's displacement.
+}  // namespace
+
+TablePlan DrawTablePlan(const MujocoProtocolOptions& o) {
+  std::mt19937_64 rng = Rng(o.eval_seed, kTable);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  TablePlan plan;
+  plan.direction = 1 + std::min(3, static_cast<int>(4.0 * U(rng)));
+  plan.clear_fraction = 0.4 + 0.2 * U(rng);
+  plan.contact_fraction = plan.clear_fraction + 0.2 + 0.1 * U(rng);
+  return plan;
+}
+
+namespace {
+
+// Direction k at the plan's clear fraction of input_max (no contact) or its contact
+// fraction (contact) against a table whose face lies midway between the two tip postures,
+// normal along the tip's displacement; k and the fractions from the evaluation seed.
 MujocoRun TableRun(const MujocoTwin& twin, const MujocoProtocolOptions& o, bool contact) {
   const Model& m = twin.nominal();
-  const Eigen::VectorXd u50 = Direction(m, 2, 0.5 * o.input_max);
-  const Eigen::VectorXd u75 = Direction(m, 2, 0.75 * o.input_max);
-  const Eigen::Vector3d p50 = twin.SettleAt(u50, 2.0 * o.settle_time).frame_origins.back();
-  const Eigen::Vector3d p75 = twin.SettleAt(u75, 2.0 * o.settle_time).frame_origins.back();
-  const Eigen::Vector3d n = (p50 - p75).normalized();  // the face's outward normal
+  const TablePlan plan = DrawTablePlan(o);
+  const Eigen::VectorXd u_clear = Direction(m, plan.direction, plan.clear_fraction * o.input_max);
+  const Eigen::VectorXd u_touch = Direction(m, plan.direction, plan.contact_fraction * o.input_max);
+  const Eigen::Vector3d p_clear = twin.SettleAt(u_clear, 2.0 * o.settle_time).frame_origins.back();
+  const Eigen::Vector3d p_touch = twin.SettleAt(u_touch, 2.0 * o.settle_time).frame_origins.back();
+  const Eigen::Vector3d n = (p_clear - p_touch).normalized();  // the face's outward normal
   BoxObstacle box;
   Eigen::Matrix3d R;
   R.col(2) = n;
@@ -260,12 +282,14 @@ MujocoRun TableRun(const MujocoTwin& twin, const MujocoProtocolOptions& o, bool 
   R.col(1) = n.cross(R.col(0));
   box.R = R;
   // The arm's surface faces the table a radius before its axis: the face sits midway
-  // between the two surface points, so 50 % clears it and 75 % would pass it by as much.
+  // between the two surface points, so the clear input clears it and the contact input
+  // would pass it by as much.
   const double r = m.segments.back().radius;
-  box.center = 0.5 * (p50 + p75) - n * (r + kTableHalfSize.z());
+  box.center = 0.5 * (p_clear + p_touch) - n * (r + kTableHalfSize.z());
   box.t_appear = 0.5 * o.settle_time;  // the arm starts straight: a sagging arm may cross it
   MujocoRun run = HoldRun(m, o, contact ? "table_contact" : "table_no_contact",
-                          {contact ? u75 : u50}, 20.0, contact ? 18 : 17);
+                          {contact ? u_touch : u_clear}, 20.0,
+                          MocapSeed(o.eval_seed, contact ? kTableContact : kTableNoContact));
   run.boxes = {box};
   return run;
 }
@@ -346,6 +370,43 @@ MujocoProtocolOptions ReadMujocoProtocolOptions(const std::string& model_path) {
   return o;
 }
 
+std::vector<uint64_t> EvaluationSeeds() { return {1666, 8205, 9163}; }
+std::vector<uint64_t> TuningSeeds() { return {303, 404, 505}; }
+
+std::vector<Eigen::VectorXd> HeldInputs(const MujocoTwin& twin, const MujocoProtocolOptions& o,
+                                        const std::string& name) {
+  const Model& m = twin.nominal();
+  // The pole's and the tables' inputs without the settling their runs simulate to place
+  // the obstacles: the pole run's first draw of its stream, the table plan's directions.
+  if (name == "pole") {
+    std::mt19937_64 rng = Rng(o.eval_seed, kPole);
+    return {RandomInput(m, o.input_max, &rng)};
+  }
+  if (name == "table_no_contact" || name == "table_contact") {
+    const TablePlan p = DrawTablePlan(o);
+    const double f = name == "table_contact" ? p.contact_fraction : p.clear_fraction;
+    return {Direction(m, p.direction, f * o.input_max)};
+  }
+  const MujocoRun run = MakeMujocoExperiment(twin, o, name);
+  std::vector<double> times;  // a time inside each held posture, after its ramp
+  if (name == "training" || name == "holds") {
+    const int holds = name == "holds" ? o.eval_holds : 9 + o.training_random_holds;
+    const double hold = name == "holds" ? o.eval_hold_time : o.hold_time;
+    for (int k = 0; k < holds; ++k) times.push_back(o.settle_time + (k + 0.75) * hold);
+  } else if (name == "pushes") {
+    for (const PointPush& p : run.pushes) times.push_back(p.t_start);
+  } else {
+    LOG(FATAL) << "run " << name << " holds no posture";
+  }
+  std::vector<Eigen::VectorXd> inputs;
+  for (double t : times) {
+    const Eigen::VectorXd u = run.inputs(t);
+    // A posture's pushes repeat its input (up to the interpolation's round-off).
+    if (inputs.empty() || (inputs.back() - u).norm() > 1e-9 * o.input_max) inputs.push_back(u);
+  }
+  return inputs;
+}
+
 std::vector<std::string> MujocoExperimentNames() {
   return {"training", "calibration", "holds", "motion", "pushes", "pole",
           "table_no_contact", "table_contact"};
@@ -359,7 +420,8 @@ MujocoRun MakeMujocoExperiment(const MujocoTwin& twin, const MujocoProtocolOptio
     return CalibrationRun(m, o);
   }
   if (name == "holds") {
-    return RandomHoldRun(m, o, name, o.eval_seed, kHolds, o.eval_holds, o.eval_hold_time, 13);
+    return RandomHoldRun(m, o, name, o.eval_seed, kHolds, o.eval_holds, o.eval_hold_time,
+                         MocapSeed(o.eval_seed, kHolds));
   }
   if (name == "motion") return MotionRun(m, o);
   if (name == "pushes") return PushRun(m, o);

@@ -31,10 +31,14 @@
 //    (stream 4), each at a random segment and s, toward a random direction normal to the
 //    backbone, indenting by pole_indentation past first touch (stopping early at
 //    push_force_max), holding 1-4 s.
-//  - table_no_contact / table_contact (contact): direction 2 at 50 % and 75 % of
-//    input_max against a table edge placed midway between the two tip postures (the
-//    paper's Fig. 5).
-// Every run starts straight at rest and holds zero input for settle_time first.
+//  - table_no_contact / table_contact (contact): direction k at a clear fraction c and a
+//    contact fraction c' of input_max against a table edge placed midway between the two
+//    tip postures (the paper's Fig. 5, which pushes direction 2 at 50 % and 75 %); k is
+//    uniform in 1..4, c ~ U[0.4, 0.6], c' = c + U[0.2, 0.3] (stream 5, DrawTablePlan).
+// Every run starts straight at rest and holds zero input for settle_time first. Every
+// run's motion-capture noise is drawn from its own seed (training_seed, calibration_seed,
+// or eval_seed with a stream per run), so a new evaluation seed redraws everything of the
+// evaluation runs: inputs, pushes, the table's plan and the noise.
 
 #include <cstdint>
 #include <string>
@@ -58,7 +62,7 @@ struct MujocoProtocolOptions {
   double calibration_hold_time = 24.0;  // softdob_estimate needs 4 / gamma after 5 / gamma
   double calibration_motion_duration = 80.0;  // [s] >= 0, after the holds
   uint64_t calibration_seed = 202;
-  uint64_t eval_seed = 505;  // 303 until issue 19 (a tuning set since: docs/evaluation.md)
+  uint64_t eval_seed = 1666;  // EvaluationSeeds()[0]; 303, 404, 505 are tuning sets
   int eval_holds = 8;
   double eval_hold_time = 12.0;
   double motion_duration = 120.0;
@@ -76,6 +80,29 @@ struct MujocoProtocolOptions {
 // push_force (a [min, max] pair), pole_indentation, settle_time. Throws InputError with
 // file, line and field on a bad value.
 MujocoProtocolOptions ReadMujocoProtocolOptions(const std::string& model_path);
+
+// The held-out evaluation seeds (docs/evaluation.md): drawn at random (/dev/urandom) after
+// the protocol's and the claims' code was final; softdob_reproduce's full run scores every
+// one of them, --quick the first. Never design a rule on them: a seed looked at while
+// designing becomes a tuning seed (TuningSeeds) and a new one is drawn.
+std::vector<uint64_t> EvaluationSeeds();
+// Former evaluation seeds that rules were designed or diagnosed on (303, 404, 505).
+std::vector<uint64_t> TuningSeeds();
+
+// The inputs of every posture the named evaluation run holds (the holds run's holds, the
+// pushes run's push postures, the pole run's posture, a table run's input), in order; the
+// training run's holds for "training". For checking that evaluation postures are not
+// training ones (a posture is a function of its input at rest).
+std::vector<Eigen::VectorXd> HeldInputs(const MujocoTwin& twin, const MujocoProtocolOptions& o,
+                                        const std::string& name);
+
+// The table runs' plan for o.eval_seed (module comment).
+struct TablePlan {
+  int direction = 2;              // 1..4
+  double clear_fraction = 0.5;    // of input_max: the tip stops short of the table
+  double contact_fraction = 0.75; // of input_max: the tip would pass the face by as much
+};
+TablePlan DrawTablePlan(const MujocoProtocolOptions& o);
 
 // The protocol's run names, in the order they are written.
 std::vector<std::string> MujocoExperimentNames();

@@ -15,3 +15,5 @@ softdob_add_test(problems_mocap_import_test SOURCES mocap_import_test.cc DEPS so
 softdob_add_test(problems_frames_cli_test SOURCES frames_cli_test.cc DEPS softdob::problems nlohmann_json::nlohmann_json)
 target_compile_definitions(problems_frames_cli_test PRIVATE SOFTDOB_FRAMES_BIN="$<TARGET_FILE:softdob_frames>")
 add_dependencies(problems_frames_cli_test softdob_frames)
+# The held-out protocol follows its seeds; evaluation postures are not training ones; no truth in the estimators' columns.
+softdob_add_test(problems_mujoco_protocol_test SOURCES mujoco_protocol_test.cc DEPS softdob::problems)
