@@ -62,8 +62,9 @@ target_compile_definitions(estimation_first_day_test PRIVATE
   SOFTDOB_ESTIMATE_BIN="$<TARGET_FILE:softdob_estimate>"
   SOFTDOB_LEARN_PSI_BIN="$<TARGET_FILE:softdob_learn_psi>" SOFTDOB_TWIN_BIN="$<TARGET_FILE:softdob_twin>")
 add_dependencies(estimation_first_day_test softdob_estimate softdob_learn_psi softdob_twin)
-# Issue 22: report.html renders in headless Chromium (skipped, code 77, without chromium).
+# Issue 22: report.html renders in headless Chromium (fails, naming the tool, without
+# chromium or gnuplot: scripts/install_deps.sh installs both).
 add_test(NAME estimation_report_render_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_render_test.sh $<TARGET_FILE:softdob_estimate>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_render)
-set_tests_properties(estimation_report_render_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+set_tests_properties(estimation_report_render_test PROPERTIES TIMEOUT 120)

@@ -125,9 +125,14 @@ TEST_F(FramesCliTest, MotiveExportToLog) {
   const CsvTable fit = ReadCsv(Path("out/fit.csv"));
   EXPECT_EQ(fit.columns.size(), 13u);
   EXPECT_EQ(fit.rows(), 135);
-  if (GnuplotAvailable()) {
-    EXPECT_TRUE(std::filesystem::exists(Path("out/frames.png")));
-  }
+  // The plot (gnuplot): a missing gnuplot is a failure, not a skip (the tool would write no
+  // plot and the check below would never run).
+  ASSERT_TRUE(GnuplotAvailable())
+      << "gnuplot is not installed (not on PATH): this test checks softdob_frames' frames.png, "
+         "which needs it; scripts/install_deps.sh installs it (Debian gnuplot-nox)";
+  ASSERT_TRUE(std::filesystem::exists(Path("out/frames.png")));
+  // A PNG, not an empty file (catches a gnuplot run that failed after creating its output).
+  EXPECT_EQ(ReadText(Path("out/frames.png")).substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
 }
 
 // Without --calibrate the rigid bodies' placements look like twist and a bad fit: the tool
