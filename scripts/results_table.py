@@ -253,6 +253,9 @@ def diff_run(results, path, quick):
                         % (path, "--quick" if quick else "full", json.dumps(results["quick"])))
     if results.get("only"):
         problems.append("%s: a run of --only=%s, not of every group" % (path, results["only"]))
+    if results.get("heldout_seeds"):
+        problems.append("%s: a run of --heldout_seeds=%s, not of the evaluation seeds"
+                        % (path, results["heldout_seeds"]))
     outside = [c for c in results["claims"] if c["in_band"] is not True]
     for c in outside:
         problems.append("%s: %s = %s is outside its %s-run band %s"

@@ -23,6 +23,9 @@ struct Claim {
   double value = 0.0;
   std::string unit;   // "N", "1" (dimensionless), ...
   std::string note;   // how it was measured; why it differs from the paper
+  // A claim scored on several evaluation seeds: value is their mean and per_seed the
+  // values, in the order of Context::heldout_seeds (results.json: per_seed, range).
+  std::vector<double> per_seed = {};
 };
 
 struct Context {
@@ -30,6 +33,10 @@ struct Context {
   int threads = 2;
   uint64_t seed = 1;
   std::string out;     // output folder (groups may write extra files there)
+  // The held-out protocol's evaluation seeds (empty: the group's own, EvaluationSeeds()
+  // of problems/mujoco_protocol.h, the first only with quick). Another list is for
+  // trying a change on tuning seeds (303, 404, 505) without looking at evaluation ones.
+  std::vector<uint64_t> heldout_seeds;
   int MonteCarloRuns() const { return quick ? 10 : 100; }
 };
 

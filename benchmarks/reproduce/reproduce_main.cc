@@ -14,6 +14,7 @@
 #include <gflags/gflags.h>
 #include <glog/logging.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -32,6 +33,10 @@ DEFINE_bool(quick, false, "10 runs per Monte Carlo instead of 100.");
 DEFINE_int32(threads, 0, "Worker threads (0: all cores).");
 DEFINE_uint64(seed, 1, "Seed of the Monte Carlo draws.");
 DEFINE_string(only, "", "Run only the claim group with this name (default: all).");
+DEFINE_string(heldout_seeds, "",
+              "Comma-separated evaluation seeds of the heldout group (default: its evaluation "
+              "seeds, docs/evaluation.md; the first only with --quick). For trying a change on "
+              "the tuning seeds 303,404,505: a run with other seeds is not a result.");
 DEFINE_string(bands, SOFTDOB_SOURCE_DIR "/benchmarks/reproduce/bands.yaml",
               "The pass bands of the claims (YAML; default: the source tree's file).");
 
@@ -90,6 +95,11 @@ nlohmann::json ResultsJson(const Context& ctx, double wall, const std::vector<Cl
     const auto it = bands.find(c.id);
     j["band"] = it != bands.end() ? BandJson(it->second.For(ctx.quick)) : nlohmann::json();
     j["in_band"] = it != bands.end() && it->second.For(ctx.quick).Contains(c.value);
+    if (!c.per_seed.empty()) {
+      j["per_seed"] = c.per_seed;
+      j["range"] = {*std::min_element(c.per_seed.begin(), c.per_seed.end()),
+                    *std::max_element(c.per_seed.begin(), c.per_seed.end())};
+    }
     if (it != bands.end() && it->second.has_goal) {
       j["goal"] = BandJson(it->second.goal);
       j["meets_goal"] = it->second.goal.Contains(c.value);
@@ -110,6 +120,7 @@ nlohmann::json ResultsJson(const Context& ctx, double wall, const std::vector<Cl
   out["threads"] = ctx.threads;
   out["wall_seconds"] = wall;
   out["only"] = FLAGS_only;
+  out["heldout_seeds"] = FLAGS_heldout_seeds;  // empty: the evaluation seeds
   out["bands_file"] = FLAGS_bands;
   out["claims"] = list;
   out["violations"] = viol;
@@ -147,6 +158,27 @@ std::string ResultsMarkdown(const Context& ctx, double wall, const std::vector<C
   return md.str();
 }
 
+// "1,2,3" -> {1, 2, 3}; throws InputError naming the flag on anything else.
+std::vector<uint64_t> ParseSeeds(const std::string& text) {
+  std::vector<uint64_t> seeds;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    size_t used = 0;
+    uint64_t v = 0;
+    try {
+      v = std::stoull(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (item.empty() || used != item.size()) {
+      throw InputError("", 0, "--heldout_seeds", "expected comma-separated seeds, got '" + text + "'");
+    }
+    seeds.push_back(v);
+  }
+  return seeds;
+}
+
 int Run() {
   if (FLAGS_out.empty()) throw InputError("", 0, "--out", "an output folder is required");
   // Read first: a malformed band file is bad input (exit 2) before minutes of running.
@@ -158,6 +190,7 @@ int Run() {
                                   : std::max(1u, std::thread::hardware_concurrency());
   ctx.seed = FLAGS_seed;
   ctx.out = FLAGS_out;
+  ctx.heldout_seeds = ParseSeeds(FLAGS_heldout_seeds);
   const auto start = std::chrono::steady_clock::now();
   const std::vector<Claim> claims = RunGroups(ctx);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

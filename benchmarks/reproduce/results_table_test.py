@@ -132,6 +132,8 @@ def run_cases(readme, full_run, quick_run):
            "m.pipe = 0 is outside its full-run band <= 2")
     f_only = variant("f_only.json", full_run, lambda r: r.update(only="observers"))
     expect("a full run of one group", ["check", readme, f_only], 1, "--only=observers")
+    f_seeds = variant("f_seeds.json", full_run, lambda r: r.update(heldout_seeds="303,404"))
+    expect("a full run on tuning seeds", ["check", readme, f_seeds], 1, "--heldout_seeds=303,404")
     f_quick = variant("f_quick.json", full_run, lambda r: r.update(quick=True))
     expect("a quick run given as FULL.json", ["check", readme, f_quick], 1, "not a full run")
     expect("update from a quick run", ["update", write("README_q.md", "x"), quick], 2,
