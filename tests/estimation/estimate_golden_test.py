@@ -29,6 +29,16 @@ non-finite posture, undefined, and the goldens of variable_rejected were rewritt
 Exit 0 when every configuration matches; 1 with the config, file, row and column of the
 first differences otherwise; 2 on bad usage.
 
+Besides the comparison, every golden (and every fresh output) is checked against values
+derived here from the inputs alone, not by the code under test (independent_checks): the
+observer's output equation of eq. (3), tau_hat = gamma D (q - qhat), on every stored row (q
+from the log, D from the model file; gamma = gamma0 and correction 1 for the constant gain);
+and for the log with ground truth summary.json's contact time, row count, final estimate
+and steady-state errors recomputed from the log's tau_ext and f_ext; for the rejected-sample
+log the count of rejected rows. A golden rewritten by a wrong implementation (another
+output equation, D or gamma dropped, a metric on the wrong row) fails these even though it
+equals the binary's output.
+
 --update rewrites expected/ from the binary given. Use it only when a change of outputs is
 intended, and say so (and why) in the commit that changes the goldens.
 
@@ -286,6 +296,132 @@ def check(name, out, dest):
     return diffs
 
 
+# ---------------------------------------------------------------- independent checks
+# config -> the (log, model) files of its inputs; CONSTANT_GAMMA: the configs of the constant
+# gain, with their gamma0.
+INPUTS = {
+    "learned_pole": ("pole.csv", "model.yaml"), "learned_table": ("table.csv", "model.yaml"),
+    "tuned_gp_pole": ("pole.csv", "model.yaml"), "constant_tips_cov": ("pole.csv", "model.yaml"),
+    "variable_table": ("table.csv", "model.yaml"), "learned_nolocalise": ("pole.csv", "model.yaml"),
+    "variable_rejected": ("rejected.csv", "model.yaml"),
+    "variable_sim2_truth": ("sim2.csv", "sim2_model.yaml"),
+}
+CONSTANT_GAMMA = {"constant_tips_cov": 2.0}
+# tau_hat = gamma D (q - qhat) recomputed from the 17-digit text (which round-trips the
+# doubles) differs from the golden's by rounding in the subtraction and two products:
+# measured at most 2.8e-16 of gamma D (|q| + |qhat|) over every stored row of the 8 goldens.
+# 1e-12 of it leaves a factor 3500; a D or gamma off by a fraction e fails wherever
+# e |q - qhat| > 1e-12 (|q| + |qhat|), i.e. on almost every row for e >= 1e-9.
+OUTPUT_EQUATION_TOL = 1e-12
+
+
+def damping_diagonal(model_path):
+    """The damping's diagonal from the model file (its `damping: diagonal: [...]` lines, as
+    the goldens' models write it; any other form is a failure of this test, not a skip)."""
+    with open(model_path) as f:
+        lines = f.read().splitlines()
+    for i, line in enumerate(lines):
+        if line.startswith("damping:") and i + 1 < len(lines) and "diagonal:" in lines[i + 1]:
+            return [float(v) for v in lines[i + 1].split("[", 1)[1].split("]")[0].split(",")]
+    raise ValueError(f"{model_path}: no 'damping:' with 'diagonal: [...]' on the next line")
+
+
+def table(rows, header):
+    return [{c: float(v) for c, v in zip(header, r)} for r in rows]
+
+
+def log_rows_of(rows, n_log, thinned):
+    """The log's data row of each estimate row (the stored goldens keep every THIN-th)."""
+    return [thinned_index(i, n_log) if thinned else i for i in range(len(rows))]
+
+
+def check_output_equation(where, est, log, log_index, damping, gamma0, diffs):
+    nq = len(damping)
+    for row, k in zip(est, log_index):
+        if row["status"] != 0:
+            continue  # a rejected sample holds the last accepted estimate
+        q = log[k]
+        if abs(row["t"] - q["t"]) > 0:
+            diffs.fail(where, f"row at t = {row['t']} is not the log's row {k} (t = {q['t']})")
+            return
+        gamma = row["gamma"]
+        if gamma0 is not None and (gamma != gamma0 or row["correction"] != 1.0):
+            diffs.fail(where, f"t = {row['t']}: gamma {gamma}, correction {row['correction']}; "
+                       f"the constant gain is {gamma0}, 1")
+        for a in range(nq):
+            qa, qh = q[f"q{a}"], row[f"qhat{a}"]
+            want = gamma * damping[a] * (qa - qh)
+            diffs.fields += 1
+            if abs(row[f"tau_hat{a}"] - want) > OUTPUT_EQUATION_TOL * gamma * damping[a] * (abs(qa) + abs(qh)):
+                diffs.fail(where, f"t = {row['t']}: tau_hat{a} = {row[f'tau_hat{a}']}, but gamma D (q - qhat) "
+                           f"= {want} (eq. (3)'s output equation)")
+
+
+def check_truth_metrics(where, summary, est, log, diffs):
+    """summary.json's ground-truth figures from the log's tau_ext and f_ext (estimate_metrics.h:
+    contact time = first t with some |tau_ext| > 1e-12; steady-state error = max |tau_hat -
+    tau_ext| at the last row, relative: over max |tau_ext| there; f_error_final = |f_hat -
+    f_ext| at the last row)."""
+    nq = sum(1 for c in est[0] if c.startswith("tau_hat") and c[7:].isdigit())
+    last, truth = est[-1], log[-1]
+    tau_ext = [truth[f"tau_ext{a}"] for a in range(nq)]
+    tau_hat = [last[f"tau_hat{a}"] for a in range(nq)]
+    err = max(abs(h - e) for h, e in zip(tau_hat, tau_ext))
+    contact = next(r["t"] for r in log if max(abs(r[f"tau_ext{a}"]) for a in range(nq)) > 1e-12)
+    f_err = math.sqrt(sum((last[f"f_hat{i}"] - truth[f"f_ext{i}"]) ** 2 for i in range(3)))
+    want = {"rows": len(log), "contact_time_s": contact, "t_final_s": truth["t"],
+            "steady_state_error_N": err,
+            "steady_state_error_relative": err / max(abs(e) for e in tau_ext),
+            "f_error_final_N": f_err}
+    for key, value in want.items():
+        diffs.fields += 1
+        if not close(float(summary[key]), value) and abs(summary[key] - value) > 1e-15:
+            diffs.fail(where, f"summary.json {key} = {summary[key]}, from the log {value}")
+    for a in range(nq):
+        diffs.fields += 1
+        if summary["tau_hat_final_N"][a] != tau_hat[a]:
+            diffs.fail(where, f"summary.json tau_hat_final_N[{a}] = {summary['tau_hat_final_N'][a]}, "
+                       f"the last row's {tau_hat[a]}")
+
+
+def independent_checks(name, est_path, summary_path, data, thinned):
+    """The checks of the docstring on one configuration's estimate.csv and summary.json."""
+    diffs = Diffs()
+    where = f"{name} ({'golden' if thinned else 'fresh'}, independent)"
+    log_name, model_name = INPUTS[name]
+    lh, lr = read_csv(os.path.join(data, log_name))
+    log = table(lr, lh)
+    eh, er = read_csv(est_path)
+    est = table(er, eh)
+    with open(summary_path) as f:
+        summary = json.load(f)
+    check_output_equation(where, est, log, log_rows_of(est, len(log), thinned),
+                          damping_diagonal(os.path.join(data, model_name)),
+                          CONSTANT_GAMMA.get(name), diffs)
+    if "tau_ext0" in lh:
+        check_truth_metrics(where, summary, est, log, diffs)
+    if name == "variable_rejected":  # its rows with q0 = 1e200 (make_inputs.py)
+        diffs.fields += 1
+        rejected = sum(1 for r in log if r["q0"] == 1e200)
+        if summary["rejected_samples"] != rejected or rejected != 2:
+            diffs.fail(where, f"summary.json rejected_samples = {summary['rejected_samples']}, "
+                       f"the log has {rejected} rows with q0 = 1e200 (2 by make_inputs.py)")
+    return diffs
+
+
+def run_independent_checks(name, out, dest):
+    """On the golden (thinned) and on the fresh output (every row); returns Diffs."""
+    data = os.path.dirname(os.path.dirname(dest))
+    total = Diffs()
+    for folder, thinned in ((dest, True), (out, False)):
+        d = independent_checks(name, os.path.join(folder, "estimate.csv"),
+                               os.path.join(folder, "summary.json"), data, thinned)
+        total.fields += d.fields
+        total.failing += d.failing
+        total.messages += d.messages
+    return total
+
+
 def main(argv):
     update = "--update" in argv
     work = None
@@ -321,8 +457,13 @@ def main(argv):
             run(binary, name, args, data, expected, out)
             if update:
                 write_golden(name, out, os.path.join(expected, name))
-                continue
-            d = check(name, out, os.path.join(expected, name))
+            d = run_independent_checks(name, out, os.path.join(expected, name))
+            if not update:
+                c = check(name, out, os.path.join(expected, name))
+                d.fields += c.fields
+                d.differing += c.differing
+                d.failing += c.failing
+                d.messages += c.messages
             total.fields += d.fields
             total.differing += d.differing
             total.failing += d.failing
@@ -340,6 +481,9 @@ def main(argv):
             shutil.rmtree(tmp, ignore_errors=True)
     if update:
         print(f"updated the goldens of {len(CONFIGS)} configurations in {expected}")
+        if failed:
+            print(f"FAIL: the new goldens of {', '.join(failed)} fail the independent checks")
+            return 1
         return 0
     print(f"estimate_golden: {len(CONFIGS)} configurations, {total.fields} fields compared, "
           f"{total.differing} differing fields, {total.failing} beyond tolerance")
