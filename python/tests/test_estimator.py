@@ -194,3 +194,53 @@ def test_paths_may_be_pathlib_paths(golden, tmp_path):
     assert (tmp_path / "t.csv").read_text().startswith("t\n0\n")
     with pytest.raises(ValueError, match="setting 'covariance': expected a path"):
         softdob.Estimator(model, covariance=3)
+
+
+# A 2-segment arm without gravity (G = 0) fed u = 0 (A u = 0): on the quasi-static model (2),
+# D q' = -K q + tau_ext, a log q(t) = q0 + v t is the response to tau_ext(t) = D v + K q(t),
+# a step at t = 0 (q0, v = 0: the arm held at q0 from t = 0) plus a ramp (v != 0).
+CLOSED_FORM_MODEL = """name: closed_form
+segments:
+  - {rest_length: 0.1, radius: 0.01, mass: 0.05, elongation: false}
+  - {rest_length: 0.1, radius: 0.01, mass: 0.05, elongation: false}
+stiffness:
+  diagonal: [100, 150, 200, 250]
+damping:
+  diagonal: [3, 5, 7, 9]
+gravity: [0, 0, 0]
+actuation:
+  model: paired_torques
+"""
+
+
+@pytest.mark.parametrize("ramp", [False, True])
+def test_constant_gain_observer_follows_its_closed_form(tmp_path, ramp):
+    """Eq. (11) against a value derived here, not by the C++: tau_hat' = gamma (tau_ext - tau_hat)
+    (docs/paper.md, Theorem 1) from tau_hat(0) = 0. For tau_ext = a + b t the solution is
+        tau_hat(t) = a + b t - b / gamma - (a - b / gamma) exp(-gamma t),
+    with a = D v + K q0, b = K v; for v = 0 it is eq. (7), tau_ext (1 - exp(-gamma t)). With q
+    linear between samples, G = 0 and u = 0 the observer's first-order-hold step is the exact
+    solution over each step (disturbance_observer.h), so the estimate is the closed form to
+    rounding at any, here irregular, sample times (~3 s: 6 time constants, so the comparison
+    covers the convergence). Catches a wrong gain or sign in the exponential, D or K mixed up
+    or dropped (a and b change), the zero-order hold used for the default first-order one
+    (measured: 1e-3 of max |tau| on the ramp) and a sample interval taken as constant."""
+    path = tmp_path / "model.yaml"
+    path.write_text(CLOSED_FORM_MODEL)
+    model = softdob.Model.load(path)
+    K, D = np.diag([100.0, 150, 200, 250]), np.diag([3.0, 5, 7, 9])
+    np.testing.assert_array_equal(model.stiffness, K)  # the file read as written
+    np.testing.assert_array_equal(model.damping, D)
+    gamma = 2.0
+    q0 = np.array([4e-3, -3e-3, 2e-3, 5e-3])
+    v = np.array([1e-3, 2e-3, -1.5e-3, 5e-4]) if ramp else np.zeros(4)
+    rng = np.random.default_rng(7)
+    t = np.concatenate([[0.0], np.cumsum(rng.uniform(0.005, 0.015, 300))])  # ~3 s, irregular
+    a, b = D @ v + K @ q0, K @ v
+    expected = a + np.outer(t, b) - b / gamma - np.outer(np.exp(-gamma * t), a - b / gamma)
+    est = softdob.Estimator(model, observer="constant", gamma0=gamma)
+    got = np.array([est.update(tk, q0 + v * tk, np.zeros(model.nu)).tau_hat for tk in t])
+    # Rounding only: measured max |error| / max |tau| 8.9e-16 (step) and 9.9e-16 (ramp); 1e-10
+    # leaves room for another CPU's rounding and is 1e7 below the zero-order hold's error.
+    scale = np.abs(expected).max()
+    assert np.abs(got - expected).max() <= 1e-10 * scale, np.abs(got - expected).max() / scale
