@@ -237,8 +237,13 @@ TEST_F(FirstDayTest, PressureArmDefaultsFindTheSameHolds) {
   EXPECT_LT(ca["u_tolerance"].get<double>(), 200.0);
   const CommandResult learn = LearnPsi("psi", "--model=" + model + " --log=" + log +
                                                   " --gamma0=0.5 --eps=3e-3 --filter=0.5 --dwell=2 --restarts=1");
-  EXPECT_NE(learn.exit_code, 2) << learn.err;
+  // Exit 0 (softdob_learn_psi: 2 bad input, 3 the hyperparameter fit failed, 4 fewer than
+  // 2 steady states, nothing written): catches a tolerance that merges the twin's holds
+  // into too few steady states (4) and a GP fit on them that fails (3, which still writes
+  // summary.json, with fit_success false: the old != 2 passed it).
+  ASSERT_EQ(learn.exit_code, 0) << learn.err;
   const nlohmann::json j = ReadJson(Path("psi/summary.json"));
+  EXPECT_EQ(j["fit_success"], true);
   EXPECT_DOUBLE_EQ(j["u_tolerance"].get<double>(), ca["u_tolerance"].get<double>());
 }
 
