@@ -614,8 +614,8 @@ TEST(Recovery, NoisyStiffnessWithinThreeSigmaAndMonteCarlo) {
 // estimates within 3 standard errors, and over the runs the standard errors match the
 // spread (the damping's standard errors come from the Schur complement of the nuisance
 // states, identify.cc, and are conditional on the identified K; K's own spread here is
-// ~0.1 %, well below the damping's). 20 runs (3 under ASan, where one run costs ~10x:
-// there the memory checks matter, not the statistics). Bands: with 20 runs the sample
+// ~0.1 %, well below the damping's). 20 runs (3 under ASan, where one run costs ~10x; the
+// first 3 runs' RMS z is checked in every build, below). Bands: with 20 runs the sample
 // spread is uncertain by ~1/sqrt(2 * 19) = 16 %, so spread/sigma in [0.55, 1.6] is ~3
 // of those; within 1 sigma 68 % expected, [0.5, 0.85] for 120 values.
 TEST(Recovery, NoisyDampingMonteCarlo) {
@@ -628,6 +628,7 @@ TEST(Recovery, NoisyDampingMonteCarlo) {
   const int runs = 20;
 #endif
   std::vector<Eigen::VectorXd> est, se;
+  std::vector<double> z_first3;  // the first 3 runs' z, every build (below)
   int within1 = 0, beyond3 = 0, total = 0;
   for (int run = 0; run < runs; ++run) {
     const IdentificationResult r =
@@ -645,6 +646,7 @@ TEST(Recovery, NoisyDampingMonteCarlo) {
       within1 += z < 1.0;
       beyond3 += z > 3.0;
       ++total;
+      if (run < 3) z_first3.push_back(z);
       EXPECT_LT(z, 4.0) << p.name << " run " << run;
     }
     est.push_back(e);
@@ -653,6 +655,23 @@ TEST(Recovery, NoisyDampingMonteCarlo) {
   const double frac1 = static_cast<double>(within1) / total;
   std::cout << "damping Monte Carlo (" << runs << " runs): within 1 sigma " << frac1
             << ", beyond 3 sigma " << beyond3 << "/" << total << "\n";
+  // The standard errors' calibration on the 3 runs every build has (the ASan stage's only
+  // runs; the same seeds in Release): rms_z3 = sqrt(mean z^2) over their 18 values, against
+  // the truth (no degree of freedom lost to a sample mean, unlike spread/sigma, which 3
+  // runs cannot test). For calibrated errors and independent z it is sqrt(chi2_18 / 18):
+  // below 0.6 with probability 0.6 %, above 1.9 with 2e-7 (sampled, 2e7 draws). Measured
+  // 1.127 (Release; the seeds are fixed, so one number). Standard errors off by 2x either
+  // way give 0.56 or 2.25: outside [0.6, 1.9].
+  double sum_z2 = 0;
+  for (double z : z_first3) sum_z2 += z * z;
+  ASSERT_EQ(z_first3.size(), 18u);
+  const double rms_z3 = std::sqrt(sum_z2 / 18);
+  std::cout << "  first 3 runs: RMS of z = (estimate - truth) / se over 18 values " << rms_z3 << "\n";
+  EXPECT_GT(rms_z3, 0.6);
+  EXPECT_LT(rms_z3, 1.9);
+  // With 20 runs (Release) the spread of the estimates itself, per parameter. Under ASan
+  // the 3 runs above are the statistical check (a spread over 3 runs has 2 degrees of
+  // freedom: sigma uncertain by a factor of ~2).
   if (runs < 20) return;
   EXPECT_GT(frac1, 0.5);
   EXPECT_LT(frac1, 0.85);
