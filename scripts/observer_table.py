@@ -2,6 +2,9 @@
 """README's "Which observer when" table from a full run's results.json (its heldout.* claims).
 
   scripts/observer_table.py RESULTS.json     print the Markdown table
+
+Each cell is the claim's value (the mean over the evaluation seeds) and, when the run scored
+several seeds, the range of the per-seed values in parentheses.
 """
 import json
 import sys
@@ -22,14 +25,20 @@ COLS = [("paper_arm", ".nominal"), ("paper_arm", ""), ("paper_arm", ".momentum")
 
 
 def main(path):
-    values = {c["id"]: c["value"] for c in json.load(open(path))["claims"]}
-    print("| heldout (full run) | paper nominal | paper learned | paper momentum | soft nominal | soft learned | soft momentum |")
+    claims = {c["id"]: c for c in json.load(open(path))["claims"]}
+    print("| heldout (full run, mean over seeds (range)) | paper nominal | paper learned | paper momentum | soft nominal | soft learned | soft momentum |")
     print("|---|---|---|---|---|---|---|")
     for metric, label, fmt in ROWS:
         cells = []
         for arm, infix in COLS:
-            v = values.get("heldout.%s%s.%s" % (arm, infix, metric))
-            cells.append("n/a" if v is None else fmt % v)
+            c = claims.get("heldout.%s%s.%s" % (arm, infix, metric))
+            if c is None or c["value"] is None:
+                cells.append("n/a")
+                continue
+            cell = fmt % c["value"]
+            if len(c.get("per_seed") or []) > 1 and None not in c["range"]:
+                cell += " (%s-%s)" % tuple(fmt % x for x in c["range"])
+            cells.append(cell)
         print("| %s | %s |" % (label, " | ".join(cells)))
 
 

@@ -43,10 +43,8 @@ python3 "$root/scripts/results_table.py" check "$root/README.md" "$full_json"
 figs="$root/benchmarks/reproduce/figures"
 mkdir -p "$figs"
 cp "$out"/figures/*.png "$figs/"
-# The held-out pushes on both MuJoCo twins (learned observer), plotted by the heldout group.
-for arm in paper_arm soft_arm; do
-  cp "$out/heldout/$arm/est_learned_pushes/estimate.png" "$figs/heldout_${arm}_pushes.png"
-done
+# (figures/ includes the held-out pushes on both MuJoCo twins, learned observer, first
+# evaluation seed: heldout_ARM_pushes.png, written by the heldout group.)
 # Fig. 4 analogues: the paper's Simulations 1 and 2, eqs. (11) and (12).
 sim="$build/problems/softdob_simulate"
 est="$build/estimation/softdob_estimate"

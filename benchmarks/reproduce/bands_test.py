@@ -12,8 +12,14 @@ Runs `--only=GROUP --quick` (a cheap group) and checks that
   3. with a copy without that id's entry it exits 1 and stderr says "no band";
   4. malformed copies (lo > hi, a bound that is not a number, no `why`) exit 2 before running,
      naming the file and the field.
+  5. the file follows the band rule of its header for every entry: one with a `goal:` has
+     its goal's region inside both bands (reaching the goal passes), and no lower bound of 0
+     where the goal lies above 0 (a detector that never fires must fail; unless its why says
+     the value was "measured 0", which the band must then hold); one without a goal
+     says "no goal" in its `why`. A copy with a band that excludes its goal must be refused.
 """
 import json
+import math
 import os
 import re
 import subprocess
@@ -61,12 +67,66 @@ def expect(cond, msg, stderr=""):
     print("bands_test: ok: %s" % msg)
 
 
+def parse_entries(lines):
+    """{id: {field: text}} of the band file's entries (top-level "ID:" lines, indented fields)."""
+    entries, current = {}, None
+    for line in lines:
+        if not line.strip() or line.lstrip().startswith("#"):
+            continue
+        if not line.startswith(" "):
+            current = line.rstrip().rstrip(":")
+            entries[current] = {}
+        elif current is not None:
+            key, _, value = line.strip().partition(":")
+            entries[current][key] = value.strip()
+    return entries
+
+
+def interval(text):
+    """'[lo, hi]' with .inf / -.inf -> (lo, hi)."""
+    lo, hi = [x.strip() for x in text.strip().strip("[]").split(",")]
+    num = lambda x: {".inf": math.inf, "-.inf": -math.inf}.get(x, None)
+    return tuple(num(x) if num(x) is not None else float(x) for x in (lo, hi))
+
+
+def rule_violations(lines):
+    """Every entry against the rule (item 5 of the module docstring): a list of messages."""
+    bad = []
+    for cid, e in parse_entries(lines).items():
+        if "goal" not in e:
+            if "no goal" not in e.get("why", ""):
+                bad.append("%s: no goal: field, and its why does not say \"no goal\"" % cid)
+            continue
+        a, b = interval(e["goal"])
+        for kind in ("full", "quick"):
+            lo, hi = interval(e[kind])
+            if not (lo <= a and b <= hi):
+                bad.append("%s: %s band [%g, %g] excludes part of its goal [%g, %g]" % (cid, kind, lo, hi, a, b))
+            if a > 0 and lo <= 0 and "measured 0" not in e.get("why", ""):
+                bad.append("%s: %s band's lower bound %g <= 0 while the goal starts at %g" % (cid, kind, lo, a))
+    return bad
+
+
+def check_rule(lines, work):
+    bad = rule_violations(lines)
+    expect(not bad, "every band contains its goal; descriptive entries say 'no goal'",
+           "".join(m + "\n" for m in bad))
+    # The check's control: a copy whose first goal-bearing band excludes its goal is refused.
+    victim = next(cid for cid, e in parse_entries(lines).items() if "goal" in e)
+    a, b = interval(parse_entries(lines)[victim]["goal"])
+    shrunk = (a + 1.0, a + 1.0) if math.isinf(b) else (b + 1.0, b + 2.0)
+    copy = edited(lines, victim, "full", "[%r, %r]" % shrunk)
+    expect(any(m.startswith(victim + ": full") for m in rule_violations(copy)),
+           "a band that excludes its goal (%s) is reported" % victim)
+
+
 def main(argv):
     if len(argv) != 5:
         sys.exit(__doc__)
     binary, bands, group, work = argv[1:]
     os.makedirs(work, exist_ok=True)
     lines = open(bands, encoding="utf-8").readlines()
+    check_rule(lines, work)
 
     code, err = run(binary, bands, group, os.path.join(work, "real"))
     expect(code == 0, "the real band file passes (exit %d)" % code, err)

@@ -1,14 +1,20 @@
-// Issue 16's heldout.* claims: both MuJoCo twins (data/models/paper_arm.yaml,
-// soft_arm.yaml; problems/mujoco_twin.h) through the held-out evaluation protocol
+// The heldout.* claims: both MuJoCo twins (data/models/paper_arm.yaml, soft_arm.yaml;
+// problems/mujoco_twin.h) through the held-out evaluation protocol
 // (problems/mujoco_protocol.h, docs/evaluation.md), scored only from what the CLI writes.
 //
-// Per arm: the twin writes its logs (training, calibration, and the evaluation runs on
-// their own seed); softdob_learn_psi runs Algorithm 1 on the training log; softdob_estimate
-// runs each evaluation log twice, with the nominal observer (eq. 11) and with the learned
-// one (eq. 14, the GP), each calibrated on the calibration log (its covariance.json then
-// reused); the events.csv and estimate.csv it writes are matched to the twin's true
-// contacts by time overlap (estimation/evaluation.h). No truth timing reaches the
+// Per arm, once: the twin writes the training log (the paper's 9 holds), the richer
+// protocol's training log (9 + K random holds of the training seed) and the calibration
+// log; softdob_learn_psi runs Algorithm 1 on each training log of the curve. Then per
+// evaluation seed (EvaluationSeeds(): all three in the full run, the first with --quick):
+// the twin writes the evaluation runs; softdob_estimate runs each with the nominal observer
+// (eq. 11), the learned one (eq. 14) with the richer protocol's GP (what README tells a user
+// to train), and the momentum observer, each calibrated on the calibration log; the paper's
+// 9 holds' GP runs on the holds (the gp_error claims). The events.csv and estimate.csv it
+// writes are matched to the twin's true contacts (estimation/evaluation.h). A claim is the
+// mean over the seeds, its per-seed values in results.json. No truth timing reaches the
 // estimator or the scoring of a localisation; no flag was chosen on these seeds.
+
+#include <glog/logging.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -104,12 +110,14 @@ const std::vector<std::string> kFreeRuns = {"holds", "motion", "table_no_contact
 
 // The learned observer's and the nominal observer's estimate runs of one arm.
 struct Config {
-  std::string name;  // "nominal", "learned"
+  std::string name;  // "nominal", "learned", "learned_paper", "momentum"
   std::vector<std::string> flags;
+  bool all_runs = true;  // false: the contact-free holds run only
 };
 
-// softdob_estimate on run `r` of an arm in configuration c, into DIR/est_C_R; the
-// covariance either calibrated (--calibration_log) or read (--covariance).
+// softdob_estimate on run `r` of an evaluation seed's folder in configuration c, into
+// SEED_DIR/est_C_R; the covariance either calibrated (--calibration_log) or read
+// (--covariance). The model is the arm's (the same file in every folder).
 void RunEstimate(const Arm& arm, const fs::path& dir, const Config& c, const std::string& r,
                  const std::string& covariance_flag, bool plot) {
   std::vector<std::string> args = {
@@ -122,15 +130,18 @@ void RunEstimate(const Arm& arm, const fs::path& dir, const Config& c, const std
   RunJob(SOFTDOB_ESTIMATE_BIN, args, dir / ("est_" + c.name + "_" + r + ".log"));
 }
 
-void RunEstimates(const Arm& arm, const fs::path& dir, const Context& ctx,
+// Every configuration on every run of one evaluation seed's folder; the covariance
+// calibrated once per configuration on the arm's calibration log (on the holds run's
+// job) and reused.
+void RunEstimates(const Arm& arm, const fs::path& arm_dir, const fs::path& dir, const Context& ctx,
                   const std::vector<Config>& configs) {
-  // The calibration once per configuration (on the holds run), its covariance reused.
   for (const Config& c : configs) {
-    RunEstimate(arm, dir, c, "holds", "--calibration_log=" + (dir / "calibration_log.csv").string(),
-                false);
+    RunEstimate(arm, dir, c, "holds",
+                "--calibration_log=" + (arm_dir / "calibration_log.csv").string(), false);
   }
   std::vector<std::pair<Config, std::string>> jobs;
   for (const Config& c : configs) {
+    if (!c.all_runs) continue;
     for (const auto& runs : {kContactRuns, kFreeRuns}) {
       for (const std::string& r : runs) {
         if (r != "holds") jobs.push_back({c, r});
@@ -139,7 +150,7 @@ void RunEstimates(const Arm& arm, const fs::path& dir, const Context& ctx,
   }
   ParallelFor(static_cast<int>(jobs.size()), ctx.threads, [&](int i) {
     const auto& [c, r] = jobs[i];
-    // One plot per arm (the learned observer on the pushes: README's held-out figures).
+    // One plot per seed (the learned observer on the pushes: README's held-out figures).
     RunEstimate(arm, dir, c, r,
                 "--covariance=" + (dir / ("est_" + c.name + "_holds") / "covariance.json").string(),
                 c.name == "learned" && r == "pushes");
@@ -275,30 +286,75 @@ double EvaluationCoverage(const fs::path& gp_file, const Model& model, const Csv
   return Median(per_hold);
 }
 
-// Algorithm 1 on the first 9 + K holds, the learned observer on the evaluation holds.
-CurvePoint RunCurvePoint(const Arm& arm, const fs::path& dir, const fs::path& rich, int K,
-                         const Model& model, const MujocoProtocolOptions& o) {
+// The GP of Algorithm 1 on the first 9 + K holds of the richer training log RICH/training_log.csv
+// (the training seed; K = 0: the paper's 9 holds, ARM_DIR/psi, trained by the caller).
+// Seed-independent: every evaluation seed uses the same GPs.
+fs::path TrainCurveGp(const Arm& arm, const fs::path& arm_dir, int K, const MujocoProtocolOptions& o) {
+  if (K == 0) return arm_dir / "psi" / "gp.yaml";
+  const fs::path rich = arm_dir / "rich";
   const fs::path k_dir = rich / ("holds_" + std::to_string(K));
   CutLog(rich / "training_log.csv", o.settle_time + (9 + K) * o.hold_time, k_dir / "training_log.csv");
-  RunLearnPsi(arm, dir, k_dir / "training_log.csv", k_dir / "psi", k_dir / "learn_psi.log");
-  std::vector<std::string> est = {"--model=" + (dir / "model.yaml").string(),
-                                  "--log=" + (dir / "holds_log.csv").string(),
-                                  "--out=" + (k_dir / "est").string(),
-                                  "--gamma0=" + std::to_string(arm.gamma0), "--point=3:1",
-                                  "--plots=false",
-                                  "--calibration_log=" + (dir / "calibration_log.csv").string()};
-  const std::vector<std::string> learned = LearnedFlags(arm, k_dir / "psi" / "gp.yaml");
-  est.insert(est.end(), learned.begin(), learned.end());
-  est.insert(est.end(), arm.common_flags.begin(), arm.common_flags.end());
-  RunJob(SOFTDOB_ESTIMATE_BIN, est, k_dir / "estimate.log");
+  RunLearnPsi(arm, arm_dir, k_dir / "training_log.csv", k_dir / "psi", k_dir / "learn_psi.log");
+  return k_dir / "psi" / "gp.yaml";
+}
+
+// How much of the GP's correction the learned observer applies at the evaluation holds: the
+// mean over outputs and over the scored samples (the second half of every hold, every 10th
+// sample) of the confidence gate g in [0, 1] (learned_observer.h, the CLI's default bounds;
+// 0: the nominal observer, 1: the full GP mean).
+double GateOpenFraction(const fs::path& gp_file, const Model& model, const CsvTable& holds,
+                        const MujocoProtocolOptions& o) {
+  learning::GpInputRecord record;
+  auto gp = std::make_shared<learning::MultiOutputGp>(learning::LoadGp(gp_file.string(), -1, -1, &record));
+  GpInputOptions inputs;
+  ApplyGpInputRecord(record, gp_file.string(), model.nq(), model.nu(), false, false, &inputs);
+  GpCorrection correction(gp, model.nq(), model.nu(), inputs);
+  const Eigen::VectorXd t = holds.Column("t");
+  const Eigen::MatrixXd Q = holds.Columns("q"), U = holds.Columns("u");
+  const std::vector<bool> scored = WindowMask(t, RestingWindows(o));
+  double sum = 0.0;
+  int count = 0;
+  Eigen::VectorXd mean, var;
+  for (Eigen::Index i = 0; i < t.size(); i += 10) {
+    if (!scored[i]) continue;
+    correction.CalcWithVariance(Q.row(i).transpose(), U.row(i).transpose(), &mean, &var);
+    for (int j = 0; j < model.nq(); ++j) sum += inputs.Gate(var[j], gp->prior_variance(j));
+    count += model.nq();
+  }
+  return count > 0 ? sum / count : 0.0;
+}
+
+// One point of the curve at one evaluation seed: the learned observer with the GP of
+// gp_file on the seed's holds (its estimate reused when `estimate` exists: the main learned
+// runs), against the nominal observer's.
+CurvePoint EvaluateCurvePoint(const Arm& arm, const fs::path& arm_dir, const fs::path& dir, int K,
+                              const fs::path& gp_file, fs::path estimate, const Model& model,
+                              const MujocoProtocolOptions& o, double* gate) {
+  if (estimate.empty()) {
+    const fs::path k_dir = dir / ("curve_" + std::to_string(K));
+    std::vector<std::string> est = {"--model=" + (arm_dir / "model.yaml").string(),
+                                    "--log=" + (dir / "holds_log.csv").string(),
+                                    "--out=" + (k_dir / "est").string(),
+                                    "--gamma0=" + std::to_string(arm.gamma0), "--point=3:1",
+                                    "--plots=false",
+                                    "--calibration_log=" + (arm_dir / "calibration_log.csv").string()};
+    const std::vector<std::string> learned = LearnedFlags(arm, gp_file);
+    est.insert(est.end(), learned.begin(), learned.end());
+    est.insert(est.end(), arm.common_flags.begin(), arm.common_flags.end());
+    EnsureWritableDir(k_dir.string());
+    RunJob(SOFTDOB_ESTIMATE_BIN, est, k_dir / "estimate.log");
+    estimate = k_dir / "est" / "estimate.csv";
+  }
+  const CsvTable holds = ReadCsv((dir / "holds_log.csv").string());
+  const fs::path nominal = dir / "est_nominal_holds" / "estimate.csv";
   CurvePoint c;
   c.random_holds = K;
-  c.error = EvaluateContactFree(ReadCsv((k_dir / "est" / "estimate.csv").string()), RestingWindows(o))
-                .mean_force_error;
-  c.worst = WorstHoldRatio(k_dir / "est" / "estimate.csv", dir / "est_nominal_holds" / "estimate.csv", o).worst;
-  const fs::path gp_file = k_dir / "psi" / "gp.yaml";
+  c.error = EvaluateContactFree(ReadCsv(estimate.string()), RestingWindows(o)).mean_force_error;
+  c.ratio = c.error / EvaluateContactFree(ReadCsv(nominal.string()), RestingWindows(o)).mean_force_error;
+  c.worst = WorstHoldRatio(estimate, nominal, o).worst;
   c.samples = learning::LoadGp(gp_file.string()).num_samples();
-  c.coverage = EvaluationCoverage(gp_file, model, ReadCsv((dir / "holds_log.csv").string()), o);
+  c.coverage = EvaluationCoverage(gp_file, model, holds, o);
+  *gate = GateOpenFraction(gp_file, model, holds, o);
   return c;
 }
 
@@ -311,7 +367,7 @@ void PlotTrainingCurve(const std::string& arm, const fs::path& csv, const fs::pa
   std::ostringstream s;
   s << GnuplotHeader(png.string(), 1000, 800) << "set termoption noenhanced\n"
     << "set multiplot layout 2,1 title '" << arm
-    << ": Algorithm 1 trained on the paper''s 9 holds plus K random holds, at 8 held-out holds'\n"
+    << ": Algorithm 1 trained on the paper''s 9 holds plus K random holds, at the held-out holds of every evaluation seed (mean)'\n"
     << "set datafile separator ','\nset key autotitle columnhead\nset logscale x 2\n"
     << "set xrange [7:100]\nset xlabel 'training holds (9 + K)'\nset grid\n"
     << "set ylabel 'tip-force error, learned / nominal'\nset yrange [0:*]\nset key top right\n"
@@ -330,8 +386,8 @@ void PlotTrainingCurve(const std::string& arm, const fs::path& csv, const fs::pa
 // Issue 19's in-sample measure (the paper's: 1.27 -> 0.07 N): the nominal and the learned
 // observer (with their calibrated covariance files) on the training log itself, the mean
 // tip-force error over the second half of each of its 9 holds, nominal over learned.
-double InSampleReduction(const Arm& arm, const fs::path& dir, const MujocoProtocolOptions& o,
-                         double* with, double* without) {
+double InSampleReduction(const Arm& arm, const fs::path& dir, const fs::path& cov_dir,
+                         const MujocoProtocolOptions& o, double* with, double* without) {
   TimeWindows holds;
   for (int k = 0; k < 9; ++k) {
     const double start = o.settle_time + k * o.hold_time;
@@ -343,7 +399,7 @@ double InSampleReduction(const Arm& arm, const fs::path& dir, const MujocoProtoc
                                      "--log=" + (dir / "training_log.csv").string(),
                                      "--out=" + out.string(), "--gamma0=" + std::to_string(arm.gamma0),
                                      "--point=3:1", "--plots=false",
-                                     "--covariance=" + (dir / (learned ? "est_learned_holds" : "est_nominal_holds") /
+                                     "--covariance=" + (cov_dir / (learned ? "est_learned_paper_holds" : "est_nominal_holds") /
                                                         "covariance.json").string()};
     const std::vector<std::string> observer =
         learned ? LearnedFlags(arm, dir / "psi" / "gp.yaml") : std::vector<std::string>{"--observer=constant"};
@@ -354,36 +410,6 @@ double InSampleReduction(const Arm& arm, const fs::path& dir, const MujocoProtoc
     *(learned ? with : without) = e;
   }
   return *without / *with;
-}
-
-// The curve: K = 0 (the paper's 9 holds: the main learned run) and every CurveHolds K;
-// DIR/rich/curve.csv and DIR/../../figures/heldout_ARM_training_curve.png.
-std::vector<CurvePoint> TrainingCurve(const Arm& arm, const MujocoTwin& twin, MujocoProtocolOptions o,
-                                      const fs::path& dir, const Context& ctx, double nominal_error,
-                                      double learned_error, double learned_worst) {
-  const std::vector<int> holds = CurveHolds(ctx.quick);
-  const fs::path rich = dir / "rich";
-  EnsureWritableDir(rich.string());
-  o.training_random_holds = holds.back();
-  WriteMujocoExperiments(twin, o, {"training"}, rich.string(), ctx.threads);
-  const Model& model = twin.nominal();
-  std::vector<CurvePoint> curve(holds.size() + 1);
-  curve[0] = {0, learning::LoadGp((dir / "psi" / "gp.yaml").string()).num_samples(), learned_error,
-              learned_error / nominal_error, learned_worst,
-              EvaluationCoverage(dir / "psi" / "gp.yaml", model, ReadCsv((dir / "holds_log.csv").string()), o)};
-  ParallelFor(static_cast<int>(holds.size()), ctx.threads, [&](int i) {
-    curve[i + 1] = RunCurvePoint(arm, dir, rich, holds[i], model, o);
-    curve[i + 1].ratio = curve[i + 1].error / nominal_error;
-  });
-  Eigen::MatrixXd table(curve.size(), 6);
-  for (size_t i = 0; i < curve.size(); ++i) {
-    const CurvePoint& c = curve[i];
-    table.row(i) << c.random_holds, c.samples, c.error, c.ratio, c.worst, c.coverage;
-  }
-  WriteCsv((rich / "curve.csv").string(),
-           {"random_holds", "samples", "error_N", "ratio", "worst_hold_ratio", "coverage"}, table);
-  PlotTrainingCurve(arm.name, rich / "curve.csv", fs::path(ctx.out) / "figures");
-  return curve;
 }
 
 // The event-level claims of one configuration; infix "" (the learned observer, the full
@@ -429,96 +455,223 @@ void AddEventClaims(const std::string& arm, const std::string& infix, const std:
                   base + ": median cosine between the localised force and the true one at the event's peak."});
 }
 
-std::vector<Claim> ArmClaims(const Arm& arm, const Context& ctx) {
-  const std::string model_file = std::string(SOFTDOB_SOURCE_DIR) + "/data/models/" + arm.name + ".yaml";
-  const fs::path dir = fs::path(ctx.out) / "heldout" / arm.name;
+// The contact-free evaluation runs and the contact runs, written per evaluation seed.
+const std::vector<std::string> kEvaluationRuns = {"holds", "motion", "pushes", "pole",
+                                                  "table_no_contact", "table_contact"};
+
+// The seed-independent part of an arm: its folder, model and protocol, the GPs of the
+// training curve (K = 0 first: the paper's 9 holds; the last: the richer protocol's) and
+// the configurations softdob_estimate runs.
+struct ArmSetup {
+  fs::path dir;
+  MujocoProtocolOptions o;
+  std::vector<int> curve_holds;
+  std::vector<fs::path> curve_gps;
+  std::vector<Config> configs;
+};
+
+// What one evaluation seed gives: its claims (the same ids in the same order for every
+// seed), its points of the training curve and their gates.
+struct SeedResult {
+  std::vector<Claim> claims;
+  std::vector<CurvePoint> curve;
+  std::vector<double> gates;
+};
+
+// The training curve at one seed; the main runs' estimates are reused for K = 0 (the
+// learned_paper configuration) and the largest K (the learned one).
+void EvaluateCurve(const Arm& arm, const ArmSetup& a, const fs::path& dir, const Model& model,
+                   const MujocoProtocolOptions& o, const Context& ctx, SeedResult* r) {
+  const size_t n = a.curve_holds.size();
+  r->curve.resize(n);
+  r->gates.resize(n);
+  ParallelFor(static_cast<int>(n), ctx.threads, [&](int i) {
+    fs::path reuse;
+    if (i == 0) reuse = dir / "est_learned_paper_holds" / "estimate.csv";
+    if (i + 1 == static_cast<int>(n)) reuse = dir / "est_learned_holds" / "estimate.csv";
+    r->curve[i] = EvaluateCurvePoint(arm, a.dir, dir, a.curve_holds[i], a.curve_gps[i], reuse, model,
+                                     o, &r->gates[i]);
+  });
+}
+
+// The GP claims of one seed: the paper's 9 holds, the richer protocol, coverage and gates.
+void AddGpClaims(const std::string& arm, const SeedResult& r, const Scores& nominal,
+                 const MujocoProtocolOptions& o, std::vector<Claim>* claims) {
+  const CurvePoint& paper = r.curve.front();
+  const CurvePoint& rich = r.curve.back();
+  const std::string p = "heldout." + arm + ".";
+  const std::string rich_how = "the GP of Algorithm 1 trained on the paper's 9 holds plus " +
+                               std::to_string(rich.random_holds) + " random holds (training seed; " +
+                               std::to_string(rich.samples) + " steady states)";
+  claims->push_back({p + "gp_error_without", "1.27 N (paper, in-sample)", nominal.resting.mean_force_error, "N",
+                     "Mean ||f_hat|| at the tip (--point=3:1) over the second half of " + std::to_string(o.eval_holds) +
+                         " contact-free random holds (evaluation seed), nominal observer."});
+  claims->push_back({p + "gp_error_with", "0.07 N (paper, in-sample)", paper.error, "N",
+                     "The same with the GP of Algorithm 1 trained on the paper's 9 holds (training seed)."});
+  claims->push_back({p + "gp_error_ratio", "(issue 19: <= 1.1 with the paper's 9 holds)", paper.ratio, "1",
+                     "gp_error_with / gp_error_without: the GP of the paper's 9 training holds, confidence-gated "
+                     "(softdob_estimate's default, learned_observer.h), at the held-out holds. While "
+                     "gp_gate_open_fraction is ~0 the learned observer IS the nominal one and this is 1 by construction."});
+  claims->push_back({p + "gp_error_worst_hold_ratio", "(issue 19: <= 1.1 at every held-out posture)", paper.worst, "1",
+                     "The largest per-hold ratio of the mean tip-force error, learned (9 holds) over nominal, over the "
+                     "held-out holds (second half of each)."});
+  claims->push_back({p + "gp_gate_open_fraction", "(not in the paper)", r.gates.front(), "1",
+                     "Mean confidence gate g (0: the nominal observer, 1: the GP's full mean; learned_observer.h) over "
+                     "outputs and the scored samples of the held-out holds, GP of the paper's 9 holds."});
+  claims->push_back({p + "gp_error_ratio_rich", "(issue 19: <= 0.5 after a richer training protocol)", rich.ratio, "1",
+                     "The mean contact-free tip-force error at the held-out holds with " + rich_how +
+                         " (the learned configuration of the event claims), over the nominal observer's (" +
+                         Fmt(rich.error) + " N / " + Fmt(nominal.resting.mean_force_error) +
+                         " N). The curve over K: DIR/heldout/" + arm + "/rich/curve.csv, figures/heldout_" + arm +
+                         "_training_curve.png."});
+  claims->push_back({p + "gp_error_worst_hold_ratio_rich", "(issue 19: never above 1.1)", rich.worst, "1",
+                     "The largest per-hold ratio of the same, over the held-out holds."});
+  claims->push_back({p + "gp_gate_open_fraction_rich", "(not in the paper)", r.gates.back(), "1",
+                     "The mean gate as gp_gate_open_fraction, for " + rich_how + "."});
+  claims->push_back({p + "gp_coverage", "(issue 19: the coverage report)", paper.coverage, "length scales",
+                     "How far the held-out holds are from the training data of the paper's 9 holds: the median over "
+                     "holds of the median over outputs of the distance from the hold's GP input to the nearest "
+                     "training input, in each output's own length scales (GpCorrection::CalcCoverage)."});
+  claims->push_back({p + "gp_coverage_rich", "(issue 19: the coverage report)", rich.coverage, "length scales",
+                     "The same for " + rich_how + "."});
+}
+
+// One evaluation seed of an arm: its runs, every configuration on them, and its claims.
+SeedResult RunSeed(const Arm& arm, const MujocoTwin& twin, const ArmSetup& a, uint64_t seed,
+                   const Context& ctx) {
+  MujocoProtocolOptions o = a.o;
+  o.eval_seed = seed;
+  const fs::path dir = a.dir / ("seed_" + std::to_string(seed));
   EnsureWritableDir(dir.string());
-  const Model model = ReadModelFile(model_file);
-  const MujocoTwin twin(model, ReadMujocoTruthOptions(model_file, model.num_segments()));
-  MujocoProtocolOptions o = ReadMujocoProtocolOptions(model_file);
-  if (ctx.quick) o = o.Quick();
   const std::vector<MujocoRunSummary> runs =
-      WriteMujocoExperiments(twin, o, MujocoExperimentNames(), dir.string(), ctx.threads);
+      WriteMujocoExperiments(twin, o, kEvaluationRuns, dir.string(), ctx.threads);
   double simulated = 0.0, cpu = 0.0;
-  for (const MujocoRunSummary& r : runs) {
-    simulated += r.duration;
-    cpu += r.cpu_seconds;
+  for (const MujocoRunSummary& s : runs) {
+    simulated += s.duration;
+    cpu += s.cpu_seconds;
   }
-  RunLearnPsi(arm, dir, dir / "training_log.csv", dir / "psi", dir / "learn_psi.log");
-  const std::vector<std::string> gp_flags = LearnedFlags(arm, dir / "psi" / "gp.yaml");
-  // The full-dynamics momentum observer (issue 18) with its default velocity filter (50 rad/s).
-  const std::vector<Config> configs = {{"nominal", {"--observer=constant"}},
-                                       {"learned", gp_flags},
-                                       {"momentum", {"--observer=momentum"}}};
-  RunEstimates(arm, dir, ctx, configs);
+  RunEstimates(arm, a.dir, dir, ctx, a.configs);
   EvaluationOptions eo;
   eo.min_true_force = 0.5 * o.push_force_min;
   const Scores nominal = ScoreConfig(dir, "nominal", o, eo);
   const Scores learned = ScoreConfig(dir, "learned", o, eo);
   const Scores momentum = ScoreConfig(dir, "momentum", o, eo);
+  SeedResult r;
+  EvaluateCurve(arm, a, dir, twin.nominal(), o, ctx, &r);
   std::string flags;
   for (const std::string& f : arm.common_flags) flags += " " + f;
   const std::string gamma = "--gamma0=" + Fmt(arm.gamma0);
-  std::vector<Claim> claims;
-  AddEventClaims(arm.name, "", "Learned observer (softdob_estimate --observer=learned --gp, " + gamma + flags + ", calibrated):",
-                 learned, &claims);
+  AddEventClaims(arm.name, "",
+                 "Learned observer (softdob_estimate --observer=learned --gp, the GP of Algorithm 1 on the paper's 9 "
+                 "holds plus " + std::to_string(a.curve_holds.back()) + " random holds, the training README recommends; " +
+                     gamma + flags + ", calibrated):",
+                 learned, &r.claims);
   AddEventClaims(arm.name, ".nominal", "Nominal observer (softdob_estimate --observer=constant " + gamma + flags + ", calibrated):",
-                 nominal, &claims);
+                 nominal, &r.claims);
   AddEventClaims(arm.name, ".momentum",
                  "Full-dynamics momentum observer on model (1) (softdob_estimate --observer=momentum " +
                      gamma + flags + ", qd from the filtered derivative of q at 50 rad/s, calibrated):",
-                 momentum, &claims);
-  claims.push_back({"heldout." + arm.name + ".gp_error_without", "1.27 N (paper, in-sample)",
-                    nominal.resting.mean_force_error, "N",
-                    "Mean ||f_hat|| at the tip (--point=3:1) over the second half of " + std::to_string(o.eval_holds) +
-                        " contact-free random holds (evaluation seed), nominal observer."});
-  claims.push_back({"heldout." + arm.name + ".gp_error_with", "0.07 N (paper, in-sample)",
-                    learned.resting.mean_force_error, "N",
-                    "The same with the GP of Algorithm 1 trained on the paper's 9 holds (training seed)."});
-  const HoldRatio worst = WorstHoldRatio(dir / "est_learned_holds" / "estimate.csv",
-                                         dir / "est_nominal_holds" / "estimate.csv", o);
-  claims.push_back({"heldout." + arm.name + ".gp_error_ratio", "(issue 19: <= 1.1 with the paper's 9 holds)",
-                    learned.resting.mean_force_error / nominal.resting.mean_force_error, "1",
-                    "heldout." + arm.name + ".gp_error_with / gp_error_without: the GP of the paper's 9 training holds, "
-                    "confidence-gated (softdob_estimate's default, learned_observer.h), at the held-out holds."});
-  claims.push_back({"heldout." + arm.name + ".gp_error_worst_hold_ratio", "(issue 19: <= 1.1 at every held-out posture)",
-                    worst.worst, "1",
-                    "The largest per-hold ratio of the mean tip-force error, learned over nominal, over the " +
-                        std::to_string(worst.holds) + " held-out holds (second half of each), at hold " +
-                        std::to_string(worst.hold) + "."});
+                 momentum, &r.claims);
+  AddGpClaims(arm.name, r, nominal, o, &r.claims);
+  r.claims.push_back({"heldout." + arm.name + ".realtime_factor", "(issue 16: >= 10)",
+                      cpu > 0 ? simulated / cpu : 0.0, "1",
+                      "Arm seconds simulated per CPU second by the MuJoCo twin over the evaluation runs (" +
+                          Fmt(simulated) + " s of arm time; each run on one thread, the mocap inverse map included; "
+                          "CPU, not wall, time so that a shared machine's load does not move it)."});
+  return r;
+}
+
+// The claims of several seeds as one: the mean of each claim's per-seed values (every seed
+// gives the same ids in the same order), the values and their range in the note.
+std::vector<Claim> MergeSeeds(const std::vector<SeedResult>& results, const std::vector<uint64_t>& seeds) {
+  std::vector<Claim> merged = results.front().claims;
+  std::string names;
+  for (uint64_t s : seeds) names += (names.empty() ? "" : ", ") + std::to_string(s);
+  for (size_t i = 0; i < merged.size(); ++i) {
+    Claim& c = merged[i];
+    for (const SeedResult& r : results) {
+      CHECK_EQ(r.claims.at(i).id, c.id);
+      c.per_seed.push_back(r.claims[i].value);
+    }
+    c.value = Mean(c.per_seed);
+    std::string values;
+    for (double v : c.per_seed) values += (values.empty() ? "" : ", ") + Fmt(v);
+    c.note = "Mean over the evaluation seeds " + names + " (per seed: " + values + "); at seed " +
+             std::to_string(seeds.front()) + ": " + c.note;
+  }
+  return merged;
+}
+
+// curve.csv (the mean over seeds of every point) and the training-curve figure.
+void WriteCurve(const Arm& arm, const ArmSetup& a, const std::vector<SeedResult>& results, const Context& ctx) {
+  const size_t n = a.curve_holds.size();
+  Eigen::MatrixXd table = Eigen::MatrixXd::Zero(n, 7);
+  for (const SeedResult& r : results) {
+    for (size_t i = 0; i < n; ++i) {
+      const CurvePoint& c = r.curve[i];
+      Eigen::RowVectorXd row(7);
+      row << c.random_holds, c.samples, c.error, c.ratio, c.worst, c.coverage, r.gates[i];
+      table.row(i) += row / double(results.size());
+    }
+  }
+  const fs::path rich = a.dir / "rich";
+  WriteCsv((rich / "curve.csv").string(),
+           {"random_holds", "samples", "error_N", "ratio", "worst_hold_ratio", "coverage", "gate"}, table);
+  PlotTrainingCurve(arm.name, rich / "curve.csv", fs::path(ctx.out) / "figures");
+}
+
+std::vector<uint64_t> HeldoutSeeds(const Context& ctx) {
+  if (!ctx.heldout_seeds.empty()) return ctx.heldout_seeds;
+  const std::vector<uint64_t> seeds = EvaluationSeeds();
+  return ctx.quick ? std::vector<uint64_t>{seeds.front()} : seeds;
+}
+
+std::vector<Claim> ArmClaims(const Arm& arm, const Context& ctx) {
+  const std::string model_file = std::string(SOFTDOB_SOURCE_DIR) + "/data/models/" + arm.name + ".yaml";
+  ArmSetup a;
+  a.dir = fs::path(ctx.out) / "heldout" / arm.name;
+  EnsureWritableDir(a.dir.string());
+  const Model model = ReadModelFile(model_file);
+  const MujocoTwin twin(model, ReadMujocoTruthOptions(model_file, model.num_segments()));
+  a.o = ReadMujocoProtocolOptions(model_file);
+  if (ctx.quick) a.o = a.o.Quick();
+  // Seed-independent: training (the paper's 9 holds, and the richer protocol's log, whose
+  // beginnings are the curve's logs), calibration, and every GP.
+  WriteMujocoExperiments(twin, a.o, {"training", "calibration"}, a.dir.string(), ctx.threads);
+  MujocoProtocolOptions rich = a.o;
+  rich.training_random_holds = CurveHolds(ctx.quick).back();
+  EnsureWritableDir((a.dir / "rich").string());
+  WriteMujocoExperiments(twin, rich, {"training"}, (a.dir / "rich").string(), ctx.threads);
+  RunLearnPsi(arm, a.dir, a.dir / "training_log.csv", a.dir / "psi", a.dir / "learn_psi.log");
+  a.curve_holds = {0};
+  for (int K : CurveHolds(ctx.quick)) a.curve_holds.push_back(K);
+  a.curve_gps.resize(a.curve_holds.size());
+  ParallelFor(static_cast<int>(a.curve_holds.size()), ctx.threads,
+              [&](int i) { a.curve_gps[i] = TrainCurveGp(arm, a.dir, a.curve_holds[i], a.o); });
+  // The learned configuration is the richer protocol's GP (what README tells a user to
+  // train); the paper's 9 holds' GP runs on the holds only (the gp_error claims).
+  a.configs = {{"nominal", {"--observer=constant"}},
+               {"learned", LearnedFlags(arm, a.curve_gps.back())},
+               {"learned_paper", LearnedFlags(arm, a.curve_gps.front()), false},
+               {"momentum", {"--observer=momentum"}}};
+  const std::vector<uint64_t> seeds = HeldoutSeeds(ctx);
+  std::vector<SeedResult> results;
+  for (uint64_t seed : seeds) results.push_back(RunSeed(arm, twin, a, seed, ctx));
+  // README's held-out figure: the learned observer on the first seed's pushes.
+  const fs::path figures = fs::path(ctx.out) / "figures";
+  fs::create_directories(figures);
+  fs::copy_file(a.dir / ("seed_" + std::to_string(seeds.front())) / "est_learned_pushes" / "estimate.png",
+                figures / ("heldout_" + arm.name + "_pushes.png"), fs::copy_options::overwrite_existing);
+  WriteCurve(arm, a, results, ctx);
+  std::vector<Claim> claims = MergeSeeds(results, seeds);
   double in_with = 0.0, in_without = 0.0;
-  const double in_sample = InSampleReduction(arm, dir, o, &in_with, &in_without);
+  const double in_sample =
+      InSampleReduction(arm, a.dir, a.dir / ("seed_" + std::to_string(seeds.front())), a.o, &in_with, &in_without);
   claims.push_back({"heldout." + arm.name + ".gp_error_insample_reduction",
                     "18x (paper: 1.27 -> 0.07 N, in-sample); issue 19: >= 10", in_sample, "1",
                     "In-sample, the paper's measure: the mean contact-free tip-force error over the second half "
-                    "of the 9 training holds, nominal observer over the learned one (their GP, gated), " +
-                        Fmt(in_without) + " N / " + Fmt(in_with) + " N."});
-  const std::vector<CurvePoint> curve =
-      TrainingCurve(arm, twin, o, dir, ctx, nominal.resting.mean_force_error,
-                    learned.resting.mean_force_error, worst.worst);
-  const CurvePoint& rich = curve.back();
-  const std::string rich_how = "the GP of Algorithm 1 trained on the paper's 9 holds plus " +
-                               std::to_string(rich.random_holds) + " random holds (training seed; " +
-                               std::to_string(rich.samples) + " steady states)";
-  claims.push_back({"heldout." + arm.name + ".gp_error_ratio_rich", "(issue 19: <= 0.5 after a richer training protocol)",
-                    rich.ratio, "1",
-                    "The mean contact-free tip-force error at the held-out holds with " + rich_how +
-                        ", over the nominal observer's (" + Fmt(rich.error) + " N / " +
-                        Fmt(nominal.resting.mean_force_error) + " N). The curve over K: DIR/heldout/" + arm.name +
-                        "/rich/curve.csv, figures/heldout_" + arm.name + "_training_curve.png."});
-  claims.push_back({"heldout." + arm.name + ".gp_error_worst_hold_ratio_rich", "(issue 19: never above 1.1)",
-                    rich.worst, "1", "The largest per-hold ratio of the same, over the held-out holds."});
-  claims.push_back({"heldout." + arm.name + ".gp_coverage", "(issue 19: the coverage report)", curve[0].coverage,
-                    "length scales",
-                    "How far the held-out holds are from the training data of the paper's 9 holds: the median over "
-                    "holds of the median over outputs of the distance from the hold's GP input to the nearest "
-                    "training input, in each output's own length scales (GpCorrection::CalcCoverage)."});
-  claims.push_back({"heldout." + arm.name + ".gp_coverage_rich", "(issue 19: the coverage report)", rich.coverage,
-                    "length scales", "The same for " + rich_how + "."});
-  claims.push_back({"heldout." + arm.name + ".realtime_factor", "(issue 16: >= 10)",
-                    cpu > 0 ? simulated / cpu : 0.0, "1",
-                    "Arm seconds simulated per CPU second by the MuJoCo twin (" + Fmt(simulated) +
-                        " s of arm time; each run on one thread, the mocap inverse map included; CPU, not wall, time so that a shared machine's load does not move it)."});
+                    "of the 9 training holds, nominal observer over the learned one (the GP of those 9 holds, gated), " +
+                        Fmt(in_without) + " N / " + Fmt(in_with) + " N (no evaluation seed)."});
   return claims;
 }
 
