@@ -7,6 +7,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "model_two_logs.h"
 #include "problems/csv_table.h"
@@ -23,6 +26,56 @@ int RunTool(const std::string& args) {
                           ::testing::TempDir() + "/ident_cli.out 2>&1";
   const int rc = std::system(cmd.c_str());
   return WEXITSTATUS(rc);
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Runs the tool with stdout and stderr to separate files; returns the exit code.
+int RunToolSplit(const std::string& args, std::string* out, std::string* err) {
+  const std::string o = ::testing::TempDir() + "/ident_cli_split.out";
+  const std::string e = ::testing::TempDir() + "/ident_cli_split.err";
+  const std::string cmd = std::string(SOFTDOB_IDENTIFY_BIN) + " " + args + " >" + o + " 2>" + e;
+  const int rc = std::system(cmd.c_str());
+  *out = ReadFile(o);
+  *err = ReadFile(e);
+  return WEXITSTATUS(rc);
+}
+
+int CountLines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+// The iteration tables Ceres prints with --verbose (stdout), in order: per table the rows'
+// (iteration, tr_ratio). Without priors the first table is the statics stage's solve.
+std::vector<std::vector<std::pair<int, double>>> CeresTables(const std::string& out) {
+  std::vector<std::vector<std::pair<int, double>>> tables;
+  std::istringstream in(out);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("iter ", 0) == 0 && line.find("tr_ratio") != std::string::npos) {
+      tables.emplace_back();
+      continue;
+    }
+    std::istringstream f(line);
+    int iter = 0;
+    double cost = 0, change = 0, gradient = 0, step = 0, ratio = 0;
+    if (!tables.empty() && f >> iter >> cost >> change >> gradient >> step >> ratio) {
+      tables.back().emplace_back(iter, ratio);
+    }
+  }
+  return tables;
+}
+
+// Ceres' unsuccessful steps of one table, counted by its own rule: a step is accepted when
+// its tr_ratio (the relative decrease) exceeds min_relative_decrease, 1e-3 by default (not
+// set in identify.cc); iteration 0 is the start, not a step.
+int UnsuccessfulSteps(const std::vector<std::pair<int, double>>& table) {
+  int n = 0;
+  for (const auto& [iter, ratio] : table) n += iter > 0 && !(ratio > 1e-3);
+  return n;
 }
 
 TEST(IdentifyCli, WritesModelAndSummary) {
@@ -49,9 +102,10 @@ TEST(IdentifyCli, WritesModelAndSummary) {
   WriteCsv(csv, LogColumns(6, 6), LogTable(log));
   const std::string model = ::testing::TempDir() + "/ident_cli_init.yaml";
   WriteModelFile(model, init);
-  ASSERT_EQ(RunTool("--model=" + model + " --logs=" + csv + " --out=" + dir +
-                    " --rest_threshold=1e-8 --transients=false"),
-            0);
+  const std::string args = "--model=" + model + " --logs=" + csv + " --out=" + dir +
+                           " --rest_threshold=1e-8 --transients=false";
+  std::string out, err;
+  ASSERT_EQ(RunToolSplit(args + " --verbose", &out, &err), 0) << err;
   const Model id = ReadModelFile(dir + "/model.yaml");
   for (int i = 0; i < 6; ++i) {
     EXPECT_NEAR(id.stiffness(i, i), truth.stiffness(i, i), 1e-5 * truth.stiffness(i, i));
@@ -64,8 +118,14 @@ TEST(IdentifyCli, WritesModelAndSummary) {
   // log's halves: each parameter's two values).
   EXPECT_TRUE(j["parameters"][0]["std_error_sandwich"].is_number()) << j["parameters"][0];
   EXPECT_EQ(j["stages"][0]["sandwich_groups"].get<int>(), 4);
-  EXPECT_GE(j["stages"][0]["rejected_steps"].get<int>(), 0);
-  EXPECT_LE(j["stages"][0]["rejected_steps"].get<int>(), j["stages"][0]["iterations"].get<int>());
+  // iterations and rejected_steps are the statics solve's, as Ceres' own table records
+  // them (catches another count written, e.g. the successful steps, or a constant): from
+  // this start (stiffness 3 for 2.5-5) every step is accepted, 0 rejected.
+  const auto tables = CeresTables(out);
+  ASSERT_GE(tables.size(), 1u) << out;
+  EXPECT_EQ(j["stages"][0]["iterations"].get<int>(), tables[0].back().first) << out;
+  EXPECT_EQ(j["stages"][0]["rejected_steps"].get<int>(), UnsuccessfulSteps(tables[0])) << out;
+  EXPECT_EQ(j["stages"][0]["rejected_steps"].get<int>(), 0) << out;
   EXPECT_TRUE(j["consistency_groups"].is_string());
   EXPECT_EQ(j["parameters"][0]["consistency"]["group_values"].size(), 2u) << j["parameters"][0];
   EXPECT_LT(j["stages"][0]["rms_after"].get<double>(), j["stages"][0]["rms_before"].get<double>());
@@ -80,6 +140,29 @@ TEST(IdentifyCli, WritesModelAndSummary) {
   EXPECT_EQ(j2["options"]["prior_default_sd"].get<double>(), 0.3);
   EXPECT_EQ(j2["parameters"][0]["prior"]["sd"].get<double>(), 0.3);
   EXPECT_DOUBLE_EQ(j2["parameters"][0]["prior"]["value"].get<double>(), init.stiffness(0, 0));
+  // A start 60-120x too stiff (300 for 2.5-5): the first Gauss-Newton steps in ln k
+  // overshoot and Ceres rejects them (6 measured) before converging to the truth. The
+  // count is > 0 and Ceres' own (catches a count that is always 0).
+  Model far = init;
+  far.stiffness = 300.0 * Eigen::MatrixXd::Identity(6, 6);
+  const std::string far_model = ::testing::TempDir() + "/ident_cli_far.yaml";
+  WriteModelFile(far_model, far);
+  ASSERT_EQ(RunToolSplit("--model=" + far_model + " --logs=" + csv + " --out=" + dir +
+                             " --rest_threshold=1e-8 --transients=false --verbose",
+                         &out, &err),
+            0)
+      << err;
+  std::ifstream f3(dir + "/summary.json");
+  const nlohmann::json j3 = nlohmann::json::parse(f3);
+  const auto far_tables = CeresTables(out);
+  ASSERT_GE(far_tables.size(), 1u) << out;
+  EXPECT_EQ(j3["stages"][0]["iterations"].get<int>(), far_tables[0].back().first) << out;
+  EXPECT_EQ(j3["stages"][0]["rejected_steps"].get<int>(), UnsuccessfulSteps(far_tables[0])) << out;
+  EXPECT_GT(j3["stages"][0]["rejected_steps"].get<int>(), 0) << out;
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(ReadModelFile(dir + "/model.yaml").stiffness(i, i), truth.stiffness(i, i),
+                1e-5 * truth.stiffness(i, i));
+  }
 }
 
 // A full-dynamics damping fit whose simulated transients diverge (2 RK4 substeps per
@@ -111,26 +194,6 @@ TEST(IdentifyCli, DivergedFullDynamicsIsBadInputNotACrash) {
   ss << out.rdbuf();
   EXPECT_NE(ss.str().find("--substeps"), std::string::npos) << ss.str();
 }
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// Runs the tool with stdout and stderr to separate files; returns the exit code.
-int RunToolSplit(const std::string& args, std::string* out, std::string* err) {
-  const std::string o = ::testing::TempDir() + "/ident_cli_split.out";
-  const std::string e = ::testing::TempDir() + "/ident_cli_split.err";
-  const std::string cmd = std::string(SOFTDOB_IDENTIFY_BIN) + " " + args + " >" + o + " 2>" + e;
-  const int rc = std::system(cmd.c_str());
-  *out = ReadFile(o);
-  *err = ReadFile(e);
-  return WEXITSTATUS(rc);
-}
-
-int CountLines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
 // Quiet by default: a noisy model-(2) log (0.1 mm), an initial model whose damping is
 // 1/300 of the truth, so that its simulated transients diverge (the stage's rms_before)
