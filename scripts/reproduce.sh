@@ -11,6 +11,10 @@
 #                                   (scripts/results_table.py check, what CI does) that
 #                                   README.md's table equals results_full.json's and that the
 #                                   quick run has the same claim ids, all inside their bands
+#   scripts/reproduce.sh --rescore  after a change of bands.yaml only: checks the committed
+#                                   results_full.json against it again (softdob_reproduce
+#                                   --rescore: the same values, bands and goals anew) and
+#                                   rewrites it and README.md's table; no run
 #   scripts/reproduce.sh --benchmarks
 #                                   the full run, then the Google Benchmark suites
 #                                   (scripts/benchmark_tables.py run, a few minutes more):
@@ -26,6 +30,14 @@ benchmarks=0
 "$root/scripts/install_deps.sh"
 "$root/scripts/build.sh" softdob_reproduce softdob_simulate softdob_estimate
 rep="$build/benchmarks/estimation/reproduce/softdob_reproduce"
+if [ "${1:-}" = "--rescore" ]; then
+  full_json="$root/benchmarks/reproduce/results_full.json"
+  "$rep" --rescore="$full_json" --out="$root/out/reproduce-rescore"
+  cp "$root/out/reproduce-rescore/results.json" "$full_json"
+  python3 "$root/scripts/results_table.py" update "$root/README.md" "$full_json"
+  python3 "$root/scripts/results_table.py" check "$root/README.md" "$full_json"
+  exit 0
+fi
 if [ $quick = 1 ]; then
   out="$root/out/reproduce-quick"
   "$rep" --quick --out="$out"

@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -37,6 +38,9 @@ DEFINE_string(heldout_seeds, "",
               "Comma-separated evaluation seeds of the heldout group (default: its evaluation "
               "seeds, docs/evaluation.md; the first only with --quick). For trying a change on "
               "the tuning seeds 303,404,505: a run with other seeds is not a result.");
+DEFINE_string(rescore, "",
+              "A results.json to check again against --bands instead of running (the same "
+              "values, notes and run; bands, goals and violations anew): after a band change.");
 DEFINE_string(bands, SOFTDOB_SOURCE_DIR "/benchmarks/reproduce/bands.yaml",
               "The pass bands of the claims (YAML; default: the source tree's file).");
 
@@ -179,21 +183,72 @@ std::vector<uint64_t> ParseSeeds(const std::string& text) {
   return seeds;
 }
 
+// A results.json's run and claims (--rescore): the values, notes and per-seed values as
+// the run wrote them; its bands are not read (the band file gives them anew). Throws
+// InputError naming the file and the field.
+std::vector<Claim> ReadResults(const std::string& path, Context* ctx, double* wall) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "", "cannot open the results file");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, 0, "", std::string("not JSON: ") + e.what());
+  }
+  std::vector<Claim> claims;
+  std::string field = "quick";
+  try {
+    ctx->quick = j.at("quick").get<bool>();
+    field = "seed";
+    ctx->seed = j.at("seed").get<uint64_t>();
+    field = "threads";
+    ctx->threads = j.at("threads").get<int>();
+    field = "wall_seconds";
+    *wall = j.at("wall_seconds").get<double>();
+    field = "only";
+    FLAGS_only = j.at("only").get<std::string>();
+    field = "heldout_seeds";
+    FLAGS_heldout_seeds = j.value("heldout_seeds", std::string());
+    for (size_t i = 0; i < j.at("claims").size(); ++i) {
+      const nlohmann::json& c = j["claims"][i];
+      field = "claims[" + std::to_string(i) + "]";
+      Claim claim{c.at("id").get<std::string>(), c.at("paper").get<std::string>(),
+                  c.at("value").is_null() ? std::nan("") : c.at("value").get<double>(),
+                  c.at("unit").get<std::string>(), c.at("note").get<std::string>()};
+      for (const nlohmann::json& v : c.value("per_seed", nlohmann::json::array())) {
+        claim.per_seed.push_back(v.is_null() ? std::nan("") : v.get<double>());
+      }
+      claims.push_back(claim);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, 0, field, std::string("expected softdob_reproduce's results.json: ") + e.what());
+  }
+  FLAGS_quick = ctx->quick;
+  return claims;
+}
+
 int Run() {
   if (FLAGS_out.empty()) throw InputError("", 0, "--out", "an output folder is required");
   // Read first: a malformed band file is bad input (exit 2) before minutes of running.
   const std::map<std::string, BandEntry> bands = ReadBandFile(FLAGS_bands);
-  EnsureWritableDir(FLAGS_out);
   Context ctx;
-  ctx.quick = FLAGS_quick;
-  ctx.threads = FLAGS_threads > 0 ? FLAGS_threads
-                                  : std::max(1u, std::thread::hardware_concurrency());
-  ctx.seed = FLAGS_seed;
-  ctx.out = FLAGS_out;
-  ctx.heldout_seeds = ParseSeeds(FLAGS_heldout_seeds);
-  const auto start = std::chrono::steady_clock::now();
-  const std::vector<Claim> claims = RunGroups(ctx);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  double wall = 0.0;
+  std::vector<Claim> claims;
+  if (!FLAGS_rescore.empty()) {
+    claims = ReadResults(FLAGS_rescore, &ctx, &wall);
+    EnsureWritableDir(FLAGS_out);
+  } else {
+    EnsureWritableDir(FLAGS_out);
+    ctx.quick = FLAGS_quick;
+    ctx.threads = FLAGS_threads > 0 ? FLAGS_threads
+                                    : std::max(1u, std::thread::hardware_concurrency());
+    ctx.seed = FLAGS_seed;
+    ctx.out = FLAGS_out;
+    ctx.heldout_seeds = ParseSeeds(FLAGS_heldout_seeds);
+    const auto start = std::chrono::steady_clock::now();
+    claims = RunGroups(ctx);
+    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
   // Stale entries only in a run of all groups: --only produces a subset of the ids.
   const std::vector<BandViolation> violations =
       CheckBands(claims, bands, ctx.quick, /*check_stale=*/FLAGS_only.empty());
@@ -202,7 +257,8 @@ int Run() {
                   ResultsJson(ctx, wall, claims, bands, violations).dump(2) + "\n");
   WriteFileAtomic((dir / "results.md").string(),
                   ResultsMarkdown(ctx, wall, claims, bands, violations));
-  std::cout << "softdob_reproduce: " << claims.size() << " claims in " << wall << " s; wrote "
+  std::cout << "softdob_reproduce: " << claims.size() << " claims in " << wall << " s"
+            << (FLAGS_rescore.empty() ? "" : " (rescored from " + FLAGS_rescore + ")") << "; wrote "
             << (dir / "results.json").string() << ", results.md\n";
   const char* kind = ctx.quick ? "quick" : "full";
   for (const BandViolation& v : violations) {
@@ -224,7 +280,8 @@ int main(int argc, char** argv) {
       argc, argv, "softdob_reproduce",
       "Reproduce the paper's claims with the real code and check them against their bands.\n"
       "  softdob_reproduce --out=DIR [--quick] [--threads=N] [--seed=S] [--only=GROUP]\n"
-      "                    [--bands=FILE]\n"
+      "                    [--heldout_seeds=S1,S2,..] [--bands=FILE]\n"
+      "  softdob_reproduce --rescore=RESULTS.json --out=DIR [--bands=FILE]\n"
       "Writes DIR/results.json and DIR/results.md (one entry per claim: id, paper, value, "
       "unit, note, band, in_band; and the violations). Exit 1 when a claim is outside its "
       "band (or has none, or a band names an id the run did not produce); 2 for a malformed "
