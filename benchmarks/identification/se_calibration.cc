@@ -6,10 +6,13 @@
 // (identification/identify.h 3, 3b).
 //
 //   ident_se_calibration --model=data/models/soft_arm.yaml --repeats=8 [--rest_threshold=2e-3]
-//       [--run=training --random_holds=9 --reseed_inputs]
+//       [--run=training --random_holds=9 --reseed_inputs] [--seed_offset=0]
 //
-// Prints one row per parameter and the medians over parameters of spread / SE. With R
-// repeats a spread is uncertain by about 1 / sqrt(2 (R - 1)) (25 % at R = 8).
+// Prints one row per parameter, the medians over parameters of spread / SE and, per kind
+// (stiffness, damping) and SE, the median and the worst factor max(ratio, 1 / ratio) (the
+// ident.se_calibration.soft_arm.* claims). With R repeats a spread is uncertain by about
+// 1 / sqrt(2 (R - 1)) (25 % at R = 8). The default seeds are a tuning range; the claims
+// score offset 200 (se_calibration::kEvaluationOffset), which is not for choosing anything.
 #include <gflags/gflags.h>
 #include <glog/logging.h>
 
@@ -37,7 +40,7 @@ DEFINE_bool(reseed_inputs, false,
 DEFINE_int32(threads, 1, "Repeats run in parallel on this many threads.");
 DEFINE_int32(seed_offset, 0,
              "Repeat r draws from seeds seed_offset + r (noise) and 1000 + seed_offset + r "
-             "(inputs): 0 is softdob_reproduce's claim, another value a fresh range of logs.");
+             "(inputs): 0 and 100 are tuning ranges, 200 softdob_reproduce's evaluation range.");
 
 namespace softdob {
 namespace {
@@ -68,18 +71,26 @@ int Run() {
   for (size_t k = 0; k < r.fit_seconds.size(); ++k) {
     std::cerr << "repeat " << k + 1 << ": " << r.fit_seconds[k] << " s\n";
   }
-  std::printf("%-34s %12s %12s %12s %12s %9s %9s\n", "parameter", "mean", "spread",
-              "classic se", "sandwich se", "sp/cl", "sp/sw");
+  std::printf("%-34s %12s %12s %12s %12s %9s %9s %9s\n", "parameter", "mean", "spread",
+              "classic se", "sandwich se", "sw sd/sw", "sp/cl", "sp/sw");
   for (const auto& row : r.rows) {
-    std::printf("%-34s %12.5g %12.4g %12.4g %12.4g %9.3g %9.3g%s\n", row.name.c_str(), row.mean,
-                row.spread, row.classic, row.sandwich, row.spread / row.classic,
-                row.spread / row.sandwich,
+    std::printf("%-34s %12.5g %12.4g %12.4g %12.4g %9.3g %9.3g %9.3g%s\n", row.name.c_str(),
+                row.mean, row.spread, row.classic, row.sandwich, row.sandwich_sd / row.sandwich,
+                row.spread / row.classic, row.spread / row.sandwich,
                 row.identifiable ? "" : "  (not identifiable in some repeat: left out)");
   }
   std::printf("median spread / classic se: %.3g over %d parameters\n", r.median_classic,
               r.classic_count);
   std::printf("median spread / sandwich se: %.3g over %d parameters\n", r.median_sandwich,
               r.sandwich_count);
+  for (const char* kind : {"stiffness.", "damping."}) {
+    for (bool sandwich : {true, false}) {
+      const se_calibration::KindSummary k = se_calibration::SummariseKind(r, kind, sandwich);
+      std::printf("%s* spread / %s se: median %.3g, worst factor %.3g (%s, ratio %.3g) over %d\n",
+                  kind, sandwich ? "sandwich" : "classic", k.median, k.worst,
+                  k.worst_name.c_str(), k.worst_ratio, k.count);
+    }
+  }
   return 0;
 }
 

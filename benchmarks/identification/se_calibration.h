@@ -6,7 +6,7 @@
 // defaults plus the rest threshold); per parameter the spread of the estimates (sample
 // standard deviation over the repeats) over the mean reported standard error, classic and
 // sandwich (identification/identify.h 3, 3b). Shared by ident_se_calibration and
-// softdob_reproduce's ident group (ident.se_calibration.soft_arm).
+// softdob_reproduce's ident group (ident.se_calibration.soft_arm.*).
 //
 // What is reseeded: repeat r (1..R) always draws the motion-capture noise from seed r;
 // with reseed_inputs also the log's random inputs from seed 1000 + r (training_seed of the
@@ -41,16 +41,21 @@ struct Options {
   bool full_dynamics = false;
   bool quick_protocol = false;  // the protocol's Quick() variant
   // Repeat r draws from seeds seed_offset + r (mocap noise) and 1000 + seed_offset + r
-  // (inputs): 0 gives the claim's seeds, another offset a fresh range of logs.
+  // (inputs). 200 is the identification evaluation range, the claims' (kEvaluationOffset);
+  // 0 and 100 are tuning ranges (0 chose the experiment, 100 was looked at after).
   int seed_offset = 0;
   // Runs fn(r) for r in [0, repeats) (default: in order on this thread); fn writes only
   // its own slot.
   std::function<void(int, const std::function<void(int)>&)> parallel_for;
 };
 
+// The claims' seed offset (Options::seed_offset): a range no experiment was chosen on.
+constexpr int kEvaluationOffset = 200;
+
 struct Row {
   std::string name;
   double mean = 0, spread = 0, classic = 0, sandwich = 0;  // classic, sandwich: mean SE
+  double sandwich_sd = 0;    // sample sd of the reported sandwich SE over the repeats
   bool identifiable = true;  // in every repeat, with a finite classic SE
 };
 
@@ -66,6 +71,35 @@ inline double MedianOf(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// spread / mean SE over the identifiable rows of one kind (names starting with prefix,
+// "damping." or "stiffness."), for the sandwich or the classic SE: their median and the
+// worst factor max(ratio, 1 / ratio), so that an SE too small and one too large count alike.
+struct KindSummary {
+  int count = 0;
+  double median = NAN, worst = NAN;
+  std::string worst_name;    // the parameter of the worst factor (up to its first space)
+  double worst_ratio = NAN;  // its spread / SE: > 1 the SE is too small, < 1 too large
+};
+
+inline KindSummary SummariseKind(const Result& res, const std::string& prefix, bool sandwich) {
+  KindSummary k;
+  std::vector<double> ratios;
+  for (const Row& row : res.rows) {
+    const double ratio = row.spread / (sandwich ? row.sandwich : row.classic);
+    if (row.name.rfind(prefix, 0) != 0 || !row.identifiable || !std::isfinite(ratio)) continue;
+    ratios.push_back(ratio);
+    const double factor = std::max(ratio, 1.0 / ratio);
+    if (!(factor <= k.worst)) {  // also the first (worst is NaN)
+      k.worst = factor;
+      k.worst_ratio = ratio;
+      k.worst_name = row.name.substr(0, row.name.find(' '));
+    }
+  }
+  k.count = static_cast<int>(ratios.size());
+  k.median = MedianOf(ratios);
+  return k;
 }
 
 // The log of repeat r (1-based).
@@ -136,9 +170,14 @@ inline Result Experiment::Summarise(const std::vector<IdentificationResult>& fit
       row.sandwich += p.std_error_sandwich / n;
       row.mean += p.value / n;
     }
-    double var = 0;
+    double var = 0, sandwich_var = 0;
     for (double x : v) var += (x - row.mean) * (x - row.mean) / (n - 1);
+    for (const IdentificationResult& f : fits) {
+      const double d = f.parameters[i].std_error_sandwich - row.sandwich;
+      sandwich_var += d * d / (n - 1);
+    }
     row.spread = std::sqrt(var);
+    row.sandwich_sd = std::sqrt(sandwich_var);
     res.rows.push_back(row);
     if (!row.identifiable) continue;
     classic_ratio.push_back(row.spread / row.classic);

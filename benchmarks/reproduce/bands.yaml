@@ -61,10 +61,29 @@ ident.full_dynamics_cost_ratio.soft_arm:
   full: [1, 10]
   quick: [1.18, 2.94]
   why: "full: goal (issue 21: <= 10x), met: 3.62 and 3.67 in two runs, 3.87 in session 12 on a fresh machine (116 s training log, 5 iterations; 3.58-3.68 in identification_benchmark's CostRatio; 8.3-8.9 before session 11); lower 1: the full fit never costs less than model (2)'s. Quick: measured 1.94, 1.97 and 2.00 on the log's first 32 s (model (2) needs 2.1 s there, 19 iterations), band 0.6x .. 1.5x. A CPU-time ratio: machine-dependent, another machine may leave the band without a code change"
-ident.se_calibration.soft_arm:
+ident.se_calibration.soft_arm.damping_median:
+  goal: [0.5, 2]
   full: [0.5, 2]
   quick: [0.5, 2]
-  why: "goal (issue 21: spread across seeded repeats of the log within [0.5, 2] x the reported error, the median over the 12 parameters), for the sandwich error, met: 0.979 (full, 16 repeats, each spread +- 18 %) / 1.11 (quick, 6 repeats of 5 holds, +- 32 %); the classic error gives 1.34 / 1.43 as a median but 4-8x too small for the dampings"
+  why: "goal (issue 21: spread across seeded repeats of the log within [0.5, 2] x the reported error), for the sandwich error's median over the 6 dampings, met on the identification evaluation range (offset 200): 1.129 (full, 16 repeats, each spread +- 18 %) / 1.426 (quick, 6 repeats of 5 holds, +- 32 %); the tuning ranges gave 0.919 (offset 0) and 1.08 (offset 100)"
+ident.se_calibration.soft_arm.damping_worst:
+  goal: [1, 1.725]
+  full: [1, 3.096]
+  quick: [1, 3.536]
+  why: "goal: the largest max(spread / SE, SE / spread) over the 6 dampings (sandwich) within 1.725, the factor F with P(1/F <= s / sigma <= F) = 1 - 0.05 / 6 for a sample sd of R = 16 normal draws (chi2(15)), so a calibrated SE passes with >= 95 % whatever the dampings' correlation (at R = 6, the quick run's, F = 3.12); the mean sandwich's own scatter (per-repeat sd 10-60 % of it on the tuning ranges, so 2-15 % for the mean of 16) is left out, which would widen F to about 2 for the noisiest row. Not met: 2.948 (full: damping.q0, the sandwich 2.9x too large; segments 1-2 along gravity, biased by model (2)'s missing inertia) / 3.367 (quick, damping.q0 again, above even R = 6's 3.12); band the hull of the goal and measured + 5 % (the seeds fix the value; Ceres and round-off); tuning ranges: 5.21 (offset 0, damping.q0), 4.53 (offset 100, damping.q2)"
+ident.se_calibration.soft_arm.stiffness_worst:
+  goal: [1, 1.725]
+  full: [1, 1.725]
+  quick: [1, 2.259]
+  why: "goal: as damping_worst's (the largest max(spread / SE, SE / spread) over the 6 stiffnesses, sandwich, within 1.725, a calibrated SE's 95 % factor at R = 16), met: 1.553 (full, stiffness.q3, the SE too small); quick 2.151 (stiffness.q4, too small) is within R = 6's allowance 3.12 but not the goal, band the hull of the goal and measured + 5 %; tuning ranges 1.12 (offset 0), 1.41 (offset 100); the classic SE gives 5.4 (full, stiffness.q5 too large)"
+ident.se_calibration.soft_arm.classic_damping_median:
+  full: [4.541, 5.019]
+  quick: [5.132, 5.672]
+  why: "measured, no goal (descriptive: the classic SE, which the old all-parameter median of 1.33 (full) let pass, is too small for the dampings): median spread / classic SE over the 6 dampings 4.780 (full) / 5.402 (quick) on the evaluation range, +- 5 % (the seeds fix it); tuning ranges 4.25 (offset 0), 3.88 (offset 100)"
+ident.se_calibration.soft_arm.classic_damping_worst:
+  full: [10.79, 11.93]
+  quick: [13.80, 15.25]
+  why: "measured, no goal (descriptive): the classic SE's worst max(spread / SE, SE / spread) over the 6 dampings, 11.36 (full, damping.q0 too small) / 14.52 (quick, damping.q2 too small) on the evaluation range, +- 5 %; tuning ranges 7.66 (offset 0), 7.67 (offset 100)"
 
 # --- observers (claims_observers.cc): the paper's Simulations 1 and 2, Theorem 1 ---------
 sim1.max_steady_state_error.constant:
