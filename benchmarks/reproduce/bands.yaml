@@ -54,13 +54,15 @@ localise.force_ratio:
 
 # --- ident (claims_ident.cc): issue 21, standard errors and the full-dynamics cost ----
 ident.full_dynamics_cost_ratio.paper_arm:
+  goal: [1, 10]
   full: [1, 10]
-  quick: [3.06, 7.65]
-  why: "full: goal (issue 21: <= 10x), met since session 11: 8.43 and 8.52 in two runs, 8.58 in session 12 on a fresh machine of the same kind (full, 60 s log: SDIRK2 at 2 steps per sample, 5 Gauss-Newton iterations, 0 rejected, against model (2)'s 6), 8.1-9.1 (median 8.2) in identification_benchmark's CostRatio on the same machine, so the margin is 10-20 %; it was 33 with the whole state Jacobian held over 10 samples (22 iterations); lower 1: the full fit never costs less than model (2)'s. Quick: measured 5.09, 5.12 and 5.19 (its first 15 s: 11 iterations, 5 rejected, most in the first window, which has no sample before it to measure its start velocity), band 0.6x .. 1.5x. A CPU-time ratio, so machine-dependent (cache, vector units, compiler): another machine may leave the band without a code change"
+  quick: [1, 10]
+  why: "goal (issue 21: <= 10x; lower 1: the full fit never costs less than model (2)'s), met in both runs, so both bands are the goal (the quick band was measured 0.6x .. 1.5x before the band rule); this session, with other builds on the 2 cores: 7.44 and 8.56 (full), 7.12 and 5.23 (quick). Full: met since session 11: 8.43 and 8.52 in two runs, 8.58 in session 12 on a fresh machine of the same kind (full, 60 s log: SDIRK2 at 2 steps per sample, 5 Gauss-Newton iterations, 0 rejected, against model (2)'s 6), 8.1-9.1 (median 8.2) in identification_benchmark's CostRatio on the same machine, so the margin is 10-20 %; it was 33 with the whole state Jacobian held over 10 samples (22 iterations); lower 1: the full fit never costs less than model (2)'s. Quick: measured 5.09, 5.12 and 5.19 (its first 15 s: 11 iterations, 5 rejected, most in the first window, which has no sample before it to measure its start velocity), band 0.6x .. 1.5x. A CPU-time ratio, so machine-dependent (cache, vector units, compiler): another machine may leave the band without a code change"
 ident.full_dynamics_cost_ratio.soft_arm:
+  goal: [1, 10]
   full: [1, 10]
-  quick: [1.18, 2.94]
-  why: "full: goal (issue 21: <= 10x), met: 3.62 and 3.67 in two runs, 3.87 in session 12 on a fresh machine (116 s training log, 5 iterations; 3.58-3.68 in identification_benchmark's CostRatio; 8.3-8.9 before session 11); lower 1: the full fit never costs less than model (2)'s. Quick: measured 1.94, 1.97 and 2.00 on the log's first 32 s (model (2) needs 2.1 s there, 19 iterations), band 0.6x .. 1.5x. A CPU-time ratio: machine-dependent, another machine may leave the band without a code change"
+  quick: [1, 10]
+  why: "goal (issue 21: <= 10x; lower 1 as for the paper arm), met in both runs, so both bands are the goal (the quick band was measured 0.6x .. 1.5x before the band rule); this session, with other builds on the 2 cores: 3.46 and 3.89 (full), 2.04 and 1.93 (quick). Full: met: 3.62 and 3.67 in two runs, 3.87 in session 12 on a fresh machine (116 s training log, 5 iterations; 3.58-3.68 in identification_benchmark's CostRatio; 8.3-8.9 before session 11); lower 1: the full fit never costs less than model (2)'s. Quick: measured 1.94, 1.97 and 2.00 on the log's first 32 s (model (2) needs 2.1 s there, 19 iterations), band 0.6x .. 1.5x. A CPU-time ratio: machine-dependent, another machine may leave the band without a code change"
 ident.se_calibration.soft_arm.damping_median:
   goal: [0.5, 2]
   full: [0.5, 2]
@@ -161,15 +163,15 @@ twin.gp_error_with_insample_gated:
 ident.stiffness_rel_error:
   full: [0.02548, 0.02816]
   quick: [0.02548, 0.02816]
-  why: "measured 0.02682 (both runs) +- 5 % (Ceres, CVODE)"
+  why: "measured, no goal: 0.02682 (both runs) +- 5 % (Ceres, CVODE)"
 ident.actuation_rel_error:
   full: [0.02915, 0.03221]
   quick: [0.02915, 0.03221]
-  why: "measured 0.03068 (both runs) +- 5 %"
+  why: "measured, no goal: 0.03068 (both runs) +- 5 %"
 ident.damping_rel_error:
   full: [0.3138, 0.3468]
   quick: [0.3138, 0.3468]
-  why: "measured 0.3303 (both runs) +- 5 %: damping is weakly excited on the twin's protocol"
+  why: "measured, no goal: 0.3303 (both runs) +- 5 %: damping is weakly excited on the twin's protocol"
 twin.gp_error_without_identified:
   full: [0.0980, 0.1084]
   quick: [0.1191, 0.1316]
