@@ -18,39 +18,49 @@
 detect.false_alarm_rate:
   full: [0.001, 0.02]
   quick: [0, 0.03]
-  why: "nominal alpha = 1 %; measured 0.41 % (full, 30 postures) / 0 (quick, 6): the error is a bias per posture, so the rate moves by a factor ~2 between posture sets (README of benchmarks/reproduce) and is all-or-nothing over 6; band full 1/10 .. 2x nominal, quick <= 3x nominal (a covariance a few times too small gives more)"
+  why: "no goal (alpha = 1 % is the detector's setting; the claim reports the per-sample rate it gives, set by a few postures' bias, so no region is aimed at); nominal alpha = 1 %; measured 0.41 % (full, 30 postures) / 0 (quick, 6): the error is a bias per posture, so the rate moves by a factor ~2 between posture sets (README of benchmarks/reproduce) and is all-or-nothing over 6; band full 1/10 .. 2x nominal, quick <= 3x nominal (a covariance a few times too small gives more)"
 detect.false_events_per_min:
   full: [0, 2]
   quick: [0, 2]
-  why: "measured 0.67 (full: 4 events in 360 s) / 0 (quick, 72 s); bound 2 per minute, 3 Poisson sd above the full count (10 events), at most 2 events in the quick run"
+  why: "no goal; measured 0.67 (full: 4 events in 360 s) / 0 (quick, 72 s); bound 2 per minute, 3 Poisson sd above the full count (10 events), at most 2 events in the quick run"
 detect.nees_mean.contact_free:
   full: [7.667, 10.44]
   quick: [6.135, 12.41]
-  why: "goal: the 95 % band of the mean of n independent chi2(9) values, chi2(9n)/n quantiles, n = 36 (full) / 7 (quick) samples; met (8.44 / 7.54)"
+  goal: [7.667, 10.44]
+  why: "goal: the 95 % band of the mean of n independent chi2(9) values, chi2(9n)/n quantiles, n = 36 (full; the goal field) / 7 (quick, whose own goal band is the wider quick band); met (8.44 / 7.54, re-measured after the pole claims moved to the protocol: unchanged)"
 detect.nees_mean.constant_force:
   full: [6.761, 11.56]
   quick: [5.931, 12.70]
-  why: "goal: the chi2(9n)/n 95 % band, n = 12 (full) / 6 (quick); met (8.82 / 7.42)"
+  goal: [6.761, 11.56]
+  why: "goal: the chi2(9n)/n 95 % band, n = 12 (full; the goal field) / 6 (quick, whose own goal band is the wider quick band); met (8.82 / 7.42, unchanged)"
 detect.delay_s:
   full: [0.2, 0.53]
   quick: [0.2, 0.54]
-  why: "lower: the detector's 0.2 s minimum duration after the first exceedance (faster means the event logic broke); upper: measured median 0.415 s (full, 36 pushes of the evaluation pole sets 210-212) / 0.38 s (quick, 12, set 210) + 27 % / + 43 %, the margins of the bands on the former sets 0-2 (a tuning set since issue 18)"
+  why: "no goal; lower: the detector's 0.2 s minimum duration after the first exceedance (faster means the event logic broke); upper: measured median 0.415 s (full, the 36 pushes of the evaluation pole sets 210-212 detected by EvaluateEvents' rule) / 0.38 s (quick, 12, set 210) + 27 % / + 43 %, the margins of the bands on the former sets 0-2 (a tuning set since issue 18)"
 detect.pole_detection_rate:
   full: [1, 1]
   quick: [1, 1]
-  why: "paper: 100 %; met (36/36, 12/12 pushes overlapped by an event)"
+  goal: [1, 1]
+  why: "goal: the paper's 100 %; met: 36/36 (full, sets 210-212) / 12/12 (quick, set 210) pushes detected by EvaluateEvents' rule (an event starting in t_on - 0.2 s .. t_off, one per push; masked pushes not detected), 0 masked, 0 false events"
+detect.pole_masked_contacts:
+  full: [0, 0]
+  quick: [0, 0]
+  goal: [0, 0]
+  why: "goal: no push covered only by an earlier push's event (EvaluateEvents' masked, counted as not detected); met: 0 (full, 36 pushes) / 0 (quick, 12)"
 localise.segment_accuracy:
-  full: [0.97, 1]
+  full: [0.95, 1]
   quick: [0.9, 1]
-  why: "issue 8 aims >= 0.95, met on the evaluation pole sets 210-212 drawn after issue 18 (the former sets 0-2 informed the junction rule and the detector's baseline fix): measured 36/36 = 1 (full) / 11/12 = 0.917 (quick, set 210); the band allows one miss in the full run (35/36) and none more in the quick one"
+  goal: [0.95, 1]
+  why: "goal: issue 8's >= 0.95 (right segment over all pushes, a push not detected counts wrong); full: met, 36/36 = 1 on the evaluation pole sets 210-212 (drawn after issue 18; the former sets 0-2 informed the junction rule and the detector's baseline fix), so the band is the goal; quick: 11/12 = 0.917 (set 210), not met: [0.917 - margin, 1] with the margin allowing no second miss (10/12 = 0.833 fails)"
 localise.arc_error:
   full: [-.inf, 0.1]
   quick: [-.inf, 0.21]
-  why: "measured median 0.0644 (full, 36 pushes, sets 210-212) / 0.1415 (quick, 12, set 210) segment lengths + 50 %: segment-1 pushes are ambiguous along s, so the median of 12 jumps; a wrong segment costs >= 0.5"
+  why: "no goal; measured median 0.0644 (full, the 36 detected pushes, sets 210-212) / 0.1415 (quick, 12, set 210) segment lengths + 50 %: segment-1 pushes are ambiguous along s, so the median of 12 jumps; a wrong segment costs >= 0.5"
 localise.force_ratio:
-  full: [0.95, 1.05]
-  quick: [0.96, 1.07]
-  why: "a first-order observer's magnitude, ~1; measured 0.9993 (full, sets 210-212) / 1.0145 (quick, set 210), band measured +- 5 %"
+  full: [0.59, 1.15]
+  quick: [0.60, 1.15]
+  goal: [0.85, 1.15]
+  why: "goal [0.85, 1.15], not met: the raw ||f localised|| / ||f_true|| at the event's own peak (no lag correction from the true onset since the truth-timing review) is 0.6416 (full, median of the 6 unambiguous pushes with true ||f|| >= 0.05 N at the peak, sets 210-212) / 0.6542 (quick, 2, set 210): the observer has reached ~1 - exp(-0.5 x 2.1) = 0.65 by the release, where the events peak; band [measured - 0.05, 1.15] for both (one push more or less scored, as a peak falls a sample before or after the release, moves the median of 6 values in 0.58..0.69 by ~0.03)"
 
 # --- ident (claims_ident.cc): issue 21, standard errors and the full-dynamics cost ----
 ident.full_dynamics_cost_ratio.paper_arm:
@@ -139,27 +149,27 @@ tune.false_alarms:
 twin.gp_error_without:
   full: [0.0999, 0.1105]
   quick: [0.1229, 0.1358]
-  why: "measured 0.1052 N (full) / 0.1293 N (quick, 4 held-out holds) +- 5 % (GP hyperparameter search and CVODE)"
+  why: "no goal (the paper's 1.27 N is in-sample on the real arm: descriptive); measured 0.1052 N (full) / 0.1293 N (quick, 4 held-out holds) +- 5 % (GP hyperparameter search and CVODE)"
 twin.gp_error_with:
   full: [0.1042, 0.1152]
   quick: [0.1268, 0.1402]
-  why: "measured 0.1097 N (full) / 0.1335 N (quick) +- 5 %; the paper's 0.07 N is in-sample (see _insample); out of sample the GP does not help on the twin"
+  why: "no goal (descriptive, as .without); measured 0.1097 N (full) / 0.1335 N (quick) +- 5 %; the paper's 0.07 N is in-sample (see _insample); out of sample the GP does not help on the twin"
 twin.gp_error_without_insample:
   full: [0.1227, 0.1356]
   quick: [0.1227, 0.1356]
-  why: "measured 0.1291 N (both runs) +- 5 %"
+  why: "no goal (the paper's 1.27 N is descriptive on the twin); measured 0.1291 N (both runs) +- 5 %"
 twin.gp_error_with_insample:
   full: [0.01377, 0.01521]
   quick: [0.01377, 0.01521]
-  why: "measured 0.01449 N (both runs) +- 5 %; in-sample the GP removes 89 % of the error (paper: 0.07 of 1.27 N)"
+  why: "no goal (the paper's 0.07 N is descriptive on the twin); measured 0.01449 N (both runs) +- 5 %; in-sample the GP removes 89 % of the error (paper: 0.07 of 1.27 N)"
 twin.gp_error_with_gated:
   full: [0.1021, 0.1129]
   quick: [0.1229, 0.1358]
-  why: "measured 0.1075 N (full) / 0.1293 N (quick) +- 5 %, the twin's margins; issue 19's goal, <= 1.1 x twin.gp_error_without, is met (1.02 full, 1.00 quick; ungated 1.04 / 1.03): at the held-out holds the gate leaves nearly the nominal observer"
+  why: "no goal of its own value (issue 19's is a ratio to twin.gp_error_without, checked in the note); measured 0.1075 N (full) / 0.1293 N (quick) +- 5 %, the twin's margins; issue 19's goal, <= 1.1 x twin.gp_error_without, is met (1.02 full, 1.00 quick; ungated 1.04 / 1.03): at the held-out holds the gate leaves nearly the nominal observer"
 twin.gp_error_with_insample_gated:
   full: [0.01376, 0.0152]
   quick: [0.01376, 0.0152]
-  why: "measured 0.01448 N (both runs) +- 5 %; the gate keeps the in-sample gain (8.92 x, ungated 8.91 x); issue 19's goal of >= 10 x is not met, with or without the gate: the 9 single-sample targets carry the mocap noise through gamma0 D (README, noise priors)"
+  why: "no goal of its own value (issue 19's is a reduction ratio, in the note); measured 0.01448 N (both runs) +- 5 %; the gate keeps the in-sample gain (8.92 x, ungated 8.91 x); issue 19's goal of >= 10 x is not met, with or without the gate: the 9 single-sample targets carry the mocap noise through gamma0 D (README, noise priors)"
 ident.stiffness_rel_error:
   full: [0.02548, 0.02816]
   quick: [0.02548, 0.02816]
@@ -175,47 +185,50 @@ ident.damping_rel_error:
 twin.gp_error_without_identified:
   full: [0.0980, 0.1084]
   quick: [0.1191, 0.1316]
-  why: "measured 0.1032 N (full) / 0.1254 N (quick) +- 5 %"
+  why: "no goal; measured 0.1032 N (full) / 0.1254 N (quick) +- 5 %"
 twin.gp_error_with_identified:
   full: [0.1066, 0.1178]
   quick: [0.1300, 0.1437]
-  why: "measured 0.1122 N (full) / 0.1369 N (quick) +- 5 %"
+  why: "no goal; measured 0.1122 N (full) / 0.1369 N (quick) +- 5 %"
 twin.table.force_no_contact:
   full: [0.0248, 0.0274]
   quick: [0.0248, 0.0274]
-  why: "paper: converges to ~0; measured 0.02613 N (both runs) +- 5 %"
+  why: "no goal (the paper's 'converges to ~0' has no number); paper: converges to ~0; measured 0.02613 N (both runs) +- 5 %"
 twin.table.force_contact:
   full: [0.1025, 0.1133]
   quick: [0.1025, 0.1133]
-  why: "paper: clearly non-zero; measured 0.1079 N (both runs) +- 5 %, 4x force_no_contact"
+  why: "no goal (the paper's 'clearly non-zero' has no number); paper: clearly non-zero; measured 0.1079 N (both runs) +- 5 %, 4x force_no_contact"
 twin.table.direction:
   full: [0.98, 1]
   quick: [0.98, 1]
-  why: "y component of a unit vector, measured 0.9956 (both runs): the paper's -y in its mirrored frame (see the note); >= 0.98 is within 11 degrees of the axis"
+  goal: [0.98, 1]
+  why: "goal: the paper's direction along the y axis, within 11 degrees (met, so the band is the goal); y component of a unit vector, measured 0.9956 (both runs): the paper's -y in its mirrored frame (see the note); >= 0.98 is within 11 degrees of the axis"
 twin.pole.detection_rate:
   full: [1, 1]
   quick: [1, 1]
-  why: "paper: 100 %; met (measured 1)"
+  goal: [1, 1]
+  why: "goal: the paper's 100 %; met: 24/24 (full, evaluation pole sets 215, 216) / 12/12 (quick, set 215) pushes detected by EvaluateEvents' rule from the library estimator's own events, 0 masked"
 twin.pole.false_alarms:
   full: [0, 0]
   quick: [0, 0]
-  why: "goal, no false alarm; met (measured 0)"
+  goal: [0, 0]
+  why: "goal: no event overlapping no push; met: 0 (full, 2 sets) / 0 (quick, 1)"
 twin.pole.alignment_pos.mean:
-  full: [0.9253, 0.9631]
-  quick: [0.9272, 0.9651]
-  why: "paper 0.95; measured 0.9442 (full, 2 pole sets) / 0.9461 (quick, 1) +- 2 %"
+  full: [0.962, 1]
+  quick: [0.948, 0.987]
+  why: "no goal (the paper's 0.95 is over its contact samples: descriptive); measured 0.9816 (full, 7 scored pushes of sets 215, 216) / 0.9672 (quick, 4, set 215) +- 2 %, capped at 1: the cosine between the force localised at the event's own peak and the true force at that sample"
 twin.pole.alignment_pos.std:
-  full: [0.0903, 0.1103]
-  quick: [0.0823, 0.1006]
-  why: "paper 0.12; measured 0.1003 (full) / 0.0915 (quick) +- 10 % (a spread over ~1100 correlated samples moves more than a mean)"
+  full: [0.0313, 0.0521]
+  quick: [0.0471, 0.0786]
+  why: "no goal (paper 0.12, descriptive); measured 0.0417 (full, 7 pushes) / 0.0629 (quick, 4) +- 25 %: a spread of 4-7 per-push cosines, which one push more or less scored (a peak a sample after the release finds no true force) moves"
 twin.pole.alignment_neg.mean:
-  full: [0.9247, 0.9625]
-  quick: [0.9436, 0.9821]
-  why: "paper 0.92; measured 0.9436 (full) / 0.9628 (quick) +- 2 %"
+  full: [0.977, 1]
+  quick: [0.977, 1]
+  why: "no goal (the paper's 0.92 is descriptive); measured 0.9967 (full, 7 scored pushes) / 0.9971 (quick, 4) +- 2 %, capped at 1"
 twin.pole.alignment_neg.std:
-  full: [0.1105, 0.1351]
-  quick: [0.0679, 0.0830]
-  why: "paper 0.08; measured 0.1228 (full) / 0.0755 (quick) +- 10 %"
+  full: [0.00181, 0.00302]
+  quick: [0.00349, 0.00581]
+  why: "no goal (paper 0.08, descriptive); measured 0.002416 (full, 7 pushes) / 0.00465 (quick, 4) +- 25 %, as alignment_pos.std"
 theorem3.variance_ratio:
   full: [0.97, 1.03]
   quick: [0.95, 1.05]

@@ -21,9 +21,14 @@
 //  - localisation calibration: another pole set (set 100 + seed; its first 6 pushes in
 //    --quick) with known contact points: the localiser's chi-square scale near a junction
 //    (the junction rule), never one of the evaluated pole sets.
-// The pole pushes are scored from the detector's own events: an event is matched to a push
-// by the overlap of its [t_start, t_end] with the push's true contact interval and
-// localised at its own peak (as softdob_estimate does); the truth matches and scores only.
+// The pole pushes are scored from the detector's own events by the evaluation protocol's
+// EvaluateEvents (estimation/evaluation.h, as the held-out group scores softdob_estimate):
+// each event is localised at its own peak (as softdob_estimate does) and converted to the
+// events.csv fields; a push is detected when an event starts in its true contact interval
+// (t_on - 0.2 s <= t_start <= t_off, one event per push), masked (not detected) when only
+// an earlier event covers its onset; the force ratio is ||f localised|| / ||f_true|| at the
+// event's own peak sample. The truth matches and scores only: no true onset, release or
+// segment chooses a sample, a segment or a window.
 // Data in DIR/detect/*.csv.
 
 #include <glog/logging.h>
@@ -38,8 +43,11 @@
 #include "benchmarks/reproduce/claims.h"
 #include "estimation/contact_detector.h"
 #include "estimation/estimate_covariance.h"
+#include "estimation/estimator.h"
+#include "estimation/evaluation.h"
 #include "estimation/localisation.h"
 #include "estimation/twin_scenarios.h"
+#include "estimation/internal/estimate_report.h"
 #include "estimation/internal/twin_training.h"
 #include "problems/csv_table.h"
 #include "problems/kinematics.h"
@@ -126,49 +134,35 @@ void CollectNees(const Processed& p, const Eigen::VectorXd& t, const Eigen::Matr
   }
 }
 
-// A pole push matched to the detector's own events. The truth gives the push's contact
-// interval (the first and last samples of the push with true ||f_ext|| > kOnsetForce); it
-// is used only to match events to pushes and to score them, never to choose the sample
-// that is localised (that is the event's own peak, as softdob_estimate localises).
-struct PushMatch {
-  Eigen::Index k_on = -1, k_off = -1;  // true contact interval (-1: the pole never touched)
-  int ev = -1;          // the event whose [t_start, t_end] overlaps [t_on, t_off] longest
-  bool is_new = false;  // that event overlaps no earlier push's contact interval
-};
-
-bool Overlaps(const ContactEvent& c, double a, double b) { return c.t_start <= b && c.t_end >= a; }
-
-// pushes in time order (twin_scenarios.h); events as the detector declared them.
-std::vector<PushMatch> MatchPushes(const TwinLog& log, const std::vector<PoleEvent>& pushes,
-                                   const std::vector<ContactEvent>& events) {
-  std::vector<PushMatch> m(pushes.size());
+// The pushes of a pole set as the evaluation protocol's true contacts (evaluation.h): a
+// push's contact spans its first and last sample with true ||f_ext|| > kOnsetForce inside
+// its approach-to-retraction window, at the middle of the pushed segment (s = 0.5, as the
+// calibration's known point), force the mean over the contact's middle half. A push that
+// never touched gives no contact; push_of[i] is contact i's push.
+std::vector<TrueContact> PushContacts(const TwinLog& log, const std::vector<PoleEvent>& pushes,
+                                      std::vector<int>* push_of) {
+  std::vector<TrueContact> contacts;
+  push_of->clear();
   for (size_t e = 0; e < pushes.size(); ++e) {
+    Eigen::Index k_on = -1, k_off = -1;
     for (Eigen::Index k = RowAt(log.t, pushes[e].t_start); k <= RowAt(log.t, pushes[e].t_end); ++k) {
       if (log.f_ext.row(k).norm() <= kOnsetForce) continue;
-      if (m[e].k_on < 0) m[e].k_on = k;
-      m[e].k_off = k;
+      if (k_on < 0) k_on = k;
+      k_off = k;
     }
-    if (m[e].k_on < 0) continue;
-    const double a = log.t[m[e].k_on], b = log.t[m[e].k_off];
-    double longest = -1.0;
-    for (size_t i = 0; i < events.size(); ++i) {
-      if (!Overlaps(events[i], a, b)) continue;
-      const double overlap = std::min(events[i].t_end, b) - std::max(events[i].t_start, a);
-      if (overlap > longest) {
-        longest = overlap;
-        m[e].ev = static_cast<int>(i);
-      }
-    }
+    if (k_on < 0) continue;
+    TrueContact c;
+    c.t_on = log.t[k_on];
+    c.t_off = log.t[k_off];
+    c.segment = pushes[e].segment;
+    c.s = 0.5;
+    const Eigen::Index a = k_on + (k_off - k_on) / 4, b = k_off - (k_off - k_on) / 4;
+    c.force = log.f_ext.middleRows(a, b - a + 1).colwise().mean().transpose();
+    c.kind = "pole";
+    contacts.push_back(c);
+    push_of->push_back(static_cast<int>(e));
   }
-  for (size_t e = 0; e < pushes.size(); ++e) {
-    if (m[e].ev < 0) continue;
-    const ContactEvent& c = events[m[e].ev];
-    m[e].is_new = true;
-    for (size_t j = 0; j < e; ++j) {
-      if (m[j].k_on >= 0 && Overlaps(c, log.t[m[j].k_on], log.t[m[j].k_off])) m[e].is_new = false;
-    }
-  }
-  return m;
+  return contacts;
 }
 
 // The noise covariance of an event's contact part ContactTau(): the posture's bias (model
@@ -177,6 +171,48 @@ std::vector<PushMatch> MatchPushes(const TwinLog& log, const std::vector<PoleEve
 Eigen::MatrixXd ContactNoise(const ContactEvent& ev, const TauCovarianceModel& cm) {
   const double d = ev.decay_to_peak;
   return (1.0 + d * d) * 0.5 * kTwinGamma * cm.noise_intensity;
+}
+
+// Every event of the detector localised at its OWN peak (the contact part ContactTau() at
+// q(t_peak), as softdob_estimate localises an event when it ends; no truth is read), or,
+// without a localiser, not localised.
+std::vector<LocalisedEvent> LocaliseEvents(const std::vector<ContactEvent>& events,
+                                           const ContactLocaliser* localiser,
+                                           const TauCovarianceModel& cm) {
+  std::vector<LocalisedEvent> out;
+  for (const ContactEvent& ev : events) {
+    LocalisedEvent le;
+    le.event = ev;
+    le.contact_cov = ContactNoise(ev, cm);
+    if (localiser) {
+      le.localisation = localiser->Localise(ev.peak_q, ev.ContactTau(), le.contact_cov);
+      le.localised = true;
+    }
+    out.push_back(le);
+  }
+  return out;
+}
+
+// One pole set through the evaluation protocol: its pushes as true contacts, the detector's
+// localised events as events.csv would hold them (ScoredEventsOf), scored by EvaluateEvents
+// (events start in a contact when t_on - 0.2 s <= t_start <= t_off, one event per contact;
+// a contact covered only by an earlier event is masked, not detected; force ratio and
+// direction at the truth sample of the event's own peak). The truth matches and scores only.
+struct ScoredSet {
+  std::vector<TrueContact> contacts;
+  std::vector<int> push_of;  // contact -> push
+  std::vector<LocalisedEvent> events;
+  Evaluation eval;
+};
+ScoredSet ScoreSet(const TwinLog& log, const PoleExperiment& exp,
+                   const std::vector<ContactEvent>& events, const ContactLocaliser* localiser,
+                   const TauCovarianceModel& cm) {
+  ScoredSet s;
+  s.contacts = PushContacts(log, exp.events, &s.push_of);
+  s.events = LocaliseEvents(events, localiser, cm);
+  s.eval = EvaluateEvents(s.contacts, ScoredEventsOf(s.events, localiser != nullptr), log.t,
+                          log.f_ext);
+  return s;
 }
 
 // The pole experiments' data for the detection-delay and localisation claims.
@@ -194,101 +230,91 @@ struct PoleData {
 };
 
 // The junction rule's chi-square scale (localisation.h) from the calibration pole set only:
-// each push detected by an event of its own (matched as in the evaluation and overlapping
-// no earlier push), that event's contact part at its peak as the evaluation localises it,
-// the known point the middle of the pushed segment.
+// each push detected by the protocol's rule (ScoreSet, not localised), that event's contact
+// part at its peak as the evaluation localises it, the known point the middle of the pushed
+// segment.
 ContactChi2Calibration CalibrateJunctionScale(const PoleData& d) {
   const Processed p = RunEstimator(*d.nominal, d.gp, *d.calib_log, d.cm);
-  const std::vector<PushMatch> m = MatchPushes(*d.calib_log, d.calib->events, p.events);
+  const ScoredSet set = ScoreSet(*d.calib_log, *d.calib, p.events, nullptr, *d.cm);
   std::vector<KnownContact> known;
-  for (size_t e = 0; e < m.size(); ++e) {
-    if (m[e].ev < 0 || !m[e].is_new) continue;
-    const ContactEvent& ev = p.events[m[e].ev];
+  for (const EventMatch& m : set.eval.matches) {
+    if (m.status != MatchStatus::kDetected) continue;
+    const ContactEvent& ev = p.events[m.event];
     known.push_back({ev.peak_q, ev.ContactTau(), ContactNoise(ev, *d.cm),
-                     d.calib->events[e].segment - 1, 0.5});
+                     set.contacts[m.contact].segment - 1, 0.5});
   }
   return CalibrateContactChi2Scale(*d.nominal, known);
 }
 
-// The tallies of the pole evaluation.
+// The tallies of the pole evaluation (pushes that never touched: untouched; every other
+// push is a true contact of the protocol).
 struct PoleScores {
-  std::vector<double> delays, arc_err, arc_err_unamb, force_ratio;
-  int pushes = 0, untouched = 0, missed = 0, detected_new = 0, covered = 0, right_segment = 0,
-      ambiguous = 0, false_events = 0, right_by_seg[3] = {0, 0, 0}, n_by_seg[3] = {0, 0, 0};
+  Evaluation total;  // EvaluateEvents over the sets (Accumulate)
+  std::vector<double> force_ratio, force_ratio_all, arc_err_unamb;
+  int pushes = 0, untouched = 0, right_by_seg[3] = {0, 0, 0}, n_by_seg[3] = {0, 0, 0};
 };
 
-// Every evaluation push scored from its matched event (localised at the event's peak);
-// per push rows into DIR/detect/pole_localisation.csv.
+// DIR/detect/pole_localisation.csv's columns (status: 0 detected, 1 masked, 2 missed; the
+// event's columns NaN unless detected).
+std::vector<std::string> PoleColumns() {
+  return {"set", "push", "segment", "t_onset", "t_release", "status", "event", "t_detect",
+          "delay", "t_peak", "seg_hat", "s_hat", "f_hat0", "f_hat1", "f_hat2", "chi2",
+          "residual_N", "ambiguous", "f_true0", "f_true1", "f_true2", "force_ratio",
+          "direction_cosine"};
+}
+
+// Per push rows of DIR/detect/pole_localisation.csv, and the per-segment and unambiguous
+// tallies of one scored set.
+void TallySet(int set, const ScoredSet& ss, const TwinLog& log, const PoleExperiment& exp,
+              PoleScores* s, std::vector<std::vector<double>>* rows) {
+  const double nan = std::nan("");
+  for (const PoleEvent& push : exp.events) ++s->n_by_seg[push.segment - 1];
+  s->pushes += static_cast<int>(exp.events.size());
+  s->untouched += static_cast<int>(exp.events.size() - ss.contacts.size());
+  for (size_t c = 0; c < ss.contacts.size(); ++c) {
+    const EventMatch& m = ss.eval.matches[c];
+    const int seg = ss.contacts[c].segment - 1;
+    std::vector<double> row = {double(set), double(ss.push_of[c]), double(seg + 1),
+                               ss.contacts[c].t_on, exp.events[ss.push_of[c]].t_release,
+                               double(static_cast<int>(m.status))};
+    if (m.status != MatchStatus::kDetected) {  // not localised, counted as a wrong segment
+      row.resize(PoleColumns().size(), nan);
+      rows->push_back(row);
+      continue;
+    }
+    const LocalisedEvent& le = ss.events[m.event];
+    const Localisation& L = le.localisation;
+    s->right_by_seg[seg] += m.segment_hit;
+    if (!L.ambiguous) s->arc_err_unamb.push_back(m.arc_error);
+    if (m.force_scored) {
+      s->force_ratio_all.push_back(m.force_ratio);
+      if (!L.ambiguous) s->force_ratio.push_back(m.force_ratio);
+    }
+    const Eigen::Vector3d f_true = log.f_ext.row(RowAt(log.t, le.event.t_peak)).transpose();
+    for (double v : {double(m.event), le.event.t_detect, m.delay, le.event.t_peak,
+                     double(L.best.segment + 1), L.best.s, L.best.force.x(), L.best.force.y(),
+                     L.best.force.z(), L.best.chi2, L.best.residual_norm, double(L.ambiguous),
+                     f_true.x(), f_true.y(), f_true.z(), m.force_scored ? m.force_ratio : nan,
+                     m.force_scored ? m.direction_cosine : nan}) {
+      row.push_back(v);
+    }
+    rows->push_back(row);
+  }
+}
+
+// Every evaluation set scored by the protocol (ScoreSet); per push rows into
+// DIR/detect/pole_localisation.csv (status 0 detected, 1 masked, 2 missed).
 PoleScores ScorePoles(const PoleData& d, const ContactLocaliser& localiser) {
   PoleScores s;
-  const std::vector<std::string> cols = {
-      "set", "push", "segment", "t_onset", "t_release", "event", "t_detect", "delay", "t_peak",
-      "seg_hat", "s_hat", "f_hat0", "f_hat1", "f_hat2", "chi2", "residual_N", "ambiguous",
-      "f_true0", "f_true1", "f_true2"};
   std::vector<std::vector<double>> rows;
-  const double nan = std::nan("");
   for (size_t set = 0; set < d.sets.size(); ++set) {
     const TwinLog& log = *d.logs[set];
-    const PoleExperiment& exp = *d.sets[set];
     const Processed p = RunEstimator(*d.nominal, d.gp, log, d.cm);
-    const std::vector<PushMatch> match = MatchPushes(log, exp.events, p.events);
-    for (const ContactEvent& c : p.events) {
-      bool any = false;
-      for (const PushMatch& m : match) {
-        any = any || (m.k_on >= 0 && Overlaps(c, log.t[m.k_on], log.t[m.k_off]));
-      }
-      s.false_events += !any;
-    }
-    for (size_t e = 0; e < exp.events.size(); ++e) {
-      const PoleEvent& push = exp.events[e];
-      const PushMatch& m = match[e];
-      const int seg = push.segment - 1;
-      ++s.pushes;
-      ++s.n_by_seg[seg];
-      if (m.k_on < 0) {
-        ++s.untouched;
-        continue;
-      }
-      const double t_on = log.t[m.k_on];
-      std::vector<double> row = {double(set), double(e), double(push.segment), t_on, push.t_release};
-      if (m.ev < 0) {  // missed: not localised, counted as a wrong segment
-        ++s.missed;
-        row.resize(cols.size(), nan);
-        rows.push_back(row);
-        continue;
-      }
-      const ContactEvent& ev = p.events[m.ev];
-      double delay = nan;
-      if (m.is_new) {
-        ++s.detected_new;
-        delay = ev.t_detect - t_on;
-        s.delays.push_back(delay);
-      } else {
-        ++s.covered;
-      }
-      const Localisation L = localiser.Localise(ev.peak_q, ev.ContactTau(), ContactNoise(ev, *d.cm));
-      const bool right = L.best.segment == seg;
-      s.right_segment += right;
-      s.right_by_seg[seg] += right;
-      s.ambiguous += L.ambiguous;
-      const double err = std::abs(L.best.arc() - (seg + 0.5));
-      s.arc_err.push_back(err);
-      if (!L.ambiguous) s.arc_err_unamb.push_back(err);
-      const Eigen::Vector3d f_true = log.f_ext.row(RowAt(log.t, ev.t_peak)).transpose();
-      // A first-order observer has reached 1 - exp(-gamma (t_peak - t_on)) of a step by then.
-      const double reached = 1.0 - std::exp(-kTwinGamma * (ev.t_peak - t_on));
-      if (f_true.norm() > 0.05 && reached > 0.0 && !L.ambiguous) {
-        s.force_ratio.push_back(L.best.force.norm() / (reached * f_true.norm()));
-      }
-      for (double v : {double(m.ev), ev.t_detect, delay, ev.t_peak, double(L.best.segment + 1),
-                       L.best.s, L.best.force.x(), L.best.force.y(), L.best.force.z(), L.best.chi2,
-                       L.best.residual_norm, double(L.ambiguous), f_true.x(), f_true.y(),
-                       f_true.z()}) {
-        row.push_back(v);
-      }
-      rows.push_back(row);
-    }
+    const ScoredSet ss = ScoreSet(log, *d.sets[set], p.events, &localiser, *d.cm);
+    TallySet(static_cast<int>(set), ss, log, *d.sets[set], &s, &rows);
+    Accumulate(ss.eval, &s.total);
   }
+  const std::vector<std::string> cols = PoleColumns();
   Eigen::MatrixXd M(rows.size(), cols.size());
   for (size_t r = 0; r < rows.size(); ++r) {
     for (size_t c = 0; c < cols.size(); ++c) M(r, c) = rows[r][c];
@@ -297,7 +323,89 @@ PoleScores ScorePoles(const PoleData& d, const ContactLocaliser& localiser) {
   return s;
 }
 
-// detect.delay_s, detect.pole_detection_rate and the localise.* claims.
+// detect.delay_s, detect.pole_detection_rate, detect.pole_masked_contacts.
+void AppendDetectionClaims(const PoleScores& s, const std::string& pole_note,
+                           std::vector<Claim>* claims) {
+  const Evaluation& e = s.total;
+  const std::string counts =
+      std::to_string(e.detected) + "/" + std::to_string(s.pushes) + " pushes detected, " +
+      std::to_string(e.masked) + " masked (covered only by an event that began before t_on - "
+      "0.2 s: the observer's output of an earlier push still decaying), " +
+      std::to_string(e.contacts - e.detected - e.masked) + " missed, " +
+      std::to_string(s.untouched) + " never touched; " + std::to_string(e.false_events) +
+      " false events (overlapping no contact's window), " + std::to_string(e.extra_events) +
+      " extra (a second event in a contact). ";
+  claims->push_back({"detect.delay_s", "(the paper detects by eye)", Median(e.delays), "s",
+                     "Median of t_detect - true onset over the " + std::to_string(e.delays.size()) +
+                         " detected pushes. " + counts + pole_note});
+  claims->push_back({"detect.pole_detection_rate", "100 %",
+                     s.pushes ? double(e.detected) / s.pushes : 0.0, "1",
+                     "Detected pushes / pushes by EvaluateEvents' rule (evaluation.h, the "
+                     "held-out protocol's): an event starts in a push when t_on - 0.2 s <= "
+                     "t_start <= t_off, one event per push; a masked push is not detected. " +
+                         counts + pole_note});
+  claims->push_back({"detect.pole_masked_contacts", "(not in the paper)", double(e.masked), "1",
+                     "Pushes with no event starting in them whose onset an earlier event "
+                     "still covers (EvaluateEvents' kMasked): counted as not detected in "
+                     "detect.pole_detection_rate. " + counts + pole_note});
+}
+
+// The localisation note shared by the localise.* claims.
+std::string LocalisationNote(const PoleData& d, const ContactChi2Calibration& rel,
+                             const PoleScores& s, const std::string& eval_sets) {
+  auto seg = [&](int i) { return std::to_string(s.right_by_seg[i]) + "/" + std::to_string(s.n_by_seg[i]); };
+  return "Per detected push: its event localised at the event's OWN peak (t_peak, q there; no "
+         "time chosen from the truth), as softdob_estimate does: the contact part ContactTau() = "
+         "tau_hat(t_peak) - exp(-int gamma) tau_hat(t_before) (the baseline before the event, "
+         "Theorem 1), by min ||L^-1 (Jc(q; i, s)^T f - tau)|| (localisation.h: Ceres from s = "
+         "0.2, 0.5, 0.8 on each segment, Sigma = L L^T = (1 + decay^2) gamma W / 2, the noise of "
+         "the difference; the posture's bias cancels in it); nested-model preference for the "
+         "proximal segment at 5 %, its threshold scaled by " + Fmt(rel.scale) + " when the distal "
+         "point is within 0.25 of the junction. That junction rule was designed after looking at "
+         "the misses of pole sets 0, 1, 2 (a tuning set since, never scored); its scale is "
+         "calibrated ONLY on a separate pole set (set " + std::to_string(d.calib_seed) +
+         ", mocap noise seed " + std::to_string(100 + d.calib_seed) + "; the evaluation sets are " +
+         eval_sets + "): the mean chi2 at the known point (middle of the pushed segment) of its " +
+         std::to_string(rel.contacts) + " detected pushes, " + Fmt(rel.mean_chi2) + ", over its dof " +
+         std::to_string(rel.dof) + ". A push not detected (missed or masked) counts as a wrong "
+         "segment. Right segment by segment: " + seg(0) + ", " + seg(1) + ", " + seg(2) + "; " +
+         std::to_string(s.total.ambiguous) + " flagged ambiguous. Per push: "
+         "DIR/detect/pole_localisation.csv (status 0 detected, 1 masked, 2 missed).";
+}
+
+// localise.segment_accuracy, localise.arc_error, localise.force_ratio.
+void AppendLocalisationClaims(const std::string& loc_note, const PoleScores& s,
+                              std::vector<Claim>* claims) {
+  const Evaluation& e = s.total;
+  claims->push_back({"localise.segment_accuracy", "(not in the paper; issue 8 aims >= 0.95)",
+                     s.pushes ? double(e.segment_hits) / s.pushes : 0.0, "1",
+                     std::to_string(e.segment_hits) + "/" + std::to_string(s.pushes) +
+                         " pushes. " + loc_note});
+  claims->push_back(
+      {"localise.arc_error", "(not in the paper)", Median(e.arc_errors), "segment lengths",
+       "Median |(i_hat + s_hat) - (i + 0.5)| over the " + std::to_string(e.arc_errors.size()) +
+       " localised detected pushes (segment lengths along the body). Over the " +
+       std::to_string(s.arc_err_unamb.size()) + " not flagged ambiguous: " +
+       Fmt(Median(s.arc_err_unamb)) + ". On segment 1, with 3 coordinates (dx, dy, dL), a "
+       "force has 3 components plus s against 3 equations: every s on it explains tau_hat "
+       "equally (flagged ambiguous), so its s is not identifiable from tau_hat alone. " + loc_note});
+  claims->push_back(
+      {"localise.force_ratio", "(not in the paper)", Median(s.force_ratio), "1",
+       "Median over the " + std::to_string(s.force_ratio.size()) + " detected pushes localised "
+       "unambiguously with true ||f|| >= 0.05 N at the event's peak of ||f_hat|| / "
+       "||f_true(t_peak)||: the localised force at the event's own peak against the true force "
+       "at that same sample (EvaluateEvents' force ratio; no correction for the observer's lag "
+       "since the true onset, which would time the estimate by the truth). A first-order "
+       "observer has reached 1 - exp(-gamma T) of a step T after it (0.65 after the 2.1 s from "
+       "touch to release), and the events peak within 0.05 s of the release: a peak after it "
+       "finds the true force already 0 and is not scored (" +
+       std::to_string(s.force_ratio_all.size()) + " of " + std::to_string(s.total.localised) +
+       " localised pushes scored). With the ambiguous ones: " + Fmt(Median(s.force_ratio_all)) +
+       ": on segment 1 every s fits, and the force's size with it (the lever shrinks toward the "
+       "base). " + loc_note});
+}
+
+// detect.delay_s, detect.pole_*, localise.*: the pole sets scored by the protocol.
 void AppendPoleClaims(const PoleData& d, std::vector<Claim>* claims) {
   // The calibration set must be none of the evaluation sets (its chamber pair and push
   // order come from its set seed, its mocap noise from 100 + that seed).
@@ -316,59 +424,13 @@ void AppendPoleClaims(const PoleData& d, std::vector<Claim>* claims) {
   const std::string pole_note =
       std::to_string(d.sets.size()) + " pole set(s) (sets " + eval_sets + ") x 12 pushes "
       "(twin_scenarios.h: segments 1..3, (+x, +-y), 2 s holds, 3.5 s gaps, the first while the "
-      "observer still converges). Each push is matched to the detector's own event whose "
-      "[t_start, t_end] overlaps the push's TRUE contact interval (samples with true ||f_ext|| "
-      "> 0.01 N) longest; the truth is used for this matching and for scoring only. Detector: "
-      "alpha = 1 % (ON chi2_0.99(9) = " + Fmt(ChiSquareQuantile(1 - kAlpha, nq)) + "), OFF at "
-      "the chi2(9) median, 0.2 s minimum duration, 0.5 s below OFF to end.";
-  claims->push_back(
-      {"detect.delay_s", "(the paper detects by eye)", Median(s.delays), "s",
-       "Median of t_detect - true onset over the " + std::to_string(s.delays.size()) +
-           " pushes whose matched event overlaps no earlier push (" +
-           std::to_string(s.detected_new) + "/" + std::to_string(s.pushes) + " pushes; " +
-           std::to_string(s.covered) + " more matched an event that began on an earlier push, "
-           "whose tau_hat decays with time constant 1/gamma = 2 s; " +
-           std::to_string(s.missed) + " missed, " + std::to_string(s.untouched) +
-           " never touched; " + std::to_string(s.false_events) +
-           " events overlapped no push). " + pole_note});
-  claims->push_back({"detect.pole_detection_rate", "100 %",
-                     s.pushes ? double(s.detected_new + s.covered) / s.pushes : 0.0, "1",
-                     "Pushes whose true contact interval some event overlaps. " + pole_note});
-  const std::string loc_note =
-      "Per push: its matched event localised at the event's OWN peak (t_peak, q there; no time "
-      "chosen from the truth), as softdob_estimate does: the contact part ContactTau() = "
-      "tau_hat(t_peak) - exp(-int gamma) tau_hat(t_before) (the baseline before the event, "
-      "Theorem 1), by min ||L^-1 (Jc(q; i, s)^T f - tau)|| (localisation.h: Ceres from s = "
-      "0.2, 0.5, 0.8 on each segment, Sigma = L L^T = (1 + decay^2) gamma W / 2, the noise of the "
-      "difference; the posture's bias cancels in it); nested-model preference for the proximal "
-      "segment at 5 %, its threshold scaled by " + Fmt(rel.scale) + " when the distal point is "
-      "within 0.25 of the junction. That junction rule was designed after looking at the "
-      "misses of pole sets 0, 1, 2 (a tuning set since, never scored); its scale is calibrated ONLY on a separate pole set (set " +
-      std::to_string(d.calib_seed) + ", mocap noise seed " + std::to_string(100 + d.calib_seed) +
-      "; the evaluation sets are " + eval_sets + "): the mean chi2 at the known point (middle of "
-      "the pushed segment) of its " + std::to_string(rel.contacts) + " pushes detected by an "
-      "event of their own, " + Fmt(rel.mean_chi2) + ", over its dof " + std::to_string(rel.dof) +
-      ". A missed push counts as a wrong segment. Right segment by segment: " +
-      std::to_string(s.right_by_seg[0]) + "/" + std::to_string(s.n_by_seg[0]) + ", " +
-      std::to_string(s.right_by_seg[1]) + "/" + std::to_string(s.n_by_seg[1]) + ", " +
-      std::to_string(s.right_by_seg[2]) + "/" + std::to_string(s.n_by_seg[2]) + "; " +
-      std::to_string(s.ambiguous) + " flagged ambiguous. Per push: DIR/detect/pole_localisation.csv.";
-  claims->push_back({"localise.segment_accuracy", "(not in the paper; issue 8 aims >= 0.95)",
-                     s.pushes ? double(s.right_segment) / s.pushes : 0.0, "1", loc_note});
-  claims->push_back(
-      {"localise.arc_error", "(not in the paper)", Median(s.arc_err), "segment lengths",
-       "Median |(i_hat + s_hat) - (i + 0.5)| over the " + std::to_string(s.arc_err.size()) +
-       " localised pushes (segment lengths along the body). Over the " +
-       std::to_string(s.arc_err_unamb.size()) + " not flagged ambiguous: " +
-       Fmt(Median(s.arc_err_unamb)) + ". On segment 1, with 3 coordinates (dx, dy, dL), a "
-       "force has 3 components plus s against 3 equations: every s on it explains tau_hat "
-       "equally (flagged ambiguous), so its s is not identifiable from tau_hat alone. " + loc_note});
-  claims->push_back(
-      {"localise.force_ratio", "(not in the paper)", Median(s.force_ratio), "1",
-       "Median over the " + std::to_string(s.force_ratio.size()) + " unambiguous localisations "
-       "with true ||f|| > 0.05 N at the event's peak of ||f_hat|| / ((1 - exp(-gamma (t_peak - "
-       "onset))) ||f_true(t_peak)||) at the localised point: the force magnitude against what a "
-       "first-order observer can have reached by then. " + loc_note});
+      "observer still converges), scored from the detector's own events by EvaluateEvents "
+      "(evaluation.h); a push's true contact is its samples with true ||f_ext|| > 0.01 N; the "
+      "truth matches and scores only. Detector: alpha = 1 % (ON chi2_0.99(9) = " +
+      Fmt(ChiSquareQuantile(1 - kAlpha, nq)) + "), OFF at the chi2(9) median, 0.2 s minimum "
+      "duration, 0.5 s below OFF to end.";
+  AppendDetectionClaims(s, pole_note, claims);
+  AppendLocalisationClaims(LocalisationNote(d, rel, s, eval_sets), s, claims);
 }
 
 // A known constant point load of a constant_force run.

@@ -7,6 +7,18 @@
 // 0.2 mm / 0.2 deg noise) are mapped to the nominal 3-segment coordinates, and the observers
 // use only the nominal model, q and u. Figures: DIR/figures/twin_fig5.png (Fig. 5 layout)
 // and twin_fig8_set*.png (Fig. 8 layout); data in DIR/twin/*.csv.
+//
+// The pole claims (twin.pole.*) run the library's estimator (estimator.h, what
+// softdob_estimate runs: this learned observer, a covariance calibrated on a separate
+// contact-free run, the chi-square detector, each event localised at its own peak) on
+// EVALUATION pole sets (TwinPoleSet: drawn after every rule was designed, none of the detect
+// group's), and score its events with the evaluation protocol (EvaluateEvents,
+// estimation/evaluation.h): a push is detected when an event starts in it, masked pushes are
+// not detected, and the alignment is the cosine between the localised force and the true
+// force at the event's own peak. No true onset, release or segment chooses a sample, a
+// segment or a window: the truth only matches and scores.
+
+#include <glog/logging.h>
 
 #include <algorithm>
 #include <cmath>
@@ -18,9 +30,12 @@
 #include "benchmarks/reproduce/claims.h"
 #include "estimation/algorithm1.h"
 #include "estimation/cartesian_force.h"
+#include "estimation/estimator.h"
+#include "estimation/evaluation.h"
 #include "estimation/learned_observer.h"
 #include "estimation/theorem3_monte_carlo.h"
 #include "estimation/twin_scenarios.h"
+#include "estimation/internal/estimate_report.h"
 #include "estimation/internal/twin_training.h"
 #include "identification/identify.h"
 #include "learning/gp_io.h"
@@ -35,9 +50,7 @@ namespace {
 
 constexpr double kGamma = kTwinGamma;   // [1/s], the paper's arm
 constexpr double kSettleWindow = 1.0;   // [s] mean over the last second of a hold
-constexpr double kDetectThreshold = 0.3;  // [N] on ||tau_hat||, see the pole note
-constexpr double kDetectDwell = 0.2;      // [s] above the threshold
-constexpr double kMinForce = 0.05;        // [N] alignment: smaller vectors discarded
+constexpr double kOnsetForce = 0.01;    // [N] true ||f_ext|| marking a pole contact
 
 // GP input u [bar] (learned_observer.h, GpInput::kU). With q or (q, u) and 9 training
 // samples, the fitted length scales on q are ~e^-10 m, far below the mocap noise (0.2 mm),
@@ -131,8 +144,8 @@ void PlotFig5(const std::filesystem::path& fig, const std::filesystem::path& a,
   RunGnuplot(fig.string(), s.str());
 }
 
-// Fig. 8 layout: tau_hat over time and the Cartesian force at the pushed segment, with the
-// pole contacts shaded.
+// Fig. 8 layout: tau_hat over time and the Cartesian force at the point the localiser found
+// for the latest event (LocalisedForces), with the pole pushes shaded (the truth, display only).
 void PlotFig8(const std::filesystem::path& fig, const std::filesystem::path& data,
               const std::vector<PoleEvent>& events) {
   std::ostringstream s;
@@ -152,7 +165,7 @@ void PlotFig8(const std::filesystem::path& fig, const std::filesystem::path& dat
   for (int i = 0; i < 9; ++i) {
     s << (i ? ", " : "") << "'" << f << "' using 1:" << 2 + i << " with lines title 'tau" << i << "'";
   }
-  s << "\nset title 'Cartesian force at the middle of the pushed segment (solid: f\\_hat, dashed: true)'\n"
+  s << "\nset title 'Cartesian force at the point localised for the latest event (solid: f\\_hat, dashed: true)'\n"
     << "set ylabel 'f [N]'\nplot '" << f << "' using 1:11 with lines lc 1 title 'x', '" << f
     << "' using 1:12 with lines lc 2 title 'y', '" << f << "' using 1:13 with lines lc 3 title 'z', '"
     << f << "' using 1:14 with lines dt 2 lc 1 notitle, '" << f
@@ -161,80 +174,129 @@ void PlotFig8(const std::filesystem::path& fig, const std::filesystem::path& dat
   RunGnuplot(fig.string(), s.str());
 }
 
+// The pole sets the twin group scores: 200 + 10 seed + 5 + k (215, 216 for seed 1; the first
+// only in --quick). They are EVALUATION sets: drawn when the twin claims were moved to the
+// evaluation protocol, after every rule they are scored with (the detector and its baseline
+// fix, the localiser and its junction rule, the protocol's matching) had been designed, and
+// looked at by none of those designs. Until then this group scored sets 0 and 1, which
+// claims_detect.cc calls tuning sets (the junction rule and the detector's baseline fix were
+// designed on their misses). The detect group evaluates 200 + 10 seed + 0..2 and calibrates
+// its localiser on 100 + seed, so these are none of its sets, for any seed.
+int TwinPoleSet(uint64_t seed, int k) {
+  CHECK(k >= 0 && k < 5) << "pole set offset " << k;
+  return 200 + 10 * static_cast<int>(seed) + 5 + k;
+}
+
+// The pushes of a pole set as the evaluation protocol's true contacts (evaluation.h): a
+// push's contact spans its first and last sample with true ||f_ext|| > kOnsetForce inside
+// its approach-to-retraction window, at the middle of the pushed segment, force the mean
+// over the contact's middle half. A push that never touched gives no contact; push_of[i] is
+// contact i's push. (The same rule as claims_detect.cc's.)
+std::vector<TrueContact> PushContacts(const TwinLog& log, const std::vector<PoleEvent>& pushes,
+                                      std::vector<int>* push_of) {
+  std::vector<TrueContact> contacts;
+  push_of->clear();
+  for (size_t e = 0; e < pushes.size(); ++e) {
+    Eigen::Index k_on = -1, k_off = -1;
+    for (Eigen::Index k = RowAt(log.t, pushes[e].t_start); k <= RowAt(log.t, pushes[e].t_end); ++k) {
+      if (log.f_ext.row(k).norm() <= kOnsetForce) continue;
+      if (k_on < 0) k_on = k;
+      k_off = k;
+    }
+    if (k_on < 0) continue;
+    TrueContact c;
+    c.t_on = log.t[k_on];
+    c.t_off = log.t[k_off];
+    c.segment = pushes[e].segment;
+    c.s = 0.5;
+    const Eigen::Index a = k_on + (k_off - k_on) / 4, b = k_off - (k_off - k_on) / 4;
+    c.force = log.f_ext.middleRows(a, b - a + 1).colwise().mean().transpose();
+    c.kind = "pole";
+    contacts.push_back(c);
+    push_of->push_back(static_cast<int>(e));
+  }
+  return contacts;
+}
+
+// The library's estimator (estimator.h, what softdob_estimate runs) as the pole claims use
+// it: the learned observer of the other twin claims (eq. 14, gamma 0.5, Psi_hat = the GP),
+// the contact detector at alpha = 1 % and each event localised when it ends, at its own peak.
+EstimatorOptions PoleEstimatorOptions(const std::shared_ptr<learning::MultiOutputGp>& gp) {
+  EstimatorOptions o;
+  o.observer = ObserverKind::kLearned;
+  o.gamma0 = kGamma;
+  o.gp = gp;
+  o.gp_inputs = Inputs();
+  o.detector.false_alarm_rate = 0.01;
+  o.localise = true;
+  return o;
+}
+
+// The estimator over a pole log: tau_hat per sample and the localised events.
+struct PoleRun {
+  Eigen::MatrixXd tau_hat;  // samples x nq [N]
+  std::vector<LocalisedEvent> events;
+};
+PoleRun RunPoleEstimator(const Model& nominal, const EstimatorOptions& o, const TwinLog& log) {
+  Estimator est(nominal, o);
+  PoleRun r;
+  r.tau_hat.setZero(log.t.size(), nominal.nq());
+  for (Eigen::Index k = 0; k < log.t.size(); ++k) {
+    const EstimatorOutput& out = est.Update(log.t[k], log.q.row(k).transpose(), log.u.row(k).transpose());
+    if (out.estimate) r.tau_hat.row(k) = out.estimate->tau_hat.transpose();
+  }
+  est.Finish();
+  r.events = est.events();
+  return r;
+}
+
+// f_hat (pinv(Jc^T) tau_hat) at the point the localiser found for the latest event started
+// (zero before the first event): the Fig. 8 layout's force panel, chosen by the estimate alone.
+Eigen::MatrixXd LocalisedForces(const Model& nominal, const TwinLog& log, const PoleRun& run) {
+  CartesianForceMapper mapper(nominal);
+  Eigen::MatrixXd f = Eigen::MatrixXd::Zero(log.t.size(), 3);
+  size_t next = 0;
+  int cur = -1;
+  for (Eigen::Index k = 0; k < log.t.size(); ++k) {
+    while (next < run.events.size() && run.events[next].event.t_start <= log.t[k]) cur = static_cast<int>(next++);
+    if (cur < 0) continue;
+    const ContactCandidate& b = run.events[cur].localisation.best;
+    f.row(k) = mapper.Map(log.q.row(k).transpose(), run.tau_hat.row(k).transpose(), b.segment, b.s)
+                   .force.transpose();
+  }
+  return f;
+}
+
 struct PoleStats {
-  int events = 0, detected = 0, false_alarms = 0;
-  std::vector<double> align_pos, align_neg;
+  Evaluation total;  // EvaluateEvents over the sets (Accumulate)
+  int pushes = 0, untouched = 0;
+  std::vector<double> align_pos, align_neg;  // per detected push, by push direction
+  // The same force's cosine with the push direction (the paper's (1, +-1, 0) / sqrt 2),
+  // every detected push: no true force needed at the sample.
+  std::vector<double> push_pos, push_neg;
 };
 
-// Detection: ||tau_hat|| > kDetectThreshold for kDetectDwell s. A contact event is
-// detected when such an episode starts within [t_start, t_end + 2 s]; an episode starting
-// outside every such window is a false alarm.
-void AnalysePole(const Model& nominal, const PoleExperiment& exp, const TwinLog& log,
-                 const EstimateLog& est, PoleStats* st, Eigen::MatrixXd* f_hat) {
-  CartesianForceMapper mapper(nominal);
-  const Eigen::Index n = log.t.size();
-  f_hat->setZero(n, 3);
-  // The assumed contact point: the middle of the segment being pushed (or last pushed).
-  std::vector<int> seg_at(n, 0);
-  {
-    size_t e = 0;
-    for (Eigen::Index k = 0; k < n; ++k) {
-      while (e + 1 < exp.events.size() && log.t[k] >= exp.events[e + 1].t_start) ++e;
-      seg_at[k] = exp.events[e].segment;
-    }
+// One pole set by the evaluation protocol (EvaluateEvents, the held-out group's rule): an
+// event starts in a push when t_on - 0.2 s <= t_start <= t_off, one event per push; a push
+// only covered by an earlier event is masked, not detected; a false event overlaps no push's
+// [t_on - 0.2 s, t_off + 0.2 s]. Alignment: the cosine between the force localised at the
+// event's own peak and the true force at that sample (when ||f_true|| >= 0.05 N). The truth
+// matches and scores only.
+void ScorePoleSet(const TwinLog& log, const PoleExperiment& exp, const PoleRun& run, PoleStats* st) {
+  std::vector<int> push_of;
+  const std::vector<TrueContact> contacts = PushContacts(log, exp.events, &push_of);
+  const Evaluation e = EvaluateEvents(contacts, ScoredEventsOf(run.events, true), log.t, log.f_ext);
+  st->pushes += static_cast<int>(exp.events.size());
+  st->untouched += static_cast<int>(exp.events.size() - contacts.size());
+  for (size_t c = 0; c < contacts.size(); ++c) {
+    const EventMatch& m = e.matches[c];
+    if (m.status != MatchStatus::kDetected) continue;
+    const Eigen::Vector3d& dir = exp.events[push_of[c]].direction;
+    const Eigen::Vector3d& f = run.events[m.event].localisation.best.force;
+    if (f.norm() > 0) (dir.y() > 0 ? st->push_pos : st->push_neg).push_back(f.normalized().dot(dir));
+    if (m.force_scored) (dir.y() > 0 ? st->align_pos : st->align_neg).push_back(m.direction_cosine);
   }
-  for (Eigen::Index k = 0; k < n; ++k) {
-    f_hat->row(k) = mapper.Map(log.q.row(k).transpose(), est.tau_hat.row(k).transpose(),
-                               seg_at[k] - 1, 0.5).force.transpose();
-  }
-  // Episodes above the threshold.
-  std::vector<double> episode_start;
-  double above_since = -1.0;
-  bool counted = false;
-  for (Eigen::Index k = 0; k < n; ++k) {
-    const bool above = est.tau_hat.row(k).norm() > kDetectThreshold;
-    if (!above) {
-      above_since = -1.0;
-      counted = false;
-      continue;
-    }
-    if (above_since < 0) above_since = log.t[k];
-    if (!counted && log.t[k] - above_since >= kDetectDwell) {
-      episode_start.push_back(above_since);
-      counted = true;
-    }
-  }
-  std::vector<int> detected(exp.events.size(), 0);
-  for (double ts : episode_start) {
-    bool inside = false;
-    for (size_t e = 0; e < exp.events.size(); ++e) {
-      if (ts >= exp.events[e].t_start && ts <= exp.events[e].t_end + 2.0) {
-        detected[e] = 1;
-        inside = true;
-      }
-    }
-    // An episode that began in an earlier window and is still on counts once, inside.
-    if (!inside) ++st->false_alarms;
-  }
-  // An event whose window is entirely covered by an episode begun earlier is detected too.
-  for (size_t e = 0; e < exp.events.size(); ++e) {
-    const Eigen::Index k0 = RowAt(log.t, exp.events[e].t_touch),
-                       k1 = RowAt(log.t, exp.events[e].t_release);
-    if (!detected[e]) {
-      bool all = true;
-      for (Eigen::Index k = k0; k <= k1; ++k) all = all && est.tau_hat.row(k).norm() > kDetectThreshold;
-      detected[e] = all ? 1 : 0;
-    }
-    st->detected += detected[e];
-    ++st->events;
-    // Alignment over the contact hold.
-    for (Eigen::Index k = k0; k <= k1; ++k) {
-      const Eigen::Vector3d f = f_hat->row(k).transpose();
-      if (f.norm() < kMinForce) continue;
-      const double a = f.normalized().dot(exp.events[e].direction);
-      (exp.events[e].direction.y() > 0 ? st->align_pos : st->align_neg).push_back(a);
-    }
-  }
+  Accumulate(e, &st->total);
 }
 
 // Theorem 3 on the paper's simulation robot (3 segments, K = D = 3 I) with an unmodelled
@@ -267,25 +329,42 @@ struct TwinRuns {
   HoldProgram training, held_out;
   TableExperiment table;
   std::vector<PoleExperiment> poles;
-  std::vector<TwinRun> runs;  // training, held_out, table (no contact, contact), poles
+  std::vector<int> pole_sets;  // their set seeds (TwinPoleSet)
+  uint64_t seed = 1;           // the run's --seed
+  int calib_holds = 0;         // the calibration run's holds (24 s each)
+  // training, held_out, table (no contact, contact), calibration, poles
+  std::vector<TwinRun> runs;
   std::vector<TwinLog> logs;  // one per run
   const TwinLog& train_log() const { return logs[0]; }
   const TwinLog& held_log() const { return logs[1]; }
   const TwinLog& table50() const { return logs[2]; }
   const TwinLog& table75() const { return logs[3]; }
-  const TwinLog& pole_log(size_t s) const { return logs[4 + s]; }
+  const TwinLog& calib_log() const { return logs[4]; }
+  const TwinLog& pole_log(size_t s) const { return logs[5 + s]; }
 };
 
-TwinRuns MakeTwinRuns(const Twin& twin, bool quick) {
+TwinRuns MakeTwinRuns(const Twin& twin, bool quick, uint64_t seed) {
   TwinRuns r;
+  r.seed = seed;
   if (quick) r.po.held_out_holds = 4;
   r.training = TrainingProgram(r.po);
   r.held_out = HeldOutProgram(r.po);
   r.table = MakeTableExperiment(twin, r.po);
+  // The pole claims' covariance: contact-free random-pressure holds of 24 s (the noise
+  // term's windows), the detect group's calibration run (same program and mocap seed).
+  TwinProtocolOptions pc = r.po;
+  r.calib_holds = quick ? 5 : 20;
+  pc.held_out_seed = 1000 + seed;
+  pc.held_out_holds = r.calib_holds;
+  pc.hold_time = 24.0;
   const int pole_sets = quick ? 1 : 2;
-  for (int s = 0; s < pole_sets; ++s) r.poles.push_back(MakePoleExperiment(twin, r.po, s));
+  for (int s = 0; s < pole_sets; ++s) {
+    r.pole_sets.push_back(TwinPoleSet(seed, s));
+    r.poles.push_back(MakePoleExperiment(twin, r.po, r.pole_sets.back()));
+  }
   r.runs = {MakeHoldRun("training", r.training, r.po, 1),
-            MakeHoldRun("held_out", r.held_out, r.po, 2), r.table.no_contact, r.table.contact};
+            MakeHoldRun("held_out", r.held_out, r.po, 2), r.table.no_contact, r.table.contact,
+            MakeHoldRun("calibration", HeldOutProgram(pc), pc, 3)};
   for (const auto& p : r.poles) r.runs.push_back(p.run);
   return r;
 }
@@ -564,42 +643,76 @@ void AppendTableClaims(const Model& nominal, const std::shared_ptr<learning::Mul
 }
 
 // Experiment 2, the pole (twin.pole.*): DIR/twin/pole_set*.csv, DIR/figures/twin_fig8_set*.png.
+// Scored from the library estimator's own events on the evaluation pole sets (TwinPoleSet),
+// its covariance calibrated on the contact-free calibration run only.
 void AppendPoleClaims(const Model& nominal, const std::shared_ptr<learning::MultiOutputGp>& gp,
                       const TwinRuns& r, const std::filesystem::path& data,
                       const std::filesystem::path& figures, std::vector<Claim>* claims) {
   const TwinProtocolOptions& po = r.po;
+  EstimatorOptions eo = PoleEstimatorOptions(gp);
+  CovarianceCalibrationOptions co;
+  co.motion_term = false;  // a log of holds: the covariance at rest, as the detect group's
+  const TwinLog& cl = r.calib_log();
+  const CovarianceCalibration cal = CalibrateEstimatorCovariance(nominal, eo, cl.t, cl.q, cl.u, co);
+  eo.covariance = cal.model;
   PoleStats ps;
+  std::string sets;
   for (size_t s = 0; s < r.poles.size(); ++s) {
     const TwinLog& log = r.pole_log(s);
-    const EstimateLog est = RunLearned(nominal, gp, log);
-    Eigen::MatrixXd f_hat;
-    AnalysePole(nominal, r.poles[s], log, est, &ps, &f_hat);
+    const PoleRun run = RunPoleEstimator(nominal, eo, log);
+    ScorePoleSet(log, r.poles[s], run, &ps);
+    EstimateLog est;
+    est.tau_hat = run.tau_hat;
     const std::string name = "pole_set" + std::to_string(s);
-    WriteSeries(data / (name + ".csv"), log, est, f_hat);
+    WriteSeries(data / (name + ".csv"), log, est, LocalisedForces(nominal, log, run));
     PlotFig8(figures / ("twin_fig8_set" + std::to_string(s) + ".png"), data / (name + ".csv"),
              r.poles[s].events);
+    sets += (sets.empty() ? "" : ", ") + std::to_string(r.pole_sets[s]);
   }
+  const Evaluation& e = ps.total;
   const std::string pole_note =
-      std::to_string(r.poles.size()) + " set(s) of 12 pushes (segments 1..3, twice toward (+x,+y), "
-      "twice toward (+x,-y)), pole r = 1 cm, horizontal, indenting " + Fmt(po.pole_indentation * 1e3) +
-      " mm past first touch, " + Fmt(po.pole_hold) + " s hold, " + Fmt(po.pole_gap) +
-      " s gaps, 2000 N/m; chambers inflated at 0.205 s, first push at 0.405 s while tau_hat is "
-      "still converging. Detection: ||tau_hat|| > " + Fmt(kDetectThreshold) + " N for " +
-      Fmt(kDetectDwell) + " s, an episode starting in [push start, push end + 2 s] detects that "
-      "push (a simple threshold rule; issue 8 calibrates the detector).";
-  claims->push_back({"twin.pole.detection_rate", "100 %", ps.events ? double(ps.detected) / ps.events : 0.0,
-                     "1", std::to_string(ps.detected) + "/" + std::to_string(ps.events) + " detected. " + pole_note});
-  claims->push_back({"twin.pole.false_alarms", "(not reported)", double(ps.false_alarms), "1",
-                     "Episodes above the threshold starting outside every push window. " + pole_note});
+      std::to_string(r.poles.size()) + " evaluation pole set(s) (sets " + sets + ", drawn after "
+      "every rule below was designed; the former sets 0, 1 are tuning sets) of 12 pushes "
+      "(segments 1..3, twice toward (+x,+y), twice toward (+x,-y)), pole r = 1 cm, horizontal, "
+      "indenting " + Fmt(po.pole_indentation * 1e3) + " mm past first touch, " + Fmt(po.pole_hold) +
+      " s hold, " + Fmt(po.pole_gap) + " s gaps, 2000 N/m; first push at 0.405 s while tau_hat "
+      "is still converging. Estimator (estimator.h, as softdob_estimate): the learned observer, "
+      "its covariance calibrated on a separate contact-free run only (" +
+      std::to_string(r.calib_holds) + " random-pressure holds of 24 s, seed " +
+      std::to_string(1000 + r.seed) + ", " + std::to_string(cal.windows) + " hold windows, kappa " +
+      Fmt(cal.model.gp_variance_scale) + "), the chi-square detector at alpha = 1 %, each event "
+      "localised at its own peak (contact part of tau_hat, noise covariance, junction scale 1). "
+      "Scored by EvaluateEvents (evaluation.h, the held-out protocol's rule): " +
+      std::to_string(e.detected) + "/" + std::to_string(ps.pushes) + " pushes detected, " +
+      std::to_string(e.masked) + " masked (covered only by an earlier event: not detected), " +
+      std::to_string(e.contacts - e.detected - e.masked) + " missed, " +
+      std::to_string(ps.untouched) + " never touched; " + std::to_string(e.false_events) +
+      " false and " + std::to_string(e.extra_events) + " extra events; right segment " +
+      std::to_string(e.segment_hits) + "/" + std::to_string(e.localised) + " detected (" +
+      std::to_string(e.ambiguous) + " ambiguous), median delay " + Fmt(Median(e.delays)) +
+      " s. The truth matches and scores only.";
+  claims->push_back({"twin.pole.detection_rate", "100 %", ps.pushes ? double(e.detected) / ps.pushes : 0.0,
+                     "1", "Detected pushes / pushes. " + pole_note});
+  claims->push_back({"twin.pole.false_alarms", "(not reported)", double(e.false_events), "1",
+                     "Events overlapping no push's [t_on - 0.2 s, t_off + 0.2 s]. " + pole_note});
   const std::string align_note =
-      "Normalised dot product of f_hat (pinv(Jc^T) tau_hat at the middle of the pushed segment) "
-      "with the push direction, over every sample of the contact holds with ||f_hat|| >= 0.05 N; ";
+      "Per detected push, the cosine between the force localised at its event's own peak "
+      "(the localiser's segment, point and force) and the TRUE force at that same sample "
+      "(pushes with true ||f|| >= 0.05 N there: the events peak within 0.05 s of the "
+      "release, and at a peak after it the true force is already 0, so some pushes are not "
+      "scored); the paper's values are over its contact samples, so they are descriptive "
+      "here. The cosine with the push direction (the paper's (1, +-1, 0) / sqrt 2) over every "
+      "detected push: (+x,+y) " + Fmt(Mean(ps.push_pos)) + " +- " + Fmt(Std(ps.push_pos)) +
+      " (" + std::to_string(ps.push_pos.size()) + "), (+x,-y) " + Fmt(Mean(ps.push_neg)) +
+      " +- " + Fmt(Std(ps.push_neg)) + " (" + std::to_string(ps.push_neg.size()) + "). ";
   claims->push_back({"twin.pole.alignment_pos.mean", "0.95", Mean(ps.align_pos), "1",
-                     align_note + std::to_string(ps.align_pos.size()) + " samples, (+x,+y)."});
-  claims->push_back({"twin.pole.alignment_pos.std", "0.12", Std(ps.align_pos), "1", align_note + "(+x,+y)."});
+                     align_note + std::to_string(ps.align_pos.size()) + " pushes, (+x,+y). " + pole_note});
+  claims->push_back({"twin.pole.alignment_pos.std", "0.12", Std(ps.align_pos), "1",
+                     align_note + "(+x,+y). " + pole_note});
   claims->push_back({"twin.pole.alignment_neg.mean", "0.92", Mean(ps.align_neg), "1",
-                     align_note + std::to_string(ps.align_neg.size()) + " samples, (+x,-y)."});
-  claims->push_back({"twin.pole.alignment_neg.std", "0.08", Std(ps.align_neg), "1", align_note + "(+x,-y)."});
+                     align_note + std::to_string(ps.align_neg.size()) + " pushes, (+x,-y). " + pole_note});
+  claims->push_back({"twin.pole.alignment_neg.std", "0.08", Std(ps.align_neg), "1",
+                     align_note + "(+x,-y). " + pole_note});
 }
 
 // theorem3.variance_ratio.
@@ -626,7 +739,7 @@ std::vector<Claim> TwinClaims(const Context& ctx) {
   // The twin's experiments, all simulated in parallel.
   const Twin twin = MakeTwin(TwinOptions());
   const Model& nominal = twin.nominal;
-  TwinRuns runs = MakeTwinRuns(twin, ctx.quick);
+  TwinRuns runs = MakeTwinRuns(twin, ctx.quick, ctx.seed);
   if (!SimulateTwinRuns(twin, ctx.threads, data, &runs, &claims)) return claims;
 
   // Psi_hat by Algorithm 1 over the training log.
