@@ -6,13 +6,24 @@
 #     full: [lo, hi]     # inclusive; .inf / -.inf for an open side (not both)
 #     quick: [lo, hi]
 #     why: "where the band comes from"   (one line)
-# A band is the goal where the code meets it (a detection rate of 1, the chi-square band of
-# a NEES mean, Theorem 3's ratio 1). Otherwise it is the value measured with this code and
-# seed 1 plus a margin, and `why` says "measured": for a value the seeds fix (every claim here
-# is deterministic for a seed) a few % for round-off, compiler and platform (CVODE's adaptive
-# steps, Ceres, the GP's hyperparameter search); wider where a small count or a posture-level
-# bias makes the value jump under a small change. Bands hold for seed 1; another --seed may
-# leave the measured ones. Measured by `softdob_reproduce --out=/tmp/rep_full` and `--quick`.
+#     goal: [lo, hi]     # where the claim has a goal: the region it aims at (.inf: open)
+# The rule (bands_test.py checks it for every entry; scripts/heldout_bands.py writes the
+# heldout.* entries by it):
+#  - A claim with a goal carries `goal:`. Where the measured value meets the goal, the band
+#    is the goal. Where it does not, the band is the hull of the goal's region and the
+#    measured value -+ a margin: a one-sided goal (>= 0.95) gives [measured - margin, 1],
+#    an interval goal ([0.85, 1.15]) gives [min(0.85, measured - m), max(1.15, measured + m)].
+#    So reaching the goal always passes, and moving away from it past the margin fails.
+#  - No lower bound of 0 where the goal lies above 0 (a detector that never fires, a rate
+#    that must be positive, must fail).
+#  - A descriptive claim (no goal) keeps measured -+ margin, and its `why` says "no goal".
+# Margins: for a value the seeds fix (every claim here is deterministic for a seed) a few %
+# for round-off, compiler and platform (CVODE's adaptive steps, Ceres, the GP's
+# hyperparameter search); wider where a small count or a posture-level bias makes the value
+# jump under a small change. A band is never widened to let a run pass. Bands hold for
+# seed 1 and the evaluation seeds of docs/evaluation.md; another --seed or --heldout_seeds
+# may leave the measured ones. Measured by `softdob_reproduce --out=/tmp/rep_full` and
+# `--quick`.
 
 # --- detect (claims_detect.cc): detection, NEES, localisation on the PCC twin -----------
 detect.false_alarm_rate:
@@ -99,50 +110,57 @@ ident.se_calibration.soft_arm.classic_damping_worst:
 
 # --- observers (claims_observers.cc): the paper's Simulations 1 and 2, Theorem 1 ---------
 sim1.max_steady_state_error.constant:
-  full: [-.inf, 2.0e-5]
-  quick: [-.inf, 2.0e-6]
+  full: [0, 2.0e-5]
+  quick: [0, 2.0e-6]
+  goal: [0, 0]
   why: "paper: 'always zero'; measured 6.6e-6 (full) / 3.7e-7 (quick): CVODE's tolerance and the transient still decaying 15 s after the step; bound 3x / 5x the measured (an observer that does not converge leaves 1e-3 and more)"
 sim1.max_steady_state_error.variable:
-  full: [-.inf, 2.0e-5]
-  quick: [-.inf, 2.0e-6]
+  full: [0, 2.0e-5]
+  quick: [0, 2.0e-6]
+  goal: [0, 0]
   why: "paper: 'always zero'; measured 6.75e-6 (full) / 4.1e-7 (quick); bound 3x / 5x the measured, as for .constant"
 sim1.crosstalk_peak.constant:
   full: [0.2599, 0.2705]
   quick: [0.2599, 0.2705]
-  why: "measured 0.2652 N (deterministic, the same in both runs) +- 2 %; the paper's claim is only that (12)'s peak is lower: see .variable"
+  why: "no goal; measured 0.2652 N (deterministic, the same in both runs) +- 2 %; the paper's claim is only that (12)'s peak is lower: see .variable"
 sim1.crosstalk_peak.variable:
   full: [0.0969, 0.1009]
   quick: [0.0969, 0.1009]
-  why: "measured 0.09888 N (deterministic) +- 2 %; the paper's claim, (12) rejects cross-talk better, holds while it stays under .constant's band (0.26)"
+  why: "no goal; measured 0.09888 N (deterministic) +- 2 %; the paper's claim, (12) rejects cross-talk better, holds while it stays under .constant's band (0.26)"
 sim2.max_steady_state_error.constant:
-  full: [-.inf, 5.0e-8]
-  quick: [-.inf, 5.0e-8]
+  full: [0, 5.0e-8]
+  quick: [0, 5.0e-8]
+  goal: [0, 0]
   why: "paper: 'always zero'; measured 8.9e-9 (full) / 8.4e-9 (quick); bound ~5x the measured (round-off of the integrator's tolerance)"
 sim2.max_steady_state_error.variable:
-  full: [-.inf, 1.0e-7]
-  quick: [-.inf, 1.0e-7]
+  full: [0, 1.0e-7]
+  quick: [0, 1.0e-7]
+  goal: [0, 0]
   why: "paper: 'always zero'; measured 1.97e-8 (full) / 1.87e-8 (quick); bound ~5x the measured"
 sim2.crosstalk_peak.constant:
   full: [0.2599, 0.2705]
   quick: [0.2599, 0.2705]
-  why: "the same run as Simulation 1 before 15 s: measured 0.2652 N +- 2 %"
+  why: "no goal; the same run as Simulation 1 before 15 s: measured 0.2652 N +- 2 %"
 sim2.crosstalk_peak.variable:
   full: [0.0969, 0.1009]
   quick: [0.0969, 0.1009]
-  why: "the same run as Simulation 1 before 15 s: measured 0.09888 N +- 2 %"
+  why: "no goal; the same run as Simulation 1 before 15 s: measured 0.09888 N +- 2 %"
 theorem1.closed_form_max_error:
-  full: [5.18e-5, 5.50e-5]
-  quick: [5.18e-5, 5.50e-5]
-  why: "measured 5.344e-5 N at 100 Hz (deterministic; second order in the sample interval) +- 3 %: a wrong correction term of eq. (12) gives 3e-2 N"
+  full: [0, 5.50e-5]
+  quick: [0, 5.50e-5]
+  goal: [0, 0]
+  why: "goal: the closed form (eq. 7) exactly; measured 5.344e-5 N at 100 Hz (deterministic; second order in the sample interval), band the hull of 0 and measured + 3 %: a wrong correction term of eq. (12) gives 3e-2 N"
 
 # --- tuning (claims_tuning.cc): issue 7's tuned gain schedule ------------------------------
 tune.transient_error_ratio:
-  full: [-.inf, 0.7]
-  quick: [-.inf, 0.85]
+  full: [0, 0.7]
+  quick: [0, 0.85]
+  goal: [0, 0.7]
   why: "full: issue 7's goal, >= 30 % lower transient error (ratio <= 0.7; measured 0.633); quick (30 evaluations, 12 s budget): measured 0.765, goal not met, bound +11 %; both runs end on their evaluation count, not the time budget, on this machine"
 tune.false_alarms:
   full: [0, 0]
   quick: [0, 1]
+  goal: [0, 0]
   why: "full: goal, no false detection before contact (measured 0); quick: measured 1 with the short tuning budget (the paper's gains: 6), so at most 1"
 
 # --- twin (claims_twin.cc): the learned observer, identification, table and pole ---------
@@ -232,6 +250,7 @@ twin.pole.alignment_neg.std:
 theorem3.variance_ratio:
   full: [0.97, 1.03]
   quick: [0.95, 1.05]
+  goal: [1, 1]
   why: "Theorem 3: ratio 1; the sample variance of the OU output over T s has relative sd sqrt(2 / (gamma T)) per output, ~0.6 % (full, 1000 s) / 1.3 % (quick, 200 s) over 6 outputs: band ~5 / 4 sd (measured 1.010 / 1.007)"
 
 # docs/evaluation.md. Not yet good (issues 18, 19 move them): measured with this code, seed
