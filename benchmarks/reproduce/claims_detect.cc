@@ -377,7 +377,7 @@ std::string LocalisationNote(const PoleData& d, const ContactChi2Calibration& re
 void AppendLocalisationClaims(const std::string& loc_note, const PoleScores& s,
                               std::vector<Claim>* claims) {
   const Evaluation& e = s.total;
-  claims->push_back({"localise.segment_accuracy", "(not in the paper; issue 8 aims >= 0.95)",
+  claims->push_back({"localise.segment_accuracy", "(not in the paper)",
                      s.pushes ? double(e.segment_hits) / s.pushes : 0.0, "1",
                      std::to_string(e.segment_hits) + "/" + std::to_string(s.pushes) +
                          " pushes. " + loc_note});
@@ -610,7 +610,7 @@ void AppendContactFreeClaims(const ContactFreeTally& c, const DetectRuns& d,
       Fmt(duration) + " s, " + std::to_string(samples) + " samples at 100 Hz, seeds " +
       std::to_string(2000 + d.s0) + "..";
   claims->push_back(
-      {"detect.false_alarm_rate", "(not in the paper; issue 8: near the nominal 1 %)", rate, "1",
+      {"detect.false_alarm_rate", "(not in the paper; near the nominal 1 %)", rate, "1",
        "DEFINITION: the fraction of contact-free samples whose statistic d2 = tau_hat^T Sigma^-1 "
        "tau_hat exceeds the ON threshold chi2_{0.99}(9) = " + Fmt(ChiSquareQuantile(1 - kAlpha, nq)) +
        ", i.e. the per-sample (marginal) false-alarm probability the chi-square quantile "

@@ -374,7 +374,7 @@ void PlotTrainingCurve(const std::string& arm, const fs::path& csv, const fs::pa
     << "plot " << f << " using ($1+9):4 with linespoints lw 2 pt 7 title 'mean over the held-out holds', "
     << f << " using ($1+9):5 with linespoints lw 2 pt 5 dt 2 title 'worst held-out hold', "
     << "1 with lines lc rgb 'black' dt 3 title 'nominal observer (1)', "
-    << "0.5 with lines lc rgb '#c00000' dt 4 title 'issue 19 target (0.5)'\n"
+    << "0.5 with lines lc rgb '#c00000' dt 4 title 'goal (0.5)'\n"
     << "set ylabel 'distance to the training data [length scales]'\nset yrange [0:*]\n"
     << "plot " << f << " using ($1+9):6 with linespoints lw 2 pt 7 title "
     << "'held-out holds: median distance to the nearest training input', "
@@ -424,34 +424,34 @@ void AddEventClaims(const std::string& arm, const std::string& infix, const std:
   const double minutes = s.free_minutes;
   const double fa = (s.moving.above_on + s.resting.above_on) /
                     std::max(1.0, double(s.moving.samples + s.resting.samples));
-  out->push_back({p + "detection_rate", "(issue 16; the paper: 100 % of 12 pole pushes)",
+  out->push_back({p + "detection_rate", "(the paper: 100 % of 12 pole pushes)",
                   e.detection_rate, "1", base + ": a contact is detected when an event of events.csv starts in it (estimation/evaluation.h)."});
-  out->push_back({p + "masked_contacts", "(issue 16)", double(e.masked), "count",
+  out->push_back({p + "masked_contacts", "(not in the paper)", double(e.masked), "count",
                   base + ": contacts inside an event that began before them."});
-  out->push_back({p + "delay_s", "(issue 16)", Median(e.delays), "s",
+  out->push_back({p + "delay_s", "(not in the paper)", Median(e.delays), "s",
                   base + ": median t_detect - true onset over " + std::to_string(e.delays.size()) + " detected contacts."});
-  out->push_back({p + "duration_error_s", "(issue 16)", Median(abs_dur), "s",
+  out->push_back({p + "duration_error_s", "(not in the paper)", Median(abs_dur), "s",
                   base + ": median |event end - true release|."});
-  out->push_back({p + "false_events_per_min", "(issue 16)", minutes > 0 ? s.free_events / minutes : 0.0, "1/min",
+  out->push_back({p + "false_events_per_min", "(not in the paper)", minutes > 0 ? s.free_events / minutes : 0.0, "1/min",
                   how + " " + std::to_string(s.free_events) + " events on " + Fmt(minutes) +
                       " min of contact-free runs (random holds, random motion, the untouched table) after the first settle."});
-  out->push_back({p + "false_alarm_rate", "(issue 16: the nominal --false_alarm_rate is 0.01)", fa, "1",
+  out->push_back({p + "false_alarm_rate", "(not in the paper; the nominal --false_alarm_rate is 0.01)", fa, "1",
                   how + " fraction of contact-free samples with the statistic above the detector's ON threshold (random motion after the first settle, and the second half of every random hold)."});
-  out->push_back({p + "nees_moving", "(issue 16: chi-square mean nq)", s.moving.nees, "1",
+  out->push_back({p + "nees_moving", "(not in the paper; chi-square mean nq)", s.moving.nees, "1",
                   how + " mean tau_hat^T Sigma^-1 tau_hat over " + std::to_string(s.moving.samples) +
                       " samples of contact-free random motion; nq = " + std::to_string(s.moving.nq) + "."});
-  out->push_back({p + "nees_resting", "(issue 16: chi-square mean nq)", s.resting.nees, "1",
+  out->push_back({p + "nees_resting", "(not in the paper; chi-square mean nq)", s.resting.nees, "1",
                   how + " the same over the second half of " + std::to_string(s.resting.samples / 1) +
                       " samples of random holds; nq = " + std::to_string(s.resting.nq) + "."});
-  out->push_back({p + "segment_accuracy", "(issue 16)", e.segment_accuracy, "1",
+  out->push_back({p + "segment_accuracy", "(not in the paper)", e.segment_accuracy, "1",
                   base + ": localised segment (events.csv, at the event's own peak) equal to the true one, over " +
                       std::to_string(e.localised) + " localised detections."});
-  out->push_back({p + "arc_error", "(issue 16)", Median(e.arc_errors), "segment lengths",
+  out->push_back({p + "arc_error", "(not in the paper)", Median(e.arc_errors), "segment lengths",
                   base + ": median |arc position (segment - 1 + s) localised - true|."});
-  out->push_back({p + "force_ratio_median", "(issue 16)", Median(e.force_ratios), "1",
+  out->push_back({p + "force_ratio_median", "(not in the paper)", Median(e.force_ratios), "1",
                   base + ": median ||f at the localised point|| / ||true force at the event's peak|| (true force >= min_true_force), over " +
                       std::to_string(e.force_ratios.size()) + "."});
-  out->push_back({p + "direction_cosine_median", "(issue 16)", Median(e.direction_cosines), "1",
+  out->push_back({p + "direction_cosine_median", "(not in the paper)", Median(e.direction_cosines), "1",
                   base + ": median cosine between the localised force and the true one at the event's peak."});
 }
 
@@ -508,31 +508,31 @@ void AddGpClaims(const std::string& arm, const SeedResult& r, const Scores& nomi
                          " contact-free random holds (evaluation seed), nominal observer."});
   claims->push_back({p + "gp_error_with", "0.07 N (paper, in-sample)", paper.error, "N",
                      "The same with the GP of Algorithm 1 trained on the paper's 9 holds (training seed)."});
-  claims->push_back({p + "gp_error_ratio", "(issue 19: <= 1.1 with the paper's 9 holds)", paper.ratio, "1",
+  claims->push_back({p + "gp_error_ratio", "(not in the paper)", paper.ratio, "1",
                      "gp_error_with / gp_error_without: the GP of the paper's 9 training holds, confidence-gated "
                      "(softdob_estimate's default, learned_observer.h), at the held-out holds. While "
                      "gp_gate_open_fraction is ~0 the learned observer IS the nominal one and this is 1 by construction."});
-  claims->push_back({p + "gp_error_worst_hold_ratio", "(issue 19: <= 1.1 at every held-out posture)", paper.worst, "1",
+  claims->push_back({p + "gp_error_worst_hold_ratio", "(not in the paper)", paper.worst, "1",
                      "The largest per-hold ratio of the mean tip-force error, learned (9 holds) over nominal, over the "
                      "held-out holds (second half of each)."});
   claims->push_back({p + "gp_gate_open_fraction", "(not in the paper)", r.gates.front(), "1",
                      "Mean confidence gate g (0: the nominal observer, 1: the GP's full mean; learned_observer.h) over "
                      "outputs and the scored samples of the held-out holds, GP of the paper's 9 holds."});
-  claims->push_back({p + "gp_error_ratio_rich", "(issue 19: <= 0.5 after a richer training protocol)", rich.ratio, "1",
+  claims->push_back({p + "gp_error_ratio_rich", "(not in the paper)", rich.ratio, "1",
                      "The mean contact-free tip-force error at the held-out holds with " + rich_how +
                          " (the learned configuration of the event claims), over the nominal observer's (" +
                          Fmt(rich.error) + " N / " + Fmt(nominal.resting.mean_force_error) +
                          " N). The curve over K: DIR/heldout/" + arm + "/rich/curve.csv, figures/heldout_" + arm +
                          "_training_curve.png."});
-  claims->push_back({p + "gp_error_worst_hold_ratio_rich", "(issue 19: never above 1.1)", rich.worst, "1",
+  claims->push_back({p + "gp_error_worst_hold_ratio_rich", "(not in the paper)", rich.worst, "1",
                      "The largest per-hold ratio of the same, over the held-out holds."});
   claims->push_back({p + "gp_gate_open_fraction_rich", "(not in the paper)", r.gates.back(), "1",
                      "The mean gate as gp_gate_open_fraction, for " + rich_how + "."});
-  claims->push_back({p + "gp_coverage", "(issue 19: the coverage report)", paper.coverage, "length scales",
+  claims->push_back({p + "gp_coverage", "(not in the paper)", paper.coverage, "length scales",
                      "How far the held-out holds are from the training data of the paper's 9 holds: the median over "
                      "holds of the median over outputs of the distance from the hold's GP input to the nearest "
                      "training input, in each output's own length scales (GpCorrection::CalcCoverage)."});
-  claims->push_back({p + "gp_coverage_rich", "(issue 19: the coverage report)", rich.coverage, "length scales",
+  claims->push_back({p + "gp_coverage_rich", "(not in the paper)", rich.coverage, "length scales",
                      "The same for " + rich_how + "."});
 }
 
@@ -573,7 +573,7 @@ SeedResult RunSeed(const Arm& arm, const MujocoTwin& twin, const ArmSetup& a, ui
                      gamma + flags + ", qd from the filtered derivative of q at 50 rad/s, calibrated):",
                  momentum, &r.claims);
   AddGpClaims(arm.name, r, nominal, o, &r.claims);
-  r.claims.push_back({"heldout." + arm.name + ".realtime_factor", "(issue 16: >= 10)",
+  r.claims.push_back({"heldout." + arm.name + ".realtime_factor", "(not in the paper)",
                       cpu > 0 ? simulated / cpu : 0.0, "1",
                       "Arm seconds simulated per CPU second by the MuJoCo twin over the evaluation runs (" +
                           Fmt(simulated) + " s of arm time; each run on one thread, the mocap inverse map included; "
@@ -668,7 +668,7 @@ std::vector<Claim> ArmClaims(const Arm& arm, const Context& ctx) {
   const double in_sample =
       InSampleReduction(arm, a.dir, a.dir / ("seed_" + std::to_string(seeds.front())), a.o, &in_with, &in_without);
   claims.push_back({"heldout." + arm.name + ".gp_error_insample_reduction",
-                    "18x (paper: 1.27 -> 0.07 N, in-sample); issue 19: >= 10", in_sample, "1",
+                    "18x (paper: 1.27 -> 0.07 N, in-sample)", in_sample, "1",
                     "In-sample, the paper's measure: the mean contact-free tip-force error over the second half "
                     "of the 9 training holds, nominal observer over the learned one (the GP of those 9 holds, gated), " +
                         Fmt(in_without) + " N / " + Fmt(in_with) + " N (no evaluation seed)."});

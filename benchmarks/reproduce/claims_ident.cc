@@ -58,7 +58,7 @@ Claim CostClaim(const cost_ratio::Case& c, const cost_ratio::Measurement& m) {
   }
   Claim claim;
   claim.id = "ident.full_dynamics_cost_ratio." + c.arm;
-  claim.paper = "(issue 21: <= 10x the model (2) fit of the same log)";
+  claim.paper = "(not in the paper)";
   claim.value = m.ratio();
   claim.unit = "1";
   claim.note = "CPU time of the calling thread (one thread per fit): full-dynamics fit " +
@@ -127,7 +127,7 @@ struct SeSpec {
 
 const SeSpec kSeSpecs[] = {
     {"damping_median", "damping.", true, false,
-     "(issue 21: spread across seeded repeats of the log within [0.5, 2] x the reported "
+     "(not in the paper: spread across seeded repeats of the log within [0.5, 2] x the reported "
      "standard error; sandwich SE, median over the 6 dampings)"},
     {"damping_worst", "damping.", true, true,
      "(the worst of the 6 dampings' max(spread / SE, SE / spread), sandwich SE, within the "

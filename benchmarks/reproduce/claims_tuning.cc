@@ -61,7 +61,7 @@ std::vector<Claim> TuningClaims(const Context& ctx) {
   Claim c;
   c.id = "tune.transient_error_ratio";
   c.paper = "Sec. III-B: gamma0 = 10, p = 10, w = 10 picked by hand; two schedules named, "
-            "not tried (issue 7: >= 30 % lower transient error at equal steady-state accuracy)";
+            "not tried (softdob: >= 30 % lower transient error at equal steady-state accuracy)";
   c.value = ratio;
   c.unit = "1";
   std::ostringstream n;

@@ -453,12 +453,12 @@ void AppendGpErrorClaims(const Model& nominal, const TwinRuns& r, const TrainedG
   // the kernel's geometry before any of these runs): the paper's claims above run without it.
   const HoldErrors in_gated = CalcHoldErrors(nominal, train_log, RunLearned(nominal, g.gp, train_log, true), r.training);
   const HoldErrors out_gated = CalcHoldErrors(nominal, held_log, RunLearned(nominal, g.gp, held_log, true), r.held_out);
-  claims->push_back({"twin.gp_error_with_gated", "(issue 19: <= 1.1 x twin.gp_error_without)", out_gated.force, "N",
+  claims->push_back({"twin.gp_error_with_gated", "(not in the paper)", out_gated.force, "N",
                      "As twin.gp_error_with (held-out holds) with Psi_hat gated by the GP's certainty "
                      "(learned_observer.h, --gp_gate). Ratio to the nominal observer: " +
                          Fmt(out_gated.force / out_without.force) + " (ungated " +
                          Fmt(out_with.force / out_without.force) + ")." + err_note + Fmt(out_gated.tau) + " N."});
-  claims->push_back({"twin.gp_error_with_insample_gated", "(issue 19: >= 10 x reduction in-sample)", in_gated.force, "N",
+  claims->push_back({"twin.gp_error_with_insample_gated", "(not in the paper)", in_gated.force, "N",
                      "As twin.gp_error_with_insample (the 9 training holds) with the gate. Reduction from the "
                      "nominal observer: " + Fmt(in_without.force / in_gated.force) + " x (ungated " +
                          Fmt(in_without.force / in_with.force) + " x)." + err_note + Fmt(in_gated.tau) + " N."});
@@ -537,11 +537,11 @@ void AppendIdentificationClaims(const Model& nominal, const IdentifiedTwin& id,
       "approach. From a start at 0.5 K, D = 250 N s/m (nominal slope, fixed); training "
       "log (9 holds, 0.2 mm mocap noise); model and summary in twin/identified_model.yaml, identified_summary.json (" +
       std::to_string(ir.warnings.size()) + " warnings), " + Fmt(ir.seconds) + " s.";
-  claims->push_back({"ident.stiffness_rel_error", "(issue 6; the paper took K from its ref. [4])",
+  claims->push_back({"ident.stiffness_rel_error", "(the paper took K from its ref. [4])",
                      k_err, "1",
                      "max |k / 4241 N/m - 1| over the 6 per-segment stiffnesses (bending, "
                      "elongation):" + kv.str() + " N/m." + truth_note});
-  claims->push_back({"ident.actuation_rel_error", "(issue 6)", a_err, "1",
+  claims->push_back({"ident.actuation_rel_error", "(not in the paper)", a_err, "1",
                      "|slope / 1.80682e-6 N m/Pa - 1|: statics with one global moment slope "
                      "free (start 1.5 x) beside the per-segment stiffness: slope " +
                          Fmt(id.ir_slope.model.chamber_moment_slope) +
@@ -552,7 +552,7 @@ void AppendIdentificationClaims(const Model& nominal, const IdentifiedTwin& id,
                          " x the nominal one. On these holds only gravity separates slope "
                          "from stiffness, so they trade off (correlation in the summary)." +
                          truth_note});
-  claims->push_back({"ident.damping_rel_error", "(issue 6)", d_err, "1",
+  claims->push_back({"ident.damping_rel_error", "(not in the paper)", d_err, "1",
                      "max |d_i / d_i,nominal - 1| over the " + std::to_string(d_used) +
                          " identifiable damping coordinates (values [N s/m], * = flagged not "
                          "identifiable, excluded):" + dv.str() + ". Bending of segments 2 "
