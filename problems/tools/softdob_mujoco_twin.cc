@@ -40,10 +40,11 @@ DEFINE_int32(links, 0, "Links per segment (0: the model file's twin: section).")
 DEFINE_int32(training_random_holds, 0,
              "Random holds (training seed) appended to the paper's 9 training holds, >= 0: "
              "the richer training set.");
-DEFINE_uint64(eval_seed, 505,
-              "Seed of the evaluation runs (holds, motion, pushes, pole). 505 is the held-out "
-              "evaluation set of docs/evaluation.md (303 was, until issue 19); draw another "
-              "(e.g. 404, the tuning set) to design or tune anything, and never tune on 505.");
+DEFINE_uint64(eval_seed, 404,
+              "Seed of the evaluation runs (holds, motion, pushes, pole, tables): inputs, "
+              "pushes, the table plan and the motion-capture noise. 404 (the default), 303 and "
+              "505 are tuning sets; 1666, 8205 and 9163 are the held-out evaluation seeds of "
+              "docs/evaluation.md: never design or tune anything on them.");
 
 namespace softdob {
 namespace {
