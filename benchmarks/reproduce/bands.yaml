@@ -15,7 +15,9 @@
 #    an interval goal ([0.85, 1.15]) gives [min(0.85, measured - m), max(1.15, measured + m)].
 #    So reaching the goal always passes, and moving away from it past the margin fails.
 #  - No lower bound of 0 where the goal lies above 0 (a detector that never fires, a rate
-#    that must be positive, must fail).
+#    that must be positive, must fail). The one exception: a value measured as exactly 0
+#    today, which the band must hold; its `why` says "measured 0" and what catches a
+#    detector that never fires instead.
 #  - A descriptive claim (no goal) keeps measured -+ margin, and its `why` says "no goal".
 # Margins: for a value the seeds fix (every claim here is deterministic for a seed) a few %
 # for round-off, compiler and platform (CVODE's adaptive steps, Ceres, the GP's
@@ -29,7 +31,8 @@
 detect.false_alarm_rate:
   full: [0.001, 0.02]
   quick: [0, 0.03]
-  why: "no goal (alpha = 1 % is the detector's setting; the claim reports the per-sample rate it gives, set by a few postures' bias, so no region is aimed at); nominal alpha = 1 %; measured 0.41 % (full, 30 postures) / 0 (quick, 6): the error is a bias per posture, so the rate moves by a factor ~2 between posture sets (README of benchmarks/reproduce) and is all-or-nothing over 6; band full 1/10 .. 2x nominal, quick <= 3x nominal (a covariance a few times too small gives more)"
+  goal: [0.005, 0.02]
+  why: "goal within [0.5 %, 2 %] for the nominal alpha = 1 %, not met: measured 0.41 % (full, 30 postures) / 0 (quick, 6): the error is a bias per posture, so the rate moves by a factor ~2 between posture sets (README of benchmarks/reproduce) and is all-or-nothing over 6; band the hull of the goal and full 1/4 of the measured, quick up to 3x nominal (a covariance a few times too small gives more); measured 0 in the quick run, so its band starts at 0: a detector that never fires fails detect.pole_detection_rate's band [1, 1] instead"
 detect.false_events_per_min:
   full: [0, 2]
   quick: [0, 2]
@@ -257,372 +260,472 @@ theorem3.variance_ratio:
 # 1, full and --quick runs of `softdob_reproduce --only=heldout`; margins for the discrete
 # counts of 16-44 contacts and the per-posture biases; the real-time factor has the goal.
 
-# --- heldout (claims_heldout.cc): the MuJoCo twins, issue 18's targets where met (generated from the full and --quick runs by scripts/heldout_bands.py; see each why) ---
+# --- heldout (claims_heldout.cc): the MuJoCo twins; generated from the full and --quick runs by scripts/heldout_bands.py (the rule in its docstring and this file's header) ---
 heldout.paper_arm.arc_error:
-  full: [0.1602, 0.2975]
-  quick: [0.1552, 0.4093]
-  why: "measured 0.2288 (full) / 0.2823 (quick), not a goal; margins as for issue 16's bands"
+  full: [0.0, 0.1362]
+  quick: [0.0, 0.1786]
+  goal: [0.0, 0.1]
+  why: "goal median arc error <= 0.1 segment lengths; full 0.1048 (mean over the evaluation seeds, goal not met), quick 0.1232 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.delay_s:
-  full: [0.469, 0.871]
-  quick: [0.374, 0.986]
-  why: "measured 0.67 (full) / 0.68 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
+  full: [0.0, 0.5]
+  quick: [0.0, 0.7903]
+  goal: [0.0, 0.5]
+  why: "goal median delay <= 0.5 s; full 0.4467 (mean over the evaluation seeds, goal met), quick 0.545 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.detection_rate:
-  full: [0.6955, 0.8955]
-  quick: [0.6, 0.9]
-  why: "measured 0.7955 (full) / 0.75 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+  full: [0.8463, 1.0]
+  quick: [0.95, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95; full 0.9463 (mean over the evaluation seeds, goal not met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.direction_cosine_median:
   full: [0.95, 1.0]
   quick: [0.95, 1.0]
-  why: "goal (issue 18: >= 0.95); met: 0.9868 (full) / 0.9536 (quick)"
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95; full 0.9934 (mean over the evaluation seeds, goal met), quick 0.9962 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.duration_error_s:
   full: [0.0, 0.5]
   quick: [0.0, 0.5]
-  why: "goal (issue 18: median <= 0.5 s); met: 0.08466 (full) / 0.135 (quick)"
+  goal: [0.0, 0.5]
+  why: "goal median <= 0.5 s; full 0.08428 (mean over the evaluation seeds, goal met), quick 0.08255 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.false_alarm_rate:
-  full: [0.0, 0.003667]
-  quick: [0.0002616, 0.004262]
-  why: "measured 0.001667 (full) / 0.002262 (quick), not a goal; the goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %) is not met; margins as for issue 16's bands"
+  full: [0.005, 0.03923]
+  quick: [0.005, 0.03659]
+  goal: [0.005, 0.02]
+  why: "goal within [0.5 %, 2 %] for the nominal 1 %; full 0.03018 (mean over the evaluation seeds, goal not met), quick 0.02524 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.false_events_per_min:
-  full: [0.0, 1.0]
-  quick: [0.0, 1.0]
-  why: "goal (issue 18: <= 1 false event per minute); met: 0.2542 (full) / 0.4688 (quick)"
+  full: [0.0, 5.508]
+  quick: [0.0, 4.078]
+  goal: [0.0, 1.0]
+  why: "goal <= 1 false event per minute of contact-free motion; full 4.237 (mean over the evaluation seeds, goal not met), quick 2.812 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.force_ratio_median:
-  full: [0.9359, 1.738]
-  quick: [0.7619, 2.009]
-  why: "measured 1.337 (full) / 1.385 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
+  full: [0.85, 1.15]
+  quick: [0.3783, 1.15]
+  goal: [0.85, 1.15]
+  why: "goal within [0.85, 1.15]; full 1.092 (mean over the evaluation seeds, goal met), quick 0.6878 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.gp_coverage:
-  full: [6.53, 12.13]
-  quick: [4.285, 11.3]
-  why: "measured 9.328 (full) / 7.792 (quick), not a goal; margins as for issue 16's bands"
+  full: [7.207, 10.81]
+  quick: [6.069, 11.27]
+  why: "measured, no goal: 9.009 (full, mean over the evaluation seeds) / 8.67 (quick); value +- margin"
 heldout.paper_arm.gp_coverage_rich:
-  full: [0.05067, 0.0941]
-  quick: [0.2035, 0.5364]
-  why: "measured 0.07238 (full) / 0.3699 (quick), not a goal; margins as for issue 16's bands"
+  full: [0.05786, 0.08679]
+  quick: [0.1972, 0.3662]
+  why: "measured, no goal: 0.07232 (full, mean over the evaluation seeds) / 0.2817 (quick); value +- margin"
 heldout.paper_arm.gp_error_insample_reduction:
-  full: [4.656, 6.984]
-  quick: [4.074, 7.566]
-  why: "measured 5.82 (full) / 5.82 (quick), not a goal; the goal (issue 19: in-sample reduction >= 10x) is not met; margins as for issue 16's bands"
+  full: [4.536, .inf]
+  quick: [3.969, .inf]
+  goal: [10.0, .inf]
+  why: "goal in-sample reduction >= 10x; full 5.67 (mean over the evaluation seeds, goal not met), quick 5.67 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.gp_error_ratio:
   full: [0.0, 1.1]
   quick: [0.0, 1.1]
-  why: "goal (issue 19: <= 1.1 with the paper's 9 holds); met: 0.9991 (full) / 0.9983 (quick)"
+  goal: [0.0, 1.1]
+  why: "goal <= 1.1 with the paper's 9 holds (a guard: 1 while the gate is closed); full 1 (mean over the evaluation seeds, goal met), quick 0.9999 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.gp_error_ratio_rich:
   full: [0.0, 0.5]
-  quick: [0.0, 0.5]
-  why: "goal (issue 19: <= 0.5 after the richer training protocol); met: 0.3111 (full) / 0.2882 (quick)"
+  quick: [0.0, 0.8981]
+  goal: [0.0, 0.5]
+  why: "goal <= 0.5 after the richer training protocol; full 0.4111 (mean over the evaluation seeds, goal met), quick 0.6909 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.gp_error_with:
-  full: [0.09085, 0.1363]
-  quick: [0.08862, 0.1646]
-  why: "measured 0.1136 (full) / 0.1266 (quick), not a goal; margins as for issue 16's bands"
+  full: [0.06638, 0.09956]
+  quick: [0.04825, 0.0896]
+  why: "measured, no goal: 0.08297 (full, mean over the evaluation seeds) / 0.06893 (quick); value +- margin"
 heldout.paper_arm.gp_error_without:
-  full: [0.09093, 0.1364]
-  quick: [0.08877, 0.1649]
-  why: "measured 0.1137 (full) / 0.1268 (quick), not a goal; margins as for issue 16's bands"
+  full: [0.06636, 0.09954]
+  quick: [0.04825, 0.08962]
+  why: "measured, no goal: 0.08295 (full, mean over the evaluation seeds) / 0.06894 (quick); value +- margin"
 heldout.paper_arm.gp_error_worst_hold_ratio:
   full: [0.0, 1.1]
   quick: [0.0, 1.1]
-  why: "goal (issue 19: <= 1.1 at every held-out posture); met: 1 (full) / 1 (quick)"
+  goal: [0.0, 1.1]
+  why: "goal <= 1.1 at every held-out posture; full 1.002 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.gp_error_worst_hold_ratio_rich:
-  full: [1.029, 1.543]
-  quick: [0.4773, 0.8864]
-  why: "measured 1.286 (full) / 0.6818 (quick), not a goal; the goal (issue 19: no held-out posture above 1.1) is not met; margins as for issue 16's bands"
+  full: [0.0, 1.556]
+  quick: [0.0, 1.797]
+  goal: [0.0, 1.1]
+  why: "goal no held-out posture above 1.1; full 1.297 (mean over the evaluation seeds, goal not met), quick 1.382 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.gp_gate_open_fraction:
+  full: [0.0, 0.02]
+  quick: [0.0, 0.02]
+  why: "measured, no goal: 0 (full, mean over the evaluation seeds) / 0 (quick); value +- margin"
+heldout.paper_arm.gp_gate_open_fraction_rich:
+  full: [0.8975, 1.0]
+  quick: [0.8264, 1.0]
+  why: "measured, no goal: 0.9972 (full, mean over the evaluation seeds) / 0.9722 (quick); value +- margin"
 heldout.paper_arm.masked_contacts:
-  full: [2.0, 8.0]
-  quick: [0.0, 4.0]
-  why: "measured 5 (full) / 1 (quick), not a goal; the goal (issue 18: no masked contact) is not met; margins as for issue 16's bands"
+  full: [0.0, 3.667]
+  quick: [0.0, 0.0]
+  goal: [0.0, 0.0]
+  why: "goal no masked contact; full 0.6667 (mean over the evaluation seeds, goal not met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.arc_error:
-  full: [0.1409, 0.2618]
-  quick: [0.1621, 0.4273]
-  why: "measured 0.2013 (full) / 0.2947 (quick), not a goal; margins as for issue 16's bands"
+  full: [0.0, 0.3676]
+  quick: [0.0, 0.1]
+  goal: [0.0, 0.1]
+  why: "goal median arc error <= 0.1 segment lengths; full 0.2828 (mean over the evaluation seeds, goal not met), quick 0.09098 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.delay_s:
-  full: [0.4655, 0.8645]
-  quick: [0.396, 1.044]
-  why: "measured 0.665 (full) / 0.72 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
+  full: [0.0, 0.819]
+  quick: [0.0, 1.102]
+  goal: [0.0, 0.5]
+  why: "goal median delay <= 0.5 s; full 0.63 (mean over the evaluation seeds, goal not met), quick 0.76 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.detection_rate:
-  full: [0.7182, 0.9182]
-  quick: [0.6625, 0.9625]
-  why: "measured 0.8182 (full) / 0.8125 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+  full: [0.6385, 1.0]
+  quick: [0.6625, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95; full 0.7385 (mean over the evaluation seeds, goal not met), quick 0.8125 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.direction_cosine_median:
   full: [0.95, 1.0]
   quick: [0.95, 1.0]
-  why: "goal (issue 18: >= 0.95); met: 0.983 (full) / 0.9865 (quick)"
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95; full 0.9755 (mean over the evaluation seeds, goal met), quick 0.9518 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.duration_error_s:
   full: [0.0, 0.5]
   quick: [0.0, 0.5]
-  why: "goal (issue 18: median <= 0.5 s); met: 0.09626 (full) / 0.1 (quick)"
+  goal: [0.0, 0.5]
+  why: "goal median <= 0.5 s; full 0.08995 (mean over the evaluation seeds, goal met), quick 0.126 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.false_alarm_rate:
-  full: [0.001988, 0.005988]
-  quick: [2.357e-05, 0.004024]
-  why: "measured 0.003988 (full) / 0.002024 (quick), not a goal; the goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %) is not met; margins as for issue 16's bands"
+  full: [0.0005, 0.02]
+  quick: [0.0, 0.02]
+  goal: [0.005, 0.02]
+  why: "goal within [0.5 %, 2 %] for the nominal 1 %; full 0.001845 (mean over the evaluation seeds, goal not met), quick 0 (goal not met); where not met the band is the hull of the goal and the value -+ margin; measured 0 in the quick run (no contact-free sample above ON: a conservative covariance), so its band starts at 0; a detector that never fires fails detection_rate's band instead"
 heldout.paper_arm.momentum.false_events_per_min:
   full: [0.0, 1.0]
   quick: [0.0, 1.0]
-  why: "goal (issue 18: <= 1 false event per minute); met: 0.7627 (full) / 0.4688 (quick)"
+  goal: [0.0, 1.0]
+  why: "goal <= 1 false event per minute of contact-free motion; full 0.2542 (mean over the evaluation seeds, goal met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.force_ratio_median:
-  full: [0.869, 1.614]
-  quick: [1.188, 3.131]
-  why: "measured 1.241 (full) / 2.159 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
+  full: [0.5147, 1.15]
+  quick: [0.85, 1.15]
+  goal: [0.85, 1.15]
+  why: "goal within [0.85, 1.15]; full 0.7353 (mean over the evaluation seeds, goal not met), quick 1.026 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.masked_contacts:
-  full: [0.0, 0.0]
+  full: [0.0, 3.333]
   quick: [0.0, 0.0]
-  why: "goal (issue 18: no masked contact); met: 0 (full) / 0 (quick)"
+  goal: [0.0, 0.0]
+  why: "goal no masked contact; full 0.3333 (mean over the evaluation seeds, goal not met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.nees_moving:
   full: [4.5, 18.0]
   quick: [4.5, 18.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 7.173 (full) / 6.21 (quick)"
+  goal: [4.5, 18.0]
+  why: "goal [0.5, 2] x nq = 9; full 7.374 (mean over the evaluation seeds, goal met), quick 6.362 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.nees_resting:
   full: [4.5, 18.0]
   quick: [4.5, 18.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 9.475 (full) / 11.72 (quick)"
+  goal: [4.5, 18.0]
+  why: "goal [0.5, 2] x nq = 9; full 10.32 (mean over the evaluation seeds, goal met), quick 7.95 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.segment_accuracy:
-  full: [0.5944, 0.7944]
-  quick: [0.4654, 0.7654]
-  why: "measured 0.6944 (full) / 0.6154 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"
+  full: [0.5579, 1.0]
+  quick: [0.6962, 1.0]
+  goal: [0.9, 1.0]
+  why: "goal >= 0.9; full 0.6579 (mean over the evaluation seeds, goal not met), quick 0.8462 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nees_moving:
   full: [4.5, 18.0]
   quick: [4.5, 18.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 7.117 (full) / 6.315 (quick)"
+  goal: [4.5, 18.0]
+  why: "goal [0.5, 2] x nq = 9; full 9.422 (mean over the evaluation seeds, goal met), quick 8.544 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nees_resting:
   full: [4.5, 18.0]
   quick: [4.5, 18.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 9.378 (full) / 11.58 (quick)"
+  goal: [4.5, 18.0]
+  why: "goal [0.5, 2] x nq = 9; full 8.288 (mean over the evaluation seeds, goal met), quick 12.3 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.arc_error:
-  full: [0.1283, 0.2383]
-  quick: [0.1425, 0.3756]
-  why: "measured 0.1833 (full) / 0.259 (quick), not a goal; margins as for issue 16's bands"
+  full: [0.0, 0.4044]
+  quick: [0.0, 0.1509]
+  goal: [0.0, 0.1]
+  why: "goal median arc error <= 0.1 segment lengths; full 0.311 (mean over the evaluation seeds, goal not met), quick 0.104 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.delay_s:
-  full: [0.462, 0.858]
-  quick: [0.3603, 0.9498]
-  why: "measured 0.66 (full) / 0.655 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
+  full: [0.0, 0.8342]
+  quick: [0.0, 1.131]
+  goal: [0.0, 0.5]
+  why: "goal median delay <= 0.5 s; full 0.6417 (mean over the evaluation seeds, goal not met), quick 0.78 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.detection_rate:
-  full: [0.6955, 0.8955]
-  quick: [0.6, 0.9]
-  why: "measured 0.7955 (full) / 0.75 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+  full: [0.6385, 1.0]
+  quick: [0.6625, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95; full 0.7385 (mean over the evaluation seeds, goal not met), quick 0.8125 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.direction_cosine_median:
   full: [0.95, 1.0]
-  quick: [0.95, 1.0]
-  why: "goal (issue 18: >= 0.95); met: 0.9868 (full) / 0.9534 (quick)"
+  quick: [0.7811, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95; full 0.9772 (mean over the evaluation seeds, goal met), quick 0.9311 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.duration_error_s:
   full: [0.0, 0.5]
   quick: [0.0, 0.5]
-  why: "goal (issue 18: median <= 0.5 s); met: 0.08467 (full) / 0.135 (quick)"
+  goal: [0.0, 0.5]
+  why: "goal median <= 0.5 s; full 0.09517 (mean over the evaluation seeds, goal met), quick 0.08721 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.false_alarm_rate:
-  full: [0.0, 0.003667]
-  quick: [0.0002616, 0.004262]
-  why: "measured 0.001667 (full) / 0.002262 (quick), not a goal; the goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %) is not met; margins as for issue 16's bands"
+  full: [0.0005, 0.02]
+  quick: [0.0, 0.02]
+  goal: [0.005, 0.02]
+  why: "goal within [0.5 %, 2 %] for the nominal 1 %; full 0.001448 (mean over the evaluation seeds, goal not met), quick 0 (goal not met); where not met the band is the hull of the goal and the value -+ margin; measured 0 in the quick run (no contact-free sample above ON: a conservative covariance), so its band starts at 0; a detector that never fires fails detection_rate's band instead"
 heldout.paper_arm.nominal.false_events_per_min:
   full: [0.0, 1.0]
   quick: [0.0, 1.0]
-  why: "goal (issue 18: <= 1 false event per minute); met: 0.2542 (full) / 0.4688 (quick)"
+  goal: [0.0, 1.0]
+  why: "goal <= 1 false event per minute of contact-free motion; full 0.1695 (mean over the evaluation seeds, goal met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.force_ratio_median:
-  full: [0.9359, 1.738]
-  quick: [0.5667, 1.494]
-  why: "measured 1.337 (full) / 1.03 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
+  full: [0.5805, 1.15]
+  quick: [0.2126, 1.15]
+  goal: [0.85, 1.15]
+  why: "goal within [0.85, 1.15]; full 0.8293 (mean over the evaluation seeds, goal not met), quick 0.3866 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.masked_contacts:
-  full: [2.0, 8.0]
-  quick: [0.0, 4.0]
-  why: "measured 5 (full) / 1 (quick), not a goal; the goal (issue 18: no masked contact) is not met; margins as for issue 16's bands"
+  full: [0.0, 4.667]
+  quick: [0.0, 0.0]
+  goal: [0.0, 0.0]
+  why: "goal no masked contact; full 1.667 (mean over the evaluation seeds, goal not met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.nees_moving:
   full: [4.5, 18.0]
   quick: [4.5, 18.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 7.119 (full) / 6.307 (quick)"
+  goal: [4.5, 18.0]
+  why: "goal [0.5, 2] x nq = 9; full 7.319 (mean over the evaluation seeds, goal met), quick 6.448 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.nees_resting:
   full: [4.5, 18.0]
   quick: [4.5, 18.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 9); met: 9.377 (full) / 11.58 (quick)"
+  goal: [4.5, 18.0]
+  why: "goal [0.5, 2] x nq = 9; full 10.24 (mean over the evaluation seeds, goal met), quick 8.059 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.segment_accuracy:
-  full: [0.6143, 0.8143]
-  quick: [0.5167, 0.8167]
-  why: "measured 0.7143 (full) / 0.6667 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"
+  full: [0.5586, 1.0]
+  quick: [0.5423, 1.0]
+  goal: [0.9, 1.0]
+  why: "goal >= 0.9; full 0.6586 (mean over the evaluation seeds, goal not met), quick 0.6923 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.realtime_factor:
-  full: [10, .inf]
-  quick: [10, .inf]
-  why: "goal: at least 10x real time per CPU second (issue 16); met: 17.9 (full) / 16.3 (quick) on a loaded 2-core VM"
+  full: [10.0, .inf]
+  quick: [10.0, .inf]
+  goal: [10.0, .inf]
+  why: "goal >= 10x real time per CPU second; full 21.35 (mean over the evaluation seeds, goal met), quick 21.36 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.segment_accuracy:
-  full: [0.6143, 0.8143]
-  quick: [0.5167, 0.8167]
-  why: "measured 0.7143 (full) / 0.6667 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"
+  full: [0.6724, 1.0]
+  quick: [0.6625, 1.0]
+  goal: [0.9, 1.0]
+  why: "goal >= 0.9; full 0.7724 (mean over the evaluation seeds, goal not met), quick 0.8125 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.arc_error:
-  full: [0.1319, 0.245]
-  quick: [0.122, 0.3217]
-  why: "measured 0.1885 (full) / 0.2219 (quick), not a goal; margins as for issue 16's bands"
+  full: [0.0, 0.1798]
+  quick: [0.0, 0.3015]
+  goal: [0.0, 0.1]
+  why: "goal median arc error <= 0.1 segment lengths; full 0.1383 (mean over the evaluation seeds, goal not met), quick 0.2079 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.delay_s:
-  full: [0.4445, 0.8255]
-  quick: [0.3768, 0.9933]
-  why: "measured 0.635 (full) / 0.685 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
+  full: [0.0, 0.5]
+  quick: [0.0, 0.5]
+  goal: [0.0, 0.5]
+  why: "goal median delay <= 0.5 s; full 0.3483 (mean over the evaluation seeds, goal met), quick 0.45 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.detection_rate:
-  full: [0.5512, 0.7512]
-  quick: [0.6, 0.9]
-  why: "measured 0.6512 (full) / 0.75 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+  full: [0.8302, 1.0]
+  quick: [0.65, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95; full 0.9302 (mean over the evaluation seeds, goal not met), quick 0.8 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.direction_cosine_median:
-  full: [0.2849, 0.4849]
-  quick: [0.1401, 0.4401]
-  why: "measured 0.3849 (full) / 0.2901 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+  full: [0.8141, 1.0]
+  quick: [0.95, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95; full 0.9141 (mean over the evaluation seeds, goal not met), quick 0.9813 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.duration_error_s:
-  full: [0.4357, 0.8092]
-  quick: [0.1665, 0.439]
-  why: "measured 0.6225 (full) / 0.3028 (quick), not a goal; the goal (issue 18: median <= 0.5 s) is not met; margins as for issue 16's bands"
+  full: [0.0, 0.8885]
+  quick: [0.0, 1.37]
+  goal: [0.0, 0.5]
+  why: "goal median <= 0.5 s; full 0.6835 (mean over the evaluation seeds, goal not met), quick 0.945 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.false_alarm_rate:
-  full: [0.004607, 0.008607]
-  quick: [0.001571, 0.005571]
-  why: "measured 0.006607 (full) / 0.003571 (quick), not a goal; the goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %) is not met; margins as for issue 16's bands"
+  full: [0.005, 0.03828]
+  quick: [0.005, 0.02]
+  goal: [0.005, 0.02]
+  why: "goal within [0.5 %, 2 %] for the nominal 1 %; full 0.02944 (mean over the evaluation seeds, goal not met), quick 0.01047 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.false_events_per_min:
-  full: [1.246, 2.314]
-  quick: [0.7734, 2.039]
-  why: "measured 1.78 (full) / 1.406 (quick), not a goal; the goal (issue 18: <= 1 false event per minute) is not met; margins as for issue 16's bands"
+  full: [0.0, 9.144]
+  quick: [0.0, 7.477]
+  goal: [0.0, 1.0]
+  why: "goal <= 1 false event per minute of contact-free motion; full 7.034 (mean over the evaluation seeds, goal not met), quick 5.156 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.force_ratio_median:
-  full: [1.247, 2.315]
-  quick: [1.107, 2.919]
-  why: "measured 1.781 (full) / 2.013 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
+  full: [0.85, 1.81]
+  quick: [0.85, 1.15]
+  goal: [0.85, 1.15]
+  why: "goal within [0.85, 1.15]; full 1.392 (mean over the evaluation seeds, goal not met), quick 1.088 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.gp_coverage:
-  full: [4.935, 9.166]
-  quick: [4.087, 10.78]
-  why: "measured 7.05 (full) / 7.432 (quick), not a goal; margins as for issue 16's bands"
+  full: [15.98, 23.97]
+  quick: [19.59, 36.38]
+  why: "measured, no goal: 19.98 (full, mean over the evaluation seeds) / 27.98 (quick); value +- margin"
 heldout.soft_arm.gp_coverage_rich:
-  full: [0.04356, 0.08089]
-  quick: [0.1787, 0.4711]
-  why: "measured 0.06222 (full) / 0.3249 (quick), not a goal; margins as for issue 16's bands"
+  full: [0.06682, 0.1002]
+  quick: [0.1991, 0.3697]
+  why: "measured, no goal: 0.08352 (full, mean over the evaluation seeds) / 0.2844 (quick); value +- margin"
 heldout.soft_arm.gp_error_insample_reduction:
-  full: [6.31, 9.465]
-  quick: [5.521, 10.25]
-  why: "measured 7.887 (full) / 7.887 (quick), not a goal; the goal (issue 19: in-sample reduction >= 10x) is not met; margins as for issue 16's bands"
+  full: [4.969, .inf]
+  quick: [4.348, .inf]
+  goal: [10.0, .inf]
+  why: "goal in-sample reduction >= 10x; full 6.211 (mean over the evaluation seeds, goal not met), quick 6.211 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.gp_error_ratio:
   full: [0.0, 1.1]
   quick: [0.0, 1.1]
-  why: "goal (issue 19: <= 1.1 with the paper's 9 holds); met: 1 (full) / 1 (quick)"
+  goal: [0.0, 1.1]
+  why: "goal <= 1.1 with the paper's 9 holds (a guard: 1 while the gate is closed); full 1 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.gp_error_ratio_rich:
-  full: [0.289, 0.4336]
-  quick: [0.5377, 0.9986]
-  why: "measured 0.3613 (full) / 0.7682 (quick), not a goal; the goal (issue 19: <= 0.5 after the richer training protocol) is not met; margins as for issue 16's bands"
+  full: [0.0, 0.5]
+  quick: [0.0, 1.66]
+  goal: [0.0, 0.5]
+  why: "goal <= 0.5 after the richer training protocol; full 0.3011 (mean over the evaluation seeds, goal met), quick 1.277 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.gp_error_with:
-  full: [0.02423, 0.03635]
-  quick: [0.01269, 0.02357]
-  why: "measured 0.03029 (full) / 0.01813 (quick), not a goal; margins as for issue 16's bands"
+  full: [0.03468, 0.05202]
+  quick: [0.01232, 0.02287]
+  why: "measured, no goal: 0.04335 (full, mean over the evaluation seeds) / 0.0176 (quick); value +- margin"
 heldout.soft_arm.gp_error_without:
-  full: [0.02423, 0.03635]
-  quick: [0.01269, 0.02357]
-  why: "measured 0.03029 (full) / 0.01813 (quick), not a goal; margins as for issue 16's bands"
+  full: [0.03468, 0.05202]
+  quick: [0.01232, 0.02287]
+  why: "measured, no goal: 0.04335 (full, mean over the evaluation seeds) / 0.0176 (quick); value +- margin"
 heldout.soft_arm.gp_error_worst_hold_ratio:
   full: [0.0, 1.1]
   quick: [0.0, 1.1]
-  why: "goal (issue 19: <= 1.1 at every held-out posture); met: 1 (full) / 1 (quick)"
+  goal: [0.0, 1.1]
+  why: "goal <= 1.1 at every held-out posture; full 1 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.gp_error_worst_hold_ratio_rich:
-  full: [0.685, 1.027]
-  quick: [0.9836, 1.827]
-  why: "measured 0.8562 (full) / 1.405 (quick), not a goal; the goal (issue 19: no held-out posture above 1.1) is not met; margins as for issue 16's bands"
+  full: [0.0, 1.1]
+  quick: [0.0, 3.908]
+  goal: [0.0, 1.1]
+  why: "goal no held-out posture above 1.1; full 0.9494 (mean over the evaluation seeds, goal met), quick 3.006 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.gp_gate_open_fraction:
+  full: [0.0, 0.02]
+  quick: [0.0, 0.02]
+  why: "measured, no goal: 0 (full, mean over the evaluation seeds) / 0 (quick); value +- margin"
+heldout.soft_arm.gp_gate_open_fraction_rich:
+  full: [0.8998, 1.0]
+  quick: [0.85, 1.0]
+  why: "measured, no goal: 0.9997 (full, mean over the evaluation seeds) / 1 (quick); value +- margin"
 heldout.soft_arm.masked_contacts:
-  full: [0.0, 4.0]
-  quick: [0.0, 5.0]
-  why: "measured 1 (full) / 2 (quick), not a goal; the goal (issue 18: no masked contact) is not met; margins as for issue 16's bands"
+  full: [0.0, 0.0]
+  quick: [0.0, 4.0]
+  goal: [0.0, 0.0]
+  why: "goal no masked contact; full 0 (mean over the evaluation seeds, goal met), quick 1 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.arc_error:
-  full: [0.1139, 0.2116]
-  quick: [0.1413, 0.3726]
-  why: "measured 0.1628 (full) / 0.257 (quick), not a goal; margins as for issue 16's bands"
+  full: [0.0, 0.1]
+  quick: [0.0, 0.2527]
+  goal: [0.0, 0.1]
+  why: "goal median arc error <= 0.1 segment lengths; full 0.06668 (mean over the evaluation seeds, goal met), quick 0.1743 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.delay_s:
-  full: [0.42, 0.78]
-  quick: [0.3685, 0.9715]
-  why: "measured 0.6 (full) / 0.67 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
+  full: [0.0, 0.7323]
+  quick: [0.0, 0.899]
+  goal: [0.0, 0.5]
+  why: "goal median delay <= 0.5 s; full 0.5633 (mean over the evaluation seeds, goal not met), quick 0.62 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.detection_rate:
-  full: [0.5512, 0.7512]
-  quick: [0.6625, 0.9625]
-  why: "measured 0.6512 (full) / 0.8125 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+  full: [0.5977, 1.0]
+  quick: [0.5833, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95; full 0.6977 (mean over the evaluation seeds, goal not met), quick 0.7333 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.direction_cosine_median:
-  full: [0.3133, 0.5133]
-  quick: [0.09372, 0.3937]
-  why: "measured 0.4133 (full) / 0.2437 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+  full: [0.715, 1.0]
+  quick: [0.7445, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95; full 0.815 (mean over the evaluation seeds, goal not met), quick 0.8945 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.duration_error_s:
   full: [0.0, 0.5]
   quick: [0.0, 0.5]
-  why: "goal (issue 18: median <= 0.5 s); met: 0.07099 (full) / 0.1582 (quick)"
+  goal: [0.0, 0.5]
+  why: "goal median <= 0.5 s; full 0.1467 (mean over the evaluation seeds, goal met), quick 0.07493 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.false_alarm_rate:
-  full: [0.005, 0.02]
-  quick: [0.005, 0.02]
-  why: "goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %); met: 0.01214 (full) / 0.01452 (quick)"
+  full: [0.005, 0.02992]
+  quick: [0.005, 0.04315]
+  goal: [0.005, 0.02]
+  why: "goal within [0.5 %, 2 %] for the nominal 1 %; full 0.02301 (mean over the evaluation seeds, goal not met), quick 0.02976 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.false_events_per_min:
-  full: [0.0, 1.0]
+  full: [0.0, 1.653]
   quick: [0.0, 1.0]
-  why: "goal (issue 18: <= 1 false event per minute); met: 0.7627 (full) / 0.4688 (quick)"
+  goal: [0.0, 1.0]
+  why: "goal <= 1 false event per minute of contact-free motion; full 1.271 (mean over the evaluation seeds, goal not met), quick 0.9375 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.force_ratio_median:
-  full: [1.83, 3.399]
-  quick: [1.311, 3.455]
-  why: "measured 2.615 (full) / 2.383 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
+  full: [0.85, 2.074]
+  quick: [0.85, 2.427]
+  goal: [0.85, 1.15]
+  why: "goal within [0.85, 1.15]; full 1.596 (mean over the evaluation seeds, goal not met), quick 1.673 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.masked_contacts:
   full: [0.0, 0.0]
   quick: [0.0, 0.0]
-  why: "goal (issue 18: no masked contact); met: 0 (full) / 0 (quick)"
+  goal: [0.0, 0.0]
+  why: "goal no masked contact; full 0 (mean over the evaluation seeds, goal met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.nees_moving:
   full: [3.0, 12.0]
   quick: [3.0, 12.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 5.781 (full) / 5.229 (quick)"
+  goal: [3.0, 12.0]
+  why: "goal [0.5, 2] x nq = 6; full 5.942 (mean over the evaluation seeds, goal met), quick 5.013 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.nees_resting:
   full: [3.0, 12.0]
   quick: [3.0, 12.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 6.084 (full) / 5.001 (quick)"
+  goal: [3.0, 12.0]
+  why: "goal [0.5, 2] x nq = 6; full 7.149 (mean over the evaluation seeds, goal met), quick 9.186 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.segment_accuracy:
-  full: [0.5786, 0.7786]
-  quick: [0.5423, 0.8423]
-  why: "measured 0.6786 (full) / 0.6923 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"
+  full: [0.7667, 1.0]
+  quick: [0.5773, 1.0]
+  goal: [0.9, 1.0]
+  why: "goal >= 0.9; full 0.8667 (mean over the evaluation seeds, goal not met), quick 0.7273 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nees_moving:
   full: [3.0, 12.0]
   quick: [3.0, 12.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 5.253 (full) / 4.342 (quick)"
+  goal: [3.0, 12.0]
+  why: "goal [0.5, 2] x nq = 6; full 5.056 (mean over the evaluation seeds, goal met), quick 4.217 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nees_resting:
   full: [3.0, 12.0]
   quick: [3.0, 12.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 5.953 (full) / 4.325 (quick)"
+  goal: [3.0, 12.0]
+  why: "goal [0.5, 2] x nq = 6; full 5.572 (mean over the evaluation seeds, goal met), quick 5.426 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.arc_error:
-  full: [0.1364, 0.2533]
-  quick: [0.1477, 0.3895]
-  why: "measured 0.1948 (full) / 0.2686 (quick), not a goal; margins as for issue 16's bands"
+  full: [0.0, 0.1]
+  quick: [0.0, 0.2567]
+  goal: [0.0, 0.1]
+  why: "goal median arc error <= 0.1 segment lengths; full 0.07689 (mean over the evaluation seeds, goal met), quick 0.1771 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.delay_s:
-  full: [0.455, 0.845]
-  quick: [0.3768, 0.9933]
-  why: "measured 0.65 (full) / 0.685 (quick), not a goal; the goal (issue 18: median delay <= 0.5 s) is not met; margins as for issue 16's bands"
+  full: [0.0, 0.7887]
+  quick: [0.0, 0.957]
+  goal: [0.0, 0.5]
+  why: "goal median delay <= 0.5 s; full 0.6067 (mean over the evaluation seeds, goal not met), quick 0.66 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.detection_rate:
-  full: [0.5279, 0.7279]
-  quick: [0.6, 0.9]
-  why: "measured 0.6279 (full) / 0.75 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+  full: [0.5899, 1.0]
+  quick: [0.45, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95; full 0.6899 (mean over the evaluation seeds, goal not met), quick 0.6 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.direction_cosine_median:
-  full: [0.2873, 0.4873]
-  quick: [0.04998, 0.35]
-  why: "measured 0.3873 (full) / 0.2 (quick), not a goal; the goal (issue 18: >= 0.95) is not met; margins as for issue 16's bands"
+  full: [0.7944, 1.0]
+  quick: [0.1924, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95; full 0.8944 (mean over the evaluation seeds, goal not met), quick 0.3424 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.duration_error_s:
-  full: [0.553, 1.027]
-  quick: [0.1622, 0.4277]
-  why: "measured 0.79 (full) / 0.295 (quick), not a goal; the goal (issue 18: median <= 0.5 s) is not met; margins as for issue 16's bands"
+  full: [0.0, 0.5]
+  quick: [0.0, 0.5]
+  goal: [0.0, 0.5]
+  why: "goal median <= 0.5 s; full 0.396 (mean over the evaluation seeds, goal met), quick 0.29 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.false_alarm_rate:
-  full: [0.00475, 0.008821]
-  quick: [0.002047, 0.006047]
-  why: "measured 0.006785 (full) / 0.004047 (quick), not a goal; the goal (issue 18: within [0.5 %, 2 %] for the nominal 1 %) is not met; margins as for issue 16's bands"
+  full: [0.005, 0.02]
+  quick: [0.005, 0.02934]
+  goal: [0.005, 0.02]
+  why: "goal within [0.5 %, 2 %] for the nominal 1 %; full 0.01732 (mean over the evaluation seeds, goal met), quick 0.02024 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.false_events_per_min:
-  full: [1.246, 2.314]
-  quick: [0.5156, 1.359]
-  why: "measured 1.78 (full) / 0.9375 (quick), not a goal; the goal (issue 18: <= 1 false event per minute) is not met; margins as for issue 16's bands"
+  full: [0.0, 3.305]
+  quick: [0.0, 2.039]
+  goal: [0.0, 1.0]
+  why: "goal <= 1 false event per minute of contact-free motion; full 2.542 (mean over the evaluation seeds, goal not met), quick 1.406 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.force_ratio_median:
-  full: [1.428, 2.652]
-  quick: [1.306, 3.444]
-  why: "measured 2.04 (full) / 2.375 (quick), not a goal; the goal (issue 18: within [0.85, 1.15]) is not met; margins as for issue 16's bands"
+  full: [0.85, 1.752]
+  quick: [0.85, 2.332]
+  goal: [0.85, 1.15]
+  why: "goal within [0.85, 1.15]; full 1.348 (mean over the evaluation seeds, goal not met), quick 1.608 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.masked_contacts:
-  full: [0.0, 5.0]
+  full: [0.0, 4.0]
   quick: [0.0, 5.0]
-  why: "measured 2 (full) / 2 (quick), not a goal; the goal (issue 18: no masked contact) is not met; margins as for issue 16's bands"
+  goal: [0.0, 0.0]
+  why: "goal no masked contact; full 1 (mean over the evaluation seeds, goal not met), quick 2 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.nees_moving:
   full: [3.0, 12.0]
   quick: [3.0, 12.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 5.298 (full) / 4.421 (quick)"
+  goal: [3.0, 12.0]
+  why: "goal [0.5, 2] x nq = 6; full 5.344 (mean over the evaluation seeds, goal met), quick 4.145 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.nees_resting:
   full: [3.0, 12.0]
   quick: [3.0, 12.0]
-  why: "goal (issue 18: [0.5, 2] x nq = 6); met: 6.002 (full) / 4.405 (quick)"
+  goal: [3.0, 12.0]
+  why: "goal [0.5, 2] x nq = 6; full 7.099 (mean over the evaluation seeds, goal met), quick 8.147 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.segment_accuracy:
-  full: [0.6037, 0.8037]
-  quick: [0.5167, 0.8167]
-  why: "measured 0.7037 (full) / 0.6667 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"
+  full: [0.7547, 1.0]
+  quick: [0.4056, 1.0]
+  goal: [0.9, 1.0]
+  why: "goal >= 0.9; full 0.8547 (mean over the evaluation seeds, goal not met), quick 0.5556 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.realtime_factor:
-  full: [10, .inf]
-  quick: [10, .inf]
-  why: "goal: at least 10x real time per CPU second (issue 16); met: 33.2 (full) / 31.6 (quick) on a loaded 2-core VM"
+  full: [10.0, .inf]
+  quick: [10.0, .inf]
+  goal: [10.0, .inf]
+  why: "goal >= 10x real time per CPU second; full 41.64 (mean over the evaluation seeds, goal met), quick 41.3 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.segment_accuracy:
-  full: [0.5786, 0.7786]
-  quick: [0.5167, 0.8167]
-  why: "measured 0.6786 (full) / 0.6667 (quick), not a goal; the goal (issue 18: >= 0.9) is not met; margins as for issue 16's bands"
+  full: [0.6634, 1.0]
+  quick: [0.6, 1.0]
+  goal: [0.9, 1.0]
+  why: "goal >= 0.9; full 0.7634 (mean over the evaluation seeds, goal not met), quick 0.75 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
