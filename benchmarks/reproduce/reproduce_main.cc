@@ -125,7 +125,9 @@ nlohmann::json ResultsJson(const Context& ctx, double wall, const std::vector<Cl
   out["wall_seconds"] = wall;
   out["only"] = FLAGS_only;
   out["heldout_seeds"] = FLAGS_heldout_seeds;  // empty: the evaluation seeds
-  out["bands_file"] = FLAGS_bands;
+  // Relative to the source tree when inside it (results_full.json is committed).
+  const std::string source = std::string(SOFTDOB_SOURCE_DIR) + "/";
+  out["bands_file"] = FLAGS_bands.rfind(source, 0) == 0 ? FLAGS_bands.substr(source.size()) : FLAGS_bands;
   out["claims"] = list;
   out["violations"] = viol;
   return out;
