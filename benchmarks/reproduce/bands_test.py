@@ -12,7 +12,9 @@ Runs `--only=GROUP --quick` (a cheap group) and checks that
   3. with a copy without that id's entry it exits 1 and stderr says "no band";
   4. malformed copies (lo > hi, a bound that is not a number, no `why`) exit 2 before running,
      naming the file and the field.
-  5. the file follows the band rule of its header for every entry: one with a `goal:` has
+  5. --rescore of the real run against the impossible copy exits 1 with the same violation
+     and the same values, and against the real file reproduces the run's results.json;
+  6. the file follows the band rule of its header for every entry: one with a `goal:` has
      its goal's region inside both bands (reaching the goal passes), and no lower bound of 0
      where the goal lies above 0 (a detector that never fires must fail; unless its why says
      the value was "measured 0", which the band must then hold); one without a goal
@@ -148,6 +150,21 @@ def main(argv):
     flagged = [c["id"] for c in res["claims"] if c["in_band"] is not True]
     expect(flagged == [victim["id"]] and [v["id"] for v in res["violations"]] == [victim["id"]],
            "results.json flags only %s (in_band false, one violation)" % victim["id"])
+
+    # --rescore: the real run's values against the impossible copy give the same violation
+    # without running, and against the real file the run's own results.json again.
+    real_json = os.path.join(work, "real", "results.json")
+    for bands_file, name, want in [(copy, "rescore_impossible", 1), (bands, "rescore_real", 0)]:
+        p = subprocess.run([binary, "--rescore=" + real_json, "--out=" + os.path.join(work, name),
+                            "--bands=" + bands_file], capture_output=True, text=True)
+        expect(p.returncode == want, "--rescore against %s exits %d (exit %d)"
+               % (os.path.basename(bands_file), want, p.returncode), p.stderr)
+    again = json.load(open(os.path.join(work, "rescore_impossible", "results.json"), encoding="utf-8"))
+    expect([v["id"] for v in again["violations"]] == [victim["id"]]
+           and [c["value"] for c in again["claims"]] == [c["value"] for c in results["claims"]],
+           "--rescore keeps the values and flags only %s" % victim["id"])
+    same = json.load(open(os.path.join(work, "rescore_real", "results.json"), encoding="utf-8"))
+    expect(same == results, "--rescore against the real file reproduces the run's results.json")
 
     begin, end = entry_span(lines, victim["id"])
     copy = write(os.path.join(work, "missing.yaml"), lines[:begin] + lines[end:])

@@ -367,7 +367,7 @@ void PlotTrainingCurve(const std::string& arm, const fs::path& csv, const fs::pa
   std::ostringstream s;
   s << GnuplotHeader(png.string(), 1000, 800) << "set termoption noenhanced\n"
     << "set multiplot layout 2,1 title '" << arm
-    << ": Algorithm 1 trained on the paper''s 9 holds plus K random holds, at the held-out holds of every evaluation seed (mean)'\n"
+    << ": the paper''s 9 holds plus K random holds; held-out holds, mean over the seeds'\n"
     << "set datafile separator ','\nset key autotitle columnhead\nset logscale x 2\n"
     << "set xrange [7:100]\nset xlabel 'training holds (9 + K)'\nset grid\n"
     << "set ylabel 'tip-force error, learned / nominal'\nset yrange [0:*]\nset key top right\n"
