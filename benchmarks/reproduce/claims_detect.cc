@@ -41,6 +41,7 @@
 
 #include "benchmarks/reproduce/claim_util.h"
 #include "benchmarks/reproduce/claims.h"
+#include "benchmarks/reproduce/pole_contacts.h"
 #include "estimation/contact_detector.h"
 #include "estimation/estimate_covariance.h"
 #include "estimation/estimator.h"
@@ -58,7 +59,6 @@ namespace {
 
 constexpr double kAlpha = 0.01;          // nominal false-alarm rate
 constexpr double kNeesSpacing = 10.0;    // [s] = 5 / gamma: NEES samples ~independent
-constexpr double kOnsetForce = 0.01;     // [N] true ||f_ext|| marking contact onset
 constexpr double kWindow = 10.0;         // [s] decision windows for the event rate
 
 // A random-pressure hold program (the held-out protocol with another seed and hold time).
@@ -132,37 +132,6 @@ void CollectNees(const Processed& p, const Eigen::VectorXd& t, const Eigen::Matr
       next += kNeesSpacing;
     }
   }
-}
-
-// The pushes of a pole set as the evaluation protocol's true contacts (evaluation.h): a
-// push's contact spans its first and last sample with true ||f_ext|| > kOnsetForce inside
-// its approach-to-retraction window, at the middle of the pushed segment (s = 0.5, as the
-// calibration's known point), force the mean over the contact's middle half. A push that
-// never touched gives no contact; push_of[i] is contact i's push.
-std::vector<TrueContact> PushContacts(const TwinLog& log, const std::vector<PoleEvent>& pushes,
-                                      std::vector<int>* push_of) {
-  std::vector<TrueContact> contacts;
-  push_of->clear();
-  for (size_t e = 0; e < pushes.size(); ++e) {
-    Eigen::Index k_on = -1, k_off = -1;
-    for (Eigen::Index k = RowAt(log.t, pushes[e].t_start); k <= RowAt(log.t, pushes[e].t_end); ++k) {
-      if (log.f_ext.row(k).norm() <= kOnsetForce) continue;
-      if (k_on < 0) k_on = k;
-      k_off = k;
-    }
-    if (k_on < 0) continue;
-    TrueContact c;
-    c.t_on = log.t[k_on];
-    c.t_off = log.t[k_off];
-    c.segment = pushes[e].segment;
-    c.s = 0.5;
-    const Eigen::Index a = k_on + (k_off - k_on) / 4, b = k_off - (k_off - k_on) / 4;
-    c.force = log.f_ext.middleRows(a, b - a + 1).colwise().mean().transpose();
-    c.kind = "pole";
-    contacts.push_back(c);
-    push_of->push_back(static_cast<int>(e));
-  }
-  return contacts;
 }
 
 // The noise covariance of an event's contact part ContactTau(): the posture's bias (model

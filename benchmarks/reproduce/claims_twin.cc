@@ -28,6 +28,7 @@
 
 #include "benchmarks/reproduce/claim_util.h"
 #include "benchmarks/reproduce/claims.h"
+#include "benchmarks/reproduce/pole_contacts.h"
 #include "estimation/algorithm1.h"
 #include "estimation/cartesian_force.h"
 #include "estimation/estimator.h"
@@ -50,7 +51,6 @@ namespace {
 
 constexpr double kGamma = kTwinGamma;   // [1/s], the paper's arm
 constexpr double kSettleWindow = 1.0;   // [s] mean over the last second of a hold
-constexpr double kOnsetForce = 0.01;    // [N] true ||f_ext|| marking a pole contact
 
 // GP input u [bar] (learned_observer.h, GpInput::kU). With q or (q, u) and 9 training
 // samples, the fitted length scales on q are ~e^-10 m, far below the mocap noise (0.2 mm),
@@ -185,37 +185,6 @@ void PlotFig8(const std::filesystem::path& fig, const std::filesystem::path& dat
 int TwinPoleSet(uint64_t seed, int k) {
   CHECK(k >= 0 && k < 5) << "pole set offset " << k;
   return 200 + 10 * static_cast<int>(seed) + 5 + k;
-}
-
-// The pushes of a pole set as the evaluation protocol's true contacts (evaluation.h): a
-// push's contact spans its first and last sample with true ||f_ext|| > kOnsetForce inside
-// its approach-to-retraction window, at the middle of the pushed segment, force the mean
-// over the contact's middle half. A push that never touched gives no contact; push_of[i] is
-// contact i's push. (The same rule as claims_detect.cc's.)
-std::vector<TrueContact> PushContacts(const TwinLog& log, const std::vector<PoleEvent>& pushes,
-                                      std::vector<int>* push_of) {
-  std::vector<TrueContact> contacts;
-  push_of->clear();
-  for (size_t e = 0; e < pushes.size(); ++e) {
-    Eigen::Index k_on = -1, k_off = -1;
-    for (Eigen::Index k = RowAt(log.t, pushes[e].t_start); k <= RowAt(log.t, pushes[e].t_end); ++k) {
-      if (log.f_ext.row(k).norm() <= kOnsetForce) continue;
-      if (k_on < 0) k_on = k;
-      k_off = k;
-    }
-    if (k_on < 0) continue;
-    TrueContact c;
-    c.t_on = log.t[k_on];
-    c.t_off = log.t[k_off];
-    c.segment = pushes[e].segment;
-    c.s = 0.5;
-    const Eigen::Index a = k_on + (k_off - k_on) / 4, b = k_off - (k_off - k_on) / 4;
-    c.force = log.f_ext.middleRows(a, b - a + 1).colwise().mean().transpose();
-    c.kind = "pole";
-    contacts.push_back(c);
-    push_of->push_back(static_cast<int>(e));
-  }
-  return contacts;
 }
 
 // The library's estimator (estimator.h, what softdob_estimate runs) as the pole claims use
