@@ -215,11 +215,18 @@ MujocoRun PushRun(const Model& m, const MujocoProtocolOptions& o) {
   return run;
 }
 
+// The pole run's stream and its first draw, the held posture's input.
+std::mt19937_64 PoleStream(const Model& m, const MujocoProtocolOptions& o, Eigen::VectorXd* u) {
+  std::mt19937_64 rng = Rng(o.eval_seed, kPole);
+  *u = RandomInput(m, o.input_max, &rng);
+  return rng;
+}
+
 MujocoRun PoleRun(const MujocoTwin& twin, const MujocoProtocolOptions& o) {
   const Model& m = twin.nominal();
-  std::mt19937_64 rng = Rng(o.eval_seed, kPole);
+  Eigen::VectorXd u;
+  std::mt19937_64 rng = PoleStream(m, o, &u);
   std::uniform_real_distribution<double> U(0.0, 1.0);
-  const Eigen::VectorXd u = RandomInput(m, o.input_max, &rng);
   MujocoRun run = NewRun("pole", o, MocapSeed(o.eval_seed, kPole));
   Program p(m);
   p.MoveTo(o.settle_time, u, o.rise_time);
@@ -264,14 +271,20 @@ TablePlan DrawTablePlan(const MujocoProtocolOptions& o) {
 
 namespace {
 
+// A table run's input: the plan's direction at its clear or its contact fraction.
+Eigen::VectorXd TableInput(const Model& m, const MujocoProtocolOptions& o, bool contact) {
+  const TablePlan plan = DrawTablePlan(o);
+  return Direction(m, plan.direction,
+                   (contact ? plan.contact_fraction : plan.clear_fraction) * o.input_max);
+}
+
 // Direction k at the plan's clear fraction of input_max (no contact) or its contact
 // fraction (contact) against a table whose face lies midway between the two tip postures,
 // normal along the tip's displacement; k and the fractions from the evaluation seed.
 MujocoRun TableRun(const MujocoTwin& twin, const MujocoProtocolOptions& o, bool contact) {
   const Model& m = twin.nominal();
-  const TablePlan plan = DrawTablePlan(o);
-  const Eigen::VectorXd u_clear = Direction(m, plan.direction, plan.clear_fraction * o.input_max);
-  const Eigen::VectorXd u_touch = Direction(m, plan.direction, plan.contact_fraction * o.input_max);
+  const Eigen::VectorXd u_clear = TableInput(m, o, false);
+  const Eigen::VectorXd u_touch = TableInput(m, o, true);
   const Eigen::Vector3d p_clear = twin.SettleAt(u_clear, 2.0 * o.settle_time).frame_origins.back();
   const Eigen::Vector3d p_touch = twin.SettleAt(u_touch, 2.0 * o.settle_time).frame_origins.back();
   const Eigen::Vector3d n = (p_clear - p_touch).normalized();  // the face's outward normal
@@ -377,15 +390,14 @@ std::vector<Eigen::VectorXd> HeldInputs(const MujocoTwin& twin, const MujocoProt
                                         const std::string& name) {
   const Model& m = twin.nominal();
   // The pole's and the tables' inputs without the settling their runs simulate to place
-  // the obstacles: the pole run's first draw of its stream, the table plan's directions.
+  // the obstacles (the runs draw them by the same functions).
   if (name == "pole") {
-    std::mt19937_64 rng = Rng(o.eval_seed, kPole);
-    return {RandomInput(m, o.input_max, &rng)};
+    Eigen::VectorXd u;
+    PoleStream(m, o, &u);
+    return {u};
   }
   if (name == "table_no_contact" || name == "table_contact") {
-    const TablePlan p = DrawTablePlan(o);
-    const double f = name == "table_contact" ? p.contact_fraction : p.clear_fraction;
-    return {Direction(m, p.direction, f * o.input_max)};
+    return {TableInput(m, o, name == "table_contact")};
   }
   const MujocoRun run = MakeMujocoExperiment(twin, o, name);
   std::vector<double> times;  // a time inside each held posture, after its ramp

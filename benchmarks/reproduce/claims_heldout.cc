@@ -16,6 +16,7 @@
 
 #include <glog/logging.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -208,29 +209,15 @@ Scores ScoreConfig(const fs::path& dir, const std::string& config, const MujocoP
 
 // Issue 19's "never above 1.1 x without at any held-out posture": per contact-free hold of
 // the evaluation run (its second half, as `resting`), the learned observer's mean tip-force
-// error over the nominal one's; the largest ratio and its hold.
-struct HoldRatio {
+// error over the nominal one's (their estimate.csv tables); the largest ratio.
+double WorstHoldRatio(const CsvTable& learned, const CsvTable& nominal, const MujocoProtocolOptions& o) {
   double worst = 0.0;
-  int hold = -1;
-  int holds = 0;
-};
-HoldRatio WorstHoldRatio(const fs::path& learned_csv, const fs::path& nominal_csv,
-                         const MujocoProtocolOptions& o) {
-  const CsvTable learned = ReadCsv(learned_csv.string());
-  const CsvTable nominal = ReadCsv(nominal_csv.string());
-  HoldRatio r;
-  const TimeWindows windows = RestingWindows(o);
-  for (size_t k = 0; k < windows.size(); ++k) {
-    const double with = EvaluateContactFree(learned, {windows[k]}).mean_force_error;
-    const double without = EvaluateContactFree(nominal, {windows[k]}).mean_force_error;
-    if (!(without > 0.0)) continue;
-    ++r.holds;
-    if (with / without > r.worst) {
-      r.worst = with / without;
-      r.hold = static_cast<int>(k);
-    }
+  for (const auto& window : RestingWindows(o)) {
+    const double with = EvaluateContactFree(learned, {window}).mean_force_error;
+    const double without = EvaluateContactFree(nominal, {window}).mean_force_error;
+    if (without > 0.0) worst = std::max(worst, with / without);
   }
-  return r;
+  return worst;
 }
 
 // ---- Issue 19's richer training protocol: the learning curve ------------------------
@@ -264,23 +251,26 @@ void CutLog(const fs::path& in, double t_end, const fs::path& out) {
   WriteCsv(out.string(), table.columns, table.data.topRows(rows));
 }
 
-// Median over the evaluation holds (at 3/4 of each, the scored second half) of the median
-// over outputs of GpCorrection::CalcCoverage: how far the evaluation postures are from what
-// the GP of gp_file has seen, in its own length scales.
-double EvaluationCoverage(const fs::path& gp_file, const Model& model, const CsvTable& holds,
-                          const MujocoProtocolOptions& o) {
+// The learned observer's correction for the GP of gp_file, with the input its record names.
+std::unique_ptr<GpCorrection> LoadCorrection(const fs::path& gp_file, const Model& model) {
   learning::GpInputRecord record;
   auto gp = std::make_shared<learning::MultiOutputGp>(learning::LoadGp(gp_file.string(), -1, -1, &record));
   GpInputOptions inputs;
   ApplyGpInputRecord(record, gp_file.string(), model.nq(), model.nu(), false, false, &inputs);
-  GpCorrection correction(gp, model.nq(), model.nu(), inputs);
+  return std::make_unique<GpCorrection>(gp, model.nq(), model.nu(), inputs);
+}
+
+// Median over the evaluation holds (at 3/4 of each, the scored second half) of the median
+// over outputs of GpCorrection::CalcCoverage: how far the evaluation postures are from what
+// the GP has seen, in its own length scales.
+double EvaluationCoverage(GpCorrection* correction, const CsvTable& holds, const MujocoProtocolOptions& o) {
   const Eigen::VectorXd t = holds.Column("t");
   const Eigen::MatrixXd Q = holds.Columns("q"), U = holds.Columns("u");
   std::vector<double> per_hold;
   Eigen::VectorXd r;
   for (int k = 0; k < o.eval_holds; ++k) {
     const Eigen::Index i = RowAt(t, o.settle_time + (k + 0.75) * o.eval_hold_time);
-    correction.CalcCoverage(Q.row(i).transpose(), U.row(i).transpose(), &r);
+    correction->CalcCoverage(Q.row(i).transpose(), U.row(i).transpose(), &r);
     per_hold.push_back(Median(std::vector<double>(r.data(), r.data() + r.size())));
   }
   return Median(per_hold);
@@ -302,13 +292,8 @@ fs::path TrainCurveGp(const Arm& arm, const fs::path& arm_dir, int K, const Mujo
 // mean over outputs and over the scored samples (the second half of every hold, every 10th
 // sample) of the confidence gate g in [0, 1] (learned_observer.h, the CLI's default bounds;
 // 0: the nominal observer, 1: the full GP mean).
-double GateOpenFraction(const fs::path& gp_file, const Model& model, const CsvTable& holds,
-                        const MujocoProtocolOptions& o) {
-  learning::GpInputRecord record;
-  auto gp = std::make_shared<learning::MultiOutputGp>(learning::LoadGp(gp_file.string(), -1, -1, &record));
-  GpInputOptions inputs;
-  ApplyGpInputRecord(record, gp_file.string(), model.nq(), model.nu(), false, false, &inputs);
-  GpCorrection correction(gp, model.nq(), model.nu(), inputs);
+double GateOpenFraction(GpCorrection* correction, const CsvTable& holds, const MujocoProtocolOptions& o) {
+  const int nq = correction->nq();
   const Eigen::VectorXd t = holds.Column("t");
   const Eigen::MatrixXd Q = holds.Columns("q"), U = holds.Columns("u");
   const std::vector<bool> scored = WindowMask(t, RestingWindows(o));
@@ -317,9 +302,9 @@ double GateOpenFraction(const fs::path& gp_file, const Model& model, const CsvTa
   Eigen::VectorXd mean, var;
   for (Eigen::Index i = 0; i < t.size(); i += 10) {
     if (!scored[i]) continue;
-    correction.CalcWithVariance(Q.row(i).transpose(), U.row(i).transpose(), &mean, &var);
-    for (int j = 0; j < model.nq(); ++j) sum += inputs.Gate(var[j], gp->prior_variance(j));
-    count += model.nq();
+    correction->CalcWithVariance(Q.row(i).transpose(), U.row(i).transpose(), &mean, &var);
+    for (int j = 0; j < nq; ++j) sum += correction->inputs().Gate(var[j], correction->gp().prior_variance(j));
+    count += nq;
   }
   return count > 0 ? sum / count : 0.0;
 }
@@ -346,15 +331,17 @@ CurvePoint EvaluateCurvePoint(const Arm& arm, const fs::path& arm_dir, const fs:
     estimate = k_dir / "est" / "estimate.csv";
   }
   const CsvTable holds = ReadCsv((dir / "holds_log.csv").string());
-  const fs::path nominal = dir / "est_nominal_holds" / "estimate.csv";
+  const CsvTable learned = ReadCsv(estimate.string());
+  const CsvTable nominal = ReadCsv((dir / "est_nominal_holds" / "estimate.csv").string());
+  const std::unique_ptr<GpCorrection> correction = LoadCorrection(gp_file, model);
   CurvePoint c;
   c.random_holds = K;
-  c.error = EvaluateContactFree(ReadCsv(estimate.string()), RestingWindows(o)).mean_force_error;
-  c.ratio = c.error / EvaluateContactFree(ReadCsv(nominal.string()), RestingWindows(o)).mean_force_error;
-  c.worst = WorstHoldRatio(estimate, nominal, o).worst;
-  c.samples = learning::LoadGp(gp_file.string()).num_samples();
-  c.coverage = EvaluationCoverage(gp_file, model, holds, o);
-  *gate = GateOpenFraction(gp_file, model, holds, o);
+  c.error = EvaluateContactFree(learned, RestingWindows(o)).mean_force_error;
+  c.ratio = c.error / EvaluateContactFree(nominal, RestingWindows(o)).mean_force_error;
+  c.worst = WorstHoldRatio(learned, nominal, o);
+  c.samples = correction->gp().num_samples();
+  c.coverage = EvaluationCoverage(correction.get(), holds, o);
+  *gate = GateOpenFraction(correction.get(), holds, o);
   return c;
 }
 
