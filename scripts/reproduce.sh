@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates README.md's results table and the figures in benchmarks/reproduce/figures/:
-# runs every claim group of softdob_reproduce (full run: 100 per Monte Carlo; ~10 min on 2
+# runs every claim group of softdob_reproduce (full run: 100 per Monte Carlo; ~13 min on 2
 # cores), copies its results.json to benchmarks/reproduce/results_full.json (committed: the
 # run README.md's table shows), rewrites the table between README.md's results-table
 # markers from it, and re-makes the Fig. 4 analogues (Simulations 1 and 2 through
