@@ -7,6 +7,8 @@ softdob_add_library(estimation
     algorithm1.cc
     cartesian_force.cc
     contact_detector.cc
+    contact_inference.cc
+    contact_load.cc
     disturbance_observer.cc
     estimate_covariance.cc
     estimate_metrics.cc

@@ -2,7 +2,9 @@
 
 #include <glog/logging.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "problems/errors.h"
@@ -96,6 +98,8 @@ std::string ValidateMapAndDetection(const EstimatorOptions& o, const Model& mode
   if (!o.covariance->IsValid(&e)) return "covariance: " + e;
   if (!o.detector.IsValid(&e)) return "detector: " + e;
   if (o.localise && !o.localisation.IsValid(&e)) return "localisation: " + e;
+  if (o.localise && !o.contact_load.IsValid(&e)) return "contact_load: " + e;
+  if (o.localise && !o.inference.IsValid(&e)) return "inference: " + e;
   return "";
 }
 
@@ -233,6 +237,8 @@ Estimator::Estimator(const Model& model, const EstimatorOptions& options)
     detector_ = std::make_unique<ContactDetector>(nq, options_.detector);
     if (options_.localise) {
       localiser_ = std::make_unique<ContactLocaliser>(model_, options_.localisation);
+      load_ = std::make_unique<ContactLoadTracker>(nq, options_.contact_load);
+      open_history_.reserve(64);
     }
     out_.has_covariance = true;
     out_.tau_cov.setZero(nq, nq);
@@ -281,12 +287,16 @@ void Estimator::Reset() {
   first_ = true;
   rejected_ = samples_ = 0;
   events_.clear();
+  open_history_.clear();
+  open_event_ = -1;
+  if (load_) load_->Reset();
   if (detector_) detector_->Reset();
   if (motion_) motion_->Reset();
   out_.status = UpdateStatus::kNotReset;
   out_.estimate = nullptr;
   out_.detection = {};
   out_.closed_event = -1;
+  out_.refined = false;
 }
 
 void Estimator::MapForces(const Eigen::VectorXd& q, const Estimate& e) {
@@ -312,24 +322,103 @@ void Estimator::PredictCovariance(const Eigen::VectorXd& q, const Eigen::VectorX
   }
 }
 
-Eigen::MatrixXd Estimator::ContactCovariance(const ContactEvent& event,
+Eigen::MatrixXd Estimator::ContactCovariance(const ContactEvent& event, const ContactLoad& load,
                                              LocalisationCovariance kind) const {
   const TauCovarianceModel& m = *options_.covariance;
-  const double d = event.decay_to_peak;
-  const Eigen::MatrixXd noise = 0.5 * m.gamma * m.noise_intensity;
   switch (kind) {
     case LocalisationCovariance::kNoise:
-      return (1.0 + d * d) * noise;
+      return load.noise_cov;
     case LocalisationCovariance::kNoiseAndModelError:
-      // The posture's bias differs between the baseline's posture and the peak's (the
+      // The posture's bias differs between the baseline's posture and the plateau's (the
       // contact moved the arm): two independent draws of Sigma_model at most.
-      return (1.0 + d * d) * noise + 2.0 * m.model_error;
+      return load.noise_cov + 2.0 * m.model_error;
     case LocalisationCovariance::kPredicted:
-      // Sigma(t_peak), the detector's, + the decayed baseline's noise d^2 gamma W / 2.
-      return event.peak_cov + d * d * noise;
+      // The detector's predicted covariance at the peak without its noise part.
+      return load.noise_cov + event.peak_cov - 0.5 * m.gamma * m.noise_intensity;
   }
   LOG(FATAL) << "unknown LocalisationCovariance";
   return {};
+}
+
+namespace {
+
+// An inference as a Localisation: the best point, each segment's best cell as a candidate,
+// the runner-up the best candidate at least min_separation away along the body.
+Localisation AsLocalisation(const ContactInference& inf, double min_separation) {
+  Localisation L;
+  L.best = inf.best;
+  L.ambiguous = inf.ambiguous();
+  std::vector<const PosteriorCell*> best_of(inf.best.segment + 1, nullptr);
+  for (const PosteriorCell& c : inf.cells) {
+    if (static_cast<int>(best_of.size()) <= c.segment) best_of.resize(c.segment + 1, nullptr);
+    if (!best_of[c.segment] || c.cost < best_of[c.segment]->cost) best_of[c.segment] = &c;
+  }
+  for (const PosteriorCell* c : best_of) {
+    if (!c) continue;
+    ContactCandidate k;
+    k.segment = c->segment;
+    k.s = c->s;
+    k.force = c->force;
+    k.chi2 = c->chi2;
+    L.candidates.push_back(k);
+  }
+  std::sort(L.candidates.begin(), L.candidates.end(),
+            [](const ContactCandidate& x, const ContactCandidate& y) { return x.chi2 < y.chi2; });
+  L.runner_up.segment = -1;
+  L.runner_up.chi2 = std::numeric_limits<double>::infinity();
+  for (const ContactCandidate& c : L.candidates) {
+    if (std::abs(c.arc() - L.best.arc()) > min_separation) {
+      L.runner_up = c;
+      break;
+    }
+  }
+  return L;
+}
+
+LocalisedForceSample HistoryRow(double t, const ContactLoad& load, const ContactInference& inf,
+                                bool final) {
+  LocalisedForceSample r;
+  r.t = t;
+  r.t_from = load.t_from;
+  r.t_to = load.t_to;
+  r.segment = inf.best.segment;
+  r.s = inf.best.s;
+  r.force = inf.best.force;
+  r.point = inf.best.point;
+  r.set_width = inf.set_width;
+  r.flags = inf.flags;
+  r.final = final;
+  return r;
+}
+
+}  // namespace
+
+ContactLoad Estimator::EventLoad(int index, double t_end) const {
+  const std::vector<ContactEvent>& detected = detector_->events();
+  const double not_before =
+      index > 0 ? detected[index - 1].t_end : -std::numeric_limits<double>::infinity();
+  return load_->Load(detected[index].t_start, t_end, not_before,
+                     options_.covariance->noise_intensity);
+}
+
+bool Estimator::RefineOpenEvent(double t) {
+  const std::vector<ContactEvent>& detected = detector_->events();
+  if (detected.empty() || !detected.back().open) return false;
+  const int index = static_cast<int>(detected.size()) - 1;
+  if (index != open_event_) {
+    open_event_ = index;
+    open_history_.clear();
+  } else if (t - last_refine_ < options_.contact_load.refine_interval) {
+    return false;
+  }
+  last_refine_ = t;
+  const ContactLoad load = EventLoad(index, t);
+  if (!load.valid) return false;
+  const Eigen::MatrixXd cov =
+      ContactCovariance(detected.back(), load, options_.localisation_covariance);
+  const ContactInference inf = InferContact(model_, load.q, load.tau, cov, options_.inference);
+  open_history_.push_back(HistoryRow(t, load, inf, false));
+  return true;
 }
 
 // Localises every event the detector has closed since the last call (a split closes one
@@ -338,16 +427,26 @@ int Estimator::CollectClosedEvents() {
   const std::vector<ContactEvent>& detected = detector_->events();
   int closed = -1;
   while (events_.size() < detected.size() && !detected[events_.size()].open) {
+    const int index = static_cast<int>(events_.size());
     LocalisedEvent le;
-    le.event = detected[events_.size()];
+    le.event = detected[index];
     if (localiser_) {
-      const Eigen::VectorXd tau = le.event.ContactTau();
-      le.contact_cov = ContactCovariance(le.event, options_.localisation_covariance);
-      le.localisation = localiser_->Localise(le.event.peak_q, tau, le.contact_cov);
-      le.predicted = localiser_->Score(
-          le.event.peak_q, tau, le.localisation,
-          ContactCovariance(le.event, LocalisationCovariance::kPredicted));
-      le.localised = true;
+      le.load = EventLoad(index, le.event.t_end);
+      if (le.load.valid) {
+        le.contact_cov = ContactCovariance(le.event, le.load, options_.localisation_covariance);
+        le.inference = InferContact(model_, le.load.q, le.load.tau, le.contact_cov, options_.inference);
+        le.localisation = AsLocalisation(le.inference, options_.localisation.min_separation);
+        le.predicted = localiser_->Score(
+            le.load.q, le.load.tau, le.localisation,
+            ContactCovariance(le.event, le.load, LocalisationCovariance::kPredicted));
+        le.localised = true;
+        if (index == open_event_) le.history = open_history_;
+        le.history.push_back(HistoryRow(le.event.t_end, le.load, le.inference, true));
+      }
+      if (index == open_event_) {
+        open_history_.clear();
+        open_event_ = -1;
+      }
     }
     events_.push_back(std::move(le));
     closed = static_cast<int>(events_.size()) - 1;
@@ -368,6 +467,7 @@ const EstimatorOutput& Estimator::Update(double t, const Eigen::VectorXd& q,
   out_.status = st;
   out_.estimate = &e;
   out_.closed_event = -1;
+  out_.refined = false;
   // A rejected sample (non-finite, non-increasing t, ...) holds every output: the map, the
   // covariance and the detector see only accepted samples.
   if (st != UpdateStatus::kOk) return out_;
@@ -376,7 +476,9 @@ const EstimatorOutput& Estimator::Update(double t, const Eigen::VectorXd& q,
     PredictCovariance(q, u, e);
     noise_cov_.noalias() = (0.5 * e.gamma) * options_.covariance->noise_intensity;
     out_.detection = detector_->Update(t, q, e.tau_hat, out_.tau_cov, noise_cov_, e.gamma);
+    if (load_) load_->Push(t, q, e.tau_hat, e.gamma);
     out_.closed_event = CollectClosedEvents();
+    if (load_ && options_.localise) out_.refined = RefineOpenEvent(t);
   }
   return out_;
 }

@@ -14,8 +14,12 @@
 //   4. the contact detector (contact_detector.h) on tau_hat and that covariance (its end
 //      test on the noise part gamma W / 2 alone: a posture's bias cancels in the change of
 //      the load against its pre-contact level);
-//   5. when an event ends, its localisation (localisation.h): the segment, point and force
-//      that explain the contact's own part of tau_hat at the event's peak.
+//   5. per event, its contact load (contact_load.h: the observer's output with its own
+//      dynamics inverted, averaged over the event's settled part, against the pre-contact
+//      baseline) and the posterior over the body point and force that explain it
+//      (contact_inference.h): provisional at detection, refined every
+//      contact_load.refine_interval while the event is open (LocalisedEvent::history), final
+//      when it ends.
 //
 //   softdob::EstimatorOptions o;
 //   o.observer = softdob::ObserverKind::kConstant;  o.gamma0 = 10;
@@ -31,7 +35,8 @@
 // The first Update after construction or Reset() initialises the observer at that sample
 // (qhat = q, tau_hat = 0). Update is allocation-free after the first call, except at a sample
 // that declares an event (the detector's event list grows) or ends one (the localisation
-// solve and the stored event allocate); tested in tests/estimation/allocation_test.cc.
+// solve and the stored event allocate) or refines an open event's localisation
+// (EstimatorOutput::refined); tested in tests/estimation/allocation_test.cc.
 // softdob_estimate (estimation/tools/) is this object over a log file;
 // CalibrateEstimatorCovariance gives the covariance model from a contact-free log run
 // through the same observer.
@@ -44,6 +49,8 @@
 
 #include "estimation/cartesian_force.h"
 #include "estimation/contact_detector.h"
+#include "estimation/contact_inference.h"
+#include "estimation/contact_load.h"
 #include "estimation/disturbance_observer.h"
 #include "estimation/estimate_covariance.h"
 #include "estimation/gain_schedule.h"
@@ -76,21 +83,16 @@ struct BodyPoint {
   double s = 1.0;
 };
 
-// The covariance the localiser weighs the contact's part of tau_hat with:
+// The covariance the contact inference weighs an event's contact load with (before its
+// model-error inflation, ContactInferenceOptions::model_error):
 enum class LocalisationCovariance {
-  // (1 + d^2) gamma W / 2: the noise of the peak and the baseline (issue 8). Where the model
-  // error dominates the residual chi2 is far above chi-square's scale (4-30 on the demo's
-  // pole run, 0.2-100 on the first-day run, 1e5-1e6 on the arm issue 22 reports), so the
-  // ambiguity threshold (1) rarely means what it says; LocalisedEvent::predicted scores
-  // the same solution under kPredicted's covariance.
+  // The contact load's noise (ContactLoad::noise_cov: the plateau's and the baseline's).
   kNoise,
   // kNoise + 2 Sigma_model: the posture's bias at the two postures (the contact moves the
   // arm) as two independent draws.
   kNoiseAndModelError,
-  // Sigma(t_peak) + d^2 gamma W / 2: the predicted covariance of tau_hat at the peak, the
-  // one the detector's statistic uses (noise, GP variance, model error, motion term), plus
-  // the baseline's noise (issue 22): chi2 on the scale of chi-square(nq - 4), so that the
-  // ambiguity threshold and the proximal test mean what they say.
+  // kNoise + Sigma(t_peak) - gamma W / 2: the non-noise part of the detector's predicted
+  // covariance at the peak (GP variance, model error, motion term) added to the load's noise.
   kPredicted,
 };
 const char* LocalisationCovarianceName(LocalisationCovariance c);
@@ -113,32 +115,48 @@ struct EstimatorOptions {
   // localisation. From CalibrateEstimatorCovariance or a file written from one.
   std::optional<TauCovarianceModel> covariance;
   DetectorOptions detector;
-  bool localise = true;              // localise each event when it ends
-  // The localisation's covariance of the contact's own part of tau_hat (the peak minus the
-  // decayed baseline, decay d = exp(-int gamma)); the localiser's chi2 and its ambiguity
-  // and proximal tests are on the scale this sets (LocalisationCovariance).
+  bool localise = true;              // localise each event (provisional, refined, final)
+  // The covariance of an event's contact load the inference starts from.
   LocalisationCovariance localisation_covariance = LocalisationCovariance::kNoise;
+  // min_separation and ambiguity_chi2: the runner-up of LocalisedEvent::localisation and
+  // LocalisedEvent::predicted (the other fields are those of ContactLocaliser::Localise).
   LocalisationOptions localisation;
+  ContactLoadOptions contact_load;   // the plateau, the baseline, the refinement period
+  ContactInferenceOptions inference;  // the force model, the grid, the credible level
   // Empty when valid for `model` (sizes of the GP and the covariance, ranges), else what is
   // wrong, naming the field.
   std::string Validate(const Model& model) const;
+};
+
+// One (provisional, refined or final) localisation of an event.
+struct LocalisedForceSample {
+  double t = 0.0;                 // [s] when it was made
+  double t_from = 0.0, t_to = 0.0;  // [s] the plateau window it averaged
+  int segment = 0;                // 0-based
+  double s = 0.0;
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();  // [N] S_0
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  // [m] S_0
+  double set_width = 0.0;         // [segment lengths]
+  int flags = 0;                  // AmbiguityFlag bits
+  bool final = false;             // made when the event ended
 };
 
 // An event of the detector with its localisation (when EstimatorOptions::localise).
 struct LocalisedEvent {
   ContactEvent event;
   bool localised = false;
+  ContactLoad load;            // the settled contact load and its noise covariance
+  ContactInference inference;  // the posterior over the body point, the credible set
+  // inference's best point as a Localisation (best, ambiguous = inference.ambiguous(); the
+  // candidates are each segment's best cell, the runner-up the best of those at least
+  // localisation.min_separation away).
   Localisation localisation;
-  // The covariance the localisation used: the contact's own part of tau_hat is the peak
-  // minus the decayed baseline, so the posture's bias cancels and the noise of the two
-  // samples stays: EstimatorOptions::localisation_covariance [N^2].
+  // The covariance the inference used (EstimatorOptions::localisation_covariance) [N^2].
   Eigen::MatrixXd contact_cov;
-  // The same solution (segment, point, force: those of `localisation`) scored under the
-  // predicted covariance Sigma(t_peak) + d^2 gamma W / 2 whatever contact_cov was (issue
-  // 22): chi2 on the scale of chi-square(dof), its p-value, and whether the runner-up is
-  // within ambiguity_chi2 on that scale (ContactLocaliser::Score). With kPredicted,
-  // predicted.chi2 == localisation.best.chi2 and predicted.ambiguous == localisation.ambiguous.
+  // The same solution scored under kPredicted's covariance (ContactLocaliser::Score).
   LocalisationScore predicted;
+  // The provisional and refined localisations while the event was open, then the final one.
+  std::vector<LocalisedForceSample> history;
 };
 
 struct EstimatorOutput {
@@ -153,6 +171,8 @@ struct EstimatorOutput {
   DetectorSample detection;
   // Index into Estimator::events() of the event that ended at this sample, or -1.
   int closed_event = -1;
+  // The open event's localisation was made or refined at this sample (Estimator::open_history()).
+  bool refined = false;
 };
 
 class Estimator {
@@ -176,6 +196,8 @@ class Estimator {
   int Finish();
 
   const std::vector<LocalisedEvent>& events() const { return events_; }
+  // The open event's provisional and refined localisations so far (empty when none is open).
+  const std::vector<LocalisedForceSample>& open_history() const { return open_history_; }
   // The observer of eqs. (3)/(11)/(12)/(14); nullptr for kMomentum.
   const DisturbanceObserver* observer() const { return observer_.get(); }
   // The momentum observer (kMomentum), else nullptr.
@@ -193,8 +215,13 @@ class Estimator {
   void MapForces(const Eigen::VectorXd& q, const Estimate& e);
   void PredictCovariance(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const Estimate& e);
   int CollectClosedEvents();
-  // The covariance of an event's contact part of tau_hat of the given kind.
-  Eigen::MatrixXd ContactCovariance(const ContactEvent& event, LocalisationCovariance kind) const;
+  // The contact load of the detector's event `index` as if it ended at t_end.
+  ContactLoad EventLoad(int index, double t_end) const;
+  // The covariance of an event's contact load of the given kind.
+  Eigen::MatrixXd ContactCovariance(const ContactEvent& event, const ContactLoad& load,
+                                    LocalisationCovariance kind) const;
+  // Localises the open event (at detection, then every refine_interval); whether it did.
+  bool RefineOpenEvent(double t);
 
   Model model_;
   EstimatorOptions options_;
@@ -214,7 +241,11 @@ class Estimator {
   Eigen::MatrixXd noise_cov_;  // gamma W / 2 at the sample's gain: the detector's end test
   std::unique_ptr<ContactDetector> detector_;
   std::unique_ptr<ContactLocaliser> localiser_;
+  std::unique_ptr<ContactLoadTracker> load_;
   std::vector<LocalisedEvent> events_;
+  std::vector<LocalisedForceSample> open_history_;
+  int open_event_ = -1;        // the detector's event open_history_ belongs to
+  double last_refine_ = 0.0;   // [s] of its last localisation
   EstimatorOutput out_;
   bool first_ = true;
   int64_t rejected_ = 0, samples_ = 0;

@@ -235,7 +235,10 @@ std::vector<std::string> EventTableColumns(bool localised) {
     for (const char* c : {"segment", "s", "p0", "p1", "p2", "f0", "f1", "f2", "f_norm", "chi2",
                           "residual", "ambiguous", "runner_up_segment", "runner_up_s",
                           "runner_up_chi2", "chi2_predicted", "dof", "p_value",
-                          "ambiguous_predicted"}) {
+                          "ambiguous_predicted", "t_plateau_from", "t_plateau_to",
+                          "plateau_samples", "has_baseline", "flags", "set_lo", "set_hi",
+                          "set_width", "set_segment", "f_lo", "f_hi", "inflation",
+                          "p_value_inference"}) {
       cols.push_back(c);
     }
   }
@@ -265,6 +268,57 @@ Eigen::MatrixXd EventTable(const std::vector<LocalisedEvent>& events, bool local
     const LocalisationScore& p = events[i].predicted;
     for (double v : {p.chi2, double(p.dof), p.p_value, double(p.ambiguous)}) {
       t(i, c++) = v;
+    }
+    const ContactLoad& load = events[i].load;
+    const ContactInference& inf = events[i].inference;
+    const double set_lo = inf.credible.empty() ? 0.0 : inf.credible.front().lo;
+    const double set_hi = inf.credible.empty() ? 0.0 : inf.credible.back().hi;
+    for (double v : {load.t_from, load.t_to, double(load.samples), double(load.has_baseline),
+                     double(inf.flags), set_lo, set_hi, inf.set_width, double(inf.set_segment + 1),
+                     inf.force_lo, inf.force_hi, inf.inflation, inf.p_value}) {
+      t(i, c++) = v;
+    }
+  }
+  return t;
+}
+
+std::vector<std::string> PosteriorTableColumns() {
+  return {"event", "segment", "s", "arc_lo", "arc_hi", "chi2", "cost", "posterior", "f_norm", "in_set"};
+}
+
+Eigen::MatrixXd PosteriorTable(const std::vector<LocalisedEvent>& events) {
+  Eigen::Index rows = 0;
+  for (const LocalisedEvent& e : events) rows += e.localised ? e.inference.cells.size() : 0;
+  Eigen::MatrixXd t(rows, 10);
+  Eigen::Index r = 0;
+  for (size_t i = 0; i < events.size(); ++i) {
+    if (!events[i].localised) continue;
+    const std::vector<PosteriorCell>& cells = events[i].inference.cells;
+    // Uniform cells: cell k of a segment spans [k, k + 1] / m.
+    const double half = 0.5 * (cells.back().segment + 1) / static_cast<double>(cells.size());
+    for (const PosteriorCell& c : cells) {
+      t.row(r++) << double(i + 1), double(c.segment + 1), c.s, c.segment + c.s - half,
+          c.segment + c.s + half, c.chi2, c.cost, c.posterior, c.force.norm(), double(c.in_set);
+    }
+  }
+  return t;
+}
+
+std::vector<std::string> LocalisationHistoryColumns() {
+  return {"event", "t", "t_from", "t_to", "segment", "s", "p0", "p1", "p2",
+          "f0", "f1", "f2", "f_norm", "set_width", "flags", "final"};
+}
+
+Eigen::MatrixXd LocalisationHistoryTable(const std::vector<LocalisedEvent>& events) {
+  Eigen::Index rows = 0;
+  for (const LocalisedEvent& e : events) rows += e.history.size();
+  Eigen::MatrixXd t(rows, 16);
+  Eigen::Index r = 0;
+  for (size_t i = 0; i < events.size(); ++i) {
+    for (const LocalisedForceSample& h : events[i].history) {
+      t.row(r++) << double(i + 1), h.t, h.t_from, h.t_to, double(h.segment + 1), h.s,
+          h.point.transpose(), h.force.transpose(), h.force.norm(), h.set_width, double(h.flags),
+          double(h.final);
     }
   }
   return t;

@@ -74,9 +74,31 @@ class EstimateCsvLayout {
 // chi2_predicted, dof (nq minus the fitted parameters s, f: nq - 4 in general;
 // LocalisationScore), p_value
 // (P(chi-square(dof) >= chi2_predicted)), ambiguous_predicted (the runner-up within
-// ambiguity_chi2 of the best, both re-scored with the predicted covariance).
+// ambiguity_chi2 of the best, both re-scored with the predicted covariance); then the
+// contact load and the inference (docs/contact.md): t_plateau_from, t_plateau_to [s] (the
+// settled window averaged), plateau_samples, has_baseline (0: no sample before the event,
+// baseline 0), flags (AmbiguityFlag bits: 1 the credible set touches several segments, 2 it
+// is wider than --localise_max_width, 4 the force varies across it by more than
+// --localise_max_force_spread; 0 unambiguous), set_lo, set_hi (the set's hull, arc in
+// segment lengths from the base), set_width (its total length), set_segment (1-based when
+// the set lies in one segment, else 0), f_lo, f_hi [N] (|f| over the set), inflation (the
+// model error's 1 + kappa^2 d2 / nq), p_value_inference (of the best point's chi2 / inflation,
+// chi-square(nq - 3) for the normal force). The point, force, chi2 and residual above are
+// the inference's best point; `ambiguous` is flags != 0.
 std::vector<std::string> EventTableColumns(bool localised);
 Eigen::MatrixXd EventTable(const std::vector<LocalisedEvent>& events, bool localised);
+
+// posterior.csv: per localised event and grid cell, event, segment (1-based), s (the cell
+// centre), arc_lo, arc_hi (the cell, segment lengths from the base), chi2 (untempered),
+// cost (the inference's J), posterior (the cell's mass), f_norm [N], in_set (0/1).
+std::vector<std::string> PosteriorTableColumns();
+Eigen::MatrixXd PosteriorTable(const std::vector<LocalisedEvent>& events);
+
+// localisation_history.csv: per event, its provisional (at detection), refined (while open)
+// and final localisation: event, t [s] (when made), t_from, t_to [s] (the plateau averaged),
+// segment (1-based), s, p0..2 [m], f0..2 [N], f_norm, set_width, flags, final (0/1).
+std::vector<std::string> LocalisationHistoryColumns();
+Eigen::MatrixXd LocalisationHistoryTable(const std::vector<LocalisedEvent>& events);
 
 }  // namespace softdob
 

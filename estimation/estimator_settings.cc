@@ -44,25 +44,20 @@ void SetLocalisation(const EstimatorSettings& s, EstimatorOptions* o) {
     o->localisation_covariance = LocalisationCovariance::kNoiseAndModelError;
   }
   LocalisationOptions& L = o->localisation;
-  L.starts.clear();
-  for (const std::string& item : SplitCommaList(s.localise_starts)) {
-    size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != item.size() || !(v >= 0.0 && v <= 1.0)) {
-      throw InputError("", 0, "--localise_starts", "expected fractions in [0, 1], got '" + item + "'");
-    }
-    L.starts.push_back(v);
-  }
   L.ambiguity_chi2 = s.localise_ambiguity_chi2;
   L.min_separation = s.localise_min_separation;
-  L.max_iterations = s.localise_max_iterations;
-  L.proximal_level = s.localise_proximal_level;
-  L.junction_chi2_scale = s.localise_junction_scale;
+  ContactInferenceOptions& I = o->inference;
+  I.cells = s.localise_cells;
+  I.level = s.localise_level;
+  I.friction = s.localise_friction;
+  I.free_force = s.localise_free_force;
+  I.model_error = s.localise_model_error;
+  I.max_width = s.localise_max_width;
+  I.max_force_spread = s.localise_max_force_spread;
+  o->contact_load.settle_fraction = s.localise_settle_fraction;
+  o->contact_load.refine_interval = s.localise_refine_interval;
+  if (std::string e; !I.IsValid(&e)) throw InputError("", 0, "--localise_*", e);
+  if (std::string e; !o->contact_load.IsValid(&e)) throw InputError("", 0, "--localise_*", e);
   if (std::string e; !L.IsValid(&e)) throw InputError("", 0, "--localise_*", e);
 }
 
@@ -149,12 +144,17 @@ const std::vector<EstimatorSettingField>& EstimatorSettingFields() {
       {"localise", &S::localise},
       {"localise_covariance", &S::localise_covariance},
       {"localise_with_model_error", &S::localise_with_model_error},
-      {"localise_starts", &S::localise_starts},
       {"localise_ambiguity_chi2", &S::localise_ambiguity_chi2},
       {"localise_min_separation", &S::localise_min_separation},
-      {"localise_max_iterations", &S::localise_max_iterations},
-      {"localise_proximal_level", &S::localise_proximal_level},
-      {"localise_junction_scale", &S::localise_junction_scale},
+      {"localise_cells", &S::localise_cells},
+      {"localise_level", &S::localise_level},
+      {"localise_friction", &S::localise_friction},
+      {"localise_free_force", &S::localise_free_force},
+      {"localise_model_error", &S::localise_model_error},
+      {"localise_max_width", &S::localise_max_width},
+      {"localise_max_force_spread", &S::localise_max_force_spread},
+      {"localise_settle_fraction", &S::localise_settle_fraction},
+      {"localise_refine_interval", &S::localise_refine_interval},
   };
   return fields;
 }

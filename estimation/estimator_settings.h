@@ -61,12 +61,17 @@ struct EstimatorSettings {
   bool localise = true;
   std::string localise_covariance = "noise";  // noise, predicted, model_error
   bool localise_with_model_error = false;
-  std::string localise_starts = "0.2,0.5,0.8";
   double localise_ambiguity_chi2 = 1.0;
   double localise_min_separation = 0.25;
-  int localise_max_iterations = 100;
-  double localise_proximal_level = 0.05;
-  double localise_junction_scale = 1.0;
+  int localise_cells = 40;                 // grid cells per segment
+  double localise_level = 0.9;             // credible level
+  double localise_friction = 0.3;          // tangential prior sd / normal force
+  bool localise_free_force = false;        // a free 3-D force
+  double localise_model_error = 0.0;       // kappa (summary.json's contact_calibration)
+  double localise_max_width = 0.25;        // [segment lengths]
+  double localise_max_force_spread = 1.5;
+  double localise_settle_fraction = 0.5;   // the plateau starts this far into the event
+  double localise_refine_interval = 0.5;   // [s]
   // The settings the user gave (by name), where that changes the meaning: gp_input (a
   // given one must match gp.yaml's record) and localise_covariance (a given one must not
   // contradict localise_with_model_error). SetEstimatorSetting fills it.

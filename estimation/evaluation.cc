@@ -36,6 +36,21 @@ Eigen::Index NearestSample(const Eigen::VectorXd& t_truth, double t) {
   return (t - t_truth[k - 1] <= t_truth[k] - t) ? k - 1 : k;
 }
 
+// The mean truth force over [t0, t1] (the nearest sample when none lies inside).
+Eigen::Vector3d MeanTruthForce(const Eigen::VectorXd& t, const Eigen::MatrixXd& f, double t0,
+                               double t1) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (Eigen::Index k = 0; k < t.size(); ++k) {
+    if (t[k] < t0 || t[k] > t1) continue;
+    sum += f.row(k).transpose();
+    ++n;
+  }
+  if (n == 0) return f.row(NearestSample(t, 0.5 * (t0 + t1))).transpose();
+  return sum / n;
+}
+
+
 // Assigns each contact (in t_on order) its match, or its masking event, by the header's rules.
 void MatchContacts(const std::vector<TrueContact>& contacts, const std::vector<ScoredEvent>& events,
                    double tol, Evaluation* ev) {
@@ -80,9 +95,18 @@ void ScoreLocalisation(const TrueContact& c, const ScoredEvent& e, const Eigen::
   m->localised = true;
   m->segment_hit = e.segment == c.segment;
   // Arc coordinate along the body [segment lengths]: (segment - 1) + s.
-  m->arc_error = std::abs((e.segment - 1 + e.s) - (c.segment - 1 + c.s));
+  const double arc_true = c.segment - 1 + c.s;
+  m->arc_error = std::abs((e.segment - 1 + e.s) - arc_true);
+  if (e.has_inference) {
+    m->set_scored = true;
+    m->flagged = e.flags != 0;
+    m->one_segment = e.set_segment > 0;
+    for (const auto& [lo, hi] : e.credible) m->covered |= arc_true >= lo - 1e-9 && arc_true <= hi + 1e-9;
+  }
   if (t_truth.size() == 0) return;
-  const Eigen::Vector3d f_true = f_truth.row(NearestSample(t_truth, e.t_peak)).transpose();
+  const Eigen::Vector3d f_true =
+      e.has_inference ? MeanTruthForce(t_truth, f_truth, e.t_plateau_from, e.t_plateau_to)
+                      : Eigen::Vector3d(f_truth.row(NearestSample(t_truth, e.t_peak)).transpose());
   const double n_true = f_true.norm();
   if (!(n_true >= options.min_true_force) || n_true == 0.0) return;
   const double n_hat = e.force.norm();
@@ -154,6 +178,22 @@ void ReadLocalisation(const CsvTable& table, int r, ScoredEvent* e) {
                      "expected 0 or 1, got " + std::to_string(a));
   }
   e->ambiguous = a == 1.0;
+  if (table.ColumnIndex("flags") < 0) return;
+  RequireColumns(table, {"t_plateau_from", "t_plateau_to", "set_lo", "set_hi", "set_width",
+                         "set_segment", "f_lo", "f_hi"});
+  auto cell = [&](const char* c) { return table.data(r, table.ColumnIndex(c)); };
+  e->has_inference = true;
+  e->t_plateau_from = cell("t_plateau_from");
+  e->t_plateau_to = cell("t_plateau_to");
+  e->flags = static_cast<int>(cell("flags"));
+  e->set_width = cell("set_width");
+  e->set_segment = static_cast<int>(cell("set_segment"));
+  e->f_lo = cell("f_lo");
+  e->f_hi = cell("f_hi");
+  e->credible = {{cell("set_lo"), cell("set_hi")}};
+  if (e->t_plateau_to < e->t_plateau_from) {
+    throw InputError(table.path, table.lines[r], "t_plateau_to", "before t_plateau_from");
+  }
 }
 
 }  // namespace
@@ -221,9 +261,20 @@ Evaluation EvaluateEvents(const std::vector<TrueContact>& contacts,
     ++ev.localised;
     ev.segment_hits += m.segment_hit;
     ev.arc_errors.push_back(m.arc_error);
+    if (m.set_scored) {
+      ++ev.set_scored;
+      ev.covered += m.covered;
+      ev.set_widths.push_back(e.set_width);
+      ev.flagged += m.flagged;
+      if (m.one_segment) {
+        ++ev.one_segment;
+        ev.one_segment_hits += e.set_segment == contacts[ci].segment;
+      }
+    }
     if (!m.force_scored) continue;
     ev.force_ratios.push_back(m.force_ratio);
     ev.direction_cosines.push_back(m.direction_cosine);
+    ev.unflagged_over_3x += !m.flagged && m.force_ratio > 3.0;
   }
   // False: overlaps no [t_on - tol, t_off + tol]; extra: overlaps one but matched none.
   for (int ei = 0; ei < ev.events; ++ei) {
@@ -335,6 +386,13 @@ void Accumulate(const Evaluation& part, Evaluation* total) {
   total->localised += part.localised;
   total->segment_hits += part.segment_hits;
   total->ambiguous += part.ambiguous;
+  total->set_scored += part.set_scored;
+  total->covered += part.covered;
+  total->one_segment += part.one_segment;
+  total->one_segment_hits += part.one_segment_hits;
+  total->flagged += part.flagged;
+  total->unflagged_over_3x += part.unflagged_over_3x;
+  Append(part.set_widths, &total->set_widths);
   Append(part.delays, &total->delays);
   Append(part.duration_errors, &total->duration_errors);
   Append(part.arc_errors, &total->arc_errors);
@@ -436,6 +494,30 @@ std::vector<ScoredEvent> EventsFromTable(const CsvTable& table) {
 
 std::vector<ScoredEvent> ReadEvents(const std::string& path) {
   return EventsFromTable(ReadCsv(path, 0));
+}
+
+void ReadCredibleSets(const std::string& path, std::vector<ScoredEvent>* events) {
+  const CsvTable table = ReadCsv(path, 0);
+  RequireColumns(table, {"event", "arc_lo", "arc_hi", "in_set"});
+  std::vector<std::vector<std::pair<double, double>>> sets(events->size());
+  for (int r = 0; r < table.rows(); ++r) {
+    const int id = PositiveInt(table, r, "event");
+    auto it = std::find_if(events->begin(), events->end(), [&](const ScoredEvent& e) { return e.event == id; });
+    if (it == events->end()) {
+      throw InputError(table.path, table.lines[r], "event", "no event " + std::to_string(id) + " in events.csv");
+    }
+    if (table.data(r, table.ColumnIndex("in_set")) != 1.0) continue;
+    auto& set = sets[it - events->begin()];
+    const double lo = table.data(r, table.ColumnIndex("arc_lo")), hi = table.data(r, table.ColumnIndex("arc_hi"));
+    if (!set.empty() && std::abs(set.back().second - lo) < 1e-9) {
+      set.back().second = hi;
+    } else {
+      set.push_back({lo, hi});
+    }
+  }
+  for (size_t i = 0; i < events->size(); ++i) {
+    if ((*events)[i].has_inference && !sets[i].empty()) (*events)[i].credible = sets[i];
+  }
 }
 
 std::vector<TrueContact> ContactsFromTable(const CsvTable& table) {

@@ -37,11 +37,17 @@
 //    localised (0 when none);
 //  - arc error = |(e.segment - 1 + e.s) - (c.segment - 1 + c.s)| [segment lengths along the
 //    body]: a point at the tip of segment 1 and one at the base of segment 2 are 0 apart;
-//  - f_true = the truth force at the truth sample nearest to e.t_peak (ties: the earlier);
+//  - f_true = the mean truth force over the event's plateau [t_plateau_from, t_plateau_to]
+//    (the window its contact load averaged) when events.csv has one, else the truth force
+//    at the truth sample nearest to e.t_peak (ties: the earlier);
 //    when ||f_true|| >= options.min_true_force [N] (and > 0):
 //        force ratio      = ||e.force|| / ||f_true||
 //        direction cosine = e.force . f_true / (||e.force|| ||f_true||)  (0 when e.force = 0)
-//    otherwise neither is recorded for that contact.
+//    otherwise neither is recorded for that contact;
+//  - with the inference: COVERED when the true arc (c.segment - 1 + c.s) lies in the event's
+//    credible set; ONE-SEGMENT when the set lies in one segment (its hit: that segment is
+//    the true one); FLAGGED when e.flags != 0; OVER 3X when the force is scored, not
+//    flagged, and force ratio > 3.
 // No field of Evaluation is ever NaN: rates over empty sets are 0 and the per-contact lists
 // are empty.
 //
@@ -108,6 +114,16 @@ struct ScoredEvent {
   double chi2 = 0.0;
   double residual = 0.0;  // [N]
   bool ambiguous = false;
+  // The contact inference (events.csv's later columns; has_inference false without them).
+  bool has_inference = false;
+  double t_plateau_from = 0.0, t_plateau_to = 0.0;  // [s] the settled window averaged
+  int flags = 0;              // AmbiguityFlag bits (contact_inference.h)
+  double set_width = 0.0;     // [segment lengths]
+  int set_segment = 0;        // 1-based when the credible set lies in one segment, else 0
+  double f_lo = 0.0, f_hi = 0.0;  // [N] |f| over the credible set
+  // The credible set's arc intervals [segment lengths from the base]; from posterior.csv
+  // (ReadCredibleSets), else the hull [set_lo, set_hi] of events.csv.
+  std::vector<std::pair<double, double>> credible;
 };
 
 struct EvaluationOptions {
@@ -137,6 +153,10 @@ struct EventMatch {
   double arc_error = 0.0;                            // [segment lengths] when localised
   bool force_scored = false;                         // ||f_true(t_peak)|| >= min_true_force
   double force_ratio = 0.0, direction_cosine = 0.0;  // when force_scored
+  bool set_scored = false;   // the event carries a credible set
+  bool covered = false;      // the true arc lies in it
+  bool one_segment = false;  // the set lies in one segment
+  bool flagged = false;
 };
 
 struct Evaluation {
@@ -158,6 +178,12 @@ struct Evaluation {
   std::vector<double> arc_errors;         // [segment lengths]
   std::vector<double> force_ratios;       // |f_loc| / |f_true(t_peak)|
   std::vector<double> direction_cosines;  // cosine between f_loc and f_true(t_peak)
+  // The inference's figures over localised detections with a credible set.
+  int set_scored = 0, covered = 0;        // coverage = covered / set_scored
+  std::vector<double> set_widths;         // [segment lengths]
+  int one_segment = 0, one_segment_hits = 0;
+  int flagged = 0;
+  int unflagged_over_3x = 0;              // force ratio > 3 on an unflagged event
   // One per contact, in the order of the contacts vector (after Accumulate: each part's,
   // with indices into that part's own lists).
   std::vector<EventMatch> matches;
@@ -244,6 +270,9 @@ double Median(std::vector<double> values);
 // ambiguous flag other than 0 / 1.
 std::vector<ScoredEvent> ReadEvents(const std::string& path);
 std::vector<ScoredEvent> EventsFromTable(const CsvTable& table);
+// posterior.csv (estimator_io.h) into the events' credible sets (ScoredEvent::credible,
+// by events.csv's id). Throws InputError on a missing column or an event id not in events.
+void ReadCredibleSets(const std::string& path, std::vector<ScoredEvent>* events);
 
 // contacts.csv. Header only is valid. Throws InputError (file, line, column) on a missing
 // column, contact not the row's 1-based position, kind not 0/1/2, t_off < t_on, a segment

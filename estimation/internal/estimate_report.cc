@@ -32,6 +32,21 @@ nlohmann::json EventJson(const LocalisedEvent& le) {
     j["dof"] = le.predicted.dof;
     j["p_value"] = le.predicted.p_value;
     j["ambiguous_predicted"] = le.predicted.ambiguous;
+    const ContactInference& inf = le.inference;
+    nlohmann::json set = nlohmann::json::array();
+    for (const ArcInterval& a : inf.credible) set.push_back({{"arc_lo", a.lo}, {"arc_hi", a.hi}, {"mass", a.mass}});
+    j["plateau"] = {{"t_from_s", le.load.t_from}, {"t_to_s", le.load.t_to},
+                    {"samples", le.load.samples}, {"has_baseline", le.load.has_baseline},
+                    {"tau_N", ToVector(le.load.tau)}, {"q", ToVector(le.load.q)}};
+    j["credible_set"] = {{"level", inf.level}, {"intervals", set}, {"width_segments", inf.set_width},
+                         {"segments", inf.set_segments},
+                         {"segment", inf.set_segment >= 0 ? nlohmann::json(inf.set_segment + 1) : nlohmann::json()},
+                         {"force_range_N", {inf.force_lo, inf.force_hi}}};
+    j["flags"] = {{"multi_segment", (inf.flags & kAmbiguityMultiSegment) != 0},
+                  {"wide", (inf.flags & kAmbiguityWide) != 0},
+                  {"force_spread", (inf.flags & kAmbiguityForceSpread) != 0}};
+    j["inflation"] = inf.inflation;
+    j["p_value_inference"] = inf.p_value;
   }
   return j;
 }
@@ -133,7 +148,13 @@ std::vector<ScoredEvent> ScoredEventsOf(const std::vector<LocalisedEvent>& event
   t.columns = EventTableColumns(localised);
   t.data = EventTable(events, localised);
   for (int r = 0; r < t.rows(); ++r) t.lines.push_back(r + 2);
-  return EventsFromTable(t);
+  std::vector<ScoredEvent> scored = EventsFromTable(t);
+  for (size_t i = 0; i < scored.size() && localised; ++i) {
+    if (!scored[i].has_inference) continue;
+    scored[i].credible.clear();
+    for (const ArcInterval& a : events[i].inference.credible) scored[i].credible.push_back({a.lo, a.hi});
+  }
+  return scored;
 }
 
 nlohmann::json CalibrationJson(const CovarianceCalibration& c, const std::string& log) {
@@ -178,13 +199,20 @@ nlohmann::json DetectionJson(const Estimator& est, const std::string& covariance
           {"events", events}};
   if (est.options().localise) {
     const LocalisationOptions& L = est.options().localisation;
+    const ContactInferenceOptions& I = est.options().inference;
+    const ContactLoadOptions& C = est.options().contact_load;
     j["localisation"] = {{"covariance", LocalisationCovarianceName(est.options().localisation_covariance)},
-                         {"starts", L.starts},
+                         {"force_model", I.free_force ? "free 3-D" : "normal to the backbone"},
+                         {"friction", I.friction},
+                         {"model_error_kappa", I.model_error},
+                         {"cells_per_segment", I.cells},
+                         {"credible_level", I.level},
+                         {"max_width_segments", I.max_width},
+                         {"max_force_spread", I.max_force_spread},
+                         {"plateau_fractions", {C.settle_fraction, C.release_fraction}},
+                         {"refine_interval_s", C.refine_interval},
                          {"ambiguity_chi2", L.ambiguity_chi2},
-                         {"min_separation_segments", L.min_separation},
-                         {"max_iterations", L.max_iterations},
-                         {"proximal_level", L.proximal_level},
-                         {"junction_chi2_scale", L.junction_chi2_scale}};
+                         {"min_separation_segments", L.min_separation}};
   }
   return j;
 }

@@ -138,38 +138,48 @@ DEFINE_double(calibration_min_window, kDefaults.calibration_min_window,
               "time plus this: at gamma0 = 0.5, 10 + 8 = 18 s; a warning says when holds fall "
               "short.");
 DEFINE_bool(localise, kDefaults.localise,
-            "With detection: localise each event (segment, fraction, force) by Ceres, "
-            "min ||L^-1 (Jc(q; i, s)^T f - tau)|| (localisation.h).");
+            "With detection: localise each event: its settled contact load against the "
+            "pre-contact baseline (contact_load.h), then the posterior over the body point and "
+            "the force there, a credible set and an ambiguity flag (contact_inference.h); "
+            "provisional at detection, refined while the event lasts, final at its end.");
 DEFINE_string(localise_covariance, kDefaults.localise_covariance.c_str(),
-              "With detection: the covariance the localiser weighs the contact's part of tau_hat "
-              "with (estimator.h, LocalisationCovariance). noise (default): the noise alone "
-              "(chi2 above chi-square's scale where the model error dominates: 4-30 on the demo's "
-              "pole run, 1e5-1e6 on the arm of issue 22, so --localise_ambiguity_chi2 = 1 rarely "
-              "fires; events.csv's chi2_predicted, p_value and ambiguous_predicted score the same "
-              "solution on the predicted scale); "
-              "predicted: Sigma at the event's peak (the detector's: noise + GP variance + model "
-              "error + motion) plus the baseline's noise, so chi2 is on the chi-square scale and "
-              "the ambiguity threshold means what it says, but on the twin's pole pushes it "
-              "chose the right segment 4 of 12 times against noise's 9 (README); model_error: "
-              "the noise plus twice the model-error term.");
+              "With detection: the covariance of an event's contact load the inference starts "
+              "from (estimator.h, LocalisationCovariance), before --localise_model_error: noise "
+              "(default): the plateau's and the baseline's noise; model_error: plus twice the "
+              "model-error term; predicted: plus the non-noise part of the detector's covariance "
+              "at the event's peak.");
 DEFINE_bool(localise_with_model_error, kDefaults.localise_with_model_error,
             "Same as --localise_covariance=model_error (kept for old scripts).");
-DEFINE_string(localise_starts, kDefaults.localise_starts.c_str(),
-              "Localiser: start fractions s per segment, comma-separated, each in [0, 1].");
 DEFINE_double(localise_ambiguity_chi2, kDefaults.localise_ambiguity_chi2,
-              "Localiser: an event is ambiguous when a point more than --localise_min_separation "
-              "away explains it within this chi2 of the best (dimensionless, >= 0).");
+              "events.csv's runner_up and ambiguous_predicted: a point more than "
+              "--localise_min_separation away within this chi2 of the best (>= 0).");
 DEFINE_double(localise_min_separation, kDefaults.localise_min_separation,
-              "Localiser: distance along the body [segment lengths] for 'another point' (>= 0).");
-DEFINE_int32(localise_max_iterations, kDefaults.localise_max_iterations, "Localiser: Ceres iterations per start (>= 1).");
-DEFINE_double(localise_proximal_level, kDefaults.localise_proximal_level,
-              "Localiser: level of the likelihood-ratio test that prefers a more proximal "
-              "segment (in [0, 1); 0: off).");
-DEFINE_double(localise_junction_scale, kDefaults.localise_junction_scale,
-              "Localiser: >= 1, the scale of that test's threshold when the distal point lies "
-              "within --localise_min_separation of the junction (the README's junction scale; "
-              "localisation.h CalibrateContactChi2Scale gives it from pushes at known points). "
-              "1: the plain test.");
+              "Distance along the body [segment lengths] for the runner-up (>= 0).");
+DEFINE_int32(localise_cells, kDefaults.localise_cells,
+             "Contact inference: grid cells per segment (4..10000); the best cell is refined.");
+DEFINE_double(localise_level, kDefaults.localise_level,
+              "Contact inference: level of the credible set of body points, in (0, 1).");
+DEFINE_double(localise_friction, kDefaults.localise_friction,
+              "Contact inference: the force is normal to the backbone with a Gaussian prior on "
+              "its tangential part of standard deviation this x the normal force (a friction "
+              "coefficient, >= 0; 0: normal only).");
+DEFINE_bool(localise_free_force, kDefaults.localise_free_force,
+            "Contact inference: a free 3-D force instead (the tangential part is poorly observed).");
+DEFINE_double(localise_model_error, kDefaults.localise_model_error,
+              "Contact inference: relative model error kappa (>= 0): the likelihood's covariance "
+              "is inflated by 1 + kappa^2 d2 / nq, d2 the load's squared Mahalanobis norm. "
+              "Calibrate it on pushes at known points: a run with --contacts writes summary.json's "
+              "contact_calibration.kappa.");
+DEFINE_double(localise_max_width, kDefaults.localise_max_width,
+              "Contact inference: a credible set wider than this [segment lengths] is flagged "
+              "ambiguous (> 0).");
+DEFINE_double(localise_max_force_spread, kDefaults.localise_max_force_spread,
+              "Contact inference: flagged ambiguous when the largest force over the credible set "
+              "exceeds the smallest by more than this factor (>= 1).");
+DEFINE_double(localise_settle_fraction, kDefaults.localise_settle_fraction,
+              "Contact load: the plateau averaged starts this fraction into the event, in [0, 0.9).");
+DEFINE_double(localise_refine_interval, kDefaults.localise_refine_interval,
+              "Contact load: an open event's localisation is refined every this many seconds (> 0).");
 DEFINE_string(contacts, "",
               "True contacts (contacts.csv of the twins: contact, kind, t_on, t_off [s], segment, "
               "s, f0..2 [N]) to score the events against (evaluation.h, the protocol of "
@@ -229,12 +239,17 @@ EstimatorSettings SettingsFromFlags() {
   s.localise = FLAGS_localise;
   s.localise_covariance = FLAGS_localise_covariance;
   s.localise_with_model_error = FLAGS_localise_with_model_error;
-  s.localise_starts = FLAGS_localise_starts;
   s.localise_ambiguity_chi2 = FLAGS_localise_ambiguity_chi2;
   s.localise_min_separation = FLAGS_localise_min_separation;
-  s.localise_max_iterations = FLAGS_localise_max_iterations;
-  s.localise_proximal_level = FLAGS_localise_proximal_level;
-  s.localise_junction_scale = FLAGS_localise_junction_scale;
+  s.localise_cells = FLAGS_localise_cells;
+  s.localise_level = FLAGS_localise_level;
+  s.localise_friction = FLAGS_localise_friction;
+  s.localise_free_force = FLAGS_localise_free_force;
+  s.localise_model_error = FLAGS_localise_model_error;
+  s.localise_max_width = FLAGS_localise_max_width;
+  s.localise_max_force_spread = FLAGS_localise_max_force_spread;
+  s.localise_settle_fraction = FLAGS_localise_settle_fraction;
+  s.localise_refine_interval = FLAGS_localise_refine_interval;
   for (const char* name : {"gp_input", "localise_covariance"}) {
     if (!gflags::GetCommandLineFlagInfoOrDie(name).is_default) s.given.insert(name);
   }
@@ -281,6 +296,23 @@ int64_t RunOverLog(const MotionLog& log, const EstimateCsvLayout& layout, Estima
     }
   }
   return above_on;
+}
+
+// summary.json's contact_calibration: the relative model error kappa of the contact
+// inference (CalibrateContactModelError) from the detected, localised contacts at their TRUE
+// points: what --localise_model_error takes for other runs of the arm (never for this one).
+nlohmann::json CalibrateOnContacts(const Estimator& est, const std::vector<TrueContact>& contacts,
+                                   const Evaluation& e) {
+  std::vector<KnownContact> known;
+  for (size_t c = 0; c < contacts.size(); ++c) {
+    const EventMatch& m = e.matches[c];
+    if (m.status != MatchStatus::kDetected || !est.events()[m.event].localised) continue;
+    const LocalisedEvent& le = est.events()[m.event];
+    known.push_back({le.load.q, le.load.tau, le.contact_cov, contacts[c].segment - 1, contacts[c].s});
+  }
+  const ContactModelErrorCalibration k = CalibrateContactModelError(est.model(), known, est.options().inference);
+  return {{"contacts", k.contacts}, {"dof", k.dof}, {"mean_chi2", k.mean_chi2},
+          {"kappa", k.kappa}, {"mean_inflated_chi2", k.mean_inflated}};
 }
 
 // --contacts: the file given, or NAME_contacts.csv next to a log NAME_log.csv; "" none
@@ -333,7 +365,17 @@ nlohmann::json ScoreContacts(const Estimator& est, const MotionLog& log,
   const Eigen::VectorXd t = f.rows() > 0 ? log.t : Eigen::VectorXd();
   const Evaluation e = EvaluateEvents(contacts, events, t, f, eo);
   WriteCsv((out / "contacts.csv").string(), ContactScoreColumns(), ContactScoreTable(contacts, events, e));
-  return ContactsJson(file, contacts, events, e, eo);
+  nlohmann::json j = ContactsJson(file, contacts, events, e, eo);
+  if (est.options().localise) j["contact_calibration"] = CalibrateOnContacts(est, contacts, e);
+  return j;
+}
+
+// OUT/posterior.csv and OUT/localisation_history.csv (estimator_io.h) when events were localised.
+void WriteInference(const Estimator& est, const std::filesystem::path& out) {
+  if (!est.detector() || !est.options().localise) return;
+  WriteCsv((out / "posterior.csv").string(), PosteriorTableColumns(), PosteriorTable(est.events()));
+  WriteCsv((out / "localisation_history.csv").string(), LocalisationHistoryColumns(),
+           LocalisationHistoryTable(est.events()));
 }
 
 // OUT/localised_force.csv (estimate_plots.h) when an event was localised; its table.
@@ -444,6 +486,7 @@ int Run() {
   j["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   WriteFileAtomic((out / "summary.json").string(), j.dump(2) + "\n");
 
+  WriteInference(est, out);
   const Eigen::MatrixXd localised_force =
       WriteLocalisedForce(est, log, tau_hat, out);
   const bool plotted = WritePlots(est, log, layout, table, localised_force, contact_list, out);
