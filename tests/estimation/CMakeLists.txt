@@ -15,6 +15,10 @@ add_dependencies(estimation_tune_cli_test softdob_tune softdob_estimate softdob_
 # Issue 8: contact detection, the estimate's covariance, localisation.
 softdob_add_test(estimation_detection_test SOURCES detection_test.cc DEPS softdob::estimation)
 softdob_add_test(estimation_localisation_test SOURCES localisation_test.cc DEPS softdob::estimation)
+# Contact inference (grid posterior, credible sets, model-error calibration) and the contact load
+# (the observer inverted, plateau against baseline, its noise covariance).
+softdob_add_test(estimation_contact_inference_test SOURCES contact_inference_test.cc DEPS softdob::estimation)
+softdob_add_test(estimation_contact_load_test SOURCES contact_load_test.cc DEPS softdob::estimation)
 # Issue 16: the evaluation protocol (CLI events against ground truth).
 softdob_add_test(estimation_evaluation_test SOURCES evaluation_test.cc DEPS softdob::estimation)
 # Golden outputs of softdob_estimate (tests/data/estimate_golden; first from the pre-refactor
