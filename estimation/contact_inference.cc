@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <numeric>
 
@@ -247,9 +248,42 @@ ContactInference InferContact(const Model& model, const Eigen::VectorXd& q,
   return out;
 }
 
+Localisation AsLocalisation(const ContactInference& inf, double min_separation) {
+  Localisation L;
+  L.best = inf.best;
+  L.ambiguous = inf.ambiguous();
+  std::vector<const PosteriorCell*> best_of(inf.best.segment + 1, nullptr);
+  for (const PosteriorCell& c : inf.cells) {
+    if (static_cast<int>(best_of.size()) <= c.segment) best_of.resize(c.segment + 1, nullptr);
+    if (!best_of[c.segment] || c.cost < best_of[c.segment]->cost) best_of[c.segment] = &c;
+  }
+  for (const PosteriorCell* c : best_of) {
+    if (!c) continue;
+    ContactCandidate k;
+    k.segment = c->segment;
+    k.s = c->s;
+    k.force = c->force;
+    k.chi2 = c->chi2;
+    L.candidates.push_back(k);
+  }
+  std::sort(L.candidates.begin(), L.candidates.end(),
+            [](const ContactCandidate& x, const ContactCandidate& y) { return x.chi2 < y.chi2; });
+  L.runner_up.segment = -1;
+  L.runner_up.chi2 = std::numeric_limits<double>::infinity();
+  for (const ContactCandidate& c : L.candidates) {
+    if (std::abs(c.arc() - L.best.arc()) > min_separation) {
+      L.runner_up = c;
+      break;
+    }
+  }
+  return L;
+}
+
 ContactModelErrorCalibration CalibrateContactModelError(const Model& model,
                                                         const std::vector<KnownContact>& contacts,
                                                         const ContactInferenceOptions& options) {
+  std::string error;
+  CHECK(options.IsValid(&error)) << "contact inference options: " << error;
   const int nq = model.nq();
   ContactModelErrorCalibration out;
   out.contacts = static_cast<int>(contacts.size());

@@ -31,7 +31,8 @@
 // force is then one of many (events.csv keeps it, with the interval and the force range).
 //
 // Cost: cells x num_segments kinematics of a body point and 3 x 3 solves, plus ~30 for the
-// refinement: ~0.1 ms for 3 segments (benchmarks/estimation/localisation_benchmark.cc).
+// refinement: 0.17-0.2 ms for 3 segments on this machine, 4-9x faster than
+// ContactLocaliser::Localise on the same input (benchmarks/estimation/localisation_benchmark.cc).
 
 #include <Eigen/Core>
 #include <string>
@@ -99,6 +100,12 @@ struct ContactInference {
 ContactInference InferContact(const Model& model, const Eigen::VectorXd& q,
                               const Eigen::VectorXd& tau, const Eigen::MatrixXd& cov,
                               const ContactInferenceOptions& options);
+
+// An inference as a Localisation (localisation.h): best = inference.best, ambiguous =
+// inference.ambiguous(), the candidates each segment's best cell by increasing chi2, the
+// runner-up the best candidate more than min_separation away along the body (segment -1,
+// chi2 +inf if none).
+Localisation AsLocalisation(const ContactInference& inference, double min_separation);
 
 // The force model's fit at a KNOWN point: min over the force of J (untempered), its chi2,
 // the force [N] and d2 = tau^T cov^-1 tau.

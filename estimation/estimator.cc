@@ -342,39 +342,6 @@ Eigen::MatrixXd Estimator::ContactCovariance(const ContactEvent& event, const Co
 
 namespace {
 
-// An inference as a Localisation: the best point, each segment's best cell as a candidate,
-// the runner-up the best candidate at least min_separation away along the body.
-Localisation AsLocalisation(const ContactInference& inf, double min_separation) {
-  Localisation L;
-  L.best = inf.best;
-  L.ambiguous = inf.ambiguous();
-  std::vector<const PosteriorCell*> best_of(inf.best.segment + 1, nullptr);
-  for (const PosteriorCell& c : inf.cells) {
-    if (static_cast<int>(best_of.size()) <= c.segment) best_of.resize(c.segment + 1, nullptr);
-    if (!best_of[c.segment] || c.cost < best_of[c.segment]->cost) best_of[c.segment] = &c;
-  }
-  for (const PosteriorCell* c : best_of) {
-    if (!c) continue;
-    ContactCandidate k;
-    k.segment = c->segment;
-    k.s = c->s;
-    k.force = c->force;
-    k.chi2 = c->chi2;
-    L.candidates.push_back(k);
-  }
-  std::sort(L.candidates.begin(), L.candidates.end(),
-            [](const ContactCandidate& x, const ContactCandidate& y) { return x.chi2 < y.chi2; });
-  L.runner_up.segment = -1;
-  L.runner_up.chi2 = std::numeric_limits<double>::infinity();
-  for (const ContactCandidate& c : L.candidates) {
-    if (std::abs(c.arc() - L.best.arc()) > min_separation) {
-      L.runner_up = c;
-      break;
-    }
-  }
-  return L;
-}
-
 LocalisedForceSample HistoryRow(double t, const ContactLoad& load, const ContactInference& inf,
                                 bool final) {
   LocalisedForceSample r;

@@ -49,6 +49,10 @@ def goal(metric, arm):
         "duration_error_s": ((0, 0.5), "median <= 0.5 s"),
         "force_ratio_median": ((0.85, 1.15), "within [0.85, 1.15]"),
         "direction_cosine_median": ((0.95, 1), ">= 0.95"),
+        "force_ratio_within": ((0.8, 1), ">= 80 % of the pushes with a force ratio in [0.67, 1.5]"),
+        "set_coverage": ((0.85, 0.95), "the true point in the 90 % credible set for 85-95 % of pushes"),
+        "one_segment_accuracy": ((0.9, 1), ">= 0.9 over the pushes whose credible set lies in one segment"),
+        "unflagged_over_3x": ((0, 0), "no force above 3x the true one on an event not flagged ambiguous"),
         "gp_error_ratio": ((0, 1.1), "<= 1.1 with the paper's 9 holds (a guard: 1 while the gate is closed)"),
         "gp_error_worst_hold_ratio": ((0, 1.1), "<= 1.1 at every held-out posture"),
         "gp_error_ratio_rich": ((0, 0.5), "<= 0.5 after the richer training protocol"),
@@ -63,9 +67,10 @@ def margin(metric, v, quick):
     wider for counts and rates a posture set moves (a tenth in a rate over 30-40 pushes),
     and 1.5x wider in --quick (one seed, a third of the pushes)."""
     w = 1.5 if quick else 1.0
-    if metric in ("detection_rate", "segment_accuracy", "direction_cosine_median"):
+    if metric in ("detection_rate", "segment_accuracy", "direction_cosine_median", "force_ratio_within",
+                  "set_coverage", "one_segment_accuracy", "one_segment_share", "flagged_share"):
         return v - 0.1 * w, min(1, v + 0.1 * w)
-    if metric == "masked_contacts":
+    if metric in ("masked_contacts", "unflagged_over_3x"):
         return max(0, v - 3), v + 3
     if metric == "false_alarm_rate":
         d = max(0.3 * w * v, 0.002)

@@ -16,18 +16,18 @@
 //  - pole: the paper's experiment 2 (twin_scenarios.h): detection delay, localisation,
 //    on the evaluation pole sets 200 + 10 seed + k (k = 0, 1, 2; 210, 211, 212 for seed 1;
 //    one set in --quick). Until issue 18 the evaluated sets were 0, 1, 2; the junction rule
-//    (below) and the detector's baseline fix (contact_detector.h) were designed after looking
+//    of the start-value localiser used until the contact inference and the detector's baseline fix (contact_detector.h) were designed after looking
 //    at their misses, so 0, 1, 2 are a tuning set now and are never scored here;
 //  - localisation calibration: another pole set (set 100 + seed; its first 6 pushes in
-//    --quick) with known contact points: the localiser's chi-square scale near a junction
-//    (the junction rule), never one of the evaluated pole sets.
+//    --quick) with known contact points: the contact inference's relative model error kappa
+//    (contact_inference.h), never one of the evaluated pole sets.
 // The pole pushes are scored from the detector's own events by the evaluation protocol's
 // EvaluateEvents (estimation/evaluation.h, as the held-out group scores softdob_estimate):
-// each event is localised at its own peak (as softdob_estimate does) and converted to the
-// events.csv fields; a push is detected when an event starts in its true contact interval
+// each event is localised as softdob_estimate localises it (its settled contact load and
+// the contact inference on it) and converted to the events.csv fields; a push is detected when an event starts in its true contact interval
 // (t_on - 0.2 s <= t_start <= t_off, one event per push), masked (not detected) when only
-// an earlier event covers its onset; the force ratio is ||f localised|| / ||f_true|| at the
-// event's own peak sample. The truth matches and scores only: no true onset, release or
+// an earlier event covers its onset; the force ratio is ||f localised|| / ||f_true||, f_true
+// the truth's mean over the event's plateau. The truth matches and scores only: no true onset, release or
 // segment chooses a sample, a segment or a window.
 // Data in DIR/detect/*.csv.
 
@@ -43,6 +43,8 @@
 #include "benchmarks/reproduce/claims.h"
 #include "benchmarks/reproduce/pole_contacts.h"
 #include "estimation/contact_detector.h"
+#include "estimation/contact_inference.h"
+#include "estimation/contact_load.h"
 #include "estimation/estimate_covariance.h"
 #include "estimation/estimator.h"
 #include "estimation/evaluation.h"
@@ -134,27 +136,29 @@ void CollectNees(const Processed& p, const Eigen::VectorXd& t, const Eigen::Matr
   }
 }
 
-// The noise covariance of an event's contact part ContactTau(): the posture's bias (model
-// error, GP) cancels in the difference from the baseline, the noise of the two samples
-// stays, (1 + decay^2) gamma W / 2 (as softdob_estimate localises an event).
-Eigen::MatrixXd ContactNoise(const ContactEvent& ev, const TauCovarianceModel& cm) {
-  const double d = ev.decay_to_peak;
-  return (1.0 + d * d) * 0.5 * kTwinGamma * cm.noise_intensity;
-}
-
-// Every event of the detector localised at its OWN peak (the contact part ContactTau() at
-// q(t_peak), as softdob_estimate localises an event when it ends; no truth is read), or,
-// without a localiser, not localised.
-std::vector<LocalisedEvent> LocaliseEvents(const std::vector<ContactEvent>& events,
-                                           const ContactLocaliser* localiser,
+// Every event of the detector localised as softdob_estimate localises it when it ends
+// (estimator.h): its contact load (contact_load.h: the observer inverted, averaged over the
+// event's plateau, against its pre-contact baseline, from the samples up to the event's end;
+// no truth is read) and the contact inference on it (contact_inference.h) with the load's
+// noise covariance; without inference options, not localised.
+std::vector<LocalisedEvent> LocaliseEvents(const Model& model, const TwinLog& log, const Processed& p,
+                                           const ContactInferenceOptions* inference,
                                            const TauCovarianceModel& cm) {
   std::vector<LocalisedEvent> out;
-  for (const ContactEvent& ev : events) {
+  ContactLoadTracker tracker(model.nq(), ContactLoadOptions{});
+  Eigen::Index k = 0;
+  for (size_t i = 0; i < p.events.size(); ++i) {
     LocalisedEvent le;
-    le.event = ev;
-    le.contact_cov = ContactNoise(ev, cm);
-    if (localiser) {
-      le.localisation = localiser->Localise(ev.peak_q, ev.ContactTau(), le.contact_cov);
+    le.event = p.events[i];
+    if (inference) {
+      for (; k < log.t.size() && log.t[k] <= le.event.t_end + 1e-12; ++k) {
+        tracker.Push(log.t[k], log.q.row(k).transpose(), p.est.tau_hat.row(k).transpose(), p.est.gamma[k]);
+      }
+      const double not_before = i > 0 ? p.events[i - 1].t_end : -std::numeric_limits<double>::infinity();
+      le.load = tracker.Load(le.event.t_start, le.event.t_end, not_before, cm.noise_intensity);
+      le.contact_cov = le.load.noise_cov;
+      le.inference = InferContact(model, le.load.q, le.load.tau, le.contact_cov, *inference);
+      le.localisation = AsLocalisation(le.inference, LocalisationOptions{}.min_separation);
       le.localised = true;
     }
     out.push_back(le);
@@ -173,13 +177,13 @@ struct ScoredSet {
   std::vector<LocalisedEvent> events;
   Evaluation eval;
 };
-ScoredSet ScoreSet(const TwinLog& log, const PoleExperiment& exp,
-                   const std::vector<ContactEvent>& events, const ContactLocaliser* localiser,
+ScoredSet ScoreSet(const Model& model, const TwinLog& log, const PoleExperiment& exp,
+                   const Processed& p, const ContactInferenceOptions* inference,
                    const TauCovarianceModel& cm) {
   ScoredSet s;
   s.contacts = PushContacts(log, exp.events, &s.push_of);
-  s.events = LocaliseEvents(events, localiser, cm);
-  s.eval = EvaluateEvents(s.contacts, ScoredEventsOf(s.events, localiser != nullptr), log.t,
+  s.events = LocaliseEvents(model, log, p, inference, cm);
+  s.eval = EvaluateEvents(s.contacts, ScoredEventsOf(s.events, inference != nullptr), log.t,
                           log.f_ext);
   return s;
 }
@@ -198,21 +202,19 @@ struct PoleData {
   std::filesystem::path data;              // DIR/detect
 };
 
-// The junction rule's chi-square scale (localisation.h) from the calibration pole set only:
-// each push detected by the protocol's rule (ScoreSet, not localised), that event's contact
-// part at its peak as the evaluation localises it, the known point the middle of the pushed
-// segment.
-ContactChi2Calibration CalibrateJunctionScale(const PoleData& d) {
+// The contact inference's model error kappa (contact_inference.h) from the calibration pole
+// set only: each push detected by the protocol's rule, that event's contact load as the
+// evaluation localises it, the known point the middle of the pushed segment.
+ContactModelErrorCalibration CalibrateKappa(const PoleData& d, const ContactInferenceOptions& inference) {
   const Processed p = RunEstimator(*d.nominal, d.gp, *d.calib_log, d.cm);
-  const ScoredSet set = ScoreSet(*d.calib_log, *d.calib, p.events, nullptr, *d.cm);
+  const ScoredSet set = ScoreSet(*d.nominal, *d.calib_log, *d.calib, p, &inference, *d.cm);
   std::vector<KnownContact> known;
   for (const EventMatch& m : set.eval.matches) {
     if (m.status != MatchStatus::kDetected) continue;
-    const ContactEvent& ev = p.events[m.event];
-    known.push_back({ev.peak_q, ev.ContactTau(), ContactNoise(ev, *d.cm),
-                     set.contacts[m.contact].segment - 1, 0.5});
+    const LocalisedEvent& le = set.events[m.event];
+    known.push_back({le.load.q, le.load.tau, le.contact_cov, set.contacts[m.contact].segment - 1, 0.5});
   }
-  return CalibrateContactChi2Scale(*d.nominal, known);
+  return CalibrateContactModelError(*d.nominal, known, inference);
 }
 
 // The tallies of the pole evaluation (pushes that never touched: untouched; every other
@@ -259,7 +261,14 @@ void TallySet(int set, const ScoredSet& ss, const TwinLog& log, const PoleExperi
       s->force_ratio_all.push_back(m.force_ratio);
       if (!L.ambiguous) s->force_ratio.push_back(m.force_ratio);
     }
-    const Eigen::Vector3d f_true = log.f_ext.row(RowAt(log.t, le.event.t_peak)).transpose();
+    Eigen::Vector3d f_true = Eigen::Vector3d::Zero();  // the truth's mean over the plateau
+    int n = 0;
+    for (Eigen::Index k = 0; k < log.t.size(); ++k) {
+      if (log.t[k] < le.load.t_from || log.t[k] > le.load.t_to) continue;
+      f_true += log.f_ext.row(k).transpose();
+      ++n;
+    }
+    if (n > 0) f_true /= n;
     for (double v : {double(m.event), le.event.t_detect, m.delay, le.event.t_peak,
                      double(L.best.segment + 1), L.best.s, L.best.force.x(), L.best.force.y(),
                      L.best.force.z(), L.best.chi2, L.best.residual_norm, double(L.ambiguous),
@@ -273,13 +282,13 @@ void TallySet(int set, const ScoredSet& ss, const TwinLog& log, const PoleExperi
 
 // Every evaluation set scored by the protocol (ScoreSet); per push rows into
 // DIR/detect/pole_localisation.csv (status 0 detected, 1 masked, 2 missed).
-PoleScores ScorePoles(const PoleData& d, const ContactLocaliser& localiser) {
+PoleScores ScorePoles(const PoleData& d, const ContactInferenceOptions& inference) {
   PoleScores s;
   std::vector<std::vector<double>> rows;
   for (size_t set = 0; set < d.sets.size(); ++set) {
     const TwinLog& log = *d.logs[set];
     const Processed p = RunEstimator(*d.nominal, d.gp, log, d.cm);
-    const ScoredSet ss = ScoreSet(log, *d.sets[set], p.events, &localiser, *d.cm);
+    const ScoredSet ss = ScoreSet(*d.nominal, log, *d.sets[set], p, &inference, *d.cm);
     TallySet(static_cast<int>(set), ss, log, *d.sets[set], &s, &rows);
     Accumulate(ss.eval, &s.total);
   }
@@ -320,26 +329,28 @@ void AppendDetectionClaims(const PoleScores& s, const std::string& pole_note,
 }
 
 // The localisation note shared by the localise.* claims.
-std::string LocalisationNote(const PoleData& d, const ContactChi2Calibration& rel,
+std::string LocalisationNote(const PoleData& d, const ContactModelErrorCalibration& rel,
                              const PoleScores& s, const std::string& eval_sets) {
   auto seg = [&](int i) { return std::to_string(s.right_by_seg[i]) + "/" + std::to_string(s.n_by_seg[i]); };
-  return "Per detected push: its event localised at the event's OWN peak (t_peak, q there; no "
-         "time chosen from the truth), as softdob_estimate does: the contact part ContactTau() = "
-         "tau_hat(t_peak) - exp(-int gamma) tau_hat(t_before) (the baseline before the event, "
-         "Theorem 1), by min ||L^-1 (Jc(q; i, s)^T f - tau)|| (localisation.h: Ceres from s = "
-         "0.2, 0.5, 0.8 on each segment, Sigma = L L^T = (1 + decay^2) gamma W / 2, the noise of "
-         "the difference; the posture's bias cancels in it); nested-model preference for the "
-         "proximal segment at 5 %, its threshold scaled by " + Fmt(rel.scale) + " when the distal "
-         "point is within 0.25 of the junction. That junction rule was designed after looking at "
-         "the misses of pole sets 0, 1, 2 (a tuning set since, never scored); its scale is "
-         "calibrated ONLY on a separate pole set (set " + std::to_string(d.calib_seed) +
-         ", mocap noise seed " + std::to_string(100 + d.calib_seed) + "; the evaluation sets are " +
-         eval_sets + "): the mean chi2 at the known point (middle of the pushed segment) of its " +
-         std::to_string(rel.contacts) + " detected pushes, " + Fmt(rel.mean_chi2) + ", over its dof " +
-         std::to_string(rel.dof) + ". A push not detected (missed or masked) counts as a wrong "
-         "segment. Right segment by segment: " + seg(0) + ", " + seg(1) + ", " + seg(2) + "; " +
-         std::to_string(s.total.ambiguous) + " flagged ambiguous. Per push: "
-         "DIR/detect/pole_localisation.csv (status 0 detected, 1 masked, 2 missed).";
+  return "Per detected push: its event localised as softdob_estimate localises it when it ends "
+         "(estimator.h; no time chosen from the truth): the contact load (contact_load.h: the "
+         "observer inverted, l = (tau_hat_k - a tau_hat_{k-1}) / (1 - a), averaged over the "
+         "event's plateau [t_start + 0.5 D, t_start + 0.9 D] minus its mean over 2 / gamma "
+         "before the event) and the contact inference on it (contact_inference.h: the posterior "
+         "over 40 cells per segment, the force normal to the backbone with a friction prior of "
+         "0.3, the 90 % credible set, flagged ambiguous when the set touches several segments, is "
+         "wider than 0.25 segment lengths or its forces differ by more than 1.5x), weighed with "
+         "the load's noise covariance inflated by the relative model error kappa = " +
+         Fmt(rel.kappa) + ". kappa is calibrated ONLY on a separate pole set (set " +
+         std::to_string(d.calib_seed) + ", mocap noise seed " + std::to_string(100 + d.calib_seed) +
+         "; the evaluation sets are " + eval_sets + "): mean chi2 at the known point (middle of "
+         "the pushed segment) of its " + std::to_string(rel.contacts) + " detected pushes " +
+         Fmt(rel.mean_chi2) + " over its dof " + std::to_string(rel.dof) +
+         ". A push not detected (missed or masked) counts as a wrong segment. Right segment by "
+         "segment: " + seg(0) + ", " + seg(1) + ", " + seg(2) + "; " +
+         std::to_string(s.total.ambiguous) + " flagged ambiguous; true point in the credible set " +
+         std::to_string(s.total.covered) + "/" + std::to_string(s.total.set_scored) +
+         ". Per push: DIR/detect/pole_localisation.csv (status 0 detected, 1 masked, 2 missed).";
 }
 
 // localise.segment_accuracy, localise.arc_error, localise.force_ratio.
@@ -361,17 +372,11 @@ void AppendLocalisationClaims(const std::string& loc_note, const PoleScores& s,
   claims->push_back(
       {"localise.force_ratio", "(not in the paper)", Median(s.force_ratio), "1",
        "Median over the " + std::to_string(s.force_ratio.size()) + " detected pushes localised "
-       "unambiguously with true ||f|| >= 0.05 N at the event's peak of ||f_hat|| / "
-       "||f_true(t_peak)||: the localised force at the event's own peak against the true force "
-       "at that same sample (EvaluateEvents' force ratio; no correction for the observer's lag "
-       "since the true onset, which would time the estimate by the truth). A first-order "
-       "observer has reached 1 - exp(-gamma T) of a step T after it (0.65 after the 2.1 s from "
-       "touch to release), and the events peak within 0.05 s of the release: a peak after it "
-       "finds the true force already 0 and is not scored (" +
-       std::to_string(s.force_ratio_all.size()) + " of " + std::to_string(s.total.localised) +
-       " localised pushes scored). With the ambiguous ones: " + Fmt(Median(s.force_ratio_all)) +
-       ": on segment 1 every s fits, and the force's size with it (the lever shrinks toward the "
-       "base). " + loc_note});
+       "unambiguously of ||f_hat|| / ||f_true||, f_true the truth's mean over the event's plateau "
+       "(EvaluateEvents' force ratio; " + std::to_string(s.force_ratio_all.size()) + " of " +
+       std::to_string(s.total.localised) + " localised pushes scored, true ||f|| >= 0.05 N). With "
+       "the ambiguous ones: " + Fmt(Median(s.force_ratio_all)) + ": on segment 1 every s fits, "
+       "and the force's size with it (the lever shrinks toward the base). " + loc_note});
 }
 
 // detect.delay_s, detect.pole_*, localise.*: the pole sets scored by the protocol.
@@ -382,11 +387,10 @@ void AppendPoleClaims(const PoleData& d, std::vector<Claim>* claims) {
     CHECK_NE(s, d.calib_seed) << "calibration pole set is evaluated";
     CHECK(s > 2) << "pole sets 0, 1, 2 are the detector's tuning sets (top of this file)";
   }
-  const ContactChi2Calibration rel = CalibrateJunctionScale(d);
-  LocalisationOptions loc_options;
-  loc_options.junction_chi2_scale = rel.scale;
-  const ContactLocaliser localiser(*d.nominal, loc_options);
-  const PoleScores s = ScorePoles(d, localiser);
+  ContactInferenceOptions inference;  // softdob_estimate's defaults
+  const ContactModelErrorCalibration rel = CalibrateKappa(d, inference);
+  inference.model_error = rel.kappa;
+  const PoleScores s = ScorePoles(d, inference);
   const int nq = d.nominal->nq();
   std::string eval_sets;
   for (int seed : d.set_seeds) eval_sets += (eval_sets.empty() ? "" : ", ") + std::to_string(seed);
@@ -457,8 +461,8 @@ void AddConstantForceRuns(const Twin& twin, const TwinProtocolOptions& po, Detec
 }
 
 // The pole sets: the evaluated ones, then a separate set with known contact points (another
-// chamber pair and push order) that calibrates the localiser's chi-square scale near a
-// junction (localisation.h), never evaluated.
+// chamber pair and push order) that calibrates the contact inference's model error kappa
+// (contact_inference.h), never evaluated.
 void AddPoleRuns(const Twin& twin, const TwinProtocolOptions& po, bool quick, DetectRuns* d) {
   for (int s = 0; s < d->pole_sets; ++s) {
     d->poles.push_back(MakePoleExperiment(twin, po, d->pole_set_seed(s)));

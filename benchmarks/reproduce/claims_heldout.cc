@@ -15,6 +15,7 @@
 // estimator or the scoring of a localisation; no flag was chosen on these seeds.
 
 #include <glog/logging.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -158,6 +159,32 @@ void RunEstimates(const Arm& arm, const fs::path& arm_dir, const fs::path& dir, 
   });
 }
 
+// The contact inference's relative model error kappa of each configuration, calibrated on
+// the pushes of the tuning seed 505 (never an evaluation seed) at their TRUE points
+// (softdob_estimate --contacts writes it: summary.json's contacts.contact_calibration), then
+// passed to every evaluation run as --localise_model_error. Returns kappa per configuration.
+std::vector<double> CalibrateContactModelErrors(const Arm& arm, const MujocoTwin& twin, const fs::path& arm_dir,
+                                                MujocoProtocolOptions o, const Context& ctx,
+                                                std::vector<Config>* configs) {
+  o.eval_seed = 505;
+  const fs::path dir = arm_dir / "tuning_505";
+  EnsureWritableDir(dir.string());
+  WriteMujocoExperiments(twin, o, {"pushes"}, dir.string(), ctx.threads);
+  std::vector<double> kappa(configs->size(), 0.0);
+  ParallelFor(static_cast<int>(configs->size()), ctx.threads, [&](int i) {
+    const Config& c = (*configs)[i];
+    if (!c.all_runs) return;
+    RunEstimate(arm, dir, c, "pushes", "--calibration_log=" + (arm_dir / "calibration_log.csv").string(), false);
+    std::ifstream in(dir / ("est_" + c.name + "_pushes") / "summary.json");
+    const nlohmann::json j = nlohmann::json::parse(in);
+    kappa[i] = j.at("contacts").at("contact_calibration").at("kappa").get<double>();
+  });
+  for (size_t i = 0; i < configs->size(); ++i) {
+    if ((*configs)[i].all_runs) (*configs)[i].flags.push_back("--localise_model_error=" + Fmt(kappa[i]));
+  }
+  return kappa;
+}
+
 // The protocol's scored windows (mujoco_protocol.h): motion after the first settle
 // ("moving"), and the second half of every evaluation hold ("resting").
 TimeWindows MovingWindows(const MujocoProtocolOptions& o) {
@@ -187,8 +214,9 @@ Scores ScoreConfig(const fs::path& dir, const std::string& config, const MujocoP
     const fs::path est = dir / ("est_" + config + "_" + r);
     Eigen::MatrixXd f(truth.rows(), 3);
     for (int a = 0; a < 3; ++a) f.col(a) = truth.Column("f_ext" + std::to_string(a));
-    const Evaluation e = EvaluateEvents(ReadContacts((dir / (r + "_contacts.csv")).string()),
-                                        ReadEvents((est / "events.csv").string()),
+    std::vector<ScoredEvent> events = ReadEvents((est / "events.csv").string());
+    if (fs::exists(est / "posterior.csv")) ReadCredibleSets((est / "posterior.csv").string(), &events);
+    const Evaluation e = EvaluateEvents(ReadContacts((dir / (r + "_contacts.csv")).string()), events,
                                         truth.Column("t"), f, eo);
     Accumulate(e, &s.contacts);
   }
@@ -399,6 +427,33 @@ double InSampleReduction(const Arm& arm, const fs::path& dir, const fs::path& co
   return *without / *with;
 }
 
+// The contact inference's claims of one configuration (contact_inference.h, evaluation.h).
+void AddInferenceClaims(const std::string& p, const std::string& base, const Evaluation& e,
+                        std::vector<Claim>* out) {
+  const double n = std::max(1, e.set_scored);
+  int within = 0;
+  for (double r : e.force_ratios) within += r >= 0.67 && r <= 1.5;
+  const std::string over = std::to_string(e.set_scored) + " localised detections";
+  out->push_back({p + "force_ratio_within", "(not in the paper)",
+                  e.force_ratios.empty() ? 0.0 : double(within) / e.force_ratios.size(), "1",
+                  base + ": share of the " + std::to_string(e.force_ratios.size()) +
+                      " force-scored detections with ||f|| / ||f_true|| in [0.67, 1.5] (f_true: the truth's mean over the event's plateau)."});
+  out->push_back({p + "set_coverage", "(not in the paper)", e.covered / n, "1",
+                  base + ": share of the " + over + " whose true arc point lies in the reported 90 % credible set."});
+  out->push_back({p + "set_width_median", "(not in the paper)", e.set_widths.empty() ? 0.0 : Median(e.set_widths),
+                  "segment lengths", base + ": median total length of the 90 % credible set over " + over + "."});
+  out->push_back({p + "one_segment_share", "(not in the paper)", e.one_segment / n, "1",
+                  base + ": share of the " + over + " whose credible set lies in one segment."});
+  out->push_back({p + "one_segment_accuracy", "(not in the paper)",
+                  e.one_segment > 0 ? double(e.one_segment_hits) / e.one_segment : 0.0, "1",
+                  base + ": right segment over the " + std::to_string(e.one_segment) + " one-segment credible sets."});
+  out->push_back({p + "flagged_share", "(not in the paper)", e.flagged / n, "1",
+                  base + ": share of the " + over + " flagged ambiguous (the set touches several segments, is wider "
+                         "than 0.25 segment lengths, or its forces differ by more than 1.5x)."});
+  out->push_back({p + "unflagged_over_3x", "(not in the paper)", double(e.unflagged_over_3x), "count",
+                  base + ": force-scored detections NOT flagged ambiguous whose force is above 3x the true one."});
+}
+
 // The event-level claims of one configuration; infix "" (the learned observer, the full
 // pipeline) or ".nominal".
 void AddEventClaims(const std::string& arm, const std::string& infix, const std::string& how,
@@ -439,7 +494,8 @@ void AddEventClaims(const std::string& arm, const std::string& infix, const std:
                   base + ": median ||f at the localised point|| / ||true force at the event's peak|| (true force >= min_true_force), over " +
                       std::to_string(e.force_ratios.size()) + "."});
   out->push_back({p + "direction_cosine_median", "(not in the paper)", Median(e.direction_cosines), "1",
-                  base + ": median cosine between the localised force and the true one at the event's peak."});
+                  base + ": median cosine between the localised force and the true one (mean over the plateau)."});
+  AddInferenceClaims(p, base, e, out);
 }
 
 // The contact-free evaluation runs and the contact runs, written per evaluation seed.
@@ -641,6 +697,7 @@ std::vector<Claim> ArmClaims(const Arm& arm, const Context& ctx) {
                {"learned", LearnedFlags(arm, a.curve_gps.back())},
                {"learned_paper", LearnedFlags(arm, a.curve_gps.front()), false},
                {"momentum", {"--observer=momentum"}}};
+  const std::vector<double> kappa = CalibrateContactModelErrors(arm, twin, a.dir, a.o, ctx, &a.configs);
   const std::vector<uint64_t> seeds = HeldoutSeeds(ctx);
   std::vector<SeedResult> results;
   for (uint64_t seed : seeds) results.push_back(RunSeed(arm, twin, a, seed, ctx));
@@ -651,6 +708,14 @@ std::vector<Claim> ArmClaims(const Arm& arm, const Context& ctx) {
                 figures / ("heldout_" + arm.name + "_pushes.png"), fs::copy_options::overwrite_existing);
   WriteCurve(arm, a, results, ctx);
   std::vector<Claim> claims = MergeSeeds(results, seeds);
+  for (size_t i = 0; i < a.configs.size(); ++i) {
+    if (!a.configs[i].all_runs) continue;
+    const std::string infix = a.configs[i].name == "learned" ? "" : "." + a.configs[i].name;
+    claims.push_back({"heldout." + arm.name + infix + ".contact_model_error", "(not in the paper)", kappa[i], "1",
+                      "The contact inference's relative model error kappa for this observer, calibrated on the 505 "
+                      "tuning seed's pushes at their true points (mean chi2 / (1 + kappa^2 d2 / nq) = dof; "
+                      "DIR/heldout/" + arm.name + "/tuning_505), passed as --localise_model_error to every evaluation run."});
+  }
   double in_with = 0.0, in_without = 0.0;
   const double in_sample =
       InSampleReduction(arm, a.dir, a.dir / ("seed_" + std::to_string(seeds.front())), a.o, &in_with, &in_without);
