@@ -3,6 +3,7 @@
 #include <glog/logging.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <Eigen/QR>
 #include <algorithm>
 #include <limits>
@@ -27,36 +28,44 @@ class PointSolver {
     CHECK(cov.rows() == nq && cov.cols() == nq) << "cov: expected " << nq << "x" << nq;
     llt_.compute(cov);
     CHECK(llt_.info() == Eigen::Success) << "contact inference: covariance not positive definite";
+    l_inv_ = llt_.matrixL().solve(Eigen::MatrixXd::Identity(nq, nq));
     b_ = llt_.matrixL().solve(tau);
+    jr_.resize(nq, 3);
+    a_.resize(nq, 3);
+    res_.resize(nq);
     d2_ = b_.squaredNorm();
     inflation_ = 1.0 + options.model_error * options.model_error * d2_ / nq;
     CalcKinematics(model, q, &kin_);
   }
 
-  // The fit at (segment, s) with the inflation c (1: untempered).
+  // The fit at (segment, s) with the inflation c (1: untempered). The normal equations of
+  // the whitened 3-column problem A = L^-1 Jc^T R (fixed-size solves, no allocation).
   PointFit Fit(int segment, double s, double c) {
     const Eigen::Vector3d p = CalcBodyPoint(model_, q_, kin_, segment, s, &jv_, nullptr, &r_);
-    a_ = llt_.matrixL().solve(Eigen::MatrixXd(jv_.transpose() * r_));  // nq x 3, (n1, n2, t)
+    jr_.noalias() = jv_.transpose() * r_;  // nq x 3: the columns of n1, n2, t
+    a_.noalias() = l_inv_.triangularView<Eigen::Lower>() * jr_;
+    const Eigen::Matrix3d g = a_.transpose() * a_;
+    const Eigen::Vector3d h = a_.transpose() * b_;
     Eigen::Vector3d x = Eigen::Vector3d::Zero();
     double penalty = 0.0;
     if (options_.free_force) {
-      x = a_.completeOrthogonalDecomposition().solve(b_);
+      x = g.completeOrthogonalDecomposition().solve(h);
     } else {
-      x.head<2>() = a_.leftCols<2>().completeOrthogonalDecomposition().solve(b_);
+      const Eigen::Matrix2d g2 = g.topLeftCorner<2, 2>();
+      x.head<2>() = g2.completeOrthogonalDecomposition().solve(h.head<2>());
       const double sigma_t = options_.friction * x.head<2>().norm();
       if (sigma_t > 0.0) {
-        // min ||A x - b||^2 / c + (x3 / sigma_t)^2, as one least-squares problem times c.
-        Eigen::MatrixXd aug(a_.rows() + 1, 3);
-        aug.topRows(a_.rows()) = a_;
-        aug.bottomRows<1>() << 0.0, 0.0, std::sqrt(c) / sigma_t;
-        Eigen::VectorXd rhs = Eigen::VectorXd::Zero(a_.rows() + 1);
-        rhs.head(a_.rows()) = b_;
-        x = aug.completeOrthogonalDecomposition().solve(rhs);
+        // min ||A x - b||^2 / c + (x3 / sigma_t)^2: (G + diag(0, 0, c / sigma_t^2)) x = A^T b.
+        Eigen::Matrix3d gp = g;
+        gp(2, 2) += c / (sigma_t * sigma_t);
+        x = gp.completeOrthogonalDecomposition().solve(h);
         penalty = (x[2] / sigma_t) * (x[2] / sigma_t);
       }
     }
+    res_.noalias() = a_ * x;
+    res_ -= b_;
     PointFit f;
-    f.chi2 = (a_ * x - b_).squaredNorm();
+    f.chi2 = res_.squaredNorm();
     f.cost = f.chi2 / c + penalty;
     f.d2 = d2_;
     f.force = r_ * x;
@@ -79,7 +88,9 @@ class PointSolver {
   Kinematics kin_;
   Eigen::Matrix3Xd jv_;
   Eigen::Matrix3d r_;
-  Eigen::MatrixXd a_;
+  Eigen::MatrixXd l_inv_;                // L^-1 (lower)
+  Eigen::Matrix<double, Eigen::Dynamic, 3> jr_, a_;
+  Eigen::VectorXd res_;
   Eigen::Vector3d point_;
 };
 
