@@ -1,8 +1,9 @@
 // Allocations of the online calls after their warm-up: none in DisturbanceObserver::Update
 // (the nominal and the learned observers, exact and sparse GP corrections), GP Predict with
 // a PredictWorkspace (exact and sparse), CartesianForceMapper::Map, and Estimator::Update
-// (with covariance and detection); ContactDetector::Update and Estimator::Update allocate
-// only at the samples that declare or end an event.
+// (with covariance and detection); ContactDetector::Update allocates only at the samples
+// that declare an event, Estimator::Update only at those that declare or end one or refine
+// the open event's localisation (EstimatorOutput::refined).
 //
 // How allocations are counted (this binary only): Eigen allocates with std::malloc
 // (Memory.h: aligned_malloc), not operator new, so counting operator new alone sees none
@@ -22,6 +23,7 @@
 #include <memory>
 #include <new>
 #include <random>
+#include <vector>
 
 #include "estimation/cartesian_force.h"
 #include "estimation/contact_detector.h"
@@ -408,9 +410,13 @@ namespace {
 
 // The Estimator streaming a noisy quasi-static arm (eq. 2) with a 4 s load: with a
 // covariance model, two body points, detection and localisation, Update allocates nothing
-// after the first call except at the sample that declares the event (the detector's list)
-// and the one that ends it (the localisation solve, the stored event). Catches a per-sample
-// temporary anywhere in the composition (map, covariance, force covariance, detector).
+// after the first call except at the sample that declares the event (the detector's list),
+// the one that ends it (the contact inference, the stored event) and the samples that
+// localise the open event (EstimatorOutput::refined: at its declaration, then every
+// contact_load.refine_interval; the inference's grid and credible set allocate). Every
+// other sample, in contact or not, allocates nothing: catches a per-sample temporary
+// anywhere in the composition (map, covariance, force covariance, detector, the contact
+// load's Push) and an inference run on samples other than those the refinement reports.
 TEST(Allocation, EstimatorUpdateAllocatesNothingOutsideEventBoundaries) {
   const Model model = testing::PaperModel();
   const Eigen::VectorXd u = testing::PaperInput(), load = testing::PaperLoad();
@@ -434,7 +440,9 @@ TEST(Allocation, EstimatorUpdateAllocatesNothingOutsideEventBoundaries) {
   o.detector.release_rate = 0.1;
   Estimator est(model, o);
   Eigen::VectorXd q(6), uk(6);
-  long outside = 0, boundaries = 0, in_contact = 0;
+  long outside = 0, boundaries = 0, refinements = 0, in_contact = 0;
+  std::vector<double> refined_at;  // [s] the samples that localised the open event
+  double t_declared = -1.0, t_closed = -1.0;
   for (Eigen::Index k = 0; k < log.t.size(); ++k) {
     q = log.q.row(k).transpose();
     uk = log.u.row(k).transpose();
@@ -447,7 +455,13 @@ TEST(Allocation, EstimatorUpdateAllocatesNothingOutsideEventBoundaries) {
     }
     ASSERT_EQ(out->status, UpdateStatus::kOk);
     if (k == 0) continue;
-    if (out->detection.event_declared || out->closed_event >= 0) {
+    if (out->detection.event_declared) t_declared = log.t[k];
+    if (out->closed_event >= 0) t_closed = log.t[k];
+    if (out->refined) {
+      refinements += n;
+      refined_at.push_back(log.t[k]);
+      EXPECT_TRUE(out->detection.in_contact) << "refined outside an event at t = " << log.t[k];
+    } else if (out->detection.event_declared || out->closed_event >= 0) {
       boundaries += n;
     } else {
       outside += n;
@@ -456,8 +470,35 @@ TEST(Allocation, EstimatorUpdateAllocatesNothingOutsideEventBoundaries) {
   }
   EXPECT_EQ(outside, 0);
   EXPECT_GT(in_contact, 300);        // the counted samples include the contact
-  EXPECT_GT(boundaries, 0);          // the counter sees the localisation's allocations
+  EXPECT_GT(boundaries, 0);          // the counter sees the final inference's allocations
+  EXPECT_GT(refinements, 0);         // and the refinements'
   ASSERT_EQ(est.events().size(), 1u);
+  // The refinements are where the header says: the first at the declaring sample, then one
+  // at the first sample at least refine_interval (0.5 s) after the previous (on the 5 ms
+  // grid: 0.5 s, or one step more where rounding of t puts the 100th step just short), as
+  // long as the event is open, i.e. up to the sample that closes it (min_off_duration after
+  // t_end). Catches allocations excused on samples that are no refinement (`refined` set too
+  // often) and a schedule that drifts, stops early or runs on after the close.
+  const LocalisedEvent& le = est.events()[0];
+  const double interval = o.contact_load.refine_interval;
+  ASSERT_GE(refined_at.size(), 2u);
+  EXPECT_EQ(refined_at.front(), t_declared);
+  for (size_t i = 1; i < refined_at.size(); ++i) {
+    const double dt = refined_at[i] - refined_at[i - 1];
+    EXPECT_GE(dt, interval - 1e-9) << "refinement " << i;
+    EXPECT_LT(dt, interval + qo.step + 1e-9) << "refinement " << i;
+  }
+  ASSERT_GT(t_closed, 0.0);
+  EXPECT_LT(refined_at.back(), t_closed);
+  EXPECT_GE(refined_at.back(), t_closed - interval - qo.step - 1e-9);
+  // The event's history: those rows, then the final one at t_end.
+  ASSERT_EQ(le.history.size(), refined_at.size() + 1);
+  for (size_t i = 0; i < refined_at.size(); ++i) {
+    EXPECT_EQ(le.history[i].t, refined_at[i]);
+    EXPECT_FALSE(le.history[i].final);
+  }
+  EXPECT_EQ(le.history.back().t, le.event.t_end);
+  EXPECT_TRUE(le.history.back().final);
 }
 
 }  // namespace

@@ -374,13 +374,14 @@ double ChiSquareSurvivalClosedForm(double x, int dof) {
 // (Jc^T has nonzero rows only for its 3 coordinates; localisation.h, LocalisationScore).
 int LocaliserDof(int nq, int segment) { return nq - std::min(4, 3 * segment); }
 
-// events.csv's last columns (issue 22): the default's solution under the predicted
-// covariance. With --localise_covariance=predicted the localiser's own chi2 is that
-// statistic, so chi2_predicted equals chi2 and ambiguous_predicted equals ambiguous on every
-// row (catches Score weighing with another covariance or another residual); with the
-// default (noise) chi2_predicted is below chi2 (the predicted covariance contains the
-// noise), and the four columns come last, in this order (the older columns keep their
-// positions for readers by position).
+// events.csv's predicted columns (issue 22): the solution scored under the predicted
+// covariance (the load's noise + Sigma(t_peak) - gamma W / 2). They follow runner_up_chi2,
+// and every column before them keeps its position (readers by position; the contact
+// inference's columns come after, located here by name). With --localise_covariance=predicted
+// the inference itself weighs the load with that covariance, so chi2_predicted is its chi2
+// recomputed (catches Score weighing with another covariance or another residual) and
+// ambiguous_predicted is Score's runner-up test on the same candidates; with the default
+// (noise) chi2_predicted is below chi2 (the predicted covariance contains the noise).
 TEST_F(EstimateFlagsTest, PredictedColumnsAreTheLocalisersChi2UnderPredicted) {
   const std::string common = "--model=" + kGolden + "/model.yaml --log=" + kGolden +
                              "/pole.csv --observer=learned --gamma0=0.5 --gp=" + kGolden +
@@ -389,17 +390,24 @@ TEST_F(EstimateFlagsTest, PredictedColumnsAreTheLocalisersChi2UnderPredicted) {
   Estimate("noise", common);
   Estimate("predicted", common + " --localise_covariance=predicted");
   const CsvTable n = ReadCsv(Path("noise/events.csv")), p = ReadCsv(Path("predicted/events.csv"));
-  const std::vector<std::string> last(n.columns.end() - 4, n.columns.end());
-  EXPECT_EQ(last, (std::vector<std::string>{"chi2_predicted", "dof", "p_value", "ambiguous_predicted"}));
-  EXPECT_EQ(n.columns[n.columns.size() - 5], "runner_up_chi2");
+  const std::vector<std::string> by_position = {
+      "event", "t_start", "t_detect", "t_end", "t_peak", "peak_statistic", "peak_tau_norm",
+      "max_tau_norm", "segment", "s", "p0", "p1", "p2", "f0", "f1", "f2", "f_norm", "chi2",
+      "residual", "ambiguous", "runner_up_segment", "runner_up_s", "runner_up_chi2",
+      "chi2_predicted", "dof", "p_value", "ambiguous_predicted"};
+  for (const CsvTable* t : {&n, &p}) {
+    ASSERT_GT(t->columns.size(), by_position.size());
+    EXPECT_EQ(std::vector<std::string>(t->columns.begin(), t->columns.begin() + by_position.size()),
+              by_position);
+  }
   ASSERT_GE(p.rows(), 2);
   // dof from the segment and p_value = P(chi-square(dof) >= chi2_predicted) by the closed
   // form, in both runs. Every event of this log is on segment 1 (dof 9 - 3 = 6), so this
-  // catches dof = nq - 4 everywhere, the CDF for the survival function, the p-value of chi2
-  // rather than chi2_predicted, or of another dof. Tolerance: the CSV's 17 digits agree
-  // with the closed form to the last printed digit (measured); 1e-9 relative (+1e-300 for
-  // an underflow) is rounding with a margin, while a dof off by one moves these p-values
-  // (0.913 ... 0.999998) by 2e-6 to 8 % relative and the CDF by 1e-6 or more.
+  // catches dof = nq - 4 everywhere (or the inference's nq - 3 on another segment), the CDF
+  // for the survival function, the p-value of chi2 rather than chi2_predicted, or of another
+  // dof. Tolerance: the CSV's 17 digits agree with the closed form to the last printed digit
+  // (measured); 1e-9 relative (+1e-300 for an underflow) is rounding with a margin, while a
+  // dof off by one moves these p-values (0.09 ... 0.996) by 2.5e-3 to 57 % relative.
   auto check_p_values = [](const CsvTable& t, const std::string& run) {
     for (int r = 0; r < t.rows(); ++r) {
       SCOPED_TRACE(run + ": event " + std::to_string(r + 1));
@@ -411,11 +419,29 @@ TEST_F(EstimateFlagsTest, PredictedColumnsAreTheLocalisersChi2UnderPredicted) {
   };
   for (int r = 0; r < p.rows(); ++r) {
     SCOPED_TRACE("event " + std::to_string(r + 1));
-    EXPECT_EQ(p.Column("chi2_predicted")[r], p.Column("chi2")[r]);
-    EXPECT_EQ(p.Column("ambiguous_predicted")[r], p.Column("ambiguous")[r]);
+    // The inference's chi2 is its whitened least-squares residual (a solve with the
+    // covariance's Cholesky factor); Score recomputes the residual at the same point and
+    // force and whitens it with the factor's explicit inverse. Equal to rounding: measured
+    // at most 4e-16 relative on these 3 events; 1e-9 relative is a wide margin, while the
+    // noise covariance instead of the predicted one moves chi2 by 27-64 % here (the noise
+    // run's chi2 against its chi2_predicted).
+    const double chi2 = p.Column("chi2")[r];
+    EXPECT_NEAR(p.Column("chi2_predicted")[r], chi2, 1e-9 * chi2);
+    // ambiguous_predicted: Score's runner-up (the best other candidate more than
+    // min_separation away, re-scored under the same covariance: the runner_up_chi2 column
+    // to rounding) within ambiguity_chi2 = 1 of the best.
+    const double gap = p.Column("runner_up_chi2")[r] - p.Column("chi2_predicted")[r];
+    ASSERT_GT(std::abs(gap - 1.0), 1e-6) << "a gap at the threshold: rounding could decide";
+    EXPECT_EQ(p.Column("ambiguous_predicted")[r], gap < 1.0 ? 1 : 0);
   }
   check_p_values(p, "predicted");
   ASSERT_GE(n.rows(), 2);
+  for (const CsvTable* t : {&n, &p}) {
+    for (int r = 0; r < t->rows(); ++r) {
+      // ambiguous is the inference's: some credible-set flag (bits 1, 2, 4) set.
+      EXPECT_EQ(t->Column("ambiguous")[r], t->Column("flags")[r] != 0 ? 1 : 0) << "event " << r + 1;
+    }
+  }
   for (int r = 0; r < n.rows(); ++r) {
     EXPECT_LT(n.Column("chi2_predicted")[r], n.Column("chi2")[r]) << "event " << r + 1;
   }

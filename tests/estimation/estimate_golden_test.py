@@ -7,8 +7,10 @@ pre-refactor binary (commit d37f858) wrote.
 DATA_DIR (default tests/data/estimate_golden next to this file) holds the inputs (cut from
 the demo's twin logs by make_inputs.py, see its docstring) and expected/<config>/ the
 golden outputs. Every configuration below is one softdob_estimate run (--plots=false) into
-a fresh folder; its events.csv, summary.json, covariance.json and estimate.csv are compared
-with the golden files:
+a fresh folder; its events.csv, summary.json, covariance.json, estimate.csv and, with
+localisation, posterior.csv (each event's posterior cells) and localisation_history.csv
+(each event's provisional, refined and final localisations) are compared with the golden
+files:
   - CSV: the same header, the same number of rows, every field equal: numbers within
     REL_TOL relative, anything else as text. estimate.csv is stored thinned to keep the
     repository small: every 10th data row (rows 0, 10, 20, ...) plus the last one; the fresh
@@ -106,7 +108,8 @@ CONFIGS = [
     ("variable_sim2_truth",
      "--model={D}/sim2_model.yaml --log={D}/sim2.csv --observer=variable --point=2:0.5"),
 ]
-FILES = ["estimate.csv", "events.csv", "summary.json", "covariance.json"]
+FILES = ["estimate.csv", "events.csv", "summary.json", "covariance.json", "posterior.csv",
+         "localisation_history.csv"]
 
 
 def numeric(s):

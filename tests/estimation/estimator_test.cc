@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "problems/errors.h"
@@ -99,9 +100,12 @@ EstimatorOptions DetectingOptions(const Model& model) {
 }
 
 // Every output of the Estimator equals the parts composed by hand in the order the header
-// gives (observer, map, covariance, detector, localiser). Catches a wrong gain, a point
-// mapped at the wrong place, a covariance at another gamma, the detector fed the wrong
-// sample, or a localisation with another covariance. Exact: the same operations.
+// gives (observer, map, covariance, detector, contact load, inference). Catches a wrong gain,
+// a point mapped at the wrong place, a covariance at another gamma, the detector or the
+// contact load fed the wrong sample, a load over another window or against another
+// baseline (not_before: the previous event's end), an inference with another covariance,
+// a score under another covariance, and refinements made at other samples or from another
+// window. Exact: the same operations.
 TEST(Estimator, EqualsItsPartsComposedByHand) {
   const Model model = testing::PaperModel();
   const EstimatorOptions o = DetectingOptions(model);
@@ -113,8 +117,18 @@ TEST(Estimator, EqualsItsPartsComposedByHand) {
   ASSERT_TRUE(o.covariance->has_motion_term());  // the calibration's steps give it one
   MotionFeatures motion(model.nq(), o.covariance->motion_filter);
   ContactDetector detector(model.nq(), o.detector);
+  ContactLoadTracker tracker(model.nq(), o.contact_load);
+  const Eigen::MatrixXd& w = o.covariance->noise_intensity;
+  // The contact load of the hand detector's event i as if it ended at t_end (not_before: the
+  // previous event's end).
+  auto load_of = [&](size_t i, double t_end) {
+    const std::vector<ContactEvent>& ev = detector.events();
+    const double not_before = i > 0 ? ev[i - 1].t_end : -std::numeric_limits<double>::infinity();
+    return tracker.Load(ev[i].t_start, t_end, not_before, w);
+  };
   Eigen::MatrixXd cov;
   Eigen::VectorXd q, u;
+  int refinements = 0;
   for (Eigen::Index k = 0; k < log.t.size(); ++k) {
     q = log.q.row(k).transpose();
     u = log.u.row(k).transpose();
@@ -133,22 +147,74 @@ TEST(Estimator, EqualsItsPartsComposedByHand) {
     const DetectorSample d = detector.Update(log.t[k], q, e.tau_hat, cov, noise, e.gamma);
     ASSERT_EQ(out.detection.statistic, d.statistic) << "k " << k;
     ASSERT_EQ(out.detection.in_contact, d.in_contact) << "k " << k;
+    tracker.Push(log.t[k], q, e.tau_hat, e.gamma);
+    if (!out.refined) continue;
+    // A refinement: the open event's load up to this sample, inferred under kNoise.
+    ++refinements;
+    ASSERT_FALSE(detector.events().empty());
+    ASSERT_TRUE(detector.events().back().open) << "k " << k;
+    const ContactLoad load = load_of(detector.events().size() - 1, log.t[k]);
+    const ContactInference inf =
+        InferContact(model, load.q, load.tau, load.noise_cov, o.inference);
+    ASSERT_FALSE(est.open_history().empty());
+    const LocalisedForceSample& h = est.open_history().back();
+    EXPECT_EQ(h.t, log.t[k]);
+    EXPECT_EQ(h.t_from, load.t_from);
+    EXPECT_EQ(h.t_to, load.t_to);
+    EXPECT_EQ(h.segment, inf.best.segment) << "k " << k;
+    EXPECT_EQ(h.s, inf.best.s) << "k " << k;
+    EXPECT_EQ(h.force, inf.best.force) << "k " << k;
+    EXPECT_FALSE(h.final);
   }
+  EXPECT_GE(refinements, 2);  // at the declaration and at least once while open
   est.Finish();
   detector.Finish();
   ASSERT_EQ(est.events().size(), detector.events().size());
   ASSERT_GE(est.events().size(), 1u);
-  ContactLocaliser localiser(model);
+  const ContactLocaliser localiser(model, o.localisation);
   for (size_t i = 0; i < est.events().size(); ++i) {
+    SCOPED_TRACE("event " + std::to_string(i + 1));
+    const LocalisedEvent& le = est.events()[i];
     const ContactEvent& ev = detector.events()[i];
-    EXPECT_EQ(est.events()[i].event.t_start, ev.t_start);
-    EXPECT_EQ(est.events()[i].event.t_end, ev.t_end);
-    const double dk = ev.decay_to_peak;
-    const Eigen::MatrixXd cc =
-        (1.0 + dk * dk) * 0.5 * o.covariance->gamma * o.covariance->noise_intensity;
-    const Localisation L = localiser.Localise(ev.peak_q, ev.ContactTau(), cc);
-    EXPECT_EQ(est.events()[i].localisation.best.segment, L.best.segment);
-    EXPECT_EQ(est.events()[i].localisation.best.s, L.best.s);
+    EXPECT_EQ(le.event.t_start, ev.t_start);
+    EXPECT_EQ(le.event.t_end, ev.t_end);
+    const ContactLoad load = load_of(i, ev.t_end);
+    ASSERT_TRUE(load.valid);
+    ASSERT_TRUE(le.localised);
+    EXPECT_EQ(le.load.t_from, load.t_from);
+    EXPECT_EQ(le.load.t_to, load.t_to);
+    EXPECT_EQ(le.load.samples, load.samples);
+    EXPECT_EQ(le.load.base_samples, load.base_samples);
+    EXPECT_EQ(le.load.tau, load.tau);
+    EXPECT_EQ(le.load.q, load.q);
+    EXPECT_EQ(le.load.noise_cov, load.noise_cov);
+    EXPECT_EQ(le.contact_cov, load.noise_cov);  // kNoise, the default
+    const ContactInference inf = InferContact(model, load.q, load.tau, load.noise_cov, o.inference);
+    EXPECT_EQ(le.localisation.best.segment, inf.best.segment);
+    EXPECT_EQ(le.localisation.best.s, inf.best.s);
+    EXPECT_EQ(le.localisation.best.force, inf.best.force);
+    EXPECT_EQ(le.localisation.best.chi2, inf.best.chi2);
+    EXPECT_EQ(le.localisation.ambiguous, inf.ambiguous());
+    EXPECT_EQ(le.inference.flags, inf.flags);
+    EXPECT_EQ(le.inference.set_width, inf.set_width);
+    // The Localisation view (runner-up at least min_separation away) and its score under
+    // kPredicted (the load's noise + Sigma(t_peak) - gamma W / 2).
+    const Localisation L = AsLocalisation(inf, o.localisation.min_separation);
+    EXPECT_EQ(le.localisation.runner_up.segment, L.runner_up.segment);
+    EXPECT_EQ(le.localisation.runner_up.s, L.runner_up.s);
+    EXPECT_EQ(le.localisation.runner_up.chi2, L.runner_up.chi2);
+    EXPECT_EQ(le.localisation.candidates.size(), L.candidates.size());
+    const Eigen::MatrixXd predicted_cov = load.noise_cov + ev.peak_cov -
+                                          0.5 * o.covariance->gamma * o.covariance->noise_intensity;
+    const LocalisationScore sc = localiser.Score(load.q, load.tau, L, predicted_cov);
+    EXPECT_EQ(le.predicted.chi2, sc.chi2);
+    EXPECT_EQ(le.predicted.dof, sc.dof);
+    EXPECT_EQ(le.predicted.runner_up_chi2, sc.runner_up_chi2);
+    // The history ends with the final localisation at t_end.
+    ASSERT_FALSE(le.history.empty());
+    EXPECT_TRUE(le.history.back().final);
+    EXPECT_EQ(le.history.back().t, ev.t_end);
+    EXPECT_EQ(le.history.back().s, inf.best.s);
   }
 }
 
@@ -196,15 +262,26 @@ TEST(Estimator, FindsEndsAndLocalisesAKnownContact) {
   EXPECT_NEAR(le.localisation.best.force.norm(), Eigen::Vector3d(0.04, -0.03, 0.02).norm(), 0.01);
 }
 
-// Each localised event also carries the noise-weighted solution scored under the predicted
-// covariance (issue 22): with the default kNoise the segment, point and force are unchanged
-// and LocalisedEvent::predicted is ContactLocaliser::Score of that solution under
-// Sigma(t_peak) + d^2 gamma W / 2 (by hand; catches the noise covariance or the peak's
-// Sigma alone); with kPredicted it equals the localiser's own chi2 and ambiguity exactly.
+// Each localised event also carries its solution scored under the predicted covariance
+// (LocalisationCovariance::kPredicted: the load's noise plus the non-noise part of the
+// detector's covariance at the peak, Sigma(t_peak) - gamma W / 2). With the default kNoise
+// the inference weighs the load with load.noise_cov, and LocalisedEvent::predicted is
+// ContactLocaliser::Score of that solution under load.noise_cov + Sigma(t_peak) - gamma W / 2
+// (by hand, exact: the same operations; catches the noise covariance alone, Sigma(t_peak)
+// alone, the noise part left in twice, or the peak's posture and ContactTau instead of the
+// plateau's). With kPredicted the inference itself uses that covariance: Score's chi2 is the
+// inference's, and its p-value chi-square(dof)'s of it.
 TEST(Estimator, ScoresTheLocalisationUnderThePredictedCovariance) {
   const Model model = testing::PaperModel();
   const QuasiStaticLog log = ContactStream(model, 14.0, 12);
   EstimatorOptions o = DetectingOptions(model);
+  // The calibration on this stream (the plant is the model) finds no model error and the
+  // motion term vanishes at the static peak, so Sigma(t_peak) - gamma W / 2 would be zero
+  // and kPredicted kNoise to rounding. A model error of 2e-6 N^2 per coordinate (the load's
+  // noise is 2.5e-6 N^2, gamma W / 2 1.7-1.9e-6 N^2: measured) makes the two differ by a
+  // factor ~2, so every wrong covariance below changes chi2 far beyond rounding; the
+  // contact's d2 (~10^3) stays far above ON (one event either way).
+  o.covariance->model_error = 2e-6 * Eigen::MatrixXd::Identity(model.nq(), model.nq());
   auto run = [&](LocalisationCovariance kind) {
     o.localisation_covariance = kind;
     auto est = std::make_unique<Estimator>(model, o);
@@ -219,27 +296,56 @@ TEST(Estimator, ScoresTheLocalisationUnderThePredictedCovariance) {
   ASSERT_EQ(noise->events().size(), 1u);
   ASSERT_EQ(predicted->events().size(), 1u);
   const ContactLocaliser localiser(model);
+  const TauCovarianceModel& m = *o.covariance;
+  auto predicted_cov = [&](const LocalisedEvent& le) -> Eigen::MatrixXd {
+    return le.load.noise_cov + le.event.peak_cov - 0.5 * m.gamma * m.noise_intensity;
+  };
   {
     const LocalisedEvent& le = noise->events()[0];
-    const double d = le.event.decay_to_peak;
-    const Eigen::MatrixXd sigma =
-        le.event.peak_cov + d * d * 0.5 * o.covariance->gamma * o.covariance->noise_intensity;
+    ASSERT_TRUE(le.localised);
+    EXPECT_EQ(le.contact_cov, le.load.noise_cov);
     const LocalisationScore sc =
-        localiser.Score(le.event.peak_q, le.event.ContactTau(), le.localisation, sigma);
+        localiser.Score(le.load.q, le.load.tau, le.localisation, predicted_cov(le));
     EXPECT_EQ(le.localisation.best.segment, kSegment);
     EXPECT_EQ(le.predicted.chi2, sc.chi2);
+    // Score's dof: nq - rank d(Jc^T f)/d(s, f) = 6 - 4 on segment 3 (its Jc^T has rows for
+    // all 6 coordinates), not the inference's nq - 2 - 1 of the normal-force model.
     EXPECT_EQ(le.predicted.dof, model.nq() - 4);
     EXPECT_EQ(le.predicted.p_value, sc.p_value);
     EXPECT_EQ(le.predicted.ambiguous, sc.ambiguous);
-    // Sigma >= the noise part, so chi2 can only drop; on this stream (the plant is the
-    // model, no model error) the two are nearly the same.
-    EXPECT_LE(le.predicted.chi2, le.localisation.best.chi2 * (1 + 1e-12));
+    EXPECT_EQ(le.predicted.runner_up_chi2, sc.runner_up_chi2);
+    // Sigma(t_peak) - gamma W / 2 is the model-error and motion terms, positive
+    // semi-definite (here 2e-6 I and more), so the residual's chi2 drops from the
+    // noise-only one, by about the covariances' ratio (2.5e-6 / 4.5e-6): at least 20 %.
+    EXPECT_LT(le.predicted.chi2, 0.8 * le.localisation.best.chi2);
+    EXPECT_GT(le.predicted.chi2, 0.0);
   }
   const LocalisedEvent& lp = predicted->events()[0];
-  EXPECT_EQ(lp.predicted.chi2, lp.localisation.best.chi2);
-  EXPECT_EQ(lp.predicted.ambiguous, lp.localisation.ambiguous);
-  EXPECT_EQ(lp.predicted.runner_up_chi2, lp.localisation.runner_up.chi2);
-  EXPECT_EQ(lp.predicted.p_value, ChiSquareSurvival(lp.localisation.best.chi2, lp.predicted.dof));
+  ASSERT_TRUE(lp.localised);
+  EXPECT_EQ(lp.contact_cov, predicted_cov(lp));
+  // The same statistic by two routes: the inference's whitened least-squares residual
+  // (a solve with the covariance's Cholesky factor L) and Score's recomputed one (L^-1
+  // formed explicitly, the force at the point again): equal to rounding, measured 1e-15 to
+  // 3e-15 relative (chi2, runner-up) on this stream; 1e-9 relative is rounding with a
+  // wide margin, while another covariance (the noise alone: +80 % here) or point moves it
+  // by far more.
+  EXPECT_NEAR(lp.predicted.chi2, lp.localisation.best.chi2, 1e-9 * lp.localisation.best.chi2);
+  EXPECT_EQ(lp.predicted.dof, model.nq() - 4);
+  EXPECT_EQ(lp.predicted.p_value, ChiSquareSurvival(lp.predicted.chi2, lp.predicted.dof));
+  // The runner-up: the localisation's (the best segment cell at least min_separation away,
+  // by its grid chi2) re-scored under the same covariance: the same to rounding.
+  ASSERT_GE(lp.localisation.runner_up.segment, 0);
+  EXPECT_EQ(lp.predicted.runner_up_segment, lp.localisation.runner_up.segment);
+  EXPECT_NEAR(lp.predicted.runner_up_chi2, lp.localisation.runner_up.chi2,
+              1e-9 * lp.localisation.runner_up.chi2);
+  EXPECT_EQ(lp.predicted.ambiguous,
+            lp.predicted.runner_up_chi2 - lp.predicted.chi2 < o.localisation.ambiguity_chi2);
+  // The localisation's own ambiguity is the inference's (credible-set flags), not Score's
+  // runner-up test: here they differ (the set under the wider covariance is flagged, the
+  // runner-up is 83 chi2 away), which catches Localisation::ambiguous taken from Score.
+  EXPECT_EQ(lp.localisation.ambiguous, lp.inference.ambiguous());
+  EXPECT_TRUE(lp.localisation.ambiguous);
+  EXPECT_FALSE(lp.predicted.ambiguous);
 }
 
 // Reset forgets everything: a replay gives the same outputs and events bit for bit (catches

@@ -282,39 +282,76 @@ TEST_F(FirstDayTest, RepeatedPointsGiveAColumnBlockEach) {
 // The per-contact table against a hand-checked twin log: the golden pole log (3 pole
 // contacts; t_on / t_off from its f_ext above 0.01 N, segment 1 at s = z / (L0 + dL) of
 // p_ext, written into pole_contacts.csv by hand) and the learned_pole configuration with
-// the noise-only localisation, whose events.csv was golden before issue 22 (fd8a4d2). By hand (events 1-3: t_detect 0.91, 7.01, 13.21; t_end 6.72, 12.95,
-// 13.99; localised at segment 1, s = 0.2, 0.8, 0.2): delays 0.28, 0.29, 0.39 s, duration
-// errors 3.99, 4.12, 0 s, every segment right, arc errors 0.30, 0.30, 0.29; event 1's peak
-// (2.74 s) is after the contact (no truth force: not scored); events 2 and 3: |f| 2.914 /
-// 5.3188 N = 0.5479 and 29.246 / 12.415 N = 2.3557, cosines 0.99884 and 0.99852.
+// the noise-only localisation. Detection by hand (events 1-3: t_start 0.71, 6.81, 13.01;
+// t_detect 0.91, 7.01, 13.21; t_end 6.72, 12.95, 13.99): delays 0.28, 0.29, 0.39 s,
+// duration errors 3.99, 4.12, 0 s. Each event's contact load is averaged over its plateau
+// [t_start + 0.5 D, t_start + 0.9 D], D = t_end - t_start: by hand [3.715, 6.119],
+// [9.88, 12.336], [13.5, 13.892] (catches another window or fractions). The localisation
+// columns are then recomputed here from events.csv and the inputs, the protocol's
+// definitions (evaluation.h) applied by hand: segment right = the event's segment is the
+// contact's; arc error = |(segment - 1 + s) - (1 - 1 + s_true)|; the truth force = the mean
+// of pole.csv's f_ext over the event's plateau, scored when its norm is >= 0.05 N
+// (--min_true_force), with ratio |f| / |f_true| and cosine f . f_true / (|f| |f_true|)
+// (catches the truth at t_peak instead of the plateau, the inverse ratio, columns wired to
+// the wrong field, a zero truth force scored). Events 1 and 2 outlast their contacts by
+// ~4 s, so their plateaus begin after the release (t_off 2.73 and 8.83): the truth's mean
+// there is zero and their forces are not scored.
 TEST_F(FirstDayTest, ContactTableMatchesTheHandCheckedPoleLog) {
   const CommandResult r = Estimate(
       "pole", "--model=" + kGolden + "/model.yaml --log=" + kGolden + "/pole.csv --observer=learned "
               "--gamma0=0.5 --gp=" + kGolden + "/gp.yaml --gp_input=u --point=3:1 --calibration_log=" +
               kGolden + "/cal.csv --calibration_motion=false --contacts=" + kGolden + "/pole_contacts.csv" +
-              " --localise_covariance=noise");  // the goldens' localisation (issue 8's)
+              " --localise_covariance=noise");  // the default, spelled out
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const CsvTable t = ReadCsv(Path("pole/contacts.csv"));
   EXPECT_EQ(t.columns, ContactScoreColumns());
   ASSERT_EQ(t.rows(), 3);
+  const CsvTable events = ReadCsv(Path("pole/events.csv"));
+  ASSERT_EQ(events.rows(), 3);
+  const std::vector<TrueContact> truth = ReadContacts(kGolden + "/pole_contacts.csv");
+  ASSERT_EQ(truth.size(), 3u);
+  const CsvTable pole = ReadCsv(kGolden + "/pole.csv");
+  const Eigen::VectorXd t_log = pole.Column("t");
+  const Eigen::MatrixXd f_ext = pole.Columns("f_ext");
+  ASSERT_EQ(f_ext.cols(), 3);
   const double delay[3] = {0.28, 0.29, 0.39}, duration[3] = {3.99, 4.12, 0.0};
-  const double arc[3] = {0.30, 0.30, 0.29};
+  const double plateau_from[3] = {3.715, 9.88, 13.5}, plateau_to[3] = {6.119, 12.336, 13.892};
   for (int i = 0; i < 3; ++i) {
     SCOPED_TRACE("contact " + std::to_string(i + 1));
-    EXPECT_EQ(t.data(i, t.ColumnIndex("status")), 0);  // detected
-    EXPECT_EQ(t.data(i, t.ColumnIndex("event")), i + 1);  // catches a 0-based event id
-    EXPECT_NEAR(t.data(i, t.ColumnIndex("delay")), delay[i], 1e-9);  // catches t_start for t_detect
-    EXPECT_NEAR(t.data(i, t.ColumnIndex("duration_error")), duration[i], 1e-9);
-    EXPECT_EQ(t.data(i, t.ColumnIndex("segment_right")), 1);
-    EXPECT_NEAR(t.data(i, t.ColumnIndex("arc_error")), arc[i], 1e-6);
+    auto cell = [&](const char* c) { return t.data(i, t.ColumnIndex(c)); };
+    auto ev = [&](const char* c) { return events.Column(c)[i]; };
+    EXPECT_EQ(cell("status"), 0);  // detected
+    EXPECT_EQ(cell("event"), i + 1);  // catches a 0-based event id
+    EXPECT_NEAR(cell("delay"), delay[i], 1e-9);  // catches t_start for t_detect
+    EXPECT_NEAR(cell("duration_error"), duration[i], 1e-9);
+    // The plateau: 1e-9 s is the rounding of t_start + fraction D (the times are on a 0.01 s grid).
+    EXPECT_NEAR(ev("t_plateau_from"), plateau_from[i], 1e-9);
+    EXPECT_NEAR(ev("t_plateau_to"), plateau_to[i], 1e-9);
+    EXPECT_EQ(cell("localised"), 1);
+    EXPECT_EQ(cell("segment_right"), ev("segment") == truth[i].segment ? 1 : 0);
+    // 1e-12: one subtraction of numbers of order 1 printed with 17 digits.
+    EXPECT_NEAR(cell("arc_error"),
+                std::abs((ev("segment") - 1 + ev("s")) - (truth[i].segment - 1 + truth[i].s)), 1e-12);
+    Eigen::Vector3d f_true = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (Eigen::Index k = 0; k < t_log.size(); ++k) {
+      if (t_log[k] < ev("t_plateau_from") || t_log[k] > ev("t_plateau_to")) continue;
+      f_true += f_ext.row(k).transpose();
+      ++n;
+    }
+    ASSERT_GT(n, 0);
+    f_true /= n;
+    const bool scored = f_true.norm() >= 0.05;
+    EXPECT_EQ(cell("force_scored"), scored ? 1 : 0) << "|f_true| " << f_true.norm();
+    if (!scored) continue;
+    const Eigen::Vector3d f(ev("f0"), ev("f1"), ev("f2"));
+    // 1e-9 relative: a mean over ~40 samples and one quotient, against the CSV's 17 digits.
+    const double ratio = f.norm() / f_true.norm(), cosine = f.dot(f_true) / (f.norm() * f_true.norm());
+    EXPECT_NEAR(cell("force_ratio"), ratio, 1e-9 * ratio);
+    EXPECT_NEAR(cell("direction_cosine"), cosine, 1e-9);
   }
-  const int scored = t.ColumnIndex("force_scored"), ratio = t.ColumnIndex("force_ratio");
-  const int cosine = t.ColumnIndex("direction_cosine");
-  EXPECT_EQ(t.data(0, scored), 0);  // catches scoring a zero truth force (ratio inf)
-  EXPECT_NEAR(t.data(1, ratio), 0.5479264561, 1e-8);  // catches the inverse ratio
-  EXPECT_NEAR(t.data(2, ratio), 2.3556956228, 1e-8);
-  EXPECT_NEAR(t.data(1, cosine), 0.9988435882, 1e-8);
-  EXPECT_NEAR(t.data(2, cosine), 0.9985191237, 1e-8);
+  // Contact 3 (12.82-13.99 s) is the one whose plateau lies inside it.
+  EXPECT_EQ(t.data(2, t.ColumnIndex("force_scored")), 1);
   // summary.json: the same, by name, and the protocol's counts.
   const nlohmann::json c = ReadJson(Path("pole/summary.json"))["contacts"];
   EXPECT_EQ(c["detected"], 3);
@@ -322,20 +359,27 @@ TEST_F(FirstDayTest, ContactTableMatchesTheHandCheckedPoleLog) {
   EXPECT_NEAR(c["median_delay_s"].get<double>(), 0.29, 1e-9);
   EXPECT_EQ(c["per_contact"][2]["status"], "detected");
   EXPECT_EQ(c["per_contact"][2]["kind"], "pole");
+  EXPECT_EQ(c["per_contact"][0]["force_scored"], false);
   // One implementation: the protocol's EvaluateEvents on the files written gives the table.
   const Evaluation e = EvaluateEvents(ReadContacts(kGolden + "/pole_contacts.csv"),
-                                      ReadEvents(Path("pole/events.csv")), ReadCsv(kGolden + "/pole.csv").Column("t"),
-                                      ReadCsv(kGolden + "/pole.csv").Columns("f_ext"));
+                                      ReadEvents(Path("pole/events.csv")), t_log, f_ext);
   EXPECT_EQ((ContactScoreTable(ReadContacts(kGolden + "/pole_contacts.csv"), ReadEvents(Path("pole/events.csv")), e) -
              t.data).cwiseAbs().maxCoeff(), 0.0);
 }
 
-// The localiser's statistic normalised by the predicted covariance (issue 22): with
-// kPredicted each event is localised with Sigma(t_peak) + d^2 gamma W / 2 (catches the
-// noise-only covariance left in, or the baseline's noise dropped), its chi2 is
-// ||L^-1 (Jc^T f - tau)||^2 under that covariance (catches a statistic on another scale),
-// and it is smaller than the noise-only chi2, whose values (22-122 on this log with the
-// constant gain 2) leave the ambiguity threshold of 1 meaningless.
+// The localisation's statistic normalised by the predicted covariance (issue 22): with
+// kPredicted each event's contact load is weighed with its own noise (the plateau's and the
+// baseline's) plus the non-noise part of the detector's covariance at the peak,
+// Sigma(t_peak) - gamma W / 2 (catches the noise-only covariance left in, the load's noise
+// dropped, or the peak's noise part counted twice); the best point's chi2 is
+// ||L^-1 (Jc(q)^T f - tau)||^2 under that covariance at the plateau's mean posture q and
+// load tau (catches a statistic on another scale, or the peak's posture and ContactTau);
+// LocalisedEvent::predicted reports the same statistic; and that statistic is on the
+// chi-square scale its p-value assumes: pooled over the 3 events (sum of chi2 against
+// chi-square with the summed dof) neither far in the upper tail (a covariance too small:
+// the model error left out) nor the lower (one too large). Measured: chi2 4.04, 9.74, 4.48
+// on dof 6, 5, 5 (pooled 18.3 on 16, p 0.31); the noise-only chi2 7.16, 11.8, 6.28 (pooled
+// 25.2, p 0.07) are larger on every event.
 TEST(Localisation, ChiSquareIsNormalisedByThePredictedCovariance) {
   const Model model = ReadModelFile(kGolden + "/model.yaml");
   const MotionLog log = ReadMotionLog(kGolden + "/pole.csv", model.nq(), model.nu());
@@ -355,24 +399,41 @@ TEST(Localisation, ChiSquareIsNormalisedByThePredictedCovariance) {
   ASSERT_EQ(predicted->events().size(), 3u);
   ASSERT_EQ(noise->events().size(), 3u);
   const TauCovarianceModel& m = *predicted->options().covariance;
+  double chi2_sum = 0.0;
+  int dof_sum = 0;
   for (size_t i = 0; i < 3; ++i) {
     SCOPED_TRACE("event " + std::to_string(i + 1));
     const LocalisedEvent& le = predicted->events()[i];
-    const double d = le.event.decay_to_peak;
-    const Eigen::MatrixXd expected = le.event.peak_cov + d * d * 0.5 * m.gamma * m.noise_intensity;
+    ASSERT_TRUE(le.localised);
+    const Eigen::MatrixXd expected =
+        le.load.noise_cov + le.event.peak_cov - 0.5 * m.gamma * m.noise_intensity;
+    // The same three-term sum: equal to its rounding (measured 0).
     EXPECT_LT((le.contact_cov - expected).norm(), 1e-12 * expected.norm());
-    // The best candidate's chi2 recomputed under that covariance.
+    // The peak's non-noise part is there (the model error of learned_pole's calibration):
+    // the covariance exceeds the load's noise by more than rounding.
+    EXPECT_GT((le.contact_cov - le.load.noise_cov).trace(), 0.1 * le.load.noise_cov.trace());
+    // The best point's chi2 recomputed under that covariance, at the plateau's posture and
+    // load. 1e-9 relative: the same residual by another route (CalcNees solves with the
+    // covariance, the inference whitens with its Cholesky factor), rounding only.
     const ContactCandidate& b = le.localisation.best;
     Kinematics kin;
-    CalcKinematics(model, le.event.peak_q, &kin);
+    CalcKinematics(model, le.load.q, &kin);
     Eigen::Matrix3Xd jv(3, model.nq());
-    CalcBodyPoint(model, le.event.peak_q, kin, b.segment, b.s, &jv);
-    const Eigen::VectorXd r = jv.transpose() * b.force - le.event.ContactTau();
+    CalcBodyPoint(model, le.load.q, kin, b.segment, b.s, &jv);
+    const Eigen::VectorXd r = jv.transpose() * b.force - le.load.tau;
     EXPECT_NEAR(b.chi2, CalcNees(r, le.contact_cov), 1e-9 * (1 + b.chi2));
-    EXPECT_EQ(le.predicted.chi2, b.chi2);  // the same statistic, reported beside it
+    // The same statistic reported beside it (Score's recomputation: rounding, 1e-9).
+    EXPECT_NEAR(le.predicted.chi2, b.chi2, 1e-9 * b.chi2);
+    // The predicted covariance contains the noise one: a smaller chi2 than noise-only.
     EXPECT_LT(b.chi2, noise->events()[i].localisation.best.chi2);
-    EXPECT_GT(noise->events()[i].localisation.best.chi2, 10.0);  // the scale the issue saw
+    chi2_sum += le.predicted.chi2;
+    dof_sum += le.predicted.dof;
   }
+  // Pooled: within the central 98 % of chi-square(dof_sum) (dof_sum 16 here: [5.8, 32]).
+  ASSERT_GT(dof_sum, 0);
+  const double p_pooled = ChiSquareSurvival(chi2_sum, dof_sum);
+  EXPECT_GT(p_pooled, 0.01) << "pooled chi2 " << chi2_sum << " on " << dof_sum;
+  EXPECT_LT(p_pooled, 0.99) << "pooled chi2 " << chi2_sum << " on " << dof_sum;
 }
 
 // Without a contacts file the contacts come from the log's own truth (f_ext, p_ext: the
