@@ -159,6 +159,26 @@ void CredibleSet(int cells_per_segment, ContactInference* out) {
   }
 }
 
+// The arc point that splits the posterior mass in half (linear within its cell), as a
+// segment and fraction; the first segment's base is kept at its first cell's centre.
+void PosteriorMedian(const std::vector<PosteriorCell>& cells, int cells_per_segment, int* segment,
+                     double* s) {
+  const double w = 1.0 / cells_per_segment;
+  double mass = 0.0, arc = 0.0;
+  for (size_t i = 0; i < cells.size(); ++i) {
+    const double lo = cells[i].segment + (static_cast<int>(i) % cells_per_segment) * w;
+    arc = lo + w;
+    if (mass + cells[i].posterior >= 0.5 && cells[i].posterior > 0.0) {
+      arc = lo + (0.5 - mass) / cells[i].posterior * w;
+      break;
+    }
+    mass += cells[i].posterior;
+  }
+  const int n = cells.back().segment + 1;
+  *segment = std::clamp(static_cast<int>(std::floor(arc)), 0, n - 1);
+  *s = std::clamp(arc - *segment, *segment == 0 ? 0.5 * w : 0.0, 1.0);
+}
+
 }  // namespace
 
 bool ContactInferenceOptions::IsValid(std::string* error) const {
@@ -238,14 +258,26 @@ ContactInference InferContact(const Model& model, const Eigen::VectorXd& q,
   for (PosteriorCell& cell : out.cells) total += (cell.posterior = std::exp(-0.5 * (cell.cost - j_min)));
   for (PosteriorCell& cell : out.cells) cell.posterior /= total;
   CredibleSet(m, &out);
-  // The best cell refined over itself and its neighbours on its segment.
+  // The best cell refined over itself and its neighbours on its segment (never below the
+  // first cell's centre on the first segment, whose base does not move: there the lever
+  // vanishes and the force grows without bound).
   const PosteriorCell& top = out.cells[i_min];
-  const double s_ref = RefineS(&solver, top.segment, std::max(0.0, top.s - 1.0 / m),
+  const double s_floor = top.segment == 0 ? 0.5 / m : 0.0;
+  const double s_ref = RefineS(&solver, top.segment, std::max(s_floor, top.s - 1.0 / m),
                                std::min(1.0, top.s + 1.0 / m), c);
   const bool refined = solver.Fit(top.segment, s_ref, c).cost < top.cost;
-  const double s_best = refined ? s_ref : top.s;
-  const PointFit best = solver.Fit(top.segment, s_best, c);
-  out.best.segment = top.segment;
+  int seg_best = top.segment;
+  double s_best = refined ? s_ref : top.s;
+  if (out.set_segments > 1) out.flags |= kAmbiguityMultiSegment;
+  if (out.set_width > options.max_width + 1e-12) out.flags |= kAmbiguityWide;
+  if (!(out.force_hi <= options.max_force_spread * out.force_lo)) out.flags |= kAmbiguityForceSpread;
+  if (out.ambiguous()) {
+    // The maximum of a flat posterior is arbitrary: report its median along the body.
+    out.median_point = true;
+    PosteriorMedian(out.cells, m, &seg_best, &s_best);
+  }
+  const PointFit best = solver.Fit(seg_best, s_best, c);
+  out.best.segment = seg_best;
   out.best.s = s_best;
   out.best.force = best.force;
   out.best.point = solver.last_point();
@@ -253,9 +285,6 @@ ContactInference InferContact(const Model& model, const Eigen::VectorXd& q,
   out.best.residual_norm = (solver.last_jv().transpose() * best.force - tau).norm();
   out.dof = model.nq() - (options.free_force ? 3 : 2) - 1;
   out.p_value = out.dof >= 1 ? ChiSquareSurvival(best.chi2 / c, out.dof) : 1.0;
-  if (out.set_segments > 1) out.flags |= kAmbiguityMultiSegment;
-  if (out.set_width > options.max_width + 1e-12) out.flags |= kAmbiguityWide;
-  if (!(out.force_hi <= options.max_force_spread * out.force_lo)) out.flags |= kAmbiguityForceSpread;
   return out;
 }
 

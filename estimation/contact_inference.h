@@ -27,8 +27,12 @@
 // cells whose mass reaches level, reported as arc intervals (merged neighbours). It is
 // AMBIGUOUS (flags below) when the set touches more than one segment, is wider than
 // max_width segment lengths, or the forces across it differ by more than max_force_spread
-// (f_hi / f_lo): the data do not determine the point or the force, and the reported point
-// force is then one of many (events.csv keeps it, with the interval and the force range).
+// (f_hi / f_lo): the data do not determine the point or the force. The maximum of such a
+// posterior is arbitrary (on the first segment of an arm with 2 coordinates per segment
+// every s fits, and the force grows without bound toward the base), so an ambiguous
+// contact reports the posterior's MEDIAN along the body (the arc point splitting its mass
+// in half) and the force there, beside the interval and the force range; an unambiguous
+// one its refined maximum.
 //
 // Cost: cells x num_segments kinematics of a body point and 3 x 3 solves, plus ~30 for the
 // refinement: 0.17-0.2 ms for 3 segments on this machine, 4-9x faster than
@@ -78,7 +82,9 @@ struct ArcInterval {
 };
 
 struct ContactInference {
-  ContactCandidate best;  // the refined maximum (chi2 untempered)
+  // The refined maximum, or the posterior median when ambiguous (chi2 untempered).
+  ContactCandidate best;
+  bool median_point = false;  // best is the posterior median (ambiguous)
   std::vector<PosteriorCell> cells;  // segment-major, s increasing
   std::vector<ArcInterval> credible;  // increasing arc
   double level = 0.9;

@@ -89,7 +89,7 @@ int ContactLoadTracker::Sum(double t0, double t1, Eigen::VectorXd* l, Eigen::Vec
   return n;
 }
 
-ContactLoad ContactLoadTracker::Load(double t_start, double t_end, double not_before,
+ContactLoad ContactLoadTracker::Load(double t_start, double t_peak, double not_before,
                                      const Eigen::MatrixXd& noise_intensity) const {
   CHECK(noise_intensity.rows() == nq_ && noise_intensity.cols() == nq_);
   ContactLoad out;
@@ -97,7 +97,7 @@ ContactLoad ContactLoadTracker::Load(double t_start, double t_end, double not_be
   out.q.setZero(nq_);
   out.noise_cov.setZero(nq_, nq_);
   if (count_ == 0) return out;
-  const double d = std::max(0.0, t_end - t_start);
+  const double d = std::max(0.0, t_peak - t_start);
   out.t_from = t_start + options_.settle_fraction * d;
   out.t_to = t_start + options_.release_fraction * d;
   Eigen::VectorXd l, q;

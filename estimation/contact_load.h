@@ -9,17 +9,20 @@
 //     l_k = (tau_hat_k - a tau_hat_{k-1}) / (1 - a)
 // follows tau_ext + b without lag, with white noise of covariance (1 + a) / (1 - a) gamma W / 2
 // on Theorem 3's noise (intensity W). The tracker keeps l, q and that weight for the last
-// `capacity` samples (a ring allocated once) and gives, for an event [t_start, t_end]:
+// `capacity` samples (a ring allocated once) and gives, for an event that started at t_start
+// and whose statistic peaked at t_peak (so far, for an open event):
 //  - the PLATEAU: the mean of l over [t_start + settle_fraction D, t_start + release_fraction D],
-//    D = t_end - t_start (the arm settles under the push after its onset; t_end's estimate may
-//    lag the release);
+//    D = t_peak - t_start. The observer's output rises while a load is held, so it peaks at
+//    the release (or within the hold once it has converged): the window lies in the held
+//    part whatever the event's end, which may come seconds after the release at a small
+//    gamma. The arm settles under the push after its onset (settle_fraction);
 //  - the BASELINE: the mean of l over baseline_window / gamma ending baseline_guard / gamma
 //    before t_start (the contact-free level, which carries the posture's bias b), from no
 //    earlier than `not_before` (the previous event's end);
 //  - the contact load tau = plateau - baseline, its noise covariance
 //    W (sum_plateau g_k / n_p^2 + sum_baseline g_k / n_b^2), g_k = (1 + a_k) / (1 - a_k) gamma_k / 2,
 //    and the mean posture q over the plateau (where the load is localised).
-// Online, for an event still open at t, the same with t_end = t (a provisional value).
+// Online, for an event still open, the same with its peak so far (a provisional value).
 // Push is allocation-free; CHECKs sizes.
 
 #include <Eigen/Core>
@@ -54,9 +57,9 @@ class ContactLoadTracker {
   void Reset();
   // One accepted sample: t [s] increasing (CHECKed), q (nq), tau_hat (nq) [N], gamma [1/s] > 0.
   void Push(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& tau_hat, double gamma);
-  // The contact load of the event [t_start, t_end] (see the header); noise_intensity W
-  // (nq x nq) [N^2 s]. Samples that fell out of the ring are not used.
-  ContactLoad Load(double t_start, double t_end, double not_before,
+  // The contact load of the event that started at t_start and peaked at t_peak (see the
+  // header); noise_intensity W (nq x nq) [N^2 s]. Samples that fell out of the ring are not used.
+  ContactLoad Load(double t_start, double t_peak, double not_before,
                    const Eigen::MatrixXd& noise_intensity) const;
   const ContactLoadOptions& options() const { return options_; }
 

@@ -360,11 +360,11 @@ LocalisedForceSample HistoryRow(double t, const ContactLoad& load, const Contact
 
 }  // namespace
 
-ContactLoad Estimator::EventLoad(int index, double t_end) const {
+ContactLoad Estimator::EventLoad(int index) const {
   const std::vector<ContactEvent>& detected = detector_->events();
   const double not_before =
       index > 0 ? detected[index - 1].t_end : -std::numeric_limits<double>::infinity();
-  return load_->Load(detected[index].t_start, t_end, not_before,
+  return load_->Load(detected[index].t_start, detected[index].t_peak, not_before,
                      options_.covariance->noise_intensity);
 }
 
@@ -379,7 +379,7 @@ bool Estimator::RefineOpenEvent(double t) {
     return false;
   }
   last_refine_ = t;
-  const ContactLoad load = EventLoad(index, t);
+  const ContactLoad load = EventLoad(index);
   if (!load.valid) return false;
   const Eigen::MatrixXd cov =
       ContactCovariance(detected.back(), load, options_.localisation_covariance);
@@ -398,7 +398,7 @@ int Estimator::CollectClosedEvents() {
     LocalisedEvent le;
     le.event = detected[index];
     if (localiser_) {
-      le.load = EventLoad(index, le.event.t_end);
+      le.load = EventLoad(index);
       if (le.load.valid) {
         le.contact_cov = ContactCovariance(le.event, le.load, options_.localisation_covariance);
         le.inference = InferContact(model_, le.load.q, le.load.tau, le.contact_cov, options_.inference);

@@ -215,8 +215,8 @@ class Estimator {
   void MapForces(const Eigen::VectorXd& q, const Estimate& e);
   void PredictCovariance(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const Estimate& e);
   int CollectClosedEvents();
-  // The contact load of the detector's event `index` as if it ended at t_end.
-  ContactLoad EventLoad(int index, double t_end) const;
+  // The contact load of the detector's event `index` (its peak so far when open).
+  ContactLoad EventLoad(int index) const;
   // The covariance of an event's contact load of the given kind.
   Eigen::MatrixXd ContactCovariance(const ContactEvent& event, const ContactLoad& load,
                                     LocalisationCovariance kind) const;

@@ -102,7 +102,9 @@ ContactChi2Calibration CalibrateContactChi2Scale(const Model& model,
 // their residuals are weighed with `cov` (e.g. the predicted covariance, whose model-error
 // and motion terms the noise leaves out), so the statistic is on the chi-square scale its
 // threshold assumes. With cov the covariance Localise was given, chi2 equals best.chi2 and
-// ambiguous equals Localisation::ambiguous. With another cov, r is not cov's least-squares
+// ambiguous equals Localisation::ambiguous (for a contact inference's AsLocalisation,
+// contact_inference.h: chi2 equals it to rounding, and `ambiguous` stays this runner-up
+// test while Localisation::ambiguous is the inference's flags). With another cov, r is not cov's least-squares
 // residual, so chi2 is at least that fit's and its mean exceeds dof by the weighting
 // mismatch (tr(B cov) - dof, B = (I - P)^T cov^-1 (I - P), P the localiser's weighted
 // projection onto the fitted directions): 1.06 on dof 5 in

@@ -155,7 +155,7 @@ std::vector<LocalisedEvent> LocaliseEvents(const Model& model, const TwinLog& lo
         tracker.Push(log.t[k], log.q.row(k).transpose(), p.est.tau_hat.row(k).transpose(), p.est.gamma[k]);
       }
       const double not_before = i > 0 ? p.events[i - 1].t_end : -std::numeric_limits<double>::infinity();
-      le.load = tracker.Load(le.event.t_start, le.event.t_end, not_before, cm.noise_intensity);
+      le.load = tracker.Load(le.event.t_start, le.event.t_peak, not_before, cm.noise_intensity);
       le.contact_cov = le.load.noise_cov;
       le.inference = InferContact(model, le.load.q, le.load.tau, le.contact_cov, *inference);
       le.localisation = AsLocalisation(le.inference, LocalisationOptions{}.min_separation);
@@ -335,8 +335,8 @@ std::string LocalisationNote(const PoleData& d, const ContactModelErrorCalibrati
   return "Per detected push: its event localised as softdob_estimate localises it when it ends "
          "(estimator.h; no time chosen from the truth): the contact load (contact_load.h: the "
          "observer inverted, l = (tau_hat_k - a tau_hat_{k-1}) / (1 - a), averaged over the "
-         "event's plateau [t_start + 0.5 D, t_start + 0.9 D] minus its mean over 2 / gamma "
-         "before the event) and the contact inference on it (contact_inference.h: the posterior "
+         "event's plateau [t_start + 0.5 D, t_start + 0.9 D], D = t_peak - t_start, minus its "
+         "mean over 2 / gamma before the event) and the contact inference on it (contact_inference.h: the posterior "
          "over 40 cells per segment, the force normal to the backbone with a friction prior of "
          "0.3, the 90 % credible set, flagged ambiguous when the set touches several segments, is "
          "wider than 0.25 segment lengths or its forces differ by more than 1.5x), weighed with "

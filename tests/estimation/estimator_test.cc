@@ -119,12 +119,12 @@ TEST(Estimator, EqualsItsPartsComposedByHand) {
   ContactDetector detector(model.nq(), o.detector);
   ContactLoadTracker tracker(model.nq(), o.contact_load);
   const Eigen::MatrixXd& w = o.covariance->noise_intensity;
-  // The contact load of the hand detector's event i as if it ended at t_end (not_before: the
+  // The contact load of the hand detector's event i at its peak so far (not_before: the
   // previous event's end).
-  auto load_of = [&](size_t i, double t_end) {
+  auto load_of = [&](size_t i) {
     const std::vector<ContactEvent>& ev = detector.events();
     const double not_before = i > 0 ? ev[i - 1].t_end : -std::numeric_limits<double>::infinity();
-    return tracker.Load(ev[i].t_start, t_end, not_before, w);
+    return tracker.Load(ev[i].t_start, ev[i].t_peak, not_before, w);
   };
   Eigen::MatrixXd cov;
   Eigen::VectorXd q, u;
@@ -153,7 +153,7 @@ TEST(Estimator, EqualsItsPartsComposedByHand) {
     ++refinements;
     ASSERT_FALSE(detector.events().empty());
     ASSERT_TRUE(detector.events().back().open) << "k " << k;
-    const ContactLoad load = load_of(detector.events().size() - 1, log.t[k]);
+    const ContactLoad load = load_of(detector.events().size() - 1);
     const ContactInference inf =
         InferContact(model, load.q, load.tau, load.noise_cov, o.inference);
     ASSERT_FALSE(est.open_history().empty());
@@ -178,7 +178,7 @@ TEST(Estimator, EqualsItsPartsComposedByHand) {
     const ContactEvent& ev = detector.events()[i];
     EXPECT_EQ(le.event.t_start, ev.t_start);
     EXPECT_EQ(le.event.t_end, ev.t_end);
-    const ContactLoad load = load_of(i, ev.t_end);
+    const ContactLoad load = load_of(i);
     ASSERT_TRUE(load.valid);
     ASSERT_TRUE(le.localised);
     EXPECT_EQ(le.load.t_from, load.t_from);

@@ -285,8 +285,9 @@ TEST_F(FirstDayTest, RepeatedPointsGiveAColumnBlockEach) {
 // the noise-only localisation. Detection by hand (events 1-3: t_start 0.71, 6.81, 13.01;
 // t_detect 0.91, 7.01, 13.21; t_end 6.72, 12.95, 13.99): delays 0.28, 0.29, 0.39 s,
 // duration errors 3.99, 4.12, 0 s. Each event's contact load is averaged over its plateau
-// [t_start + 0.5 D, t_start + 0.9 D], D = t_end - t_start: by hand [3.715, 6.119],
-// [9.88, 12.336], [13.5, 13.892] (catches another window or fractions). The localisation
+// [t_start + 0.5 D, t_start + 0.9 D], D = t_peak - t_start (t_peak 2.74, 8.81, 13.99): by
+// hand [1.725, 2.537], [7.81, 8.61], [13.5, 13.892] (catches another window, the event's end
+// for its peak, or other fractions). The localisation
 // columns are then recomputed here from events.csv and the inputs, the protocol's
 // definitions (evaluation.h) applied by hand: segment right = the event's segment is the
 // contact's; arc error = |(segment - 1 + s) - (1 - 1 + s_true)|; the truth force = the mean
@@ -294,8 +295,8 @@ TEST_F(FirstDayTest, RepeatedPointsGiveAColumnBlockEach) {
 // (--min_true_force), with ratio |f| / |f_true| and cosine f . f_true / (|f| |f_true|)
 // (catches the truth at t_peak instead of the plateau, the inverse ratio, columns wired to
 // the wrong field, a zero truth force scored). Events 1 and 2 outlast their contacts by
-// ~4 s, so their plateaus begin after the release (t_off 2.73 and 8.83): the truth's mean
-// there is zero and their forces are not scored.
+// ~4 s, but their statistic peaks at the release (2.73, 8.83), so every plateau lies inside
+// its contact and every force is scored.
 TEST_F(FirstDayTest, ContactTableMatchesTheHandCheckedPoleLog) {
   const CommandResult r = Estimate(
       "pole", "--model=" + kGolden + "/model.yaml --log=" + kGolden + "/pole.csv --observer=learned "
@@ -315,7 +316,7 @@ TEST_F(FirstDayTest, ContactTableMatchesTheHandCheckedPoleLog) {
   const Eigen::MatrixXd f_ext = pole.Columns("f_ext");
   ASSERT_EQ(f_ext.cols(), 3);
   const double delay[3] = {0.28, 0.29, 0.39}, duration[3] = {3.99, 4.12, 0.0};
-  const double plateau_from[3] = {3.715, 9.88, 13.5}, plateau_to[3] = {6.119, 12.336, 13.892};
+  const double plateau_from[3] = {1.725, 7.81, 13.5}, plateau_to[3] = {2.537, 8.61, 13.892};
   for (int i = 0; i < 3; ++i) {
     SCOPED_TRACE("contact " + std::to_string(i + 1));
     auto cell = [&](const char* c) { return t.data(i, t.ColumnIndex(c)); };
@@ -350,8 +351,8 @@ TEST_F(FirstDayTest, ContactTableMatchesTheHandCheckedPoleLog) {
     EXPECT_NEAR(cell("force_ratio"), ratio, 1e-9 * ratio);
     EXPECT_NEAR(cell("direction_cosine"), cosine, 1e-9);
   }
-  // Contact 3 (12.82-13.99 s) is the one whose plateau lies inside it.
-  EXPECT_EQ(t.data(2, t.ColumnIndex("force_scored")), 1);
+  // Every plateau lies inside its contact (the truth there is ~12 N).
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(t.data(i, t.ColumnIndex("force_scored")), 1) << "contact " << i + 1;
   // summary.json: the same, by name, and the protocol's counts.
   const nlohmann::json c = ReadJson(Path("pole/summary.json"))["contacts"];
   EXPECT_EQ(c["detected"], 3);
@@ -359,7 +360,7 @@ TEST_F(FirstDayTest, ContactTableMatchesTheHandCheckedPoleLog) {
   EXPECT_NEAR(c["median_delay_s"].get<double>(), 0.29, 1e-9);
   EXPECT_EQ(c["per_contact"][2]["status"], "detected");
   EXPECT_EQ(c["per_contact"][2]["kind"], "pole");
-  EXPECT_EQ(c["per_contact"][0]["force_scored"], false);
+  EXPECT_EQ(c["per_contact"][0]["force_scored"], true);
   // One implementation: the protocol's EvaluateEvents on the files written gives the table.
   const Evaluation e = EvaluateEvents(ReadContacts(kGolden + "/pole_contacts.csv"),
                                       ReadEvents(Path("pole/events.csv")), t_log, f_ext);
