@@ -90,7 +90,8 @@ int ContactLoadTracker::Sum(double t0, double t1, Eigen::VectorXd* l, Eigen::Vec
 }
 
 ContactLoad ContactLoadTracker::Load(double t_start, double t_peak, double not_before,
-                                     const Eigen::MatrixXd& noise_intensity) const {
+                                     const Eigen::MatrixXd& noise_intensity,
+                                     double previous_peak) const {
   CHECK(noise_intensity.rows() == nq_ && noise_intensity.cols() == nq_);
   ContactLoad out;
   out.tau.setZero(nq_);
@@ -133,18 +134,24 @@ ContactLoad ContactLoadTracker::Load(double t_start, double t_peak, double not_b
   }
   if (gamma > 0.0) {
     out.base_to = t_start - options_.baseline_guard / gamma;
-    out.base_from = std::max(not_before, out.base_to - options_.baseline_window / gamma);
-    if (out.base_to > out.base_from) {
+    const double earliest = out.base_to - options_.baseline_window / gamma;
+    // After the previous event's end; when that leaves no sample, after its peak (its
+    // release) plus the guard.
+    for (const double from : {not_before, previous_peak + options_.baseline_guard / gamma}) {
+      if (std::isnan(from)) continue;  // no fallback
+      out.base_from = std::max(from, earliest);
+      if (!(out.base_to > out.base_from)) continue;
       Eigen::VectorXd lb, qb;
       double gb = 0.0;
       out.base_samples = Sum(out.base_from, out.base_to, &lb, &qb, &gb);
-      if (out.base_samples > 0) {
-        const double nb = out.base_samples;
-        out.tau -= lb / nb;
-        weight += gb / (nb * nb);
-        out.has_baseline = true;
-      }
+      if (out.base_samples == 0) continue;
+      const double nb = out.base_samples;
+      out.tau -= lb / nb;
+      weight += gb / (nb * nb);
+      out.has_baseline = true;
+      break;
     }
+    if (!out.has_baseline) out.base_from = out.base_to;  // empty
   }
   out.noise_cov = weight * noise_intensity;
   return out;

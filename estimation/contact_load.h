@@ -18,7 +18,10 @@
 //    gamma. The arm settles under the push after its onset (settle_fraction);
 //  - the BASELINE: the mean of l over baseline_window / gamma ending baseline_guard / gamma
 //    before t_start (the contact-free level, which carries the posture's bias b), from no
-//    earlier than `not_before` (the previous event's end);
+//    earlier than `not_before` (the previous event's end), or, when that leaves no sample
+//    (at a small gamma an event ends seconds after its release, and the next contact may
+//    start before), from no earlier than `previous_peak` (the previous event's peak, its
+//    release) + baseline_guard / gamma;
 //  - the contact load tau = plateau - baseline, its noise covariance
 //    W (sum_plateau g_k / n_p^2 + sum_baseline g_k / n_b^2), g_k = (1 + a_k) / (1 - a_k) gamma_k / 2,
 //    and the mean posture q over the plateau (where the load is localised).
@@ -26,6 +29,7 @@
 // Push is allocation-free; CHECKs sizes.
 
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 
 namespace softdob {
@@ -59,8 +63,10 @@ class ContactLoadTracker {
   void Push(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& tau_hat, double gamma);
   // The contact load of the event that started at t_start and peaked at t_peak (see the
   // header); noise_intensity W (nq x nq) [N^2 s]. Samples that fell out of the ring are not used.
+  // previous_peak: NaN (the default) for no fallback.
   ContactLoad Load(double t_start, double t_peak, double not_before,
-                   const Eigen::MatrixXd& noise_intensity) const;
+                   const Eigen::MatrixXd& noise_intensity,
+                   double previous_peak = std::numeric_limits<double>::quiet_NaN()) const;
   const ContactLoadOptions& options() const { return options_; }
 
  private:

@@ -325,19 +325,24 @@ void Estimator::PredictCovariance(const Eigen::VectorXd& q, const Eigen::VectorX
 Eigen::MatrixXd Estimator::ContactCovariance(const ContactEvent& event, const ContactLoad& load,
                                              LocalisationCovariance kind) const {
   const TauCovarianceModel& m = *options_.covariance;
+  // The non-noise part of the detector's covariance at the peak: the posture's bias (GP
+  // variance, model error, motion term).
+  const Eigen::MatrixXd bias = event.peak_cov - 0.5 * m.gamma * m.noise_intensity;
+  Eigen::MatrixXd cov = load.noise_cov;
   switch (kind) {
     case LocalisationCovariance::kNoise:
-      return load.noise_cov;
+      break;
     case LocalisationCovariance::kNoiseAndModelError:
       // The posture's bias differs between the baseline's posture and the plateau's (the
       // contact moved the arm): two independent draws of Sigma_model at most.
-      return load.noise_cov + 2.0 * m.model_error;
+      cov += 2.0 * m.model_error;
+      break;
     case LocalisationCovariance::kPredicted:
-      // The detector's predicted covariance at the peak without its noise part.
-      return load.noise_cov + event.peak_cov - 0.5 * m.gamma * m.noise_intensity;
+      return cov + bias;
   }
-  LOG(FATAL) << "unknown LocalisationCovariance";
-  return {};
+  // Without a baseline (an event at the start of a log) the bias is not cancelled.
+  if (!load.has_baseline) cov += bias;
+  return cov;
 }
 
 namespace {
@@ -362,10 +367,10 @@ LocalisedForceSample HistoryRow(double t, const ContactLoad& load, const Contact
 
 ContactLoad Estimator::EventLoad(int index) const {
   const std::vector<ContactEvent>& detected = detector_->events();
-  const double not_before =
-      index > 0 ? detected[index - 1].t_end : -std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double not_before = index > 0 ? detected[index - 1].t_end : -std::numeric_limits<double>::infinity();
   return load_->Load(detected[index].t_start, detected[index].t_peak, not_before,
-                     options_.covariance->noise_intensity);
+                     options_.covariance->noise_intensity, index > 0 ? detected[index - 1].t_peak : nan);
 }
 
 bool Estimator::RefineOpenEvent(double t) {

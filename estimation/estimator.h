@@ -84,7 +84,10 @@ struct BodyPoint {
 };
 
 // The covariance the contact inference weighs an event's contact load with (before its
-// model-error inflation, ContactInferenceOptions::model_error):
+// model-error inflation, ContactInferenceOptions::model_error). An event without a baseline
+// (at the start of a log: ContactLoad::has_baseline false) keeps the posture's bias, so the
+// non-noise part of the detector's covariance at its peak is added to kNoise and
+// kNoiseAndModelError too:
 enum class LocalisationCovariance {
   // The contact load's noise (ContactLoad::noise_cov: the plateau's and the baseline's).
   kNoise,

@@ -155,7 +155,8 @@ std::vector<LocalisedEvent> LocaliseEvents(const Model& model, const TwinLog& lo
         tracker.Push(log.t[k], log.q.row(k).transpose(), p.est.tau_hat.row(k).transpose(), p.est.gamma[k]);
       }
       const double not_before = i > 0 ? p.events[i - 1].t_end : -std::numeric_limits<double>::infinity();
-      le.load = tracker.Load(le.event.t_start, le.event.t_peak, not_before, cm.noise_intensity);
+      le.load = tracker.Load(le.event.t_start, le.event.t_peak, not_before, cm.noise_intensity,
+                             i > 0 ? p.events[i - 1].t_peak : std::numeric_limits<double>::quiet_NaN());
       le.contact_cov = le.load.noise_cov;
       le.inference = InferContact(model, le.load.q, le.load.tau, le.contact_cov, *inference);
       le.localisation = AsLocalisation(le.inference, LocalisationOptions{}.min_separation);

@@ -443,7 +443,14 @@ TEST_F(EstimateFlagsTest, PredictedColumnsAreTheLocalisersChi2UnderPredicted) {
     }
   }
   for (int r = 0; r < n.rows(); ++r) {
-    EXPECT_LT(n.Column("chi2_predicted")[r], n.Column("chi2")[r]) << "event " << r + 1;
+    // Without a baseline (has_baseline 0) the noise run's covariance keeps the posture's
+    // bias too, so both statistics weigh the same residual with the same covariance (to
+    // rounding, 1e-9 relative as above); with one, the predicted covariance is larger.
+    if (n.Column("has_baseline")[r] == 0.0) {
+      EXPECT_NEAR(n.Column("chi2_predicted")[r], n.Column("chi2")[r], 1e-9 * n.Column("chi2")[r]) << "event " << r + 1;
+    } else {
+      EXPECT_LT(n.Column("chi2_predicted")[r], n.Column("chi2")[r]) << "event " << r + 1;
+    }
   }
   check_p_values(n, "noise");
 }

@@ -124,7 +124,8 @@ TEST(Estimator, EqualsItsPartsComposedByHand) {
   auto load_of = [&](size_t i) {
     const std::vector<ContactEvent>& ev = detector.events();
     const double not_before = i > 0 ? ev[i - 1].t_end : -std::numeric_limits<double>::infinity();
-    return tracker.Load(ev[i].t_start, ev[i].t_peak, not_before, w);
+    return tracker.Load(ev[i].t_start, ev[i].t_peak, not_before, w,
+                        i > 0 ? ev[i - 1].t_peak : std::numeric_limits<double>::quiet_NaN());
   };
   Eigen::MatrixXd cov;
   Eigen::VectorXd q, u;
@@ -188,8 +189,13 @@ TEST(Estimator, EqualsItsPartsComposedByHand) {
     EXPECT_EQ(le.load.tau, load.tau);
     EXPECT_EQ(le.load.q, load.q);
     EXPECT_EQ(le.load.noise_cov, load.noise_cov);
-    EXPECT_EQ(le.contact_cov, load.noise_cov);  // kNoise, the default
-    const ContactInference inf = InferContact(model, load.q, load.tau, load.noise_cov, o.inference);
+    // kNoise, the default: the load's noise, plus the posture's bias without a baseline.
+    const Eigen::MatrixXd contact_cov =
+        load.has_baseline ? load.noise_cov
+                          : Eigen::MatrixXd(load.noise_cov + (ev.peak_cov - 0.5 * o.covariance->gamma *
+                                                                                 o.covariance->noise_intensity));
+    EXPECT_EQ(le.contact_cov, contact_cov);
+    const ContactInference inf = InferContact(model, load.q, load.tau, contact_cov, o.inference);
     EXPECT_EQ(le.localisation.best.segment, inf.best.segment);
     EXPECT_EQ(le.localisation.best.s, inf.best.s);
     EXPECT_EQ(le.localisation.best.force, inf.best.force);
@@ -204,8 +210,9 @@ TEST(Estimator, EqualsItsPartsComposedByHand) {
     EXPECT_EQ(le.localisation.runner_up.s, L.runner_up.s);
     EXPECT_EQ(le.localisation.runner_up.chi2, L.runner_up.chi2);
     EXPECT_EQ(le.localisation.candidates.size(), L.candidates.size());
-    const Eigen::MatrixXd predicted_cov = load.noise_cov + ev.peak_cov -
-                                          0.5 * o.covariance->gamma * o.covariance->noise_intensity;
+    // The estimator's association: the load's noise + (Sigma(t_peak) - gamma W / 2).
+    const Eigen::MatrixXd predicted_cov =
+        load.noise_cov + (ev.peak_cov - 0.5 * o.covariance->gamma * o.covariance->noise_intensity);
     const LocalisationScore sc = localiser.Score(load.q, load.tau, L, predicted_cov);
     EXPECT_EQ(le.predicted.chi2, sc.chi2);
     EXPECT_EQ(le.predicted.dof, sc.dof);
@@ -298,7 +305,7 @@ TEST(Estimator, ScoresTheLocalisationUnderThePredictedCovariance) {
   const ContactLocaliser localiser(model);
   const TauCovarianceModel& m = *o.covariance;
   auto predicted_cov = [&](const LocalisedEvent& le) -> Eigen::MatrixXd {
-    return le.load.noise_cov + le.event.peak_cov - 0.5 * m.gamma * m.noise_intensity;
+    return le.load.noise_cov + (le.event.peak_cov - 0.5 * m.gamma * m.noise_intensity);
   };
   {
     const LocalisedEvent& le = noise->events()[0];
