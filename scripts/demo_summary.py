@@ -180,15 +180,39 @@ def match_pushes(events, pushes, late=2.0):
     return matched, len(events) - len(used)
 
 
-def pole_result(est_dir, events_csv):
+def plateau_force(truth, t0, t1):
+    """||mean true force|| over [t0, t1] (the event's plateau), 0 without a sample."""
+    idx = [k for k, t in enumerate(truth["t"]) if t0 <= t <= t1]
+    if not idx:
+        return 0.0
+    return norm([sum(truth["f_ext%d" % a][k] for k in idx) / len(idx) for a in range(3)])
+
+
+def pole_result(est_dir, events_csv, truth_log):
+    """Detection and localisation of the pole pushes: a push is right when its event's
+    segment is the push's; flagged when the event's inference is ambiguous (flags != 0);
+    its force ratio is ||f|| over the twin's true force averaged over the event's plateau."""
     pushes = read_csv(events_csv)
     ev_path = os.path.join(est_dir, "events.csv")
     events = read_csv(ev_path) if os.path.exists(ev_path) else []
+    truth = read_columns(truth_log, ["t", "f_ext0", "f_ext1", "f_ext2"])
     matched, unmatched = match_pushes(events, pushes)
     detected = [m for m in matched if m is not None]
-    right = sum(1 for p, m in zip(pushes, matched)
-                if m is not None and "segment" in events[m]
-                and int(events[m]["segment"]) == int(p["segment"]))
+    right = flagged = right_or_flagged = 0
+    ratios = []
+    for p, m in zip(pushes, matched):
+        if m is None or "segment" not in events[m]:
+            continue
+        e = events[m]
+        ok = int(e["segment"]) == int(p["segment"])
+        amb = e.get("flags", 0) != 0
+        right += ok
+        flagged += amb
+        right_or_flagged += ok or amb
+        if "t_plateau_from" in e:
+            f_true = plateau_force(truth, e["t_plateau_from"], e["t_plateau_to"])
+            if f_true > 0.05:
+                ratios.append(e["f_norm"] / f_true)
     delays = sorted(events[m]["t_detect"] - p["t_start"] for p, m in zip(pushes, matched)
                     if m is not None)
     return {
@@ -196,6 +220,10 @@ def pole_result(est_dir, events_csv):
         "detected": len(detected),
         "unmatched_events": unmatched,
         "right_segment": right,
+        "flagged": flagged,
+        "right_or_flagged": right_or_flagged,
+        "force_ratios": ratios,
+        "force_ratio_max": max(ratios) if ratios else None,
         "median_delay_s": delays[len(delays) // 2] if delays else None,
     }
 
@@ -274,13 +302,17 @@ def main(out):
     for tag, d in (("pole", "estimate_pole_set0"), ("pole_tuned", "estimate_pole_set0_tuned")):
         if not os.path.isdir(os.path.join(out, d)):
             continue
-        r = pole_result(os.path.join(out, d), os.path.join(out, "twin", "pole_set0_events.csv"))
+        r = pole_result(os.path.join(out, d), os.path.join(out, "twin", "pole_set0_events.csv"),
+                        os.path.join(out, "twin", "pole_set0_log.csv"))
         res[tag] = r
-        lines.append("%s: %d/%d pushes detected, %d extra events, right segment %d/%d, median "
-                     "delay %s s" % (
+        lines.append("%s: %d/%d pushes detected, %d extra events, right segment %d/%d (%d flagged "
+                     "ambiguous; right or flagged %d/%d), force / true force %s, median delay %s s" % (
                          "pole (learned observer)" if tag == "pole" else
                          "pole (tuned schedule + GP)", r["detected"], r["pushes"],
-                         r["unmatched_events"], r["right_segment"], r["pushes"],
+                         r["unmatched_events"], r["right_segment"], r["pushes"], r["flagged"],
+                         r["right_or_flagged"], r["pushes"],
+                         "%.2f-%.2f" % (min(r["force_ratios"]), max(r["force_ratios"]))
+                         if r["force_ratios"] else "n/a",
                          "%.2f" % r["median_delay_s"] if r["median_delay_s"] is not None
                          else "n/a"))
         add_tiling(res, lines, tag, "pole (learned observer)" if tag == "pole" else

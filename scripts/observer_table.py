@@ -19,7 +19,15 @@ ROWS = [("detection_rate", "detection rate (>= 0.95)", "%.2f"),
         ("nees_resting", "NEES resting", "%.1f"),
         ("segment_accuracy", "segment accuracy (>= 0.9)", "%.2f"),
         ("force_ratio_median", "force ratio median ([0.85, 1.15])", "%.2f"),
-        ("direction_cosine_median", "direction cosine median (>= 0.95)", "%.2f")]
+        ("direction_cosine_median", "direction cosine median (>= 0.95)", "%.2f"),
+        ("force_ratio_within", "force ratio in [0.67, 1.5] (>= 0.8)", "%.2f"),
+        ("set_coverage", "true point in the 90 % credible set ([0.85, 0.95])", "%.2f"),
+        ("set_width_median", "credible set width, median [segment lengths]", "%.2f"),
+        ("one_segment_share", "share with a one-segment set", "%.2f"),
+        ("one_segment_accuracy", "segment accuracy, one-segment sets (>= 0.9)", "%.2f"),
+        ("flagged_share", "share flagged ambiguous", "%.2f"),
+        ("unflagged_over_3x", "unflagged forces above 3x (0)", "%.0f"),
+        ("contact_model_error", "model error kappa (calibrated on seed 505)", "%.3f")]
 COLS = [("paper_arm", ".nominal"), ("paper_arm", ""), ("paper_arm", ".momentum"),
         ("soft_arm", ".nominal"), ("soft_arm", ""), ("soft_arm", ".momentum")]
 

@@ -7,6 +7,7 @@
 //       --observer=variable --out=out/est1 [--point=2:0.5] [--calibration_log=FREE.csv]
 //
 // Writes OUT/estimate.csv, OUT/summary.json, OUT/events.csv (with detection),
+// OUT/posterior.csv and OUT/localisation_history.csv (with localisation, docs/contact.md),
 // OUT/localised_force.csv (the force at each event's localised point), OUT/contacts.csv
 // (with true contacts: the per-contact table of evaluation.h), OUT/covariance.json (with
 // --calibration_log) and, with gnuplot, OUT/estimate.png and OUT/events.png
@@ -498,6 +499,7 @@ int Run() {
             << (!contacts.is_null() ? ", contacts.csv (" + std::to_string(contacts["detected"].get<int>()) +
                                           " of " + std::to_string(contacts["contacts"].get<int>()) + " detected)"
                                     : "")
+            << (est.detector() && options.localise ? ", posterior.csv, localisation_history.csv" : "")
             << (localised_force.rows() > 0 ? ", localised_force.csv" : "")
             << (plotted ? ", estimate.png" + std::string(est.events().empty() ? "" : ", events.png")
                         : " (no plot)")
@@ -562,6 +564,8 @@ int main(int argc, char** argv) {
       "localised segment, fraction, point [m], force [N], chi2, residual [N], ambiguity; then\n"
       "the same solution under the predicted covariance: chi2_predicted, dof, p_value,\n"
       "ambiguous_predicted),\n"
+      "DIR/posterior.csv (each event's posterior over the body, its credible set),\n"
+      "DIR/localisation_history.csv (each event's provisional, refined and final localisation),\n"
       "DIR/localised_force.csv (t, event, segment, s, f0..2 at each event's localised point),\n"
       "DIR/contacts.csv (with --contacts or NAME_contacts.csv beside NAME_log.csv: per true\n"
       "contact its matched event, delay, duration error, segment right, force ratio, direction\n"

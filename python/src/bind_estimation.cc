@@ -128,6 +128,20 @@ class PyEstimator {
     return out;
   }
 
+  // posterior.csv and localisation_history.csv of the events so far (estimator_io.h).
+  py::dict Posterior() const {
+    py::dict d;
+    d["columns"] = PosteriorTableColumns();
+    d["table"] = PosteriorTable(est_->events());
+    return d;
+  }
+  py::dict LocalisationHistory() const {
+    py::dict d;
+    d["columns"] = LocalisationHistoryColumns();
+    d["table"] = LocalisationHistoryTable(est_->events());
+    return d;
+  }
+
   // summary.json's calibration block (JSON text), or None without a calibration.
   py::object CalibrationSummary() const {
     if (calibration_source_.empty()) return py::none();
@@ -276,6 +290,10 @@ void BindEstimation(py::module_& m) {
       .def("reset", [](PyEstimator& e) { e.estimator().Reset(); })
       .def("events", &PyEstimator::Events, "dict columns, table: events.csv's.")
       .def("events_list", &PyEstimator::EventsList, "The events as dicts of events.csv's columns.")
+      .def("posterior", &PyEstimator::Posterior,
+           "dict columns, table: posterior.csv's (each localised event's posterior cells, credible set).")
+      .def("localisation_history", &PyEstimator::LocalisationHistory,
+           "dict columns, table: localisation_history.csv's (provisional, refined, final localisations).")
       .def_property_readonly("calibration_summary_json", &PyEstimator::CalibrationSummary,
                              "summary.json's calibration block (holds, windows, terms), or None.")
       .def_property_readonly("columns", [](const PyEstimator& e) { return e.layout().columns(); })

@@ -91,6 +91,39 @@ def test_streaming_updates_equal_the_batch_run(golden):
     assert closed == list(range(len(closed))) and closed  # events close in order, at least one
 
 
+def test_posterior_and_history_are_the_clis_files(golden, tmp_path):
+    """est.posterior() and est.localisation_history() are posterior.csv and
+    localisation_history.csv of the same run (the golden CLI output, to its 17 digits), and
+    every event's posterior masses sum to 1 with its credible set holding >= 90 % of them.
+    Catches other columns, rows of another event, a posterior not normalised or a set
+    below its level."""
+    settings = settings_of("learned_pole", golden)
+    model = softdob.Model.load(str(golden / "model.yaml"))
+    log = softdob.read_log(model, str(golden / "pole.csv"))
+    est = make_estimator(model, settings)
+    est.run(log["t"], log["q"], log["u"])
+    cli = tmp_path / "cli"
+    run_cli("softdob_estimate", f"--model={golden}/model.yaml", f"--log={golden}/pole.csv",
+            *[flag(k, v) for k, v in settings.items()], f"--out={cli}", "--plots=false", "--report=false")
+    for name, got in (("posterior.csv", est.posterior()),
+                      ("localisation_history.csv", est.localisation_history())):
+        path = cli / name
+        header = path.read_text().splitlines()[0].split(",")
+        assert got["columns"] == header, name
+        want = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+        np.testing.assert_allclose(got["table"], want, rtol=1e-12, atol=1e-300, err_msg=name)
+    post = est.posterior()
+    c = {n: i for i, n in enumerate(post["columns"])}
+    table = post["table"]
+    for event in np.unique(table[:, c["event"]]):
+        rows = table[table[:, c["event"]] == event]
+        assert abs(rows[:, c["posterior"]].sum() - 1.0) < 1e-12
+        assert rows[rows[:, c["in_set"]] == 1, c["posterior"]].sum() >= 0.9 - 1e-12
+    hist = est.localisation_history()
+    final = hist["table"][:, hist["columns"].index("final")]
+    assert final.sum() == len(est.events_list())  # one final localisation per event
+
+
 def test_calibration_from_arrays_equals_the_calibration_log(golden):
     model = softdob.Model.load(str(golden / "model.yaml"))
     cal = softdob.read_log(model, str(golden / "cal.csv"))
