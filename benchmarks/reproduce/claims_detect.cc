@@ -171,7 +171,7 @@ std::vector<LocalisedEvent> LocaliseEvents(const Model& model, const TwinLog& lo
 // localised events as events.csv would hold them (ScoredEventsOf), scored by EvaluateEvents
 // (events start in a contact when t_on - 0.2 s <= t_start <= t_off, one event per contact;
 // a contact covered only by an earlier event is masked, not detected; force ratio and
-// direction at the truth sample of the event's own peak). The truth matches and scores only.
+// direction against the truth averaged over the event's plateau). The truth matches and scores only.
 struct ScoredSet {
   std::vector<TrueContact> contacts;
   std::vector<int> push_of;  // contact -> push

@@ -486,12 +486,12 @@ void AddEventClaims(const std::string& arm, const std::string& infix, const std:
                   how + " the same over the second half of " + std::to_string(s.resting.samples / 1) +
                       " samples of random holds; nq = " + std::to_string(s.resting.nq) + "."});
   out->push_back({p + "segment_accuracy", "(not in the paper)", e.segment_accuracy, "1",
-                  base + ": localised segment (events.csv, at the event's own peak) equal to the true one, over " +
+                  base + ": localised segment (events.csv: the contact inference on the event's settled load) equal to the true one, over " +
                       std::to_string(e.localised) + " localised detections."});
   out->push_back({p + "arc_error", "(not in the paper)", Median(e.arc_errors), "segment lengths",
                   base + ": median |arc position (segment - 1 + s) localised - true|."});
   out->push_back({p + "force_ratio_median", "(not in the paper)", Median(e.force_ratios), "1",
-                  base + ": median ||f at the localised point|| / ||true force at the event's peak|| (true force >= min_true_force), over " +
+                  base + ": median ||f at the localised point|| / ||true force averaged over the event's plateau|| (true force >= min_true_force), over " +
                       std::to_string(e.force_ratios.size()) + "."});
   out->push_back({p + "direction_cosine_median", "(not in the paper)", Median(e.direction_cosines), "1",
                   base + ": median cosine between the localised force and the true one (mean over the plateau)."});

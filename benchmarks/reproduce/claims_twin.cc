@@ -10,12 +10,12 @@
 //
 // The pole claims (twin.pole.*) run the library's estimator (estimator.h, what
 // softdob_estimate runs: this learned observer, a covariance calibrated on a separate
-// contact-free run, the chi-square detector, each event localised at its own peak) on
+// contact-free run, the chi-square detector, each event localised from its settled load) on
 // EVALUATION pole sets (TwinPoleSet: drawn after every rule was designed, none of the detect
 // group's), and score its events with the evaluation protocol (EvaluateEvents,
 // estimation/evaluation.h): a push is detected when an event starts in it, masked pushes are
 // not detected, and the alignment is the cosine between the localised force and the true
-// force at the event's own peak. No true onset, release or segment chooses a sample, a
+// force over the event's plateau. No true onset, release or segment chooses a sample, a
 // segment or a window: the truth only matches and scores.
 
 #include <glog/logging.h>
@@ -189,7 +189,8 @@ int TwinPoleSet(uint64_t seed, int k) {
 
 // The library's estimator (estimator.h, what softdob_estimate runs) as the pole claims use
 // it: the learned observer of the other twin claims (eq. 14, gamma 0.5, Psi_hat = the GP),
-// the contact detector at alpha = 1 % and each event localised when it ends, at its own peak.
+// the contact detector at alpha = 1 % and each event localised when it ends (its settled
+// contact load and the contact inference, docs/contact.md).
 EstimatorOptions PoleEstimatorOptions(const std::shared_ptr<learning::MultiOutputGp>& gp) {
   EstimatorOptions o;
   o.observer = ObserverKind::kLearned;
@@ -248,9 +249,9 @@ struct PoleStats {
 // One pole set by the evaluation protocol (EvaluateEvents, the held-out group's rule): an
 // event starts in a push when t_on - 0.2 s <= t_start <= t_off, one event per push; a push
 // only covered by an earlier event is masked, not detected; a false event overlaps no push's
-// [t_on - 0.2 s, t_off + 0.2 s]. Alignment: the cosine between the force localised at the
-// event's own peak and the true force at that sample (when ||f_true|| >= 0.05 N). The truth
-// matches and scores only.
+// [t_on - 0.2 s, t_off + 0.2 s]. Alignment: the cosine between the localised force (the
+// contact inference on the event's settled load) and the true force averaged over the same
+// plateau (when ||f_true|| >= 0.05 N). The truth matches and scores only.
 void ScorePoleSet(const TwinLog& log, const PoleExperiment& exp, const PoleRun& run, PoleStats* st) {
   std::vector<int> push_of;
   const std::vector<TrueContact> contacts = PushContacts(log, exp.events, &push_of);
@@ -650,7 +651,10 @@ void AppendPoleClaims(const Model& nominal, const std::shared_ptr<learning::Mult
       std::to_string(r.calib_holds) + " random-pressure holds of 24 s, seed " +
       std::to_string(1000 + r.seed) + ", " + std::to_string(cal.windows) + " hold windows, kappa " +
       Fmt(cal.model.gp_variance_scale) + "), the chi-square detector at alpha = 1 %, each event "
-      "localised at its own peak (contact part of tau_hat, noise covariance, junction scale 1). "
+      "localised when it ends from its settled contact load (the observer inverted, averaged "
+      "over [t_start + 0.5 D, t_start + 0.9 D], D = t_peak - t_start, against its pre-contact "
+      "baseline) by the contact inference (docs/contact.md: normal force, friction prior 0.3, "
+      "90 % credible set, no model-error inflation: the CLI's defaults). "
       "Scored by EvaluateEvents (evaluation.h, the held-out protocol's rule): " +
       std::to_string(e.detected) + "/" + std::to_string(ps.pushes) + " pushes detected, " +
       std::to_string(e.masked) + " masked (covered only by an earlier event: not detected), " +
@@ -665,12 +669,10 @@ void AppendPoleClaims(const Model& nominal, const std::shared_ptr<learning::Mult
   claims->push_back({"twin.pole.false_alarms", "(not reported)", double(e.false_events), "1",
                      "Events overlapping no push's [t_on - 0.2 s, t_off + 0.2 s]. " + pole_note});
   const std::string align_note =
-      "Per detected push, the cosine between the force localised at its event's own peak "
-      "(the localiser's segment, point and force) and the TRUE force at that same sample "
-      "(pushes with true ||f|| >= 0.05 N there: the events peak within 0.05 s of the "
-      "release, and at a peak after it the true force is already 0, so some pushes are not "
-      "scored); the paper's values are over its contact samples, so they are descriptive "
-      "here. The cosine with the push direction (the paper's (1, +-1, 0) / sqrt 2) over every "
+      "Per detected push, the cosine between the localised force (the contact inference's "
+      "point and force on the event's settled load) and the TRUE force averaged over the same "
+      "plateau window (pushes with true ||f|| >= 0.05 N there); the paper's values are over its "
+      "contact samples, so they are descriptive here. The cosine with the push direction (the paper's (1, +-1, 0) / sqrt 2) over every "
       "detected push: (+x,+y) " + Fmt(Mean(ps.push_pos)) + " +- " + Fmt(Std(ps.push_pos)) +
       " (" + std::to_string(ps.push_pos.size()) + "), (+x,-y) " + Fmt(Mean(ps.push_neg)) +
       " +- " + Fmt(Std(ps.push_neg)) + " (" + std::to_string(ps.push_neg.size()) + "). ";
