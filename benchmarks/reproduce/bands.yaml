@@ -67,14 +67,14 @@ localise.segment_accuracy:
   goal: [0.95, 1]
   why: "goal: issue 8's >= 0.95 (right segment over all pushes, a push not detected counts wrong); full: met, 36/36 = 1 on the evaluation pole sets 210-212 (drawn after issue 18; the former sets 0-2 informed the junction rule and the detector's baseline fix), so the band is the goal; quick: 11/12 = 0.917 (set 210), not met: [0.917 - margin, 1] with the margin allowing no second miss (10/12 = 0.833 fails)"
 localise.arc_error:
-  full: [-.inf, 0.1]
-  quick: [-.inf, 0.21]
-  why: "no goal; measured median 0.0644 (full, the 36 detected pushes, sets 210-212) / 0.1415 (quick, 12, set 210) segment lengths + 50 %: segment-1 pushes are ambiguous along s, so the median of 12 jumps; a wrong segment costs >= 0.5"
+  full: [-.inf, 0.161]
+  quick: [-.inf, 0.178]
+  why: "no goal; measured median 0.1076 (full, the 36 detected pushes, sets 210-212) / 0.1187 (quick, 12, set 210) segment lengths + 50 %, with the contact inference on the settled load (docs/contact.md). The start-value localiser with the junction rule it replaced measured 0.0644 / 0.1415 here (its junction rule had been designed on sets 0-2 of this twin): a regression of this figure on the PCC twin, while its force ratio went from 0.64 to 0.91. Every push is flagged ambiguous at the default thresholds, so the median includes the flagged events' posterior-median points"
 localise.force_ratio:
-  full: [0.59, 1.15]
-  quick: [0.60, 1.15]
+  full: [0.85, 1.15]
+  quick: [0.85, 1.15]
   goal: [0.85, 1.15]
-  why: "goal [0.85, 1.15], not met: the raw ||f localised|| / ||f_true|| at the event's own peak (no lag correction from the true onset since the truth-timing review) is 0.6416 (full, median of the 6 unambiguous pushes with true ||f|| >= 0.05 N at the peak, sets 210-212) / 0.6542 (quick, 2, set 210): the observer has reached ~1 - exp(-0.5 x 2.1) = 0.65 by the release, where the events peak; band [measured - 0.05, 1.15] for both (one push more or less scored, as a peak falls a sample before or after the release, moves the median of 6 values in 0.58..0.69 by ~0.03)"
+  why: "goal [0.85, 1.15], met: the median ||f localised|| / ||f_true||, f_true the truth's mean over the event's plateau, over every localised detected push (an ambiguous one reports the force at its posterior median): 0.914 (full, 36 pushes, sets 210-212) / 0.928 (quick, 12, set 210), so the band is the goal. Until the contact inference this was the raw force at the event's peak over the unambiguous pushes, 0.64 (the observer had reached ~65 % of a 2 s push by its release); every push is flagged now, so the unambiguous median is undefined"
 
 # --- ident (claims_ident.cc): issue 21, standard errors and the full-dynamics cost ----
 ident.full_dynamics_cost_ratio.paper_arm:
@@ -235,21 +235,21 @@ twin.pole.false_alarms:
   goal: [0, 0]
   why: "goal: no event overlapping no push; met: 0 (full, 2 sets) / 0 (quick, 1)"
 twin.pole.alignment_pos.mean:
-  full: [0.962, 1]
-  quick: [0.948, 0.987]
-  why: "no goal (the paper's 0.95 is over its contact samples: descriptive); measured 0.9816 (full, 7 scored pushes of sets 215, 216) / 0.9672 (quick, 4, set 215) +- 2 %, capped at 1: the cosine between the force localised at the event's own peak and the true force at that sample"
-twin.pole.alignment_pos.std:
-  full: [0.0313, 0.0521]
-  quick: [0.0471, 0.0786]
-  why: "no goal (paper 0.12, descriptive); measured 0.0417 (full, 7 pushes) / 0.0629 (quick, 4) +- 25 %: a spread of 4-7 per-push cosines, which one push more or less scored (a peak a sample after the release finds no true force) moves"
-twin.pole.alignment_neg.mean:
-  full: [0.977, 1]
+  full: [0.972, 1]
   quick: [0.977, 1]
-  why: "no goal (the paper's 0.92 is descriptive); measured 0.9967 (full, 7 scored pushes) / 0.9971 (quick, 4) +- 2 %, capped at 1"
+  why: "no goal (the paper's 0.95 is over its contact samples: descriptive); measured 0.9917 (full, sets 215, 216) / 0.9972 (quick, set 215) -2 %, capped at 1: the cosine between the localised force (the contact inference on the settled load) and the true force averaged over the same plateau"
+twin.pole.alignment_pos.std:
+  full: [0.00762, 0.0127]
+  quick: [0.00297, 0.00495]
+  why: "no goal (paper 0.12, descriptive); measured 0.01016 (full) / 0.00396 (quick) +- 25 %: a spread of per-push cosines near 1, which one push moves"
+twin.pole.alignment_neg.mean:
+  full: [0.969, 1]
+  quick: [0.976, 1]
+  why: "no goal (the paper's 0.92 is descriptive); measured 0.9883 (full) / 0.9963 (quick) -2 %, capped at 1"
 twin.pole.alignment_neg.std:
-  full: [0.00181, 0.00302]
-  quick: [0.00349, 0.00581]
-  why: "no goal (paper 0.08, descriptive); measured 0.002416 (full, 7 pushes) / 0.00465 (quick, 4) +- 25 %, as alignment_pos.std"
+  full: [0.0139, 0.0231]
+  quick: [0.0037, 0.00617]
+  why: "no goal (paper 0.08, descriptive); measured 0.01851 (full) / 0.004934 (quick) +- 25 %, as alignment_pos.std"
 theorem3.variance_ratio:
   full: [0.97, 1.03]
   quick: [0.95, 1.05]
@@ -262,10 +262,14 @@ theorem3.variance_ratio:
 
 # --- heldout (claims_heldout.cc): the MuJoCo twins; generated from the full and --quick runs by scripts/heldout_bands.py (the rule in its docstring and this file's header) ---
 heldout.paper_arm.arc_error:
-  full: [0.0, 0.1362]
-  quick: [0.0, 0.1786]
+  full: [0.0, 0.1713]
+  quick: [0.0, 0.2164]
   goal: [0.0, 0.1]
-  why: "goal median arc error <= 0.1 segment lengths; full 0.1048 (mean over the evaluation seeds, goal not met), quick 0.1232 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal median arc error <= 0.1 segment lengths; full 0.1318 (mean over the evaluation seeds, goal not met), quick 0.1492 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.contact_model_error:
+  full: [0.007521, 0.01397]
+  quick: [0.01412, 0.03722]
+  why: "measured, no goal: 0.01074 (full, mean over the evaluation seeds) / 0.02567 (quick); value +- margin"
 heldout.paper_arm.delay_s:
   full: [0.0, 0.5]
   quick: [0.0, 0.7903]
@@ -280,7 +284,7 @@ heldout.paper_arm.direction_cosine_median:
   full: [0.95, 1.0]
   quick: [0.95, 1.0]
   goal: [0.95, 1.0]
-  why: "goal >= 0.95; full 0.9934 (mean over the evaluation seeds, goal met), quick 0.9962 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.95; full 0.9962 (mean over the evaluation seeds, goal met), quick 0.9979 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.duration_error_s:
   full: [0.0, 0.5]
   quick: [0.0, 0.5]
@@ -296,11 +300,20 @@ heldout.paper_arm.false_events_per_min:
   quick: [0.0, 4.078]
   goal: [0.0, 1.0]
   why: "goal <= 1 false event per minute of contact-free motion; full 4.237 (mean over the evaluation seeds, goal not met), quick 2.812 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.flagged_share:
+  full: [0.6642, 0.8642]
+  quick: [0.85, 1.0]
+  why: "measured, no goal: 0.7642 (full, mean over the evaluation seeds) / 1 (quick); value +- margin"
 heldout.paper_arm.force_ratio_median:
   full: [0.85, 1.15]
-  quick: [0.3783, 1.15]
+  quick: [0.85, 1.15]
   goal: [0.85, 1.15]
-  why: "goal within [0.85, 1.15]; full 1.092 (mean over the evaluation seeds, goal met), quick 0.6878 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal within [0.85, 1.15]; full 0.9879 (mean over the evaluation seeds, goal met), quick 0.9255 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.force_ratio_within:
+  full: [0.5359, 1.0]
+  quick: [0.3885, 1.0]
+  goal: [0.8, 1.0]
+  why: "goal >= 80 % of the pushes with a force ratio in [0.67, 1.5]; full 0.6359 (mean over the evaluation seeds, goal not met), quick 0.5385 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.gp_coverage:
   full: [7.207, 10.81]
   quick: [6.069, 11.27]
@@ -356,10 +369,14 @@ heldout.paper_arm.masked_contacts:
   goal: [0.0, 0.0]
   why: "goal no masked contact; full 0.6667 (mean over the evaluation seeds, goal not met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.arc_error:
-  full: [0.0, 0.3676]
+  full: [0.0, 0.1]
   quick: [0.0, 0.1]
   goal: [0.0, 0.1]
-  why: "goal median arc error <= 0.1 segment lengths; full 0.2828 (mean over the evaluation seeds, goal not met), quick 0.09098 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal median arc error <= 0.1 segment lengths; full 0.05658 (mean over the evaluation seeds, goal met), quick 0.06522 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.momentum.contact_model_error:
+  full: [0.008138, 0.01511]
+  quick: [0.002584, 0.006813]
+  why: "measured, no goal: 0.01163 (full, mean over the evaluation seeds) / 0.004699 (quick); value +- margin"
 heldout.paper_arm.momentum.delay_s:
   full: [0.0, 0.819]
   quick: [0.0, 1.102]
@@ -374,7 +391,7 @@ heldout.paper_arm.momentum.direction_cosine_median:
   full: [0.95, 1.0]
   quick: [0.95, 1.0]
   goal: [0.95, 1.0]
-  why: "goal >= 0.95; full 0.9755 (mean over the evaluation seeds, goal met), quick 0.9518 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.95; full 0.9983 (mean over the evaluation seeds, goal met), quick 0.999 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.duration_error_s:
   full: [0.0, 0.5]
   quick: [0.0, 0.5]
@@ -390,11 +407,20 @@ heldout.paper_arm.momentum.false_events_per_min:
   quick: [0.0, 1.0]
   goal: [0.0, 1.0]
   why: "goal <= 1 false event per minute of contact-free motion; full 0.2542 (mean over the evaluation seeds, goal met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.momentum.flagged_share:
+  full: [0.402, 0.602]
+  quick: [0.3885, 0.6885]
+  why: "measured, no goal: 0.502 (full, mean over the evaluation seeds) / 0.5385 (quick); value +- margin"
 heldout.paper_arm.momentum.force_ratio_median:
-  full: [0.5147, 1.15]
+  full: [0.85, 1.15]
   quick: [0.85, 1.15]
   goal: [0.85, 1.15]
-  why: "goal within [0.85, 1.15]; full 0.7353 (mean over the evaluation seeds, goal not met), quick 1.026 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal within [0.85, 1.15]; full 0.9944 (mean over the evaluation seeds, goal met), quick 1.022 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.momentum.force_ratio_within:
+  full: [0.6875, 1.0]
+  quick: [0.8, 1.0]
+  goal: [0.8, 1.0]
+  why: "goal >= 80 % of the pushes with a force ratio in [0.67, 1.5]; full 0.7875 (mean over the evaluation seeds, goal not met), quick 0.9091 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.masked_contacts:
   full: [0.0, 3.333]
   quick: [0.0, 0.0]
@@ -410,11 +436,34 @@ heldout.paper_arm.momentum.nees_resting:
   quick: [4.5, 18.0]
   goal: [4.5, 18.0]
   why: "goal [0.5, 2] x nq = 9; full 10.32 (mean over the evaluation seeds, goal met), quick 7.95 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.momentum.one_segment_accuracy:
+  full: [0.9, 1.0]
+  quick: [0.9, 1.0]
+  goal: [0.9, 1.0]
+  why: "goal >= 0.9 over the pushes whose credible set lies in one segment; full 0.9804 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.momentum.one_segment_share:
+  full: [0.4927, 0.6927]
+  quick: [0.3885, 0.6885]
+  why: "measured, no goal: 0.5927 (full, mean over the evaluation seeds) / 0.5385 (quick); value +- margin"
 heldout.paper_arm.momentum.segment_accuracy:
-  full: [0.5579, 1.0]
+  full: [0.6913, 1.0]
   quick: [0.6962, 1.0]
   goal: [0.9, 1.0]
-  why: "goal >= 0.9; full 0.6579 (mean over the evaluation seeds, goal not met), quick 0.8462 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.9; full 0.7913 (mean over the evaluation seeds, goal not met), quick 0.8462 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.momentum.set_coverage:
+  full: [0.7427, 0.95]
+  quick: [0.6192, 0.95]
+  goal: [0.85, 0.95]
+  why: "goal the true point in the 90 % credible set for 85-95 % of pushes; full 0.8427 (mean over the evaluation seeds, goal not met), quick 0.7692 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.momentum.set_width_median:
+  full: [0.1721, 0.3196]
+  quick: [0.11, 0.29]
+  why: "measured, no goal: 0.2458 (full, mean over the evaluation seeds) / 0.2 (quick); value +- margin"
+heldout.paper_arm.momentum.unflagged_over_3x:
+  full: [0.0, 0.0]
+  quick: [0.0, 0.0]
+  goal: [0.0, 0.0]
+  why: "goal no force above 3x the true one on an event not flagged ambiguous; full 0 (mean over the evaluation seeds, goal met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nees_moving:
   full: [4.5, 18.0]
   quick: [4.5, 18.0]
@@ -426,10 +475,14 @@ heldout.paper_arm.nees_resting:
   goal: [4.5, 18.0]
   why: "goal [0.5, 2] x nq = 9; full 8.288 (mean over the evaluation seeds, goal met), quick 12.3 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.arc_error:
-  full: [0.0, 0.4044]
-  quick: [0.0, 0.1509]
+  full: [0.0, 0.1396]
+  quick: [0.0, 0.1934]
   goal: [0.0, 0.1]
-  why: "goal median arc error <= 0.1 segment lengths; full 0.311 (mean over the evaluation seeds, goal not met), quick 0.104 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal median arc error <= 0.1 segment lengths; full 0.1074 (mean over the evaluation seeds, goal not met), quick 0.1333 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.nominal.contact_model_error:
+  full: [0.01515, 0.02813]
+  quick: [0.04289, 0.1131]
+  why: "measured, no goal: 0.02164 (full, mean over the evaluation seeds) / 0.07798 (quick); value +- margin"
 heldout.paper_arm.nominal.delay_s:
   full: [0.0, 0.8342]
   quick: [0.0, 1.131]
@@ -442,9 +495,9 @@ heldout.paper_arm.nominal.detection_rate:
   why: "goal >= 0.95; full 0.7385 (mean over the evaluation seeds, goal not met), quick 0.8125 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.direction_cosine_median:
   full: [0.95, 1.0]
-  quick: [0.7811, 1.0]
+  quick: [0.95, 1.0]
   goal: [0.95, 1.0]
-  why: "goal >= 0.95; full 0.9772 (mean over the evaluation seeds, goal met), quick 0.9311 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.95; full 0.9973 (mean over the evaluation seeds, goal met), quick 0.9967 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.duration_error_s:
   full: [0.0, 0.5]
   quick: [0.0, 0.5]
@@ -460,11 +513,20 @@ heldout.paper_arm.nominal.false_events_per_min:
   quick: [0.0, 1.0]
   goal: [0.0, 1.0]
   why: "goal <= 1 false event per minute of contact-free motion; full 0.1695 (mean over the evaluation seeds, goal met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.nominal.flagged_share:
+  full: [0.8393, 1.0]
+  quick: [0.85, 1.0]
+  why: "measured, no goal: 0.9393 (full, mean over the evaluation seeds) / 1 (quick); value +- margin"
 heldout.paper_arm.nominal.force_ratio_median:
-  full: [0.5805, 1.15]
-  quick: [0.2126, 1.15]
+  full: [0.85, 1.15]
+  quick: [0.85, 1.15]
   goal: [0.85, 1.15]
-  why: "goal within [0.85, 1.15]; full 0.8293 (mean over the evaluation seeds, goal not met), quick 0.3866 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal within [0.85, 1.15]; full 0.996 (mean over the evaluation seeds, goal met), quick 1.044 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.nominal.force_ratio_within:
+  full: [0.5706, 1.0]
+  quick: [0.8, 1.0]
+  goal: [0.8, 1.0]
+  why: "goal >= 80 % of the pushes with a force ratio in [0.67, 1.5]; full 0.6706 (mean over the evaluation seeds, goal not met), quick 0.9091 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.masked_contacts:
   full: [0.0, 4.667]
   quick: [0.0, 0.0]
@@ -480,26 +542,76 @@ heldout.paper_arm.nominal.nees_resting:
   quick: [4.5, 18.0]
   goal: [4.5, 18.0]
   why: "goal [0.5, 2] x nq = 9; full 10.24 (mean over the evaluation seeds, goal met), quick 8.059 (goal met); where not met the band is the hull of the goal and the value -+ margin"
-heldout.paper_arm.nominal.segment_accuracy:
-  full: [0.5586, 1.0]
-  quick: [0.5423, 1.0]
+heldout.paper_arm.nominal.one_segment_accuracy:
+  full: [0.9, 1.0]
+  quick: [0.9, 1.0]
   goal: [0.9, 1.0]
-  why: "goal >= 0.9; full 0.6586 (mean over the evaluation seeds, goal not met), quick 0.6923 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.9 over the pushes whose credible set lies in one segment; full 0.9227 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.nominal.one_segment_share:
+  full: [0.4091, 0.6091]
+  quick: [0.08077, 0.3808]
+  why: "measured, no goal: 0.5091 (full, mean over the evaluation seeds) / 0.2308 (quick); value +- margin"
+heldout.paper_arm.nominal.segment_accuracy:
+  full: [0.6173, 1.0]
+  quick: [0.6192, 1.0]
+  goal: [0.9, 1.0]
+  why: "goal >= 0.9; full 0.7173 (mean over the evaluation seeds, goal not met), quick 0.7692 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.nominal.set_coverage:
+  full: [0.6787, 0.95]
+  quick: [0.85, 0.95]
+  goal: [0.85, 0.95]
+  why: "goal the true point in the 90 % credible set for 85-95 % of pushes; full 0.7787 (mean over the evaluation seeds, goal not met), quick 0.9231 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.nominal.set_width_median:
+  full: [0.3588, 0.6663]
+  quick: [0.7425, 1.957]
+  why: "measured, no goal: 0.5125 (full, mean over the evaluation seeds) / 1.35 (quick); value +- margin"
+heldout.paper_arm.nominal.unflagged_over_3x:
+  full: [0.0, 0.0]
+  quick: [0.0, 0.0]
+  goal: [0.0, 0.0]
+  why: "goal no force above 3x the true one on an event not flagged ambiguous; full 0 (mean over the evaluation seeds, goal met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.one_segment_accuracy:
+  full: [0.9, 1.0]
+  quick: [0.9, 1.0]
+  goal: [0.9, 1.0]
+  why: "goal >= 0.9 over the pushes whose credible set lies in one segment; full 0.9804 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.one_segment_share:
+  full: [0.2984, 0.4984]
+  quick: [0.1625, 0.4625]
+  why: "measured, no goal: 0.3984 (full, mean over the evaluation seeds) / 0.3125 (quick); value +- margin"
 heldout.paper_arm.realtime_factor:
   full: [10.0, .inf]
   quick: [10.0, .inf]
   goal: [10.0, .inf]
-  why: "goal >= 10x real time per CPU second; full 21.35 (mean over the evaluation seeds, goal met), quick 21.36 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 10x real time per CPU second; full 21.64 (mean over the evaluation seeds, goal met), quick 21.66 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.segment_accuracy:
-  full: [0.6724, 1.0]
-  quick: [0.6625, 1.0]
+  full: [0.6317, 1.0]
+  quick: [0.6, 1.0]
   goal: [0.9, 1.0]
-  why: "goal >= 0.9; full 0.7724 (mean over the evaluation seeds, goal not met), quick 0.8125 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.9; full 0.7317 (mean over the evaluation seeds, goal not met), quick 0.75 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.set_coverage:
+  full: [0.85, 0.95]
+  quick: [0.85, 0.95]
+  goal: [0.85, 0.95]
+  why: "goal the true point in the 90 % credible set for 85-95 % of pushes; full 0.8618 (mean over the evaluation seeds, goal met), quick 0.9375 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.set_width_median:
+  full: [0.735, 1.365]
+  quick: [0.5431, 1.432]
+  why: "measured, no goal: 1.05 (full, mean over the evaluation seeds) / 0.9875 (quick); value +- margin"
+heldout.paper_arm.unflagged_over_3x:
+  full: [0.0, 0.0]
+  quick: [0.0, 0.0]
+  goal: [0.0, 0.0]
+  why: "goal no force above 3x the true one on an event not flagged ambiguous; full 0 (mean over the evaluation seeds, goal met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.arc_error:
-  full: [0.0, 0.1798]
-  quick: [0.0, 0.3015]
+  full: [0.0, 0.1]
+  quick: [0.0, 0.1]
   goal: [0.0, 0.1]
-  why: "goal median arc error <= 0.1 segment lengths; full 0.1383 (mean over the evaluation seeds, goal not met), quick 0.2079 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal median arc error <= 0.1 segment lengths; full 0.07678 (mean over the evaluation seeds, goal met), quick 0.07187 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.contact_model_error:
+  full: [0.01165, 0.02163]
+  quick: [0.009651, 0.02544]
+  why: "measured, no goal: 0.01664 (full, mean over the evaluation seeds) / 0.01755 (quick); value +- margin"
 heldout.soft_arm.delay_s:
   full: [0.0, 0.5]
   quick: [0.0, 0.5]
@@ -511,10 +623,10 @@ heldout.soft_arm.detection_rate:
   goal: [0.95, 1.0]
   why: "goal >= 0.95; full 0.9302 (mean over the evaluation seeds, goal not met), quick 0.8 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.direction_cosine_median:
-  full: [0.8141, 1.0]
+  full: [0.95, 1.0]
   quick: [0.95, 1.0]
   goal: [0.95, 1.0]
-  why: "goal >= 0.95; full 0.9141 (mean over the evaluation seeds, goal not met), quick 0.9813 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.95; full 0.9835 (mean over the evaluation seeds, goal met), quick 0.9738 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.duration_error_s:
   full: [0.0, 0.8885]
   quick: [0.0, 1.37]
@@ -530,11 +642,20 @@ heldout.soft_arm.false_events_per_min:
   quick: [0.0, 7.477]
   goal: [0.0, 1.0]
   why: "goal <= 1 false event per minute of contact-free motion; full 7.034 (mean over the evaluation seeds, goal not met), quick 5.156 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.flagged_share:
+  full: [0.7553, 0.9553]
+  quick: [0.7667, 1.0]
+  why: "measured, no goal: 0.8553 (full, mean over the evaluation seeds) / 0.9167 (quick); value +- margin"
 heldout.soft_arm.force_ratio_median:
-  full: [0.85, 1.81]
+  full: [0.85, 1.15]
   quick: [0.85, 1.15]
   goal: [0.85, 1.15]
-  why: "goal within [0.85, 1.15]; full 1.392 (mean over the evaluation seeds, goal not met), quick 1.088 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal within [0.85, 1.15]; full 0.9183 (mean over the evaluation seeds, goal met), quick 0.8631 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.force_ratio_within:
+  full: [0.6086, 1.0]
+  quick: [0.6, 1.0]
+  goal: [0.8, 1.0]
+  why: "goal >= 80 % of the pushes with a force ratio in [0.67, 1.5]; full 0.7086 (mean over the evaluation seeds, goal not met), quick 0.75 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.gp_coverage:
   full: [15.98, 23.97]
   quick: [19.59, 36.38]
@@ -591,9 +712,13 @@ heldout.soft_arm.masked_contacts:
   why: "goal no masked contact; full 0 (mean over the evaluation seeds, goal met), quick 1 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.arc_error:
   full: [0.0, 0.1]
-  quick: [0.0, 0.2527]
+  quick: [0.0, 0.1]
   goal: [0.0, 0.1]
-  why: "goal median arc error <= 0.1 segment lengths; full 0.06668 (mean over the evaluation seeds, goal met), quick 0.1743 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal median arc error <= 0.1 segment lengths; full 0.03513 (mean over the evaluation seeds, goal met), quick 0.04651 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.momentum.contact_model_error:
+  full: [0.005042, 0.009364]
+  quick: [0.003627, 0.009562]
+  why: "measured, no goal: 0.007203 (full, mean over the evaluation seeds) / 0.006595 (quick); value +- margin"
 heldout.soft_arm.momentum.delay_s:
   full: [0.0, 0.7323]
   quick: [0.0, 0.899]
@@ -605,10 +730,10 @@ heldout.soft_arm.momentum.detection_rate:
   goal: [0.95, 1.0]
   why: "goal >= 0.95; full 0.6977 (mean over the evaluation seeds, goal not met), quick 0.7333 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.direction_cosine_median:
-  full: [0.715, 1.0]
-  quick: [0.7445, 1.0]
+  full: [0.95, 1.0]
+  quick: [0.95, 1.0]
   goal: [0.95, 1.0]
-  why: "goal >= 0.95; full 0.815 (mean over the evaluation seeds, goal not met), quick 0.8945 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.95; full 0.994 (mean over the evaluation seeds, goal met), quick 0.9909 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.duration_error_s:
   full: [0.0, 0.5]
   quick: [0.0, 0.5]
@@ -624,11 +749,20 @@ heldout.soft_arm.momentum.false_events_per_min:
   quick: [0.0, 1.0]
   goal: [0.0, 1.0]
   why: "goal <= 1 false event per minute of contact-free motion; full 1.271 (mean over the evaluation seeds, goal not met), quick 0.9375 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.momentum.flagged_share:
+  full: [0.1111, 0.3111]
+  quick: [0.2136, 0.5136]
+  why: "measured, no goal: 0.2111 (full, mean over the evaluation seeds) / 0.3636 (quick); value +- margin"
 heldout.soft_arm.momentum.force_ratio_median:
-  full: [0.85, 2.074]
-  quick: [0.85, 2.427]
+  full: [0.85, 1.15]
+  quick: [0.85, 1.15]
   goal: [0.85, 1.15]
-  why: "goal within [0.85, 1.15]; full 1.596 (mean over the evaluation seeds, goal not met), quick 1.673 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal within [0.85, 1.15]; full 0.9671 (mean over the evaluation seeds, goal met), quick 0.9531 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.momentum.force_ratio_within:
+  full: [0.8, 1.0]
+  quick: [0.8, 1.0]
+  goal: [0.8, 1.0]
+  why: "goal >= 80 % of the pushes with a force ratio in [0.67, 1.5]; full 0.8333 (mean over the evaluation seeds, goal met), quick 0.9091 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.masked_contacts:
   full: [0.0, 0.0]
   quick: [0.0, 0.0]
@@ -644,11 +778,34 @@ heldout.soft_arm.momentum.nees_resting:
   quick: [3.0, 12.0]
   goal: [3.0, 12.0]
   why: "goal [0.5, 2] x nq = 6; full 7.149 (mean over the evaluation seeds, goal met), quick 9.186 (goal met); where not met the band is the hull of the goal and the value -+ margin"
-heldout.soft_arm.momentum.segment_accuracy:
-  full: [0.7667, 1.0]
-  quick: [0.5773, 1.0]
+heldout.soft_arm.momentum.one_segment_accuracy:
+  full: [0.9, 1.0]
+  quick: [0.725, 1.0]
   goal: [0.9, 1.0]
-  why: "goal >= 0.9; full 0.8667 (mean over the evaluation seeds, goal not met), quick 0.7273 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.9 over the pushes whose credible set lies in one segment; full 0.971 (mean over the evaluation seeds, goal met), quick 0.875 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.momentum.one_segment_share:
+  full: [0.7, 0.9]
+  quick: [0.5773, 0.8773]
+  why: "measured, no goal: 0.8 (full, mean over the evaluation seeds) / 0.7273 (quick); value +- margin"
+heldout.soft_arm.momentum.segment_accuracy:
+  full: [0.7778, 1.0]
+  quick: [0.6682, 1.0]
+  goal: [0.9, 1.0]
+  why: "goal >= 0.9; full 0.8778 (mean over the evaluation seeds, goal not met), quick 0.8182 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.momentum.set_coverage:
+  full: [0.7222, 0.95]
+  quick: [0.5773, 0.95]
+  goal: [0.85, 0.95]
+  why: "goal the true point in the 90 % credible set for 85-95 % of pushes; full 0.8222 (mean over the evaluation seeds, goal not met), quick 0.7273 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.momentum.set_width_median:
+  full: [0.08458, 0.1571]
+  quick: [0.09625, 0.2537]
+  why: "measured, no goal: 0.1208 (full, mean over the evaluation seeds) / 0.175 (quick); value +- margin"
+heldout.soft_arm.momentum.unflagged_over_3x:
+  full: [0.0, 0.0]
+  quick: [0.0, 0.0]
+  goal: [0.0, 0.0]
+  why: "goal no force above 3x the true one on an event not flagged ambiguous; full 0 (mean over the evaluation seeds, goal met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nees_moving:
   full: [3.0, 12.0]
   quick: [3.0, 12.0]
@@ -661,9 +818,13 @@ heldout.soft_arm.nees_resting:
   why: "goal [0.5, 2] x nq = 6; full 5.572 (mean over the evaluation seeds, goal met), quick 5.426 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.arc_error:
   full: [0.0, 0.1]
-  quick: [0.0, 0.2567]
+  quick: [0.0, 0.1]
   goal: [0.0, 0.1]
-  why: "goal median arc error <= 0.1 segment lengths; full 0.07689 (mean over the evaluation seeds, goal met), quick 0.1771 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal median arc error <= 0.1 segment lengths; full 0.04534 (mean over the evaluation seeds, goal met), quick 0.03823 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.nominal.contact_model_error:
+  full: [0.005353, 0.009941]
+  quick: [0.007837, 0.02066]
+  why: "measured, no goal: 0.007647 (full, mean over the evaluation seeds) / 0.01425 (quick); value +- margin"
 heldout.soft_arm.nominal.delay_s:
   full: [0.0, 0.7887]
   quick: [0.0, 0.957]
@@ -675,10 +836,10 @@ heldout.soft_arm.nominal.detection_rate:
   goal: [0.95, 1.0]
   why: "goal >= 0.95; full 0.6899 (mean over the evaluation seeds, goal not met), quick 0.6 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.direction_cosine_median:
-  full: [0.7944, 1.0]
-  quick: [0.1924, 1.0]
+  full: [0.95, 1.0]
+  quick: [0.95, 1.0]
   goal: [0.95, 1.0]
-  why: "goal >= 0.95; full 0.8944 (mean over the evaluation seeds, goal not met), quick 0.3424 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.95; full 0.9924 (mean over the evaluation seeds, goal met), quick 0.9872 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.duration_error_s:
   full: [0.0, 0.5]
   quick: [0.0, 0.5]
@@ -694,11 +855,20 @@ heldout.soft_arm.nominal.false_events_per_min:
   quick: [0.0, 2.039]
   goal: [0.0, 1.0]
   why: "goal <= 1 false event per minute of contact-free motion; full 2.542 (mean over the evaluation seeds, goal not met), quick 1.406 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.nominal.flagged_share:
+  full: [0.1268, 0.3268]
+  quick: [0.7389, 1.0]
+  why: "measured, no goal: 0.2268 (full, mean over the evaluation seeds) / 0.8889 (quick); value +- margin"
 heldout.soft_arm.nominal.force_ratio_median:
-  full: [0.85, 1.752]
-  quick: [0.85, 2.332]
+  full: [0.85, 1.15]
+  quick: [0.85, 1.15]
   goal: [0.85, 1.15]
-  why: "goal within [0.85, 1.15]; full 1.348 (mean over the evaluation seeds, goal not met), quick 1.608 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal within [0.85, 1.15]; full 0.9472 (mean over the evaluation seeds, goal met), quick 0.8949 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.nominal.force_ratio_within:
+  full: [0.8, 1.0]
+  quick: [0.8, 1.0]
+  goal: [0.8, 1.0]
+  why: "goal >= 80 % of the pushes with a force ratio in [0.67, 1.5]; full 0.8397 (mean over the evaluation seeds, goal met), quick 0.8889 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.masked_contacts:
   full: [0.0, 4.0]
   quick: [0.0, 5.0]
@@ -714,18 +884,64 @@ heldout.soft_arm.nominal.nees_resting:
   quick: [3.0, 12.0]
   goal: [3.0, 12.0]
   why: "goal [0.5, 2] x nq = 6; full 7.099 (mean over the evaluation seeds, goal met), quick 8.147 (goal met); where not met the band is the hull of the goal and the value -+ margin"
-heldout.soft_arm.nominal.segment_accuracy:
-  full: [0.7547, 1.0]
-  quick: [0.4056, 1.0]
+heldout.soft_arm.nominal.one_segment_accuracy:
+  full: [0.9, 1.0]
+  quick: [0.9, 1.0]
   goal: [0.9, 1.0]
-  why: "goal >= 0.9; full 0.8547 (mean over the evaluation seeds, goal not met), quick 0.5556 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.9 over the pushes whose credible set lies in one segment; full 0.9855 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.nominal.one_segment_share:
+  full: [0.6732, 0.8732]
+  quick: [0.4056, 0.7056]
+  why: "measured, no goal: 0.7732 (full, mean over the evaluation seeds) / 0.5556 (quick); value +- margin"
+heldout.soft_arm.nominal.segment_accuracy:
+  full: [0.7626, 1.0]
+  quick: [0.7389, 1.0]
+  goal: [0.9, 1.0]
+  why: "goal >= 0.9; full 0.8626 (mean over the evaluation seeds, goal not met), quick 0.8889 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.nominal.set_coverage:
+  full: [0.85, 0.95]
+  quick: [0.85, 1.0]
+  goal: [0.85, 0.95]
+  why: "goal the true point in the 90 % credible set for 85-95 % of pushes; full 0.8726 (mean over the evaluation seeds, goal met), quick 1 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.nominal.set_width_median:
+  full: [0.1225, 0.2275]
+  quick: [0.165, 0.435]
+  why: "measured, no goal: 0.175 (full, mean over the evaluation seeds) / 0.3 (quick); value +- margin"
+heldout.soft_arm.nominal.unflagged_over_3x:
+  full: [0.0, 0.0]
+  quick: [0.0, 0.0]
+  goal: [0.0, 0.0]
+  why: "goal no force above 3x the true one on an event not flagged ambiguous; full 0 (mean over the evaluation seeds, goal met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.one_segment_accuracy:
+  full: [0.9, 1.0]
+  quick: [0.9, 1.0]
+  goal: [0.9, 1.0]
+  why: "goal >= 0.9 over the pushes whose credible set lies in one segment; full 0.9666 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.one_segment_share:
+  full: [0.4558, 0.6558]
+  quick: [0.1833, 0.4833]
+  why: "measured, no goal: 0.5558 (full, mean over the evaluation seeds) / 0.3333 (quick); value +- margin"
 heldout.soft_arm.realtime_factor:
   full: [10.0, .inf]
   quick: [10.0, .inf]
   goal: [10.0, .inf]
-  why: "goal >= 10x real time per CPU second; full 41.64 (mean over the evaluation seeds, goal met), quick 41.3 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 10x real time per CPU second; full 41.52 (mean over the evaluation seeds, goal met), quick 26.74 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.segment_accuracy:
-  full: [0.6634, 1.0]
-  quick: [0.6, 1.0]
+  full: [0.7035, 1.0]
+  quick: [0.9, 1.0]
   goal: [0.9, 1.0]
-  why: "goal >= 0.9; full 0.7634 (mean over the evaluation seeds, goal not met), quick 0.75 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.9; full 0.8035 (mean over the evaluation seeds, goal not met), quick 0.9167 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.set_coverage:
+  full: [0.85, 0.95]
+  quick: [0.85, 1.0]
+  goal: [0.85, 0.95]
+  why: "goal the true point in the 90 % credible set for 85-95 % of pushes; full 0.9012 (mean over the evaluation seeds, goal met), quick 1 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.set_width_median:
+  full: [0.3413, 0.6338]
+  quick: [0.5087, 1.341]
+  why: "measured, no goal: 0.4875 (full, mean over the evaluation seeds) / 0.925 (quick); value +- margin"
+heldout.soft_arm.unflagged_over_3x:
+  full: [0.0, 0.0]
+  quick: [0.0, 0.0]
+  goal: [0.0, 0.0]
+  why: "goal no force above 3x the true one on an event not flagged ambiguous; full 0 (mean over the evaluation seeds, goal met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"

@@ -367,17 +367,19 @@ void AppendLocalisationClaims(const std::string& loc_note, const PoleScores& s,
        "Median |(i_hat + s_hat) - (i + 0.5)| over the " + std::to_string(e.arc_errors.size()) +
        " localised detected pushes (segment lengths along the body). Over the " +
        std::to_string(s.arc_err_unamb.size()) + " not flagged ambiguous: " +
-       Fmt(Median(s.arc_err_unamb)) + ". On segment 1, with 3 coordinates (dx, dy, dL), a "
-       "force has 3 components plus s against 3 equations: every s on it explains tau_hat "
-       "equally (flagged ambiguous), so its s is not identifiable from tau_hat alone. " + loc_note});
+       (s.arc_err_unamb.empty() ? std::string("none") : Fmt(Median(s.arc_err_unamb))) +
+       ". On segment 1, with 3 coordinates (dx, dy, dL), a normal force (2 components) plus s "
+       "meets 3 equations: s is barely determined there, and the set spreads along the segment "
+       "(flagged ambiguous). " + loc_note});
   claims->push_back(
-      {"localise.force_ratio", "(not in the paper)", Median(s.force_ratio), "1",
-       "Median over the " + std::to_string(s.force_ratio.size()) + " detected pushes localised "
-       "unambiguously of ||f_hat|| / ||f_true||, f_true the truth's mean over the event's plateau "
-       "(EvaluateEvents' force ratio; " + std::to_string(s.force_ratio_all.size()) + " of " +
-       std::to_string(s.total.localised) + " localised pushes scored, true ||f|| >= 0.05 N). With "
-       "the ambiguous ones: " + Fmt(Median(s.force_ratio_all)) + ": on segment 1 every s fits, "
-       "and the force's size with it (the lever shrinks toward the base). " + loc_note});
+      {"localise.force_ratio", "(not in the paper)", Median(s.force_ratio_all), "1",
+       "Median over the " + std::to_string(s.force_ratio_all.size()) + " of " +
+       std::to_string(s.total.localised) + " localised detected pushes with true ||f|| >= 0.05 N "
+       "of ||f_hat|| / ||f_true||, f_true the truth's mean over the event's plateau "
+       "(EvaluateEvents' force ratio), ambiguous ones included: an ambiguous event reports the "
+       "force at its posterior's median point (contact_inference.h). Over the " +
+       std::to_string(s.force_ratio.size()) + " not flagged ambiguous: " +
+       (s.force_ratio.empty() ? std::string("none") : Fmt(Median(s.force_ratio))) + ". " + loc_note});
 }
 
 // detect.delay_s, detect.pole_*, localise.*: the pole sets scored by the protocol.
