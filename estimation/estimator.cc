@@ -250,12 +250,21 @@ Estimator::Estimator(const Model& model, const EstimatorOptions& options)
 Estimator::~Estimator() = default;
 
 std::string Estimator::DescribeObserver() const {
-  if (observer_) return observer_->gain().Describe();
+  if (observer_) {
+    // The gain of eq. (11), (12) or (3); with the GP, eq. (14)'s correction on that gain.
+    const std::string gain = observer_->gain().Describe();
+    if (!gp_correction_) return gain;
+    const std::string input = GpInputName(options_.gp_inputs.input);
+    return (options_.observer == ObserverKind::kLearned ? "learned (eq. 14): " : "") + gain +
+           " + Psi_hat (GP correction on " + input + ")";
+  }
   const FilteredDerivativeOptions& f = options_.velocity_filter;
   return "momentum observer on model (1), gamma = " + std::to_string(options_.gamma0) +
          " 1/s, qd from a filtered derivative of q (bandwidth " + std::to_string(f.bandwidth) +
          " rad/s, zeta " + std::to_string(f.zeta) + ", delay " + std::to_string(f.GroupDelay()) +
-         " s)" + (gp_correction_ ? " + Psi_hat" : "");
+         " s)" + (gp_correction_ ? " + Psi_hat (GP correction on " +
+                                     std::string(GpInputName(options_.gp_inputs.input)) + ")"
+                               : "");
 }
 
 UpdateStatus Estimator::StepObserver(double t, const Eigen::VectorXd& q,

@@ -63,7 +63,10 @@ nlohmann::json EstimateSummaryJson(const EstimateRunInfo& info, const Estimator&
                       {"hold", info.hold},         {"rows", rows}};
   if (!info.gains_file.empty()) j["gains_file"] = info.gains_file;
   j["observer_description"] = est.DescribeObserver();
-  if (!info.gp_file.empty()) j.update({{"gp", info.gp_file}, {"gp_input", info.gp_input}});
+  // The GP's input as it ran: gp.yaml's record unless --gp_input overrode it.
+  if (!info.gp_file.empty()) {
+    j.update({{"gp", info.gp_file}, {"gp_input", GpInputName(est.options().gp_inputs.input)}});
+  }
   if (est.options().observer == ObserverKind::kVariable) {
     j.update({{"pole_per_s", info.pole}, {"weight_s2_per_m", info.weight}});
   }

@@ -439,7 +439,12 @@ bool WriteReport(const nlohmann::json& summary, const std::filesystem::path& out
   gflags::GetAllFlags(&flags);
   for (const gflags::CommandLineFlagInfo& f : flags) {
     if (f.filename.find("softdob_estimate") == std::string::npos) continue;
-    in.flags.push_back({f.name, f.current_value, !f.is_default});
+    std::string value = f.current_value;
+    // A default --gp_input is not what ran when gp.yaml records the GP's input.
+    if (f.name == "gp_input" && f.is_default && summary.contains("gp_input")) {
+      value = summary["gp_input"].get<std::string>() + " (from the GP file's record)";
+    }
+    in.flags.push_back({f.name, value, !f.is_default});
   }
   WriteFileAtomic((out / "report.html").string(), ReportHtml(in));
   return true;
@@ -496,9 +501,11 @@ int Run() {
             << " rejected; wrote " << (out / "estimate.csv").string() << ", summary.json"
             << (est.detector() ? ", events.csv (" + std::to_string(est.events().size()) + " events)" : "")
             << (!FLAGS_calibration_log.empty() ? ", covariance.json" : "")
-            << (!contacts.is_null() ? ", contacts.csv (" + std::to_string(contacts["detected"].get<int>()) +
-                                          " of " + std::to_string(contacts["contacts"].get<int>()) + " detected)"
-                                    : "")
+            << (contacts.is_null() ? std::string()
+                : contacts["contacts"].get<int>() == 0
+                    ? std::string(", contacts.csv (no true contact in the log)")
+                    : ", contacts.csv (" + std::to_string(contacts["detected"].get<int>()) + " of " +
+                          std::to_string(contacts["contacts"].get<int>()) + " detected)")
             << (est.detector() && options.localise ? ", posterior.csv, localisation_history.csv" : "")
             << (localised_force.rows() > 0 ? ", localised_force.csv" : "")
             << (plotted ? ", estimate.png" + std::string(est.events().empty() ? "" : ", events.png")

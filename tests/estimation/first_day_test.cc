@@ -8,6 +8,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -209,6 +211,28 @@ TEST_F(FirstDayTest, TorqueArmLearnPsiFindsItsHolds) {
   const CommandResult old = LearnPsi("old", args + " --u_tol=1");
   EXPECT_EQ(old.exit_code, 4) << old.out;
   EXPECT_NE(old.err.find("the whole log is one hold"), std::string::npos) << old.err;
+}
+
+// The estimate's own record of what ran: with --observer=learned and the GP of the test above
+// (recorded input u) but no --gp_input (default q), summary.json and the report say u and
+// name the learned observer (they said "constant gamma0 = 2" and "gp_input: q (default)":
+// catches the flag's default reported instead of gp.yaml's record).
+TEST_F(FirstDayTest, TheSummaryNamesTheObserverAndTheGpInputThatRan) {
+  WriteTorqueLog("train", TorqueHolds(3), 5.0);
+  ASSERT_EQ(LearnPsi("data", "--model=" + kSoftArm + " --log=" + Path("train_log.csv") +
+                                 " --gamma0=2 --eps=3e-3 --filter=0.5 --dwell=2 --gp_input=u --restarts=1")
+                .exit_code,
+            0);
+  const CommandResult r = Estimate("learned", "--model=" + kSoftArm + " --log=" + Path("train_log.csv") +
+                                                  " --observer=learned --gamma0=2 --gp=" + Path("data/gp.yaml") +
+                                                  " --plots=false --report=true");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = ReadJson(Path("learned/summary.json"));
+  EXPECT_EQ(j["gp_input"], "u");
+  EXPECT_EQ(j["observer_description"], "learned (eq. 14): constant gamma0 = 2.000000 + Psi_hat (GP correction on u)");
+  std::ifstream html(Path("learned/report.html"));
+  const std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
+  EXPECT_NE(page.find("u (from the GP file"), std::string::npos);
 }
 
 // The pressure arm (softdob_twin, Pa): the tolerance from the data is 1e-3 of the range,
