@@ -74,17 +74,21 @@ DEFINE_double(max_gap, 1.0,
 namespace softdob {
 namespace {
 
-// summary.json's per-hold diagnostic (one entry per constant-input hold), and a line on
-// stdout for each hold that gave no sample, saying why.
-nlohmann::json HoldsJson(const std::vector<HoldDiagnostic>& holds) {
+// summary.json's per-hold diagnostic (one entry per constant-input hold), and on stdout a
+// line for each hold at least as long as the dwell that gave no sample, saying why (at most
+// 20), and one line counting the shorter ones (ramps sample a new input every row: each is
+// a "hold" of one sample, and a short step cannot give a sample by construction).
+nlohmann::json HoldsJson(const std::vector<HoldDiagnostic>& holds, double dwell) {
   constexpr int kMaxLines = 20;
   nlohmann::json a = nlohmann::json::array();
-  int i = 0, printed = 0;
+  int i = 0, printed = 0, short_holds = 0;
   for (const HoldDiagnostic& h : holds) {
     a.push_back({{"t_start_s", h.t_start}, {"t_end_s", h.t_end}, {"appended", h.appended},
                  {"qhat_dot_end_m_per_s", h.qhat_dot_end}, {"qhat_dot_min_m_per_s", h.qhat_dot_min},
                  {"longest_quiet_s", h.longest_quiet}, {"steady", h.appended > 0}, {"reason", h.reason}});
-    if (h.appended == 0 && ++printed <= kMaxLines) {
+    if (h.appended == 0 && h.t_end - h.t_start < dwell) {
+      ++short_holds;
+    } else if (h.appended == 0 && ++printed <= kMaxLines) {
       std::cout << "softdob_learn_psi: hold " << i << " [" << h.t_start << ", " << h.t_end
                 << "] s gave no sample: " << h.reason << "\n";
     }
@@ -93,6 +97,10 @@ nlohmann::json HoldsJson(const std::vector<HoldDiagnostic>& holds) {
   if (printed > kMaxLines) {
     std::cout << "softdob_learn_psi: ... and " << printed - kMaxLines
               << " more holds without a sample (summary.json: holds)\n";
+  }
+  if (short_holds > 0) {
+    std::cout << "softdob_learn_psi: " << short_holds << " constant-input stretches shorter than the dwell ("
+              << dwell << " s: ramps, short steps) gave no sample (summary.json: holds)\n";
   }
   return a;
 }
@@ -169,7 +177,7 @@ int Run() {
   if (FLAGS_eps == 0) o.qhat_dot_threshold = EpsFromData(model, o, t, q, u, &eps_json);
   Algorithm1Trainer trainer(model, FLAGS_gamma0, o);
   const TrainingResult r = RunAlgorithm1(&trainer, t, q, u);
-  const nlohmann::json holds = HoldsJson(r.holds);  // prints the holds without a sample
+  const nlohmann::json holds = HoldsJson(r.holds, FLAGS_dwell);  // prints the holds without a sample
   const int n = static_cast<int>(r.samples.size());
   if (n < 2) {
     std::cerr << "softdob_learn_psi: " << n

@@ -237,6 +237,13 @@ TEST_F(LearnPsiCliTest, FewerThanTwoSteadyStatesExits4) {
   EXPECT_NE(r.out.find("hold 0 [0, 9.9] s gave no sample: ||qhat'|| never below eps"), std::string::npos)
       << r.out;
   EXPECT_FALSE(std::filesystem::exists(Path("psi/gp.yaml")));  // nothing written
+  // With the data's tolerance the ramp is 100 one-sample stretches: one line counts them
+  // (was a line per stretch, 20 of them, then "... and 80 more").
+  const CommandResult split = Learn("--model=" + sim_model_ + " --log=" + Path("ramp.csv") +
+                                    " --eps=1e-4 --out=" + Path("psi_split"));
+  EXPECT_EQ(split.exit_code, 4) << split.err;
+  EXPECT_EQ(split.out.find("gave no sample: shorter than the dwell"), std::string::npos) << split.out;
+  EXPECT_NE(split.out.find("100 constant-input stretches shorter than the dwell"), std::string::npos) << split.out;
 }
 
 // Issue 19's scale-free eps: without --eps the threshold comes from the log (3 x its median
