@@ -20,7 +20,7 @@ namespace softdob {
 namespace {
 
 // Streams of the evaluation seed (one per run, so adding a run changes no other).
-enum Stream : uint64_t { kHolds = 1, kMotion = 2, kPushes = 3, kPole = 4, kTable = 5 };
+enum Stream : uint64_t { kHolds = 1, kMotion = 2, kPushes = 3, kPole = 4, kTable = 5, kFastMotion = 8 };
 // The motion-capture noise of a run is stream kMocap + (the run's stream) of the run's own
 // seed (training, calibration or evaluation), so that a new seed redraws the noise too.
 constexpr uint64_t kMocap = 100;
@@ -141,27 +141,31 @@ MujocoRun RandomHoldRun(const Model& m, const MujocoProtocolOptions& o, const st
 }
 
 // Random steps and ramps over the full input range from t0 for `duration` s: each
-// segment a step (rise_time / 5) or a ramp of 0.5-2 s, then 1-4 s at its input. Returns
-// the end time.
+// segment a step (rise_time / 5) or a ramp of 0.5-2 s, then 1-4 s at its input, every
+// time divided by `speed` (1: the protocol's motion; 2: twice as fast). Returns the end
+// time.
 double AppendRandomMotion(const Model& m, const MujocoProtocolOptions& o, double t0,
-                          double duration, std::mt19937_64* rng, Program* p) {
+                          double duration, std::mt19937_64* rng, Program* p, double speed = 1.0) {
   std::uniform_real_distribution<double> U(0.0, 1.0);
   double t = t0;
   const double end = t0 + duration;
   while (t < end) {
     const bool step = U(*rng) < 0.5;
-    const double ramp = step ? o.rise_time / 5.0 : 0.5 + 1.5 * U(*rng);
+    const double ramp = (step ? o.rise_time / 5.0 : 0.5 + 1.5 * U(*rng)) / speed;
     p->MoveTo(t, RandomInput(m, o.input_max, rng), ramp);
-    t += ramp + 1.0 + 3.0 * U(*rng);
+    t += ramp + (1.0 + 3.0 * U(*rng)) / speed;
   }
   return end;
 }
 
-MujocoRun MotionRun(const Model& m, const MujocoProtocolOptions& o) {
-  std::mt19937_64 rng = Rng(o.eval_seed, kMotion);
+// `motion` (speed 1, stream kMotion) or `fast_motion` (speed 2, its own stream).
+MujocoRun MotionRun(const Model& m, const MujocoProtocolOptions& o, bool fast) {
+  const uint64_t stream = fast ? kFastMotion : kMotion;
+  std::mt19937_64 rng = Rng(o.eval_seed, stream);
   Program p(m);
-  const double end = AppendRandomMotion(m, o, o.settle_time, o.motion_duration, &rng, &p);
-  MujocoRun run = NewRun("motion", o, MocapSeed(o.eval_seed, kMotion));
+  const double end = AppendRandomMotion(m, o, o.settle_time, o.motion_duration, &rng, &p,
+                                        fast ? 2.0 : 1.0);
+  MujocoRun run = NewRun(fast ? "fast_motion" : "motion", o, MocapSeed(o.eval_seed, stream));
   run.inputs = p.signal();
   run.duration = end;
   return run;
@@ -421,7 +425,7 @@ std::vector<Eigen::VectorXd> HeldInputs(const MujocoTwin& twin, const MujocoProt
 
 std::vector<std::string> MujocoExperimentNames() {
   return {"training", "calibration", "holds", "motion", "pushes", "pole",
-          "table_no_contact", "table_contact"};
+          "table_no_contact", "table_contact", "fast_motion"};
 }
 
 MujocoRun MakeMujocoExperiment(const MujocoTwin& twin, const MujocoProtocolOptions& o,
@@ -435,7 +439,8 @@ MujocoRun MakeMujocoExperiment(const MujocoTwin& twin, const MujocoProtocolOptio
     return RandomHoldRun(m, o, name, o.eval_seed, kHolds, o.eval_holds, o.eval_hold_time,
                          MocapSeed(o.eval_seed, kHolds));
   }
-  if (name == "motion") return MotionRun(m, o);
+  if (name == "motion") return MotionRun(m, o, false);
+  if (name == "fast_motion") return MotionRun(m, o, true);
   if (name == "pushes") return PushRun(m, o);
   if (name == "pole") return PoleRun(twin, o);
   if (name == "table_no_contact") return TableRun(twin, o, false);

@@ -23,6 +23,8 @@
 //  - holds: eval_holds random holds of eval_hold_time (seed eval_seed, stream 1).
 //  - motion: motion_duration s of random steps and ramps over the full input range, each
 //    segment 1-4 s long, a step (rise_time / 5) or a ramp of 0.5-2 s (stream 2).
+//  - fast_motion: as motion, every step, ramp and dwell twice as fast (stream 8; for
+//    evaluation only: no calibration or tuning motion is this fast).
 //  - pushes (contact): eval_pushes point pushes at push_postures random held postures
 //    (stream 3): each push at a segment drawn uniformly, s ~ U[0.1, 0.95], a direction
 //    uniform on the circle normal to the backbone there, force ~ U[push_force_min,

@@ -21,7 +21,7 @@ import os
 import re
 import sys
 
-NQ = {"paper_arm": 9, "soft_arm": 6}
+NQ = {"paper_arm": 9, "soft_arm": 6, "mini_arm": 12}
 INF = float("inf")
 
 

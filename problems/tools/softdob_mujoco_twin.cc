@@ -3,7 +3,7 @@
 //
 //   softdob_mujoco_twin --model=data/models/soft_arm.yaml --out=out/soft_twin [--quick]
 //       [--experiments=training,calibration,holds,motion,pushes,pole,table_no_contact,
-//        table_contact] [--threads=2] [--links=N] [--training_random_holds=N]
+//        table_contact,fast_motion] [--threads=2] [--links=N] [--training_random_holds=N]
 //
 // Writes, per run, OUT/NAME_log.csv (t [s], q0.. [m] from noisy mocap frames by the
 // inverse map, u0.. [Pa or N m], then the truth a lab does not have: f_ext0..2 [N] and
@@ -33,7 +33,7 @@ DEFINE_string(model, "", "Arm model file with its twin: (and evaluation:) sectio
 DEFINE_string(out, "", "Output folder (created; must be writable). Required.");
 DEFINE_string(experiments, "",
               "Comma-separated runs (default: all): training, calibration, holds, motion, "
-              "pushes, pole, table_no_contact, table_contact.");
+              "pushes, pole, table_no_contact, table_contact, fast_motion.");
 DEFINE_bool(quick, false, "The protocol's quick variant (fewer pushes, shorter logs).");
 DEFINE_int32(threads, 2, "Runs simulated in parallel, >= 1.");
 DEFINE_int32(links, 0, "Links per segment (0: the model file's twin: section).");
