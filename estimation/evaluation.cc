@@ -122,6 +122,23 @@ void UpdateRates(Evaluation* ev) {
   ev->segment_accuracy = ev->localised > 0 ? double(ev->segment_hits) / ev->localised : 0.0;
   ev->false_events_per_minute =
       ev->observed_minutes > 0.0 ? ev->false_events / ev->observed_minutes : 0.0;
+  ev->free_share_in_events = ev->free_seconds > 0.0 ? ev->free_seconds_in_events / ev->free_seconds : 0.0;
+}
+
+// Evaluation::free_seconds and free_seconds_in_events over the samples of t: the interval
+// [t_{k-1}, t_k] counts by its end sample.
+void ScoreFreeTime(const std::vector<TrueContact>& contacts, const std::vector<ScoredEvent>& events,
+                   const Eigen::VectorXd& t, Evaluation* ev) {
+  for (Eigen::Index k = 1; k < t.size(); ++k) {
+    const double tk = t[k], dt = t[k] - t[k - 1];
+    const bool touched = std::any_of(contacts.begin(), contacts.end(),
+                                     [&](const TrueContact& c) { return tk >= c.t_on && tk <= c.t_off; });
+    if (touched) continue;
+    ev->free_seconds += dt;
+    const bool inside = std::any_of(events.begin(), events.end(),
+                                    [&](const ScoredEvent& e) { return tk >= e.t_start && tk <= e.t_end; });
+    if (inside) ev->free_seconds_in_events += dt;
+  }
 }
 
 template <typename T>
@@ -287,6 +304,7 @@ Evaluation EvaluateEvents(const std::vector<TrueContact>& contacts,
     ev.extra_events += overlaps && ev.event_contact[ei] < 0;
   }
   if (t_truth.size() > 0) ev.observed_minutes = (t_truth[t_truth.size() - 1] - t_truth[0]) / 60.0;
+  ScoreFreeTime(contacts, events, t_truth, &ev);
   UpdateRates(&ev);
   return ev;
 }
@@ -392,6 +410,8 @@ void Accumulate(const Evaluation& part, Evaluation* total) {
   total->one_segment_hits += part.one_segment_hits;
   total->flagged += part.flagged;
   total->unflagged_over_3x += part.unflagged_over_3x;
+  total->free_seconds += part.free_seconds;
+  total->free_seconds_in_events += part.free_seconds_in_events;
   Append(part.set_widths, &total->set_widths);
   Append(part.delays, &total->delays);
   Append(part.duration_errors, &total->duration_errors);

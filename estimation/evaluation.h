@@ -184,6 +184,10 @@ struct Evaluation {
   int one_segment = 0, one_segment_hits = 0;
   int flagged = 0;
   int unflagged_over_3x = 0;              // force ratio > 3 on an unflagged event
+  // Contact-free time of the log (outside every true [t_on, t_off]) and the part of it
+  // inside an event's [t_start, t_end] [s]: events that tile a run cover most of it.
+  double free_seconds = 0.0, free_seconds_in_events = 0.0;
+  double free_share_in_events = 0.0;      // free_seconds_in_events / free_seconds
   // One per contact, in the order of the contacts vector (after Accumulate: each part's,
   // with indices into that part's own lists).
   std::vector<EventMatch> matches;

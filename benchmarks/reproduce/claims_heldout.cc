@@ -64,6 +64,13 @@ std::vector<Arm> Arms() {
        {"--eps=3e-3", "--filter=0.5", "--dwell=4", "--gp_input=u", "--u_tol=1e-4",
         "--gp_u_scale=10"},
        {"--calibration_u_tolerance=1e-4", "--gp_u_scale=10", "--localise_covariance=noise"}},
+      // The third arm (data/models/mini_arm.yaml), added before the change-point detector
+      // was designed and never used to design a rule: chambers in Pa as the paper's arm
+      // (its u tolerances), an arm that settles in about a second as the soft arm (its
+      // gamma0 and dwell).
+      {"mini_arm", 2.0,
+       {"--eps=3e-3", "--filter=0.5", "--dwell=4", "--gp_input=u", "--u_tol=1"},
+       {"--calibration_u_tolerance=1", "--localise_covariance=noise"}},
   };
 }
 
@@ -108,7 +115,7 @@ std::vector<std::string> LearnedFlags(const Arm& arm, const fs::path& gp_file) {
 }
 
 const std::vector<std::string> kContactRuns = {"pushes", "pole", "table_contact"};
-const std::vector<std::string> kFreeRuns = {"holds", "motion", "table_no_contact"};
+const std::vector<std::string> kFreeRuns = {"holds", "motion", "table_no_contact", "fast_motion"};
 
 // The learned observer's and the nominal observer's estimate runs of one arm.
 struct Config {
@@ -203,6 +210,9 @@ struct Scores {
   Evaluation contacts;      // over the contact runs
   int free_events = 0;      // events on contact-free runs after the first settle
   double free_minutes = 0;  // their scored time
+  // The same per contact-free run (kFreeRuns' order).
+  std::vector<int> run_events;
+  std::vector<double> run_minutes;
   SampleStats moving, resting, all_free;
 };
 
@@ -223,12 +233,17 @@ Scores ScoreConfig(const fs::path& dir, const std::string& config, const MujocoP
   std::vector<bool> free_mask;
   for (const std::string& r : kFreeRuns) {
     const fs::path est = dir / ("est_" + config + "_" + r);
+    int events = 0;
     for (const ScoredEvent& ev : ReadEvents((est / "events.csv").string())) {
-      if (ev.t_start >= o.settle_time) ++s.free_events;
+      if (ev.t_start >= o.settle_time) ++events;
     }
     const CsvTable table = ReadCsv((est / "estimate.csv").string());
     const Eigen::VectorXd t = table.Column("t");
-    s.free_minutes += (t[t.size() - 1] - o.settle_time) / 60.0;
+    const double minutes = (t[t.size() - 1] - o.settle_time) / 60.0;
+    s.free_events += events;
+    s.free_minutes += minutes;
+    s.run_events.push_back(events);
+    s.run_minutes.push_back(minutes);
     if (r == "motion") s.moving = EvaluateContactFree(table, MovingWindows(o));
     if (r == "holds") s.resting = EvaluateContactFree(table, RestingWindows(o));
   }
@@ -477,6 +492,17 @@ void AddEventClaims(const std::string& arm, const std::string& infix, const std:
   out->push_back({p + "false_events_per_min", "(not in the paper)", minutes > 0 ? s.free_events / minutes : 0.0, "1/min",
                   how + " " + std::to_string(s.free_events) + " events on " + Fmt(minutes) +
                       " min of contact-free runs (random holds, random motion, the untouched table) after the first settle."});
+  for (size_t i = 0; i < kFreeRuns.size(); ++i) {
+    out->push_back({p + "false_events_per_min_" + kFreeRuns[i], "(not in the paper)",
+                    s.run_minutes[i] > 0 ? s.run_events[i] / s.run_minutes[i] : 0.0, "1/min",
+                    how + " " + std::to_string(s.run_events[i]) + " events on " + Fmt(s.run_minutes[i]) +
+                        " min of the contact-free run '" + kFreeRuns[i] + "' after the first settle" +
+                        (kFreeRuns[i] == "fast_motion" ? " (random steps and ramps twice as fast as any calibration "
+                                                         "or tuning motion)." : ".")});
+  }
+  out->push_back({p + "free_time_in_events_share", "(not in the paper)", e.free_share_in_events, "1",
+                  base + ": the share of the contact runs' contact-free time (outside every true contact) that lies "
+                         "inside an event (" + Fmt(e.free_seconds_in_events) + " of " + Fmt(e.free_seconds) + " s)."});
   out->push_back({p + "false_alarm_rate", "(not in the paper; the nominal --false_alarm_rate is 0.01)", fa, "1",
                   how + " fraction of contact-free samples with the statistic above the detector's ON threshold (random motion after the first settle, and the second half of every random hold)."});
   out->push_back({p + "nees_moving", "(not in the paper; chi-square mean nq)", s.moving.nees, "1",
@@ -500,7 +526,7 @@ void AddEventClaims(const std::string& arm, const std::string& infix, const std:
 
 // The contact-free evaluation runs and the contact runs, written per evaluation seed.
 const std::vector<std::string> kEvaluationRuns = {"holds", "motion", "pushes", "pole",
-                                                  "table_no_contact", "table_contact"};
+                                                  "table_no_contact", "table_contact", "fast_motion"};
 
 // The seed-independent part of an arm: its folder, model and protocol, the GPs of the
 // training curve (K = 0 first: the paper's 9 holds; the last: the richer protocol's) and
