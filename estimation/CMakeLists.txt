@@ -6,6 +6,7 @@ softdob_add_library(estimation
   SOURCES
     algorithm1.cc
     cartesian_force.cc
+    change_test.cc
     contact_detector.cc
     contact_inference.cc
     contact_load.cc

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "estimation/change_test.h"
 #include "problems/errors.h"
 
 namespace softdob {
@@ -138,6 +139,42 @@ bool DetectorOptions::IsValid(std::string* error) const {
              std::to_string(baseline_guard);
     return false;
   }
+  return ChangeOptionsValid(error);
+}
+
+bool DetectorOptions::ChangeOptionsValid(std::string* error) const {
+  auto fail = [&](const std::string& what, double v) {
+    *error = what + ", got " + std::to_string(v);
+    return false;
+  };
+  if (!(false_event_rate > 0.0) || !std::isfinite(false_event_rate)) {
+    return fail("false_event_rate: must be > 0 events per minute and finite", false_event_rate);
+  }
+  if (!(change_threshold >= 0.0) || !std::isfinite(change_threshold)) {
+    return fail("change_threshold: must be >= 0 (0: from false_event_rate) and finite", change_threshold);
+  }
+  if (!(change_threshold_motion >= 0.0) || !std::isfinite(change_threshold_motion)) {
+    return fail("change_threshold_motion: must be >= 0 and finite", change_threshold_motion);
+  }
+  if (!(motion_settle >= 0.0) || !std::isfinite(motion_settle)) {
+    return fail("motion_settle: must be >= 0 s and finite", motion_settle);
+  }
+  if (!(block > 0.0 && block <= 1.0)) return fail("block: must be in (0, 1] s", block);
+  if (!(min_window >= block && min_window <= 60.0)) return fail("min_window: must be in [block, 60] s", min_window);
+  if (!(max_window >= min_window && max_window <= 60.0)) {
+    return fail("max_window: must be in [min_window, 60] s", max_window);
+  }
+  if (!(reference_window > 0.0 && reference_window <= 60.0)) {
+    return fail("reference_window: must be in (0, 60] s", reference_window);
+  }
+  if (!(min_reference > 0.0 && min_reference <= reference_window)) {
+    return fail("min_reference: must be in (0, reference_window] s", min_reference);
+  }
+  if (!(release_threshold > 0.0) || !std::isfinite(release_threshold)) {
+    return fail("release_threshold: must be > 0 and finite", release_threshold);
+  }
+  if (!(level_time > 0.0) || !std::isfinite(level_time)) return fail("level_time: must be > 0 s and finite", level_time);
+  if (!(max_event_duration > 0.0)) return fail("max_event_duration: must be > 0 s", max_event_duration);
   return true;
 }
 
@@ -172,8 +209,19 @@ ContactDetector::ContactDetector(int nq, const DetectorOptions& options)
   candidate_.peak_q.setZero(nq_);
   candidate_.tau_before.setZero(nq_);
   candidate_.peak_cov.setZero(nq_, nq_);
+  if (options_.method == DetectionMethod::kChange) change_ = std::make_unique<ChangeTest>(nq_, options_);
   Reset();
 }
+
+ContactDetector::~ContactDetector() = default;
+ContactDetector::ContactDetector(ContactDetector&&) noexcept = default;
+ContactDetector& ContactDetector::operator=(ContactDetector&&) noexcept = default;
+
+const std::vector<ContactEvent>& ContactDetector::events() const {
+  return change_ ? change_->events() : events_;
+}
+
+double ContactDetector::change_threshold() const { return change_ ? change_->threshold() : 0.0; }
 
 void ContactDetector::Reset() {
   events_.clear();
@@ -186,6 +234,7 @@ void ContactDetector::Reset() {
   block_closed_ = false;
   rest_ = candidate_from_rest_ = false;
   run_open_ = false;
+  if (change_) change_->Reset();
 }
 
 // One Update's sample and what Update derived from it, for the phase steps below.
@@ -210,6 +259,15 @@ DetectorSample ContactDetector::Update(double t, const Eigen::VectorXd& q,
                                        const Eigen::VectorXd& tau_hat,
                                        const Eigen::MatrixXd& cov,
                                        const Eigen::MatrixXd& noise_cov, double gamma) {
+  CHECK_EQ(options_.inputs, 0) << "detector: options.inputs > 0 needs the Update with u";
+  return Update(t, q, no_input_, tau_hat, cov, noise_cov, gamma);
+}
+
+DetectorSample ContactDetector::Update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& u,
+                                       const Eigen::VectorXd& tau_hat,
+                                       const Eigen::MatrixXd& cov,
+                                       const Eigen::MatrixXd& noise_cov, double gamma) {
+  CHECK_EQ(u.size(), options_.inputs) << "u: expected " << options_.inputs;
   CHECK_EQ(q.size(), nq_) << "q: expected " << nq_ << ", got " << q.size();
   CHECK_EQ(tau_hat.size(), nq_) << "tau_hat: expected " << nq_ << ", got " << tau_hat.size();
   CHECK(cov.rows() == nq_ && cov.cols() == nq_)
@@ -234,6 +292,12 @@ DetectorSample ContactDetector::Update(double t, const Eigen::VectorXd& q,
   DetectorSample out;
   out.statistic = white_.squaredNorm();
   out.above_on = out.statistic > d2_on_;
+  if (change_) {
+    change_->Step(t, q, u, tau_hat, cov, noise_cov, gamma, out.statistic, &out);
+    started_ = true;
+    t_last_ = t;
+    return out;
+  }
   const double step_decay = started_ ? std::exp(-0.5 * (gamma + gamma_last_) * (t - t_last_)) : 1.0;
   if (options_.end_by_load) AdvanceLoad(t, tau_hat, gamma, step_decay);
   const Sample s{t, q, tau_hat, cov, step_decay, &noise_cov, out.statistic > d2_off_, &out};
@@ -397,7 +461,7 @@ void ContactDetector::UpdatePeak(const Sample& s, ContactEvent* e) const {
   e->max_tau_norm = std::max(e->max_tau_norm, n);
   if (s.out->statistic > e->peak_statistic) {
     e->peak_statistic = s.out->statistic;
-    e->t_peak = s.t;
+    e->t_peak = e->t_hold_end = s.t;
     e->peak_tau = s.tau_hat;
     e->peak_cov = s.cov;
     e->peak_q = s.q;
@@ -586,6 +650,7 @@ void ContactDetector::ResetMinimum(double t, const Eigen::VectorXd& tau_hat, dou
 }
 
 void ContactDetector::Finish() {
+  if (change_) change_->Finish();
   if (phase_ == Phase::kContact && !events_.empty()) {
     events_.back().t_end = below_since_ >= 0 ? below_since_ : t_last_;
     events_.back().open = false;

@@ -105,10 +105,13 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace softdob {
+
+class ChangeTest;
 
 // P(X <= x) for X ~ chi-square(dof): the regularised lower incomplete gamma P(dof/2, x/2)
 // (series below a + 1, Lentz continued fraction above; relative accuracy ~1e-14).
@@ -128,7 +131,44 @@ void ChiSquareMeanBand(int dof, int n, double level, double* lo, double* hi);
 // How an event ended.
 enum class EventEnd { kOpen, kBelowOff, kLoad, kSplit, kLogEnd };
 
+// Which test declares and ends events: the per-sample threshold test with hysteresis and
+// the load-based end (this header), or the sequential change test on the load
+// (change_test.h).
+enum class DetectionMethod { kThreshold, kChange };
+
 struct DetectorOptions {
+  DetectionMethod method = DetectionMethod::kChange;
+  // The change test (change_test.h). The rate of false events the user accepts on
+  // contact-free motion [1/min] > 0; the onset threshold comes from it (calibrated: see
+  // change_threshold).
+  double false_event_rate = 1.0;
+  double change_threshold = 0.0;   // > 0: the onset threshold on G itself (a calibration's)
+  // > 0: the onset threshold in motion (u changed less than motion_settle ago; 0: the same
+  // as at rest). The calibration gives each regime its own for the same rate.
+  double change_threshold_motion = 0.0;
+  double motion_settle = 2.5;      // [s] >= 0: after a change of u or a release, samples count as motion
+  double block = 0.05;             // [s] > 0: the load's block
+  double min_window = 0.2;         // [s] >= block: the shortest onset window
+  double max_window = 3.2;         // [s] >= min_window: the longest onset window
+  double reference_window = 2.0;   // [s] > 0
+  double min_reference = 0.2;      // [s] in (0, reference_window]
+  double release_threshold = 7.0;  // > 0: the CUSUM's release threshold
+  double level_time = 1.0;         // [s] > 0: the contact level's exponential mean
+  // [s] > 0: an event open this long is ended (a level that never returns to its baseline
+  // is a bias the test mistook for a contact, e.g. one that began while the arm settled).
+  double max_event_duration = 30.0;
+  // Per coordinate, the variance of tau_hat's white (sample-to-sample) noise [N^2], which the
+  // load's inversion amplifies by 1 / (1 - a)^2 (change_test.h); empty: none. From the
+  // calibration (ChangeCalibration::white_noise).
+  Eigen::VectorXd white_noise;
+  // The load model (nq x 3, from the calibration: ChangeCalibration::load_model): the
+  // variance a contact-free comparison of two windows has beyond noise, per coordinate
+  // c0 + c_a F_a + c_u |u_w - u_r|^2 (change_test.h); empty: 2 (Sigma - gamma W / 2).
+  Eigen::MatrixXd load_model;
+  // The inputs the change test reads (Update with u; 0: none, then |u_w - u_r| = 0). The
+  // Estimator sets it to the model's nu.
+  int inputs = 0;
+  // The threshold test (method kThreshold) and the per-sample statistic of both methods.
   double false_alarm_rate = 0.01;  // alpha in (0, 0.5): per-sample exceedance probability
   double release_rate = 0.5;       // in [alpha, 1): d2_off quantile (0.5: the median)
   double min_duration = 0.2;       // [s] >= 0, above d2_off before an event is declared
@@ -144,6 +184,7 @@ struct DetectorOptions {
   double baseline_guard = 0.5;    // >= 0 and finite: baseline ends this / gamma before t_start
   double load_end_level = 0.01;   // in (0, 0.5]: d2_end = ChiSquareQuantile(1 - this, nq)
   bool IsValid(std::string* error) const;
+  bool ChangeOptionsValid(std::string* error) const;
 };
 
 struct ContactEvent {
@@ -156,6 +197,10 @@ struct ContactEvent {
   bool open = true;       // not ended yet
   EventEnd end_reason = EventEnd::kOpen;
   double t_peak = 0.0;    // [s] sample of largest d2
+  // [s] the end of the held load, where the contact load's plateau is measured up to
+  // (contact_load.h): t_peak for the threshold test (the observer's output peaks at the
+  // release), the release estimate t_end for the change test (the current sample while open).
+  double t_hold_end = 0.0;
   double peak_statistic = 0.0;   // d2 at t_peak
   double peak_tau_norm = 0.0;    // ||tau_hat(t_peak)|| [N]
   Eigen::VectorXd peak_tau;      // nq, tau_hat(t_peak) [N]
@@ -177,12 +222,19 @@ struct DetectorSample {
   bool in_contact = false;  // a declared event is open at this sample
   bool event_declared = false;  // an event was declared at this sample
   bool event_ended = false;     // an event ended (its t_end is at or before this sample)
+  // The change test (method kChange): the onset GLR statistic G at the last closed block
+  // (0 in contact) and the release CUSUM S (0 out of contact).
+  double change_statistic = 0.0;
+  double release_statistic = 0.0;
 };
 
 class ContactDetector {
  public:
   // nq >= 1 (CHECKed); throws InputError for invalid options.
   ContactDetector(int nq, const DetectorOptions& options = {});
+  ~ContactDetector();
+  ContactDetector(ContactDetector&&) noexcept;
+  ContactDetector& operator=(ContactDetector&&) noexcept;
 
   // One sample: time t [s] (increasing, CHECKed), q (nq) [m], tau_hat (nq) [N], its
   // predicted covariance cov (nq x nq, symmetric positive definite; CHECKed by Cholesky)
@@ -196,19 +248,28 @@ class ContactDetector {
   DetectorSample Update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& tau_hat,
                         const Eigen::MatrixXd& cov, const Eigen::MatrixXd& noise_cov,
                         double gamma);
+  // The same with the input u (options.inputs entries, CHECKed), which the change test's
+  // load model reads: a change of u changes the model's bias without contact.
+  DetectorSample Update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& u,
+                        const Eigen::VectorXd& tau_hat, const Eigen::MatrixXd& cov,
+                        const Eigen::MatrixXd& noise_cov, double gamma);
   // Closes an open event at the last sample (end of a log).
   void Finish();
   void Reset();
 
   double on_threshold() const { return d2_on_; }
+  // The change test's onset threshold on its statistic G (method kChange; 0 otherwise).
+  double change_threshold() const;
   double load_end_threshold() const { return d2_end_; }
   double off_threshold() const { return d2_off_; }
   const DetectorOptions& options() const { return options_; }
   // Declared events, in order (the last one may be open).
-  const std::vector<ContactEvent>& events() const { return events_; }
+  const std::vector<ContactEvent>& events() const;
   int nq() const { return nq_; }
 
  private:
+  std::unique_ptr<ChangeTest> change_;  // method kChange
+  Eigen::VectorXd no_input_;           // size 0
   int nq_;
   DetectorOptions options_;
   double d2_on_, d2_off_, d2_end_;

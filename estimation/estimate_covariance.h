@@ -36,6 +36,7 @@
 #include <string>
 
 #include "estimation/cartesian_force.h"
+#include "estimation/change_test.h"
 #include "estimation/learned_observer.h"
 #include "estimation/momentum_observer.h"  // FilteredDerivative
 
@@ -52,6 +53,8 @@ struct TauCovarianceModel {
   Eigen::MatrixXd motion_gain;
   Eigen::Vector2d motion_floor = Eigen::Vector2d::Zero();  // (f_v, f_a) [m^2/s^2, m^2/s^4]
   FilteredDerivativeOptions motion_filter;
+  // The change test's event counts on the calibration log (change_test.h; empty: none).
+  ChangeCalibration change;
   bool has_motion_term() const { return motion_gain.size() > 0; }
   int nq() const { return static_cast<int>(model_error.rows()); }
   // Sizes, symmetry (1e-9 relative), finiteness, PSD of W and Sigma_model (eigenvalues >=

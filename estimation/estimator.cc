@@ -208,7 +208,43 @@ CovarianceCalibration CalibrateEstimatorCovariance(
   CovarianceCalibration c =
       CalibrateTauCovariance(t, u, tau_hat, gp_var, gamma_sum / gamma_n, calibration, motion);
   c.model.motion_filter = options.velocity_filter;
+  if (options.detector.method == DetectionMethod::kChange) {
+    const double settle = calibration.settle_time > 0.0 ? calibration.settle_time : 5.0 / (gamma_sum / gamma_n);
+    c.model.change = CalibrateChangeOnLog(model, options, c.model, t, q, u, settle);
+  }
   return c;
+}
+
+ChangeCalibration CalibrateChangeOnLog(const Model& model, const EstimatorOptions& options,
+                                       const TauCovarianceModel& covariance, const Eigen::VectorXd& t,
+                                       const Eigen::MatrixXd& q, const Eigen::MatrixXd& u, double settle) {
+  EstimatorOptions o = options;
+  o.covariance = covariance;
+  o.localise = false;
+  o.points = {BodyPoint{0, 1.0}};
+  Estimator est(model, o);
+  DetectorTrace trace;
+  trace.noise_intensity = covariance.noise_intensity;
+  trace.q.resize(t.size(), model.nq());
+  trace.u.resize(t.size(), model.nu());
+  trace.tau_hat.resize(t.size(), model.nq());
+  Eigen::Index n = 0;
+  for (Eigen::Index k = 0; k < t.size(); ++k) {
+    const EstimatorOutput& out = est.Update(t[k], q.row(k).transpose(), u.row(k).transpose());
+    if (out.status != UpdateStatus::kOk) continue;
+    trace.t.push_back(t[k]);
+    trace.gamma.push_back(out.estimate->gamma);
+    trace.q.row(n) = q.row(k);
+    trace.u.row(n) = u.row(k);
+    trace.tau_hat.row(n) = out.estimate->tau_hat.transpose();
+    trace.cov.push_back(out.tau_cov);
+    ++n;
+  }
+  trace.q.conservativeResize(n, Eigen::NoChange);
+  trace.u.conservativeResize(n, Eigen::NoChange);
+  trace.tau_hat.conservativeResize(n, Eigen::NoChange);
+  if (n == 0) throw InputError("", 0, "calibration log", "the observer accepted no sample");
+  return CalibrateChangeThreshold(trace, options.detector, trace.t.front() + settle);
 }
 
 Estimator::Estimator(const Model& model, const EstimatorOptions& options)
@@ -234,7 +270,9 @@ Estimator::Estimator(const Model& model, const EstimatorOptions& options)
     if (options_.covariance->has_motion_term()) {
       motion_ = std::make_unique<MotionFeatures>(nq, options_.covariance->motion_filter);
     }
-    detector_ = std::make_unique<ContactDetector>(nq, options_.detector);
+    DetectorOptions d = options_.detector;
+    d.inputs = model_.nu();
+    detector_ = std::make_unique<ContactDetector>(nq, d);
     if (options_.localise) {
       localiser_ = std::make_unique<ContactLocaliser>(model_, options_.localisation);
       load_ = std::make_unique<ContactLoadTracker>(nq, options_.contact_load);
@@ -378,8 +416,8 @@ ContactLoad Estimator::EventLoad(int index) const {
   const std::vector<ContactEvent>& detected = detector_->events();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double not_before = index > 0 ? detected[index - 1].t_end : -std::numeric_limits<double>::infinity();
-  return load_->Load(detected[index].t_start, detected[index].t_peak, not_before,
-                     options_.covariance->noise_intensity, index > 0 ? detected[index - 1].t_peak : nan);
+  return load_->Load(detected[index].t_start, detected[index].t_hold_end, not_before,
+                     options_.covariance->noise_intensity, index > 0 ? detected[index - 1].t_hold_end : nan);
 }
 
 bool Estimator::RefineOpenEvent(double t) {
@@ -456,7 +494,7 @@ const EstimatorOutput& Estimator::Update(double t, const Eigen::VectorXd& q,
   if (detector_) {
     PredictCovariance(q, u, e);
     noise_cov_.noalias() = (0.5 * e.gamma) * options_.covariance->noise_intensity;
-    out_.detection = detector_->Update(t, q, e.tau_hat, out_.tau_cov, noise_cov_, e.gamma);
+    out_.detection = detector_->Update(t, q, u, e.tau_hat, out_.tau_cov, noise_cov_, e.gamma);
     if (load_) load_->Push(t, q, e.tau_hat, e.gamma);
     out_.closed_event = CollectClosedEvents();
     if (load_ && options_.localise) out_.refined = RefineOpenEvent(t);

@@ -275,6 +275,13 @@ CovarianceCalibration CalibrateEstimatorCovariance(
     const Eigen::MatrixXd& q, const Eigen::MatrixXd& u,
     const CovarianceCalibrationOptions& calibration, int64_t* rejected = nullptr);
 
+// The change test's event counts on a contact-free log (change_test.h's
+// CalibrateChangeThreshold) through the estimator with `covariance`, counted after
+// t[0] + settle [s]; CalibrateEstimatorCovariance calls it for the change method.
+ChangeCalibration CalibrateChangeOnLog(const Model& model, const EstimatorOptions& options,
+                                       const TauCovarianceModel& covariance, const Eigen::VectorXd& t,
+                                       const Eigen::MatrixXd& q, const Eigen::MatrixXd& u, double settle);
+
 }  // namespace softdob
 
 #endif  // SOFTDOB_ESTIMATION_ESTIMATOR_H_

@@ -110,6 +110,68 @@ std::vector<std::string> ForceColumnPrefixes(bool tips, int points) {
   return p;
 }
 
+namespace {
+
+double JsonNumber(const nlohmann::json& j, const char* key, const std::string& path, const std::string& field) {
+  if (!j.contains(key) || !j[key].is_number()) throw InputError(path, 0, field + "." + key, "missing or not a number");
+  return j[key].get<double>();
+}
+
+// covariance.json's change_calibration: the change test's event counts against its threshold.
+ChangeCalibration ReadChangeCalibration(const nlohmann::json& j, const std::string& path) {
+  const std::string f = "change_calibration";
+  if (!j.is_object()) throw InputError(path, 0, f, "expected an object");
+  ChangeCalibration c;
+  c.minutes = JsonNumber(j, "minutes", path, f);
+  c.motion_minutes = JsonNumber(j, "motion_minutes", path, f);
+  c.motion_settle = JsonNumber(j, "motion_settle_s", path, f);
+  c.block = JsonNumber(j, "block_s", path, f);
+  c.min_window = JsonNumber(j, "min_window_s", path, f);
+  c.max_window = JsonNumber(j, "max_window_s", path, f);
+  c.reference_window = JsonNumber(j, "reference_window_s", path, f);
+  c.min_reference = JsonNumber(j, "min_reference_s", path, f);
+  c.release_threshold = JsonNumber(j, "release_threshold", path, f);
+  c.level_time = JsonNumber(j, "level_time_s", path, f);
+  c.inputs = static_cast<int>(JsonNumber(j, "inputs", path, f));
+  const nlohmann::json* h = j.contains("thresholds") ? &j["thresholds"] : nullptr;
+  const nlohmann::json* n = j.contains("counts") ? &j["counts"] : nullptr;
+  const nlohmann::json* m = j.contains("motion_counts") ? &j["motion_counts"] : nullptr;
+  if (!h || !n || !m || !h->is_array() || !n->is_array() || !m->is_array() || h->size() != n->size() ||
+      h->size() != m->size() || h->size() < 2) {
+    throw InputError(path, 0, f, "thresholds, counts and motion_counts: expected arrays of the same length (>= 2)");
+  }
+  auto count = [&](const nlohmann::json& v) { return v.is_number_integer() && v.get<int>() >= 0; };
+  for (size_t i = 0; i < h->size(); ++i) {
+    if (!(*h)[i].is_number() || !count((*n)[i]) || !count((*m)[i]) ||
+        (i > 0 && !((*h)[i].get<double>() > c.thresholds.back()))) {
+      throw InputError(path, 0, f, "entry " + std::to_string(i) + ": thresholds must increase, counts be integers >= 0");
+    }
+    c.thresholds.push_back((*h)[i].get<double>());
+    c.counts.push_back((*n)[i].get<int>());
+    c.motion_counts.push_back((*m)[i].get<int>());
+  }
+  if (!(c.minutes >= 0.0 && c.motion_minutes >= 0.0 && c.minutes + c.motion_minutes > 0.0)) {
+    throw InputError(path, 0, f + ".minutes", "minutes and motion_minutes must be >= 0, not both 0");
+  }
+  if (!j.contains("load_model")) throw InputError(path, 0, f + ".load_model", "missing");
+  const int rows = static_cast<int>(j["load_model"].is_array() ? j["load_model"].size() : 0);
+  c.load_model = JsonMatrix(j["load_model"], rows, LoadFeatures::RowsAtCompileTime, path, f + ".load_model");
+  if (!j.contains("white_noise_N2") || !j["white_noise_N2"].is_array()) {
+    throw InputError(path, 0, f + ".white_noise_N2", "missing or not an array");
+  }
+  const nlohmann::json& v = j["white_noise_N2"];
+  c.white_noise.resize(static_cast<Eigen::Index>(v.size()));
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (!v[i].is_number() || !(v[i].get<double>() >= 0.0)) {
+      throw InputError(path, 0, f + ".white_noise_N2", "entry " + std::to_string(i) + ": expected a number >= 0");
+    }
+    c.white_noise[static_cast<Eigen::Index>(i)] = v[i].get<double>();
+  }
+  return c;
+}
+
+}  // namespace
+
 TauCovarianceModel ReadCovarianceFile(const std::string& path, int nq) {
   const nlohmann::json j = ParseJsonFile(path);
   if (!j.is_object()) throw InputError(path, 0, "", "expected a JSON object");
@@ -150,6 +212,12 @@ TauCovarianceModel ReadCovarianceFile(const std::string& path, int nq) {
     m.motion_filter.bandwidth = j["motion_filter_bandwidth_rad_per_s"].get<double>();
     m.motion_filter.zeta = j["motion_filter_zeta"].get<double>();
   }
+  if (j.contains("change_calibration")) {
+    m.change = ReadChangeCalibration(j["change_calibration"], path);
+    if (m.change.white_noise.size() != nq || m.change.load_model.rows() != nq) {
+      throw InputError(path, 0, "change_calibration.white_noise_N2", "expected " + std::to_string(nq) + " entries");
+    }
+  }
   if (std::string e; !m.IsValid(&e)) {
     const std::string field = e.substr(0, e.find(':'));  // IsValid names the field first
     throw InputError(path, 0, field, e);
@@ -170,11 +238,33 @@ std::string FormatCovarianceJson(const TauCovarianceModel& m) {
     j["motion_filter_bandwidth_rad_per_s"] = m.motion_filter.bandwidth;
     j["motion_filter_zeta"] = m.motion_filter.zeta;
   }
+  if (!m.change.empty()) {
+    const ChangeCalibration& c = m.change;
+    j["change_calibration"] = {{"minutes", c.minutes},
+                               {"motion_minutes", c.motion_minutes},
+                               {"motion_settle_s", c.motion_settle},
+                               {"motion_counts", c.motion_counts},
+                               {"block_s", c.block},
+                               {"min_window_s", c.min_window},
+                               {"max_window_s", c.max_window},
+                               {"reference_window_s", c.reference_window},
+                               {"min_reference_s", c.min_reference},
+                               {"release_threshold", c.release_threshold},
+                               {"level_time_s", c.level_time},
+                               {"white_noise_N2", std::vector<double>(c.white_noise.data(),
+                                                                       c.white_noise.data() + c.white_noise.size())},
+                               {"load_model", MatrixJson(c.load_model)},
+                               {"load_model_units", "per coordinate [c0 N^2, c_a N^2 s^4/m^2, c_v N^2 s^2/m^2, c_u N^2 per u^2]"},
+                               {"inputs", c.inputs},
+                               {"thresholds", c.thresholds},
+                               {"counts", c.counts}};
+  }
   return j.dump(2) + "\n";
 }
 
 EstimateCsvLayout::EstimateCsvLayout(const Estimator& estimator)
-    : nq_(estimator.model().nq()), covariance_(estimator.options().covariance.has_value()) {
+    : nq_(estimator.model().nq()), covariance_(estimator.options().covariance.has_value()),
+      change_(covariance_ && estimator.options().detector.method == DetectionMethod::kChange) {
   const int blocks = static_cast<int>(estimator.points().size());
   prefixes_ = ForceColumnPrefixes(estimator.options().points.empty(), blocks);
   auto prefix = [&](int b) { return prefixes_[b]; };
@@ -197,6 +287,9 @@ EstimateCsvLayout::EstimateCsvLayout(const Estimator& estimator)
     }
   }
   for (const char* c : {"statistic", "above_on", "in_contact"}) cols.push_back(c);
+  if (change_) {
+    for (const char* c : {"change_statistic", "release_statistic"}) cols.push_back(c);
+  }
 }
 
 void EstimateCsvLayout::Fill(const EstimatorOutput& out, double* row) const {
@@ -224,6 +317,10 @@ void EstimateCsvLayout::Fill(const EstimatorOutput& out, double* row) const {
     row[c++] = out.detection.statistic;
     row[c++] = out.detection.above_on;
     row[c++] = out.detection.in_contact;
+    if (change_) {
+      row[c++] = out.detection.change_statistic;
+      row[c++] = out.detection.release_statistic;
+    }
   }
   CHECK_EQ(c, static_cast<int>(columns_.size()));
 }

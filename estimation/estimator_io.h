@@ -64,6 +64,7 @@ class EstimateCsvLayout {
   int first_force_column_ = 0;
   int nq_ = 0;
   bool covariance_ = false;
+  bool change_ = false;  // the change test's statistics (change_statistic, release_statistic)
 };
 
 // events.csv: event, t_start, t_detect, t_end, t_peak, peak_statistic, peak_tau_norm,

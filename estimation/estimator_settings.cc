@@ -1,5 +1,6 @@
 #include "estimation/estimator_settings.h"
 
+#include <cstdio>
 #include <memory>
 #include <sstream>
 #include <utility>
@@ -133,6 +134,10 @@ const std::vector<EstimatorSettingField>& EstimatorSettingFields() {
       {"pinv", &S::pinv},
       {"pinv_tol", &S::pinv_tol},
       {"pinv_damping", &S::pinv_damping},
+      {"detector", &S::detector},
+      {"false_event_rate", &S::false_event_rate},
+      {"change_threshold", &S::change_threshold},
+      {"release_threshold", &S::release_threshold},
       {"false_alarm_rate", &S::false_alarm_rate},
       {"release_rate", &S::release_rate},
       {"min_duration", &S::min_duration},
@@ -187,6 +192,11 @@ EstimatorOptions EstimatorOptionsFromSettings(const EstimatorSettings& s, const 
                          {"damped", CartesianMapOptions::Method::kDamped}});
   o.map.rel_tol = s.pinv_tol;
   o.map.damping = s.pinv_damping;
+  o.detector.method = ParseChoice<DetectionMethod>(
+      "--detector", s.detector, {{"change", DetectionMethod::kChange}, {"threshold", DetectionMethod::kThreshold}});
+  o.detector.false_event_rate = s.false_event_rate;
+  o.detector.change_threshold = s.change_threshold;
+  o.detector.release_threshold = s.release_threshold;
   o.detector.false_alarm_rate = s.false_alarm_rate;
   o.detector.release_rate = s.release_rate;
   o.detector.min_duration = s.min_duration;
@@ -197,6 +207,43 @@ EstimatorOptions EstimatorOptionsFromSettings(const EstimatorSettings& s, const 
   if (!s.gp.empty()) LoadGpOfSettings(s, model, &o, warnings);
   if (std::string e = o.Validate(model); !e.empty()) throw InputError("", 0, "flags", e);
   return o;
+}
+
+std::string ApplyChangeCalibration(const EstimatorSettings& s, EstimatorOptions* o,
+                                   std::vector<std::string>* warnings) {
+  CHECK(warnings != nullptr);
+  if (o->detector.method != DetectionMethod::kChange || !o->covariance) return "";
+  char text[200];
+  const ChangeCalibration& c = o->covariance->change;
+  if (!c.empty()) {
+    o->detector.white_noise = c.white_noise;
+    o->detector.load_model = c.load_model;
+  }
+  if (s.change_threshold > 0.0) {
+    std::snprintf(text, sizeof(text), "given: %.4g (--change_threshold)", s.change_threshold);
+    return text;
+  }
+  if (c.empty() || !c.Matches(o->detector)) {
+    o->detector.white_noise.resize(0);
+    o->detector.load_model.resize(0, 0);
+    warnings->push_back(std::string(c.empty() ? "the covariance has no change-test calibration"
+                                              : "the covariance's change-test calibration was counted with other "
+                                                "test settings") +
+                        ": the onset threshold is the union bound for white noise, which motion will exceed; "
+                        "calibrate on a contact-free log with motion (--calibration_log)");
+    return "union bound (no calibration)";
+  }
+  bool extrapolated = false;
+  const auto [rest, motion] = c.ThresholdFor(s.false_event_rate, &extrapolated);
+  o->detector.change_threshold = rest;
+  o->detector.change_threshold_motion = motion;
+  std::snprintf(text, sizeof(text),
+                "%.4g at rest, %.4g in motion for %.3g events/min, %s %.3g min at rest and %.3g min in motion of "
+                "contact-free calibration",
+                rest, motion, s.false_event_rate,
+                extrapolated ? "extrapolated from the event counts' tail over" : "counted over", c.minutes,
+                c.motion_minutes);
+  return text;
 }
 
 MotionLog ReadEstimatorLog(const std::string& path, const Model& model, const EstimatorSettings& s) {

@@ -48,6 +48,10 @@ struct EstimatorSettings {
   double pinv_tol = 1e-2;
   double pinv_damping = 1e-3;
   // Detection.
+  std::string detector = "change";    // change (change_test.h) or threshold
+  double false_event_rate = 1.0;      // [1/min] of contact-free motion (change)
+  double change_threshold = 0.0;      // the onset threshold itself; 0: from the calibration
+  double release_threshold = 7.0;     // the release CUSUM's threshold (change)
   double false_alarm_rate = 0.01;
   double release_rate = 0.5;
   double min_duration = 0.2;          // [s]
@@ -95,6 +99,13 @@ const EstimatorSettingField* FindEstimatorSetting(const std::string& name);
 // (and the file). *warnings (optional) gets what softdob_estimate prints as warnings.
 EstimatorOptions EstimatorOptionsFromSettings(const EstimatorSettings& s, const Model& model,
                                               std::vector<std::string>* warnings = nullptr);
+
+// The change test's onset threshold from the covariance's calibration (o->covariance's
+// change counts) at s.false_event_rate, unless s.change_threshold is given or the
+// detector is the threshold test. Without a calibration for the test's settings it keeps
+// the union bound and says so in *warnings. Returns a description for summary.json.
+std::string ApplyChangeCalibration(const EstimatorSettings& s, EstimatorOptions* o,
+                                   std::vector<std::string>* warnings);
 
 // A log for the estimator: ReadMotionLog with s.max_gap.
 MotionLog ReadEstimatorLog(const std::string& path, const Model& model, const EstimatorSettings& s);

@@ -111,6 +111,20 @@ DEFINE_string(covariance, "",
               "Covariance model (JSON, OUT/covariance.json of an earlier run: gamma [1/s], "
               "noise_intensity W [N^2 s], model_error [N^2], use_gp_variance, gp_variance_scale in [0, 1]). Alternative to "
               "--calibration_log.");
+DEFINE_string(detector, kDefaults.detector.c_str(),
+              "Contact detection: change (a sequential change test on the load against its pre-contact "
+              "baseline, a false-event rate per minute; change_test.h, docs/detection.md) or threshold "
+              "(the per-sample chi-square test with hysteresis; contact_detector.h).");
+DEFINE_double(false_event_rate, kDefaults.false_event_rate,
+              "Change detector: false contact events per minute of contact-free motion you accept (> 0); "
+              "the onset threshold is calibrated for it on --calibration_log (covariance.json keeps the "
+              "counts, so a later --covariance run may set another rate).");
+DEFINE_double(change_threshold, kDefaults.change_threshold,
+              "Change detector: the onset threshold on the GLR statistic itself (> 0; 0: from "
+              "--false_event_rate and the calibration). For experts.");
+DEFINE_double(release_threshold, kDefaults.release_threshold,
+              "Change detector: the release CUSUM's threshold (log-likelihood ratio, > 0): larger ends "
+              "events later and splits fewer held contacts.");
 DEFINE_double(false_alarm_rate, kDefaults.false_alarm_rate,
               "Detector: per-sample probability (in (0, 0.5), dimensionless) that a "
               "contact-free sample exceeds the ON threshold chi2_{1-rate}(nq). NOT the rate "
@@ -229,6 +243,10 @@ EstimatorSettings SettingsFromFlags() {
   s.pinv = FLAGS_pinv;
   s.pinv_tol = FLAGS_pinv_tol;
   s.pinv_damping = FLAGS_pinv_damping;
+  s.detector = FLAGS_detector;
+  s.false_event_rate = FLAGS_false_event_rate;
+  s.change_threshold = FLAGS_change_threshold;
+  s.release_threshold = FLAGS_release_threshold;
   s.false_alarm_rate = FLAGS_false_alarm_rate;
   s.release_rate = FLAGS_release_rate;
   s.min_duration = FLAGS_min_duration;
@@ -469,6 +487,9 @@ int Run() {
   for (const std::string& w : warnings) LOG(WARNING) << w;
   const MotionLog log = ReadEstimatorLog(FLAGS_log, model, settings);
   const nlohmann::json calibration = SetCovariance(model, settings, out, &options);
+  std::vector<std::string> change_warnings;
+  const std::string change_threshold = ApplyChangeCalibration(settings, &options, &change_warnings);
+  for (const std::string& w : change_warnings) LOG(WARNING) << w;
 
   Estimator est(model, options);
   const EstimateCsvLayout layout(est);
@@ -486,6 +507,7 @@ int Run() {
                        FLAGS_gamma0, FLAGS_p, FLAGS_weight};
   nlohmann::json j = EstimateSummaryJson(info, est, log, layout, table, tau_hat, above_on);
   if (!calibration.is_null()) j["detection"]["calibration"] = calibration;
+  if (!change_threshold.empty()) j["detection"]["change_threshold"] = change_threshold;
   std::vector<TrueContact> contact_list;
   const nlohmann::json contacts = ScoreContacts(est, log, out, &contact_list);
   if (!contacts.is_null()) j["contacts"] = contacts;

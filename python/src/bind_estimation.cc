@@ -62,6 +62,7 @@ class PyEstimator {
     if (!calibration_log.empty()) Calibrate(ReadEstimatorLog(calibration_log, model_, settings_), &warnings);
     if (!calibration.is_none()) Calibrate(LogOfArrays(calibration), &warnings);
     calibration_source_ = !calibration_log.empty() ? calibration_log : !calibration.is_none() ? "calibration" : "";
+    ApplyChangeCalibration(settings_, &options_, &warnings);
     Warn(warnings);
     est_ = std::make_unique<Estimator>(model_, options_);
     layout_ = std::make_unique<EstimateCsvLayout>(*est_);

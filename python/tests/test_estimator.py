@@ -192,7 +192,9 @@ def test_the_examples_run_and_batch_writes_the_clis_estimate(golden, tmp_path):
     assert filecmp.cmp(tmp_path / "py" / "estimate.csv", tmp_path / "cli" / "estimate.csv", shallow=False)
     stream = subprocess.run([sys.executable, str(examples / "stream.py"), *flags], check=True, env=env,
                             capture_output=True, text=True).stdout
-    assert stream.count("contact declared") == 3 and "segment" in stream  # the cut pole log's three pushes
+    # The cut pole log's three pushes: the change test declares the last two (the first begins
+    # 0.63 s into the log, before its first reference window).
+    assert stream.count("contact declared") == 2 and "segment" in stream
     bad = subprocess.run([sys.executable, str(examples / "batch.py"), *flags, "--gamma0=fast"], env=env,
                          capture_output=True, text=True)
     assert bad.returncode == 2 and "setting 'gamma0': wrong type" in bad.stderr

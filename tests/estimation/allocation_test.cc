@@ -332,6 +332,7 @@ struct DetectorScript {
   }
   static DetectorOptions Options() {
     DetectorOptions o;
+    o.method = DetectionMethod::kThreshold;
     o.min_duration = 0.3;
     return o;
   }
@@ -437,6 +438,7 @@ TEST(Allocation, EstimatorUpdateAllocatesNothingOutsideEventBoundaries) {
   c.noise_intensity = 1e-6 * Eigen::MatrixXd::Identity(6, 6);
   c.model_error = 1e-6 * Eigen::MatrixXd::Identity(6, 6);
   o.covariance = c;
+  o.detector.method = DetectionMethod::kThreshold;
   o.detector.release_rate = 0.1;
   Estimator est(model, o);
   Eigen::VectorXd q(6), uk(6);

@@ -20,6 +20,15 @@
 namespace softdob {
 namespace {
 
+// These tests are the per-sample threshold test's (contact_detector.h); the change test,
+// the default method, has its own (change_test_test.cc).
+DetectorOptions ThresholdOptions() {
+  DetectorOptions o;
+  o.method = DetectionMethod::kThreshold;
+  return o;
+}
+
+
 // Chi-square quantiles against published tables (NIST/SEMATECH e-Handbook, 1.3.6.7.4, to
 // the 3 decimals printed there) and the CDF/quantile round trip.
 TEST(ChiSquare, QuantileMatchesTables) {
@@ -72,7 +81,7 @@ TEST(ChiSquare, SurvivalKeepsItsTail) {
 TEST(ContactDetector, ThresholdFollowsChiSquareQuantile) {
   for (int nq : {1, 6, 9}) {
     for (double alpha : {0.001, 0.01, 0.05}) {
-      DetectorOptions o;
+      DetectorOptions o = ThresholdOptions();
       o.false_alarm_rate = alpha;
       ContactDetector d(nq, o);
       EXPECT_DOUBLE_EQ(d.on_threshold(), ChiSquareQuantile(1 - alpha, nq));
@@ -98,7 +107,7 @@ TEST(ContactDetector, PerSampleExceedanceRateIsAlphaOnWhiteNoise) {
   for (int i = 0; i < nq * nq; ++i) a(i) = n01(rng);
   const Eigen::MatrixXd cov = 1e-3 * (a * a.transpose() + Eigen::MatrixXd::Identity(nq, nq));
   const Eigen::MatrixXd L = cov.llt().matrixL();
-  ContactDetector d(nq);
+  ContactDetector d(nq, ThresholdOptions());
   const Eigen::VectorXd q = Eigen::VectorXd::Zero(nq);
   Eigen::VectorXd z(nq);
   int above = 0;
@@ -120,7 +129,7 @@ TEST(ContactDetector, PerSampleExceedanceRateIsAlphaOnWhiteNoise) {
 TEST(ContactDetector, HysteresisMinimumDurationAndBaseline) {
   const int nq = 2;
   const double h = 0.01, gamma = 0.5;
-  DetectorOptions o;
+  DetectorOptions o = ThresholdOptions();
   o.min_duration = 0.2;
   o.min_off_duration = 0.3;
   ContactDetector d(nq, o);
@@ -167,7 +176,7 @@ TEST(ContactDetector, HysteresisMinimumDurationAndBaseline) {
 TEST(ContactDetector, SplitsANewContactInsideADecayingEvent) {
   const int nq = 3;
   const double h = 0.01, gamma = 0.5;
-  ContactDetector d(nq);
+  ContactDetector d(nq, ThresholdOptions());
   const Eigen::MatrixXd cov = 1e-4 * Eigen::MatrixXd::Identity(nq, nq);  // sd 0.01 N
   const Eigen::VectorXd q = Eigen::VectorXd::Zero(nq);
   const Eigen::Vector3d f1(1.0, 0.0, 0.5), f2(0.0, -0.8, 0.3);
@@ -208,7 +217,7 @@ TEST(ContactDetector, SplitsANewContactInsideADecayingEvent) {
 TEST(ContactDetector, PendingSplitSamplesDoNotBecomeTheOldEventsPeak) {
   const int nq = 3;
   const double h = 0.01, gamma = 5.0;
-  ContactDetector d(nq);
+  ContactDetector d(nq, ThresholdOptions());
   const Eigen::MatrixXd cov = 1e-4 * Eigen::MatrixXd::Identity(nq, nq);
   const Eigen::VectorXd q = Eigen::VectorXd::Zero(nq);
   const Eigen::Vector3d f1(1.0, 0.0, 0.5), f2(0.0, -3.0, 0.3);
@@ -336,7 +345,7 @@ double Median(std::vector<double> v) {
 }
 
 DetectorOptions OldLogic() {
-  DetectorOptions o;
+  DetectorOptions o = ThresholdOptions();
   o.end_by_load = false;
   return o;
 }
@@ -358,7 +367,7 @@ TEST(ContactDetectorRelease, EventEndsWithinThreeTimeConstantsOfTheRelease) {
         const Eigen::VectorXd f = sim.Load(0.2 + 0.8 * u01(sim.rng));
         const Eigen::VectorXd zero = Eigen::VectorXd::Zero(ReleaseSim::nq);
         auto input = [&](double t) { return t >= t_on - 1e-9 && t < t_off - 1e-9 ? f : zero; };
-        const ReleaseRun r = RunRelease(&sim, old ? OldLogic() : DetectorOptions(),
+        const ReleaseRun r = RunRelease(&sim, old ? OldLogic() : ThresholdOptions(),
                                         t_off + 8 / gamma + 2, input);
         if (old) {  // the old logic's event that overlaps the push
           for (const ContactEvent& e : r.events) {
@@ -430,7 +439,7 @@ TEST(ContactDetectorRelease, PostureBiasNeitherKeepsAnEventOpenNorMasksTheNextCo
           return v;
         };
         const ReleaseRun r =
-            RunRelease(&sim, old ? OldLogic() : DetectorOptions(), r2 + 8 / gamma + 2, input);
+            RunRelease(&sim, old ? OldLogic() : ThresholdOptions(), r2 + 8 / gamma + 2, input);
         const bool ok = r.events.size() == 2 && r.events[0].t_end - r1 <= 3 / gamma + 0.5 &&
                         r.events[1].end_reason != EventEnd::kLogEnd;
         if (old) {
@@ -478,7 +487,7 @@ TEST(ContactDetectorRelease, HeldLoadIsOneEventUntilItsRelease) {
       auto input = [&](double t) -> Eigen::VectorXd {
         return t >= t_on - 1e-9 && t < t_off - 1e-9 ? (b + f).eval() : b;
       };
-      const ReleaseRun r = RunRelease(&sim, DetectorOptions(), t_off + 8 / gamma + 2, input);
+      const ReleaseRun r = RunRelease(&sim, ThresholdOptions(), t_off + 8 / gamma + 2, input);
       // One event over the hold (an early end and a re-detection would give two) ...
       const std::vector<const ContactEvent*> on = Overlapping(r, t_on, t_off);
       ASSERT_EQ(on.size(), 1u) << "gamma " << gamma << " seed " << seed << DescribeEvents(r);
@@ -519,7 +528,7 @@ TEST(ContactDetectorRelease, ContactFreeFalseAlarmsDoNotRise) {
           auto input = [&](double t) -> Eigen::VectorXd {
             return biases[std::min<size_t>(static_cast<size_t>(std::max(t, 0.0) / hold), 1999)];
           };
-          const ReleaseRun r = RunRelease(&sim, old ? OldLogic() : DetectorOptions(), 900, input);
+          const ReleaseRun r = RunRelease(&sim, old ? OldLogic() : ThresholdOptions(), 900, input);
           (old ? events_old : events_new) += r.events.size();
           (old ? above_old : above_new) += r.above_on;
           (old ? contact_old : contact_new) += r.in_contact;

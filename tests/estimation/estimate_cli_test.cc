@@ -174,7 +174,7 @@ TEST_F(EstimateCliTest, DetectsContactWithCalibratedCovariance) {
   const Eigen::MatrixXd contact = write_noisy("contact.csv", contact_log);
   const fs::path out = dir_ / "out_detect";
   // A 10 s hold: a calibration at rest (no motion term).
-  ASSERT_EQ(RunTool(Args("contact.csv", "--observer=constant --calibration_motion=false --calibration_log=" +
+  ASSERT_EQ(RunTool(Args("contact.csv", "--observer=constant --detector=threshold --calibration_motion=false --calibration_log=" +
                                             (dir_ / "calib.csv").string() + " --out=" +
                                             out.string())),
             0);
@@ -257,7 +257,7 @@ TEST_F(EstimateCliTest, DetectsContactWithCalibratedCovariance) {
   }
   // The covariance file written by the first run reproduces the same events.
   const fs::path out2 = dir_ / "out_detect2";
-  ASSERT_EQ(RunTool(Args("contact.csv", "--observer=constant --covariance=" +
+  ASSERT_EQ(RunTool(Args("contact.csv", "--observer=constant --detector=threshold --covariance=" +
                                             (out / "covariance.json").string() + " --out=" +
                                             out2.string())),
             0);

@@ -326,7 +326,7 @@ TEST_F(EstimateFlagsTest, LocaliseFalseDropsLocalisationColumnsKeepsEvents) {
   const std::string common = "--model=" + kGolden + "/model.yaml --log=" + kGolden +
                              "/pole.csv --observer=learned --gamma0=0.5 --gp=" + kGolden +
                              "/gp.yaml --gp_input=u --point=3:1 --calibration_motion=false --calibration_log=" +
-                             kGolden + "/cal.csv";
+                             kGolden + "/cal.csv --detector=threshold";
   Estimate("on", common);
   Estimate("off", common + " --localise=false");
   const CsvTable on = ReadCsv(Path("on/events.csv"), 0), off = ReadCsv(Path("off/events.csv"), 0);
@@ -386,7 +386,7 @@ TEST_F(EstimateFlagsTest, PredictedColumnsAreTheLocalisersChi2UnderPredicted) {
   const std::string common = "--model=" + kGolden + "/model.yaml --log=" + kGolden +
                              "/pole.csv --observer=learned --gamma0=0.5 --gp=" + kGolden +
                              "/gp.yaml --gp_input=u --point=3:1 --calibration_motion=false --calibration_log=" +
-                             kGolden + "/cal.csv";
+                             kGolden + "/cal.csv --detector=threshold";
   Estimate("noise", common);
   Estimate("predicted", common + " --localise_covariance=predicted");
   const CsvTable n = ReadCsv(Path("noise/events.csv")), p = ReadCsv(Path("predicted/events.csv"));

@@ -90,7 +90,8 @@ EstimatorOptions DetectingOptions(const Model& model) {
   o.points = {{kSegment, kS}, {1, 1.0}};
   // OFF at the 90 % quantile: with the default median the correlated contact-free
   // statistic (correlation time 1 / gamma = min_off_duration) keeps crossing OFF and the
-  // event outlasts the release by many seconds.
+  // event outlasts the release by many seconds. These tests are the threshold test's.
+  o.detector.method = DetectionMethod::kThreshold;
   o.detector.release_rate = 0.1;
   const QuasiStaticLog cal = CalibrationStream(model, 7);
   CovarianceCalibrationOptions co;

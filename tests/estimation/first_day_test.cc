@@ -325,7 +325,7 @@ TEST_F(FirstDayTest, ContactTableMatchesTheHandCheckedPoleLog) {
   const CommandResult r = Estimate(
       "pole", "--model=" + kGolden + "/model.yaml --log=" + kGolden + "/pole.csv --observer=learned "
               "--gamma0=0.5 --gp=" + kGolden + "/gp.yaml --gp_input=u --point=3:1 --calibration_log=" +
-              kGolden + "/cal.csv --calibration_motion=false --contacts=" + kGolden + "/pole_contacts.csv" +
+              kGolden + "/cal.csv --calibration_motion=false --detector=threshold --contacts=" + kGolden + "/pole_contacts.csv" +
               " --localise_covariance=noise");  // the default, spelled out
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const CsvTable t = ReadCsv(Path("pole/contacts.csv"));
@@ -413,6 +413,7 @@ TEST(Localisation, ChiSquareIsNormalisedByThePredictedCovariance) {
     o.observer = ObserverKind::kConstant;
     o.gamma0 = 2.0;
     o.covariance = ReadCovarianceFile(kGolden + "/expected/learned_pole/covariance.json", model.nq());
+    o.detector.method = DetectionMethod::kThreshold;  // the three hand-checked events
     o.localisation_covariance = kind;
     auto est = std::make_unique<Estimator>(model, o);
     for (int k = 0; k < log.rows(); ++k) est->Update(log.t[k], log.q.row(k).transpose(), log.u.row(k).transpose());
@@ -470,7 +471,7 @@ TEST_F(FirstDayTest, ContactsFromTheLogsTruthAreTheHandCheckedOnes) {
   const CommandResult r = Estimate(
       "pole", "--model=" + kGolden + "/model.yaml --log=" + kGolden + "/pole.csv --observer=learned "
               "--gamma0=0.5 --gp=" + kGolden + "/gp.yaml --gp_input=u --point=3:1 --calibration_log=" +
-              kGolden + "/cal.csv --calibration_motion=false");
+              kGolden + "/cal.csv --calibration_motion=false --detector=threshold");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const CsvTable t = ReadCsv(Path("pole/contacts.csv"));
   const std::vector<TrueContact> hand = ReadContacts(kGolden + "/pole_contacts.csv");

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # softdob_estimate's report.html renders in headless Chromium (issue 22): the golden pole log
-# with its hand-checked contacts (3 events, 3 contacts), then scripts/check_report.sh.
+# with its hand-checked contacts (3 contacts; the change test declares 2: the first push begins
+# 0.63 s into the log, before its first reference window), then scripts/check_report.sh.
 #   report_render_test.sh SOFTDOB_ESTIMATE SOURCE_DIR WORK_DIR
 # Fails (exit 1, naming the tool) without gnuplot (no plots to load) or chromium: both are
 # dependencies of the test command, which scripts/install_deps.sh installs; a skip would let
@@ -27,7 +28,7 @@ for needle in 'id="events"' 'id="contacts"' 'src="estimate.png"' 'src="events.pn
 done
 # check_report.sh exits 77 ("skipped") when it finds no Chromium: a failure here.
 rc=0
-SOFTDOB_REPORT_SCREENSHOT=0 "$src/scripts/check_report.sh" "$work" 3 || rc=$?
+SOFTDOB_REPORT_SCREENSHOT=0 "$src/scripts/check_report.sh" "$work" 2 || rc=$?
 if [ "$rc" -eq 77 ]; then
   echo "report_render_test: check_report.sh found no chromium; scripts/install_deps.sh installs it" >&2
   exit 1
