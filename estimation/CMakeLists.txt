@@ -7,6 +7,7 @@ softdob_add_library(estimation
     algorithm1.cc
     cartesian_force.cc
     change_test.cc
+    sensitivity.cc
     contact_detector.cc
     contact_inference.cc
     contact_load.cc

@@ -1,6 +1,7 @@
 #include "estimation/change_test.h"
 
 #include <glog/logging.h>
+#include <Eigen/QR>
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +9,20 @@
 
 namespace softdob {
 
-ChangeTest::ChangeTest(int nq, const DetectorOptions& options) : nq_(nq), o_(options), deriv_(nq) {
+int OnsetWindows(const DetectorOptions& o) {
+  const int n0 = std::max(1, static_cast<int>(std::lround(o.min_window / o.block)));
+  int count = 0;
+  for (int n = n0; n * o.block <= o.max_window + 1e-9; n *= 2) ++count;
+  return count;
+}
+
+double UnionBoundThreshold(const DetectorOptions& o, int nq) {
+  // Per block and window, rate x block / (60 x windows).
+  const double p = o.false_event_rate * o.block / (60.0 * OnsetWindows(o));
+  return ChiSquareQuantile(1.0 - std::min(p, 0.5), nq);
+}
+
+ChangeTest::ChangeTest(int nq, const DetectorOptions& options) : nq_(nq), o_(options) {
   CHECK_GE(nq, 1);
   std::string error;
   CHECK(o_.IsValid(&error)) << error;
@@ -21,7 +35,8 @@ ChangeTest::ChangeTest(int nq, const DetectorOptions& options) : nq_(nq), o_(opt
   capacity_ = window_blocks_.back() + reference_blocks_ + 2;
   sum_l_.setZero(nq_, capacity_);
   sum_u_.setZero(o_.inputs, capacity_);
-  for (Eigen::VectorXd* v : {&sum_c_, &sum_acc_, &sum_vel_, &count_, &t0_}) v->setZero(capacity_);
+  for (Eigen::VectorXd* v : {&sum_c_, &count_, &t0_}) v->setZero(capacity_);
+  changed_.assign(capacity_, false);
   for (Eigen::VectorXd* v : {&cur_l_, &tau_last_, &mu_, &base_, &diff_, &v_}) v->setZero(nq_);
   cur_u_.setZero(o_.inputs);
   for (Sums* x : {&sw_, &sr_, &sb_, &sref_}) {
@@ -40,9 +55,7 @@ ChangeTest::ChangeTest(int nq, const DetectorOptions& options) : nq_(nq), o_(opt
   if (o_.change_threshold > 0.0) {
     threshold_ = o_.change_threshold;
   } else {
-    // Union bound over the windows: per block and window, rate x block / (60 x windows).
-    const double p = o_.false_event_rate * o_.block / (60.0 * windows());
-    threshold_ = ChiSquareQuantile(1.0 - std::min(p, 0.5), nq_);
+    threshold_ = UnionBoundThreshold(o_, nq_);
   }
   motion_threshold_ = o_.change_threshold_motion > 0.0 ? o_.change_threshold_motion : threshold_;
   u_last_.setZero(o_.inputs);
@@ -59,8 +72,9 @@ void ChangeTest::Reset() {
   closed_ = 0;
   cur_l_.setZero();
   cur_u_.setZero();
-  cur_c_ = cur_acc_ = cur_vel_ = 0.0;
+  cur_c_ = 0.0;
   cur_n_ = 0;
+  cur_changed_ = false;
   samples_per_block_ = 0;
   started_ = false;
   ref_from_ = -std::numeric_limits<double>::infinity();
@@ -80,6 +94,7 @@ void ChangeTest::Step(double t, const Eigen::VectorXd& q, const Eigen::VectorXd&
   if (started_ && o_.inputs > 0 &&
       (u - u_last_).cwiseAbs().maxCoeff() > 1e-12 * (1.0 + u.cwiseAbs().maxCoeff())) {
     last_input_change_ = t;
+    cur_changed_ = true;
   }
   if (o_.inputs > 0) u_last_ = u;
   // A log's start counts as a change of u (the arm may still settle); the load needs no
@@ -89,20 +104,13 @@ void ChangeTest::Step(double t, const Eigen::VectorXd& q, const Eigen::VectorXd&
     ref_from_ = t + o_.motion_settle;
   }
   moving_ = t - last_input_change_ < o_.motion_settle;
-  if (!started_) {
-    deriv_.Reset(t, q);
-  } else {
-    deriv_.Update(t, q);
+  if (started_) {
     const double a = std::exp(-gamma * (t - t_last_));
     if (cur_n_ == 0) cur_t0_ = t_last_;
     // l over the step (t_last, t]; the first sample of a log has no step.
     cur_l_.noalias() += (tau_hat - a * tau_last_) / (1.0 - a);
     cur_c_ += (1.0 + a) / (1.0 - a);
     cur_u_ += u;
-    // |qdd_f|^2 of the filtered derivative: qdd = w^2 (q - y) - 2 zeta w qd.
-    const double bw = deriv_.options().bandwidth, z = deriv_.options().zeta;
-    cur_acc_ += (bw * bw * (q - deriv_.y()) - 2.0 * z * bw * deriv_.qd()).norm();
-    cur_vel_ += deriv_.qd().norm();
     ++cur_n_;
     step_ = t - t_last_;
     if (samples_per_block_ == 0) {
@@ -126,15 +134,15 @@ void ChangeTest::CloseBlock(double t, const Eigen::MatrixXd& cov, const Eigen::M
   sum_l_.col(newest_) = cur_l_;
   sum_u_.col(newest_) = cur_u_;
   sum_c_[newest_] = cur_c_;
-  sum_acc_[newest_] = cur_acc_;
-  sum_vel_[newest_] = cur_vel_;
+  changed_[newest_] = cur_changed_;
   count_[newest_] = cur_n_;
   t0_[newest_] = cur_t0_;
   ++closed_;
   cur_l_.setZero();
   cur_u_.setZero();
-  cur_c_ = cur_acc_ = cur_vel_ = 0.0;
+  cur_c_ = 0.0;
   cur_n_ = 0;
+  cur_changed_ = false;
   a_ = std::exp(-gamma * step_);
   w_ = noise_cov;               // gamma W / 2: l's noise per sample is c_k times this
   model_cov_ = 2.0 * (cov - noise_cov);  // what the bias can change by between two windows
@@ -148,16 +156,14 @@ void ChangeTest::CloseBlock(double t, const Eigen::MatrixXd& cov, const Eigen::M
 int ChangeTest::SumBlocks(int skip, int count, Sums* s) const {
   s->l.setZero();
   s->u.setZero();
-  s->c = s->n = s->acc = s->vel = 0.0;
+  s->c = s->n = 0.0;
   int used = 0;
   for (int k = skip; k < skip + count && k < std::min(closed_, capacity_); ++k) {
     const int i = ((newest_ - k) % capacity_ + capacity_) % capacity_;
-    if (t0_[i] < ref_from_) break;
+    if (t0_[i] < ref_from_ || changed_[i]) break;  // windows of constant u only
     s->l += sum_l_.col(i);
     s->u += sum_u_.col(i);
     s->c += sum_c_[i];
-    s->acc += sum_acc_[i];
-    s->vel += sum_vel_[i];
     s->n += count_[i];
     ++used;
   }
@@ -165,10 +171,9 @@ int ChangeTest::SumBlocks(int skip, int count, Sums* s) const {
 }
 
 void ChangeTest::ModelCovariance(const Sums& a, const Sums& b, LoadFeatures* features) {
+  (void)a;
+  (void)b;
   (*features)[0] = 1.0;
-  (*features)[1] = std::pow(a.acc / a.n, 2) + std::pow(b.acc / b.n, 2);
-  (*features)[2] = std::pow(a.vel / a.n, 2) + std::pow(b.vel / b.n, 2);
-  (*features)[3] = o_.inputs > 0 ? (a.u / a.n - b.u / b.n).squaredNorm() : 0.0;
   if (!has_model_) {
     d_ = model_cov_;
     return;
@@ -193,7 +198,7 @@ void ChangeTest::TestOnset(double t, DetectorSample* out) {
                        (nw - 1.0) / (nw * nw) + (nr - 1.0) / (nr * nr);
       c_.diagonal() += e * o_.white_noise;
     }
-    if (rows_) {
+    if (rows_ && !moving_) {
       LoadModelRow row;
       row.excess = diff_.array().square() - c_.diagonal().array();
       row.features = features;
@@ -215,8 +220,6 @@ void ChangeTest::TestOnset(double t, DetectorSample* out) {
       sref_.u = sr_.u;
       sref_.c = sr_.c;
       sref_.n = sr_.n;
-      sref_.acc = sr_.acc;
-      sref_.vel = sr_.vel;
     }
   }
   out->change_statistic = best;

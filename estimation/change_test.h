@@ -25,7 +25,9 @@
 // a^2 / n_r^2] / (1 - a)^2 + (n_w - 1) / n_w^2 + (n_r - 1) / n_r^2),
 // D = 2 (Sigma - gamma W / 2): what the posture's bias b (the GP's variance, the model error
 // and, in motion, the motion term of estimate_covariance.h at this sample) can change between
-// the two windows without contact. The GLR statistic is G = max_n z_n; G > threshold declares
+// the two windows without contact. Windows and references hold u constant: a block in which
+// u changed ends them (a step of u moves the model's expected torque before the arm, a load
+// change no contact made). The GLR statistic is G = max_n z_n; G > threshold declares
 // a contact, whose onset t_start is the start of the winning window (the GLR's estimate of
 // the change time), detected at the block's end t_detect. The onset's change m_w - m_r is the
 // contact's level mu (in the load) and m_r its baseline.
@@ -55,20 +57,28 @@
 #include <vector>
 
 #include "estimation/contact_detector.h"
-#include "estimation/momentum_observer.h"  // FilteredDerivative
 
 namespace softdob {
 
 // One contact-free window comparison for fitting the load model (CalibrateChangeThreshold):
 // per coordinate the squared difference beyond its noise, and the features.
-// The load model's features of a comparison of windows w and r: 1, F_a = mean_w(|qdd|)^2 +
-// mean_r(|qdd|)^2 [m^2/s^4], F_v = the same of |qd| [m^2/s^2], |mean_w(u) - mean_r(u)|^2
-// [u^2] (qd, qdd from the filtered derivative of q at 50 rad/s).
-using LoadFeatures = Eigen::Matrix<double, 4, 1>;
+// The load model's features of a comparison of windows w and r: the constant alone, fitted
+// on the comparisons at rest. No feature of q: a contact moves the arm, and a model that let
+// the motion of q explain a change of load would explain the contact away (measured on the
+// tuning seed: the soft arm's pushes fell from G = 28-95 to 7-20 with q's speed and
+// acceleration as features). Windows hold u constant, so a change of u is no feature
+// either; the arm's own motion after one is the motion regime's, with its own threshold.
+using LoadFeatures = Eigen::Matrix<double, 1, 1>;
 struct LoadModelRow {
   Eigen::VectorXd excess;  // nq: d_i^2 - (noise and white-noise variance)_ii [N^2]
   LoadFeatures features;
 };
+
+// The onset windows' count, and the union-bound threshold: the chi-square(nq) quantile
+// with probability false_event_rate x block / (60 x windows) per window (exact for white
+// noise and a correct covariance; the floor of a calibrated threshold).
+int OnsetWindows(const DetectorOptions& o);
+double UnionBoundThreshold(const DetectorOptions& o, int nq);
 
 class ChangeTest {
  public:
@@ -100,7 +110,7 @@ class ChangeTest {
   // returns the blocks used.
   struct Sums {
     Eigen::VectorXd l, u;  // sums of the load and of u
-    double c = 0.0, n = 0.0, acc = 0.0, vel = 0.0;  // of c_k, the samples, |qdd|, |qd|
+    double c = 0.0, n = 0.0;  // of c_k and the samples
   };
   int SumBlocks(int skip, int count, Sums* s) const;
   // The model part of a comparison's covariance into d_ (from the load model, or
@@ -121,18 +131,19 @@ class ChangeTest {
   Eigen::VectorXd u_last_;
   std::vector<int> window_blocks_;
   int reference_blocks_ = 0, min_reference_blocks_ = 0, capacity_ = 0;
-  // The ring of closed blocks: per block the sums of l and q, of c_k and |qdd|^2, the sample
-  // count, the start time.
+  // The ring of closed blocks: per block the sums of l, u and c_k, the sample count, the
+  // start time.
   Eigen::MatrixXd sum_l_, sum_u_;
-  Eigen::VectorXd sum_c_, sum_acc_, sum_vel_, count_, t0_;
-  FilteredDerivative deriv_;
+  Eigen::VectorXd sum_c_, count_, t0_;
+  std::vector<bool> changed_;  // u changed within the block: no window or reference spans it
+  bool cur_changed_ = false;
   std::vector<LoadModelRow>* rows_ = nullptr;
   bool has_model_ = false;
   Eigen::MatrixXd model_cov_;  // 2 (Sigma - gamma W / 2) at the block's last sample
   int newest_ = -1, closed_ = 0;
   // The block being filled.
   Eigen::VectorXd cur_l_, cur_u_;
-  double cur_c_ = 0.0, cur_t0_ = 0.0, cur_acc_ = 0.0, cur_vel_ = 0.0;
+  double cur_c_ = 0.0, cur_t0_ = 0.0;
   int cur_n_ = 0;
   int samples_per_block_ = 0;
   bool started_ = false;
@@ -200,7 +211,7 @@ struct DetectorTrace {
 // ignores.
 Eigen::VectorXd EstimateWhiteNoise(const DetectorTrace& trace);
 
-// The load model (nq x 4, DetectorOptions::load_model): per coordinate, the non-negative
+// The load model (nq x 1, DetectorOptions::load_model): per coordinate, the non-negative
 // least-squares fit of the rows' excess on their features (LoadFeatures), the columns
 // scaled to unit RMS. Fewer than 10 rows: zeros.
 Eigen::MatrixXd FitLoadModel(const std::vector<LoadModelRow>& rows, int nq);

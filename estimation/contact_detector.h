@@ -161,9 +161,9 @@ struct DetectorOptions {
   // load's inversion amplifies by 1 / (1 - a)^2 (change_test.h); empty: none. From the
   // calibration (ChangeCalibration::white_noise).
   Eigen::VectorXd white_noise;
-  // The load model (nq x 3, from the calibration: ChangeCalibration::load_model): the
-  // variance a contact-free comparison of two windows has beyond noise, per coordinate
-  // c0 + c_a F_a + c_u |u_w - u_r|^2 (change_test.h); empty: 2 (Sigma - gamma W / 2).
+  // The load model (nq x 1, from the calibration: ChangeCalibration::load_model): the
+  // variance a contact-free comparison of two windows at rest has beyond noise, per
+  // coordinate (change_test.h); empty: 2 (Sigma - gamma W / 2).
   Eigen::MatrixXd load_model;
   // The inputs the change test reads (Update with u; 0: none, then |u_w - u_r| = 0). The
   // Estimator sets it to the model's nu.

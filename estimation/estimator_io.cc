@@ -254,7 +254,7 @@ std::string FormatCovarianceJson(const TauCovarianceModel& m) {
                                {"white_noise_N2", std::vector<double>(c.white_noise.data(),
                                                                        c.white_noise.data() + c.white_noise.size())},
                                {"load_model", MatrixJson(c.load_model)},
-                               {"load_model_units", "per coordinate [c0 N^2, c_a N^2 s^4/m^2, c_v N^2 s^2/m^2, c_u N^2 per u^2]"},
+                               {"load_model_units", "per coordinate [c0 N^2]"},
                                {"inputs", c.inputs},
                                {"thresholds", c.thresholds},
                                {"counts", c.counts}};

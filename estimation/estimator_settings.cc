@@ -1,10 +1,12 @@
 #include "estimation/estimator_settings.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <sstream>
 #include <utility>
 
+#include "estimation/change_test.h"
 #include "estimation/estimator_io.h"
 #include "estimation/gains_io.h"
 #include "estimation/input_scales.h"
@@ -234,7 +236,12 @@ std::string ApplyChangeCalibration(const EstimatorSettings& s, EstimatorOptions*
     return "union bound (no calibration)";
   }
   bool extrapolated = false;
-  const auto [rest, motion] = c.ThresholdFor(s.false_event_rate, &extrapolated);
+  // Never below the union bound: a quiet calibration would otherwise set a threshold that
+  // only its own noise respects.
+  const double floor = UnionBoundThreshold(o->detector, static_cast<int>(c.white_noise.size()));
+  auto [rest, motion] = c.ThresholdFor(s.false_event_rate, &extrapolated);
+  rest = std::max(rest, floor);
+  motion = std::max(motion, floor);
   o->detector.change_threshold = rest;
   o->detector.change_threshold_motion = motion;
   std::snprintf(text, sizeof(text),

@@ -22,6 +22,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -136,6 +137,12 @@ void RunEstimate(const Arm& arm, const fs::path& dir, const Config& c, const std
       plot ? "--plots=true" : "--plots=false", covariance_flag};
   args.insert(args.end(), c.flags.begin(), c.flags.end());
   args.insert(args.end(), arm.common_flags.begin(), arm.common_flags.end());
+  // The sensitivity map on the contact runs (the detection_rate_above_level claims).
+  if (std::find(kContactRuns.begin(), kContactRuns.end(), r) != kContactRuns.end()) {
+    args.push_back("--sensitivity=true");
+    args.push_back("--sensitivity_interval=2");
+    args.push_back("--sensitivity_cells=10");
+  }
   RunJob(SOFTDOB_ESTIMATE_BIN, args, dir / ("est_" + c.name + "_" + r + ".log"));
 }
 
@@ -208,6 +215,9 @@ TimeWindows RestingWindows(const MujocoProtocolOptions& o) {
 
 struct Scores {
   Evaluation contacts;      // over the contact runs
+  // True contacts whose force is at least the sensitivity map's worst-direction level at
+  // their point and pre-contact posture, and how many of them were detected / masked.
+  int above_level = 0, above_detected = 0, above_masked = 0;
   int free_events = 0;      // events on contact-free runs after the first settle
   double free_minutes = 0;  // their scored time
   // The same per contact-free run (kFreeRuns' order).
@@ -215,6 +225,33 @@ struct Scores {
   std::vector<double> run_minutes;
   SampleStats moving, resting, all_free;
 };
+
+// The map's worst-direction level for each contact: the map row at the last time at least
+// 0.5 s before its onset (the posture it pushed) and the nearest point of its segment.
+void ScoreAboveLevel(const CsvTable& map, const std::vector<TrueContact>& contacts, const Evaluation& e,
+                     Scores* s) {
+  const Eigen::VectorXd t = map.Column("t"), seg = map.Column("segment"), sp = map.Column("s"),
+                        worst = map.Column("f_worst");
+  for (size_t i = 0; i < contacts.size(); ++i) {
+    const TrueContact& c = contacts[i];
+    double t_map = -1.0;
+    for (Eigen::Index k = 0; k < t.size(); ++k) {
+      if (t[k] <= c.t_on - 0.5) t_map = t[k];
+    }
+    double level = std::numeric_limits<double>::infinity(), best = 2.0;
+    for (Eigen::Index k = 0; k < t.size(); ++k) {
+      if (t[k] != t_map || int(seg[k]) != c.segment) continue;
+      if (std::abs(sp[k] - c.s) < best) {
+        best = std::abs(sp[k] - c.s);
+        level = worst[k];
+      }
+    }
+    if (!(c.force.norm() >= level)) continue;
+    ++s->above_level;
+    s->above_detected += e.matches[i].status == MatchStatus::kDetected;
+    s->above_masked += e.matches[i].status == MatchStatus::kMasked;
+  }
+}
 
 Scores ScoreConfig(const fs::path& dir, const std::string& config, const MujocoProtocolOptions& o,
                    const EvaluationOptions& eo) {
@@ -226,9 +263,10 @@ Scores ScoreConfig(const fs::path& dir, const std::string& config, const MujocoP
     for (int a = 0; a < 3; ++a) f.col(a) = truth.Column("f_ext" + std::to_string(a));
     std::vector<ScoredEvent> events = ReadEvents((est / "events.csv").string());
     if (fs::exists(est / "posterior.csv")) ReadCredibleSets((est / "posterior.csv").string(), &events);
-    const Evaluation e = EvaluateEvents(ReadContacts((dir / (r + "_contacts.csv")).string()), events,
-                                        truth.Column("t"), f, eo);
+    const std::vector<TrueContact> contacts = ReadContacts((dir / (r + "_contacts.csv")).string());
+    const Evaluation e = EvaluateEvents(contacts, events, truth.Column("t"), f, eo);
     Accumulate(e, &s.contacts);
+    if (fs::exists(est / "sensitivity.csv")) ScoreAboveLevel(ReadCsv((est / "sensitivity.csv").string()), contacts, e, &s);
   }
   std::vector<bool> free_mask;
   for (const std::string& r : kFreeRuns) {
@@ -483,6 +521,15 @@ void AddEventClaims(const std::string& arm, const std::string& infix, const std:
                     std::max(1.0, double(s.moving.samples + s.resting.samples));
   out->push_back({p + "detection_rate", "(the paper: 100 % of 12 pole pushes)",
                   e.detection_rate, "1", base + ": a contact is detected when an event of events.csv starts in it (estimation/evaluation.h)."});
+  out->push_back({p + "detection_rate_above_level", "(not in the paper)",
+                  s.above_level > 0 ? double(s.above_detected) / s.above_level : 0.0, "1",
+                  base + ": detected over the " + std::to_string(s.above_level) +
+                      " whose true force is at least the sensitivity map's worst-direction level at their point "
+                      "(softdob_estimate --sensitivity: probability 0.95 within 0.8 s, at the posture 0.5 s before "
+                      "the onset); " + std::to_string(s.above_masked) + " of them masked."});
+  out->push_back({p + "above_level_share", "(not in the paper)",
+                  e.contacts > 0 ? double(s.above_level) / e.contacts : 0.0, "1",
+                  base + ": the share whose force is at least the map's level."});
   out->push_back({p + "masked_contacts", "(not in the paper)", double(e.masked), "count",
                   base + ": contacts inside an event that began before them."});
   out->push_back({p + "delay_s", "(not in the paper)", Median(e.delays), "s",

@@ -315,4 +315,25 @@ std::string EventsPlotScript(const EstimatePlotInput& in) {
   return s.str();
 }
 
+std::string SensitivityPlotScript(const std::filesystem::path& out, double t_first, double t_last,
+                                  double within, double probability) {
+  const std::string csv = "'" + (out / "sensitivity.csv").string() + "'";
+  std::ostringstream s;
+  s << std::setprecision(10) << GnuplotHeader((out / "sensitivity.png").string(), 1000, 500)
+    << "set termoption noenhanced\nset datafile separator ','\nset grid\nset logscale y\n"
+    << "set xlabel 'arc position along the body (segment - 1 + s)'\n"
+    << "set ylabel 'smallest force detected [N]'\nset key top left\n"
+    << "set title 'smallest normal force the change test detects with probability " << probability
+    << " within " << within << " s, at rest (its onset threshold)'\n"
+    << "plot " << csv << " every ::1 using ($1 == " << t_first << " ? $2 - 1 + $3 : 1/0):4 with lines lw 2 "
+    << "lc rgb '#1f77b4' title 'best direction, t = " << t_first << " s', "
+    << csv << " every ::1 using ($1 == " << t_first << " ? $2 - 1 + $3 : 1/0):5 with lines lw 2 dt 2 "
+    << "lc rgb '#1f77b4' title 'worst direction, t = " << t_first << " s', "
+    << csv << " every ::1 using ($1 == " << t_last << " ? $2 - 1 + $3 : 1/0):4 with lines lw 2 "
+    << "lc rgb '#d62728' title 'best direction, t = " << t_last << " s', "
+    << csv << " every ::1 using ($1 == " << t_last << " ? $2 - 1 + $3 : 1/0):5 with lines lw 2 dt 2 "
+    << "lc rgb '#d62728' title 'worst direction, t = " << t_last << " s'\n";
+  return s.str();
+}
+
 }  // namespace softdob

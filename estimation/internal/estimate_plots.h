@@ -60,6 +60,12 @@ std::string EstimatePlotScript(const EstimatePlotInput& in);
 // "" when there are no events.
 std::string EventsPlotScript(const EstimatePlotInput& in);
 
+// OUT/sensitivity.png from OUT/sensitivity.csv (sensitivity.h's table, `times` distinct
+// times): the smallest detectable force along the body (arc position segment - 1 + s), best
+// and worst normal direction, at the first and the last time of the table.
+std::string SensitivityPlotScript(const std::filesystem::path& out, double t_first, double t_last,
+                                  double within, double probability);
+
 }  // namespace softdob
 
 #endif  // SOFTDOB_ESTIMATION_INTERNAL_ESTIMATE_PLOTS_H_

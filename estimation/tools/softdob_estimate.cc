@@ -28,6 +28,7 @@
 #include "estimation/evaluation.h"
 #include "estimation/gains_io.h"
 #include "estimation/input_scales.h"
+#include "estimation/sensitivity.h"
 #include "estimation/internal/estimate_html.h"
 #include "estimation/internal/estimate_plots.h"
 #include "estimation/internal/estimate_report.h"
@@ -125,6 +126,15 @@ DEFINE_double(change_threshold, kDefaults.change_threshold,
 DEFINE_double(release_threshold, kDefaults.release_threshold,
               "Change detector: the release CUSUM's threshold (log-likelihood ratio, > 0): larger ends "
               "events later and splits fewer held contacts.");
+DEFINE_bool(sensitivity, false,
+            "Change detector: write OUT/sensitivity.csv (and sensitivity.png): the smallest force normal to "
+            "the backbone at each body point the test detects with --sensitivity_probability within "
+            "--sensitivity_within s at rest, best and worst direction [N], along the log "
+            "(docs/detection.md).");
+DEFINE_double(sensitivity_interval, 1.0, "The sensitivity map's period along the log [s], > 0.");
+DEFINE_double(sensitivity_within, 0.8, "The sensitivity map's detection time [s], >= 0.2 (the shortest window).");
+DEFINE_double(sensitivity_probability, 0.95, "The sensitivity map's detection probability, in (0, 1).");
+DEFINE_int32(sensitivity_cells, 20, "The sensitivity map's points per segment, >= 1.");
 DEFINE_double(false_alarm_rate, kDefaults.false_alarm_rate,
               "Detector: per-sample probability (in (0, 0.5), dimensionless) that a "
               "contact-free sample exceeds the ON threshold chi2_{1-rate}(nq). NOT the rate "
@@ -397,6 +407,25 @@ void WriteInference(const Estimator& est, const std::filesystem::path& out) {
            LocalisationHistoryTable(est.events()));
 }
 
+// OUT/sensitivity.csv and .png (sensitivity.h) with --sensitivity; returns the file names.
+std::string WriteSensitivity(const Estimator& est, const MotionLog& log, const EstimateCsvLayout& layout,
+                             const Eigen::MatrixXd& table, const std::filesystem::path& out) {
+  if (!FLAGS_sensitivity) return "";
+  if (FLAGS_sensitivity_cells < 1) throw InputError("", 0, "--sensitivity_cells", "must be >= 1");
+  const auto& cols = layout.columns();
+  const Eigen::Index g = std::find(cols.begin(), cols.end(), "gamma") - cols.begin();
+  const Eigen::MatrixXd map = SensitivityTable(est, log.t, log.q, table.col(g), FLAGS_sensitivity_interval,
+                                               FLAGS_sensitivity_within, FLAGS_sensitivity_probability,
+                                               FLAGS_sensitivity_cells);
+  WriteCsv((out / "sensitivity.csv").string(), SensitivityColumns(), map);
+  if (FLAGS_plots && GnuplotAvailable() && map.rows() > 0) {
+    RunGnuplot((out / "sensitivity.png").string(),
+               SensitivityPlotScript(out, map(0, 0), map(map.rows() - 1, 0), FLAGS_sensitivity_within,
+                                     FLAGS_sensitivity_probability));
+  }
+  return ", sensitivity.csv";
+}
+
 // OUT/localised_force.csv (estimate_plots.h) when an event was localised; its table.
 Eigen::MatrixXd WriteLocalisedForce(const Estimator& est, const MotionLog& log,
                                     const Eigen::MatrixXd& tau_hat, const std::filesystem::path& out) {
@@ -515,6 +544,7 @@ int Run() {
   WriteFileAtomic((out / "summary.json").string(), j.dump(2) + "\n");
 
   WriteInference(est, out);
+  const std::string sensitivity = WriteSensitivity(est, log, layout, table, out);
   const Eigen::MatrixXd localised_force =
       WriteLocalisedForce(est, log, tau_hat, out);
   const bool plotted = WritePlots(est, log, layout, table, localised_force, contact_list, out);
@@ -528,7 +558,7 @@ int Run() {
                     ? std::string(", contacts.csv (no true contact in the log)")
                     : ", contacts.csv (" + std::to_string(contacts["detected"].get<int>()) + " of " +
                           std::to_string(contacts["contacts"].get<int>()) + " detected)")
-            << (est.detector() && options.localise ? ", posterior.csv, localisation_history.csv" : "")
+            << (est.detector() && options.localise ? ", posterior.csv, localisation_history.csv" : "") << sensitivity
             << (localised_force.rows() > 0 ? ", localised_force.csv" : "")
             << (plotted ? ", estimate.png" + std::string(est.events().empty() ? "" : ", events.png")
                         : " (no plot)")

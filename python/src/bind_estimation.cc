@@ -6,6 +6,7 @@
 #include "estimation/estimator.h"
 #include "estimation/estimator_io.h"
 #include "estimation/estimator_settings.h"
+#include "estimation/sensitivity.h"
 #include "estimation/internal/estimate_report.h"
 #include "python/internal/bindings.h"
 
@@ -130,6 +131,19 @@ class PyEstimator {
   }
 
   // posterior.csv and localisation_history.csv of the events so far (estimator_io.h).
+  // The sensitivity map (sensitivity.h) at posture q and gain gamma (default: gamma0).
+  py::dict Sensitivity(const RowArray& q, double gamma, double within, double probability, int cells) const {
+    CheckVectorSize(q, "q", model_.nq());
+    if (cells < 1) throw py::value_error("cells must be >= 1");
+    const double g = gamma > 0.0 ? gamma : options_.gamma0;
+    Eigen::MatrixXd Q(1, model_.nq());
+    std::copy(q.data(), q.data() + model_.nq(), Q.data());
+    py::dict d;
+    d["columns"] = SensitivityColumns();
+    d["table"] = SensitivityTable(*est_, Eigen::VectorXd::Zero(1), Q, Eigen::VectorXd::Constant(1, g), 1.0, within,
+                                  probability, cells);
+    return d;
+  }
   py::dict Posterior() const {
     py::dict d;
     d["columns"] = PosteriorTableColumns();
@@ -293,6 +307,10 @@ void BindEstimation(py::module_& m) {
       .def("events_list", &PyEstimator::EventsList, "The events as dicts of events.csv's columns.")
       .def("posterior", &PyEstimator::Posterior,
            "dict columns, table: posterior.csv's (each localised event's posterior cells, credible set).")
+      .def("sensitivity", &PyEstimator::Sensitivity, py::arg("q"), py::arg("gamma") = 0.0, py::arg("within") = 0.8,
+           py::arg("probability") = 0.95, py::arg("cells") = 20,
+           "dict columns, table: the sensitivity map at posture q (softdob_estimate --sensitivity's rows, t = 0): "
+           "the smallest normal force [N] the change test detects with `probability` within `within` s at rest.")
       .def("localisation_history", &PyEstimator::LocalisationHistory,
            "dict columns, table: localisation_history.csv's (provisional, refined, final localisations).")
       .def_property_readonly("calibration_summary_json", &PyEstimator::CalibrationSummary,

@@ -91,6 +91,28 @@ def test_streaming_updates_equal_the_batch_run(golden):
     assert closed == list(range(len(closed))) and closed  # events close in order, at least one
 
 
+def test_sensitivity_is_the_clis_first_row(golden, tmp_path):
+    """est.sensitivity(q) at the log's first posture and gain is softdob_estimate
+    --sensitivity's first map (t = 0), and the worst direction never needs less force than
+    the best. Catches another threshold, covariance or gain behind the binding."""
+    settings = settings_of("learned_pole", golden)
+    model = softdob.Model.load(str(golden / "model.yaml"))
+    log = softdob.read_log(model, str(golden / "pole.csv"))
+    est = make_estimator(model, settings)
+    cli = tmp_path / "cli"
+    run_cli("softdob_estimate", f"--model={golden}/model.yaml", f"--log={golden}/pole.csv",
+            *[flag(k, v) for k, v in settings.items()], f"--out={cli}", "--plots=false", "--report=false",
+            "--sensitivity=true", "--sensitivity_cells=5")
+    want = np.loadtxt(cli / "sensitivity.csv", delimiter=",", skiprows=1, ndmin=2)
+    first = want[want[:, 0] == want[0, 0]]
+    gamma = np.loadtxt(cli / "estimate.csv", delimiter=",", skiprows=1, max_rows=1,
+                       usecols=[est.columns.index("gamma")])
+    got = est.sensitivity(log["q"][0], gamma=float(gamma), cells=5)
+    assert got["columns"] == ["t", "segment", "s", "f_best", "f_worst"]
+    np.testing.assert_allclose(got["table"][:, 1:], first[:, 1:], rtol=1e-12)
+    assert np.all(got["table"][:, 4] >= got["table"][:, 3])
+
+
 def test_posterior_and_history_are_the_clis_files(golden, tmp_path):
     """est.posterior() and est.localisation_history() are posterior.csv and
     localisation_history.csv of the same run (the golden CLI output, to its 17 digits), and

@@ -15,6 +15,7 @@ add_dependencies(estimation_tune_cli_test softdob_tune softdob_estimate softdob_
 # Issue 8: contact detection, the estimate's covariance, localisation.
 softdob_add_test(estimation_detection_test SOURCES detection_test.cc DEPS softdob::estimation)
 softdob_add_test(estimation_change_test_test SOURCES change_test_test.cc DEPS softdob::estimation)
+softdob_add_test(estimation_sensitivity_test SOURCES sensitivity_test.cc DEPS softdob::estimation)
 softdob_add_test(estimation_localisation_test SOURCES localisation_test.cc DEPS softdob::estimation)
 # Contact inference (grid posterior, credible sets, model-error calibration) and the contact load
 # (the observer inverted, plateau against baseline, its noise covariance).

@@ -162,26 +162,21 @@ TEST(ChangeTest, ThresholdForInterpolatesCountsAndExtrapolatesTheirTail) {
   EXPECT_GT(motion, 50.0);
 }
 
-// The load model's fit recovers known non-negative coefficients.
-TEST(ChangeTest, FitLoadModelRecoversKnownCoefficients) {
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> U(0.0, 1.0);
+// The load model's fit: the mean excess per coordinate, clipped at 0.
+TEST(ChangeTest, FitLoadModelIsTheMeanExcessClippedAtZero) {
   std::vector<LoadModelRow> rows;
   for (int r = 0; r < 400; ++r) {
     LoadModelRow row;
-    row.features << 1.0, U(rng), U(rng) * 0.1, U(rng) * 1e4;
+    row.features << 1.0;
     row.excess.resize(2);
-    row.excess[0] = 2.0 + 3.0 * row.features[1] + 1e-3 * row.features[3];
-    row.excess[1] = 5.0 * row.features[2];
+    row.excess[0] = 2.0 + (r % 2 ? 1.0 : -1.0);
+    row.excess[1] = -3.0 + (r % 2 ? 1.0 : -1.0);  // noise larger than predicted: no negative variance
     rows.push_back(row);
   }
   const Eigen::MatrixXd m = FitLoadModel(rows, 2);
   EXPECT_NEAR(m(0, 0), 2.0, 1e-9);
-  EXPECT_NEAR(m(0, 1), 3.0, 1e-9);
-  EXPECT_NEAR(m(0, 2), 0.0, 1e-9);
-  EXPECT_NEAR(m(0, 3), 1e-3, 1e-12);
-  EXPECT_NEAR(m(1, 2), 5.0, 1e-9);
-  EXPECT_NEAR(m(1, 0), 0.0, 1e-9);
+  EXPECT_EQ(m(1, 0), 0.0);
+  EXPECT_EQ(FitLoadModel({rows.begin(), rows.begin() + 5}, 2).norm(), 0.0);  // under 10 rows
 }
 
 // covariance.json keeps the calibration: written and read back, the same counts.
@@ -196,7 +191,7 @@ TEST(ChangeTest, CovarianceFileKeepsTheCalibration) {
   m.change.minutes = 4.0;
   m.change.motion_minutes = 1.5;
   m.change.white_noise = Eigen::Vector3d(1e-5, 2e-5, 3e-5);
-  m.change.load_model = Eigen::MatrixXd::Constant(kNq, 4, 0.5);
+  m.change.load_model = Eigen::MatrixXd::Constant(kNq, 1, 0.5);
   m.change.inputs = 6;
   const std::string path = ::testing::TempDir() + "/change_cov.json";
   {
