@@ -38,15 +38,22 @@ def goal(metric, arm):
     n = NQ[arm]
     return {
         "false_alarm_rate": ((0.005, 0.02), "within [0.5 %, 2 %] for the nominal 1 %"),
-        "false_events_per_min": ((0, 1), "<= 1 false event per minute of contact-free motion"),
+        "false_events_per_min": ((0.5, 2), "within a factor 2 of the --false_event_rate set (1 per minute)"),
+        "false_events_per_min_holds": ((0.5, 2), "within a factor 2 of the rate set (1 per minute)"),
+        "false_events_per_min_motion": ((0.5, 2), "within a factor 2 of the rate set (1 per minute)"),
+        "false_events_per_min_fast_motion": ((0.5, 2), "within a factor 2 of the rate set, on motion twice as fast"),
+        "false_events_per_min_table_no_contact": ((0.5, 2), "within a factor 2 of the rate set (1 per minute)"),
+        "free_time_in_events_share": ((0, 0.05), "<= 5 % of the contact-free time inside an event"),
+        "detection_rate_above_level": ((0.95, 1), ">= 0.95 over the contacts above the sensitivity map's level"),
+        "end_latency_s": ((0, 0.3), "the release decided within 0.3 s of the end it dates"),
         "nees_moving": ((0.5 * n, 2 * n), f"[0.5, 2] x nq = {n}"),
         "nees_resting": ((0.5 * n, 2 * n), f"[0.5, 2] x nq = {n}"),
         "detection_rate": ((0.95, 1), ">= 0.95"),
         "masked_contacts": ((0, 0), "no masked contact"),
-        "delay_s": ((0, 0.5), "median delay <= 0.5 s"),
+        "delay_s": ((0, 0.4), "median delay <= 0.4 s"),
         "segment_accuracy": ((0.9, 1), ">= 0.9"),
         "arc_error": ((0, 0.1), "median arc error <= 0.1 segment lengths"),
-        "duration_error_s": ((0, 0.5), "median <= 0.5 s"),
+        "duration_error_s": ((0, 0.3), "median |t_end - t_off| <= 0.3 s"),
         "force_ratio_median": ((0.85, 1.15), "within [0.85, 1.15]"),
         "direction_cosine_median": ((0.95, 1), ">= 0.95"),
         "force_ratio_within": ((0.8, 1), ">= 80 % of the pushes with a force ratio in [0.67, 1.5]"),
@@ -67,7 +74,8 @@ def margin(metric, v, quick):
     wider for counts and rates a posture set moves (a tenth in a rate over 30-40 pushes),
     and 1.5x wider in --quick (one seed, a third of the pushes)."""
     w = 1.5 if quick else 1.0
-    if metric in ("detection_rate", "segment_accuracy", "direction_cosine_median", "force_ratio_within",
+    if metric in ("detection_rate", "detection_rate_above_level", "above_level_share", "free_time_in_events_share",
+                  "segment_accuracy", "direction_cosine_median", "force_ratio_within",
                   "set_coverage", "one_segment_accuracy", "one_segment_share", "flagged_share"):
         return v - 0.1 * w, min(1, v + 0.1 * w)
     if metric in ("masked_contacts", "unflagged_over_3x"):
@@ -75,7 +83,7 @@ def margin(metric, v, quick):
     if metric == "false_alarm_rate":
         d = max(0.3 * w * v, 0.002)
         return max(0, v - d), v + d
-    if metric == "false_events_per_min":
+    if metric.startswith("false_events_per_min"):
         d = max(0.3 * w * v, 0.3)
         return max(0, v - d), v + d
     if metric == "gp_gate_open_fraction" or metric == "gp_gate_open_fraction_rich":

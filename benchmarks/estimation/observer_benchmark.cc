@@ -11,6 +11,7 @@
 
 #include "estimation/algorithm1.h"
 #include "estimation/cartesian_force.h"
+#include "estimation/contact_detector.h"
 #include "estimation/disturbance_observer.h"
 #include "estimation/quasi_static_plant.h"
 #include "problems/dynamics.h"
@@ -132,6 +133,39 @@ void BM_CartesianMap(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_CartesianMap)->Arg(3)->Arg(6)->Arg(12)->Arg(30);
+
+// ContactDetector::Update per sample for n segments (nq = 3 n, nu = 4 n: a chamber arm
+// that elongates), the threshold test against the change test, on a contact-free stream
+// of noise (the change test's onset GLR runs at every 5th sample, the 0.05 s block).
+void BM_DetectorUpdate(benchmark::State& state, DetectionMethod method) {
+  const int n = static_cast<int>(state.range(0)), nq = 3 * n, nu = 4 * n;
+  DetectorOptions o;
+  o.method = method;
+  o.inputs = method == DetectionMethod::kChange ? nu : 0;
+  o.white_noise = Eigen::VectorXd::Constant(nq, 1e-6);
+  o.load_model = Eigen::MatrixXd::Constant(nq, 1, 1e-6);
+  ContactDetector d(nq, o);
+  const Eigen::MatrixXd cov = 1e-4 * Eigen::MatrixXd::Identity(nq, nq), noise = 0.5 * cov;
+  std::vector<Eigen::VectorXd> taus = Trajectory(nq, 64);
+  for (Eigen::VectorXd& v : taus) v *= 1e-3;  // [N]: noise-sized, no event
+  const Eigen::VectorXd q = Eigen::VectorXd::Zero(nq), u = Eigen::VectorXd::Zero(nu);
+  double t = 0.0;
+  int k = 0;
+  for (auto _ : state) {
+    k = (k + 1) & 63;
+    t += 0.01;
+    if (method == DetectionMethod::kChange) {
+      benchmark::DoNotOptimize(d.Update(t, q, u, taus[k], cov, noise, 2.0));
+    } else {
+      benchmark::DoNotOptimize(d.Update(t, q, taus[k], cov, noise, 2.0));
+    }
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+void BM_DetectorUpdateThreshold(benchmark::State& state) { BM_DetectorUpdate(state, DetectionMethod::kThreshold); }
+void BM_DetectorUpdateChange(benchmark::State& state) { BM_DetectorUpdate(state, DetectionMethod::kChange); }
+BENCHMARK(BM_DetectorUpdateThreshold)->Arg(3)->Arg(30);
+BENCHMARK(BM_DetectorUpdateChange)->Arg(3)->Arg(30);
 
 }  // namespace
 }  // namespace softdob

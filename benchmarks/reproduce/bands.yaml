@@ -261,59 +261,557 @@ theorem3.variance_ratio:
 # counts of 16-44 contacts and the per-posture biases; the real-time factor has the goal.
 
 # --- heldout (claims_heldout.cc): the MuJoCo twins; generated from the full and --quick runs by scripts/heldout_bands.py (the rule in its docstring and this file's header) ---
-heldout.paper_arm.arc_error:
-  full: [0.0, 0.1713]
-  quick: [0.0, 0.2164]
+heldout.mini_arm.above_level_share:
+  full: [0.749, 0.949]
+  quick: [0.7875, 1.0]
+  why: "measured, no goal: 0.849 (full, mean over the evaluation seeds) / 0.9375 (quick); value +- margin"
+heldout.mini_arm.arc_error:
+  full: [0.0, 0.1]
+  quick: [0.0, 0.5065]
   goal: [0.0, 0.1]
-  why: "goal median arc error <= 0.1 segment lengths; full 0.1318 (mean over the evaluation seeds, goal not met), quick 0.1492 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
-heldout.paper_arm.contact_model_error:
-  full: [0.007521, 0.01397]
-  quick: [0.01412, 0.03722]
-  why: "measured, no goal: 0.01074 (full, mean over the evaluation seeds) / 0.02567 (quick); value +- margin"
-heldout.paper_arm.delay_s:
-  full: [0.0, 0.5]
-  quick: [0.0, 0.7903]
-  goal: [0.0, 0.5]
-  why: "goal median delay <= 0.5 s; full 0.4467 (mean over the evaluation seeds, goal met), quick 0.545 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
-heldout.paper_arm.detection_rate:
-  full: [0.8463, 1.0]
+  why: "goal median arc error <= 0.1 segment lengths; full 0.0904 (mean over the evaluation seeds, goal met), quick 0.3493 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.contact_model_error:
+  full: [0.0, 0.0]
+  quick: [0.02108, 0.05557]
+  why: "measured, no goal: 0 (full, mean over the evaluation seeds) / 0.03833 (quick); value +- margin"
+heldout.mini_arm.delay_s:
+  full: [0.0, 0.4]
+  quick: [0.0, 0.4]
+  goal: [0.0, 0.4]
+  why: "goal median delay <= 0.4 s; full 0.2133 (mean over the evaluation seeds, goal met), quick 0.24 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.detection_rate:
+  full: [0.4626, 1.0]
+  quick: [0.4125, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95; full 0.5626 (mean over the evaluation seeds, goal not met), quick 0.5625 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.detection_rate_above_level:
+  full: [0.4594, 1.0]
+  quick: [0.45, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95 over the contacts above the sensitivity map's level; full 0.5594 (mean over the evaluation seeds, goal not met), quick 0.6 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.direction_cosine_median:
+  full: [0.95, 1.0]
   quick: [0.95, 1.0]
   goal: [0.95, 1.0]
-  why: "goal >= 0.95; full 0.9463 (mean over the evaluation seeds, goal not met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.95; full 0.9955 (mean over the evaluation seeds, goal met), quick 0.9989 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.duration_error_s:
+  full: [0.0, 0.3]
+  quick: [0.0, 0.3]
+  goal: [0.0, 0.3]
+  why: "goal median |t_end - t_off| <= 0.3 s; full 0.05833 (mean over the evaluation seeds, goal met), quick 0.05 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.end_latency_s:
+  full: [0.0, 0.3]
+  quick: [0.0, 0.3]
+  goal: [0.0, 0.3]
+  why: "goal the release decided within 0.3 s of the end it dates; full 0.06667 (mean over the evaluation seeds, goal met), quick 0.05 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.false_alarm_rate:
+  full: [0.005, 0.0416]
+  quick: [0.005, 0.02917]
+  goal: [0.005, 0.02]
+  why: "goal within [0.5 %, 2 %] for the nominal 1 %; full 0.032 (mean over the evaluation seeds, goal not met), quick 0.02012 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.false_events_per_min:
+  full: [0.5, 2.629]
+  quick: [0.5, 3.702]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the --false_event_rate set (1 per minute); full 2.022 (mean over the evaluation seeds, goal not met), quick 2.553 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.false_events_per_min_fast_motion:
+  full: [0.5, 2.0]
+  quick: [0.5, 4.35]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set, on motion twice as fast; full 2 (mean over the evaluation seeds, goal met), quick 3 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.false_events_per_min_holds:
+  full: [0.5, 3.25]
+  quick: [0.5, 3.625]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 2.5 (mean over the evaluation seeds, goal not met), quick 2.5 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.false_events_per_min_motion:
+  full: [0.5, 2.0]
+  quick: [0.5, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 1.5 (mean over the evaluation seeds, goal met), quick 2 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.false_events_per_min_table_no_contact:
+  full: [0.5, 3.9]
+  quick: [0.5, 4.35]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 3 (mean over the evaluation seeds, goal not met), quick 3 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.flagged_share:
+  full: [0.4516, 0.6516]
+  quick: [0.85, 1.0]
+  why: "measured, no goal: 0.5516 (full, mean over the evaluation seeds) / 1 (quick); value +- margin"
+heldout.mini_arm.force_ratio_median:
+  full: [0.85, 1.15]
+  quick: [0.7544, 1.989]
+  goal: [0.85, 1.15]
+  why: "goal within [0.85, 1.15]; full 0.9849 (mean over the evaluation seeds, goal met), quick 1.372 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.force_ratio_within:
+  full: [0.5363, 1.0]
+  quick: [0.2786, 1.0]
+  goal: [0.8, 1.0]
+  why: "goal >= 80 % of the pushes with a force ratio in [0.67, 1.5]; full 0.6363 (mean over the evaluation seeds, goal not met), quick 0.4286 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.free_time_in_events_share:
+  full: [0.0, 0.2125]
+  quick: [-0.08128, 0.2187]
+  goal: [0.0, 0.05]
+  why: "goal <= 5 % of the contact-free time inside an event; full 0.1125 (mean over the evaluation seeds, goal not met), quick 0.06872 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.gp_coverage:
+  full: [10.61, 15.91]
+  quick: [8.5, 15.79]
+  why: "measured, no goal: 13.26 (full, mean over the evaluation seeds) / 12.14 (quick); value +- margin"
+heldout.mini_arm.gp_coverage_rich:
+  full: [0.02719, 0.04078]
+  quick: [0.08225, 0.1527]
+  why: "measured, no goal: 0.03398 (full, mean over the evaluation seeds) / 0.1175 (quick); value +- margin"
+heldout.mini_arm.gp_error_insample_reduction:
+  full: [10.0, .inf]
+  quick: [10.0, .inf]
+  goal: [10.0, .inf]
+  why: "goal in-sample reduction >= 10x; full 13.69 (mean over the evaluation seeds, goal met), quick 13.69 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.gp_error_ratio:
+  full: [0.0, 1.1]
+  quick: [0.0, 1.1]
+  goal: [0.0, 1.1]
+  why: "goal <= 1.1 with the paper's 9 holds (a guard: 1 while the gate is closed); full 1 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.gp_error_ratio_rich:
+  full: [0.0, 0.5]
+  quick: [0.0, 1.252]
+  goal: [0.0, 0.5]
+  why: "goal <= 0.5 after the richer training protocol; full 0.1039 (mean over the evaluation seeds, goal met), quick 0.9634 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.gp_error_with:
+  full: [0.1898, 0.2847]
+  quick: [0.134, 0.2488]
+  why: "measured, no goal: 0.2373 (full, mean over the evaluation seeds) / 0.1914 (quick); value +- margin"
+heldout.mini_arm.gp_error_without:
+  full: [0.1898, 0.2847]
+  quick: [0.134, 0.2488]
+  why: "measured, no goal: 0.2373 (full, mean over the evaluation seeds) / 0.1914 (quick); value +- margin"
+heldout.mini_arm.gp_error_worst_hold_ratio:
+  full: [0.0, 1.1]
+  quick: [0.0, 1.1]
+  goal: [0.0, 1.1]
+  why: "goal <= 1.1 at every held-out posture; full 1 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.gp_error_worst_hold_ratio_rich:
+  full: [0.0, 1.1]
+  quick: [0.0, 1.76]
+  goal: [0.0, 1.1]
+  why: "goal no held-out posture above 1.1; full 0.4409 (mean over the evaluation seeds, goal met), quick 1.354 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.gp_gate_open_fraction:
+  full: [0.0, 0.02]
+  quick: [0.0, 0.02]
+  why: "measured, no goal: 0 (full, mean over the evaluation seeds) / 0 (quick); value +- margin"
+heldout.mini_arm.gp_gate_open_fraction_rich:
+  full: [0.9, 1.0]
+  quick: [0.7083, 0.9583]
+  why: "measured, no goal: 1 (full, mean over the evaluation seeds) / 0.8333 (quick); value +- margin"
+heldout.mini_arm.masked_contacts:
+  full: [0.0, 17.67]
+  quick: [0.0, 8.0]
+  goal: [0.0, 0.0]
+  why: "goal no masked contact; full 14.67 (mean over the evaluation seeds, goal not met), quick 5 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.momentum.above_level_share:
+  full: [0.7569, 0.9569]
+  quick: [0.7875, 1.0]
+  why: "measured, no goal: 0.8569 (full, mean over the evaluation seeds) / 0.9375 (quick); value +- margin"
+heldout.mini_arm.momentum.arc_error:
+  full: [0.0, 0.1657]
+  quick: [0.0, 0.2864]
+  goal: [0.0, 0.1]
+  why: "goal median arc error <= 0.1 segment lengths; full 0.1274 (mean over the evaluation seeds, goal not met), quick 0.1975 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.momentum.contact_model_error:
+  full: [0.004139, 0.007687]
+  quick: [0.01532, 0.04038]
+  why: "measured, no goal: 0.005913 (full, mean over the evaluation seeds) / 0.02785 (quick); value +- margin"
+heldout.mini_arm.momentum.delay_s:
+  full: [0.0, 0.4]
+  quick: [0.0, 0.4]
+  goal: [0.0, 0.4]
+  why: "goal median delay <= 0.4 s; full 0.1633 (mean over the evaluation seeds, goal met), quick 0.14 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.momentum.detection_rate:
+  full: [0.4486, 1.0]
+  quick: [0.5375, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95; full 0.5486 (mean over the evaluation seeds, goal not met), quick 0.6875 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.momentum.detection_rate_above_level:
+  full: [0.4204, 1.0]
+  quick: [0.5833, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95 over the contacts above the sensitivity map's level; full 0.5204 (mean over the evaluation seeds, goal not met), quick 0.7333 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.momentum.direction_cosine_median:
+  full: [0.95, 1.0]
+  quick: [0.95, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95; full 0.9937 (mean over the evaluation seeds, goal met), quick 0.9947 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.momentum.duration_error_s:
+  full: [0.0, 0.598]
+  quick: [0.0, 0.6235]
+  goal: [0.0, 0.3]
+  why: "goal median |t_end - t_off| <= 0.3 s; full 0.46 (mean over the evaluation seeds, goal not met), quick 0.43 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.momentum.end_latency_s:
+  full: [0.0, 0.3]
+  quick: [0.0, 0.3]
+  goal: [0.0, 0.3]
+  why: "goal the release decided within 0.3 s of the end it dates; full 0.05 (mean over the evaluation seeds, goal met), quick 0.045 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.momentum.false_alarm_rate:
+  full: [0.005, 0.04555]
+  quick: [0.005, 0.1695]
+  goal: [0.005, 0.02]
+  why: "goal within [0.5 %, 2 %] for the nominal 1 %; full 0.03504 (mean over the evaluation seeds, goal not met), quick 0.1169 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.momentum.false_events_per_min:
+  full: [0.5, 2.994]
+  quick: [0.5, 4.165]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the --false_event_rate set (1 per minute); full 2.303 (mean over the evaluation seeds, goal not met), quick 2.872 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.momentum.false_events_per_min_fast_motion:
+  full: [0.5, 2.0]
+  quick: [0.5, 4.35]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set, on motion twice as fast; full 1.167 (mean over the evaluation seeds, goal met), quick 3 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.momentum.false_events_per_min_holds:
+  full: [0.5, 5.417]
+  quick: [0.5, 5.438]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 4.167 (mean over the evaluation seeds, goal not met), quick 3.75 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.momentum.false_events_per_min_motion:
+  full: [0.5, 2.0]
+  quick: [0.5, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 1.833 (mean over the evaluation seeds, goal met), quick 2 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.momentum.false_events_per_min_table_no_contact:
+  full: [0.5, 3.9]
+  quick: [0.5, 4.35]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 3 (mean over the evaluation seeds, goal not met), quick 3 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.momentum.flagged_share:
+  full: [0.5274, 0.7274]
+  quick: [0.7591, 1.0]
+  why: "measured, no goal: 0.6274 (full, mean over the evaluation seeds) / 0.9091 (quick); value +- margin"
+heldout.mini_arm.momentum.force_ratio_median:
+  full: [0.85, 1.15]
+  quick: [0.85, 1.15]
+  goal: [0.85, 1.15]
+  why: "goal within [0.85, 1.15]; full 0.9662 (mean over the evaluation seeds, goal met), quick 1.014 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.momentum.force_ratio_within:
+  full: [0.4169, 1.0]
+  quick: [0.5643, 1.0]
+  goal: [0.8, 1.0]
+  why: "goal >= 80 % of the pushes with a force ratio in [0.67, 1.5]; full 0.5169 (mean over the evaluation seeds, goal not met), quick 0.7143 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.momentum.free_time_in_events_share:
+  full: [0.0, 0.2394]
+  quick: [0.0, 0.3565]
+  goal: [0.0, 0.05]
+  why: "goal <= 5 % of the contact-free time inside an event; full 0.1394 (mean over the evaluation seeds, goal not met), quick 0.2065 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.momentum.masked_contacts:
+  full: [0.0, 20.67]
+  quick: [0.0, 7.0]
+  goal: [0.0, 0.0]
+  why: "goal no masked contact; full 17.67 (mean over the evaluation seeds, goal not met), quick 4 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.momentum.nees_moving:
+  full: [6.0, 24.0]
+  quick: [6.0, 24.0]
+  goal: [6.0, 24.0]
+  why: "goal [0.5, 2] x nq = 12; full 13.53 (mean over the evaluation seeds, goal met), quick 17.92 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.momentum.nees_resting:
+  full: [6.0, 24.0]
+  quick: [6.0, 24.0]
+  goal: [6.0, 24.0]
+  why: "goal [0.5, 2] x nq = 12; full 15.78 (mean over the evaluation seeds, goal met), quick 17.17 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.momentum.one_segment_accuracy:
+  full: [0.9, 1.0]
+  quick: [0.9, 1.0]
+  goal: [0.9, 1.0]
+  why: "goal >= 0.9 over the pushes whose credible set lies in one segment; full 1 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.momentum.one_segment_share:
+  full: [0.3319, 0.5319]
+  quick: [0.3045, 0.6045]
+  why: "measured, no goal: 0.4319 (full, mean over the evaluation seeds) / 0.4545 (quick); value +- margin"
+heldout.mini_arm.momentum.segment_accuracy:
+  full: [0.5504, 1.0]
+  quick: [0.5773, 1.0]
+  goal: [0.9, 1.0]
+  why: "goal >= 0.9; full 0.6504 (mean over the evaluation seeds, goal not met), quick 0.7273 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.momentum.set_coverage:
+  full: [0.6964, 0.95]
+  quick: [0.85, 0.95]
+  goal: [0.85, 0.95]
+  why: "goal the true point in the 90 % credible set for 85-95 % of pushes; full 0.7964 (mean over the evaluation seeds, goal not met), quick 0.9091 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.momentum.set_width_median:
+  full: [0.77, 1.43]
+  quick: [0.5775, 1.523]
+  why: "measured, no goal: 1.1 (full, mean over the evaluation seeds) / 1.05 (quick); value +- margin"
+heldout.mini_arm.momentum.unflagged_over_3x:
+  full: [0.0, 0.0]
+  quick: [0.0, 0.0]
+  goal: [0.0, 0.0]
+  why: "goal no force above 3x the true one on an event not flagged ambiguous; full 0 (mean over the evaluation seeds, goal met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nees_moving:
+  full: [6.0, 24.0]
+  quick: [6.0, 24.0]
+  goal: [6.0, 24.0]
+  why: "goal [0.5, 2] x nq = 12; full 11.29 (mean over the evaluation seeds, goal met), quick 10.86 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nees_resting:
+  full: [6.0, 24.0]
+  quick: [6.0, 24.0]
+  goal: [6.0, 24.0]
+  why: "goal [0.5, 2] x nq = 12; full 10.92 (mean over the evaluation seeds, goal met), quick 10.17 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nominal.above_level_share:
+  full: [0.749, 0.949]
+  quick: [0.7875, 1.0]
+  why: "measured, no goal: 0.849 (full, mean over the evaluation seeds) / 0.9375 (quick); value +- margin"
+heldout.mini_arm.nominal.arc_error:
+  full: [0.0, 0.1]
+  quick: [0.0, 0.432]
+  goal: [0.0, 0.1]
+  why: "goal median arc error <= 0.1 segment lengths; full 0.09179 (mean over the evaluation seeds, goal met), quick 0.2979 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nominal.contact_model_error:
+  full: [0.0, 0.0]
+  quick: [0.06308, 0.1663]
+  why: "measured, no goal: 0 (full, mean over the evaluation seeds) / 0.1147 (quick); value +- margin"
+heldout.mini_arm.nominal.delay_s:
+  full: [0.0, 0.4]
+  quick: [0.0, 0.4]
+  goal: [0.0, 0.4]
+  why: "goal median delay <= 0.4 s; full 0.2133 (mean over the evaluation seeds, goal met), quick 0.24 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nominal.detection_rate:
+  full: [0.4626, 1.0]
+  quick: [0.4125, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95; full 0.5626 (mean over the evaluation seeds, goal not met), quick 0.5625 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nominal.detection_rate_above_level:
+  full: [0.4594, 1.0]
+  quick: [0.45, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95 over the contacts above the sensitivity map's level; full 0.5594 (mean over the evaluation seeds, goal not met), quick 0.6 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nominal.direction_cosine_median:
+  full: [0.95, 1.0]
+  quick: [0.95, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95; full 0.9956 (mean over the evaluation seeds, goal met), quick 0.9994 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nominal.duration_error_s:
+  full: [0.0, 0.3]
+  quick: [0.0, 0.3]
+  goal: [0.0, 0.3]
+  why: "goal median |t_end - t_off| <= 0.3 s; full 0.06167 (mean over the evaluation seeds, goal met), quick 0.05 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nominal.end_latency_s:
+  full: [0.0, 0.3]
+  quick: [0.0, 0.3]
+  goal: [0.0, 0.3]
+  why: "goal the release decided within 0.3 s of the end it dates; full 0.06667 (mean over the evaluation seeds, goal met), quick 0.05 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nominal.false_alarm_rate:
+  full: [0.005, 0.03859]
+  quick: [0.005, 0.1529]
+  goal: [0.005, 0.02]
+  why: "goal within [0.5 %, 2 %] for the nominal 1 %; full 0.02968 (mean over the evaluation seeds, goal not met), quick 0.1055 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nominal.false_events_per_min:
+  full: [0.5, 2.0]
+  quick: [0.5, 3.239]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the --false_event_rate set (1 per minute); full 1.966 (mean over the evaluation seeds, goal met), quick 2.234 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nominal.false_events_per_min_fast_motion:
+  full: [0.5, 2.0]
+  quick: [0.5, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set, on motion twice as fast; full 1.833 (mean over the evaluation seeds, goal met), quick 2 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nominal.false_events_per_min_holds:
+  full: [0.5, 3.25]
+  quick: [0.5, 3.625]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 2.5 (mean over the evaluation seeds, goal not met), quick 2.5 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nominal.false_events_per_min_motion:
+  full: [0.5, 2.0]
+  quick: [0.5, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 1.5 (mean over the evaluation seeds, goal met), quick 2 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nominal.false_events_per_min_table_no_contact:
+  full: [0.5, 3.9]
+  quick: [0.5, 4.35]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 3 (mean over the evaluation seeds, goal not met), quick 3 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nominal.flagged_share:
+  full: [0.4516, 0.6516]
+  quick: [0.85, 1.0]
+  why: "measured, no goal: 0.5516 (full, mean over the evaluation seeds) / 1 (quick); value +- margin"
+heldout.mini_arm.nominal.force_ratio_median:
+  full: [0.85, 1.15]
+  quick: [0.7076, 1.865]
+  goal: [0.85, 1.15]
+  why: "goal within [0.85, 1.15]; full 0.985 (mean over the evaluation seeds, goal met), quick 1.286 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nominal.force_ratio_within:
+  full: [0.5363, 1.0]
+  quick: [0.2786, 1.0]
+  goal: [0.8, 1.0]
+  why: "goal >= 80 % of the pushes with a force ratio in [0.67, 1.5]; full 0.6363 (mean over the evaluation seeds, goal not met), quick 0.4286 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nominal.free_time_in_events_share:
+  full: [0.0, 0.2117]
+  quick: [-0.08128, 0.2187]
+  goal: [0.0, 0.05]
+  why: "goal <= 5 % of the contact-free time inside an event; full 0.1117 (mean over the evaluation seeds, goal not met), quick 0.06872 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nominal.masked_contacts:
+  full: [0.0, 17.67]
+  quick: [0.0, 8.0]
+  goal: [0.0, 0.0]
+  why: "goal no masked contact; full 14.67 (mean over the evaluation seeds, goal not met), quick 5 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nominal.nees_moving:
+  full: [6.0, 24.0]
+  quick: [6.0, 24.0]
+  goal: [6.0, 24.0]
+  why: "goal [0.5, 2] x nq = 12; full 13.24 (mean over the evaluation seeds, goal met), quick 17.34 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nominal.nees_resting:
+  full: [6.0, 24.0]
+  quick: [6.0, 24.0]
+  goal: [6.0, 24.0]
+  why: "goal [0.5, 2] x nq = 12; full 15.65 (mean over the evaluation seeds, goal met), quick 16.99 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nominal.one_segment_accuracy:
+  full: [0.9, 1.0]
+  quick: [-0.15, 1.0]
+  goal: [0.9, 1.0]
+  why: "goal >= 0.9 over the pushes whose credible set lies in one segment; full 0.9744 (mean over the evaluation seeds, goal met), quick 0 (goal not met); where not met the band is the hull of the goal and the value -+ margin; measured 0 in the quick run (no contact-free sample above ON: a conservative covariance), so its band starts at 0; a detector that never fires fails detection_rate's band instead"
+heldout.mini_arm.nominal.one_segment_share:
+  full: [0.4105, 0.6105]
+  quick: [-0.15, 0.15]
+  why: "measured, no goal: 0.5105 (full, mean over the evaluation seeds) / 0 (quick); value +- margin"
+heldout.mini_arm.nominal.segment_accuracy:
+  full: [0.5941, 1.0]
+  quick: [0.2944, 1.0]
+  goal: [0.9, 1.0]
+  why: "goal >= 0.9; full 0.6941 (mean over the evaluation seeds, goal not met), quick 0.4444 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nominal.set_coverage:
+  full: [0.7481, 0.95]
+  quick: [0.85, 1.0]
+  goal: [0.85, 0.95]
+  why: "goal the true point in the 90 % credible set for 85-95 % of pushes; full 0.8481 (mean over the evaluation seeds, goal not met), quick 1 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.nominal.set_width_median:
+  full: [0.3967, 0.7367]
+  quick: [1.21, 3.19]
+  why: "measured, no goal: 0.5667 (full, mean over the evaluation seeds) / 2.2 (quick); value +- margin"
+heldout.mini_arm.nominal.unflagged_over_3x:
+  full: [0.0, 0.0]
+  quick: [0.0, 0.0]
+  goal: [0.0, 0.0]
+  why: "goal no force above 3x the true one on an event not flagged ambiguous; full 0 (mean over the evaluation seeds, goal met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.one_segment_accuracy:
+  full: [0.9, 1.0]
+  quick: [0.9, 1.0]
+  goal: [0.9, 1.0]
+  why: "goal >= 0.9 over the pushes whose credible set lies in one segment; full 0.9744 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.one_segment_share:
+  full: [0.4105, 0.6105]
+  quick: [-0.03889, 0.2611]
+  why: "measured, no goal: 0.5105 (full, mean over the evaluation seeds) / 0.1111 (quick); value +- margin"
+heldout.mini_arm.realtime_factor:
+  full: [10.0, .inf]
+  quick: [10.0, .inf]
+  goal: [10.0, .inf]
+  why: "goal >= 10x real time per CPU second; full 16.56 (mean over the evaluation seeds, goal met), quick 17.64 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.segment_accuracy:
+  full: [0.5941, 1.0]
+  quick: [0.2944, 1.0]
+  goal: [0.9, 1.0]
+  why: "goal >= 0.9; full 0.6941 (mean over the evaluation seeds, goal not met), quick 0.4444 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.set_coverage:
+  full: [0.85, 0.95]
+  quick: [0.85, 0.95]
+  goal: [0.85, 0.95]
+  why: "goal the true point in the 90 % credible set for 85-95 % of pushes; full 0.8871 (mean over the evaluation seeds, goal met), quick 0.8889 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.mini_arm.set_width_median:
+  full: [0.3908, 0.7258]
+  quick: [0.7975, 2.102]
+  why: "measured, no goal: 0.5583 (full, mean over the evaluation seeds) / 1.45 (quick); value +- margin"
+heldout.mini_arm.unflagged_over_3x:
+  full: [0.0, 0.0]
+  quick: [0.0, 0.0]
+  goal: [0.0, 0.0]
+  why: "goal no force above 3x the true one on an event not flagged ambiguous; full 0 (mean over the evaluation seeds, goal met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.above_level_share:
+  full: [0.5998, 0.7998]
+  quick: [0.6, 0.9]
+  why: "measured, no goal: 0.6998 (full, mean over the evaluation seeds) / 0.75 (quick); value +- margin"
+heldout.paper_arm.arc_error:
+  full: [0.0, 0.1]
+  quick: [0.0, 0.1]
+  goal: [0.0, 0.1]
+  why: "goal median arc error <= 0.1 segment lengths; full 0.09007 (mean over the evaluation seeds, goal met), quick 0.0837 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.contact_model_error:
+  full: [0.006061, 0.01126]
+  quick: [0.01422, 0.0375]
+  why: "measured, no goal: 0.008658 (full, mean over the evaluation seeds) / 0.02586 (quick); value +- margin"
+heldout.paper_arm.delay_s:
+  full: [0.0, 0.4]
+  quick: [0.0, 0.58]
+  goal: [0.0, 0.4]
+  why: "goal median delay <= 0.4 s; full 0.28 (mean over the evaluation seeds, goal met), quick 0.4 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.detection_rate:
+  full: [0.6847, 1.0]
+  quick: [0.6, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95; full 0.7847 (mean over the evaluation seeds, goal not met), quick 0.75 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.detection_rate_above_level:
+  full: [0.8005, 1.0]
+  quick: [0.6833, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95 over the contacts above the sensitivity map's level; full 0.9005 (mean over the evaluation seeds, goal not met), quick 0.8333 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.direction_cosine_median:
   full: [0.95, 1.0]
   quick: [0.95, 1.0]
   goal: [0.95, 1.0]
-  why: "goal >= 0.95; full 0.9962 (mean over the evaluation seeds, goal met), quick 0.9979 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.95; full 0.9972 (mean over the evaluation seeds, goal met), quick 0.9897 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.duration_error_s:
-  full: [0.0, 0.5]
-  quick: [0.0, 0.5]
-  goal: [0.0, 0.5]
-  why: "goal median <= 0.5 s; full 0.08428 (mean over the evaluation seeds, goal met), quick 0.08255 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  full: [0.0, 0.3]
+  quick: [0.0, 0.3]
+  goal: [0.0, 0.3]
+  why: "goal median |t_end - t_off| <= 0.3 s; full 0.06833 (mean over the evaluation seeds, goal met), quick 0.255 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.end_latency_s:
+  full: [0.0, 0.3]
+  quick: [0.0, 0.3]
+  goal: [0.0, 0.3]
+  why: "goal the release decided within 0.3 s of the end it dates; full 0.14 (mean over the evaluation seeds, goal met), quick 0.15 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.false_alarm_rate:
   full: [0.005, 0.03923]
   quick: [0.005, 0.03659]
   goal: [0.005, 0.02]
   why: "goal within [0.5 %, 2 %] for the nominal 1 %; full 0.03018 (mean over the evaluation seeds, goal not met), quick 0.02524 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.false_events_per_min:
-  full: [0.0, 5.508]
-  quick: [0.0, 4.078]
-  goal: [0.0, 1.0]
-  why: "goal <= 1 false event per minute of contact-free motion; full 4.237 (mean over the evaluation seeds, goal not met), quick 2.812 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  full: [0.5, 2.0]
+  quick: [0.5, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the --false_event_rate set (1 per minute); full 0.9551 (mean over the evaluation seeds, goal met), quick 0.9574 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.false_events_per_min_fast_motion:
+  full: [0.5, 2.0]
+  quick: [0.5, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set, on motion twice as fast; full 1.167 (mean over the evaluation seeds, goal met), quick 2 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.false_events_per_min_holds:
+  full: [0.05, 2.0]
+  quick: [0.0, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 0.2083 (mean over the evaluation seeds, goal not met), quick 0 (goal not met); where not met the band is the hull of the goal and the value -+ margin; measured 0 in the quick run (no contact-free sample above ON: a conservative covariance), so its band starts at 0; a detector that never fires fails detection_rate's band instead"
+heldout.paper_arm.false_events_per_min_motion:
+  full: [0.5, 2.0]
+  quick: [0.5, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 1.333 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.false_events_per_min_table_no_contact:
+  full: [0.5, 2.0]
+  quick: [0.0, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 1 (mean over the evaluation seeds, goal met), quick 0 (goal not met); where not met the band is the hull of the goal and the value -+ margin; measured 0 in the quick run (no contact-free sample above ON: a conservative covariance), so its band starts at 0; a detector that never fires fails detection_rate's band instead"
 heldout.paper_arm.flagged_share:
-  full: [0.6642, 0.8642]
+  full: [0.5688, 0.7688]
   quick: [0.85, 1.0]
-  why: "measured, no goal: 0.7642 (full, mean over the evaluation seeds) / 1 (quick); value +- margin"
+  why: "measured, no goal: 0.6688 (full, mean over the evaluation seeds) / 1 (quick); value +- margin"
 heldout.paper_arm.force_ratio_median:
   full: [0.85, 1.15]
   quick: [0.85, 1.15]
   goal: [0.85, 1.15]
-  why: "goal within [0.85, 1.15]; full 0.9879 (mean over the evaluation seeds, goal met), quick 0.9255 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal within [0.85, 1.15]; full 0.9993 (mean over the evaluation seeds, goal met), quick 1.013 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.force_ratio_within:
-  full: [0.5359, 1.0]
-  quick: [0.3885, 1.0]
+  full: [0.5598, 1.0]
+  quick: [0.5167, 1.0]
   goal: [0.8, 1.0]
-  why: "goal >= 80 % of the pushes with a force ratio in [0.67, 1.5]; full 0.6359 (mean over the evaluation seeds, goal not met), quick 0.5385 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 80 % of the pushes with a force ratio in [0.67, 1.5]; full 0.6598 (mean over the evaluation seeds, goal not met), quick 0.6667 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.free_time_in_events_share:
+  full: [0.0, 0.05]
+  quick: [-0.02317, 0.2768]
+  goal: [0.0, 0.05]
+  why: "goal <= 5 % of the contact-free time inside an event; full 0.01617 (mean over the evaluation seeds, goal met), quick 0.1268 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.gp_coverage:
   full: [7.207, 10.81]
   quick: [6.069, 11.27]
@@ -364,68 +862,107 @@ heldout.paper_arm.gp_gate_open_fraction_rich:
   quick: [0.8264, 1.0]
   why: "measured, no goal: 0.9972 (full, mean over the evaluation seeds) / 0.9722 (quick); value +- margin"
 heldout.paper_arm.masked_contacts:
-  full: [0.0, 3.667]
-  quick: [0.0, 0.0]
+  full: [0.0, 6.0]
+  quick: [0.0, 5.0]
   goal: [0.0, 0.0]
-  why: "goal no masked contact; full 0.6667 (mean over the evaluation seeds, goal not met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal no masked contact; full 3 (mean over the evaluation seeds, goal not met), quick 2 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.momentum.above_level_share:
+  full: [0.6308, 0.8308]
+  quick: [0.6, 0.9]
+  why: "measured, no goal: 0.7308 (full, mean over the evaluation seeds) / 0.75 (quick); value +- margin"
 heldout.paper_arm.momentum.arc_error:
   full: [0.0, 0.1]
-  quick: [0.0, 0.1]
+  quick: [0.0, 0.1896]
   goal: [0.0, 0.1]
-  why: "goal median arc error <= 0.1 segment lengths; full 0.05658 (mean over the evaluation seeds, goal met), quick 0.06522 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal median arc error <= 0.1 segment lengths; full 0.08997 (mean over the evaluation seeds, goal met), quick 0.1308 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.contact_model_error:
-  full: [0.008138, 0.01511]
-  quick: [0.002584, 0.006813]
-  why: "measured, no goal: 0.01163 (full, mean over the evaluation seeds) / 0.004699 (quick); value +- margin"
+  full: [0.02139, 0.03972]
+  quick: [0.02636, 0.0695]
+  why: "measured, no goal: 0.03055 (full, mean over the evaluation seeds) / 0.04793 (quick); value +- margin"
 heldout.paper_arm.momentum.delay_s:
-  full: [0.0, 0.819]
-  quick: [0.0, 1.102]
-  goal: [0.0, 0.5]
-  why: "goal median delay <= 0.5 s; full 0.63 (mean over the evaluation seeds, goal not met), quick 0.76 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  full: [0.0, 0.4]
+  quick: [0.0, 0.4]
+  goal: [0.0, 0.4]
+  why: "goal median delay <= 0.4 s; full 0.185 (mean over the evaluation seeds, goal met), quick 0.19 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.detection_rate:
-  full: [0.6385, 1.0]
-  quick: [0.6625, 1.0]
+  full: [0.7073, 1.0]
+  quick: [0.725, 1.0]
   goal: [0.95, 1.0]
-  why: "goal >= 0.95; full 0.7385 (mean over the evaluation seeds, goal not met), quick 0.8125 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.95; full 0.8073 (mean over the evaluation seeds, goal not met), quick 0.875 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.momentum.detection_rate_above_level:
+  full: [0.95, 1.0]
+  quick: [0.7667, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95 over the contacts above the sensitivity map's level; full 0.9608 (mean over the evaluation seeds, goal met), quick 0.9167 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.direction_cosine_median:
   full: [0.95, 1.0]
   quick: [0.95, 1.0]
   goal: [0.95, 1.0]
-  why: "goal >= 0.95; full 0.9983 (mean over the evaluation seeds, goal met), quick 0.999 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.95; full 0.9985 (mean over the evaluation seeds, goal met), quick 0.9957 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.duration_error_s:
-  full: [0.0, 0.5]
-  quick: [0.0, 0.5]
-  goal: [0.0, 0.5]
-  why: "goal median <= 0.5 s; full 0.08995 (mean over the evaluation seeds, goal met), quick 0.126 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  full: [0.0, 0.3]
+  quick: [0.0, 0.7323]
+  goal: [0.0, 0.3]
+  why: "goal median |t_end - t_off| <= 0.3 s; full 0.065 (mean over the evaluation seeds, goal met), quick 0.505 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.momentum.end_latency_s:
+  full: [0.0, 0.3]
+  quick: [0.0, 0.3]
+  goal: [0.0, 0.3]
+  why: "goal the release decided within 0.3 s of the end it dates; full 0.04667 (mean over the evaluation seeds, goal met), quick 0.05 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.false_alarm_rate:
   full: [0.0005, 0.02]
   quick: [0.0, 0.02]
   goal: [0.005, 0.02]
   why: "goal within [0.5 %, 2 %] for the nominal 1 %; full 0.001845 (mean over the evaluation seeds, goal not met), quick 0 (goal not met); where not met the band is the hull of the goal and the value -+ margin; measured 0 in the quick run (no contact-free sample above ON: a conservative covariance), so its band starts at 0; a detector that never fires fails detection_rate's band instead"
 heldout.paper_arm.momentum.false_events_per_min:
-  full: [0.0, 1.0]
-  quick: [0.0, 1.0]
-  goal: [0.0, 1.0]
-  why: "goal <= 1 false event per minute of contact-free motion; full 0.2542 (mean over the evaluation seeds, goal met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  full: [0.5, 2.0]
+  quick: [0.5, 3.702]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the --false_event_rate set (1 per minute); full 1.798 (mean over the evaluation seeds, goal met), quick 2.553 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.momentum.false_events_per_min_fast_motion:
+  full: [0.5, 2.0]
+  quick: [0.5, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set, on motion twice as fast; full 1.5 (mean over the evaluation seeds, goal met), quick 2 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.momentum.false_events_per_min_holds:
+  full: [0.5, 3.25]
+  quick: [0.5, 7.25]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 2.5 (mean over the evaluation seeds, goal not met), quick 5 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.momentum.false_events_per_min_motion:
+  full: [0.5, 2.0]
+  quick: [0.5, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 1.667 (mean over the evaluation seeds, goal met), quick 2 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.momentum.false_events_per_min_table_no_contact:
+  full: [0.5, 2.0]
+  quick: [0.0, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 1 (mean over the evaluation seeds, goal met), quick 0 (goal not met); where not met the band is the hull of the goal and the value -+ margin; measured 0 in the quick run (no contact-free sample above ON: a conservative covariance), so its band starts at 0; a detector that never fires fails detection_rate's band instead"
 heldout.paper_arm.momentum.flagged_share:
-  full: [0.402, 0.602]
-  quick: [0.3885, 0.6885]
-  why: "measured, no goal: 0.502 (full, mean over the evaluation seeds) / 0.5385 (quick); value +- margin"
+  full: [0.8696, 1.0]
+  quick: [0.85, 1.0]
+  why: "measured, no goal: 0.9696 (full, mean over the evaluation seeds) / 1 (quick); value +- margin"
 heldout.paper_arm.momentum.force_ratio_median:
   full: [0.85, 1.15]
   quick: [0.85, 1.15]
   goal: [0.85, 1.15]
-  why: "goal within [0.85, 1.15]; full 0.9944 (mean over the evaluation seeds, goal met), quick 1.022 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal within [0.85, 1.15]; full 1.007 (mean over the evaluation seeds, goal met), quick 1.012 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.force_ratio_within:
-  full: [0.6875, 1.0]
-  quick: [0.8, 1.0]
+  full: [0.5384, 1.0]
+  quick: [0.4333, 1.0]
   goal: [0.8, 1.0]
-  why: "goal >= 80 % of the pushes with a force ratio in [0.67, 1.5]; full 0.7875 (mean over the evaluation seeds, goal not met), quick 0.9091 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 80 % of the pushes with a force ratio in [0.67, 1.5]; full 0.6384 (mean over the evaluation seeds, goal not met), quick 0.5833 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.momentum.free_time_in_events_share:
+  full: [-0.04264, 0.1574]
+  quick: [0.0, 0.05]
+  goal: [0.0, 0.05]
+  why: "goal <= 5 % of the contact-free time inside an event; full 0.05736 (mean over the evaluation seeds, goal not met), quick 0.04397 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.masked_contacts:
-  full: [0.0, 3.333]
+  full: [0.0, 4.0]
   quick: [0.0, 0.0]
   goal: [0.0, 0.0]
-  why: "goal no masked contact; full 0.3333 (mean over the evaluation seeds, goal not met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal no masked contact; full 1 (mean over the evaluation seeds, goal not met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.nees_moving:
   full: [4.5, 18.0]
   quick: [4.5, 18.0]
@@ -440,25 +977,25 @@ heldout.paper_arm.momentum.one_segment_accuracy:
   full: [0.9, 1.0]
   quick: [0.9, 1.0]
   goal: [0.9, 1.0]
-  why: "goal >= 0.9 over the pushes whose credible set lies in one segment; full 0.9804 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.9 over the pushes whose credible set lies in one segment; full 0.9251 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.one_segment_share:
-  full: [0.4927, 0.6927]
-  quick: [0.3885, 0.6885]
-  why: "measured, no goal: 0.5927 (full, mean over the evaluation seeds) / 0.5385 (quick); value +- margin"
+  full: [0.3658, 0.5658]
+  quick: [0.2786, 0.5786]
+  why: "measured, no goal: 0.4658 (full, mean over the evaluation seeds) / 0.4286 (quick); value +- margin"
 heldout.paper_arm.momentum.segment_accuracy:
-  full: [0.6913, 1.0]
-  quick: [0.6962, 1.0]
+  full: [0.7056, 1.0]
+  quick: [0.9, 1.0]
   goal: [0.9, 1.0]
-  why: "goal >= 0.9; full 0.7913 (mean over the evaluation seeds, goal not met), quick 0.8462 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.9; full 0.8056 (mean over the evaluation seeds, goal not met), quick 0.9286 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.set_coverage:
-  full: [0.7427, 0.95]
-  quick: [0.6192, 0.95]
+  full: [0.85, 0.95]
+  quick: [0.6357, 0.95]
   goal: [0.85, 0.95]
-  why: "goal the true point in the 90 % credible set for 85-95 % of pushes; full 0.8427 (mean over the evaluation seeds, goal not met), quick 0.7692 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal the true point in the 90 % credible set for 85-95 % of pushes; full 0.8511 (mean over the evaluation seeds, goal met), quick 0.7857 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.momentum.set_width_median:
-  full: [0.1721, 0.3196]
-  quick: [0.11, 0.29]
-  why: "measured, no goal: 0.2458 (full, mean over the evaluation seeds) / 0.2 (quick); value +- margin"
+  full: [0.315, 0.585]
+  quick: [0.3231, 0.8519]
+  why: "measured, no goal: 0.45 (full, mean over the evaluation seeds) / 0.5875 (quick); value +- margin"
 heldout.paper_arm.momentum.unflagged_over_3x:
   full: [0.0, 0.0]
   quick: [0.0, 0.0]
@@ -474,64 +1011,103 @@ heldout.paper_arm.nees_resting:
   quick: [4.5, 18.0]
   goal: [4.5, 18.0]
   why: "goal [0.5, 2] x nq = 9; full 8.288 (mean over the evaluation seeds, goal met), quick 12.3 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.nominal.above_level_share:
+  full: [0.5998, 0.7998]
+  quick: [0.6, 0.9]
+  why: "measured, no goal: 0.6998 (full, mean over the evaluation seeds) / 0.75 (quick); value +- margin"
 heldout.paper_arm.nominal.arc_error:
-  full: [0.0, 0.1396]
-  quick: [0.0, 0.1934]
+  full: [0.0, 0.1]
+  quick: [0.0, 0.1]
   goal: [0.0, 0.1]
-  why: "goal median arc error <= 0.1 segment lengths; full 0.1074 (mean over the evaluation seeds, goal not met), quick 0.1333 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal median arc error <= 0.1 segment lengths; full 0.09695 (mean over the evaluation seeds, goal met), quick 0.05544 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.contact_model_error:
-  full: [0.01515, 0.02813]
-  quick: [0.04289, 0.1131]
-  why: "measured, no goal: 0.02164 (full, mean over the evaluation seeds) / 0.07798 (quick); value +- margin"
+  full: [0.005444, 0.01011]
+  quick: [0.01402, 0.03695]
+  why: "measured, no goal: 0.007777 (full, mean over the evaluation seeds) / 0.02548 (quick); value +- margin"
 heldout.paper_arm.nominal.delay_s:
-  full: [0.0, 0.8342]
-  quick: [0.0, 1.131]
-  goal: [0.0, 0.5]
-  why: "goal median delay <= 0.5 s; full 0.6417 (mean over the evaluation seeds, goal not met), quick 0.78 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  full: [0.0, 0.4]
+  quick: [0.0, 0.58]
+  goal: [0.0, 0.4]
+  why: "goal median delay <= 0.4 s; full 0.28 (mean over the evaluation seeds, goal met), quick 0.4 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.detection_rate:
-  full: [0.6385, 1.0]
-  quick: [0.6625, 1.0]
+  full: [0.6847, 1.0]
+  quick: [0.6, 1.0]
   goal: [0.95, 1.0]
-  why: "goal >= 0.95; full 0.7385 (mean over the evaluation seeds, goal not met), quick 0.8125 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.95; full 0.7847 (mean over the evaluation seeds, goal not met), quick 0.75 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.nominal.detection_rate_above_level:
+  full: [0.8005, 1.0]
+  quick: [0.6833, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95 over the contacts above the sensitivity map's level; full 0.9005 (mean over the evaluation seeds, goal not met), quick 0.8333 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.direction_cosine_median:
   full: [0.95, 1.0]
   quick: [0.95, 1.0]
   goal: [0.95, 1.0]
-  why: "goal >= 0.95; full 0.9973 (mean over the evaluation seeds, goal met), quick 0.9967 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.95; full 0.9975 (mean over the evaluation seeds, goal met), quick 0.9942 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.duration_error_s:
-  full: [0.0, 0.5]
-  quick: [0.0, 0.5]
-  goal: [0.0, 0.5]
-  why: "goal median <= 0.5 s; full 0.09517 (mean over the evaluation seeds, goal met), quick 0.08721 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  full: [0.0, 0.3]
+  quick: [0.0, 0.3]
+  goal: [0.0, 0.3]
+  why: "goal median |t_end - t_off| <= 0.3 s; full 0.07333 (mean over the evaluation seeds, goal met), quick 0.23 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.nominal.end_latency_s:
+  full: [0.0, 0.3]
+  quick: [0.0, 0.3]
+  goal: [0.0, 0.3]
+  why: "goal the release decided within 0.3 s of the end it dates; full 0.1417 (mean over the evaluation seeds, goal met), quick 0.15 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.false_alarm_rate:
   full: [0.0005, 0.02]
   quick: [0.0, 0.02]
   goal: [0.005, 0.02]
   why: "goal within [0.5 %, 2 %] for the nominal 1 %; full 0.001448 (mean over the evaluation seeds, goal not met), quick 0 (goal not met); where not met the band is the hull of the goal and the value -+ margin; measured 0 in the quick run (no contact-free sample above ON: a conservative covariance), so its band starts at 0; a detector that never fires fails detection_rate's band instead"
 heldout.paper_arm.nominal.false_events_per_min:
-  full: [0.0, 1.0]
-  quick: [0.0, 1.0]
-  goal: [0.0, 1.0]
-  why: "goal <= 1 false event per minute of contact-free motion; full 0.1695 (mean over the evaluation seeds, goal met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  full: [0.5, 2.0]
+  quick: [0.5, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the --false_event_rate set (1 per minute); full 0.9551 (mean over the evaluation seeds, goal met), quick 0.9574 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.nominal.false_events_per_min_fast_motion:
+  full: [0.5, 2.0]
+  quick: [0.5, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set, on motion twice as fast; full 1.167 (mean over the evaluation seeds, goal met), quick 2 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.nominal.false_events_per_min_holds:
+  full: [0.05, 2.0]
+  quick: [0.0, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 0.2083 (mean over the evaluation seeds, goal not met), quick 0 (goal not met); where not met the band is the hull of the goal and the value -+ margin; measured 0 in the quick run (no contact-free sample above ON: a conservative covariance), so its band starts at 0; a detector that never fires fails detection_rate's band instead"
+heldout.paper_arm.nominal.false_events_per_min_motion:
+  full: [0.5, 2.0]
+  quick: [0.5, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 1.333 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.nominal.false_events_per_min_table_no_contact:
+  full: [0.5, 2.0]
+  quick: [0.0, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 1 (mean over the evaluation seeds, goal met), quick 0 (goal not met); where not met the band is the hull of the goal and the value -+ margin; measured 0 in the quick run (no contact-free sample above ON: a conservative covariance), so its band starts at 0; a detector that never fires fails detection_rate's band instead"
 heldout.paper_arm.nominal.flagged_share:
-  full: [0.8393, 1.0]
+  full: [0.5394, 0.7394]
   quick: [0.85, 1.0]
-  why: "measured, no goal: 0.9393 (full, mean over the evaluation seeds) / 1 (quick); value +- margin"
+  why: "measured, no goal: 0.6394 (full, mean over the evaluation seeds) / 1 (quick); value +- margin"
 heldout.paper_arm.nominal.force_ratio_median:
   full: [0.85, 1.15]
   quick: [0.85, 1.15]
   goal: [0.85, 1.15]
-  why: "goal within [0.85, 1.15]; full 0.996 (mean over the evaluation seeds, goal met), quick 1.044 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal within [0.85, 1.15]; full 1.001 (mean over the evaluation seeds, goal met), quick 1.005 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.force_ratio_within:
-  full: [0.5706, 1.0]
-  quick: [0.8, 1.0]
+  full: [0.5585, 1.0]
+  quick: [0.6278, 1.0]
   goal: [0.8, 1.0]
-  why: "goal >= 80 % of the pushes with a force ratio in [0.67, 1.5]; full 0.6706 (mean over the evaluation seeds, goal not met), quick 0.9091 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 80 % of the pushes with a force ratio in [0.67, 1.5]; full 0.6585 (mean over the evaluation seeds, goal not met), quick 0.7778 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.paper_arm.nominal.free_time_in_events_share:
+  full: [0.0, 0.05]
+  quick: [-0.02288, 0.2771]
+  goal: [0.0, 0.05]
+  why: "goal <= 5 % of the contact-free time inside an event; full 0.01616 (mean over the evaluation seeds, goal met), quick 0.1271 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.masked_contacts:
-  full: [0.0, 4.667]
-  quick: [0.0, 0.0]
+  full: [0.0, 6.0]
+  quick: [0.0, 5.0]
   goal: [0.0, 0.0]
-  why: "goal no masked contact; full 1.667 (mean over the evaluation seeds, goal not met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal no masked contact; full 3 (mean over the evaluation seeds, goal not met), quick 2 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.nees_moving:
   full: [4.5, 18.0]
   quick: [4.5, 18.0]
@@ -546,116 +1122,155 @@ heldout.paper_arm.nominal.one_segment_accuracy:
   full: [0.9, 1.0]
   quick: [0.9, 1.0]
   goal: [0.9, 1.0]
-  why: "goal >= 0.9 over the pushes whose credible set lies in one segment; full 0.9227 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.9 over the pushes whose credible set lies in one segment; full 0.949 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.one_segment_share:
-  full: [0.4091, 0.6091]
-  quick: [0.08077, 0.3808]
-  why: "measured, no goal: 0.5091 (full, mean over the evaluation seeds) / 0.2308 (quick); value +- margin"
+  full: [0.4161, 0.6161]
+  quick: [0.1833, 0.4833]
+  why: "measured, no goal: 0.5161 (full, mean over the evaluation seeds) / 0.3333 (quick); value +- margin"
 heldout.paper_arm.nominal.segment_accuracy:
-  full: [0.6173, 1.0]
-  quick: [0.6192, 1.0]
+  full: [0.6729, 1.0]
+  quick: [0.6833, 1.0]
   goal: [0.9, 1.0]
-  why: "goal >= 0.9; full 0.7173 (mean over the evaluation seeds, goal not met), quick 0.7692 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.9; full 0.7729 (mean over the evaluation seeds, goal not met), quick 0.8333 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.set_coverage:
-  full: [0.6787, 0.95]
+  full: [0.7024, 0.95]
   quick: [0.85, 0.95]
   goal: [0.85, 0.95]
-  why: "goal the true point in the 90 % credible set for 85-95 % of pushes; full 0.7787 (mean over the evaluation seeds, goal not met), quick 0.9231 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal the true point in the 90 % credible set for 85-95 % of pushes; full 0.8024 (mean over the evaluation seeds, goal not met), quick 0.9167 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.nominal.set_width_median:
-  full: [0.3588, 0.6663]
-  quick: [0.7425, 1.957]
-  why: "measured, no goal: 0.5125 (full, mean over the evaluation seeds) / 1.35 (quick); value +- margin"
+  full: [0.35, 0.65]
+  quick: [0.2613, 0.6888]
+  why: "measured, no goal: 0.5 (full, mean over the evaluation seeds) / 0.475 (quick); value +- margin"
 heldout.paper_arm.nominal.unflagged_over_3x:
-  full: [0.0, 0.0]
+  full: [0.0, 3.333]
   quick: [0.0, 0.0]
   goal: [0.0, 0.0]
-  why: "goal no force above 3x the true one on an event not flagged ambiguous; full 0 (mean over the evaluation seeds, goal met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal no force above 3x the true one on an event not flagged ambiguous; full 0.3333 (mean over the evaluation seeds, goal not met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.one_segment_accuracy:
   full: [0.9, 1.0]
   quick: [0.9, 1.0]
   goal: [0.9, 1.0]
-  why: "goal >= 0.9 over the pushes whose credible set lies in one segment; full 0.9804 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.9 over the pushes whose credible set lies in one segment; full 1 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.one_segment_share:
-  full: [0.2984, 0.4984]
-  quick: [0.1625, 0.4625]
-  why: "measured, no goal: 0.3984 (full, mean over the evaluation seeds) / 0.3125 (quick); value +- margin"
+  full: [0.3879, 0.5879]
+  quick: [0.1833, 0.4833]
+  why: "measured, no goal: 0.4879 (full, mean over the evaluation seeds) / 0.3333 (quick); value +- margin"
 heldout.paper_arm.realtime_factor:
   full: [10.0, .inf]
   quick: [10.0, .inf]
   goal: [10.0, .inf]
-  why: "goal >= 10x real time per CPU second; full 21.64 (mean over the evaluation seeds, goal met), quick 21.66 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 10x real time per CPU second; full 18.64 (mean over the evaluation seeds, goal met), quick 22.02 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.segment_accuracy:
-  full: [0.6317, 1.0]
-  quick: [0.6, 1.0]
+  full: [0.711, 1.0]
+  quick: [0.5167, 1.0]
   goal: [0.9, 1.0]
-  why: "goal >= 0.9; full 0.7317 (mean over the evaluation seeds, goal not met), quick 0.75 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.9; full 0.811 (mean over the evaluation seeds, goal not met), quick 0.6667 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.set_coverage:
   full: [0.85, 0.95]
   quick: [0.85, 0.95]
   goal: [0.85, 0.95]
-  why: "goal the true point in the 90 % credible set for 85-95 % of pushes; full 0.8618 (mean over the evaluation seeds, goal met), quick 0.9375 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal the true point in the 90 % credible set for 85-95 % of pushes; full 0.8625 (mean over the evaluation seeds, goal met), quick 0.9167 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.paper_arm.set_width_median:
-  full: [0.735, 1.365]
-  quick: [0.5431, 1.432]
-  why: "measured, no goal: 1.05 (full, mean over the evaluation seeds) / 0.9875 (quick); value +- margin"
+  full: [0.42, 0.78]
+  quick: [0.2613, 0.6888]
+  why: "measured, no goal: 0.6 (full, mean over the evaluation seeds) / 0.475 (quick); value +- margin"
 heldout.paper_arm.unflagged_over_3x:
-  full: [0.0, 0.0]
+  full: [0.0, 3.333]
   quick: [0.0, 0.0]
   goal: [0.0, 0.0]
-  why: "goal no force above 3x the true one on an event not flagged ambiguous; full 0 (mean over the evaluation seeds, goal met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal no force above 3x the true one on an event not flagged ambiguous; full 0.3333 (mean over the evaluation seeds, goal not met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.above_level_share:
+  full: [0.5977, 0.7977]
+  quick: [0.45, 0.75]
+  why: "measured, no goal: 0.6977 (full, mean over the evaluation seeds) / 0.6 (quick); value +- margin"
 heldout.soft_arm.arc_error:
   full: [0.0, 0.1]
   quick: [0.0, 0.1]
   goal: [0.0, 0.1]
-  why: "goal median arc error <= 0.1 segment lengths; full 0.07678 (mean over the evaluation seeds, goal met), quick 0.07187 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal median arc error <= 0.1 segment lengths; full 0.04351 (mean over the evaluation seeds, goal met), quick 0.06033 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.contact_model_error:
-  full: [0.01165, 0.02163]
-  quick: [0.009651, 0.02544]
-  why: "measured, no goal: 0.01664 (full, mean over the evaluation seeds) / 0.01755 (quick); value +- margin"
+  full: [0.00319, 0.005925]
+  quick: [0.00378, 0.009965]
+  why: "measured, no goal: 0.004558 (full, mean over the evaluation seeds) / 0.006872 (quick); value +- margin"
 heldout.soft_arm.delay_s:
-  full: [0.0, 0.5]
-  quick: [0.0, 0.5]
-  goal: [0.0, 0.5]
-  why: "goal median delay <= 0.5 s; full 0.3483 (mean over the evaluation seeds, goal met), quick 0.45 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  full: [0.0, 0.4]
+  quick: [0.0, 0.4]
+  goal: [0.0, 0.4]
+  why: "goal median delay <= 0.4 s; full 0.2533 (mean over the evaluation seeds, goal met), quick 0.26 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.detection_rate:
-  full: [0.8302, 1.0]
-  quick: [0.65, 1.0]
+  full: [0.5279, 1.0]
+  quick: [0.25, 1.0]
   goal: [0.95, 1.0]
-  why: "goal >= 0.95; full 0.9302 (mean over the evaluation seeds, goal not met), quick 0.8 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.95; full 0.6279 (mean over the evaluation seeds, goal not met), quick 0.4 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.detection_rate_above_level:
+  full: [0.642, 1.0]
+  quick: [0.4056, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95 over the contacts above the sensitivity map's level; full 0.742 (mean over the evaluation seeds, goal not met), quick 0.5556 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.direction_cosine_median:
   full: [0.95, 1.0]
   quick: [0.95, 1.0]
   goal: [0.95, 1.0]
-  why: "goal >= 0.95; full 0.9835 (mean over the evaluation seeds, goal met), quick 0.9738 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.95; full 0.9931 (mean over the evaluation seeds, goal met), quick 0.9958 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.duration_error_s:
-  full: [0.0, 0.8885]
-  quick: [0.0, 1.37]
-  goal: [0.0, 0.5]
-  why: "goal median <= 0.5 s; full 0.6835 (mean over the evaluation seeds, goal not met), quick 0.945 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  full: [0.0, 0.3]
+  quick: [0.0, 0.3]
+  goal: [0.0, 0.3]
+  why: "goal median |t_end - t_off| <= 0.3 s; full 0.07167 (mean over the evaluation seeds, goal met), quick 0.075 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.end_latency_s:
+  full: [0.0, 0.3]
+  quick: [0.0, 0.3]
+  goal: [0.0, 0.3]
+  why: "goal the release decided within 0.3 s of the end it dates; full 0.05 (mean over the evaluation seeds, goal met), quick 0.05 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.false_alarm_rate:
-  full: [0.005, 0.03828]
+  full: [0.005, 0.03838]
   quick: [0.005, 0.02]
   goal: [0.005, 0.02]
-  why: "goal within [0.5 %, 2 %] for the nominal 1 %; full 0.02944 (mean over the evaluation seeds, goal not met), quick 0.01047 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal within [0.5 %, 2 %] for the nominal 1 %; full 0.02952 (mean over the evaluation seeds, goal not met), quick 0.01047 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.false_events_per_min:
-  full: [0.0, 9.144]
-  quick: [0.0, 7.477]
-  goal: [0.0, 1.0]
-  why: "goal <= 1 false event per minute of contact-free motion; full 7.034 (mean over the evaluation seeds, goal not met), quick 5.156 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  full: [0.5, 2.0]
+  quick: [0.5, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the --false_event_rate set (1 per minute); full 1.629 (mean over the evaluation seeds, goal met), quick 1.915 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.false_events_per_min_fast_motion:
+  full: [0.5, 2.0]
+  quick: [0.5, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set, on motion twice as fast; full 0.8333 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.false_events_per_min_holds:
+  full: [0.5, 2.0]
+  quick: [0.5, 3.625]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 1.875 (mean over the evaluation seeds, goal met), quick 2.5 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.false_events_per_min_motion:
+  full: [0.5, 2.0]
+  quick: [0.5, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 2 (mean over the evaluation seeds, goal met), quick 2 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.false_events_per_min_table_no_contact:
+  full: [0.5, 3.9]
+  quick: [0.5, 4.35]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 3 (mean over the evaluation seeds, goal not met), quick 3 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.flagged_share:
-  full: [0.7553, 0.9553]
-  quick: [0.7667, 1.0]
-  why: "measured, no goal: 0.8553 (full, mean over the evaluation seeds) / 0.9167 (quick); value +- margin"
+  full: [0.2103, 0.4103]
+  quick: [0.1833, 0.4833]
+  why: "measured, no goal: 0.3103 (full, mean over the evaluation seeds) / 0.3333 (quick); value +- margin"
 heldout.soft_arm.force_ratio_median:
   full: [0.85, 1.15]
   quick: [0.85, 1.15]
   goal: [0.85, 1.15]
-  why: "goal within [0.85, 1.15]; full 0.9183 (mean over the evaluation seeds, goal met), quick 0.8631 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal within [0.85, 1.15]; full 0.9534 (mean over the evaluation seeds, goal met), quick 1.008 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.force_ratio_within:
-  full: [0.6086, 1.0]
-  quick: [0.6, 1.0]
+  full: [0.6857, 1.0]
+  quick: [0.8, 1.0]
   goal: [0.8, 1.0]
-  why: "goal >= 80 % of the pushes with a force ratio in [0.67, 1.5]; full 0.7086 (mean over the evaluation seeds, goal not met), quick 0.75 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 80 % of the pushes with a force ratio in [0.67, 1.5]; full 0.7857 (mean over the evaluation seeds, goal not met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.free_time_in_events_share:
+  full: [0.0, 0.2954]
+  quick: [0.0, 0.5389]
+  goal: [0.0, 0.05]
+  why: "goal <= 5 % of the contact-free time inside an event; full 0.1954 (mean over the evaluation seeds, goal not met), quick 0.3889 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.gp_coverage:
   full: [15.98, 23.97]
   quick: [19.59, 36.38]
@@ -706,73 +1321,112 @@ heldout.soft_arm.gp_gate_open_fraction_rich:
   quick: [0.85, 1.0]
   why: "measured, no goal: 0.9997 (full, mean over the evaluation seeds) / 1 (quick); value +- margin"
 heldout.soft_arm.masked_contacts:
-  full: [0.0, 0.0]
-  quick: [0.0, 4.0]
+  full: [0.0, 12.67]
+  quick: [0.0, 9.0]
   goal: [0.0, 0.0]
-  why: "goal no masked contact; full 0 (mean over the evaluation seeds, goal met), quick 1 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal no masked contact; full 9.667 (mean over the evaluation seeds, goal not met), quick 6 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.momentum.above_level_share:
+  full: [0.7295, 0.9295]
+  quick: [0.7167, 1.0]
+  why: "measured, no goal: 0.8295 (full, mean over the evaluation seeds) / 0.8667 (quick); value +- margin"
 heldout.soft_arm.momentum.arc_error:
   full: [0.0, 0.1]
   quick: [0.0, 0.1]
   goal: [0.0, 0.1]
-  why: "goal median arc error <= 0.1 segment lengths; full 0.03513 (mean over the evaluation seeds, goal met), quick 0.04651 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal median arc error <= 0.1 segment lengths; full 0.05402 (mean over the evaluation seeds, goal met), quick 0.05437 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.contact_model_error:
-  full: [0.005042, 0.009364]
-  quick: [0.003627, 0.009562]
-  why: "measured, no goal: 0.007203 (full, mean over the evaluation seeds) / 0.006595 (quick); value +- margin"
+  full: [0.007362, 0.01367]
+  quick: [0.003171, 0.00836]
+  why: "measured, no goal: 0.01052 (full, mean over the evaluation seeds) / 0.005765 (quick); value +- margin"
 heldout.soft_arm.momentum.delay_s:
-  full: [0.0, 0.7323]
-  quick: [0.0, 0.899]
-  goal: [0.0, 0.5]
-  why: "goal median delay <= 0.5 s; full 0.5633 (mean over the evaluation seeds, goal not met), quick 0.62 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  full: [0.0, 0.4]
+  quick: [0.0, 0.4]
+  goal: [0.0, 0.4]
+  why: "goal median delay <= 0.4 s; full 0.19 (mean over the evaluation seeds, goal met), quick 0.185 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.detection_rate:
-  full: [0.5977, 1.0]
-  quick: [0.5833, 1.0]
+  full: [0.6984, 1.0]
+  quick: [0.65, 1.0]
   goal: [0.95, 1.0]
-  why: "goal >= 0.95; full 0.6977 (mean over the evaluation seeds, goal not met), quick 0.7333 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.95; full 0.7984 (mean over the evaluation seeds, goal not met), quick 0.8 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.momentum.detection_rate_above_level:
+  full: [0.7884, 1.0]
+  quick: [0.7731, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95 over the contacts above the sensitivity map's level; full 0.8884 (mean over the evaluation seeds, goal not met), quick 0.9231 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.direction_cosine_median:
   full: [0.95, 1.0]
   quick: [0.95, 1.0]
   goal: [0.95, 1.0]
-  why: "goal >= 0.95; full 0.994 (mean over the evaluation seeds, goal met), quick 0.9909 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.95; full 0.9921 (mean over the evaluation seeds, goal met), quick 0.9883 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.duration_error_s:
-  full: [0.0, 0.5]
-  quick: [0.0, 0.5]
-  goal: [0.0, 0.5]
-  why: "goal median <= 0.5 s; full 0.1467 (mean over the evaluation seeds, goal met), quick 0.07493 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  full: [0.0, 0.3]
+  quick: [0.0, 0.3]
+  goal: [0.0, 0.3]
+  why: "goal median |t_end - t_off| <= 0.3 s; full 0.05667 (mean over the evaluation seeds, goal met), quick 0.16 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.momentum.end_latency_s:
+  full: [0.0, 0.3]
+  quick: [0.0, 0.3]
+  goal: [0.0, 0.3]
+  why: "goal the release decided within 0.3 s of the end it dates; full 0.05 (mean over the evaluation seeds, goal met), quick 0.05 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.false_alarm_rate:
-  full: [0.005, 0.02992]
+  full: [0.005, 0.02987]
   quick: [0.005, 0.04315]
   goal: [0.005, 0.02]
-  why: "goal within [0.5 %, 2 %] for the nominal 1 %; full 0.02301 (mean over the evaluation seeds, goal not met), quick 0.02976 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal within [0.5 %, 2 %] for the nominal 1 %; full 0.02297 (mean over the evaluation seeds, goal not met), quick 0.02976 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.false_events_per_min:
-  full: [0.0, 1.653]
-  quick: [0.0, 1.0]
-  goal: [0.0, 1.0]
-  why: "goal <= 1 false event per minute of contact-free motion; full 1.271 (mean over the evaluation seeds, goal not met), quick 0.9375 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  full: [0.5, 3.067]
+  quick: [0.5, 3.239]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the --false_event_rate set (1 per minute); full 2.36 (mean over the evaluation seeds, goal not met), quick 2.234 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.momentum.false_events_per_min_fast_motion:
+  full: [0.5, 2.0]
+  quick: [0.5, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set, on motion twice as fast; full 1.5 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.momentum.false_events_per_min_holds:
+  full: [0.5, 5.417]
+  quick: [0.5, 9.062]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 4.167 (mean over the evaluation seeds, goal not met), quick 6.25 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.momentum.false_events_per_min_motion:
+  full: [0.5, 2.817]
+  quick: [0.5, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 2.167 (mean over the evaluation seeds, goal not met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.momentum.false_events_per_min_table_no_contact:
+  full: [0.0, 2.0]
+  quick: [0.0, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 0 (mean over the evaluation seeds, goal not met), quick 0 (goal not met); where not met the band is the hull of the goal and the value -+ margin; measured 0 in the full and quick run (no contact-free sample above ON: a conservative covariance), so its band starts at 0; a detector that never fires fails detection_rate's band instead"
 heldout.soft_arm.momentum.flagged_share:
-  full: [0.1111, 0.3111]
-  quick: [0.2136, 0.5136]
-  why: "measured, no goal: 0.2111 (full, mean over the evaluation seeds) / 0.3636 (quick); value +- margin"
+  full: [0.3198, 0.5198]
+  quick: [0.2667, 0.5667]
+  why: "measured, no goal: 0.4198 (full, mean over the evaluation seeds) / 0.4167 (quick); value +- margin"
 heldout.soft_arm.momentum.force_ratio_median:
   full: [0.85, 1.15]
   quick: [0.85, 1.15]
   goal: [0.85, 1.15]
-  why: "goal within [0.85, 1.15]; full 0.9671 (mean over the evaluation seeds, goal met), quick 0.9531 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal within [0.85, 1.15]; full 0.9575 (mean over the evaluation seeds, goal met), quick 0.9444 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.force_ratio_within:
-  full: [0.8, 1.0]
+  full: [0.6046, 1.0]
   quick: [0.8, 1.0]
   goal: [0.8, 1.0]
-  why: "goal >= 80 % of the pushes with a force ratio in [0.67, 1.5]; full 0.8333 (mean over the evaluation seeds, goal met), quick 0.9091 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 80 % of the pushes with a force ratio in [0.67, 1.5]; full 0.7046 (mean over the evaluation seeds, goal not met), quick 0.8333 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.momentum.free_time_in_events_share:
+  full: [-0.02707, 0.1729]
+  quick: [-0.07166, 0.2283]
+  goal: [0.0, 0.05]
+  why: "goal <= 5 % of the contact-free time inside an event; full 0.07293 (mean over the evaluation seeds, goal not met), quick 0.07834 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.masked_contacts:
-  full: [0.0, 0.0]
-  quick: [0.0, 0.0]
+  full: [0.0, 7.0]
+  quick: [0.0, 4.0]
   goal: [0.0, 0.0]
-  why: "goal no masked contact; full 0 (mean over the evaluation seeds, goal met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal no masked contact; full 4 (mean over the evaluation seeds, goal not met), quick 1 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.nees_moving:
   full: [3.0, 12.0]
   quick: [3.0, 12.0]
   goal: [3.0, 12.0]
-  why: "goal [0.5, 2] x nq = 6; full 5.942 (mean over the evaluation seeds, goal met), quick 5.013 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal [0.5, 2] x nq = 6; full 5.941 (mean over the evaluation seeds, goal met), quick 5.013 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.nees_resting:
   full: [3.0, 12.0]
   quick: [3.0, 12.0]
@@ -780,105 +1434,144 @@ heldout.soft_arm.momentum.nees_resting:
   why: "goal [0.5, 2] x nq = 6; full 7.149 (mean over the evaluation seeds, goal met), quick 9.186 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.one_segment_accuracy:
   full: [0.9, 1.0]
-  quick: [0.725, 1.0]
+  quick: [0.9, 1.0]
   goal: [0.9, 1.0]
-  why: "goal >= 0.9 over the pushes whose credible set lies in one segment; full 0.971 (mean over the evaluation seeds, goal met), quick 0.875 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.9 over the pushes whose credible set lies in one segment; full 0.9656 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.one_segment_share:
-  full: [0.7, 0.9]
-  quick: [0.5773, 0.8773]
-  why: "measured, no goal: 0.8 (full, mean over the evaluation seeds) / 0.7273 (quick); value +- margin"
+  full: [0.4892, 0.6892]
+  quick: [0.4333, 0.7333]
+  why: "measured, no goal: 0.5892 (full, mean over the evaluation seeds) / 0.5833 (quick); value +- margin"
 heldout.soft_arm.momentum.segment_accuracy:
-  full: [0.7778, 1.0]
-  quick: [0.6682, 1.0]
+  full: [0.7293, 1.0]
+  quick: [0.9, 1.0]
   goal: [0.9, 1.0]
-  why: "goal >= 0.9; full 0.8778 (mean over the evaluation seeds, goal not met), quick 0.8182 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.9; full 0.8293 (mean over the evaluation seeds, goal not met), quick 0.9167 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.set_coverage:
-  full: [0.7222, 0.95]
-  quick: [0.5773, 0.95]
+  full: [0.85, 0.95]
+  quick: [0.85, 0.95]
   goal: [0.85, 0.95]
-  why: "goal the true point in the 90 % credible set for 85-95 % of pushes; full 0.8222 (mean over the evaluation seeds, goal not met), quick 0.7273 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal the true point in the 90 % credible set for 85-95 % of pushes; full 0.8568 (mean over the evaluation seeds, goal met), quick 0.9167 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.momentum.set_width_median:
-  full: [0.08458, 0.1571]
+  full: [0.1167, 0.2167]
   quick: [0.09625, 0.2537]
-  why: "measured, no goal: 0.1208 (full, mean over the evaluation seeds) / 0.175 (quick); value +- margin"
+  why: "measured, no goal: 0.1667 (full, mean over the evaluation seeds) / 0.175 (quick); value +- margin"
 heldout.soft_arm.momentum.unflagged_over_3x:
-  full: [0.0, 0.0]
+  full: [0.0, 3.333]
   quick: [0.0, 0.0]
   goal: [0.0, 0.0]
-  why: "goal no force above 3x the true one on an event not flagged ambiguous; full 0 (mean over the evaluation seeds, goal met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal no force above 3x the true one on an event not flagged ambiguous; full 0.3333 (mean over the evaluation seeds, goal not met), quick 0 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nees_moving:
   full: [3.0, 12.0]
   quick: [3.0, 12.0]
   goal: [3.0, 12.0]
-  why: "goal [0.5, 2] x nq = 6; full 5.056 (mean over the evaluation seeds, goal met), quick 4.217 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal [0.5, 2] x nq = 6; full 5.057 (mean over the evaluation seeds, goal met), quick 4.217 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nees_resting:
   full: [3.0, 12.0]
   quick: [3.0, 12.0]
   goal: [3.0, 12.0]
   why: "goal [0.5, 2] x nq = 6; full 5.572 (mean over the evaluation seeds, goal met), quick 5.426 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.nominal.above_level_share:
+  full: [0.5977, 0.7977]
+  quick: [0.45, 0.75]
+  why: "measured, no goal: 0.6977 (full, mean over the evaluation seeds) / 0.6 (quick); value +- margin"
 heldout.soft_arm.nominal.arc_error:
   full: [0.0, 0.1]
   quick: [0.0, 0.1]
   goal: [0.0, 0.1]
-  why: "goal median arc error <= 0.1 segment lengths; full 0.04534 (mean over the evaluation seeds, goal met), quick 0.03823 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal median arc error <= 0.1 segment lengths; full 0.0436 (mean over the evaluation seeds, goal met), quick 0.05962 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.contact_model_error:
-  full: [0.005353, 0.009941]
-  quick: [0.007837, 0.02066]
-  why: "measured, no goal: 0.007647 (full, mean over the evaluation seeds) / 0.01425 (quick); value +- margin"
+  full: [0.003191, 0.005925]
+  quick: [0.003319, 0.00875]
+  why: "measured, no goal: 0.004558 (full, mean over the evaluation seeds) / 0.006034 (quick); value +- margin"
 heldout.soft_arm.nominal.delay_s:
-  full: [0.0, 0.7887]
-  quick: [0.0, 0.957]
-  goal: [0.0, 0.5]
-  why: "goal median delay <= 0.5 s; full 0.6067 (mean over the evaluation seeds, goal not met), quick 0.66 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  full: [0.0, 0.4]
+  quick: [0.0, 0.4]
+  goal: [0.0, 0.4]
+  why: "goal median delay <= 0.4 s; full 0.2533 (mean over the evaluation seeds, goal met), quick 0.26 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.detection_rate:
-  full: [0.5899, 1.0]
-  quick: [0.45, 1.0]
+  full: [0.5357, 1.0]
+  quick: [0.25, 1.0]
   goal: [0.95, 1.0]
-  why: "goal >= 0.95; full 0.6899 (mean over the evaluation seeds, goal not met), quick 0.6 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.95; full 0.6357 (mean over the evaluation seeds, goal not met), quick 0.4 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.nominal.detection_rate_above_level:
+  full: [0.6543, 1.0]
+  quick: [0.4056, 1.0]
+  goal: [0.95, 1.0]
+  why: "goal >= 0.95 over the contacts above the sensitivity map's level; full 0.7543 (mean over the evaluation seeds, goal not met), quick 0.5556 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.direction_cosine_median:
   full: [0.95, 1.0]
   quick: [0.95, 1.0]
   goal: [0.95, 1.0]
-  why: "goal >= 0.95; full 0.9924 (mean over the evaluation seeds, goal met), quick 0.9872 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.95; full 0.9934 (mean over the evaluation seeds, goal met), quick 0.9961 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.duration_error_s:
-  full: [0.0, 0.5]
-  quick: [0.0, 0.5]
-  goal: [0.0, 0.5]
-  why: "goal median <= 0.5 s; full 0.396 (mean over the evaluation seeds, goal met), quick 0.29 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  full: [0.0, 0.3]
+  quick: [0.0, 0.3]
+  goal: [0.0, 0.3]
+  why: "goal median |t_end - t_off| <= 0.3 s; full 0.07 (mean over the evaluation seeds, goal met), quick 0.075 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.nominal.end_latency_s:
+  full: [0.0, 0.3]
+  quick: [0.0, 0.3]
+  goal: [0.0, 0.3]
+  why: "goal the release decided within 0.3 s of the end it dates; full 0.05 (mean over the evaluation seeds, goal met), quick 0.05 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.false_alarm_rate:
   full: [0.005, 0.02]
   quick: [0.005, 0.02934]
   goal: [0.005, 0.02]
-  why: "goal within [0.5 %, 2 %] for the nominal 1 %; full 0.01732 (mean over the evaluation seeds, goal met), quick 0.02024 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal within [0.5 %, 2 %] for the nominal 1 %; full 0.01728 (mean over the evaluation seeds, goal met), quick 0.02024 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.false_events_per_min:
-  full: [0.0, 3.305]
-  quick: [0.0, 2.039]
-  goal: [0.0, 1.0]
-  why: "goal <= 1 false event per minute of contact-free motion; full 2.542 (mean over the evaluation seeds, goal not met), quick 1.406 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  full: [0.5, 2.0]
+  quick: [0.5, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the --false_event_rate set (1 per minute); full 1.629 (mean over the evaluation seeds, goal met), quick 1.915 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.nominal.false_events_per_min_fast_motion:
+  full: [0.5, 2.0]
+  quick: [0.5, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set, on motion twice as fast; full 0.8333 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.nominal.false_events_per_min_holds:
+  full: [0.5, 2.0]
+  quick: [0.5, 3.625]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 1.875 (mean over the evaluation seeds, goal met), quick 2.5 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.nominal.false_events_per_min_motion:
+  full: [0.5, 2.0]
+  quick: [0.5, 2.0]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 2 (mean over the evaluation seeds, goal met), quick 2 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.nominal.false_events_per_min_table_no_contact:
+  full: [0.5, 3.9]
+  quick: [0.5, 4.35]
+  goal: [0.5, 2.0]
+  why: "goal within a factor 2 of the rate set (1 per minute); full 3 (mean over the evaluation seeds, goal not met), quick 3 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.flagged_share:
-  full: [0.1268, 0.3268]
-  quick: [0.7389, 1.0]
-  why: "measured, no goal: 0.2268 (full, mean over the evaluation seeds) / 0.8889 (quick); value +- margin"
+  full: [0.2183, 0.4183]
+  quick: [0.1833, 0.4833]
+  why: "measured, no goal: 0.3183 (full, mean over the evaluation seeds) / 0.3333 (quick); value +- margin"
 heldout.soft_arm.nominal.force_ratio_median:
   full: [0.85, 1.15]
   quick: [0.85, 1.15]
   goal: [0.85, 1.15]
-  why: "goal within [0.85, 1.15]; full 0.9472 (mean over the evaluation seeds, goal met), quick 0.8949 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal within [0.85, 1.15]; full 0.9538 (mean over the evaluation seeds, goal met), quick 1.01 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.force_ratio_within:
-  full: [0.8, 1.0]
+  full: [0.689, 1.0]
   quick: [0.8, 1.0]
   goal: [0.8, 1.0]
-  why: "goal >= 80 % of the pushes with a force ratio in [0.67, 1.5]; full 0.8397 (mean over the evaluation seeds, goal met), quick 0.8889 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 80 % of the pushes with a force ratio in [0.67, 1.5]; full 0.789 (mean over the evaluation seeds, goal not met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+heldout.soft_arm.nominal.free_time_in_events_share:
+  full: [0.0, 0.289]
+  quick: [0.0, 0.5389]
+  goal: [0.0, 0.05]
+  why: "goal <= 5 % of the contact-free time inside an event; full 0.189 (mean over the evaluation seeds, goal not met), quick 0.3889 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.masked_contacts:
-  full: [0.0, 4.0]
-  quick: [0.0, 5.0]
+  full: [0.0, 12.33]
+  quick: [0.0, 9.0]
   goal: [0.0, 0.0]
-  why: "goal no masked contact; full 1 (mean over the evaluation seeds, goal not met), quick 2 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal no masked contact; full 9.333 (mean over the evaluation seeds, goal not met), quick 6 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.nees_moving:
   full: [3.0, 12.0]
   quick: [3.0, 12.0]
   goal: [3.0, 12.0]
-  why: "goal [0.5, 2] x nq = 6; full 5.344 (mean over the evaluation seeds, goal met), quick 4.145 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal [0.5, 2] x nq = 6; full 5.344 (mean over the evaluation seeds, goal met), quick 4.146 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.nees_resting:
   full: [3.0, 12.0]
   quick: [3.0, 12.0]
@@ -888,25 +1581,25 @@ heldout.soft_arm.nominal.one_segment_accuracy:
   full: [0.9, 1.0]
   quick: [0.9, 1.0]
   goal: [0.9, 1.0]
-  why: "goal >= 0.9 over the pushes whose credible set lies in one segment; full 0.9855 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.9 over the pushes whose credible set lies in one segment; full 1 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.one_segment_share:
-  full: [0.6732, 0.8732]
-  quick: [0.4056, 0.7056]
-  why: "measured, no goal: 0.7732 (full, mean over the evaluation seeds) / 0.5556 (quick); value +- margin"
+  full: [0.5817, 0.7817]
+  quick: [0.5167, 0.8167]
+  why: "measured, no goal: 0.6817 (full, mean over the evaluation seeds) / 0.6667 (quick); value +- margin"
 heldout.soft_arm.nominal.segment_accuracy:
-  full: [0.7626, 1.0]
-  quick: [0.7389, 1.0]
+  full: [0.9, 1.0]
+  quick: [0.9, 1.0]
   goal: [0.9, 1.0]
-  why: "goal >= 0.9; full 0.8626 (mean over the evaluation seeds, goal not met), quick 0.8889 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.9; full 0.9145 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.set_coverage:
   full: [0.85, 0.95]
   quick: [0.85, 1.0]
   goal: [0.85, 0.95]
-  why: "goal the true point in the 90 % credible set for 85-95 % of pushes; full 0.8726 (mean over the evaluation seeds, goal met), quick 1 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal the true point in the 90 % credible set for 85-95 % of pushes; full 0.9268 (mean over the evaluation seeds, goal met), quick 1 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.nominal.set_width_median:
-  full: [0.1225, 0.2275]
-  quick: [0.165, 0.435]
-  why: "measured, no goal: 0.175 (full, mean over the evaluation seeds) / 0.3 (quick); value +- margin"
+  full: [0.1021, 0.1896]
+  quick: [0.1169, 0.3081]
+  why: "measured, no goal: 0.1458 (full, mean over the evaluation seeds) / 0.2125 (quick); value +- margin"
 heldout.soft_arm.nominal.unflagged_over_3x:
   full: [0.0, 0.0]
   quick: [0.0, 0.0]
@@ -916,30 +1609,30 @@ heldout.soft_arm.one_segment_accuracy:
   full: [0.9, 1.0]
   quick: [0.9, 1.0]
   goal: [0.9, 1.0]
-  why: "goal >= 0.9 over the pushes whose credible set lies in one segment; full 0.9666 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.9 over the pushes whose credible set lies in one segment; full 1 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.one_segment_share:
-  full: [0.4558, 0.6558]
-  quick: [0.1833, 0.4833]
-  why: "measured, no goal: 0.5558 (full, mean over the evaluation seeds) / 0.3333 (quick); value +- margin"
+  full: [0.5897, 0.7897]
+  quick: [0.5167, 0.8167]
+  why: "measured, no goal: 0.6897 (full, mean over the evaluation seeds) / 0.6667 (quick); value +- margin"
 heldout.soft_arm.realtime_factor:
   full: [10.0, .inf]
   quick: [10.0, .inf]
   goal: [10.0, .inf]
-  why: "goal >= 10x real time per CPU second; full 41.52 (mean over the evaluation seeds, goal met), quick 26.74 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 10x real time per CPU second; full 37.84 (mean over the evaluation seeds, goal met), quick 42.29 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.segment_accuracy:
-  full: [0.7035, 1.0]
+  full: [0.9, 1.0]
   quick: [0.9, 1.0]
   goal: [0.9, 1.0]
-  why: "goal >= 0.9; full 0.8035 (mean over the evaluation seeds, goal not met), quick 0.9167 (goal met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal >= 0.9; full 0.913 (mean over the evaluation seeds, goal met), quick 1 (goal met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.set_coverage:
   full: [0.85, 0.95]
   quick: [0.85, 1.0]
   goal: [0.85, 0.95]
-  why: "goal the true point in the 90 % credible set for 85-95 % of pushes; full 0.9012 (mean over the evaluation seeds, goal met), quick 1 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
+  why: "goal the true point in the 90 % credible set for 85-95 % of pushes; full 0.9245 (mean over the evaluation seeds, goal met), quick 1 (goal not met); where not met the band is the hull of the goal and the value -+ margin"
 heldout.soft_arm.set_width_median:
-  full: [0.3413, 0.6338]
-  quick: [0.5087, 1.341]
-  why: "measured, no goal: 0.4875 (full, mean over the evaluation seeds) / 0.925 (quick); value +- margin"
+  full: [0.1021, 0.1896]
+  quick: [0.1169, 0.3081]
+  why: "measured, no goal: 0.1458 (full, mean over the evaluation seeds) / 0.2125 (quick); value +- margin"
 heldout.soft_arm.unflagged_over_3x:
   full: [0.0, 0.0]
   quick: [0.0, 0.0]

@@ -98,8 +98,11 @@ Processed RunEstimator(const Model& nominal, const std::shared_ptr<learning::Mul
     p.gp_var.row(k) = var.transpose();
   }
   if (!cov_model) return p;
+  // The per-sample threshold test these claims are about (contact_detector.h; the change
+  // test, softdob_estimate's default, is scored by the heldout group).
   ContactDetector det(nq, [] {
     DetectorOptions o;
+    o.method = DetectionMethod::kThreshold;
     o.false_alarm_rate = kAlpha;
     return o;
   }());

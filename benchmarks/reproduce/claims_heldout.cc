@@ -218,6 +218,9 @@ struct Scores {
   // True contacts whose force is at least the sensitivity map's worst-direction level at
   // their point and pre-contact posture, and how many of them were detected / masked.
   int above_level = 0, above_detected = 0, above_masked = 0;
+  // Per closed event of the contact runs: the sample in_contact fell (the release's
+  // decision) minus its t_end [s].
+  std::vector<double> end_latencies;
   int free_events = 0;      // events on contact-free runs after the first settle
   double free_minutes = 0;  // their scored time
   // The same per contact-free run (kFreeRuns' order).
@@ -253,6 +256,19 @@ void ScoreAboveLevel(const CsvTable& map, const std::vector<TrueContact>& contac
   }
 }
 
+// The release decisions' latency: for each event, the first sample after t_detect with
+// in_contact = 0, minus t_end (events still open at the log's end are skipped).
+void AddEndLatencies(const CsvTable& estimate, const std::vector<ScoredEvent>& events, std::vector<double>* out) {
+  const Eigen::VectorXd t = estimate.Column("t"), on = estimate.Column("in_contact");
+  for (const ScoredEvent& e : events) {
+    for (Eigen::Index k = 0; k < t.size(); ++k) {
+      if (t[k] <= e.t_detect || on[k] != 0.0) continue;
+      out->push_back(t[k] - e.t_end);
+      break;
+    }
+  }
+}
+
 Scores ScoreConfig(const fs::path& dir, const std::string& config, const MujocoProtocolOptions& o,
                    const EvaluationOptions& eo) {
   Scores s;
@@ -267,6 +283,7 @@ Scores ScoreConfig(const fs::path& dir, const std::string& config, const MujocoP
     const Evaluation e = EvaluateEvents(contacts, events, truth.Column("t"), f, eo);
     Accumulate(e, &s.contacts);
     if (fs::exists(est / "sensitivity.csv")) ScoreAboveLevel(ReadCsv((est / "sensitivity.csv").string()), contacts, e, &s);
+    AddEndLatencies(ReadCsv((est / "estimate.csv").string()), events, &s.end_latencies);
   }
   std::vector<bool> free_mask;
   for (const std::string& r : kFreeRuns) {
@@ -530,6 +547,9 @@ void AddEventClaims(const std::string& arm, const std::string& infix, const std:
   out->push_back({p + "above_level_share", "(not in the paper)",
                   e.contacts > 0 ? double(s.above_level) / e.contacts : 0.0, "1",
                   base + ": the share whose force is at least the map's level."});
+  out->push_back({p + "end_latency_s", "(not in the paper)", s.end_latencies.empty() ? 0.0 : Median(s.end_latencies), "s",
+                  how + " median time from an event's end (t_end, the release the detector dates) to the sample its "
+                        "in_contact falls, over " + std::to_string(s.end_latencies.size()) + " events of the contact runs."});
   out->push_back({p + "masked_contacts", "(not in the paper)", double(e.masked), "count",
                   base + ": contacts inside an event that began before them."});
   out->push_back({p + "delay_s", "(not in the paper)", Median(e.delays), "s",

@@ -189,7 +189,7 @@ int TwinPoleSet(uint64_t seed, int k) {
 
 // The library's estimator (estimator.h, what softdob_estimate runs) as the pole claims use
 // it: the learned observer of the other twin claims (eq. 14, gamma 0.5, Psi_hat = the GP),
-// the contact detector at alpha = 1 % and each event localised when it ends (its settled
+// the per-sample threshold test at alpha = 1 % and each event localised when it ends (its settled
 // contact load and the contact inference, docs/contact.md).
 EstimatorOptions PoleEstimatorOptions(const std::shared_ptr<learning::MultiOutputGp>& gp) {
   EstimatorOptions o;
@@ -197,6 +197,10 @@ EstimatorOptions PoleEstimatorOptions(const std::shared_ptr<learning::MultiOutpu
   o.gamma0 = kGamma;
   o.gp = gp;
   o.gp_inputs = Inputs();
+  // The paper's experiment 2 with the per-sample threshold test at alpha = 1 % (its
+  // calibration log holds no motion, which the change test's thresholds need; the change
+  // test is scored by the heldout group).
+  o.detector.method = DetectionMethod::kThreshold;
   o.detector.false_alarm_rate = 0.01;
   o.localise = true;
   return o;

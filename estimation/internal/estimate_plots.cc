@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "estimation/estimator_io.h"  // EventTableColumns
 #include "problems/internal/gnuplot.h"
 
 namespace softdob {
@@ -316,7 +317,7 @@ std::string EventsPlotScript(const EstimatePlotInput& in) {
 }
 
 std::string SensitivityPlotScript(const std::filesystem::path& out, double t_first, double t_last,
-                                  double within, double probability) {
+                                  double within, double probability, bool events) {
   const std::string csv = "'" + (out / "sensitivity.csv").string() + "'";
   std::ostringstream s;
   s << std::setprecision(10) << GnuplotHeader((out / "sensitivity.png").string(), 1000, 500)
@@ -332,7 +333,14 @@ std::string SensitivityPlotScript(const std::filesystem::path& out, double t_fir
     << csv << " every ::1 using ($1 == " << t_last << " ? $2 - 1 + $3 : 1/0):4 with lines lw 2 "
     << "lc rgb '#d62728' title 'best direction, t = " << t_last << " s', "
     << csv << " every ::1 using ($1 == " << t_last << " ? $2 - 1 + $3 : 1/0):5 with lines lw 2 dt 2 "
-    << "lc rgb '#d62728' title 'worst direction, t = " << t_last << " s'\n";
+    << "lc rgb '#d62728' title 'worst direction, t = " << t_last << " s'";
+  if (events) {
+    const std::vector<std::string> cols = EventTableColumns(true);
+    auto col = [&](const char* name) { return std::find(cols.begin(), cols.end(), name) - cols.begin() + 1; };
+    s << ", '" << (out / "events.csv").string() << "' every ::1 using ($" << col("segment") << " - 1 + $"
+      << col("s") << "):" << col("f_norm") << " with points pt 7 ps 1.2 lc rgb 'black' title 'events: localised |f|'";
+  }
+  s << "\n";
   return s.str();
 }
 

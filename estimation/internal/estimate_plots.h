@@ -62,9 +62,12 @@ std::string EventsPlotScript(const EstimatePlotInput& in);
 
 // OUT/sensitivity.png from OUT/sensitivity.csv (sensitivity.h's table, `times` distinct
 // times): the smallest detectable force along the body (arc position segment - 1 + s), best
-// and worst normal direction, at the first and the last time of the table.
+// and worst normal direction, at the first and the last time of the table; with
+// `events`, OUT/events.csv's localised events on it (their arc position and |f|): an
+// event below the curve was felt by luck, a contact above it missed is a miss the map
+// did not predict.
 std::string SensitivityPlotScript(const std::filesystem::path& out, double t_first, double t_last,
-                                  double within, double probability);
+                                  double within, double probability, bool events);
 
 }  // namespace softdob
 

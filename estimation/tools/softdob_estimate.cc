@@ -421,7 +421,8 @@ std::string WriteSensitivity(const Estimator& est, const MotionLog& log, const E
   if (FLAGS_plots && GnuplotAvailable() && map.rows() > 0) {
     RunGnuplot((out / "sensitivity.png").string(),
                SensitivityPlotScript(out, map(0, 0), map(map.rows() - 1, 0), FLAGS_sensitivity_within,
-                                     FLAGS_sensitivity_probability));
+                                     FLAGS_sensitivity_probability,
+                                     est.options().localise && !est.events().empty()));
   }
   return ", sensitivity.csv";
 }
@@ -474,7 +475,7 @@ bool WriteReport(const nlohmann::json& summary, const std::filesystem::path& out
     const CsvTable t = ReadCsv((out / file).string(), 0);
     *table = {t.columns, t.data};
   }
-  for (const char* img : {"estimate.png", "events.png"}) {
+  for (const char* img : {"estimate.png", "events.png", "sensitivity.png"}) {
     if (std::filesystem::exists(out / img)) in.images.push_back(img);
   }
   for (const auto& entry : std::filesystem::directory_iterator(out)) {
