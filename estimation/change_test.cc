@@ -34,15 +34,10 @@ ChangeTest::ChangeTest(int nq, const DetectorOptions& options) : nq_(nq), o_(opt
       std::clamp(static_cast<int>(std::lround(o_.min_reference / o_.block)), 1, reference_blocks_);
   capacity_ = window_blocks_.back() + reference_blocks_ + 2;
   sum_l_.setZero(nq_, capacity_);
-  sum_u_.setZero(o_.inputs, capacity_);
   for (Eigen::VectorXd* v : {&sum_c_, &count_, &t0_}) v->setZero(capacity_);
   changed_.assign(capacity_, false);
   for (Eigen::VectorXd* v : {&cur_l_, &tau_last_, &mu_, &base_, &diff_, &v_}) v->setZero(nq_);
-  cur_u_.setZero(o_.inputs);
-  for (Sums* x : {&sw_, &sr_, &sb_, &sref_}) {
-    x->l.setZero(nq_);
-    x->u.setZero(o_.inputs);
-  }
+  for (Sums* x : {&sw_, &sr_, &sb_}) x->l.setZero(nq_);
   for (Eigen::MatrixXd* m : {&w_, &d_, &c_, &model_cov_}) m->setZero(nq_, nq_);
   has_model_ = o_.load_model.size() > 0;
   if (has_model_) {
@@ -71,7 +66,6 @@ void ChangeTest::Reset() {
   newest_ = -1;
   closed_ = 0;
   cur_l_.setZero();
-  cur_u_.setZero();
   cur_c_ = 0.0;
   cur_n_ = 0;
   cur_changed_ = false;
@@ -110,7 +104,6 @@ void ChangeTest::Step(double t, const Eigen::VectorXd& q, const Eigen::VectorXd&
     // l over the step (t_last, t]; the first sample of a log has no step.
     cur_l_.noalias() += (tau_hat - a * tau_last_) / (1.0 - a);
     cur_c_ += (1.0 + a) / (1.0 - a);
-    cur_u_ += u;
     ++cur_n_;
     step_ = t - t_last_;
     if (samples_per_block_ == 0) {
@@ -132,14 +125,12 @@ void ChangeTest::CloseBlock(double t, const Eigen::MatrixXd& cov, const Eigen::M
                             double gamma, DetectorSample* out) {
   newest_ = (newest_ + 1) % capacity_;
   sum_l_.col(newest_) = cur_l_;
-  sum_u_.col(newest_) = cur_u_;
   sum_c_[newest_] = cur_c_;
   changed_[newest_] = cur_changed_;
   count_[newest_] = cur_n_;
   t0_[newest_] = cur_t0_;
   ++closed_;
   cur_l_.setZero();
-  cur_u_.setZero();
   cur_c_ = 0.0;
   cur_n_ = 0;
   cur_changed_ = false;
@@ -155,14 +146,12 @@ void ChangeTest::CloseBlock(double t, const Eigen::MatrixXd& cov, const Eigen::M
 
 int ChangeTest::SumBlocks(int skip, int count, Sums* s) const {
   s->l.setZero();
-  s->u.setZero();
   s->c = s->n = 0.0;
   int used = 0;
   for (int k = skip; k < skip + count && k < std::min(closed_, capacity_); ++k) {
     const int i = ((newest_ - k) % capacity_ + capacity_) % capacity_;
     if (t0_[i] < ref_from_ || changed_[i]) break;  // windows of constant u only
     s->l += sum_l_.col(i);
-    s->u += sum_u_.col(i);
     s->c += sum_c_[i];
     s->n += count_[i];
     ++used;
@@ -170,9 +159,7 @@ int ChangeTest::SumBlocks(int skip, int count, Sums* s) const {
   return used;
 }
 
-void ChangeTest::ModelCovariance(const Sums& a, const Sums& b, LoadFeatures* features) {
-  (void)a;
-  (void)b;
+void ChangeTest::ModelCovariance(LoadFeatures* features) {
   (*features)[0] = 1.0;
   if (!has_model_) {
     d_ = model_cov_;
@@ -190,7 +177,7 @@ void ChangeTest::TestOnset(double t, DetectorSample* out) {
     if (SumBlocks(n, reference_blocks_, &sr_) < min_reference_blocks_) break;
     const double nw = sw_.n, nr = sr_.n;
     diff_ = sw_.l / nw - sr_.l / nr;
-    ModelCovariance(sw_, sr_, &features);
+    ModelCovariance(&features);
     c_ = (sw_.c / (nw * nw) + sr_.c / (nr * nr)) * w_;
     if (has_white_) {
       const double b = 1.0 / ((1.0 - a_) * (1.0 - a_));
@@ -216,10 +203,6 @@ void ChangeTest::TestOnset(double t, DetectorSample* out) {
       base_ = sr_.l / nr;
       best_rc = sr_.c / (nr * nr);
       best_re = ((1.0 + a_ * a_) / ((1.0 - a_) * (1.0 - a_)) + nr - 1.0) / (nr * nr);
-      sref_.l = sr_.l;
-      sref_.u = sr_.u;
-      sref_.c = sr_.c;
-      sref_.n = sr_.n;
     }
   }
   out->change_statistic = best;
@@ -257,7 +240,7 @@ void ChangeTest::TestRelease(double t, DetectorSample* out) {
   const double nb = sb_.n;
   diff_ = sb_.l / nb - base_;
   LoadFeatures features;
-  ModelCovariance(sb_, sref_, &features);
+  ModelCovariance(&features);
   c_ = (sb_.c / (nb * nb) + base_c_) * w_ + d_;
   if (has_white_) {
     const double b = (1.0 + a_ * a_) / ((1.0 - a_) * (1.0 - a_));

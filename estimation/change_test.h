@@ -23,9 +23,10 @@
 // through; the load's inversion turns it into a difference that telescopes over a window:
 // the window's and the reference's v-part has e_n = [1 / n_w^2 + (a / n_w + 1 / n_r)^2 +
 // a^2 / n_r^2] / (1 - a)^2 + (n_w - 1) / n_w^2 + (n_r - 1) / n_r^2),
-// D = 2 (Sigma - gamma W / 2): what the posture's bias b (the GP's variance, the model error
-// and, in motion, the motion term of estimate_covariance.h at this sample) can change between
-// the two windows without contact. Windows and references hold u constant: a block in which
+// D the load model: per coordinate the variance a contact-free comparison at rest has
+// beyond the noise, fitted on the calibration log (FitLoadModel; without one, 2 (Sigma -
+// gamma W / 2), what the posture's bias could change by). Windows and references hold u
+// constant (the test compares nothing across a change of input): a block in which
 // u changed ends them (a step of u moves the model's expected torque before the arm, a load
 // change no contact made). The GLR statistic is G = max_n z_n; G > threshold declares
 // a contact, whose onset t_start is the start of the winning window (the GLR's estimate of
@@ -41,12 +42,18 @@
 // blocks later (the end latency). While S = 0, mu follows the contact's level (an exponential
 // mean over level_time), so a force that grows or shrinks while held is tracked.
 //
+// Regimes. A sample is in motion for motion_settle s after a change of u, after a release
+// (the arm springs back) and at a log's start; the onset threshold there is its own. After a
+// release the next reference starts motion_settle later; an event open max_event_duration s
+// ends.
+//
 // The false-event rate. Without calibration the threshold is the chi-square quantile that
 // makes the per-window exceedance probability false_event_rate x block / (60 x windows) (a
 // union bound over the windows, exact for white noise and a correct covariance).
 // Calibrated (CalibrateChangeThreshold, below) from the count of events on a contact-free
-// log with motion: the count of events against the threshold, its exponential tail fitted,
-// at the rate set.
+// log, at rest and in motion separately: per regime the threshold whose count per minute is
+// the rate set (the counts' exponential tail where the log is too short), never below the
+// union bound (ApplyChangeCalibration, estimator_settings.h).
 //
 // Online: allocation-free after construction except when an event is declared (the events
 // vector). CHECKs sizes.
@@ -109,13 +116,13 @@ class ChangeTest {
   // Sums of blocks [newest - skip - count + 1, newest - skip] no older than ref_from_:
   // returns the blocks used.
   struct Sums {
-    Eigen::VectorXd l, u;  // sums of the load and of u
+    Eigen::VectorXd l;  // the sum of the load
     double c = 0.0, n = 0.0;  // of c_k and the samples
   };
   int SumBlocks(int skip, int count, Sums* s) const;
   // The model part of a comparison's covariance into d_ (from the load model, or
   // 2 (Sigma - gamma W / 2) at this sample without one); *features gets the features.
-  void ModelCovariance(const Sums& a, const Sums& b, LoadFeatures* features);
+  void ModelCovariance(LoadFeatures* features);
   void TestOnset(double t, DetectorSample* out);
   void TestRelease(double t, DetectorSample* out);
   void Declare(double t, double t_start, const Eigen::VectorXd& level, const Eigen::VectorXd& base,
@@ -131,9 +138,9 @@ class ChangeTest {
   Eigen::VectorXd u_last_;
   std::vector<int> window_blocks_;
   int reference_blocks_ = 0, min_reference_blocks_ = 0, capacity_ = 0;
-  // The ring of closed blocks: per block the sums of l, u and c_k, the sample count, the
-  // start time.
-  Eigen::MatrixXd sum_l_, sum_u_;
+  // The ring of closed blocks: per block the sums of l and c_k, the sample count, the start
+  // time, whether u changed in it.
+  Eigen::MatrixXd sum_l_;
   Eigen::VectorXd sum_c_, count_, t0_;
   std::vector<bool> changed_;  // u changed within the block: no window or reference spans it
   bool cur_changed_ = false;
@@ -142,7 +149,7 @@ class ChangeTest {
   Eigen::MatrixXd model_cov_;  // 2 (Sigma - gamma W / 2) at the block's last sample
   int newest_ = -1, closed_ = 0;
   // The block being filled.
-  Eigen::VectorXd cur_l_, cur_u_;
+  Eigen::VectorXd cur_l_;
   double cur_c_ = 0.0, cur_t0_ = 0.0;
   int cur_n_ = 0;
   int samples_per_block_ = 0;
@@ -154,7 +161,7 @@ class ChangeTest {
   // Contact state.
   bool contact_ = false;
   Eigen::VectorXd mu_, base_;
-  Sums sw_, sr_, sb_, sref_;  // window, reference, block, the event's reference
+  Sums sw_, sr_, sb_;  // window, reference, block
   double base_c_ = 0.0, base_e_ = 0.0, cusum_ = 0.0, last_zero_ = 0.0;
   bool has_white_ = false;
   double a_ = 0.0, step_ = 0.0;  // exp(-gamma h) and h at the last sample
