@@ -175,6 +175,7 @@ bool DetectorOptions::ChangeOptionsValid(std::string* error) const {
   }
   if (!(level_time > 0.0) || !std::isfinite(level_time)) return fail("level_time: must be > 0 s and finite", level_time);
   if (!(max_event_duration > 0.0)) return fail("max_event_duration: must be > 0 s", max_event_duration);
+  if (inputs < 0) return fail("inputs: must be >= 0", inputs);
   return true;
 }
 

@@ -215,7 +215,7 @@ std::string ApplyChangeCalibration(const EstimatorSettings& s, EstimatorOptions*
                                    std::vector<std::string>* warnings) {
   CHECK(warnings != nullptr);
   if (o->detector.method != DetectionMethod::kChange || !o->covariance) return "";
-  char text[200];
+  char text[320];
   const ChangeCalibration& c = o->covariance->change;
   if (!c.empty()) {
     o->detector.white_noise = c.white_noise;
