@@ -608,10 +608,11 @@ int main(int argc, char** argv) {
   argv = args.data();
   return softdob::RunTool(
       argc, argv, "softdob_estimate",
-      "Estimate external forces on a PCC soft robot from a log of q and u with the nominal\n"
-      "disturbance observers of Della Santina et al. 2020 (eq. 11: constant gain; eq. 12:\n"
-      "variable gain), and map them to Cartesian forces at a body point.\n"
-      "  softdob_estimate --model=M.yaml --log=log.csv --observer=constant|variable|learned\n"
+      "Estimate external forces on a PCC soft robot from a log of q and u with the disturbance\n"
+      "observers of Della Santina et al. 2020 (eq. 11: constant gain; eq. 12: variable gain;\n"
+      "eq. 14: learned, with a GP of the model error) or a momentum observer on the full\n"
+      "dynamics; map them to Cartesian forces at a body point; detect and localise contacts.\n"
+      "  softdob_estimate --model=M.yaml --log=log.csv --observer=constant|variable|learned|momentum\n"
       "      [--gamma0=10 --p=10 --weight=10] [--gp=gp.yaml --gp_input=q|qu|u]\n"
       "      [--point=SEG:S ... | --point=all] --out=DIR\n"
       "      [--calibration_log=CONTACT_FREE.csv | --covariance=covariance.json]\n"
