@@ -1,7 +1,6 @@
 #include "estimation/change_test.h"
 
 #include <glog/logging.h>
-#include <Eigen/QR>
 
 #include <algorithm>
 #include <cmath>
@@ -22,6 +21,12 @@ double UnionBoundThreshold(const DetectorOptions& o, int nq) {
   return ChiSquareQuantile(1.0 - std::min(p, 0.5), nq);
 }
 
+double WhiteNoiseWeight(double a, double nw, double nr) {
+  const double b = 1.0 / ((1.0 - a) * (1.0 - a));
+  return b * (1.0 / (nw * nw) + std::pow(a / nw + 1.0 / nr, 2) + a * a / (nr * nr)) + (nw - 1.0) / (nw * nw) +
+         (nr - 1.0) / (nr * nr);
+}
+
 ChangeTest::ChangeTest(int nq, const DetectorOptions& options) : nq_(nq), o_(options) {
   CHECK_GE(nq, 1);
   std::string error;
@@ -38,11 +43,11 @@ ChangeTest::ChangeTest(int nq, const DetectorOptions& options) : nq_(nq), o_(opt
   changed_.assign(capacity_, false);
   for (Eigen::VectorXd* v : {&cur_l_, &tau_last_, &mu_, &base_, &diff_, &v_}) v->setZero(nq_);
   for (Sums* x : {&sw_, &sr_, &sb_}) x->l.setZero(nq_);
-  for (Eigen::MatrixXd* m : {&w_, &d_, &c_, &model_cov_}) m->setZero(nq_, nq_);
+  for (Eigen::MatrixXd* m : {&w_, &d_, &c_}) m->setZero(nq_, nq_);
   has_model_ = o_.load_model.size() > 0;
   if (has_model_) {
-    CHECK(o_.load_model.rows() == nq_ && o_.load_model.cols() == LoadFeatures::RowsAtCompileTime)
-        << "load_model: nq x " << LoadFeatures::RowsAtCompileTime;
+    CHECK(o_.load_model.rows() == nq_ && o_.load_model.cols() == 1) << "load_model: nq x 1";
+    d_.diagonal() = o_.load_model.col(0);
   }
   llt_.compute(Eigen::MatrixXd::Identity(nq_, nq_));
   has_white_ = o_.white_noise.size() > 0;
@@ -136,7 +141,9 @@ void ChangeTest::CloseBlock(double t, const Eigen::MatrixXd& cov, const Eigen::M
   cur_changed_ = false;
   a_ = std::exp(-gamma * step_);
   w_ = noise_cov;               // gamma W / 2: l's noise per sample is c_k times this
-  model_cov_ = 2.0 * (cov - noise_cov);  // what the bias can change by between two windows
+  // The model part: the calibrated load model, or what the bias can change by between two
+  // windows (2 (Sigma - gamma W / 2) at this sample) without one.
+  if (!has_model_) d_ = 2.0 * (cov - noise_cov);
   if (contact_) {
     TestRelease(t, out);
   } else {
@@ -159,38 +166,16 @@ int ChangeTest::SumBlocks(int skip, int count, Sums* s) const {
   return used;
 }
 
-void ChangeTest::ModelCovariance(LoadFeatures* features) {
-  (*features)[0] = 1.0;
-  if (!has_model_) {
-    d_ = model_cov_;
-    return;
-  }
-  d_.setZero();
-  d_.diagonal() = o_.load_model * *features;
-}
-
 void ChangeTest::TestOnset(double t, DetectorSample* out) {
   double best = 0.0, best_start = t, best_rc = 0.0, best_re = 0.0;
-  LoadFeatures features;
   for (int n : window_blocks_) {
     if (SumBlocks(0, n, &sw_) < n) break;
     if (SumBlocks(n, reference_blocks_, &sr_) < min_reference_blocks_) break;
     const double nw = sw_.n, nr = sr_.n;
     diff_ = sw_.l / nw - sr_.l / nr;
-    ModelCovariance(&features);
     c_ = (sw_.c / (nw * nw) + sr_.c / (nr * nr)) * w_;
-    if (has_white_) {
-      const double b = 1.0 / ((1.0 - a_) * (1.0 - a_));
-      const double e = b * (1.0 / (nw * nw) + std::pow(a_ / nw + 1.0 / nr, 2) + a_ * a_ / (nr * nr)) +
-                       (nw - 1.0) / (nw * nw) + (nr - 1.0) / (nr * nr);
-      c_.diagonal() += e * o_.white_noise;
-    }
-    if (rows_ && !moving_) {
-      LoadModelRow row;
-      row.excess = diff_.array().square() - c_.diagonal().array();
-      row.features = features;
-      rows_->push_back(std::move(row));
-    }
+    if (has_white_) c_.diagonal() += WhiteNoiseWeight(a_, nw, nr) * o_.white_noise;
+    if (rows_ && !moving_) rows_->push_back(diff_.array().square() - c_.diagonal().array());
     c_ += d_;
     llt_.compute(c_);
     if (llt_.info() != Eigen::Success) continue;
@@ -239,8 +224,6 @@ void ChangeTest::TestRelease(double t, DetectorSample* out) {
   SumBlocks(0, 1, &sb_);
   const double nb = sb_.n;
   diff_ = sb_.l / nb - base_;
-  LoadFeatures features;
-  ModelCovariance(&features);
   c_ = (sb_.c / (nb * nb) + base_c_) * w_ + d_;
   if (has_white_) {
     const double b = (1.0 + a_ * a_) / ((1.0 - a_) * (1.0 - a_));
@@ -307,7 +290,7 @@ namespace {
 // motion, by the detection sample); *max_g (optional) the largest onset statistic seen;
 // rows (optional) collects the onset comparisons.
 std::pair<int, int> CountEvents(const DetectorTrace& trace, DetectorOptions o, double threshold,
-                                double t_from, double* max_g, std::vector<LoadModelRow>* rows = nullptr) {
+                                double t_from, double* max_g, std::vector<Eigen::VectorXd>* rows = nullptr) {
   o.change_threshold = threshold;
   o.inputs = static_cast<int>(trace.u.cols());
   const int nq = static_cast<int>(trace.tau_hat.cols());
@@ -379,53 +362,11 @@ double TailThreshold(const std::vector<double>& thresholds, const std::vector<in
 
 }  // namespace
 
-namespace {
-
-// Non-negative least squares of y on the columns of X: the best of the unconstrained fits
-// over every subset of columns whose coefficients are all >= 0.
-Eigen::VectorXd NonNegativeFit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y) {
-  const int k = static_cast<int>(X.cols());
-  Eigen::VectorXd best = Eigen::VectorXd::Zero(k);
-  double best_r = y.squaredNorm();
-  for (int mask = 1; mask < (1 << k); ++mask) {
-    std::vector<int> cols;
-    for (int j = 0; j < k; ++j) {
-      if (mask & (1 << j)) cols.push_back(j);
-    }
-    Eigen::MatrixXd A(X.rows(), cols.size());
-    for (size_t j = 0; j < cols.size(); ++j) A.col(j) = X.col(cols[j]);
-    const Eigen::VectorXd c = A.colPivHouseholderQr().solve(y);
-    if ((c.array() < 0.0).any() || !c.allFinite()) continue;
-    const double r = (A * c - y).squaredNorm();
-    if (r < best_r) {
-      best_r = r;
-      best.setZero();
-      for (size_t j = 0; j < cols.size(); ++j) best[cols[j]] = c[j];
-    }
-  }
-  return best;
-}
-
-}  // namespace
-
-Eigen::MatrixXd FitLoadModel(const std::vector<LoadModelRow>& rows, int nq) {
-  constexpr int k = LoadFeatures::RowsAtCompileTime;
-  Eigen::MatrixXd model = Eigen::MatrixXd::Zero(nq, k);
-  if (rows.size() < 10) return model;
-  Eigen::MatrixXd X(rows.size(), k);
-  Eigen::MatrixXd Y(rows.size(), nq);
-  for (size_t r = 0; r < rows.size(); ++r) {
-    X.row(r) = rows[r].features.transpose();
-    Y.row(r) = rows[r].excess.transpose();
-  }
-  // Columns scaled to unit RMS so that the fit is well conditioned.
-  LoadFeatures scale;
-  for (int j = 0; j < k; ++j) {
-    scale[j] = std::sqrt(X.col(j).squaredNorm() / X.rows());
-    if (!(scale[j] > 0.0)) scale[j] = 1.0;
-    X.col(j) /= scale[j];
-  }
-  for (int i = 0; i < nq; ++i) model.row(i) = (NonNegativeFit(X, Y.col(i)).array() / scale.array()).transpose();
+Eigen::MatrixXd FitLoadModel(const std::vector<Eigen::VectorXd>& excess, int nq) {
+  Eigen::MatrixXd model = Eigen::MatrixXd::Zero(nq, 1);
+  if (excess.size() < 10) return model;
+  for (const Eigen::VectorXd& e : excess) model.col(0) += e;
+  model.col(0) = (model.col(0) / double(excess.size())).cwiseMax(0.0);
   return model;
 }
 
@@ -460,7 +401,7 @@ ChangeCalibration CalibrateChangeThreshold(const DetectorTrace& trace, const Det
       }
     }
   }
-  std::vector<LoadModelRow> rows;
+  std::vector<Eigen::VectorXd> rows;
   (void)CountEvents(trace, o, std::numeric_limits<double>::max(), t_from, nullptr, &rows);
   o.load_model = FitLoadModel(rows, nq);
   c.load_model = o.load_model;

@@ -67,25 +67,21 @@
 
 namespace softdob {
 
-// One contact-free window comparison for fitting the load model (CalibrateChangeThreshold):
-// per coordinate the squared difference beyond its noise, and the features.
-// The load model's features of a comparison of windows w and r: the constant alone, fitted
-// on the comparisons at rest. No feature of q: a contact moves the arm, and a model that let
-// the motion of q explain a change of load would explain the contact away (measured on the
-// tuning seed: the soft arm's pushes fell from G = 28-95 to 7-20 with q's speed and
-// acceleration as features). Windows hold u constant, so a change of u is no feature
-// either; the arm's own motion after one is the motion regime's, with its own threshold.
-using LoadFeatures = Eigen::Matrix<double, 1, 1>;
-struct LoadModelRow {
-  Eigen::VectorXd excess;  // nq: d_i^2 - (noise and white-noise variance)_ii [N^2]
-  LoadFeatures features;
-};
+// The load model is a variance per coordinate, fitted on the contact-free comparisons at
+// rest. It has no feature of q: a contact moves the arm, and a model that let the motion of q
+// explain a change of load would explain the contact away (measured on the tuning seed: the
+// soft arm's pushes fell from G = 28-95 to 7-20 with q's speed and acceleration as features).
+// Windows hold u constant, so a change of u is no feature either; the arm's own motion after
+// one is the motion regime's, with its own threshold.
 
 // The onset windows' count, and the union-bound threshold: the chi-square(nq) quantile
 // with probability false_event_rate x block / (60 x windows) per window (exact for white
 // noise and a correct covariance; the floor of a calibrated threshold).
 int OnsetWindows(const DetectorOptions& o);
 double UnionBoundThreshold(const DetectorOptions& o, int nq);
+// e_n of the header: the white-noise variance's weight in a window of nw samples against a
+// contiguous reference of nr, at a = exp(-gamma h).
+double WhiteNoiseWeight(double a, double nw, double nr);
 
 class ChangeTest {
  public:
@@ -100,8 +96,9 @@ class ChangeTest {
             const Eigen::MatrixXd& noise_cov, double gamma, double d2, DetectorSample* out);
   void Finish();
   const std::vector<ContactEvent>& events() const { return events_; }
-  // Collects a LoadModelRow for every onset window tested from now on (null: stop).
-  void CollectRows(std::vector<LoadModelRow>* rows) { rows_ = rows; }
+  // Collects, for every onset window tested at rest from now on, its squared difference
+  // beyond the noise per coordinate (FitLoadModel's input; null: stop).
+  void CollectRows(std::vector<Eigen::VectorXd>* rows) { rows_ = rows; }
   // The onset threshold on G at rest and in motion.
   double threshold() const { return threshold_; }
   double motion_threshold() const { return motion_threshold_; }
@@ -120,9 +117,6 @@ class ChangeTest {
     double c = 0.0, n = 0.0;  // of c_k and the samples
   };
   int SumBlocks(int skip, int count, Sums* s) const;
-  // The model part of a comparison's covariance into d_ (from the load model, or
-  // 2 (Sigma - gamma W / 2) at this sample without one); *features gets the features.
-  void ModelCovariance(LoadFeatures* features);
   void TestOnset(double t, DetectorSample* out);
   void TestRelease(double t, DetectorSample* out);
   void Declare(double t, double t_start, const Eigen::VectorXd& level, const Eigen::VectorXd& base,
@@ -144,9 +138,8 @@ class ChangeTest {
   Eigen::VectorXd sum_c_, count_, t0_;
   std::vector<bool> changed_;  // u changed within the block: no window or reference spans it
   bool cur_changed_ = false;
-  std::vector<LoadModelRow>* rows_ = nullptr;
+  std::vector<Eigen::VectorXd>* rows_ = nullptr;
   bool has_model_ = false;
-  Eigen::MatrixXd model_cov_;  // 2 (Sigma - gamma W / 2) at the block's last sample
   int newest_ = -1, closed_ = 0;
   // The block being filled.
   Eigen::VectorXd cur_l_;
@@ -218,10 +211,9 @@ struct DetectorTrace {
 // ignores.
 Eigen::VectorXd EstimateWhiteNoise(const DetectorTrace& trace);
 
-// The load model (nq x 1, DetectorOptions::load_model): per coordinate, the non-negative
-// least-squares fit of the rows' excess on their features (LoadFeatures), the columns
-// scaled to unit RMS. Fewer than 10 rows: zeros.
-Eigen::MatrixXd FitLoadModel(const std::vector<LoadModelRow>& rows, int nq);
+// The load model (nq x 1, DetectorOptions::load_model): per coordinate the mean of the
+// comparisons' excess, clipped at 0. Fewer than 10: zeros.
+Eigen::MatrixXd FitLoadModel(const std::vector<Eigen::VectorXd>& excess, int nq);
 
 // Counts the change test's events on the trace after t_from [s] at `points` thresholds
 // spaced geometrically from the per-sample chi-square 0.9 quantile up to 3x the largest

@@ -155,7 +155,7 @@ ChangeCalibration ReadChangeCalibration(const nlohmann::json& j, const std::stri
   }
   if (!j.contains("load_model")) throw InputError(path, 0, f + ".load_model", "missing");
   const int rows = static_cast<int>(j["load_model"].is_array() ? j["load_model"].size() : 0);
-  c.load_model = JsonMatrix(j["load_model"], rows, LoadFeatures::RowsAtCompileTime, path, f + ".load_model");
+  c.load_model = JsonMatrix(j["load_model"], rows, 1, path, f + ".load_model");
   if (!j.contains("white_noise_N2") || !j["white_noise_N2"].is_array()) {
     throw InputError(path, 0, f + ".white_noise_N2", "missing or not an array");
   }

@@ -59,12 +59,7 @@ Eigen::MatrixXd OnsetWindowCovariance(const DetectorOptions& o, const Eigen::Mat
   const double nr = double(std::max(1L, std::lround(o.reference_window / o.block))) * k;
   const double a = std::exp(-gamma * h), c = (1.0 + a) / (1.0 - a);
   Eigen::MatrixXd C = c * (1.0 / nw + 1.0 / nr) * noise_cov;
-  if (o.white_noise.size() > 0) {
-    const double b = 1.0 / ((1.0 - a) * (1.0 - a));
-    const double e = b * (1.0 / (nw * nw) + std::pow(a / nw + 1.0 / nr, 2) + a * a / (nr * nr)) +
-                     (nw - 1.0) / (nw * nw) + (nr - 1.0) / (nr * nr);
-    C.diagonal() += e * o.white_noise;
-  }
+  if (o.white_noise.size() > 0) C.diagonal() += WhiteNoiseWeight(a, nw, nr) * o.white_noise;
   if (o.load_model.size() > 0) C.diagonal() += o.load_model.col(0);
   return C;
 }

@@ -164,14 +164,12 @@ TEST(ChangeTest, ThresholdForInterpolatesCountsAndExtrapolatesTheirTail) {
 
 // The load model's fit: the mean excess per coordinate, clipped at 0.
 TEST(ChangeTest, FitLoadModelIsTheMeanExcessClippedAtZero) {
-  std::vector<LoadModelRow> rows;
+  std::vector<Eigen::VectorXd> rows;
   for (int r = 0; r < 400; ++r) {
-    LoadModelRow row;
-    row.features << 1.0;
-    row.excess.resize(2);
-    row.excess[0] = 2.0 + (r % 2 ? 1.0 : -1.0);
-    row.excess[1] = -3.0 + (r % 2 ? 1.0 : -1.0);  // noise larger than predicted: no negative variance
-    rows.push_back(row);
+    Eigen::VectorXd excess(2);
+    excess[0] = 2.0 + (r % 2 ? 1.0 : -1.0);
+    excess[1] = -3.0 + (r % 2 ? 1.0 : -1.0);  // noise larger than predicted: no negative variance
+    rows.push_back(excess);
   }
   const Eigen::MatrixXd m = FitLoadModel(rows, 2);
   EXPECT_NEAR(m(0, 0), 2.0, 1e-9);
